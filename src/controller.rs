@@ -1,0 +1,238 @@
+//! The reconfigurable controller of Section 3.2 (eq. 17-21, Remark 4) and the
+//! baseline controller without FTC of Section 4.1.
+//!
+//! ```text
+//! u_n' = -zeta u_n + zeta u                                              (19)
+//! Fd   = dF/du (x, u_n, sigma^),  Fn = F(x, u_n, sigma^) - Fd u_n        (17)-(18)
+//! u    = -Fd^+ [A x~ + Fn + nu + K e^ - x_m'],  e^ = x^ - x_m            (21)
+//! ```
+//! Substituting (21) into (20) gives `e^' = -K e^` (the paper prints `+K`, a sign slip).
+//! The baseline uses the same filter with `u = -Fd^+ [Fn + K e - x_m']`, `e = x - x_m`,
+//! `sigma^ = 1` and no auxiliary system.
+
+use nalgebra::{Matrix3, SVector, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::gains::Gains;
+use crate::observer::AuxiliarySystem;
+use crate::plant::NonAffinePlant;
+use crate::reference::{ReferenceModel, ReferenceState};
+
+/// Which control law closes the loop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "lowercase")]
+pub enum ControllerKind {
+    /// Auxiliary system plus reconfigurable controller (eq. 8-21).
+    #[default]
+    Ftc,
+    /// The same dynamic inversion without fault information (Section 4.1).
+    Baseline,
+}
+
+/// Number of scalar states the controller integrates.
+pub const CONTROLLER_STATES: usize = 14;
+
+/// The controller's integrated states: auxiliary system, input filter, reference models.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControllerState {
+    /// Auxiliary system output x^ (eq. 8).
+    pub x_hat: Vector3<f64>,
+    /// LOE estimate sigma^ (eq. 9).
+    pub sigma_hat: Vector3<f64>,
+    /// Adaptive sliding gain m (eq. 11).
+    pub m: f64,
+    /// Filtered input u_n (eq. 19).
+    pub u_n: Vector3<f64>,
+    /// Reference model state (eq. 5).
+    pub reference: ReferenceState,
+}
+
+impl ControllerState {
+    pub fn to_vector(&self) -> SVector<f64, CONTROLLER_STATES> {
+        let mut v = SVector::<f64, CONTROLLER_STATES>::zeros();
+        v.fixed_rows_mut::<3>(0).copy_from(&self.x_hat);
+        v.fixed_rows_mut::<3>(3).copy_from(&self.sigma_hat);
+        v[6] = self.m;
+        v.fixed_rows_mut::<3>(7).copy_from(&self.u_n);
+        v.fixed_rows_mut::<4>(10).copy_from(&self.reference);
+        v
+    }
+
+    pub fn from_vector(v: &SVector<f64, CONTROLLER_STATES>) -> Self {
+        Self {
+            x_hat: v.fixed_rows::<3>(0).into(),
+            sigma_hat: v.fixed_rows::<3>(3).into(),
+            m: v[6],
+            u_n: v.fixed_rows::<3>(7).into(),
+            reference: v.fixed_rows::<4>(10).into(),
+        }
+    }
+}
+
+/// `-Fd^+ rhs`: with as many inputs as states the generalized inverse of Remark 4 is
+/// the inverse, which must exist; a numerically singular `Fd` is reported.
+fn inverse_solve(fd: &Matrix3<f64>, rhs: &Vector3<f64>) -> Result<Vector3<f64>, &'static str> {
+    // Hadamard ratio |det| / prod ||col||: scale-free, 0 for a singular matrix.
+    let scale: f64 = fd.column_iter().map(|c| c.norm()).product();
+    let det = fd.determinant();
+    if !det.is_finite() || !(det.abs() > 1e-12 * scale) {
+        return Err("dF/du is singular: the reconfigurable controller cannot invert the plant");
+    }
+    fd.lu().solve(rhs).filter(|u| u.iter().all(|v| v.is_finite())).ok_or("dF/du could not be inverted")
+}
+
+/// Auxiliary system, reconfigurable (or baseline) law, input filter and reference models,
+/// built on a model `P` of the plant.
+#[derive(Debug, Clone)]
+pub struct Controller<P> {
+    plant: P,
+    kind: ControllerKind,
+    observer: AuxiliarySystem,
+    reference: ReferenceModel,
+    k: Vector3<f64>,
+    zeta: f64,
+}
+
+impl<P: NonAffinePlant> Controller<P> {
+    pub fn new(plant: P, kind: ControllerKind, gains: &Gains) -> Self {
+        Self {
+            plant,
+            kind,
+            observer: AuxiliarySystem::new(gains),
+            reference: ReferenceModel::new(gains.a_v),
+            k: gains.k.into(),
+            zeta: gains.zeta,
+        }
+    }
+
+    pub fn kind(&self) -> ControllerKind {
+        self.kind
+    }
+
+    pub fn plant(&self) -> &P {
+        &self.plant
+    }
+
+    /// The state at `x(0)`: `x^(0) = x(0)`, `x_m(0) = x(0)`, `u_n(0) = u_trim`.
+    pub fn initial_state(&self, x0: &Vector3<f64>, u_trim: &Vector3<f64>, gains: &Gains) -> ControllerState {
+        let sigma_hat = match self.kind {
+            ControllerKind::Ftc => gains.sigma_hat0.into(),
+            ControllerKind::Baseline => Vector3::repeat(1.0),
+        };
+        ControllerState {
+            x_hat: *x0,
+            sigma_hat,
+            m: gains.m0,
+            u_n: *u_trim,
+            reference: ReferenceModel::initial(x0),
+        }
+    }
+
+    /// The control `u` of eq. (21) (or of the baseline) at measured state `x` and reference `r`.
+    pub fn control(&self, x: &Vector3<f64>, s: &ControllerState, r: &Vector3<f64>) -> Result<Vector3<f64>, &'static str> {
+        if let Some(reason) = self.plant.singular_state(x) {
+            return Err(reason);
+        }
+        let (f_n, fd) = self.plant.f_and_jacobian_u(x, &s.u_n, &s.sigma_hat);
+        let fn_term = f_n - fd * s.u_n;
+        let x_m = ReferenceModel::output(&s.reference);
+        let x_m_rate = ReferenceModel::output_rate(&self.reference.rates(&s.reference, r));
+        let bracket = match self.kind {
+            ControllerKind::Ftc => {
+                let x_tilde = s.x_hat - x;
+                let e_hat = s.x_hat - x_m;
+                self.observer.a_times(&x_tilde) + fn_term + self.observer.sliding_term(&x_tilde, s.m)
+                    + self.k.component_mul(&e_hat)
+                    - x_m_rate
+            }
+            ControllerKind::Baseline => fn_term + self.k.component_mul(&(x - x_m)) - x_m_rate,
+        };
+        Ok(-inverse_solve(&fd, &bracket)?)
+    }
+
+    /// Time derivative of the controller state with measured `x`, applied command `u`, reference `r`.
+    pub fn rates(&self, x: &Vector3<f64>, u: &Vector3<f64>, s: &ControllerState, r: &Vector3<f64>) -> ControllerState {
+        let (x_hat, sigma_hat, m) = match self.kind {
+            ControllerKind::Ftc => {
+                let o = self.observer.rates(&self.plant, x, u, &s.x_hat, &s.sigma_hat, s.m);
+                (o.x_hat, o.sigma_hat, o.m)
+            }
+            ControllerKind::Baseline => (Vector3::zeros(), Vector3::zeros(), 0.0),
+        };
+        ControllerState {
+            x_hat,
+            sigma_hat,
+            m,
+            u_n: (u - s.u_n) * self.zeta,
+            reference: self.reference.rates(&s.reference, r),
+        }
+    }
+
+    /// Applies the projection of eq. (9) (and the optional bound on m) after a step.
+    pub fn project(&self, s: &mut ControllerState) {
+        self.observer.project(&mut s.sigma_hat, &mut s.m);
+    }
+
+    /// What the auxiliary system estimates the plant state to be: `x^`, or `x` itself
+    /// for the baseline, which has no auxiliary system.
+    pub fn estimate(&self, x: &Vector3<f64>, s: &ControllerState) -> Vector3<f64> {
+        match self.kind {
+            ControllerKind::Ftc => s.x_hat,
+            ControllerKind::Baseline => *x,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::uav::{Uav, UavParams};
+
+    #[test]
+    fn law_imposes_the_estimated_error_dynamics() {
+        // With u_n = u the linearisation is exact, so x^' - x_m' = -K e^ (eq. 23 with the sign fixed).
+        let uav = Uav::new(UavParams::default());
+        let gains = Gains::default();
+        let ctrl = Controller::new(uav, ControllerKind::Ftc, &gains);
+        let x = Vector3::new(301.0, 0.01, 0.02);
+        let mut s = ctrl.initial_state(&Vector3::new(300.0, 0.0, 0.0), &uav.trim(&x), &gains);
+        s.x_hat = Vector3::new(300.5, 0.012, 0.019);
+        s.reference = nalgebra::Vector4::new(300.0, 0.0, 0.0, 0.0);
+        let r = Vector3::new(300.0, 0.05, 0.3);
+        // Iterate u_n towards the fixed point u = u_n so that O(.) of eq. (18) vanishes.
+        for _ in 0..50 {
+            s.u_n = ctrl.control(&x, &s, &r).unwrap();
+        }
+        let u = ctrl.control(&x, &s, &r).unwrap();
+        let rates = ctrl.rates(&x, &u, &s, &r);
+        let e_hat = s.x_hat - ReferenceModel::output(&s.reference);
+        let e_hat_rate = rates.x_hat - ReferenceModel::output_rate(&rates.reference);
+        assert!((e_hat_rate + e_hat).norm() < 1e-8, "e^' = {e_hat_rate}, e^ = {e_hat}");
+    }
+
+    #[test]
+    fn state_vector_round_trip() {
+        let s = ControllerState {
+            x_hat: Vector3::new(1.0, 2.0, 3.0),
+            sigma_hat: Vector3::new(4.0, 5.0, 6.0),
+            m: 7.0,
+            u_n: Vector3::new(8.0, 9.0, 10.0),
+            reference: nalgebra::Vector4::new(11.0, 12.0, 13.0, 14.0),
+        };
+        assert_eq!(ControllerState::from_vector(&s.to_vector()), s);
+        assert_eq!(s.to_vector()[13], 14.0);
+    }
+
+    #[test]
+    fn singular_jacobian_is_reported() {
+        let uav = Uav::new(UavParams::default());
+        let gains = Gains::default();
+        let ctrl = Controller::new(uav, ControllerKind::Ftc, &gains);
+        let x = Vector3::new(300.0, 0.0, 0.0);
+        let mut s = ctrl.initial_state(&x, &uav.trim(&x), &gains);
+        s.u_n[1] = 0.0; // n = 0: the bank angle has no effect, dF/du loses rank
+        let err = ctrl.control(&x, &s, &Vector3::new(300.0, 0.0, 0.0)).unwrap_err();
+        assert!(err.contains("singular"));
+    }
+}

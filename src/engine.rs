@@ -1,0 +1,162 @@
+//! The closed-loop engine: both semantics of SPEC section 7.
+//!
+//! - **continuous**: plant and controller as one ODE (17 states), classic RK4 with a
+//!   fixed `step`, the control law evaluated at every stage;
+//! - **sampled**: the two units of [`crate::cosim`] under a Gauss-Seidel master with
+//!   communication step `comm_step`, exactly as an FMI master runs the two FMUs.
+
+use nalgebra::{SVector, Vector3};
+
+use crate::controller::{Controller, ControllerState, CONTROLLER_STATES};
+use crate::cosim::{eval3, ControllerUnit, PlantProfiles, PlantUnit, Signals3};
+use crate::error::Divergence;
+use crate::metrics::MetricsAccumulator;
+use crate::plant::NonAffinePlant;
+use crate::reference::ReferenceModel;
+use crate::result::{Sample, SimResult, Status, Trajectories};
+use crate::rk4;
+use crate::scenario::{Mode, Scenario};
+use crate::uav::Uav;
+
+/// Runs a validated scenario to its end or to divergence.
+pub fn simulate(scenario: &Scenario) -> SimResult {
+    let (steps, every) = scenario.grid();
+    let mut run = Recorder::new(steps / every + 2);
+    let outcome = match scenario.mode {
+        Mode::Continuous => continuous(scenario, steps, every, &mut run),
+        Mode::Sampled => sampled(scenario, steps, every, &mut run),
+    };
+    run.finish(outcome)
+}
+
+/// Collects output samples and metrics.
+struct Recorder {
+    time: Vec<f64>,
+    signals: Trajectories,
+    metrics: MetricsAccumulator,
+}
+
+impl Recorder {
+    fn new(capacity: usize) -> Self {
+        Self { time: Vec::with_capacity(capacity), signals: Trajectories::with_capacity(capacity), metrics: MetricsAccumulator::default() }
+    }
+
+    fn metrics(&mut self, t: f64, x: &Vector3<f64>, x_m: &Vector3<f64>, sigma: &Vector3<f64>, sigma_hat: &Vector3<f64>) {
+        self.metrics.push(t, &(x - x_m), sigma, sigma_hat);
+    }
+
+    fn output(&mut self, sample: &Sample) {
+        self.time.push(sample.t);
+        self.signals.push(&sample.values());
+    }
+
+    fn finish(self, outcome: Result<(), Divergence>) -> SimResult {
+        let (status, diverged_at, message) = match outcome {
+            Ok(()) => (Status::Completed, None, None),
+            Err(d) => (Status::Diverged, Some(d.time), Some(d.reason)),
+        };
+        SimResult { status, diverged_at, message, time: self.time, signals: self.signals, units: Default::default(), metrics: self.metrics.finish() }
+    }
+}
+
+/// Time of base step `k` of `steps`, the last one ending exactly at `duration`.
+fn grid_time(k: usize, steps: usize, base: f64, duration: f64) -> f64 {
+    if k == steps { duration } else { k as f64 * base }
+}
+
+const N: usize = 3 + CONTROLLER_STATES;
+
+fn split(y: &SVector<f64, N>) -> (Vector3<f64>, ControllerState) {
+    (y.fixed_rows::<3>(0).into(), ControllerState::from_vector(&y.fixed_rows::<CONTROLLER_STATES>(3).into()))
+}
+
+/// The paper's setting: one ODE, the law at every RK4 stage.
+fn continuous(s: &Scenario, steps: usize, every: usize, run: &mut Recorder) -> Result<(), Divergence> {
+    let uav = Uav::new(s.plant);
+    let controller = Controller::new(uav, s.controller, &s.gains);
+    let references: Signals3 = s.reference.to_array();
+    let faults: Signals3 = s.faults.to_array();
+    let disturbance: Signals3 = s.disturbance.to_array();
+    let x0 = Vector3::new(s.initial.v, s.initial.gamma, s.initial.chi);
+    let mut y = SVector::<f64, N>::zeros();
+    y.fixed_rows_mut::<3>(0).copy_from(&x0);
+    y.fixed_rows_mut::<CONTROLLER_STATES>(3).copy_from(&controller.initial_state(&x0, &uav.trim(&x0), &s.gains).to_vector());
+
+    let rhs = |t: f64, y: &SVector<f64, N>| -> Result<SVector<f64, N>, &'static str> {
+        let (x, cs) = split(y);
+        let r = eval3(&references, t);
+        let u = controller.control(&x, &cs, &r)?;
+        let x_rate = uav.rates(&x, &u, &eval3(&faults, t), &eval3(&disturbance, t))?;
+        let mut dy = SVector::<f64, N>::zeros();
+        dy.fixed_rows_mut::<3>(0).copy_from(&x_rate);
+        dy.fixed_rows_mut::<CONTROLLER_STATES>(3).copy_from(&controller.rates(&x, &u, &cs, &r).to_vector());
+        Ok(dy)
+    };
+
+    for k in 0..=steps {
+        let t = grid_time(k, steps, s.step, s.duration);
+        let (x, cs) = split(&y);
+        let sigma = eval3(&faults, t);
+        let x_m = ReferenceModel::output(&cs.reference);
+        run.metrics(t, &x, &x_m, &sigma, &cs.sigma_hat);
+        if k % every == 0 || k == steps {
+            let r = eval3(&references, t);
+            let u = controller.control(&x, &cs, &r).map_err(|e| Divergence::new(t, e))?;
+            let x_hat = controller.estimate(&x, &cs);
+            run.output(&Sample { t, x, x_m, r, u, sigma, sigma_hat: cs.sigma_hat, x_hat, m: cs.m });
+        }
+        if k == steps {
+            break;
+        }
+        let h = grid_time(k + 1, steps, s.step, s.duration) - t;
+        let next = rk4::step(rhs, t, &y, h).map_err(|e| Divergence::new(t, e))?;
+        let (x_next, mut cs_next) = split(&next);
+        if !next.iter().all(|v| v.is_finite()) {
+            return Err(Divergence::new(t + h, "closed-loop state is not finite"));
+        }
+        if let Some(reason) = uav.singular_state(&x_next) {
+            return Err(Divergence::new(t + h, reason));
+        }
+        controller.project(&mut cs_next);
+        y.fixed_rows_mut::<CONTROLLER_STATES>(3).copy_from(&cs_next.to_vector());
+        y.fixed_rows_mut::<3>(0).copy_from(&x_next);
+    }
+    Ok(())
+}
+
+/// The two units of [`crate::cosim`] for a scenario, as the sampled mode wires them:
+/// the scenario's faults and disturbance are the plant's built-in profiles, its
+/// references the controller's.
+pub fn units(s: &Scenario) -> (PlantUnit, ControllerUnit) {
+    let x0 = Vector3::new(s.initial.v, s.initial.gamma, s.initial.chi);
+    let profiles = PlantProfiles { faults: s.faults.to_array(), disturbance: s.disturbance.to_array() };
+    let plant = PlantUnit::new(s.plant, x0, s.step, Some(profiles));
+    let controller = ControllerUnit::new(s.plant, s.controller, &s.gains, x0, s.step, Some(s.reference.to_array()));
+    (plant, controller)
+}
+
+/// Gauss-Seidel co-simulation: at each communication point the controller reads the
+/// plant output, the plant reads the control, then both step with inputs held.
+fn sampled(s: &Scenario, steps: usize, every: usize, run: &mut Recorder) -> Result<(), Divergence> {
+    let (mut plant, mut ctrl) = units(s);
+    for k in 0..=steps {
+        let t = grid_time(k, steps, s.comm_step, s.duration);
+        ctrl.x = plant.x;
+        let u = ctrl.output()?;
+        plant.u = u;
+        let sigma = plant.true_sigma(t);
+        let x_m = ReferenceModel::output(&ctrl.state.reference);
+        run.metrics(t, &plant.x, &x_m, &sigma, &ctrl.state.sigma_hat);
+        if k % every == 0 || k == steps {
+            let cs = &ctrl.state;
+            run.output(&Sample { t, x: plant.x, x_m, r: ctrl.reference(t), u, sigma, sigma_hat: cs.sigma_hat, x_hat: ctrl.estimate(), m: cs.m });
+        }
+        if k == steps {
+            break;
+        }
+        let h = grid_time(k + 1, steps, s.comm_step, s.duration) - t;
+        ctrl.do_step(h)?;
+        plant.do_step(h)?;
+    }
+    Ok(())
+}

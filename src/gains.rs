@@ -1,0 +1,66 @@
+//! Design parameters of the auxiliary system and the reconfigurable controller (Section 4).
+
+use serde::{Deserialize, Serialize};
+
+/// Every gain of eq. (8)-(11), (19)-(21) and Remark 1, with the paper's values as default.
+/// Matrices `A`, `K` and `P` are diagonal and given by their diagonals.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(deny_unknown_fields, default)]
+pub struct Gains {
+    /// Adaptation gain gamma1 of the LOE estimate, eq. (9).
+    pub gamma1: f64,
+    /// Growth rate G of the sliding gain m, eq. (11).
+    #[serde(rename = "G")]
+    pub g: f64,
+    /// delta0 of Remark 1 (smoothing of the sliding term).
+    pub delta0: f64,
+    /// delta1 of Remark 1 (the paper leaves it open; 0 by default).
+    pub delta1: f64,
+    /// Bandwidth zeta of the input filter, eq. (19).
+    pub zeta: f64,
+    /// Diagonal of the Hurwitz matrix A of the auxiliary system, eq. (8).
+    #[serde(rename = "A")]
+    pub a: [f64; 3],
+    /// Diagonal of the tracking gain K, eq. (21); the estimated error obeys e^' = -K e^.
+    #[serde(rename = "K")]
+    pub k: [f64; 3],
+    /// Diagonal of P = P^T > 0 in eq. (9)-(10).
+    #[serde(rename = "P")]
+    pub p: [f64; 3],
+    /// Bandwidth a_V of the airspeed reference model (1/s).
+    #[serde(rename = "a_V")]
+    pub a_v: f64,
+    /// Initial sliding gain m(0) > 0, eq. (11).
+    pub m0: f64,
+    /// Upper bound on the sliding gain m (not in the paper; null = unbounded).
+    pub m_max: Option<f64>,
+    /// Lower projection bounds of sigma^, eq. (9).
+    pub sigma_min: [f64; 3],
+    /// Upper projection bounds of sigma^, eq. (9).
+    pub sigma_max: [f64; 3],
+    /// Initial LOE estimate sigma^(0).
+    pub sigma_hat0: [f64; 3],
+}
+
+impl Default for Gains {
+    /// Section 4 of the paper; the open bounds as fixed in SPEC section 3.
+    fn default() -> Self {
+        Self {
+            gamma1: 2.0,
+            g: 1000.0,
+            delta0: 5.0,
+            delta1: 0.0,
+            zeta: 50.0,
+            a: [-2.0; 3],
+            k: [1.0; 3],
+            p: [0.3, 1800.0, 2000.0],
+            a_v: 1.0,
+            m0: 0.15,
+            m_max: None,
+            sigma_min: [0.2; 3],
+            sigma_max: [1.2; 3],
+            sigma_hat0: [1.0; 3],
+        }
+    }
+}

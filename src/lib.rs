@@ -1,0 +1,35 @@
+//! Robust fault-tolerant control for non-affine plants after Zhou & Xu (2015),
+//! "Robust fault-tolerant control for a class of nonlinear nonaffine-in-control
+//! systems", WSEAS Trans. Systems and Control 10.
+//!
+//! - [`plant`]: the non-affine plant class (eq. 1-4) with Jacobians by automatic differentiation;
+//! - [`uav`]: the 3-DOF point-mass aircraft of Section 4 (eq. 25-26);
+//! - [`observer`]: the adaptive sliding-mode auxiliary system (eq. 8-11, Remark 1);
+//! - [`controller`]: the reconfigurable controller (eq. 17-21) and the baseline;
+//! - [`reference`]: the reference models (eq. 5, Section 4);
+//! - [`signal`], [`scenario`], [`preset`]: scenario descriptions;
+//! - [`cosim`]: the plant and the controller as co-simulation units;
+//! - [`engine`]: the closed loop in continuous and sampled semantics;
+//! - [`metrics`], [`result`]: what a run returns.
+
+pub mod controller;
+pub mod cosim;
+pub mod engine;
+pub mod error;
+pub mod gains;
+pub mod metrics;
+pub mod observer;
+pub mod plant;
+pub mod preset;
+pub mod reference;
+pub mod result;
+pub mod rk4;
+pub mod scenario;
+pub mod signal;
+pub mod uav;
+
+pub use controller::ControllerKind;
+pub use engine::simulate;
+pub use error::{Divergence, ValidationError};
+pub use result::{SimResult, Status};
+pub use scenario::{Mode, Scenario};

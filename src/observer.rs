@@ -1,0 +1,152 @@
+//! The auxiliary system (observer) of Section 3.1, eq. (8)-(11) with Remark 1:
+//!
+//! ```text
+//! x^'     = A x~ + f(x, u, sigma^) + nu                            (8)
+//! sigma^' = Proj[sigma_min, sigma_max](-2 gamma1 g1^T P x~)        (9)
+//! nu      = -P x~ / (||P x~|| + delta0 + delta1 ||x~||) m          (10), Remark 1
+//! m'      = G x~^T x~                                              (11)
+//! ```
+//! with `x~ = x^ - x` and `g1 = df/dsigma` at `sigma^`.
+
+use nalgebra::Vector3;
+
+use crate::gains::Gains;
+use crate::plant::NonAffinePlant;
+
+/// Time derivatives of the auxiliary system's states.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObserverRates {
+    pub x_hat: Vector3<f64>,
+    pub sigma_hat: Vector3<f64>,
+    pub m: f64,
+}
+
+/// The adaptive sliding-mode auxiliary system that estimates the LOE factors.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AuxiliarySystem {
+    a: Vector3<f64>,
+    p: Vector3<f64>,
+    gamma1: f64,
+    g: f64,
+    delta0: f64,
+    delta1: f64,
+    sigma_min: Vector3<f64>,
+    sigma_max: Vector3<f64>,
+    m_max: Option<f64>,
+}
+
+impl AuxiliarySystem {
+    pub fn new(gains: &Gains) -> Self {
+        Self {
+            a: gains.a.into(),
+            p: gains.p.into(),
+            gamma1: gains.gamma1,
+            g: gains.g,
+            delta0: gains.delta0,
+            delta1: gains.delta1,
+            sigma_min: gains.sigma_min.into(),
+            sigma_max: gains.sigma_max.into(),
+            m_max: gains.m_max,
+        }
+    }
+
+    /// `A x~` with the diagonal `A`.
+    pub fn a_times(&self, x_tilde: &Vector3<f64>) -> Vector3<f64> {
+        self.a.component_mul(x_tilde)
+    }
+
+    /// The sliding-mode term `nu` of eq. (10) in the smoothed form of Remark 1.
+    pub fn sliding_term(&self, x_tilde: &Vector3<f64>, m: f64) -> Vector3<f64> {
+        let px = self.p.component_mul(x_tilde);
+        let delta = self.delta0 + self.delta1 * x_tilde.norm();
+        -px * (m / (px.norm() + delta))
+    }
+
+    /// Eq. (8), (9) and (11) at measured state `x`, applied input `u` and estimates.
+    pub fn rates<P: NonAffinePlant>(
+        &self,
+        plant: &P,
+        x: &Vector3<f64>,
+        u: &Vector3<f64>,
+        x_hat: &Vector3<f64>,
+        sigma_hat: &Vector3<f64>,
+        m: f64,
+    ) -> ObserverRates {
+        let x_tilde = x_hat - x;
+        let (f, g1) = plant.f_and_jacobian_sigma(x, u, sigma_hat);
+        let px = self.p.component_mul(&x_tilde);
+        let sigma_rate = g1.tr_mul(&px) * (-2.0 * self.gamma1);
+        let mut m_rate = self.g * x_tilde.norm_squared();
+        if self.m_max.is_some_and(|m_max| m >= m_max) {
+            m_rate = m_rate.min(0.0);
+        }
+        ObserverRates {
+            x_hat: self.a_times(&x_tilde) + f + self.sliding_term(&x_tilde, m),
+            sigma_hat: Vector3::from_fn(|i, _| {
+                let rate = sigma_rate[i];
+                let at_lower = sigma_hat[i] <= self.sigma_min[i] && rate < 0.0;
+                let at_upper = sigma_hat[i] >= self.sigma_max[i] && rate > 0.0;
+                if at_lower || at_upper { 0.0 } else { rate }
+            }),
+            m: m_rate,
+        }
+    }
+
+    /// Clamps the estimates after an integration step (the projection's state part).
+    pub fn project(&self, sigma_hat: &mut Vector3<f64>, m: &mut f64) {
+        *sigma_hat = sigma_hat.zip_zip_map(&self.sigma_min, &self.sigma_max, |s, lo, hi| s.clamp(lo, hi));
+        if let Some(m_max) = self.m_max {
+            *m = m.min(m_max);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::uav::{Uav, UavParams};
+
+    #[test]
+    fn projection_stops_at_the_bounds() {
+        let obs = AuxiliarySystem::new(&Gains::default());
+        let uav = Uav::new(UavParams::default());
+        let x = Vector3::new(300.0, 0.0, 0.0);
+        let u = uav.trim(&x);
+        // x^ far above x: x~ > 0 drives sigma^ downwards (g1 >= 0 in the thrust channel).
+        let x_hat = x + Vector3::new(50.0, 0.0, 0.0);
+        let free = obs.rates(&uav, &x, &u, &x_hat, &Vector3::repeat(1.0), 0.15);
+        assert!(free.sigma_hat[0] < 0.0);
+        let at_min = obs.rates(&uav, &x, &u, &x_hat, &Vector3::new(0.2, 1.0, 1.0), 0.15);
+        assert_eq!(at_min.sigma_hat[0], 0.0);
+        let mut s = Vector3::new(0.1, 1.3, 0.7);
+        let mut m = 5.0;
+        obs.project(&mut s, &mut m);
+        assert_eq!(s, Vector3::new(0.2, 1.2, 0.7));
+        assert_eq!(m, 5.0, "m is unbounded by default");
+    }
+
+    #[test]
+    fn sliding_gain_bound() {
+        let gains = Gains { m_max: Some(0.3), ..Gains::default() };
+        let obs = AuxiliarySystem::new(&gains);
+        let uav = Uav::new(UavParams::default());
+        let x = Vector3::new(300.0, 0.0, 0.0);
+        let x_hat = x + Vector3::new(1.0, 0.0, 0.0);
+        let rates = obs.rates(&uav, &x, &uav.trim(&x), &x_hat, &Vector3::repeat(1.0), 0.3);
+        assert_eq!(rates.m, 0.0);
+        let below = obs.rates(&uav, &x, &uav.trim(&x), &x_hat, &Vector3::repeat(1.0), 0.2);
+        assert!((below.m - 1000.0).abs() < 1e-9, "m' = G x~^T x~");
+        let mut m = 0.5;
+        let mut s = Vector3::repeat(1.0);
+        obs.project(&mut s, &mut m);
+        assert_eq!(m, 0.3);
+    }
+
+    #[test]
+    fn sliding_term_is_bounded_by_m() {
+        let obs = AuxiliarySystem::new(&Gains::default());
+        let nu = obs.sliding_term(&Vector3::new(1e3, -1e3, 1e3), 0.7);
+        assert!(nu.norm() < 0.7 && nu.norm() > 0.69);
+        assert_eq!(obs.sliding_term(&Vector3::zeros(), 0.7), Vector3::zeros());
+    }
+}

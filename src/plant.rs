@@ -1,0 +1,56 @@
+//! The non-affine plant abstraction of the paper, eq. (1)-(4):
+//! `x' = f(x, u, sigma) + d(t)`, with the control entering non-affinely and the
+//! actuator loss-of-effectiveness (LOE) factors `sigma` entering through `f`.
+//!
+//! The auxiliary system needs `g1 = df/dsigma` (eq. 6) and the reconfigurable
+//! controller needs `Fd = dF/du` (eq. 17). Both are derived here for any plant of
+//! the class by forward-mode automatic differentiation (`num-dual`): a plant only
+//! writes its right-hand side once, generically over the number type.
+
+use nalgebra::{Matrix3, Vector3};
+use num_dual::{DualNum, DualSVec64};
+
+/// A three-state, three-input plant `x' = f(x, u, sigma)` of the paper's class (eq. 4).
+///
+/// `rhs` is written once over any [`DualNum`] so that the Jacobians below are exact.
+pub trait NonAffinePlant {
+    /// `f(x, u, sigma)` of eq. (4), evaluated over the number type `D`.
+    fn rhs<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        x: &Vector3<D>,
+        u: &Vector3<D>,
+        sigma: &Vector3<D>,
+    ) -> Vector3<D>;
+
+    /// Why `x` lies outside the domain where `f` and its Jacobians are defined, if it does.
+    fn singular_state(&self, x: &Vector3<f64>) -> Option<&'static str>;
+
+    /// `f(x, u, sigma)` in plain floating point.
+    fn f(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> Vector3<f64> {
+        self.rhs(x, u, sigma)
+    }
+
+    /// `(f, df/du)` at `(x, u, sigma)`: `F(x, u_n, sigma^)` and `Fd` of eq. (17).
+    fn f_and_jacobian_u(
+        &self,
+        x: &Vector3<f64>,
+        u: &Vector3<f64>,
+        sigma: &Vector3<f64>,
+    ) -> (Vector3<f64>, Matrix3<f64>) {
+        let x = x.map(DualSVec64::<3>::from_re);
+        let sigma = sigma.map(DualSVec64::<3>::from_re);
+        num_dual::jacobian(|u| self.rhs(&x, &u, &sigma), u)
+    }
+
+    /// `(f, df/dsigma)` at `(x, u, sigma)`: `f(x, u, sigma^)` and `g1` of eq. (6).
+    fn f_and_jacobian_sigma(
+        &self,
+        x: &Vector3<f64>,
+        u: &Vector3<f64>,
+        sigma: &Vector3<f64>,
+    ) -> (Vector3<f64>, Matrix3<f64>) {
+        let x = x.map(DualSVec64::<3>::from_re);
+        let u = u.map(DualSVec64::<3>::from_re);
+        num_dual::jacobian(|s| self.rhs(&x, &u, &s), sigma)
+    }
+}

@@ -1,0 +1,130 @@
+//! Named scenarios. `paper` is Section 4 of the paper as fixed in SPEC section 5.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use crate::controller::ControllerKind;
+use crate::gains::Gains;
+use crate::scenario::{FaultSignals, Initial, Mode, Scenario, StateSignals};
+use crate::signal::{Signal, Sine};
+use crate::uav::UavParams;
+
+/// The preset a scenario document without `preset` starts from.
+pub const DEFAULT: &str = "paper";
+
+/// Every preset with a one-line description.
+pub const PRESETS: [(&str, &str); 4] = [
+    ("paper", "Section 4 of the paper: faults on all three actuators, continuous mode, RK4 at 1 ms"),
+    ("paper-sampled", "the paper's scenario as a Gauss-Seidel co-simulation of the two units at 1 ms"),
+    ("paper-sampled-bounded", "co-simulation at 10 ms with the sliding gain bounded (m_max = 0.3)"),
+    ("nominal", "the paper's references without faults or disturbance"),
+];
+
+pub fn names() -> Vec<&'static str> {
+    PRESETS.iter().map(|(n, _)| *n).collect()
+}
+
+fn deg(v: f64) -> f64 {
+    v.to_radians()
+}
+
+fn sine(amplitude: f64, omega: f64, phase: f64) -> Signal {
+    Signal::Sine(Sine { amplitude, omega, phase, offset: 0.0 })
+}
+
+/// `r_gamma`: 0 until 15 s, 0.5 deg/s up to 5 deg at 25 s, held to 35 s, back to 0 at 45 s.
+pub fn paper_reference() -> StateSignals {
+    StateSignals {
+        v: Signal::Constant(300.0),
+        gamma: Signal::Points(vec![[0.0, 0.0], [15.0, 0.0], [25.0, deg(5.0)], [35.0, deg(5.0)], [45.0, 0.0]]),
+        chi: sine(deg(30.0), PI / 18.0, 0.0),
+    }
+}
+
+/// The LOE factors of Section 4: a thrust ramp to 0.4 at 30 s and back to 1 at 50 s,
+/// `sigma_n` 0.6 and `sigma_mu` 0.8 after 20 s.
+pub fn paper_faults() -> FaultSignals {
+    FaultSignals {
+        t: Signal::Points(vec![[0.0, 1.0], [10.0, 1.0], [30.0, 0.4], [50.0, 1.0]]),
+        n: Signal::Points(vec![[0.0, 1.0], [20.0, 1.0], [20.0, 0.6]]),
+        mu: Signal::Points(vec![[0.0, 1.0], [20.0, 1.0], [20.0, 0.8]]),
+    }
+}
+
+/// `w = [0.2 cos(2t), 0.0002 sin(t), 0.0002 cos(t)]`.
+pub fn paper_disturbance() -> StateSignals {
+    StateSignals { v: sine(0.2, 2.0, FRAC_PI_2), gamma: sine(0.0002, 1.0, 0.0), chi: sine(0.0002, 1.0, FRAC_PI_2) }
+}
+
+fn paper() -> Scenario {
+    Scenario {
+        preset: "paper".into(),
+        controller: ControllerKind::Ftc,
+        mode: Mode::Continuous,
+        duration: 60.0,
+        step: 0.001,
+        comm_step: 0.001,
+        output_interval: 0.001,
+        plant: UavParams::default(),
+        initial: Initial { v: 300.0, gamma: 0.0, chi: 0.0 },
+        reference: paper_reference(),
+        faults: paper_faults(),
+        disturbance: paper_disturbance(),
+        gains: Gains::default(),
+    }
+}
+
+/// The preset called `name`, if there is one.
+pub fn build(name: &str) -> Option<Scenario> {
+    let base = paper();
+    let scenario = match name {
+        "paper" => base,
+        "paper-sampled" => Scenario { mode: Mode::Sampled, ..base },
+        "paper-sampled-bounded" => Scenario {
+            mode: Mode::Sampled,
+            comm_step: 0.01,
+            output_interval: 0.01,
+            gains: Gains { m_max: Some(0.3), ..base.gains },
+            ..base
+        },
+        "nominal" => Scenario {
+            faults: FaultSignals { t: Signal::Constant(1.0), n: Signal::Constant(1.0), mu: Signal::Constant(1.0) },
+            disturbance: StateSignals { v: Signal::Constant(0.0), gamma: Signal::Constant(0.0), chi: Signal::Constant(0.0) },
+            ..base
+        },
+        _ => return None,
+    };
+    Some(Scenario { preset: name.to_owned(), ..scenario })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_profiles_match_section_4() {
+        let f = paper_faults();
+        for t in [0.0, 5.0, 10.0, 12.5, 20.0, 29.0, 30.0, 41.0, 50.0, 55.0] {
+            let expected = if t > 10.0 && t <= 30.0 {
+                1.5 * (2.6 / 3.0 - 0.02 * t)
+            } else if t > 30.0 && t <= 50.0 {
+                1.5 * (0.02 * t - 1.0 / 3.0)
+            } else {
+                1.0
+            };
+            assert!((f.t.at(t) - expected).abs() < 1e-12, "sigma_T({t})");
+        }
+        assert_eq!(f.n.at(20.0), 1.0);
+        assert_eq!(f.n.at(20.5), 0.6);
+        assert_eq!(f.mu.at(40.0), 0.8);
+        let r = paper_reference();
+        assert_eq!(r.gamma.at(15.0), 0.0);
+        assert!((r.gamma.at(20.0) - deg(2.5)).abs() < 1e-15, "0.5 deg/s ramp");
+        assert!((r.gamma.at(30.0) - deg(5.0)).abs() < 1e-15);
+        assert!((r.gamma.at(40.0) - deg(2.5)).abs() < 1e-15);
+        assert_eq!(r.gamma.at(50.0), 0.0);
+        assert!((r.chi.at(9.0) - deg(30.0)).abs() < 1e-15, "30 deg sin(pi t / 18) peaks at 9 s");
+        let w = paper_disturbance();
+        assert!((w.v.at(1.0) - 0.2 * 2f64.cos()).abs() < 1e-15);
+        assert!((w.chi.at(1.0) - 0.0002 * 1f64.cos()).abs() < 1e-15);
+    }
+}

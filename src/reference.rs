@@ -1,0 +1,46 @@
+//! Reference models of Section 4 (eq. 5: `x_m' = Am x_m + Bm r`).
+//!
+//! - airspeed: `V_m' = -a_V (V_m - r_V)` (the paper only says V is held at 300 m/s);
+//! - flight-path angle: `g_m'' = -9 g_m - 6 g_m' + 9 r_gamma` (states `g_m`, `g_m'`);
+//! - heading: `chi_m' = -chi_m + r_chi`.
+
+use nalgebra::{Vector3, Vector4};
+
+/// State `[V_m, gamma_m, gamma_m', chi_m]` of the three reference models.
+pub type ReferenceState = Vector4<f64>;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferenceModel {
+    a_v: f64,
+}
+
+impl ReferenceModel {
+    pub fn new(a_v: f64) -> Self {
+        Self { a_v }
+    }
+
+    /// The state that starts at `x(0)` with `gamma_m' = 0`.
+    pub fn initial(x0: &Vector3<f64>) -> ReferenceState {
+        Vector4::new(x0[0], x0[1], 0.0, x0[2])
+    }
+
+    /// The model output `x_m = [V_m, gamma_m, chi_m]`.
+    pub fn output(s: &ReferenceState) -> Vector3<f64> {
+        Vector3::new(s[0], s[1], s[3])
+    }
+
+    /// The state derivative for the reference `r = [r_V, r_gamma, r_chi]`.
+    pub fn rates(&self, s: &ReferenceState, r: &Vector3<f64>) -> ReferenceState {
+        Vector4::new(
+            -self.a_v * (s[0] - r[0]),
+            s[2],
+            -9.0 * s[1] - 6.0 * s[2] + 9.0 * r[1],
+            -s[3] + r[2],
+        )
+    }
+
+    /// `x_m' = Am x_m + Bm r`, the feed-forward term of eq. (21), from the state rates.
+    pub fn output_rate(rates: &ReferenceState) -> Vector3<f64> {
+        Vector3::new(rates[0], rates[1], rates[3])
+    }
+}

@@ -1,0 +1,178 @@
+//! The result of a run (SPEC section 8): status, columnar trajectories, units, metrics.
+
+use std::io::{self, Write};
+
+use nalgebra::Vector3;
+use serde::de::Error as _;
+use serde::ser::SerializeMap;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+use crate::metrics::Metrics;
+
+/// Every output signal: name, unit, description. The order is the column order.
+pub const SIGNALS: [(&str, &str, &str); 22] = [
+    ("V", "m/s", "airspeed V"),
+    ("gamma", "rad", "flight-path angle gamma"),
+    ("chi", "rad", "heading angle chi"),
+    ("V_m", "m/s", "airspeed reference model output"),
+    ("gamma_m", "rad", "flight-path angle reference model output"),
+    ("chi_m", "rad", "heading reference model output"),
+    ("r_V", "m/s", "airspeed reference input"),
+    ("r_gamma", "rad", "flight-path angle reference input"),
+    ("r_chi", "rad", "heading reference input"),
+    ("T", "N", "commanded thrust"),
+    ("n", "1", "commanded load factor"),
+    ("mu", "rad", "commanded bank angle"),
+    ("sigma_T", "1", "true LOE factor of the thrust"),
+    ("sigma_n", "1", "true LOE factor of the load factor"),
+    ("sigma_mu", "1", "true LOE factor of the bank angle"),
+    ("sigma_hat_T", "1", "estimated LOE factor of the thrust"),
+    ("sigma_hat_n", "1", "estimated LOE factor of the load factor"),
+    ("sigma_hat_mu", "1", "estimated LOE factor of the bank angle"),
+    ("V_hat", "m/s", "auxiliary system airspeed"),
+    ("gamma_hat", "rad", "auxiliary system flight-path angle"),
+    ("chi_hat", "rad", "auxiliary system heading"),
+    ("m", "1", "adaptive sliding gain"),
+];
+
+/// One sample of the closed loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    pub t: f64,
+    pub x: Vector3<f64>,
+    pub x_m: Vector3<f64>,
+    pub r: Vector3<f64>,
+    pub u: Vector3<f64>,
+    pub sigma: Vector3<f64>,
+    pub sigma_hat: Vector3<f64>,
+    pub x_hat: Vector3<f64>,
+    pub m: f64,
+}
+
+impl Sample {
+    /// The values in [`SIGNALS`] order.
+    pub fn values(&self) -> [f64; SIGNALS.len()] {
+        let mut v = [0.0; SIGNALS.len()];
+        for (i, vec) in [self.x, self.x_m, self.r, self.u, self.sigma, self.sigma_hat, self.x_hat].iter().enumerate() {
+            v[3 * i..3 * i + 3].copy_from_slice(vec.as_slice());
+        }
+        v[21] = self.m;
+        v
+    }
+}
+
+/// Whether the run reached its end.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    Completed,
+    Diverged,
+}
+
+/// Columnar trajectories in [`SIGNALS`] order; JSON: `{name: [values]}`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Trajectories {
+    columns: Vec<Vec<f64>>,
+}
+
+impl Trajectories {
+    pub fn with_capacity(samples: usize) -> Self {
+        Self { columns: SIGNALS.iter().map(|_| Vec::with_capacity(samples)).collect() }
+    }
+
+    pub fn push(&mut self, values: &[f64; SIGNALS.len()]) {
+        for (column, v) in self.columns.iter_mut().zip(values) {
+            column.push(*v);
+        }
+    }
+
+    /// The samples of the signal called `name`.
+    pub fn get(&self, name: &str) -> Option<&[f64]> {
+        SIGNALS.iter().position(|(n, ..)| *n == name).map(|i| self.columns[i].as_slice())
+    }
+}
+
+impl Serialize for Trajectories {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(SIGNALS.len()))?;
+        for ((name, ..), column) in SIGNALS.iter().zip(&self.columns) {
+            map.serialize_entry(name, column)?;
+        }
+        map.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for Trajectories {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let mut map = std::collections::HashMap::<String, Vec<f64>>::deserialize(deserializer)?;
+        let columns = SIGNALS
+            .iter()
+            .map(|(name, ..)| map.remove(*name).ok_or_else(|| D::Error::custom(format!("missing signal `{name}`"))))
+            .collect::<Result<_, _>>()?;
+        Ok(Self { columns })
+    }
+}
+
+/// The unit of every signal; JSON: `{name: unit}`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Units;
+
+impl Serialize for Units {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(SIGNALS.len() + 1))?;
+        map.serialize_entry("time", "s")?;
+        for (name, unit, _) in SIGNALS {
+            map.serialize_entry(name, unit)?;
+        }
+        map.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for Units {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        serde::de::IgnoredAny::deserialize(deserializer)?;
+        Ok(Units)
+    }
+}
+
+/// The outcome of one closed-loop run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimResult {
+    pub status: Status,
+    /// Time at which the run stopped, when it diverged (s).
+    pub diverged_at: Option<f64>,
+    /// Why it diverged.
+    pub message: Option<String>,
+    /// Sample times (s).
+    pub time: Vec<f64>,
+    pub signals: Trajectories,
+    pub units: Units,
+    pub metrics: Metrics,
+}
+
+impl SimResult {
+    /// CSV: one header line `"time","V",...`, then one row per sample.
+    pub fn write_csv(&self, mut out: impl Write) -> io::Result<()> {
+        let mut line = String::from("\"time\"");
+        for (name, ..) in SIGNALS {
+            line.push_str(",\"");
+            line.push_str(name);
+            line.push('"');
+        }
+        line.push('\n');
+        out.write_all(line.as_bytes())?;
+        let mut buf = ryu::Buffer::new();
+        for (i, t) in self.time.iter().enumerate() {
+            line.clear();
+            line.push_str(buf.format(*t));
+            for column in &self.signals.columns {
+                line.push(',');
+                line.push_str(buf.format(column[i]));
+            }
+            line.push('\n');
+            out.write_all(line.as_bytes())?;
+        }
+        Ok(())
+    }
+}

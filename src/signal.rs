@@ -1,0 +1,152 @@
+//! Time signals for references, LOE faults (eq. 2) and disturbances.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::ValidationError;
+
+/// A scalar function of time, as it appears in scenario JSON.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+pub enum Signal {
+    /// The same value at every time.
+    Constant(f64),
+    /// Piecewise linear through `[t, value]` points, held flat outside them.
+    /// A repeated `t` is a jump: exactly at `t` the first of its points holds.
+    #[cfg_attr(feature = "openapi", schema(value_type = Vec<[f64; 2]>))]
+    Points(Vec<[f64; 2]>),
+    /// `offset + amplitude * sin(omega * t + phase)`.
+    Sine(Sine),
+    /// The sum of the listed signals.
+    #[cfg_attr(feature = "openapi", schema(no_recursion))]
+    Sum(Vec<Signal>),
+}
+
+/// Parameters of a [`Signal::Sine`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(deny_unknown_fields)]
+pub struct Sine {
+    pub amplitude: f64,
+    /// Angular frequency (rad/s).
+    pub omega: f64,
+    #[serde(default)]
+    pub phase: f64,
+    #[serde(default)]
+    pub offset: f64,
+}
+
+impl Signal {
+    /// The value at time `t`.
+    pub fn at(&self, t: f64) -> f64 {
+        match self {
+            Signal::Constant(v) => *v,
+            Signal::Points(points) => piecewise_linear(points, t),
+            Signal::Sine(s) => s.offset + s.amplitude * (s.omega * t + s.phase).sin(),
+            Signal::Sum(parts) => parts.iter().map(|p| p.at(t)).sum(),
+        }
+    }
+
+    /// Checks that the signal is well formed; `field` names it in the error.
+    pub fn validate(&self, field: &str) -> Result<(), ValidationError> {
+        match self {
+            Signal::Constant(v) => finite(field, *v),
+            Signal::Points(points) => {
+                if points.is_empty() {
+                    return Err(ValidationError::new(field, "needs at least one [t, value] point"));
+                }
+                for (i, [t, v]) in points.iter().enumerate() {
+                    finite(&format!("{field}/points/{i}"), *t)?;
+                    finite(&format!("{field}/points/{i}"), *v)?;
+                }
+                if let Some(i) = points.windows(2).position(|w| w[1][0] < w[0][0]) {
+                    return Err(ValidationError::new(
+                        &format!("{field}/points/{}", i + 1),
+                        "times must be non-decreasing",
+                    ));
+                }
+                Ok(())
+            }
+            Signal::Sine(s) => {
+                for (name, v) in [("amplitude", s.amplitude), ("omega", s.omega), ("phase", s.phase), ("offset", s.offset)] {
+                    finite(&format!("{field}/sine/{name}"), v)?;
+                }
+                Ok(())
+            }
+            Signal::Sum(parts) => {
+                if parts.is_empty() {
+                    return Err(ValidationError::new(field, "a sum needs at least one signal"));
+                }
+                parts.iter().enumerate().try_for_each(|(i, p)| p.validate(&format!("{field}/sum/{i}")))
+            }
+        }
+    }
+}
+
+fn finite(field: &str, v: f64) -> Result<(), ValidationError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(ValidationError::new(field, "must be a finite number"))
+    }
+}
+
+fn piecewise_linear(points: &[[f64; 2]], t: f64) -> f64 {
+    // Index of the first point with time >= t: at a repeated time the first one holds.
+    let i = points.partition_point(|p| p[0] < t);
+    if i == 0 {
+        return points[0][1];
+    }
+    if i == points.len() {
+        return points[i - 1][1];
+    }
+    let ([t0, v0], [t1, v1]) = (points[i - 1], points[i]);
+    if t1 == t {
+        return v1;
+    }
+    v0 + (v1 - v0) * (t - t0) / (t1 - t0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn points_interpolate_hold_and_jump() {
+        let s = Signal::Points(vec![[0.0, 1.0], [20.0, 1.0], [20.0, 0.6], [30.0, 0.8]]);
+        assert_eq!(s.at(-5.0), 1.0);
+        assert_eq!(s.at(10.0), 1.0);
+        assert_eq!(s.at(20.0), 1.0, "at the jump the first point holds");
+        assert!((s.at(20.0 + 1e-9) - 0.6).abs() < 1e-9);
+        assert!((s.at(25.0) - 0.7).abs() < 1e-12);
+        assert_eq!(s.at(100.0), 0.8);
+    }
+
+    #[test]
+    fn sine_and_sum() {
+        let s = Signal::Sum(vec![
+            Signal::Constant(2.0),
+            Signal::Sine(Sine { amplitude: 3.0, omega: 2.0, phase: std::f64::consts::FRAC_PI_2, offset: 1.0 }),
+        ]);
+        assert!((s.at(0.0) - 6.0).abs() < 1e-12);
+        assert!((s.at(0.3) - (3.0 + 3.0 * (0.6f64).cos())).abs() < 1e-12);
+    }
+
+    #[test]
+    fn validation_names_the_point() {
+        let s = Signal::Points(vec![[0.0, 1.0], [5.0, 1.0], [4.0, 0.5]]);
+        let err = s.validate("faults/T").unwrap_err();
+        assert_eq!(err.field, "faults/T/points/2");
+        assert!(Signal::Sum(vec![]).validate("x").is_err());
+        assert!(Signal::Constant(f64::NAN).validate("x").is_err());
+    }
+
+    #[test]
+    fn json_shape() {
+        let s: Signal = serde_json::from_str(r#"{"sine": {"amplitude": 1, "omega": 2}}"#).unwrap();
+        assert_eq!(s, Signal::Sine(Sine { amplitude: 1.0, omega: 2.0, phase: 0.0, offset: 0.0 }));
+        let s: Signal = serde_json::from_str(r#"{"points": [[0, 1], [1, 2]]}"#).unwrap();
+        assert_eq!(s.at(0.5), 1.5);
+        assert!(serde_json::from_str::<Signal>(r#"{"ramp": 1}"#).is_err());
+    }
+}
