@@ -10,6 +10,8 @@
 //! The baseline uses the same filter with `u = -Fd^+ [Fn + K e - x_m']`, `e = x - x_m`,
 //! `sigma^ = 1` and no auxiliary system.
 
+use std::ops::{Add, Mul};
+
 use nalgebra::{Matrix3, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -48,7 +50,35 @@ pub struct ControllerState {
     pub reference: ReferenceState,
 }
 
+impl Add for ControllerState {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        Self {
+            x_hat: self.x_hat + o.x_hat,
+            sigma_hat: self.sigma_hat + o.sigma_hat,
+            m: self.m + o.m,
+            u_n: self.u_n + o.u_n,
+            reference: self.reference + o.reference,
+        }
+    }
+}
+
+impl Mul<f64> for ControllerState {
+    type Output = Self;
+    #[inline]
+    fn mul(self, k: f64) -> Self {
+        Self { x_hat: self.x_hat * k, sigma_hat: self.sigma_hat * k, m: self.m * k, u_n: self.u_n * k, reference: self.reference * k }
+    }
+}
+
 impl ControllerState {
+    /// Whether every state is a finite number.
+    pub fn is_finite(&self) -> bool {
+        self.to_vector().iter().all(|v| v.is_finite())
+    }
+
+    /// The states in the order x_hat, sigma_hat, m, u_n, reference (for FMU state serialization).
     pub fn to_vector(&self) -> SVector<f64, CONTROLLER_STATES> {
         let mut v = SVector::<f64, CONTROLLER_STATES>::zeros();
         v.fixed_rows_mut::<3>(0).copy_from(&self.x_hat);
@@ -70,16 +100,19 @@ impl ControllerState {
     }
 }
 
-/// `-Fd^+ rhs`: with as many inputs as states the generalized inverse of Remark 4 is
+/// `Fd^+ rhs`: with as many inputs as states the generalized inverse of Remark 4 is
 /// the inverse, which must exist; a numerically singular `Fd` is reported.
 fn inverse_solve(fd: &Matrix3<f64>, rhs: &Vector3<f64>) -> Result<Vector3<f64>, &'static str> {
-    // Hadamard ratio |det| / prod ||col||: scale-free, 0 for a singular matrix.
-    let scale: f64 = fd.column_iter().map(|c| c.norm()).product();
-    let det = fd.determinant();
-    if !det.is_finite() || !(det.abs() > 1e-12 * scale) {
+    // The rows of the inverse of [c0 c1 c2] are (c1 x c2, c2 x c0, c0 x c1) / det.
+    let (c0, c1, c2) = (fd.column(0), fd.column(1), fd.column(2));
+    let rows = [c1.cross(&c2), c2.cross(&c0), c0.cross(&c1)];
+    let det = c0.dot(&rows[0]);
+    // Hadamard ratio |det| / prod ||c_i||: scale-free, 0 for a singular matrix.
+    let scale_sq = c0.norm_squared() * c1.norm_squared() * c2.norm_squared();
+    if !det.is_finite() || !(det * det > 1e-24 * scale_sq) {
         return Err("dF/du is singular: the reconfigurable controller cannot invert the plant");
     }
-    fd.lu().solve(rhs).filter(|u| u.iter().all(|v| v.is_finite())).ok_or("dF/du could not be inverted")
+    Ok(Vector3::new(rows[0].dot(rhs), rows[1].dot(rhs), rows[2].dot(rhs)) / det)
 }
 
 /// Auxiliary system, reconfigurable (or baseline) law, input filter and reference models,
@@ -194,7 +227,7 @@ mod tests {
         // With u_n = u the linearisation is exact, so x^' - x_m' = -K e^ (eq. 23 with the sign fixed).
         let uav = Uav::new(UavParams::default());
         let gains = Gains::default();
-        let ctrl = Controller::new(uav, ControllerKind::Ftc, &gains);
+        let ctrl = Controller::new(uav.clone(), ControllerKind::Ftc, &gains);
         let x = Vector3::new(301.0, 0.01, 0.02);
         let mut s = ctrl.initial_state(&Vector3::new(300.0, 0.0, 0.0), &uav.trim(&x), &gains);
         s.x_hat = Vector3::new(300.5, 0.012, 0.019);
@@ -225,10 +258,20 @@ mod tests {
     }
 
     #[test]
+    fn inverse_solve_inverts() {
+        let a = Matrix3::new(2.0, -1.0, 0.5, 0.3, 4.0, -2.0, 1.0, 0.2, 3.0);
+        let b = Vector3::new(1.0, -2.0, 0.7);
+        let x = inverse_solve(&a, &b).unwrap();
+        assert!((a * x - b).norm() < 1e-12);
+        let singular = Matrix3::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 1.0, 1.0);
+        assert!(inverse_solve(&singular, &b).is_err());
+    }
+
+    #[test]
     fn singular_jacobian_is_reported() {
         let uav = Uav::new(UavParams::default());
         let gains = Gains::default();
-        let ctrl = Controller::new(uav, ControllerKind::Ftc, &gains);
+        let ctrl = Controller::new(uav.clone(), ControllerKind::Ftc, &gains);
         let x = Vector3::new(300.0, 0.0, 0.0);
         let mut s = ctrl.initial_state(&x, &uav.trim(&x), &gains);
         s.u_n[1] = 0.0; // n = 0: the bank angle has no effect, dF/du loses rank

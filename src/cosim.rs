@@ -3,6 +3,8 @@
 //! interval with the inputs held). `ftc-fmu` wraps exactly these; [`crate::engine`]
 //! connects them with a Gauss-Seidel master.
 
+use std::cell::Cell;
+
 use nalgebra::Vector3;
 
 use crate::controller::{Controller, ControllerKind, ControllerState};
@@ -13,11 +15,34 @@ use crate::rk4;
 use crate::signal::Signal;
 use crate::uav::{Uav, UavParams};
 
-/// Three signals, one per channel, evaluated together.
+/// Three signals, one per channel.
 pub type Signals3 = [Signal; 3];
 
-pub fn eval3(signals: &Signals3, t: f64) -> Vector3<f64> {
-    Vector3::new(signals[0].at(t), signals[1].at(t), signals[2].at(t))
+/// Three signals evaluated together. The last evaluation is remembered: RK4 asks
+/// for every stage time twice (the two midpoint stages; the last stage of a step
+/// and the first of the next), so this halves the work on exogenous signals.
+#[derive(Debug, Clone)]
+pub struct SignalSet {
+    signals: Signals3,
+    last: Cell<(f64, Vector3<f64>)>,
+}
+
+impl SignalSet {
+    pub fn new(signals: Signals3) -> Self {
+        Self { signals, last: Cell::new((f64::NAN, Vector3::zeros())) }
+    }
+
+    /// The three values at time `t`.
+    #[inline]
+    pub fn at(&self, t: f64) -> Vector3<f64> {
+        let (last_t, last_v) = self.last.get();
+        if last_t == t {
+            return last_v;
+        }
+        let v = Vector3::new(self.signals[0].at(t), self.signals[1].at(t), self.signals[2].at(t));
+        self.last.set((t, v));
+        v
+    }
 }
 
 /// Built-in exogenous profiles of the plant: the true LOE factors multiply the
@@ -32,7 +57,8 @@ pub struct PlantProfiles {
 #[derive(Debug, Clone)]
 pub struct PlantUnit {
     uav: Uav,
-    profiles: Option<PlantProfiles>,
+    /// Built-in `(faults, disturbance)` profiles.
+    profiles: Option<(SignalSet, SignalSet)>,
     step: f64,
     /// Time of the last communication point.
     pub time: f64,
@@ -49,6 +75,7 @@ pub struct PlantUnit {
 impl PlantUnit {
     pub fn new(params: UavParams, x0: Vector3<f64>, step: f64, profiles: Option<PlantProfiles>) -> Self {
         let uav = Uav::new(params);
+        let profiles = profiles.map(|p| (SignalSet::new(p.faults), SignalSet::new(p.disturbance)));
         Self { u: uav.trim(&x0), uav, profiles, step, time: 0.0, x: x0, sigma: Vector3::repeat(1.0), w: Vector3::zeros() }
     }
 
@@ -59,7 +86,7 @@ impl PlantUnit {
     /// The LOE factors acting at time `t`: inputs times the built-in profile.
     pub fn true_sigma(&self, t: f64) -> Vector3<f64> {
         match &self.profiles {
-            Some(p) => self.sigma.component_mul(&eval3(&p.faults, t)),
+            Some((faults, _)) => self.sigma.component_mul(&faults.at(t)),
             None => self.sigma,
         }
     }
@@ -67,7 +94,7 @@ impl PlantUnit {
     /// The disturbance acting at time `t`: inputs plus the built-in profile.
     pub fn disturbance(&self, t: f64) -> Vector3<f64> {
         match &self.profiles {
-            Some(p) => self.w + eval3(&p.disturbance, t),
+            Some((_, disturbance)) => self.w + disturbance.at(t),
             None => self.w,
         }
     }
@@ -110,7 +137,7 @@ fn check_inputs(inputs: &[&Vector3<f64>], t: f64) -> Result<(), Divergence> {
 #[derive(Debug, Clone)]
 pub struct ControllerUnit {
     controller: Controller<Uav>,
-    references: Option<Signals3>,
+    references: Option<SignalSet>,
     step: f64,
     /// Time of the last communication point.
     pub time: f64,
@@ -126,10 +153,10 @@ impl ControllerUnit {
     /// `model` holds the plant constants the controller inverts; `references` are
     /// built-in reference signals evaluated at every stage (else `r` is held).
     pub fn new(model: UavParams, kind: ControllerKind, gains: &Gains, x0: Vector3<f64>, step: f64, references: Option<Signals3>) -> Self {
-        let uav = Uav::new(model);
-        let controller = Controller::new(uav, kind, gains);
-        let state = controller.initial_state(&x0, &uav.trim(&x0), gains);
-        let r = references.as_ref().map_or(Vector3::new(x0[0], 0.0, 0.0), |s| eval3(s, 0.0));
+        let controller = Controller::new(Uav::new(model), kind, gains);
+        let state = controller.initial_state(&x0, &controller.plant().trim(&x0), gains);
+        let references = references.map(SignalSet::new);
+        let r = references.as_ref().map_or(Vector3::new(x0[0], 0.0, 0.0), |s| s.at(0.0));
         Self { controller, references, step, time: 0.0, state, x: x0, r }
     }
 
@@ -140,7 +167,7 @@ impl ControllerUnit {
     /// The reference acting at time `t`.
     pub fn reference(&self, t: f64) -> Vector3<f64> {
         match &self.references {
-            Some(s) => eval3(s, t),
+            Some(s) => s.at(t),
             None => self.r,
         }
     }
@@ -161,24 +188,22 @@ impl ControllerUnit {
     /// Integrates over `[time, time + h]` with the measurement and the output held.
     pub fn do_step(&mut self, h: f64) -> Result<(), Divergence> {
         let u = self.output()?;
+        self.do_step_applying(u, h)
+    }
+
+    /// Like [`Self::do_step`], with `u` as the control held over the step: the one
+    /// the plant receives, when a master handed it out before the last measurement
+    /// arrived (a Jacobi-type master reads outputs before it sets the new inputs).
+    pub fn do_step_applying(&mut self, u: Vector3<f64>, h: f64) -> Result<(), Divergence> {
         let (n, hs) = rk4::substeps(h, self.step);
         let t0 = self.time;
         for i in 0..n {
             let t = t0 + i as f64 * hs;
-            let y = self.state.to_vector();
-            let next = rk4::step(
-                |t, y| {
-                    let s = ControllerState::from_vector(y);
-                    Ok::<_, Divergence>(self.controller.rates(&self.x, &u, &s, &self.reference(t)).to_vector())
-                },
-                t,
-                &y,
-                hs,
-            )?;
-            if !next.iter().all(|v| v.is_finite()) {
+            let rates = |t: f64, s: &ControllerState| Ok::<_, Divergence>(self.controller.rates(&self.x, &u, s, &self.reference(t)));
+            let mut state = rk4::step(rates, t, &self.state, hs)?;
+            if !state.is_finite() {
                 return Err(Divergence::new(t + hs, "controller state is not finite"));
             }
-            let mut state = ControllerState::from_vector(&next);
             self.controller.project(&mut state);
             self.state = state;
             self.time = t0 + (i + 1) as f64 * hs;

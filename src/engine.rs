@@ -5,10 +5,12 @@
 //! - **sampled**: the two units of [`crate::cosim`] under a Gauss-Seidel master with
 //!   communication step `comm_step`, exactly as an FMI master runs the two FMUs.
 
-use nalgebra::{SVector, Vector3};
+use std::ops::{Add, Mul};
 
-use crate::controller::{Controller, ControllerState, CONTROLLER_STATES};
-use crate::cosim::{eval3, ControllerUnit, PlantProfiles, PlantUnit, Signals3};
+use nalgebra::Vector3;
+
+use crate::controller::{Controller, ControllerState};
+use crate::cosim::{ControllerUnit, PlantProfiles, PlantUnit, SignalSet};
 use crate::error::Divergence;
 use crate::metrics::MetricsAccumulator;
 use crate::plant::NonAffinePlant;
@@ -64,62 +66,74 @@ fn grid_time(k: usize, steps: usize, base: f64, duration: f64) -> f64 {
     if k == steps { duration } else { k as f64 * base }
 }
 
-const N: usize = 3 + CONTROLLER_STATES;
+/// The continuous closed loop: plant state and controller state as one ODE.
+#[derive(Debug, Clone, Copy)]
+struct ClosedLoop {
+    x: Vector3<f64>,
+    c: ControllerState,
+}
 
-fn split(y: &SVector<f64, N>) -> (Vector3<f64>, ControllerState) {
-    (y.fixed_rows::<3>(0).into(), ControllerState::from_vector(&y.fixed_rows::<CONTROLLER_STATES>(3).into()))
+impl Add for ClosedLoop {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        Self { x: self.x + o.x, c: self.c + o.c }
+    }
+}
+
+impl Mul<f64> for ClosedLoop {
+    type Output = Self;
+    #[inline]
+    fn mul(self, k: f64) -> Self {
+        Self { x: self.x * k, c: self.c * k }
+    }
 }
 
 /// The paper's setting: one ODE, the law at every RK4 stage.
 fn continuous(s: &Scenario, steps: usize, every: usize, run: &mut Recorder) -> Result<(), Divergence> {
-    let uav = Uav::new(s.plant);
-    let controller = Controller::new(uav, s.controller, &s.gains);
-    let references: Signals3 = s.reference.to_array();
-    let faults: Signals3 = s.faults.to_array();
-    let disturbance: Signals3 = s.disturbance.to_array();
+    // The controller's model and the plant share the scenario's constants (and one
+    // cache of the state terms of eq. 26).
+    let controller = Controller::new(Uav::new(s.plant), s.controller, &s.gains);
+    let uav = controller.plant();
+    let references = SignalSet::new(s.reference.to_array());
+    let faults = SignalSet::new(s.faults.to_array());
+    let disturbance = SignalSet::new(s.disturbance.to_array());
     let x0 = Vector3::new(s.initial.v, s.initial.gamma, s.initial.chi);
-    let mut y = SVector::<f64, N>::zeros();
-    y.fixed_rows_mut::<3>(0).copy_from(&x0);
-    y.fixed_rows_mut::<CONTROLLER_STATES>(3).copy_from(&controller.initial_state(&x0, &uav.trim(&x0), &s.gains).to_vector());
+    let mut y = ClosedLoop { x: x0, c: controller.initial_state(&x0, &uav.trim(&x0), &s.gains) };
 
-    let rhs = |t: f64, y: &SVector<f64, N>| -> Result<SVector<f64, N>, &'static str> {
-        let (x, cs) = split(y);
-        let r = eval3(&references, t);
-        let u = controller.control(&x, &cs, &r)?;
-        let x_rate = uav.rates(&x, &u, &eval3(&faults, t), &eval3(&disturbance, t))?;
-        let mut dy = SVector::<f64, N>::zeros();
-        dy.fixed_rows_mut::<3>(0).copy_from(&x_rate);
-        dy.fixed_rows_mut::<CONTROLLER_STATES>(3).copy_from(&controller.rates(&x, &u, &cs, &r).to_vector());
-        Ok(dy)
+    // One stage of the closed loop: the state derivative, the control and the reference at (t, y).
+    let stage = |t: f64, y: &ClosedLoop| -> Result<(ClosedLoop, Vector3<f64>, Vector3<f64>), &'static str> {
+        let r = references.at(t);
+        let u = controller.control(&y.x, &y.c, &r)?;
+        let x = uav.rates(&y.x, &u, &faults.at(t), &disturbance.at(t))?;
+        Ok((ClosedLoop { x, c: controller.rates(&y.x, &u, &y.c, &r) }, u, r))
     };
+    let rhs = |t: f64, y: &ClosedLoop| stage(t, y).map(|(dy, ..)| dy);
 
     for k in 0..=steps {
         let t = grid_time(k, steps, s.step, s.duration);
-        let (x, cs) = split(&y);
-        let sigma = eval3(&faults, t);
-        let x_m = ReferenceModel::output(&cs.reference);
-        run.metrics(t, &x, &x_m, &sigma, &cs.sigma_hat);
+        let sigma = faults.at(t);
+        let x_m = ReferenceModel::output(&y.c.reference);
+        run.metrics(t, &y.x, &x_m, &sigma, &y.c.sigma_hat);
+        // The first RK4 stage is the law at the sample: its control is the output.
+        let (k1, u, r) = stage(t, &y).map_err(|e| Divergence::new(t, e))?;
         if k % every == 0 || k == steps {
-            let r = eval3(&references, t);
-            let u = controller.control(&x, &cs, &r).map_err(|e| Divergence::new(t, e))?;
-            let x_hat = controller.estimate(&x, &cs);
-            run.output(&Sample { t, x, x_m, r, u, sigma, sigma_hat: cs.sigma_hat, x_hat, m: cs.m });
+            let x_hat = controller.estimate(&y.x, &y.c);
+            run.output(&Sample { t, x: y.x, x_m, r, u, sigma, sigma_hat: y.c.sigma_hat, x_hat, m: y.c.m });
         }
         if k == steps {
             break;
         }
         let h = grid_time(k + 1, steps, s.step, s.duration) - t;
-        let next = rk4::step(rhs, t, &y, h).map_err(|e| Divergence::new(t, e))?;
-        let (x_next, mut cs_next) = split(&next);
-        if !next.iter().all(|v| v.is_finite()) {
+        let mut next = rk4::step_from(rhs, t, &y, &k1, h).map_err(|e| Divergence::new(t, e))?;
+        if !(next.x.iter().all(|v| v.is_finite()) && next.c.is_finite()) {
             return Err(Divergence::new(t + h, "closed-loop state is not finite"));
         }
-        if let Some(reason) = uav.singular_state(&x_next) {
+        if let Some(reason) = uav.singular_state(&next.x) {
             return Err(Divergence::new(t + h, reason));
         }
-        controller.project(&mut cs_next);
-        y.fixed_rows_mut::<CONTROLLER_STATES>(3).copy_from(&cs_next.to_vector());
-        y.fixed_rows_mut::<3>(0).copy_from(&x_next);
+        controller.project(&mut next.c);
+        y = next;
     }
     Ok(())
 }

@@ -21,12 +21,15 @@ pub struct Gains {
     pub zeta: f64,
     /// Diagonal of the Hurwitz matrix A of the auxiliary system, eq. (8).
     #[serde(rename = "A")]
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub a: [f64; 3],
     /// Diagonal of the tracking gain K, eq. (21); the estimated error obeys e^' = -K e^.
     #[serde(rename = "K")]
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub k: [f64; 3],
     /// Diagonal of P = P^T > 0 in eq. (9)-(10).
     #[serde(rename = "P")]
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub p: [f64; 3],
     /// Bandwidth a_V of the airspeed reference model (1/s).
     #[serde(rename = "a_V")]
@@ -36,10 +39,13 @@ pub struct Gains {
     /// Upper bound on the sliding gain m (not in the paper; null = unbounded).
     pub m_max: Option<f64>,
     /// Lower projection bounds of sigma^, eq. (9).
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub sigma_min: [f64; 3],
     /// Upper projection bounds of sigma^, eq. (9).
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub sigma_max: [f64; 3],
     /// Initial LOE estimate sigma^(0).
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub sigma_hat0: [f64; 3],
 }
 

@@ -23,6 +23,7 @@ enum Command {
     /// The scenario is the preset, overlaid by the scenario file, overlaid by the
     /// options given here. A diverged run is a result too (status "diverged"); a
     /// rejected scenario exits with status 2 and names the offending field.
+    #[command(allow_negative_numbers = true)]
     Simulate(SimulateArgs),
     /// List the presets, or print the full scenario of one.
     Presets {

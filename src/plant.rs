@@ -31,26 +31,43 @@ pub trait NonAffinePlant {
     }
 
     /// `(f, df/du)` at `(x, u, sigma)`: `F(x, u_n, sigma^)` and `Fd` of eq. (17).
-    fn f_and_jacobian_u(
-        &self,
+    /// Automatic differentiation unless a plant supplies its own.
+    fn f_and_jacobian_u(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+        ad::f_and_jacobian_u(self, x, u, sigma)
+    }
+
+    /// `(f, df/dsigma)` at `(x, u, sigma)`: `f(x, u, sigma^)` and `g1` of eq. (6).
+    /// Automatic differentiation unless a plant supplies its own.
+    fn f_and_jacobian_sigma(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+        ad::f_and_jacobian_sigma(self, x, u, sigma)
+    }
+}
+
+/// The Jacobians of any [`NonAffinePlant`] by forward-mode automatic differentiation.
+pub mod ad {
+    use super::*;
+
+    /// `(f, df/du)` by automatic differentiation.
+    pub fn f_and_jacobian_u<P: NonAffinePlant + ?Sized>(
+        plant: &P,
         x: &Vector3<f64>,
         u: &Vector3<f64>,
         sigma: &Vector3<f64>,
     ) -> (Vector3<f64>, Matrix3<f64>) {
         let x = x.map(DualSVec64::<3>::from_re);
         let sigma = sigma.map(DualSVec64::<3>::from_re);
-        num_dual::jacobian(|u| self.rhs(&x, &u, &sigma), u)
+        num_dual::jacobian(|u| plant.rhs(&x, &u, &sigma), u)
     }
 
-    /// `(f, df/dsigma)` at `(x, u, sigma)`: `f(x, u, sigma^)` and `g1` of eq. (6).
-    fn f_and_jacobian_sigma(
-        &self,
+    /// `(f, df/dsigma)` by automatic differentiation.
+    pub fn f_and_jacobian_sigma<P: NonAffinePlant + ?Sized>(
+        plant: &P,
         x: &Vector3<f64>,
         u: &Vector3<f64>,
         sigma: &Vector3<f64>,
     ) -> (Vector3<f64>, Matrix3<f64>) {
         let x = x.map(DualSVec64::<3>::from_re);
         let u = u.map(DualSVec64::<3>::from_re);
-        num_dual::jacobian(|s| self.rhs(&x, &u, &s), sigma)
+        num_dual::jacobian(|s| plant.rhs(&x, &u, &s), sigma)
     }
 }

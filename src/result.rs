@@ -138,17 +138,70 @@ impl<'de> Deserialize<'de> for Units {
 
 /// The outcome of one closed-loop run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct SimResult {
     pub status: Status,
     /// Time at which the run stopped, when it diverged (s).
+    #[cfg_attr(feature = "openapi", schema(required = true))]
     pub diverged_at: Option<f64>,
     /// Why it diverged.
+    #[cfg_attr(feature = "openapi", schema(required = true))]
     pub message: Option<String>,
     /// Sample times (s).
     pub time: Vec<f64>,
     pub signals: Trajectories,
     pub units: Units,
     pub metrics: Metrics,
+}
+
+/// OpenAPI schemas of the hand-serialized maps: one required property per signal.
+#[cfg(feature = "openapi")]
+mod schema {
+    use utoipa::openapi::schema::{AdditionalProperties, ArrayBuilder, KnownFormat, ObjectBuilder, Schema, SchemaFormat, Type};
+    use utoipa::openapi::RefOr;
+    use utoipa::{PartialSchema, ToSchema};
+
+    use super::{Trajectories, Units, SIGNALS};
+
+    /// An object with exactly the properties `(name, schema)`, all required.
+    fn closed_object(description: &str, properties: impl IntoIterator<Item = (String, Schema)>) -> RefOr<Schema> {
+        let mut object = ObjectBuilder::new().description(Some(description)).additional_properties(Some(AdditionalProperties::FreeForm(false)));
+        for (name, schema) in properties {
+            object = object.property(name.clone(), schema).required(name);
+        }
+        object.build().into()
+    }
+
+    impl PartialSchema for Trajectories {
+        fn schema() -> RefOr<Schema> {
+            closed_object(
+                "Columnar trajectories: one array per signal, one value per sample (aligned with `time`).",
+                SIGNALS.iter().map(|(name, unit, description)| {
+                    let column = ArrayBuilder::new()
+                        .items(ObjectBuilder::new().schema_type(Type::Number).format(Some(SchemaFormat::KnownFormat(KnownFormat::Double))))
+                        .description(Some(format!("{description} ({unit})")));
+                    (name.to_string(), column.build().into())
+                }),
+            )
+        }
+    }
+
+    impl ToSchema for Trajectories {}
+
+    impl PartialSchema for Units {
+        fn schema() -> RefOr<Schema> {
+            let unit = |name: &str, unit: &str| {
+                let schema = ObjectBuilder::new().schema_type(Type::String).enum_values(Some([unit])).build();
+                (name.to_owned(), schema.into())
+            };
+            closed_object(
+                "The unit of `time` and of every signal.",
+                std::iter::once(unit("time", "s")).chain(SIGNALS.iter().map(|(name, u, _)| unit(name, u))),
+            )
+        }
+    }
+
+    impl ToSchema for Units {}
 }
 
 impl SimResult {

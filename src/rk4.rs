@@ -1,20 +1,32 @@
 //! The classic fourth-order Runge-Kutta step both closed-loop semantics use.
 
-use nalgebra::SVector;
+use std::ops::{Add, Mul};
+
+/// A state RK4 can integrate: a vector space over `f64`.
+pub trait OdeState: Copy + Add<Output = Self> + Mul<f64, Output = Self> {}
+
+impl<T: Copy + Add<Output = T> + Mul<f64, Output = T>> OdeState for T {}
 
 /// One RK4 step of `y' = f(t, y)` from `(t, y)` over `h`; an error from `f` ends the step.
 #[inline]
-pub fn step<const N: usize, E>(
-    mut f: impl FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
-    t: f64,
-    y: &SVector<f64, N>,
-    h: f64,
-) -> Result<SVector<f64, N>, E> {
+pub fn step<Y: OdeState, E>(mut f: impl FnMut(f64, &Y) -> Result<Y, E>, t: f64, y: &Y, h: f64) -> Result<Y, E> {
     let k1 = f(t, y)?;
-    let k2 = f(t + 0.5 * h, &(y + k1 * (0.5 * h)))?;
-    let k3 = f(t + 0.5 * h, &(y + k2 * (0.5 * h)))?;
-    let k4 = f(t + h, &(y + k3 * h))?;
-    Ok(y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0))
+    step_from(f, t, y, &k1, h)
+}
+
+/// [`step`] with the first stage `k1 = f(t, y)` already evaluated by the caller.
+#[inline]
+pub fn step_from<Y: OdeState, E>(
+    mut f: impl FnMut(f64, &Y) -> Result<Y, E>,
+    t: f64,
+    y: &Y,
+    k1: &Y,
+    h: f64,
+) -> Result<Y, E> {
+    let k2 = f(t + 0.5 * h, &(*y + *k1 * (0.5 * h)))?;
+    let k3 = f(t + 0.5 * h, &(*y + k2 * (0.5 * h)))?;
+    let k4 = f(t + h, &(*y + k3 * h))?;
+    Ok(*y + (*k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0))
 }
 
 /// How an interval `h` is cut into equal sub-steps of at most `max_step`.
@@ -26,6 +38,7 @@ pub fn substeps(h: f64, max_step: f64) -> (usize, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::SVector;
 
     #[test]
     fn fourth_order_on_exponential() {

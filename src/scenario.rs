@@ -288,7 +288,7 @@ fn unknown_field(field: &str, known: &Map<String, Value>) -> ValidationError {
 }
 
 /// A serde path as a JSON Pointer (RFC 6901).
-fn pointer(path: &serde_path_to_error::Path) -> String {
+pub fn pointer(path: &serde_path_to_error::Path) -> String {
     use serde_path_to_error::Segment;
     path.iter()
         .filter_map(|seg| match seg {

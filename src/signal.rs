@@ -38,6 +38,7 @@ pub struct Sine {
 
 impl Signal {
     /// The value at time `t`.
+    #[inline]
     pub fn at(&self, t: f64) -> f64 {
         match self {
             Signal::Constant(v) => *v,
@@ -91,9 +92,15 @@ fn finite(field: &str, v: f64) -> Result<(), ValidationError> {
     }
 }
 
+#[inline]
 fn piecewise_linear(points: &[[f64; 2]], t: f64) -> f64 {
     // Index of the first point with time >= t: at a repeated time the first one holds.
-    let i = points.partition_point(|p| p[0] < t);
+    // Signals have few points, where a forward scan beats bisection.
+    let i = if points.len() <= 16 {
+        points.iter().position(|p| p[0] >= t).unwrap_or(points.len())
+    } else {
+        points.partition_point(|p| p[0] < t)
+    };
     if i == 0 {
         return points[0][1];
     }

@@ -1,6 +1,8 @@
 //! The 3-DOF point-mass UAV of Section 4, eq. (25)-(26), with Table 1 as defaults.
 
-use nalgebra::Vector3;
+use std::cell::Cell;
+
+use nalgebra::{Matrix3, Vector3};
 use num_dual::DualNum;
 use serde::{Deserialize, Serialize};
 
@@ -57,9 +59,12 @@ impl Default for UavParams {
 }
 
 /// The coefficients `c_ij` of eq. (26).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Uav {
     params: UavParams,
+    /// The terms of the last state asked for: one stage of the closed loop
+    /// evaluates `f` three times at the same state (law, auxiliary system, plant).
+    state_terms: Cell<StateTerms>,
     c11: f64,
     c12: f64,
     c13: f64,
@@ -75,6 +80,7 @@ impl Uav {
         let UavParams { rho, w, s, cd0, k, g, .. } = params;
         Self {
             params,
+            state_terms: Cell::new(StateTerms { v: f64::NAN, ..StateTerms::default() }),
             c11: -0.5 * rho * g * s * cd0 / w,
             c12: -2.0 * k * g * w / (rho * s),
             c13: -g,
@@ -108,7 +114,54 @@ impl Uav {
     }
 }
 
+/// Terms of eq. (26) that depend on the state `(V, gamma)` alone.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct StateTerms {
+    v: f64,
+    gamma: f64,
+    sin_gamma: f64,
+    cos_gamma: f64,
+    inv_v: f64,
+    inv_vcg: f64,
+}
+
+/// Terms of eq. (26) shared by `f` and its hand-derived Jacobians.
+struct Partials {
+    f: Vector3<f64>,
+    load: f64,
+    sin_mu: f64,
+    cos_mu: f64,
+    inv_v: f64,
+    inv_v2: f64,
+    inv_vcg: f64,
+}
+
 impl Uav {
+    fn state_terms(&self, x: &Vector3<f64>) -> StateTerms {
+        let cached = self.state_terms.get();
+        if cached.v == x[0] && cached.gamma == x[1] {
+            return cached;
+        }
+        let (sin_gamma, cos_gamma) = x[1].sin_cos();
+        let inv_v = x[0].recip();
+        let terms = StateTerms { v: x[0], gamma: x[1], sin_gamma, cos_gamma, inv_v, inv_vcg: inv_v / cos_gamma };
+        self.state_terms.set(terms);
+        terms
+    }
+
+    fn partials(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> Partials {
+        let StateTerms { sin_gamma, cos_gamma, inv_v, inv_vcg, .. } = self.state_terms(x);
+        let (sin_mu, cos_mu) = (sigma[2] * u[2]).sin_cos();
+        let load = sigma[1] * u[1];
+        let inv_v2 = inv_v * inv_v;
+        let f = Vector3::new(
+            self.c11 * x[0] * x[0] + self.c12 * load * load * inv_v2 + self.c13 * sin_gamma + self.c14 * sigma[0] * u[0],
+            (self.c21 * cos_gamma + self.c22 * load * cos_mu) * inv_v,
+            self.c31 * load * sin_mu * inv_vcg,
+        );
+        Partials { f, load, sin_mu, cos_mu, inv_v, inv_v2, inv_vcg }
+    }
+
     /// Eq. (26) with the disturbance: `x' = f(x, sigma sat(u)) + w`, or why `x` is singular.
     pub fn rates(
         &self,
@@ -120,7 +173,7 @@ impl Uav {
         if let Some(reason) = self.singular_state(x) {
             return Err(reason);
         }
-        Ok(self.f(x, &self.actuate(u), sigma) + w)
+        Ok(self.partials(x, &self.actuate(u), sigma).f + w)
     }
 }
 
@@ -145,12 +198,36 @@ impl NonAffinePlant for Uav {
         )
     }
 
+    /// Hand-derived `(f, df/du)` of eq. (26): the benchmark in `benches/scenario.rs`
+    /// shows it about 3x faster than automatic differentiation; the tests check it
+    /// against both automatic differentiation and finite differences.
+    fn f_and_jacobian_u(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+        let p = self.partials(x, u, sigma);
+        let jac = Matrix3::new(
+            self.c14 * sigma[0], 2.0 * self.c12 * sigma[1] * p.load * p.inv_v2, 0.0,
+            0.0, self.c22 * sigma[1] * p.cos_mu * p.inv_v, -self.c22 * p.load * sigma[2] * p.sin_mu * p.inv_v,
+            0.0, self.c31 * sigma[1] * p.sin_mu * p.inv_vcg, self.c31 * p.load * sigma[2] * p.cos_mu * p.inv_vcg,
+        );
+        (p.f, jac)
+    }
+
+    /// Hand-derived `(f, df/dsigma)` of eq. (26), see [`Uav::f_and_jacobian_u`].
+    fn f_and_jacobian_sigma(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+        let p = self.partials(x, u, sigma);
+        let jac = Matrix3::new(
+            self.c14 * u[0], 2.0 * self.c12 * u[1] * p.load * p.inv_v2, 0.0,
+            0.0, self.c22 * u[1] * p.cos_mu * p.inv_v, -self.c22 * p.load * u[2] * p.sin_mu * p.inv_v,
+            0.0, self.c31 * u[1] * p.sin_mu * p.inv_vcg, self.c31 * p.load * u[2] * p.cos_mu * p.inv_vcg,
+        );
+        (p.f, jac)
+    }
+
     fn singular_state(&self, x: &Vector3<f64>) -> Option<&'static str> {
         if !x.iter().all(|v| v.is_finite()) {
             Some("plant state is not finite")
         } else if x[0] <= 1e-6 {
             Some("airspeed V reached zero")
-        } else if x[1].cos() <= 1e-9 {
+        } else if x[1].abs() >= std::f64::consts::FRAC_PI_2 - 1e-9 {
             Some("flight-path angle gamma reached +-90 deg (cos(gamma) = 0)")
         } else {
             None
@@ -161,7 +238,7 @@ impl NonAffinePlant for Uav {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Matrix3;
+    use crate::plant::ad;
 
     fn finite_difference(
         f: impl Fn(&Vector3<f64>) -> Vector3<f64>,
@@ -195,10 +272,15 @@ mod tests {
         ] {
             let (f_u, jac_u) = uav.f_and_jacobian_u(&x, &u, &s);
             let (f_s, jac_s) = uav.f_and_jacobian_sigma(&x, &u, &s);
-            assert_eq!(f_u, uav.f(&x, &u, &s));
-            assert_eq!(f_s, uav.f(&x, &u, &s));
-            assert_close(&jac_u, &finite_difference(|u| uav.f(&x, u, &s), &u));
-            assert_close(&jac_s, &finite_difference(|s| uav.f(&x, &u, s), &s));
+            let (ad_f_u, ad_jac_u) = ad::f_and_jacobian_u(&uav, &x, &u, &s);
+            let (ad_f_s, ad_jac_s) = ad::f_and_jacobian_sigma(&uav, &x, &u, &s);
+            for f in [f_u, f_s, ad_f_u, ad_f_s] {
+                assert!((f - uav.f(&x, &u, &s)).norm() <= 1e-12 * f.norm().max(1.0));
+            }
+            assert_close(&ad_jac_u, &finite_difference(|u| uav.f(&x, u, &s), &u));
+            assert_close(&ad_jac_s, &finite_difference(|s| uav.f(&x, &u, s), &s));
+            assert_close(&jac_u, &ad_jac_u);
+            assert_close(&jac_s, &ad_jac_s);
         }
     }
 

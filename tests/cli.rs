@@ -1,0 +1,91 @@
+//! The `ftc` command line.
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+fn ftc(args: &[&str], stdin: Option<&str>) -> (i32, String, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ftc"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    if let Some(text) = stdin {
+        child.stdin.take().unwrap().write_all(text.as_bytes()).unwrap();
+    }
+    drop(child.stdin.take());
+    let out = child.wait_with_output().unwrap();
+    (out.status.code().unwrap(), String::from_utf8(out.stdout).unwrap(), String::from_utf8(out.stderr).unwrap())
+}
+
+#[test]
+fn simulate_prints_json() {
+    let (code, out, err) = ftc(&["simulate", "--duration", "1", "--output-interval", "0.1"], None);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["status"], "completed");
+    assert_eq!(v["time"].as_array().unwrap().len(), 11);
+    assert_eq!(v["units"]["gamma"], "rad");
+    assert_eq!(v["signals"]["V"][0], 300.0);
+    assert!(v["metrics"]["rms_error"]["chi"].as_f64().unwrap() < 1e-3);
+    assert!(err.contains("completed"));
+}
+
+#[test]
+fn simulate_csv_from_stdin_scenario() {
+    let doc = r#"{"duration": 0.5, "output_interval": 0.1, "controller": "baseline"}"#;
+    let (code, out, err) = ftc(&["simulate", "--scenario", "-", "--format", "csv"], Some(doc));
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 7);
+    assert!(lines[0].starts_with("\"time\",\"V\""));
+    // The baseline has no estimate: sigma^ stays 1.
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let col = header.iter().position(|h| *h == "\"sigma_hat_n\"").unwrap();
+    assert_eq!(lines[6].split(',').nth(col).unwrap().parse::<f64>().unwrap(), 1.0);
+}
+
+#[test]
+fn options_override_the_scenario_file() {
+    let dir = std::env::temp_dir().join(format!("ftc-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("s.json");
+    std::fs::write(&file, r#"{"duration": 5, "mode": "sampled", "comm_step": 0.01, "gains": {"m0": 0.2}}"#).unwrap();
+    let (code, out, err) = ftc(&["simulate", "--scenario", file.to_str().unwrap(), "--duration", "0.1", "--m-max", "0.3", "--output-interval", "0.01"], None);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["time"].as_array().unwrap().len(), 11, "duration from the option, comm_step from the file");
+    assert_eq!(v["signals"]["m"][0], 0.2);
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn invalid_scenario_names_the_field_and_exits_2() {
+    let (code, out, err) = ftc(&["simulate", "--step", "-1"], None);
+    assert_eq!(code, 2);
+    assert!(out.is_empty());
+    assert!(err.contains("/step") && err.contains("> 0"), "{err}");
+    let (code, _, err) = ftc(&["simulate", "--scenario", "-"], Some(r#"{"gains": {"P": [1, 2]}}"#));
+    assert_eq!(code, 2);
+    assert!(err.contains("/gains/P"), "{err}");
+    let (code, _, err) = ftc(&["simulate", "--scenario", "/nonexistent/s.json"], None);
+    assert_eq!(code, 2);
+    assert!(err.contains("/nonexistent/s.json"), "{err}");
+}
+
+#[test]
+fn presets_list_and_show() {
+    let (code, out, _) = ftc(&["presets"], None);
+    assert_eq!(code, 0);
+    assert!(out.lines().any(|l| l.starts_with("paper ")));
+    assert!(out.lines().any(|l| l.starts_with("paper-sampled-bounded")));
+    let (code, out, _) = ftc(&["presets", "paper-sampled-bounded"], None);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["gains"]["m_max"], 0.3);
+    assert_eq!(v["mode"], "sampled");
+    let (code, _, err) = ftc(&["presets", "moon"], None);
+    assert_eq!(code, 2);
+    assert!(err.contains("unknown preset"));
+}
