@@ -1,6 +1,7 @@
 //! Speed of the paper scenario (`cargo bench --bench scenario`).
 //!
-//! `library/*` runs [`ftc::simulate`] (with output recording at every step);
+//! `library/*` runs [`ftc::simulate`], recording all 22 output signals at every step
+//! unless the name says otherwise (`output_10ms`: every 10th step, metrics still every step);
 //! `hand_written/*` is the yardstick of the core issue: a plain RK4 loop over the
 //! same closed loop with hand-derived Jacobians, fixed-size arrays, no recording.
 
@@ -145,6 +146,7 @@ fn paper(c: &mut Criterion) {
     group.sample_size(20);
     for (name, doc) in [
         ("library/continuous_1ms", r#"{}"#),
+        ("library/continuous_1ms_output_10ms", r#"{"output_interval": 0.01}"#),
         ("library/continuous_10ms", r#"{"step": 0.01, "output_interval": 0.01}"#),
         ("library/sampled_1ms", r#"{"mode": "sampled"}"#),
     ] {
