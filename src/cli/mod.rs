@@ -1,0 +1,45 @@
+//! The command line of `ftc`: one module per subcommand.
+
+mod presets;
+mod simulate;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(name = "ftc", version, about = "Robust fault-tolerant control (Zhou & Xu 2015): simulate the paper's UAV scenario and variations")]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one closed-loop scenario and print its result (JSON or CSV) to stdout.
+    ///
+    /// The scenario is the preset, overlaid by the scenario file, overlaid by the
+    /// options given here. A diverged run is a result too (status "diverged"); a
+    /// rejected scenario exits with status 2 and names the offending field.
+    #[command(allow_negative_numbers = true)]
+    Simulate(simulate::SimulateArgs),
+    /// List the presets, or print the full scenario of one.
+    Presets {
+        /// Print this preset as a complete scenario document.
+        name: Option<String>,
+    },
+}
+
+impl Cli {
+    /// Runs the subcommand; an error is printed and exits with status 2.
+    pub fn run(&self) -> ExitCode {
+        let outcome = match &self.command {
+            Command::Simulate(args) => simulate::run(args),
+            Command::Presets { name } => presets::run(name.as_deref()),
+        };
+        outcome.unwrap_or_else(|message| {
+            eprintln!("ftc: {message}");
+            ExitCode::from(2)
+        })
+    }
+}
