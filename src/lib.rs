@@ -10,8 +10,10 @@
 //! - [`signal`], [`scenario`], [`preset`]: scenario descriptions;
 //! - [`cosim`]: the plant and the controller as co-simulation units;
 //! - [`engine`]: the closed loop in continuous and sampled semantics;
+//! - [`campaign`]: seeded fault campaigns over many variations of a scenario;
 //! - [`metrics`], [`result`]: what a run returns.
 
+pub mod campaign;
 pub mod controller;
 pub mod cosim;
 pub mod engine;

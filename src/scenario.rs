@@ -123,6 +123,12 @@ impl Scenario {
 
     /// Merges a scenario document over its preset and validates the result.
     pub fn from_value(value: Value) -> Result<Self, ValidationError> {
+        Self::from_complete(Self::complete(value)?)
+    }
+
+    /// The complete document a scenario document stands for: its preset with the
+    /// document merged over it (not yet type-checked or validated).
+    pub fn complete(value: Value) -> Result<Map<String, Value>, ValidationError> {
         let Value::Object(doc) = value else {
             return Err(ValidationError::new("", "a scenario must be a JSON object"));
         };
@@ -136,7 +142,12 @@ impl Scenario {
             unreachable!("a scenario serializes to an object")
         };
         merge(&mut merged, doc)?;
-        let scenario: Scenario = serde_path_to_error::deserialize(Value::Object(merged)).map_err(|e| {
+        Ok(merged)
+    }
+
+    /// Type-checks and validates a complete document (see [`Scenario::complete`]).
+    pub fn from_complete(document: Map<String, Value>) -> Result<Self, ValidationError> {
+        let scenario: Scenario = serde_path_to_error::deserialize(Value::Object(document)).map_err(|e| {
             let field = pointer(e.path());
             ValidationError::new(&field, e.into_inner().to_string())
         })?;

@@ -89,3 +89,21 @@ fn presets_list_and_show() {
     assert_eq!(code, 2);
     assert!(err.contains("unknown preset"));
 }
+
+#[test]
+fn campaign_prints_aggregates_and_cases() {
+    let spec = r#"{"scenario": {"duration": 1}, "variations": [{"path": "/gains/zeta", "values": [30, 50]}, {"path": "/controller", "values": ["ftc", "baseline"]}]}"#;
+    let (code, out, err) = ftc(&["campaign", "--spec", "-", "--quiet"], Some(spec));
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["total"], 4);
+    assert_eq!(v["aggregates"]["finished"], 4);
+    assert_eq!(v["cases"][3]["parameters"]["/controller"], "baseline");
+    assert_eq!(v["cases"][3]["parameters"]["/gains/zeta"], 50);
+    let (code, out, _) = ftc(&["campaign", "--spec", "-", "--quiet", "--format", "csv"], Some(spec));
+    assert_eq!(code, 0);
+    assert_eq!(out.lines().count(), 5);
+    let (code, _, err) = ftc(&["campaign", "--spec", "-"], Some(r#"{"variations": [{"path": "/nope", "values": [1]}]}"#));
+    assert_eq!(code, 2);
+    assert!(err.contains("/variations/0/path"), "{err}");
+}

@@ -1,5 +1,7 @@
 //! The command line of `ftc`: one module per subcommand.
 
+mod campaign;
+mod input;
 mod presets;
 mod simulate;
 
@@ -23,6 +25,8 @@ enum Command {
     /// rejected scenario exits with status 2 and names the offending field.
     #[command(allow_negative_numbers = true)]
     Simulate(simulate::SimulateArgs),
+    /// Run a fault campaign: many variations of a scenario, in parallel, with aggregates.
+    Campaign(campaign::CampaignArgs),
     /// List the presets, or print the full scenario of one.
     Presets {
         /// Print this preset as a complete scenario document.
@@ -36,6 +40,7 @@ impl Cli {
         let outcome = match &self.command {
             Command::Simulate(args) => simulate::run(args),
             Command::Presets { name } => presets::run(name.as_deref()),
+            Command::Campaign(args) => campaign::run(args),
         };
         outcome.unwrap_or_else(|message| {
             eprintln!("ftc: {message}");

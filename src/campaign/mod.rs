@@ -1,0 +1,25 @@
+//! Fault campaigns: one base scenario, many variations of it, run in parallel.
+//!
+//! A campaign answers "over which faults does the FTC design hold, and where does
+//! it break": each variation points (RFC 6901 JSON Pointer) into the complete
+//! scenario document and gives a grid of values or a distribution. Grid variations
+//! combine as a Cartesian product; random ones are drawn `samples` times per grid
+//! point from a stream seeded by `(seed, case index)`, so every case is
+//! reproducible from the campaign and its index alone.
+
+mod aggregate;
+mod csv;
+mod plan;
+mod run;
+mod spec;
+
+pub use aggregate::{Aggregates, PerStateStatistic, Statistic};
+pub use csv::write_csv;
+pub use plan::{Case, CampaignPlan};
+pub use run::{run, run_case, CaseOutcome, CaseStatus};
+pub use spec::{CampaignSpec, Distribution, Normal, Paths, StateBounds, Success, Variation};
+
+/// Most cases one campaign may have.
+pub const MAX_CASES: usize = 10_000;
+/// Most integration steps, summed over the cases, one campaign may take.
+pub const MAX_TOTAL_STEPS: f64 = 1e9;

@@ -1,0 +1,181 @@
+//! The campaign document: base scenario, variations, sampling and success criterion.
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use crate::error::ValidationError;
+use crate::metrics::Metrics;
+
+/// A campaign as posted or read from a file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(deny_unknown_fields)]
+pub struct CampaignSpec {
+    /// The base scenario document (every field optional, as for a single run).
+    #[serde(default = "empty_object")]
+    #[cfg_attr(feature = "openapi", schema(value_type = Object))]
+    pub scenario: Value,
+    /// What changes from case to case.
+    #[serde(default)]
+    pub variations: Vec<Variation>,
+    /// Draws per grid point when a variation is random (`uniform`, `normal`).
+    pub samples: Option<usize>,
+    /// Seed of the random draws.
+    #[serde(default)]
+    pub seed: u64,
+    /// When a case counts as a success.
+    #[serde(default)]
+    pub success: Success,
+}
+
+fn empty_object() -> Value {
+    Value::Object(Default::default())
+}
+
+/// One varied parameter: a JSON Pointer into the complete scenario (or several that
+/// take the same value, e.g. both times of a jump) and exactly one of `values` (a
+/// grid), `uniform` `[lo, hi]` or `normal` `{mean, sd}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(deny_unknown_fields)]
+pub struct Variation {
+    /// RFC 6901 pointer(s), e.g. `/gains/zeta` or `["/faults/n/points/1/0", "/faults/n/points/2/0"]`.
+    pub path: Paths,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(feature = "openapi", schema(value_type = Option<Vec<Object>>))]
+    pub values: Option<Vec<Value>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub uniform: Option<[f64; 2]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub normal: Option<Normal>,
+}
+
+/// One JSON Pointer, or several that take the same value.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(untagged)]
+pub enum Paths {
+    One(String),
+    Many(Vec<String>),
+}
+
+impl Paths {
+    pub fn as_slice(&self) -> &[String] {
+        match self {
+            Paths::One(p) => std::slice::from_ref(p),
+            Paths::Many(ps) => ps,
+        }
+    }
+
+    /// The name of the varied parameter: its (first) path.
+    pub fn name(&self) -> &str {
+        self.as_slice().first().map_or("", String::as_str)
+    }
+}
+
+/// A normal distribution.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(deny_unknown_fields)]
+pub struct Normal {
+    pub mean: f64,
+    pub sd: f64,
+}
+
+/// How a variation draws its values.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Distribution {
+    Grid(Vec<Value>),
+    Uniform(f64, f64),
+    Normal(Normal),
+}
+
+impl Variation {
+    /// The distribution, checked; `field` locates the variation in the campaign.
+    pub fn distribution(&self, field: &str) -> Result<Distribution, ValidationError> {
+        let finite = |v: f64| v.is_finite();
+        match (&self.values, self.uniform, self.normal) {
+            (Some(values), None, None) => {
+                if values.is_empty() {
+                    return Err(ValidationError::new(&format!("{field}/values"), "needs at least one value"));
+                }
+                Ok(Distribution::Grid(values.clone()))
+            }
+            (None, Some([lo, hi]), None) => {
+                if !(finite(lo) && finite(hi) && lo <= hi) {
+                    return Err(ValidationError::new(&format!("{field}/uniform"), "must be [lo, hi] with finite lo <= hi"));
+                }
+                Ok(Distribution::Uniform(lo, hi))
+            }
+            (None, None, Some(n)) => {
+                if !(finite(n.mean) && finite(n.sd) && n.sd >= 0.0) {
+                    return Err(ValidationError::new(&format!("{field}/normal"), "needs a finite mean and a finite sd >= 0"));
+                }
+                Ok(Distribution::Normal(n))
+            }
+            _ => Err(ValidationError::new(field, "give exactly one of `values`, `uniform` or `normal`")),
+        }
+    }
+}
+
+/// Optional bounds per state channel (SI units, rad for angles).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(deny_unknown_fields)]
+pub struct StateBounds {
+    #[serde(rename = "V", default, skip_serializing_if = "Option::is_none")]
+    pub v: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gamma: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub chi: Option<f64>,
+}
+
+impl StateBounds {
+    fn holds(&self, value: &crate::metrics::PerState) -> bool {
+        [(self.v, value.v), (self.gamma, value.gamma), (self.chi, value.chi)]
+            .iter()
+            .all(|(bound, v)| bound.is_none_or(|b| *v <= b))
+    }
+
+    fn validate(&self, field: &str) -> Result<(), ValidationError> {
+        for (name, bound) in [("V", self.v), ("gamma", self.gamma), ("chi", self.chi)] {
+            if bound.is_some_and(|b| !(b.is_finite() && b >= 0.0)) {
+                return Err(ValidationError::new(&format!("{field}/{name}"), "must be a finite number >= 0"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A case succeeds when it completes (not diverged) and meets every bound given.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(deny_unknown_fields)]
+pub struct Success {
+    #[serde(default)]
+    pub max_rms_error: StateBounds,
+    #[serde(default)]
+    pub max_abs_error: StateBounds,
+    /// Bound on |sigma^ - sigma| at the end of the run, every actuator.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_sigma_error: Option<f64>,
+}
+
+impl Success {
+    /// Whether a completed case with these metrics and final LOE error succeeds.
+    pub fn holds(&self, metrics: &Metrics, final_sigma_error: f64) -> bool {
+        self.max_rms_error.holds(&metrics.rms_error)
+            && self.max_abs_error.holds(&metrics.max_abs_error)
+            && self.max_sigma_error.is_none_or(|b| final_sigma_error <= b)
+    }
+
+    pub fn validate(&self) -> Result<(), ValidationError> {
+        self.max_rms_error.validate("/success/max_rms_error")?;
+        self.max_abs_error.validate("/success/max_abs_error")?;
+        if self.max_sigma_error.is_some_and(|b| !(b.is_finite() && b >= 0.0)) {
+            return Err(ValidationError::new("/success/max_sigma_error", "must be a finite number >= 0"));
+        }
+        Ok(())
+    }
+}

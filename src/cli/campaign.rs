@@ -1,0 +1,69 @@
+//! `ftc campaign`: run a fault campaign with a progress bar.
+
+use std::io::{self, Write};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::atomic::AtomicBool;
+
+use clap::ValueEnum;
+use indicatif::{ProgressBar, ProgressStyle};
+use serde_json::{json, Value};
+
+use ftc::campaign::{self, Aggregates, CampaignPlan, CampaignSpec};
+
+use super::input::read_object;
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Format {
+    Json,
+    Csv,
+}
+
+#[derive(clap::Args)]
+pub struct CampaignArgs {
+    /// Campaign document (JSON): {"scenario", "variations", "samples", "seed", "success"}; `-` reads standard input.
+    #[arg(long, value_name = "FILE|-")]
+    spec: PathBuf,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// JSON (aggregates and cases) or CSV (one row per case).
+    #[arg(long, value_enum, default_value = "json")]
+    format: Format,
+    /// Write the result here instead of standard output.
+    #[arg(long, short)]
+    output: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// Runs every case of the campaign and writes the cases and their aggregates.
+pub fn run(args: &CampaignArgs) -> Result<ExitCode, String> {
+    let spec: CampaignSpec = serde_path_to_error::deserialize(Value::Object(read_object(&args.spec, "a campaign")?))
+        .map_err(|e| format!("invalid campaign: {}: {}", e.path(), e.inner()))?;
+    let plan = CampaignPlan::new(&spec).map_err(|e| format!("invalid campaign: {e}"))?;
+    let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(plan.len() as u64) };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} cases, {per_sec}, eta {eta} {msg}").expect("a valid template"),
+    );
+    let indices: Vec<usize> = (0..plan.len()).collect();
+    let cases = campaign::run(&plan, &indices, args.threads, &AtomicBool::new(false), |_| bar.inc(1));
+    let aggregates = Aggregates::of(&cases);
+    bar.finish_with_message(format!("{} of {} succeeded", aggregates.successes, cases.len()));
+
+    let out: Box<dyn Write> = match &args.output {
+        Some(path) => Box::new(std::fs::File::create(path).map_err(|e| format!("creating {}: {e}", path.display()))?),
+        None => Box::new(io::stdout().lock()),
+    };
+    let mut out = io::BufWriter::new(out);
+    match args.format {
+        Format::Json => {
+            let doc = json!({"total": plan.len(), "aggregates": aggregates, "cases": cases});
+            serde_json::to_writer(&mut out, &doc).map_err(|e| e.to_string())?;
+        }
+        Format::Csv => campaign::write_csv(&cases, &mut out).map_err(|e| e.to_string())?,
+    }
+    out.flush().map_err(|e| e.to_string())?;
+    Ok(ExitCode::SUCCESS)
+}
