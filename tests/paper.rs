@@ -107,6 +107,15 @@ fn sampled_10ms_with_unbounded_sliding_gain_diverges_cleanly() {
     assert!(r.message.as_deref().is_some_and(|m| !m.is_empty()));
     assert_clean(&r);
     assert!(*r.time.last().unwrap() <= at, "samples stop at the divergence");
+    // The projection of eq. (9) keeps every estimate in [sigma_min, sigma_max] = [0.2, 1.2],
+    // and this run drives them onto the bounds before it diverges.
+    let mut on_bound = false;
+    for name in ["sigma_hat_T", "sigma_hat_n", "sigma_hat_mu"] {
+        let column = r.signals.get(name).unwrap();
+        assert!(column.iter().all(|s| (0.2..=1.2).contains(s)), "{name} left its bounds");
+        on_bound |= column.iter().any(|&s| s == 0.2 || s == 1.2);
+    }
+    assert!(on_bound, "the run reaches a projection bound");
     // serde_json would write a NaN as null: every sample in the JSON must be a number.
     let json = serde_json::to_value(&r).unwrap();
     for (name, column) in json["signals"].as_object().unwrap() {
