@@ -114,6 +114,12 @@ impl Uav {
     }
 }
 
+/// `m diag(d)`: column `j` of `m` times `d[j]`.
+#[inline]
+fn scale_columns(m: Matrix3<f64>, d: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::from_columns(&[m.column(0) * d[0], m.column(1) * d[1], m.column(2) * d[2]])
+}
+
 /// Terms of eq. (26) that depend on the state `(V, gamma)` alone.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 struct StateTerms {
@@ -162,6 +168,20 @@ impl Uav {
         Partials { f, load, sin_mu, cos_mu, inv_v, inv_v2, inv_vcg }
     }
 
+    /// `f` and its Jacobian with respect to the applied input `sigma * u` (eq. 3:
+    /// `f(x, u, sigma) = f(x, sigma u)`), so that `df/du = H diag(sigma)` and
+    /// `df/dsigma = H diag(u)`.
+    #[inline]
+    fn f_and_jacobian_applied(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+        let p = self.partials(x, u, sigma);
+        let h = Matrix3::new(
+            self.c14, 2.0 * self.c12 * p.load * p.inv_v2, 0.0,
+            0.0, self.c22 * p.cos_mu * p.inv_v, -self.c22 * p.load * p.sin_mu * p.inv_v,
+            0.0, self.c31 * p.sin_mu * p.inv_vcg, self.c31 * p.load * p.cos_mu * p.inv_vcg,
+        );
+        (p.f, h)
+    }
+
     /// Eq. (26) with the disturbance: `x' = f(x, sigma sat(u)) + w`, or why `x` is singular.
     pub fn rates(
         &self,
@@ -202,24 +222,14 @@ impl NonAffinePlant for Uav {
     /// shows it about 3x faster than automatic differentiation; the tests check it
     /// against both automatic differentiation and finite differences.
     fn f_and_jacobian_u(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
-        let p = self.partials(x, u, sigma);
-        let jac = Matrix3::new(
-            self.c14 * sigma[0], 2.0 * self.c12 * sigma[1] * p.load * p.inv_v2, 0.0,
-            0.0, self.c22 * sigma[1] * p.cos_mu * p.inv_v, -self.c22 * p.load * sigma[2] * p.sin_mu * p.inv_v,
-            0.0, self.c31 * sigma[1] * p.sin_mu * p.inv_vcg, self.c31 * p.load * sigma[2] * p.cos_mu * p.inv_vcg,
-        );
-        (p.f, jac)
+        let (f, h) = self.f_and_jacobian_applied(x, u, sigma);
+        (f, scale_columns(h, sigma))
     }
 
     /// Hand-derived `(f, df/dsigma)` of eq. (26), see [`Uav::f_and_jacobian_u`].
     fn f_and_jacobian_sigma(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
-        let p = self.partials(x, u, sigma);
-        let jac = Matrix3::new(
-            self.c14 * u[0], 2.0 * self.c12 * u[1] * p.load * p.inv_v2, 0.0,
-            0.0, self.c22 * u[1] * p.cos_mu * p.inv_v, -self.c22 * p.load * u[2] * p.sin_mu * p.inv_v,
-            0.0, self.c31 * u[1] * p.sin_mu * p.inv_vcg, self.c31 * p.load * u[2] * p.cos_mu * p.inv_vcg,
-        );
-        (p.f, jac)
+        let (f, h) = self.f_and_jacobian_applied(x, u, sigma);
+        (f, scale_columns(h, u))
     }
 
     fn singular_state(&self, x: &Vector3<f64>) -> Option<&'static str> {
