@@ -12,12 +12,14 @@
 //! - [`engine`]: the closed loop in continuous and sampled semantics;
 //! - [`campaign`]: seeded fault campaigns over many variations of a scenario;
 //! - [`metrics`], [`result`]: what a run returns.
+//! - [`figures`]: SVG figures of results (tracking, estimates, controls, comparison).
 
 pub mod campaign;
 pub mod controller;
 pub mod cosim;
 pub mod engine;
 pub mod error;
+pub mod figures;
 pub mod gains;
 pub mod metrics;
 pub mod observer;

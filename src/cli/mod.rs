@@ -2,7 +2,9 @@
 
 mod campaign;
 mod input;
+mod plot;
 mod presets;
+mod scenario_args;
 mod simulate;
 
 use std::process::ExitCode;
@@ -27,6 +29,13 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Run a fault campaign: many variations of a scenario, in parallel, with aggregates.
     Campaign(campaign::CampaignArgs),
+    /// Run a scenario and draw one figure of it as SVG.
+    ///
+    /// tracking: V, gamma, chi with their reference model outputs; estimates: sigma^
+    /// against the true sigma; controls: T, n, mu with their limits; comparison: the
+    /// scenario with FTC and with the baseline on the tracking panels.
+    #[command(allow_negative_numbers = true)]
+    Plot(plot::PlotArgs),
     /// List the presets, or print the full scenario of one.
     Presets {
         /// Print this preset as a complete scenario document.
@@ -41,6 +50,7 @@ impl Cli {
             Command::Simulate(args) => simulate::run(args),
             Command::Presets { name } => presets::run(name.as_deref()),
             Command::Campaign(args) => campaign::run(args),
+            Command::Plot(args) => plot::run(args),
         };
         outcome.unwrap_or_else(|message| {
             eprintln!("ftc: {message}");

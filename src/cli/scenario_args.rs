@@ -1,0 +1,97 @@
+//! The options that describe one scenario, shared by the subcommands that run one.
+
+use std::path::PathBuf;
+
+use clap::ValueEnum;
+use serde_json::{Map, Value};
+
+use ftc::Scenario;
+
+use super::input::read_object;
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ControllerArg {
+    Ftc,
+    Baseline,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ModeArg {
+    Continuous,
+    Sampled,
+}
+
+/// A scenario on the command line: the preset, overlaid by the scenario file,
+/// overlaid by the options.
+#[derive(clap::Args)]
+pub struct ScenarioArgs {
+    /// Preset the scenario starts from (see `ftc presets`).
+    #[arg(long)]
+    preset: Option<String>,
+    /// Scenario document (JSON, SPEC section 8); `-` reads standard input.
+    #[arg(long, value_name = "FILE|-")]
+    scenario: Option<PathBuf>,
+    /// Control law: the FTC design or the baseline without fault information.
+    #[arg(long, value_enum)]
+    controller: Option<ControllerArg>,
+    /// Closed-loop semantics: one ODE (continuous) or a Gauss-Seidel co-simulation (sampled).
+    #[arg(long, value_enum)]
+    mode: Option<ModeArg>,
+    /// Simulated time (s).
+    #[arg(long)]
+    duration: Option<f64>,
+    /// RK4 step (s); in sampled mode the largest internal sub-step.
+    #[arg(long)]
+    step: Option<f64>,
+    /// Communication step of the sampled mode (s): at most the step, or a whole multiple of it.
+    #[arg(long)]
+    comm_step: Option<f64>,
+    /// Spacing of the output samples (s).
+    #[arg(long)]
+    output_interval: Option<f64>,
+    /// Bound on the adaptive sliding gain m (not in the paper); helps sampled loops.
+    #[arg(long)]
+    m_max: Option<f64>,
+}
+
+impl ScenarioArgs {
+    /// The validated scenario the options describe.
+    pub fn scenario(&self) -> Result<Scenario, String> {
+        Scenario::from_value(self.document()?).map_err(|e| format!("invalid scenario: {e}"))
+    }
+
+    /// The scenario document: file (or stdin) overlaid with the command-line options.
+    fn document(&self) -> Result<Value, String> {
+        let mut doc = match &self.scenario {
+            None => Map::new(),
+            Some(path) => read_object(path, "a scenario")?,
+        };
+        let mut set = |key: &str, value: Value| {
+            doc.insert(key.to_owned(), value);
+        };
+        if let Some(p) = &self.preset {
+            set("preset", p.as_str().into());
+        }
+        if let Some(c) = self.controller {
+            set("controller", match c { ControllerArg::Ftc => "ftc", ControllerArg::Baseline => "baseline" }.into());
+        }
+        if let Some(m) = self.mode {
+            set("mode", match m { ModeArg::Continuous => "continuous", ModeArg::Sampled => "sampled" }.into());
+        }
+        for (key, value) in [("duration", self.duration), ("step", self.step), ("comm_step", self.comm_step), ("output_interval", self.output_interval)] {
+            if let Some(v) = value {
+                set(key, v.into());
+            }
+        }
+        if let Some(m_max) = self.m_max {
+            let gains = doc.entry("gains").or_insert_with(|| Value::Object(Map::new()));
+            match gains {
+                Value::Object(g) => {
+                    g.insert("m_max".into(), m_max.into());
+                }
+                _ => return Err("/gains: must be an object".into()),
+            }
+        }
+        Ok(Value::Object(doc))
+    }
+}

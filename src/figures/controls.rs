@@ -1,0 +1,22 @@
+//! Controls: the commanded actuator inputs with their limits.
+
+use super::chart::Panel;
+use super::style::{run_page, signal, time_range, COMMAND, DEG, LIMIT};
+use super::FigureError;
+use crate::{Scenario, SimResult};
+
+/// Three stacked panels: thrust T (kN) with T_max, load factor n with ±n_max, bank
+/// angle mu (deg); fault onsets and divergence marked.
+pub fn controls(result: &SimResult, scenario: &Scenario) -> Result<String, FigureError> {
+    let x_range = time_range(scenario);
+    let plant = &scenario.plant;
+    let panels = vec![
+        Panel::new("T (kN)", 1.0).with_level(LIMIT, plant.t_max * 1e-3, &x_range).with(COMMAND, signal(result, "T", 1e-3)),
+        Panel::new("n (-)", 0.5)
+            .with_level(LIMIT, plant.n_max, &x_range)
+            .with_level(LIMIT, -plant.n_max, &x_range)
+            .with(COMMAND, signal(result, "n", 1.0)),
+        Panel::new("μ (deg)", 1.0).with(COMMAND, signal(result, "mu", DEG)),
+    ];
+    run_page("Controls", scenario, &[(scenario.controller, result)], panels)
+}
