@@ -80,3 +80,26 @@ fn csv_has_a_row_per_case() {
     assert!(lines[3].starts_with("2,invalid,false,-5,"));
     assert_eq!(lines[1].split(',').count(), lines[0].split(',').count());
 }
+
+#[test]
+fn campaign_figure_shows_successes_and_failures_apart() {
+    let p = plan(
+        r#"{"scenario": {"duration": 30, "output_interval": 0.01},
+            "variations": [{"path": "/faults/mu/points/2/1", "values": [0.5, 0.7, 0.9]}, {"path": "/controller", "values": ["ftc", "baseline"]}],
+            "success": {"max_rms_error": {"chi": 0.001}}}"#,
+    );
+    let cases = run_all(&p, 2);
+    let metric: ftc::figures::CaseMetric = "rms_error.chi".parse().unwrap();
+    let svg = ftc::figures::campaign(&cases, "/faults/mu/points/2/1", metric).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let circles = |fill: &str| doc.descendants().filter(|n| n.has_tag_name("circle") && n.attribute("fill") == Some(fill)).count();
+    // One legend dot per series plus one dot per case: FTC succeeds, the baseline fails.
+    assert_eq!(circles("#2CA02C"), 1 + 3, "success dots");
+    assert_eq!(circles("#D62728"), 1 + 3, "failure dots");
+    let text: String = doc.descendants().filter_map(|n| n.text()).collect::<Vec<_>>().join("|");
+    assert!(text.contains("Campaign: 3 of 6 cases succeed"), "{text}");
+    assert!(text.contains("RMS e_chi (deg)") && text.contains("/faults/mu/points/2/1"));
+    assert!(text.contains("0.50") && !text.contains("0.6000000"), "tick labels are rounded");
+    assert!("rms_error.psi".parse::<ftc::figures::CaseMetric>().is_err());
+    assert!(ftc::figures::campaign(&cases, "/controller", metric).is_err(), "a non-numeric parameter cannot be an axis");
+}

@@ -10,6 +10,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::{json, Value};
 
 use ftc::campaign::{self, Aggregates, CampaignPlan, CampaignSpec};
+use ftc::figures::{self, CaseMetric};
 
 use super::input::read_object;
 
@@ -33,6 +34,15 @@ pub struct CampaignArgs {
     /// Write the result here instead of standard output.
     #[arg(long, short)]
     output: Option<PathBuf>,
+    /// Also write the campaign figure (a metric against a varied parameter) as SVG.
+    #[arg(long, value_name = "FILE.svg")]
+    plot: Option<PathBuf>,
+    /// The varied parameter on the figure's x axis (a variation's path; default the first).
+    #[arg(long, value_name = "PATH")]
+    plot_parameter: Option<String>,
+    /// The metric on the figure's y axis: rms_error|max_abs_error|iae . V|gamma|chi.
+    #[arg(long, default_value = "rms_error.chi")]
+    plot_metric: CaseMetric,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -52,6 +62,15 @@ pub fn run(args: &CampaignArgs) -> Result<ExitCode, String> {
     let aggregates = Aggregates::of(&cases);
     bar.finish_with_message(format!("{} of {} succeeded", aggregates.successes, cases.len()));
 
+    if let Some(path) = &args.plot {
+        let parameter = match (&args.plot_parameter, spec.variations.first()) {
+            (Some(p), _) => p.clone(),
+            (None, Some(v)) => v.path.name().to_owned(),
+            (None, None) => return Err("--plot needs a campaign with variations".into()),
+        };
+        let svg = figures::campaign(&cases, &parameter, args.plot_metric).map_err(|e| e.to_string())?;
+        std::fs::write(path, svg).map_err(|e| format!("writing {}: {e}", path.display()))?;
+    }
     let out: Box<dyn Write> = match &args.output {
         Some(path) => Box::new(std::fs::File::create(path).map_err(|e| format!("creating {}: {e}", path.display()))?),
         None => Box::new(io::stdout().lock()),

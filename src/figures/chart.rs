@@ -177,8 +177,7 @@ impl Page {
 
     fn draw_panel(&self, panel: &Panel, area: &DrawingArea<SVGBackend, Shift>, x_label: &str) -> Result<(), FigureError> {
         let y_range = panel.y_range();
-        // Enough decimals for ticks about a sixth of the span apart.
-        let decimals = (-((y_range.end - y_range.start) / 6.0).log10().floor()).clamp(0.0, 12.0) as usize;
+        let (x_decimals, decimals) = (tick_decimals(&self.x_range, 13), tick_decimals(&y_range, 6));
         let mut chart = ChartBuilder::on(area)
             .margin_left(8)
             .margin_right(24)
@@ -191,7 +190,7 @@ impl Page {
             .configure_mesh()
             .x_labels(13)
             .y_labels(6)
-            .x_label_formatter(&|v| format!("{v}"))
+            .x_label_formatter(&|v| format!("{v:.x_decimals$}"))
             .y_label_formatter(&|v| format!("{v:.decimals$}"))
             .x_desc(x_label)
             .y_desc(panel.y_label.as_str())
@@ -227,6 +226,11 @@ fn shape_style(style: &Style) -> ShapeStyle {
         Stroke::Markers(_) => 1,
     };
     style.color.stroke_width(width)
+}
+
+/// Enough decimals to tell apart `ticks` labels spread over `range`.
+fn tick_decimals(range: &Range<f64>, ticks: u32) -> usize {
+    (-((range.end - range.start) / f64::from(ticks)).log10().floor()).clamp(0.0, 12.0) as usize
 }
 
 /// At most [`MAX_POINTS`] points of `(x[i], y[i] * scale)` that draw like all of them:

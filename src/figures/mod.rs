@@ -3,14 +3,14 @@
 //! - [`tracking`]: V, gamma, chi against their reference model outputs (Fig. 2 layout);
 //! - [`estimates`]: the LOE estimates sigma^ against the true sigma;
 //! - [`controls`]: the commanded T, n, mu with their limits;
-//! - [`comparison`]: FTC and baseline overlaid on the tracking panels.
+//! - [`comparison`]: FTC and baseline overlaid on the tracking panels;
+//! - [`campaign`]: a campaign's metric against a varied parameter, successes and failures apart.
 //!
 //! Each renders a [`chart::Page`] of [`chart::WIDTH`] x [`chart::HEIGHT`] px; lines are
-//! decimated to at most [`chart::MAX_POINTS`] points. A new kind of figure (say a
-//! campaign's metric against a varied parameter, successes and failures as two
-//! [`chart::Stroke::Markers`] series) fills a [`chart::Page`] the same way.
+//! decimated to at most [`chart::MAX_POINTS`] points.
 //! [`Figure::render`] runs a scenario and draws one figure of it.
 
+mod campaign;
 pub mod chart;
 mod comparison;
 mod controls;
@@ -24,6 +24,7 @@ use std::str::FromStr;
 use plotters::drawing::DrawingAreaErrorKind;
 use serde::{Deserialize, Serialize};
 
+pub use campaign::{campaign, CaseMetric};
 pub use comparison::comparison;
 pub use controls::controls;
 pub use estimates::estimates;
@@ -35,6 +36,12 @@ use crate::{ControllerKind, Scenario};
 #[derive(Debug, thiserror::Error)]
 #[error("drawing the figure: {0}")]
 pub struct FigureError(String);
+
+impl FigureError {
+    pub fn new(message: impl Into<String>) -> Self {
+        Self(message.into())
+    }
+}
 
 impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for FigureError {
     fn from(e: DrawingAreaErrorKind<E>) -> Self {
