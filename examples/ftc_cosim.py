@@ -1,0 +1,234 @@
+#!/usr/bin/env python3
+"""Fly the paper's scenario with the two FMUs under a Gauss-Seidel master in fmpy.
+
+    cargo run --release -p ftc-fmu                  # writes target/fmu/*.fmu
+    python examples/ftc_cosim.py [--step 0.001] [--m-max 0.3] [--baseline] [--plot out.png]
+
+At every communication point t_k the master reads the plant's outputs x_k, sets them
+into the controller, reads the control u_k (direct feedthrough), sets it into the
+plant, then steps both FMUs over h with their inputs held: exactly what
+`ftc simulate --mode sampled` computes in process (SPEC section 7). The module is
+also the master the pytest harness in tests/fmu uses.
+"""
+
+import argparse
+import math
+import pathlib
+import sys
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave, fmi2LastSuccessfulTime
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+FMU_DIR = ROOT / "target" / "fmu"
+
+PLANT_OUTPUTS = ["V", "gamma", "chi"]
+CONTROLS = ["T", "n", "mu"]
+#: Controller outputs recorded besides the control, named as in `ftc simulate`.
+ESTIMATES = ["sigma_hat_T", "sigma_hat_n", "sigma_hat_mu", "V_hat", "gamma_hat", "chi_hat", "m", "V_m", "gamma_m", "chi_m"]
+SIGNALS = PLANT_OUTPUTS + CONTROLS + ESTIMATES
+
+
+class Unit:
+    """One FMU instance addressed by variable names."""
+
+    def __init__(self, fmu_path, instance_name, unzip_dir=None, logger=None):
+        self.path = pathlib.Path(fmu_path)
+        self.description = read_model_description(str(self.path))
+        self.unzip_dir = unzip_dir or extract(str(self.path))
+        self.variables = {v.name: v for v in self.description.modelVariables}
+        self.fmu = FMU2Slave(
+            guid=self.description.guid,
+            unzipDirectory=self.unzip_dir,
+            modelIdentifier=self.description.coSimulation.modelIdentifier,
+            instanceName=instance_name,
+        )
+        self.fmu.instantiate(callbacks=logger)
+
+    def vrs(self, names):
+        return [self.variables[n].valueReference for n in names]
+
+    def set(self, **values):
+        """Sets variables by name, each through the setter of its type."""
+        for name, value in values.items():
+            v = self.variables[name]
+            if v.type == "Real":
+                self.fmu.setReal([v.valueReference], [float(value)])
+            elif v.type == "Integer":
+                self.fmu.setInteger([v.valueReference], [int(value)])
+            else:
+                self.fmu.setBoolean([v.valueReference], [bool(value)])
+
+    def get(self, names):
+        """Reads Real variables by name."""
+        return self.fmu.getReal(self.vrs(names))
+
+    def free(self):
+        self.fmu.freeInstance()
+
+
+def initialize(plant, controller, start_time=0.0):
+    """Initializes both units, the plant's initial outputs propagated to the controller."""
+    for unit in (plant, controller):
+        unit.fmu.setupExperiment(startTime=start_time)
+        unit.fmu.enterInitializationMode()
+    controller.fmu.setReal(controller.vrs(PLANT_OUTPUTS), plant.get(PLANT_OUTPUTS))
+    plant.fmu.exitInitializationMode()
+    controller.fmu.exitInitializationMode()
+
+
+def grid(duration, h):
+    """Communication points k h, the last one exactly at `duration` (as the core engine)."""
+    steps = max(1, math.ceil(duration / h - 1e-9))
+    return [k * h if k < steps else duration for k in range(steps + 1)]
+
+
+class Recording:
+    """Samples of every signal at the communication points, and how the run ended."""
+
+    def __init__(self, n):
+        self.time = np.full(n, np.nan)
+        self.signals = {name: np.full(n, np.nan) for name in SIGNALS}
+        self.samples = 0
+        self.diverged_at = None
+
+    def push(self, t, values):
+        i = self.samples
+        self.time[i] = t
+        for name, v in zip(SIGNALS, values):
+            self.signals[name][i] = v
+        self.samples += 1
+
+    def __getitem__(self, name):
+        return self.signals[name][: self.samples]
+
+
+def exchange(plant, controller, plant_vrs, controller_vrs):
+    """One Gauss-Seidel exchange at t_k: x_k into the controller, u_k into the plant."""
+    x = plant.fmu.getReal(plant_vrs["x"])
+    controller.fmu.setReal(controller_vrs["x"], x)
+    outputs = controller.fmu.getReal(controller_vrs["outputs"])
+    plant.fmu.setReal(plant_vrs["u"], outputs[:3])
+    return x + outputs
+
+
+def gauss_seidel(plant, controller, h, duration, on_step=None, first=0):
+    """Runs the initialized pair to `duration` with communication step `h`, from
+    communication point number `first` (the units' time) on.
+
+    `on_step(k, t)` is called before the units step from t_k (the tests use it to
+    save FMU states). A discarded step ends the run with `diverged_at` set to the
+    unit's last successful time."""
+    points = grid(duration, h)[first:]
+    rec = Recording(len(points))
+    plant_vrs = {"x": plant.vrs(PLANT_OUTPUTS), "u": plant.vrs(CONTROLS)}
+    controller_vrs = {"x": controller.vrs(PLANT_OUTPUTS), "outputs": controller.vrs(CONTROLS + ESTIMATES)}
+    for k, t in enumerate(points):
+        rec.push(t, exchange(plant, controller, plant_vrs, controller_vrs))
+        if k + 1 == len(points):
+            break
+        if on_step is not None:
+            on_step(first + k, t)
+        step = points[k + 1] - t
+        for unit in (controller, plant):
+            try:
+                unit.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+            except FMICallException:
+                rec.diverged_at = unit.fmu.getRealStatus(fmi2LastSuccessfulTime)
+                return rec
+    return rec
+
+
+def jacobi(plant, controller, h, duration):
+    """Runs the initialized pair the way libcosim's fixed-step algorithm does: both
+    units step in parallel on the inputs transferred after the previous step, and
+    outputs are read right after each step. The controller's step sees the current
+    measurement, but the control the plant holds was computed one step earlier."""
+    points = grid(duration, h)
+    rec = Recording(len(points))
+    x_vrs, u_vrs = plant.vrs(PLANT_OUTPUTS), plant.vrs(CONTROLS)
+    measured, outputs = controller.vrs(PLANT_OUTPUTS), controller.vrs(CONTROLS + ESTIMATES)
+    x, y = plant.fmu.getReal(x_vrs), controller.fmu.getReal(outputs)
+    for k, t in enumerate(points):
+        rec.push(t, x + y)
+        if k + 1 == len(points):
+            break
+        controller.fmu.setReal(measured, x)
+        plant.fmu.setReal(u_vrs, y[:3])
+        for unit in (controller, plant):
+            try:
+                unit.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=points[k + 1] - t)
+            except FMICallException:
+                rec.diverged_at = unit.fmu.getRealStatus(fmi2LastSuccessfulTime)
+                return rec
+        x, y = plant.fmu.getReal(x_vrs), controller.fmu.getReal(outputs)
+    return rec
+
+
+def rms(values):
+    return float(np.sqrt(np.mean(np.square(values))))
+
+
+def tracking_errors(rec):
+    """RMS of e = x - x_m over the run (SI units, rad for angles)."""
+    return {axis: rms(rec[axis] - rec[axis + "_m"]) for axis in PLANT_OUTPUTS}
+
+
+def fly(h=0.001, duration=60.0, ftc=True, m_max=0.0, scenario=1, fmu_dir=FMU_DIR, master=gauss_seidel):
+    """The paper's wire-up: both FMUs with `scenario`, one run of `master`."""
+    plant = Unit(pathlib.Path(fmu_dir) / "UavPlant.fmu", "plant")
+    controller = Unit(pathlib.Path(fmu_dir) / "FtcController.fmu", "controller")
+    try:
+        plant.set(scenario=scenario)
+        controller.set(scenario=scenario, ftc=ftc, m_max=m_max)
+        initialize(plant, controller)
+        return master(plant, controller, h, duration)
+    finally:
+        plant.free()
+        controller.free()
+
+
+def plot(rec, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 8))
+    for ax, (name, scale, unit) in zip(axes, [("V", 1.0, "m/s"), ("gamma", 180 / math.pi, "deg"), ("chi", 180 / math.pi, "deg")]):
+        ax.plot(rec.time[: rec.samples], rec[name] * scale, label=name)
+        ax.plot(rec.time[: rec.samples], rec[name + "_m"] * scale, "--", label=name + "_m (reference model)")
+        ax.set_ylabel(f"{name} ({unit})")
+        ax.legend(loc="best")
+    axes[-1].set_xlabel("t (s)")
+    fig.tight_layout()
+    fig.savefig(path)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--step", type=float, default=0.001, help="communication step (s)")
+    parser.add_argument("--duration", type=float, default=60.0)
+    parser.add_argument("--m-max", type=float, default=0.0, help="bound on the sliding gain m (0 = unbounded)")
+    parser.add_argument("--baseline", action="store_true", help="the baseline controller without FTC")
+    parser.add_argument("--jacobi", action="store_true", help="step both units in parallel as libcosim does (one step of delay)")
+    parser.add_argument("--plot", metavar="PNG", help="plot V, gamma, chi against the reference models (needs matplotlib)")
+    args = parser.parse_args(argv)
+    rec = fly(h=args.step, duration=args.duration, ftc=not args.baseline, m_max=args.m_max, master=jacobi if args.jacobi else gauss_seidel)
+    errors = tracking_errors(rec)
+    status = "completed" if rec.diverged_at is None else f"diverged at t = {rec.diverged_at:.3f} s"
+    print(
+        f"{status}: RMS e_V {errors['V']:.4g} m/s, e_gamma {math.degrees(errors['gamma']):.4g} deg, "
+        f"e_chi {math.degrees(errors['chi']):.4g} deg; sigma_hat at the end "
+        f"({rec['sigma_hat_T'][-1]:.3f}, {rec['sigma_hat_n'][-1]:.3f}, {rec['sigma_hat_mu'][-1]:.3f})"
+    )
+    if args.plot:
+        plot(rec, args.plot)
+        print(f"wrote {args.plot}")
+    return 0 if rec.diverged_at is None else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

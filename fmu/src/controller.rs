@@ -1,0 +1,262 @@
+//! `FtcController`: the auxiliary system (eq. 8-11, Remark 1), the reconfigurable
+//! controller (eq. 17-21) or the baseline (Section 4.1), the input filter (eq. 19)
+//! and the reference models (Section 4), a thin wrapper around
+//! [`ftc::cosim::ControllerUnit`].
+
+use ftc::controller::{ControllerState, CONTROLLER_STATES};
+use ftc::cosim::ControllerUnit;
+use ftc::gains::Gains;
+use ftc::plant::NonAffinePlant;
+use ftc::preset::paper_reference;
+use ftc::reference::ReferenceModel;
+use ftc::{ControllerKind, Divergence};
+use nalgebra::{SVector, Vector3};
+
+use crate::model::{airframe, airframe_params, concat, paper_scenario, set_vector3, vector3, Model, AIRFRAME_LEN, STEP};
+use crate::variables::{Unit, Variable};
+
+// Value references (indices into VARIABLES).
+pub const V: usize = 0;
+pub const R_V: usize = 3;
+pub const T: usize = 6;
+pub const SIGMA_HAT_T: usize = 9;
+pub const V_HAT: usize = 12;
+pub const M: usize = 15;
+pub const V_M: usize = 16;
+pub const GAMMA1: usize = 19;
+pub const G: usize = 20;
+pub const DELTA0: usize = 21;
+pub const DELTA1: usize = 22;
+pub const ZETA: usize = 23;
+pub const A_V: usize = 24;
+pub const K_V: usize = 27;
+pub const P_V: usize = 30;
+pub const A_V_REF: usize = 33;
+pub const M0: usize = 34;
+pub const M_MAX: usize = 35;
+pub const SIGMA_MIN_T: usize = 36;
+pub const SIGMA_MAX_T: usize = 39;
+pub const SIGMA_HAT0_T: usize = 42;
+pub const RHO: usize = 45;
+pub const FTC: usize = RHO + AIRFRAME_LEN;
+pub const STEP_VR: usize = FTC + 1;
+pub const SCENARIO: usize = FTC + 2;
+
+/// Inputs the control `u` depends on directly: all of them.
+const ALL_INPUTS: &[&str] = &["V", "gamma", "chi", "r_V", "r_gamma", "r_chi"];
+/// The estimate is `x^` (a state) for the FTC, the measurement `x` for the baseline.
+const MEASUREMENT: &[&str] = &["V", "gamma", "chi"];
+
+const fn gain(name: &'static str, start: f64, unit: Option<Unit>, description: &'static str) -> Variable {
+    Variable::parameter(name, start, unit, description)
+}
+
+const SIGNALS: [Variable; 19] = [
+    Variable::input("V", 300.0, Some(Unit::MetrePerSecond), "Measured airspeed V (plant output)"),
+    Variable::input("gamma", 0.0, Some(Unit::Radian), "Measured flight-path angle gamma (plant output)"),
+    Variable::input("chi", 0.0, Some(Unit::Radian), "Measured heading chi (plant output)"),
+    Variable::input("r_V", 300.0, Some(Unit::MetrePerSecond), "Airspeed reference r_V (ignored when scenario = 1: 300 m/s)"),
+    Variable::input("r_gamma", 0.0, Some(Unit::Radian), "Flight-path reference r_gamma (ignored when scenario = 1: the paper's 5 deg plateau)"),
+    Variable::input("r_chi", 0.0, Some(Unit::Radian), "Heading reference r_chi (ignored when scenario = 1: 30 deg sin(pi t / 18))"),
+    Variable::output("T", Some(Unit::Newton), ALL_INPUTS, "Commanded thrust T of the control law u (eq. 21)"),
+    Variable::output("n", None, ALL_INPUTS, "Commanded load factor n of the control law u (eq. 21)"),
+    Variable::output("mu", Some(Unit::Radian), ALL_INPUTS, "Commanded bank angle mu of the control law u (eq. 21)"),
+    Variable::output("sigma_hat_T", None, &[], "Estimated loss-of-effectiveness factor of the thrust sigma^_T (eq. 9)"),
+    Variable::output("sigma_hat_n", None, &[], "Estimated loss-of-effectiveness factor of the load factor sigma^_n (eq. 9)"),
+    Variable::output("sigma_hat_mu", None, &[], "Estimated loss-of-effectiveness factor of the bank angle sigma^_mu (eq. 9)"),
+    Variable::output("V_hat", Some(Unit::MetrePerSecond), MEASUREMENT, "Auxiliary-system estimate of the airspeed (x^ of eq. 8; V for the baseline)"),
+    Variable::output("gamma_hat", Some(Unit::Radian), MEASUREMENT, "Auxiliary-system estimate of gamma (x^ of eq. 8; gamma for the baseline)"),
+    Variable::output("chi_hat", Some(Unit::Radian), MEASUREMENT, "Auxiliary-system estimate of chi (x^ of eq. 8; chi for the baseline)"),
+    Variable::output("m", None, &[], "Adaptive sliding gain m (eq. 11)"),
+    Variable::output("V_m", Some(Unit::MetrePerSecond), &[], "Airspeed reference model output V_m"),
+    Variable::output("gamma_m", Some(Unit::Radian), &[], "Flight-path reference model output gamma_m"),
+    Variable::output("chi_m", Some(Unit::Radian), &[], "Heading reference model output chi_m"),
+];
+
+const GAINS: [Variable; 26] = [
+    gain("gamma1", 2.0, None, "Adaptation gain gamma1 of the LOE estimate (eq. 9)"),
+    gain("G", 1000.0, None, "Growth rate G of the sliding gain, m' = G x~^T x~ (eq. 11)"),
+    gain("delta0", 5.0, None, "delta0 of the smoothed sliding term (Remark 1)"),
+    gain("delta1", 0.0, None, "delta1 of the smoothed sliding term, delta = delta0 + delta1 ||x~|| (Remark 1)"),
+    gain("zeta", 50.0, Some(Unit::PerSecond), "Bandwidth zeta of the input filter u_n' = -zeta u_n + zeta u (eq. 19)"),
+    gain("A_V", -2.0, Some(Unit::PerSecond), "Hurwitz matrix A of the auxiliary system (eq. 8), diagonal entry for V"),
+    gain("A_gamma", -2.0, Some(Unit::PerSecond), "Hurwitz matrix A of the auxiliary system (eq. 8), diagonal entry for gamma"),
+    gain("A_chi", -2.0, Some(Unit::PerSecond), "Hurwitz matrix A of the auxiliary system (eq. 8), diagonal entry for chi"),
+    gain("K_V", 1.0, Some(Unit::PerSecond), "Tracking gain K (eq. 21, e^' = -K e^), diagonal entry for V"),
+    gain("K_gamma", 1.0, Some(Unit::PerSecond), "Tracking gain K (eq. 21, e^' = -K e^), diagonal entry for gamma"),
+    gain("K_chi", 1.0, Some(Unit::PerSecond), "Tracking gain K (eq. 21, e^' = -K e^), diagonal entry for chi"),
+    gain("P_V", 0.3, None, "P = P^T > 0 of eq. (9)-(10), diagonal entry for V"),
+    gain("P_gamma", 1800.0, None, "P = P^T > 0 of eq. (9)-(10), diagonal entry for gamma"),
+    gain("P_chi", 2000.0, None, "P = P^T > 0 of eq. (9)-(10), diagonal entry for chi"),
+    gain("a_V", 1.0, Some(Unit::PerSecond), "Bandwidth a_V of the airspeed reference model V_m' = -a_V (V_m - r_V)"),
+    gain("m0", 0.15, None, "Initial sliding gain m(0) > 0 (eq. 11)"),
+    Variable::bounded(
+        "m_max",
+        0.0,
+        0.0,
+        1e12,
+        None,
+        "Upper bound on the sliding gain m (not in the paper); 0 = unbounded as in the paper. 0.3 makes sampled loops fly at larger steps",
+    ),
+    gain("sigma_min_T", 0.2, None, "Lower projection bound of sigma^_T (eq. 9)"),
+    gain("sigma_min_n", 0.2, None, "Lower projection bound of sigma^_n (eq. 9)"),
+    gain("sigma_min_mu", 0.2, None, "Lower projection bound of sigma^_mu (eq. 9)"),
+    gain("sigma_max_T", 1.2, None, "Upper projection bound of sigma^_T (eq. 9)"),
+    gain("sigma_max_n", 1.2, None, "Upper projection bound of sigma^_n (eq. 9)"),
+    gain("sigma_max_mu", 1.2, None, "Upper projection bound of sigma^_mu (eq. 9)"),
+    gain("sigma_hat0_T", 1.0, None, "Initial LOE estimate sigma^_T(0)"),
+    gain("sigma_hat0_n", 1.0, None, "Initial LOE estimate sigma^_n(0)"),
+    gain("sigma_hat0_mu", 1.0, None, "Initial LOE estimate sigma^_mu(0)"),
+];
+
+const SETTINGS: [Variable; 3] = [
+    Variable::boolean("ftc", true, "true: auxiliary system and reconfigurable controller (eq. 8-21); false: the baseline without FTC (Section 4.1)"),
+    STEP,
+    Variable::integer("scenario", 1, 0, 1, "1: the paper's Section 4 references are built in (the r inputs are ignored); 0: references from the r inputs"),
+];
+
+const PARTS: [Variable; 45] = concat(SIGNALS, GAINS);
+const WITH_AIRFRAME: [Variable; FTC] = concat(PARTS, airframe());
+static VARIABLES: [Variable; SCENARIO + 1] = concat(WITH_AIRFRAME, SETTINGS);
+
+fn diagonal(values: &[f64], vr: usize) -> [f64; 3] {
+    vector3(values, vr).into()
+}
+
+/// The gains of SPEC section 8 from their parameters.
+fn gains(v: &[f64]) -> Gains {
+    Gains {
+        gamma1: v[GAMMA1],
+        g: v[G],
+        delta0: v[DELTA0],
+        delta1: v[DELTA1],
+        zeta: v[ZETA],
+        a: diagonal(v, A_V),
+        k: diagonal(v, K_V),
+        p: diagonal(v, P_V),
+        a_v: v[A_V_REF],
+        m0: v[M0],
+        m_max: (v[M_MAX] > 0.0).then_some(v[M_MAX]),
+        sigma_min: diagonal(v, SIGMA_MIN_T),
+        sigma_max: diagonal(v, SIGMA_MAX_T),
+        sigma_hat0: diagonal(v, SIGMA_HAT0_T),
+    }
+}
+
+/// The `FtcController` FMU: inputs the measurement `x` and the reference `r`; output
+/// the control `u` (direct feedthrough) and the estimates.
+#[derive(Debug, Clone)]
+pub struct FtcController {
+    unit: ControllerUnit,
+    /// The control last handed out at this communication point. The step holds it,
+    /// since it is what the plant receives: under a Gauss-Seidel master it is u of
+    /// the current inputs anyway; a Jacobi-type master reads it before it sets the
+    /// new measurement, and the auxiliary system (eq. 8) must see the applied u.
+    handed_out: Option<Vector3<f64>>,
+}
+
+impl FtcController {
+    fn take_inputs(&mut self, values: &[f64]) {
+        self.unit.x = vector3(values, V);
+        self.unit.r = vector3(values, R_V);
+    }
+}
+
+impl Model for FtcController {
+    const IDENTIFIER: &'static str = "FtcController";
+    const DESCRIPTION: &'static str = "Robust fault-tolerant controller of Zhou & Xu (2015): adaptive sliding-mode auxiliary system \
+        (eq. 8-11) and reconfigurable dynamic-inversion controller (eq. 17-21) for the non-affine UAV";
+    const DOCUMENTATION: &'static str = "<p>Estimates the state x^ and the loss-of-effectiveness factors sigma^ with the auxiliary \
+        system of eq. (8)-(11) and computes the control u of eq. (21) from the measured x and the reference models. u depends \
+        directly on the inputs (direct feedthrough): set V, gamma, chi before reading T, n, mu. The controller is built at \
+        <code>fmi2ExitInitializationMode</code> from the current inputs V, gamma, chi (x^(0) = x(0), x_m(0) = x(0), u_n(0) = \
+        trim), so a master should propagate the plant's initial outputs to them during initialization. With <code>ftc</code> \
+        = false it is the baseline dynamic inversion of Section 4.1.</p>";
+    const VARIABLES: &'static [Variable] = &VARIABLES;
+    /// time, the 14 controller states, then whether a control was handed out and which.
+    const STATE_LEN: usize = 1 + CONTROLLER_STATES + 4;
+
+    fn build(values: &[f64], start_time: f64) -> Result<Self, String> {
+        let kind = if values[FTC] != 0.0 { ControllerKind::Ftc } else { ControllerKind::Baseline };
+        let references = paper_scenario(values, SCENARIO).then(|| paper_reference().to_array());
+        let x0 = vector3(values, V);
+        if let Some(reason) = ftc::uav::Uav::new(airframe_params(values, RHO)).singular_state(&x0) {
+            return Err(format!("the measured initial state V, gamma, chi = {x0:?} is singular: {reason}"));
+        }
+        let mut unit = ControllerUnit::new(airframe_params(values, RHO), kind, &gains(values), x0, values[STEP_VR], references);
+        unit.time = start_time;
+        let mut controller = FtcController { unit, handed_out: None };
+        controller.take_inputs(values);
+        Ok(controller)
+    }
+
+    /// The estimates first: they stay readable when the law itself fails.
+    fn outputs(&mut self, values: &mut [f64]) -> Result<(), Divergence> {
+        self.take_inputs(values);
+        let s = &self.unit.state;
+        set_vector3(values, SIGMA_HAT_T, &s.sigma_hat);
+        set_vector3(values, V_HAT, &self.unit.estimate());
+        values[M] = s.m;
+        set_vector3(values, V_M, &ReferenceModel::output(&s.reference));
+        let u = self.unit.output()?;
+        self.handed_out = Some(u);
+        set_vector3(values, T, &u);
+        Ok(())
+    }
+
+    fn do_step(&mut self, values: &[f64], h: f64) -> Result<(), Divergence> {
+        self.take_inputs(values);
+        let u = match self.handed_out.take() {
+            Some(u) => u,
+            None => self.unit.output()?,
+        };
+        self.unit.do_step_applying(u, h)
+    }
+
+    fn time(&self) -> f64 {
+        self.unit.time
+    }
+
+    fn set_time(&mut self, t: f64) {
+        self.unit.time = t;
+    }
+
+    fn save(&self) -> Vec<f64> {
+        let handed_out = self.handed_out.map_or([0.0; 4], |u| [1.0, u[0], u[1], u[2]]);
+        [&[self.unit.time][..], self.unit.state.to_vector().as_slice(), &handed_out].concat()
+    }
+
+    fn restore(&mut self, s: &[f64]) {
+        let h = 1 + CONTROLLER_STATES;
+        self.unit.time = s[0];
+        self.unit.state = ControllerState::from_vector(&SVector::from_column_slice(&s[1..h]));
+        self.handed_out = (s[h] == 1.0).then(|| vector3(s, h + 1));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::variables::{start_values, value_reference};
+
+    #[test]
+    fn value_references_name_their_variables() {
+        let table = FtcController::VARIABLES;
+        let named = [
+            (V, "V"), (R_V, "r_V"), (T, "T"), (SIGMA_HAT_T, "sigma_hat_T"), (V_HAT, "V_hat"), (M, "m"), (V_M, "V_m"),
+            (GAMMA1, "gamma1"), (G, "G"), (DELTA0, "delta0"), (DELTA1, "delta1"), (ZETA, "zeta"), (A_V, "A_V"),
+            (K_V, "K_V"), (P_V, "P_V"), (A_V_REF, "a_V"), (M0, "m0"), (M_MAX, "m_max"), (SIGMA_MIN_T, "sigma_min_T"),
+            (SIGMA_MAX_T, "sigma_max_T"), (SIGMA_HAT0_T, "sigma_hat0_T"), (RHO, "rho"), (FTC, "ftc"), (STEP_VR, "step"),
+            (SCENARIO, "scenario"),
+        ];
+        for (vr, name) in named {
+            assert_eq!(value_reference(table, name), Some(vr as u32), "{name}");
+        }
+        assert_eq!(table.len(), SCENARIO + 1);
+    }
+
+    #[test]
+    fn start_values_are_the_papers_gains() {
+        assert_eq!(gains(&start_values(FtcController::VARIABLES)), Gains::default());
+    }
+}

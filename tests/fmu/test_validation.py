@@ -1,0 +1,88 @@
+"""The FMUs load without a warning: fmpy's validation, fmutool's checks, the archive
+layout and the modelDescription facts other programs rely on (SPEC section 8)."""
+
+import math
+import pathlib
+import subprocess
+import sys
+import zipfile
+
+import pytest
+from fmpy import read_model_description
+from fmpy.validation import validate_fmu
+
+FMUS = ["UavPlant", "FtcController"]
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_fmpy_validation_finds_no_problem(fmu_dir, name):
+    assert validate_fmu(str(fmu_dir / f"{name}.fmu")) == []
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_fmutool_check_passes(fmu_dir, name):
+    fmutool = str(pathlib.Path(sys.executable).with_name("fmutool"))
+    out = subprocess.run([fmutool, "-input", str(fmu_dir / f"{name}.fmu"), "-check"], capture_output=True, text=True)
+    log = out.stdout + out.stderr
+    assert out.returncode == 0, log
+    assert "This FMU seems to be compliant with FMI-2.0." in log
+    assert "No semantic error against the FMI-2 standard." in log
+    assert "ERROR" not in log and "WARNING" not in log, log
+
+
+@pytest.mark.parametrize("name", FMUS)
+def test_archive_layout(fmu_dir, name):
+    with zipfile.ZipFile(fmu_dir / f"{name}.fmu") as z:
+        names = z.namelist()
+        assert sorted(names) == sorted(["modelDescription.xml", f"binaries/linux64/{name}.so", "documentation/index.html"])
+        assert all("\\" not in n for n in names)
+        html = z.read("documentation/index.html").decode()
+    assert f"<h1>{name}</h1>" in html
+    assert "Communication step" in html and "m_max" in html
+    assert "<code>V</code>" in html or "<code>T</code>" in html
+
+
+def variables(fmu):
+    return {v.name: v for v in read_model_description(str(fmu)).modelVariables}
+
+
+def test_plant_interface(plant_fmu):
+    md = read_model_description(str(plant_fmu))
+    assert md.fmiVersion == "2.0" and md.coSimulation.modelIdentifier == "UavPlant"
+    cs = md.coSimulation
+    assert cs.canHandleVariableCommunicationStepSize and cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
+    assert (md.defaultExperiment.startTime, md.defaultExperiment.stopTime, md.defaultExperiment.stepSize) == ("0.0", "60.0", "0.001")
+    v = variables(plant_fmu)
+    assert [n for n in v if v[n].causality == "input"] == ["T", "n", "mu", "sigma_T", "sigma_n", "sigma_mu", "w_V", "w_gamma", "w_chi"]
+    assert [n for n in v if v[n].causality == "output"] == ["V", "gamma", "chi"]
+    for name in ["rho", "W", "S", "CD0", "k", "g", "V0", "gamma0", "chi0", "step", "scenario"]:
+        assert v[name].causality == "parameter" and v[name].variability == "fixed", name
+    assert v["scenario"].type == "Integer" and v["scenario"].start == "1"
+    assert [v[s].start for s in ("sigma_T", "sigma_n", "sigma_mu")] == ["1.0"] * 3
+    assert [v[s].start for s in ("w_V", "w_gamma", "w_chi")] == ["0.0"] * 3
+    assert (v["V"].unit, v["gamma"].unit, v["gamma"].displayUnit, v["T"].unit) == ("m/s", "rad", "deg", "N")
+    deg = next(u for u in md.unitDefinitions if u.name == "rad").displayUnits[0]
+    assert deg.name == "deg" and math.isclose(deg.factor, 180 / math.pi, rel_tol=1e-15)
+    # The plant's outputs are states: no direct dependency on any input.
+    assert {u.variable.name: u.dependencies for u in md.outputs} == {"V": [], "gamma": [], "chi": []}
+
+
+def test_controller_interface(controller_fmu):
+    md = read_model_description(str(controller_fmu))
+    v = variables(controller_fmu)
+    assert [n for n in v if v[n].causality == "input"] == ["V", "gamma", "chi", "r_V", "r_gamma", "r_chi"]
+    assert [n for n in v if v[n].causality == "output"] == [
+        "T", "n", "mu", "sigma_hat_T", "sigma_hat_n", "sigma_hat_mu", "V_hat", "gamma_hat", "chi_hat", "m", "V_m", "gamma_m", "chi_m"
+    ]
+    gains = ["gamma1", "G", "delta0", "delta1", "zeta", "a_V", "m0", "m_max"]
+    gains += [f"{m}_{a}" for m in ("A", "K", "P") for a in ("V", "gamma", "chi")]
+    gains += [f"{b}_{a}" for b in ("sigma_min", "sigma_max", "sigma_hat0") for a in ("T", "n", "mu")]
+    for name in gains + ["rho", "W", "S", "CD0", "k", "g", "ftc", "step", "scenario"]:
+        assert v[name].causality == "parameter", name
+    assert v["ftc"].type == "Boolean" and v["ftc"].start == "true"
+    assert (v["G"].start, v["P_gamma"].start, v["m0"].start, v["m_max"].start) == ("1000.0", "1800.0", "0.15", "0.0")
+    deps = {u.variable.name: sorted(d.name for d in u.dependencies) for u in md.outputs}
+    # Direct feedthrough: the control depends on every input; the estimate on the measurement (baseline: x^ = x).
+    assert deps["T"] == deps["n"] == deps["mu"] == sorted(["V", "gamma", "chi", "r_V", "r_gamma", "r_chi"])
+    assert deps["V_hat"] == sorted(["V", "gamma", "chi"])
+    assert deps["sigma_hat_T"] == deps["m"] == deps["chi_m"] == []
