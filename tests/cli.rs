@@ -103,6 +103,15 @@ fn campaign_prints_aggregates_and_cases() {
     let (code, out, _) = ftc(&["campaign", "--spec", "-", "--quiet", "--format", "csv"], Some(spec));
     assert_eq!(code, 0);
     assert_eq!(out.lines().count(), 5);
+    let (code, out, _) = ftc(&["campaign", "--spec", "-", "--quiet", "--shard", "1/3"], Some(spec));
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let indices: Vec<u64> = v["cases"].as_array().unwrap().iter().map(|c| c["index"].as_u64().unwrap()).collect();
+    assert_eq!(indices, [1]);
+    assert_eq!(v["aggregates"]["finished"], 1);
+    let (code, _, err) = ftc(&["campaign", "--spec", "-", "--shard", "3/3"], Some(spec));
+    assert_eq!(code, 2);
+    assert!(err.contains("K/N"), "{err}");
     let (code, _, err) = ftc(&["campaign", "--spec", "-"], Some(r#"{"variations": [{"path": "/nope", "values": [1]}]}"#));
     assert_eq!(code, 2);
     assert!(err.contains("/variations/0/path"), "{err}");
