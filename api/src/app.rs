@@ -1,0 +1,85 @@
+//! The router: routes, OpenAPI document, Swagger UI and the protective middleware.
+
+use std::future::Future;
+use std::time::Duration;
+
+use axum::extract::DefaultBodyLimit;
+use axum::http::{HeaderName, Request, StatusCode};
+use axum::middleware::map_response;
+use axum::Router;
+use tokio::net::TcpListener;
+use tower::ServiceBuilder;
+use tower_http::request_id::{MakeRequestUuid, PropagateRequestIdLayer, SetRequestIdLayer};
+use tower_http::timeout::TimeoutLayer;
+use tower_http::trace::{DefaultOnResponse, TraceLayer};
+use tracing::Level;
+use utoipa::OpenApi as _;
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_swagger_ui::SwaggerUi;
+
+use crate::config::Config;
+use crate::error::{problem_for_bare_errors, ApiError};
+use crate::openapi::ApiDoc;
+use crate::routes;
+use crate::state::AppState;
+
+/// Path of the OpenAPI document the service serves.
+pub const OPENAPI_PATH: &str = "/openapi.json";
+
+/// Header carrying the request id (set when the client sends none, echoed in the response).
+pub const REQUEST_ID: HeaderName = HeaderName::from_static("x-request-id");
+
+/// Time on top of the compute timeout for reading the request and writing the response head.
+const IO_GRACE: Duration = Duration::from_secs(5);
+
+fn split() -> (Router<AppState>, utoipa::openapi::OpenApi) {
+    OpenApiRouter::with_openapi(ApiDoc::openapi()).nest("/v1", routes::router()).split_for_parts()
+}
+
+/// The OpenAPI document of the service (what `/openapi.json` serves and `openapi.yaml` holds).
+pub fn openapi() -> utoipa::openapi::OpenApi {
+    split().1
+}
+
+/// The complete application on `state`.
+pub fn app(state: AppState) -> Router {
+    let (api, doc) = split();
+    let request_timeout = state.config.timeout() + IO_GRACE;
+    let body_limit = state.config.body_limit;
+    api.merge(SwaggerUi::new("/docs").url(OPENAPI_PATH, doc))
+        .fallback(|| async { ApiError::NotFound("no such route; the API is described at /openapi.json and /docs".to_owned()) })
+        .layer(DefaultBodyLimit::max(body_limit))
+        .with_state(state)
+        .layer(
+            ServiceBuilder::new()
+                .layer(SetRequestIdLayer::new(REQUEST_ID, MakeRequestUuid))
+                .layer(
+                    TraceLayer::new_for_http()
+                        .make_span_with(|request: &Request<_>| {
+                            let id = request.headers().get(REQUEST_ID).and_then(|v| v.to_str().ok()).unwrap_or_default();
+                            tracing::info_span!("request", request_id = id, method = %request.method(), uri = %request.uri())
+                        })
+                        .on_response(DefaultOnResponse::new().level(Level::INFO)),
+                )
+                .layer(PropagateRequestIdLayer::new(REQUEST_ID))
+                .layer(map_response(problem_for_bare_errors))
+                .layer(TimeoutLayer::with_status_code(StatusCode::REQUEST_TIMEOUT, request_timeout)),
+        )
+}
+
+/// Serves `config` on `listener` until `shutdown` completes, then lets the requests in flight
+/// finish and stops the campaigns (the running one after its cases in flight; both it and the
+/// queued ones are then `interrupted`) before returning.
+pub async fn serve(listener: TcpListener, config: Config, shutdown: impl Future<Output = ()> + Send + 'static) -> std::io::Result<()> {
+    let state = AppState::new(config)?;
+    let campaigns = state.campaigns.clone();
+    let stop = campaigns.clone();
+    let served = axum::serve(listener, app(state))
+        .with_graceful_shutdown(async move {
+            shutdown.await;
+            stop.stop();
+        })
+        .await;
+    campaigns.join().await;
+    served
+}

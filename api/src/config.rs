@@ -1,0 +1,73 @@
+//! Settings of the service: the command-line options of `ftc-api`, each with an environment variable.
+
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// How the service listens and protects itself.
+#[derive(Debug, Clone, clap::Args)]
+pub struct Config {
+    /// Address to listen on (port 0 picks a free port).
+    #[arg(long, env = "FTC_ADDR", default_value = "127.0.0.1:8080")]
+    pub addr: SocketAddr,
+    /// Simulations that run at once (default: the number of cores).
+    #[arg(long, env = "FTC_WORKERS", default_value_t = default_workers())]
+    pub workers: usize,
+    /// Simulations that may wait for a worker; beyond that requests get 503 with Retry-After.
+    #[arg(long, env = "FTC_QUEUE", default_value_t = 8)]
+    pub queue: usize,
+    /// Per-request time limit for the computation (s), waiting in the queue included.
+    #[arg(long, env = "FTC_TIMEOUT", default_value_t = 60.0, value_parser = positive_seconds)]
+    pub timeout: f64,
+    /// Largest accepted request body (bytes).
+    #[arg(long, env = "FTC_BODY_LIMIT", default_value_t = 1 << 20)]
+    pub body_limit: usize,
+    /// Compute budget per request: integration steps x state size (17), summed over the runs of the request.
+    #[arg(long, env = "FTC_MAX_WORK", default_value_t = 20_000_000)]
+    pub max_work: u64,
+    /// Folder with the packaged FMUs (`cargo run --release -p ftc-fmu` writes them to target/fmu).
+    #[arg(long, env = "FTC_FMU_DIR", default_value = "target/fmu")]
+    pub fmu_dir: PathBuf,
+    /// Folder of the campaign store (`campaigns.sqlite`), created when missing.
+    #[arg(long, env = "FTC_DATA_DIR", default_value = "ftc-data")]
+    pub data_dir: PathBuf,
+    /// Most cases one campaign may have (more: 422 `limit`).
+    #[arg(long, env = "FTC_MAX_CAMPAIGN_CASES", default_value_t = 10_000)]
+    pub max_campaign_cases: usize,
+    /// Most campaigns the store keeps (more: 422 `limit`; delete finished ones to make room).
+    #[arg(long, env = "FTC_MAX_CAMPAIGNS", default_value_t = 100)]
+    pub max_campaigns: usize,
+}
+
+fn positive_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(s) if s > 0.0 && s.is_finite() && s < 1e9 => Ok(s),
+        _ => Err(format!("`{text}` is not a number of seconds > 0")),
+    }
+}
+
+fn default_workers() -> usize {
+    std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
+}
+
+impl Config {
+    /// The per-request time limit.
+    pub fn timeout(&self) -> Duration {
+        Duration::from_secs_f64(self.timeout)
+    }
+}
+
+impl Default for Config {
+    /// The defaults of the command line, listening on a free loopback port.
+    fn default() -> Self {
+        use clap::Parser;
+        #[derive(Parser)]
+        struct Defaults {
+            #[command(flatten)]
+            config: Config,
+        }
+        let mut config = Defaults::parse_from(["ftc-api"]).config;
+        config.addr = SocketAddr::from(([127, 0, 0, 1], 0));
+        config
+    }
+}

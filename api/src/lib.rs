@@ -1,0 +1,28 @@
+//! `ftc-api`: the HTTP service of the project. It runs the closed-loop scenarios of the
+//! core library ([`ftc`]) over REST and documents itself with OpenAPI 3.1.
+//!
+//! - [`app`]: the router with every route and middleware, and its OpenAPI document;
+//! - [`routes`]: the `/v1` handlers;
+//! - [`extract`], [`encode`]: typed request extractors and response bodies;
+//! - [`error`]: the one error type, rendered as `application/problem+json`;
+//! - [`budget`], [`pool`]: the compute budget and the worker pool behind the concurrency limit;
+//! - [`campaigns`]: fault campaigns as durable jobs (SQLite store, runner, progress);
+//! - [`params`]: query parameters;
+//! - [`config`], [`state`], [`openapi`], [`telemetry`].
+
+pub mod app;
+pub mod budget;
+pub mod campaigns;
+pub mod config;
+pub mod encode;
+pub mod error;
+pub mod extract;
+pub mod openapi;
+pub mod params;
+pub mod pool;
+pub mod routes;
+pub mod state;
+pub mod telemetry;
+
+pub use app::{app, openapi, serve};
+pub use config::Config;

@@ -1,0 +1,197 @@
+//! The OpenAPI 3.1 document: metadata, the request-body schema of a scenario document,
+//! and the problem responses the operations share.
+
+use std::collections::BTreeMap;
+
+use axum::http::StatusCode;
+use utoipa::openapi::content::Content;
+use utoipa::openapi::header::HeaderBuilder;
+use utoipa::openapi::response::{Response, ResponseBuilder};
+use utoipa::openapi::schema::{Object, ObjectBuilder, Schema, Type};
+use utoipa::openapi::{Ref, RefOr};
+use serde_json::json;
+use utoipa::{IntoResponses, OpenApi, PartialSchema, ToSchema};
+
+use ftc::gains::Gains;
+use ftc::scenario::{FaultSignals, Initial, StateSignals};
+use ftc::uav::UavParams;
+use ftc::Scenario;
+
+use crate::error::{Problem, PROBLEM_JSON};
+
+/// Metadata of the document; the paths come from the router (see [`crate::app`]).
+#[derive(OpenApi)]
+#[openapi(
+    info(
+        title = "ftc-api",
+        description = "Runs the closed-loop scenarios of Zhou & Xu (2015), robust fault-tolerant control of a non-affine UAV, and returns trajectories and metrics. Angles are in radians, all quantities SI.",
+        license(name = "MIT OR Apache-2.0", identifier = "MIT OR Apache-2.0"),
+    ),
+    tags(
+        (name = "service", description = "Health of the service"),
+        (name = "presets", description = "Named scenarios to start from"),
+        (name = "simulations", description = "Closed-loop runs"),
+        (name = "fmus", description = "The FMI 2.0 co-simulation units"),
+        (name = "campaigns", description = "Fault campaigns: many seeded variations of a scenario, run as durable jobs"),
+        (name = "figures", description = "SVG figures in the paper's layout"),
+    ),
+    components(schemas(Problem))
+)]
+pub struct ApiDoc;
+
+/// The document as YAML, the form committed as `openapi.yaml`.
+pub fn to_yaml(api: &utoipa::openapi::OpenApi) -> String {
+    api.to_yaml().expect("an OpenAPI document serializes to YAML")
+}
+
+/// A scenario document as sent by a client: every field optional, missing fields
+/// from the preset, sections merged key by key, signals replaced whole (SPEC section 8).
+pub struct ScenarioDocument;
+
+/// A function giving the schema of a type ([`PartialSchema::schema`]).
+type SchemaOf = fn() -> RefOr<Schema>;
+
+/// The sections of a scenario that merge key by key, with the schema of their complete form.
+const SECTIONS: [(&str, SchemaOf); 5] = [
+    ("Initial", Initial::schema),
+    ("StateSignals", StateSignals::schema),
+    ("FaultSignals", FaultSignals::schema),
+    ("Gains", Gains::schema),
+    ("UavParams", UavParams::schema),
+];
+
+/// The sections with required fields, which a document needs in a partial form
+/// (`Gains` and `UavParams` default every field already).
+fn partial_sections() -> impl Iterator<Item = (&'static str, Object)> {
+    SECTIONS.into_iter().filter_map(|(name, schema)| match schema() {
+        RefOr::T(Schema::Object(object)) if !object.required.is_empty() => Some((name, object)),
+        _ => None,
+    })
+}
+
+/// Name of the partial schema of the component `name`.
+fn partial_name(name: &str) -> String {
+    format!("{name}Document")
+}
+
+/// `object` with no required property, and references to sections pointing at their partial forms.
+fn partial(mut object: Object) -> Object {
+    let partial: Vec<&str> = partial_sections().map(|(name, _)| name).collect();
+    object.required.clear();
+    for property in object.properties.values_mut() {
+        if let RefOr::Ref(reference) = property {
+            if let Some(name) = partial.iter().find(|name| reference.ref_location.ends_with(&format!("/{name}"))) {
+                *reference = Ref::from_schema_name(partial_name(name));
+            }
+        }
+    }
+    object
+}
+
+impl PartialSchema for ScenarioDocument {
+    fn schema() -> RefOr<Schema> {
+        let RefOr::T(Schema::Object(scenario)) = Scenario::schema() else {
+            unreachable!("a scenario is an object")
+        };
+        let mut object = partial(scenario);
+        let preset = ObjectBuilder::new()
+            .schema_type(Type::String)
+            .enum_values(Some(ftc::preset::names()))
+            .default(Some(ftc::preset::DEFAULT.into()))
+            .description(Some("The preset the missing fields come from (GET /v1/presets lists them)."));
+        object.properties.insert("preset".to_owned(), preset.build().into());
+        object.examples = vec![
+            json!({}),
+            json!({"duration": 5, "output_interval": 0.05}),
+            json!({"controller": "baseline", "output_interval": 0.1}),
+            json!({"preset": "paper-sampled-bounded", "duration": 10}),
+            json!({"duration": 30, "output_interval": 0.1, "faults": {"n": {"points": [[0, 1], [5, 1], [5, 0.5]]}}, "gains": {"m_max": 0.3}}),
+        ];
+        object.description = Some(
+            "A scenario document: every field is optional; missing fields come from `preset`, the sections (plant, initial, reference, faults, disturbance, gains) merge key by key, signals replace whole. `{}` is the paper's scenario.".to_owned(),
+        );
+        object.into()
+    }
+}
+
+impl ToSchema for ScenarioDocument {
+    fn schemas(schemas: &mut Vec<(String, RefOr<Schema>)>) {
+        schemas.push((Scenario::name().into_owned(), Scenario::schema()));
+        Scenario::schemas(schemas);
+        for (name, object) in partial_sections() {
+            schemas.push((partial_name(name), partial(object).into()));
+        }
+    }
+}
+
+/// A problem+json response with the given description.
+fn problem(description: &str) -> Response {
+    ResponseBuilder::new().description(description).content(PROBLEM_JSON, Content::new(Some(Ref::from_schema_name(Problem::name())))).build()
+}
+
+/// The responses as an OpenAPI map, keyed by status code.
+fn responses(list: &[(StatusCode, Response)]) -> BTreeMap<String, RefOr<Response>> {
+    list.iter().map(|(status, response)| (status.as_u16().to_string(), response.clone().into())).collect()
+}
+
+/// What an operation that runs a posted scenario can fail with.
+pub struct ScenarioProblems;
+
+impl IntoResponses for ScenarioProblems {
+    fn responses() -> BTreeMap<String, RefOr<Response>> {
+        let mut overloaded = problem("Every worker is busy and the queue is full, or the run did not finish in time; retry later");
+        overloaded.headers.insert(
+            "Retry-After".to_owned(),
+            HeaderBuilder::new()
+                .schema(Some(ObjectBuilder::new().schema_type(Type::Integer).build()))
+                .description(Some("Seconds to wait before retrying"))
+                .build()
+                .into(),
+        );
+        responses(&[
+            (StatusCode::BAD_REQUEST, problem("The body is not JSON; `field` is where the parser stopped")),
+            (StatusCode::PAYLOAD_TOO_LARGE, problem("The body exceeds the size limit")),
+            (StatusCode::UNSUPPORTED_MEDIA_TYPE, problem("The body is not sent as `application/json`")),
+            (
+                StatusCode::UNPROCESSABLE_ENTITY,
+                problem("The scenario is invalid (unknown field, out-of-range or non-finite value) or exceeds the compute budget; `field` names it"),
+            ),
+            (StatusCode::SERVICE_UNAVAILABLE, overloaded),
+        ])
+    }
+}
+
+/// The response of an operation that names something that may not exist.
+pub struct NotFoundProblem;
+
+impl IntoResponses for NotFoundProblem {
+    fn responses() -> BTreeMap<String, RefOr<Response>> {
+        responses(&[(StatusCode::NOT_FOUND, problem("No such thing; `detail` says what exists or how to build it"))])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_scenario_document_requires_nothing_and_has_every_field() {
+        let RefOr::T(Schema::Object(document)) = ScenarioDocument::schema() else { panic!("an object") };
+        let RefOr::T(Schema::Object(scenario)) = Scenario::schema() else { panic!("an object") };
+        assert!(document.required.is_empty());
+        assert_eq!(document.properties.keys().collect::<Vec<_>>(), scenario.properties.keys().collect::<Vec<_>>());
+        let mut schemas = Vec::new();
+        ScenarioDocument::schemas(&mut schemas);
+        let names: Vec<&str> = schemas.iter().map(|(name, _)| name.as_str()).collect();
+        for name in ["InitialDocument", "StateSignalsDocument", "FaultSignalsDocument", "Scenario", "Signal"] {
+            assert!(names.contains(&name), "{name} in {names:?}");
+        }
+        for (name, schema) in &schemas {
+            if let (true, RefOr::T(Schema::Object(object))) = (name.ends_with("Document"), schema) {
+                assert!(object.required.is_empty(), "{name} requires {:?}", object.required);
+            }
+        }
+        let RefOr::T(Schema::Object(gains)) = Gains::schema() else { panic!("an object") };
+        assert!(gains.required.is_empty(), "Gains defaults every field, so it needs no partial form");
+    }
+}

@@ -1,0 +1,31 @@
+//! `GET /v1/health`.
+
+use axum::extract::State;
+use axum::Json;
+use serde::Serialize;
+use utoipa::ToSchema;
+
+use crate::state::AppState;
+
+/// The service is up, and how much it computes at once.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct Health {
+    /// Always `ok` when the service answers.
+    #[schema(example = "ok")]
+    pub status: &'static str,
+    /// Version of the service (and of the core library it runs).
+    #[schema(example = "0.1.0")]
+    pub version: &'static str,
+    /// Simulations that run at once.
+    pub workers: usize,
+    /// Simulations that may wait for a worker before requests are turned away with 503.
+    pub queue: usize,
+    /// Simulations running or waiting right now.
+    pub in_flight: usize,
+}
+
+/// Health and version of the service.
+#[utoipa::path(get, path = "/health", operation_id = "getHealth", tag = "service", responses((status = 200, description = "The service is up", body = Health)))]
+pub async fn health(State(state): State<AppState>) -> Json<Health> {
+    Json(Health { status: "ok", version: env!("CARGO_PKG_VERSION"), workers: state.pool.workers(), queue: state.pool.queue(), in_flight: state.pool.in_flight() })
+}

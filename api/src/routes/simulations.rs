@@ -1,0 +1,37 @@
+//! `POST /v1/simulations`.
+
+use axum::extract::State;
+use axum::response::Response;
+
+use ftc::SimResult;
+
+use crate::budget;
+use crate::encode;
+use crate::error::{ApiError, Problem};
+use crate::extract::{ResultFormat, ScenarioJson};
+use crate::openapi::{ScenarioDocument, ScenarioProblems};
+use crate::state::AppState;
+
+/// Runs one scenario and returns its result: JSON by default, CSV for `Accept: text/csv`.
+///
+/// Results hold one sample per `output_interval` (default: every step, 60,001 samples for
+/// the paper); enlarge `output_interval` to get less. Metrics always use every step.
+#[utoipa::path(
+    post,
+    path = "/simulations",
+    operation_id = "runSimulation",
+    tag = "simulations",
+    request_body(content = ScenarioDocument, content_type = "application/json"),
+    responses(
+        (status = 200, description = "The run, completed or diverged (see `status`)", content(
+            (SimResult = "application/json"),
+            (String = "text/csv", example = "\"time\",\"V\",...\n0,300,...\n"),
+        )),
+        (status = 406, description = "Neither JSON nor CSV is acceptable to the client", body = Problem, content_type = "application/problem+json"),
+        ScenarioProblems,
+    )
+)]
+pub async fn simulate(State(state): State<AppState>, format: ResultFormat, ScenarioJson(scenario): ScenarioJson) -> Result<Response, ApiError> {
+    budget::check(&scenario, 1, state.config.max_work)?;
+    encode::streamed(&state.pool, format.content_type(), move |out| encode::write_result(&ftc::simulate(&scenario), format, out)).await
+}

@@ -1,0 +1,24 @@
+//! What every handler shares: the settings, the worker pool and the campaigns.
+
+use std::sync::Arc;
+
+use crate::campaigns::Campaigns;
+use crate::config::Config;
+use crate::pool::Pool;
+
+/// Shared state of the router; cheap to clone.
+#[derive(Debug, Clone)]
+pub struct AppState {
+    pub config: Arc<Config>,
+    pub pool: Pool,
+    pub campaigns: Campaigns,
+}
+
+impl AppState {
+    /// The state of a service with `config`; opens the campaign store and starts its runner.
+    pub fn new(config: Config) -> std::io::Result<Self> {
+        let pool = Pool::new(config.workers, config.queue, config.timeout());
+        let campaigns = Campaigns::open(&config)?;
+        Ok(Self { config: Arc::new(config), pool, campaigns })
+    }
+}

@@ -1,0 +1,97 @@
+//! A real server on an ephemeral loopback port, and a client for it.
+
+#![allow(dead_code)] // each test binary uses a part of this module
+
+use std::time::Duration;
+
+use reqwest::{Response, StatusCode};
+use serde_json::Value;
+use tokio::net::TcpListener;
+use tokio::sync::oneshot;
+
+pub use ftc_api::Config;
+
+/// A server started with [`ftc_api::serve`], stopped (gracefully) on drop.
+pub struct Server {
+    pub base: String,
+    pub client: reqwest::Client,
+    stop: Option<oneshot::Sender<()>>,
+}
+
+impl Server {
+    /// Starts the service with `config` (its address is ignored: 127.0.0.1, port 0).
+    pub async fn start(config: Config) -> Self {
+        let listener = TcpListener::bind("127.0.0.1:0").await.expect("binding a loopback port");
+        let base = format!("http://{}", listener.local_addr().unwrap());
+        let (stop, stopped) = oneshot::channel::<()>();
+        tokio::spawn(ftc_api::serve(listener, config, async {
+            stopped.await.ok();
+        }));
+        let client = reqwest::Client::builder().timeout(Duration::from_secs(120)).build().unwrap();
+        Self { base, client, stop: Some(stop) }
+    }
+
+    /// The service with its default settings.
+    pub async fn default() -> Self {
+        Self::start(Config::default()).await
+    }
+
+    pub fn url(&self, path: &str) -> String {
+        format!("{}{path}", self.base)
+    }
+
+    pub async fn get(&self, path: &str) -> Response {
+        self.client.get(self.url(path)).send().await.expect("GET")
+    }
+
+    /// POSTs `body` as JSON text.
+    pub async fn post(&self, path: &str, body: &str) -> Response {
+        self.post_with(path, body, "application/json", None).await
+    }
+
+    pub async fn post_with(&self, path: &str, body: &str, content_type: &str, accept: Option<&str>) -> Response {
+        let mut request = self.client.post(self.url(path)).header("content-type", content_type).body(body.to_owned());
+        if let Some(accept) = accept {
+            request = request.header("accept", accept);
+        }
+        request.send().await.expect("POST")
+    }
+
+    /// Polls `/v1/health` until `n` computations are in flight (at most 30 s).
+    pub async fn wait_in_flight(&self, n: u64) {
+        for _ in 0..3000 {
+            let health: Value = self.get("/v1/health").await.json().await.unwrap();
+            if health["in_flight"] == n {
+                return;
+            }
+            tokio::time::sleep(Duration::from_millis(10)).await;
+        }
+        panic!("never saw {n} computations in flight");
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        if let Some(stop) = self.stop.take() {
+            stop.send(()).ok();
+        }
+    }
+}
+
+/// Asserts an `application/problem+json` answer with `status` and the problem `type`, and returns it.
+pub async fn problem(response: Response, status: StatusCode, kind: &str) -> Value {
+    assert_eq!(response.status(), status, "status of {}", response.url());
+    let content_type = response.headers()["content-type"].to_str().unwrap().to_owned();
+    assert_eq!(content_type, "application/problem+json");
+    let body: Value = response.json().await.unwrap();
+    assert_eq!(body["type"], kind, "{body}");
+    assert_eq!(body["status"], status.as_u16(), "{body}");
+    assert!(body["title"].as_str().is_some_and(|t| !t.is_empty()), "{body}");
+    assert!(body["detail"].as_str().is_some_and(|d| !d.is_empty()), "{body}");
+    body
+}
+
+/// The problem `type` of the service's own errors.
+pub fn kind(slug: &str) -> String {
+    format!("urn:ftc:problem:{slug}")
+}
