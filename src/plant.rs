@@ -33,13 +33,13 @@ pub trait NonAffinePlant {
     /// `(f, df/du)` at `(x, u, sigma)`: `F(x, u_n, sigma^)` and `Fd` of eq. (17).
     /// Automatic differentiation unless a plant supplies its own.
     fn f_and_jacobian_u(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
-        ad::f_and_jacobian_u(self, x, u, sigma)
+        ad::f_and_jacobian(self, x, u, sigma, ad::Wrt::Input)
     }
 
     /// `(f, df/dsigma)` at `(x, u, sigma)`: `f(x, u, sigma^)` and `g1` of eq. (6).
     /// Automatic differentiation unless a plant supplies its own.
     fn f_and_jacobian_sigma(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
-        ad::f_and_jacobian_sigma(self, x, u, sigma)
+        ad::f_and_jacobian(self, x, u, sigma, ad::Wrt::Loe)
     }
 }
 
@@ -47,27 +47,28 @@ pub trait NonAffinePlant {
 pub mod ad {
     use super::*;
 
-    /// `(f, df/du)` by automatic differentiation.
-    pub fn f_and_jacobian_u<P: NonAffinePlant + ?Sized>(
-        plant: &P,
-        x: &Vector3<f64>,
-        u: &Vector3<f64>,
-        sigma: &Vector3<f64>,
-    ) -> (Vector3<f64>, Matrix3<f64>) {
-        let x = x.map(DualSVec64::<3>::from_re);
-        let sigma = sigma.map(DualSVec64::<3>::from_re);
-        num_dual::jacobian(|u| plant.rhs(&x, &u, &sigma), u)
+    /// The argument a Jacobian is taken with respect to.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+    pub enum Wrt {
+        /// The input `u`.
+        Input,
+        /// The LOE factors `sigma`.
+        Loe,
     }
 
-    /// `(f, df/dsigma)` by automatic differentiation.
-    pub fn f_and_jacobian_sigma<P: NonAffinePlant + ?Sized>(
+    /// `(f, df/du)` or `(f, df/dsigma)` at `(x, u, sigma)` by automatic differentiation.
+    pub fn f_and_jacobian<P: NonAffinePlant + ?Sized>(
         plant: &P,
         x: &Vector3<f64>,
         u: &Vector3<f64>,
         sigma: &Vector3<f64>,
+        wrt: Wrt,
     ) -> (Vector3<f64>, Matrix3<f64>) {
-        let x = x.map(DualSVec64::<3>::from_re);
-        let u = u.map(DualSVec64::<3>::from_re);
-        num_dual::jacobian(|s| plant.rhs(&x, &u, &s), sigma)
+        let lift = |v: &Vector3<f64>| v.map(DualSVec64::<3>::from_re);
+        let x = lift(x);
+        match wrt {
+            Wrt::Input => num_dual::jacobian(|u| plant.rhs(&x, &u, &lift(sigma)), u),
+            Wrt::Loe => num_dual::jacobian(|s| plant.rhs(&x, &lift(u), &s), sigma),
+        }
     }
 }

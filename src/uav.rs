@@ -282,8 +282,8 @@ mod tests {
         ] {
             let (f_u, jac_u) = uav.f_and_jacobian_u(&x, &u, &s);
             let (f_s, jac_s) = uav.f_and_jacobian_sigma(&x, &u, &s);
-            let (ad_f_u, ad_jac_u) = ad::f_and_jacobian_u(&uav, &x, &u, &s);
-            let (ad_f_s, ad_jac_s) = ad::f_and_jacobian_sigma(&uav, &x, &u, &s);
+            let (ad_f_u, ad_jac_u) = ad::f_and_jacobian(&uav, &x, &u, &s, ad::Wrt::Input);
+            let (ad_f_s, ad_jac_s) = ad::f_and_jacobian(&uav, &x, &u, &s, ad::Wrt::Loe);
             for f in [f_u, f_s, ad_f_u, ad_f_s] {
                 assert!((f - uav.f(&x, &u, &s)).norm() <= 1e-12 * f.norm().max(1.0));
             }
