@@ -133,8 +133,8 @@ mod hand_written {
             let k3 = rhs(t + 0.5 * h, &axpy(&y, &k2, 0.5 * h));
             let k4 = rhs(t + h, &axpy(&y, &k3, h));
             y = std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]));
-            for i in 6..9 {
-                y[i] = y[i].clamp(0.2, 1.2);
+            for s in &mut y[6..9] {
+                *s = s.clamp(0.2, 1.2);
             }
         }
         y

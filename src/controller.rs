@@ -109,7 +109,7 @@ fn inverse_solve(fd: &Matrix3<f64>, rhs: &Vector3<f64>) -> Result<Vector3<f64>, 
     let det = c0.dot(&rows[0]);
     // Hadamard ratio |det| / prod ||c_i||: scale-free, 0 for a singular matrix.
     let scale_sq = c0.norm_squared() * c1.norm_squared() * c2.norm_squared();
-    if !det.is_finite() || !(det * det > 1e-24 * scale_sq) {
+    if !det.is_finite() || det * det <= 1e-24 * scale_sq {
         return Err("dF/du is singular: the reconfigurable controller cannot invert the plant");
     }
     Ok(Vector3::new(rows[0].dot(rhs), rows[1].dot(rhs), rows[2].dot(rhs)) / det)
