@@ -7,6 +7,297 @@ info:
     identifier: MIT OR Apache-2.0
   version: 0.1.0
 paths:
+  /v1/campaigns:
+    get:
+      tags:
+      - campaigns
+      summary: The stored campaigns, oldest first, one page at a time.
+      operationId: listCampaigns
+      parameters:
+      - name: offset
+        in: query
+        description: Items to skip (default 0).
+        required: false
+        schema:
+          type: integer
+          minimum: 0
+      - name: limit
+        in: query
+        description: Items to answer at most (default 100, at most 1000).
+        required: false
+        schema:
+          type: integer
+          maximum: 1000
+          minimum: 1
+      responses:
+        '200':
+          description: One page of the stored campaigns
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/CampaignList'
+        '422':
+          description: '`offset` or `limit` is malformed or out of range'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+    post:
+      tags:
+      - campaigns
+      summary: Stores a campaign and queues it; its cases run on the service's workers, one campaign at a time.
+      description: |-
+        The document is checked as a whole before anything runs (422 `invalid-campaign` names
+        the field); a case that a variation makes invalid is an `invalid` case, not an error.
+        The service's limits (cases per campaign, state-steps per case, stored campaigns) answer 422 `limit`.
+      operationId: createCampaign
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/CampaignSpec'
+        required: true
+      responses:
+        '202':
+          description: Stored and queued
+          headers:
+            Location:
+              schema:
+                type: string
+              description: 'The campaign: `/v1/campaigns/{id}`'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/CampaignSummary'
+        '400':
+          description: The body is not JSON; `field` is where the parser stopped
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '413':
+          description: The body exceeds the size limit
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '415':
+          description: The body is not sent as `application/json`
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: The campaign is invalid (`invalid-campaign`, `field` names it) or exceeds a limit of the service (`limit`)
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+  /v1/campaigns/{id}:
+    get:
+      tags:
+      - campaigns
+      summary: |-
+        A campaign: status, progress, aggregates over every finished case and one page of the
+        finished cases (`offset`, `limit`); with `Accept: text/csv` every finished case as CSV.
+      operationId: getCampaign
+      parameters:
+      - name: id
+        in: path
+        description: Campaign id
+        required: true
+        schema:
+          type: string
+      - name: offset
+        in: query
+        description: Items to skip (default 0).
+        required: false
+        schema:
+          type: integer
+          minimum: 0
+      - name: limit
+        in: query
+        description: Items to answer at most (default 100, at most 1000).
+        required: false
+        schema:
+          type: integer
+          maximum: 1000
+          minimum: 1
+      responses:
+        '200':
+          description: The campaign
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/CampaignDetail'
+            text/csv:
+              schema:
+                type: string
+              example: |
+                "index","status","success",...
+                0,completed,true,...
+        '404':
+          description: No such thing; `detail` says what exists or how to build it
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '406':
+          description: Neither JSON nor CSV is acceptable to the client
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: '`offset` or `limit` is malformed or out of range'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+    delete:
+      tags:
+      - campaigns
+      summary: |-
+        Cancels a queued or running campaign (202: no new case starts, the cases running
+        finish, the finished ones are kept; the status becomes `cancelled`), or removes a
+        stopped campaign and its cases (204).
+      operationId: cancelCampaign
+      parameters:
+      - name: id
+        in: path
+        description: Campaign id
+        required: true
+        schema:
+          type: string
+      responses:
+        '202':
+          description: Cancelling; the summary at the time of the request
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/CampaignSummary'
+        '204':
+          description: The stopped campaign and its cases are removed
+        '404':
+          description: No such thing; `detail` says what exists or how to build it
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+  /v1/campaigns/{id}/events:
+    get:
+      tags:
+      - campaigns
+      summary: |-
+        The progress of a campaign as server-sent events: `progress` events carrying the
+        summary (`id`, `status`, `progress`) as it changes, then one `end` event with the final
+        status, and the stream closes. A stopped campaign answers its `end` event at once.
+      operationId: getCampaignEvents
+      parameters:
+      - name: id
+        in: path
+        description: Campaign id
+        required: true
+        schema:
+          type: string
+      responses:
+        '200':
+          description: '`event: progress` / `event: end` with a CampaignSummary as `data`'
+          content:
+            text/event-stream:
+              schema:
+                $ref: '#/components/schemas/CampaignEvent'
+        '404':
+          description: No such thing; `detail` says what exists or how to build it
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+  /v1/campaigns/{id}/plot:
+    get:
+      tags:
+      - figures
+      summary: 'The campaign figure: a metric of the finished cases against a varied parameter, successes and failures apart (SVG).'
+      operationId: plotCampaign
+      parameters:
+      - name: id
+        in: path
+        description: Campaign id
+        required: true
+        schema:
+          type: string
+      - name: parameter
+        in: query
+        description: 'The varied parameter on the x axis: a variation''s (first) path; default the first variation''s.'
+        required: false
+        schema:
+          type: string
+        example: /gains/zeta
+      - name: metric
+        in: query
+        description: 'The metric on the y axis: `rms_error`, `max_abs_error` or `iae`, a dot, and `V`, `gamma` or `chi`; default `rms_error.chi`.'
+        required: false
+        schema:
+          type: string
+        example: rms_error.chi
+      responses:
+        '200':
+          description: The figure
+          content:
+            image/svg+xml:
+              schema:
+                type: string
+        '404':
+          description: No such thing; `detail` says what exists or how to build it
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: Unknown metric, no parameter to plot against, or no finished case with a numeric value of it
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+  /v1/campaigns/{id}/resume:
+    post:
+      tags:
+      - campaigns
+      summary: |-
+        Queues a stopped campaign (`interrupted`, `cancelled` or `failed`) again; only its
+        missing cases run, the finished ones are kept.
+      operationId: resumeCampaign
+      parameters:
+      - name: id
+        in: path
+        description: Campaign id
+        required: true
+        schema:
+          type: string
+      responses:
+        '202':
+          description: Queued again
+          headers:
+            Location:
+              schema:
+                type: string
+              description: 'The campaign: `/v1/campaigns/{id}`'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/CampaignSummary'
+        '404':
+          description: No such thing; `detail` says what exists or how to build it
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '409':
+          description: The campaign is queued or running, or every case has finished
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
   /v1/comparisons:
     post:
       tags:
@@ -100,6 +391,79 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Health'
+  /v1/plots:
+    post:
+      tags:
+      - figures
+      summary: Runs one scenario and draws a figure of it in the paper's layout, as SVG.
+      description: |-
+        The same validation, compute budget and workers as `POST /v1/simulations`; the
+        comparison runs the scenario with both controllers and costs two runs of the budget.
+      operationId: plotScenario
+      parameters:
+      - name: figure
+        in: query
+        description: |-
+          `tracking` (V, gamma, chi and their reference model outputs), `estimates` (sigma^
+          against the true sigma), `controls` (T, n, mu with their limits) or `comparison`
+          (FTC and baseline on the tracking panels).
+        required: true
+        schema:
+          type: string
+          description: The figures of one scenario.
+          enum:
+          - tracking
+          - estimates
+          - controls
+          - comparison
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/ScenarioDocument'
+        required: true
+      responses:
+        '200':
+          description: The figure
+          content:
+            image/svg+xml:
+              schema:
+                type: string
+        '400':
+          description: The body is not JSON; `field` is where the parser stopped
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '413':
+          description: The body exceeds the size limit
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '415':
+          description: The body is not sent as `application/json`
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: The scenario is invalid (unknown field, out-of-range or non-finite value) or exceeds the compute budget; `field` names it
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '503':
+          description: Every worker is busy and the queue is full, or the run did not finish in time; retry later
+          headers:
+            Retry-After:
+              schema:
+                type: integer
+              description: Seconds to wait before retrying
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
   /v1/presets:
     get:
       tags:
@@ -213,6 +577,224 @@ paths:
                 $ref: '#/components/schemas/Problem'
 components:
   schemas:
+    Aggregates:
+      type: object
+      description: The campaign's aggregates over its finished cases.
+      required:
+      - finished
+      - completed
+      - diverged
+      - invalid
+      - successes
+      - success_rate
+      - worst_cases
+      properties:
+        finished:
+          type: integer
+          minimum: 0
+        completed:
+          type: integer
+          minimum: 0
+        diverged:
+          type: integer
+          minimum: 0
+        invalid:
+          type: integer
+          minimum: 0
+        successes:
+          type: integer
+          minimum: 0
+        success_rate:
+          type: number
+          format: double
+          description: '`successes / finished` (0 when nothing finished).'
+        rms_error:
+          oneOf:
+          - $ref: '#/components/schemas/PerStateStatistic'
+            description: Over completed cases; null until one completes.
+          - type: 'null'
+        max_abs_error:
+          oneOf:
+          - $ref: '#/components/schemas/PerStateStatistic'
+          - type: 'null'
+        iae:
+          oneOf:
+          - $ref: '#/components/schemas/PerStateStatistic'
+          - type: 'null'
+        worst_cases:
+          type: array
+          items:
+            type: integer
+            minimum: 0
+          description: |-
+            Up to ten case indices, worst first: failures (invalid, diverged, missed
+            criterion), then by RMS heading error.
+    CampaignDetail:
+      allOf:
+      - $ref: '#/components/schemas/CampaignSummary'
+      - type: object
+        required:
+        - spec
+        - aggregates
+        - offset
+        - limit
+        - cases
+        properties:
+          spec:
+            $ref: '#/components/schemas/CampaignSpec'
+            description: The campaign document as posted.
+          aggregates:
+            $ref: '#/components/schemas/Aggregates'
+            description: Over every finished case, not only this page.
+          offset:
+            type: integer
+            description: Position of the first case of this page among the finished cases (ordered by index).
+            minimum: 0
+          limit:
+            type: integer
+            description: Most cases this page may hold.
+            minimum: 0
+          cases:
+            type: array
+            items:
+              $ref: '#/components/schemas/CaseOutcome'
+            description: The finished cases of this page, by index.
+      description: A campaign with its document, its aggregates over every finished case and one page of those cases.
+    CampaignEvent:
+      type: object
+      required:
+      - event
+      - data
+      properties:
+        event:
+          type: string
+          description: '`progress` while the campaign is queued or running, `end` with its final status (the last event)'
+          enum:
+          - progress
+          - end
+        data:
+          type: string
+          description: The campaign's summary (`CampaignSummary`) as JSON
+    CampaignList:
+      type: object
+      description: One page of the stored campaigns, oldest first.
+      required:
+      - total
+      - offset
+      - limit
+      - campaigns
+      properties:
+        total:
+          type: integer
+          description: Campaigns stored in all.
+          minimum: 0
+        offset:
+          type: integer
+          minimum: 0
+        limit:
+          type: integer
+          minimum: 0
+        campaigns:
+          type: array
+          items:
+            $ref: '#/components/schemas/CampaignSummary'
+    CampaignSpec:
+      type: object
+      description: A campaign as posted or read from a file.
+      properties:
+        scenario:
+          type: object
+          description: The base scenario document (every field optional, as for a single run).
+        variations:
+          type: array
+          items:
+            $ref: '#/components/schemas/Variation'
+          description: What changes from case to case.
+        samples:
+          type:
+          - integer
+          - 'null'
+          description: Draws per grid point when a variation is random (`uniform`, `normal`).
+          minimum: 0
+        seed:
+          type: integer
+          format: int64
+          description: Seed of the random draws.
+          minimum: 0
+        success:
+          $ref: '#/components/schemas/Success'
+          description: When a case counts as a success.
+      additionalProperties: false
+    CampaignStatus:
+      type: string
+      description: Where a campaign is in its life.
+      enum:
+      - queued
+      - running
+      - completed
+      - cancelled
+      - failed
+      - interrupted
+    CampaignSummary:
+      type: object
+      description: 'A campaign without its cases: what `POST`, the list and the events answer.'
+      required:
+      - id
+      - status
+      - progress
+      properties:
+        id:
+          type: string
+          example: 6f1c2b0e4d0a4b7e9b1f3a2c5d6e7f80
+        status:
+          $ref: '#/components/schemas/CampaignStatus'
+        progress:
+          $ref: '#/components/schemas/Progress'
+        message:
+          type:
+          - string
+          - 'null'
+          description: Why the campaign failed, where it did.
+    CaseOutcome:
+      type: object
+      description: 'The result of one case: metrics, no trajectories.'
+      required:
+      - index
+      - status
+      - success
+      - parameters
+      properties:
+        index:
+          type: integer
+          minimum: 0
+        status:
+          $ref: '#/components/schemas/CaseStatus'
+        success:
+          type: boolean
+          description: Completed and within the campaign's success criterion.
+        parameters:
+          type: object
+          description: The value each varied path took, by path.
+        metrics:
+          oneOf:
+          - $ref: '#/components/schemas/Metrics'
+          - type: 'null'
+        diverged_at:
+          type:
+          - number
+          - 'null'
+          format: double
+        message:
+          type:
+          - string
+          - 'null'
+    CaseStatus:
+      type: string
+      description: How a case ended.
+      enum:
+      - completed
+      - diverged
+      - invalid
     Comparison:
       type: object
       description: One scenario flown by both controllers.
@@ -498,6 +1080,27 @@ components:
       enum:
       - continuous
       - sampled
+    Normal:
+      type: object
+      description: A normal distribution.
+      required:
+      - mean
+      - sd
+      properties:
+        mean:
+          type: number
+          format: double
+        sd:
+          type: number
+          format: double
+      additionalProperties: false
+    Paths:
+      oneOf:
+      - type: string
+      - type: array
+        items:
+          type: string
+      description: One JSON Pointer, or several that take the same value.
     PerActuator_Vec_Convergence:
       type: object
       description: One value per actuator.
@@ -612,6 +1215,20 @@ components:
         chi:
           type: number
           format: double
+    PerStateStatistic:
+      type: object
+      description: Statistics of one metric per state channel.
+      required:
+      - V
+      - gamma
+      - chi
+      properties:
+        V:
+          $ref: '#/components/schemas/Statistic'
+        gamma:
+          $ref: '#/components/schemas/Statistic'
+        chi:
+          $ref: '#/components/schemas/Statistic'
     PresetInfo:
       type: object
       description: A named scenario.
@@ -665,6 +1282,19 @@ components:
           - 'null'
           format: int64
           description: The limit the request exceeded, where one applies (bytes, state-steps, ...).
+          minimum: 0
+    Progress:
+      type: object
+      description: Finished cases out of all cases.
+      required:
+      - done
+      - total
+      properties:
+        done:
+          type: integer
+          minimum: 0
+        total:
+          type: integer
           minimum: 0
     Ratios:
       type: object
@@ -903,6 +1533,26 @@ components:
           type: number
           format: double
       additionalProperties: false
+    StateBounds:
+      type: object
+      description: Optional bounds per state channel (SI units, rad for angles).
+      properties:
+        V:
+          type:
+          - number
+          - 'null'
+          format: double
+        gamma:
+          type:
+          - number
+          - 'null'
+          format: double
+        chi:
+          type:
+          - number
+          - 'null'
+          format: double
+      additionalProperties: false
     StateSignals:
       type: object
       description: One signal per state channel (references in m/s and rad, disturbances in state units per s).
@@ -929,12 +1579,44 @@ components:
         chi:
           $ref: '#/components/schemas/Signal'
       additionalProperties: false
+    Statistic:
+      type: object
+      description: Mean, 95th percentile and worst (largest) value of a metric over completed cases.
+      required:
+      - mean
+      - p95
+      - worst
+      properties:
+        mean:
+          type: number
+          format: double
+        p95:
+          type: number
+          format: double
+        worst:
+          type: number
+          format: double
     Status:
       type: string
       description: Whether the run reached its end.
       enum:
       - completed
       - diverged
+    Success:
+      type: object
+      description: A case succeeds when it completes (not diverged) and meets every bound given.
+      properties:
+        max_rms_error:
+          $ref: '#/components/schemas/StateBounds'
+        max_abs_error:
+          $ref: '#/components/schemas/StateBounds'
+        max_sigma_error:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Bound on |sigma^ - sigma| at the end of the run, every actuator.
+      additionalProperties: false
     Trajectories:
       type: object
       description: 'Columnar trajectories: one array per signal, one value per sample (aligned with `time`).'
@@ -1271,6 +1953,35 @@ components:
           enum:
           - '1'
       additionalProperties: false
+    Variation:
+      type: object
+      description: |-
+        One varied parameter: a JSON Pointer into the complete scenario (or several that
+        take the same value, e.g. both times of a jump) and exactly one of `values` (a
+        grid), `uniform` `[lo, hi]` or `normal` `{mean, sd}`.
+      required:
+      - path
+      properties:
+        path:
+          $ref: '#/components/schemas/Paths'
+          description: RFC 6901 pointer(s), e.g. `/gains/zeta` or `["/faults/n/points/1/0", "/faults/n/points/2/0"]`.
+        values:
+          type:
+          - array
+          - 'null'
+          items: {}
+        uniform:
+          type:
+          - array
+          - 'null'
+          items:
+            type: number
+            format: double
+        normal:
+          oneOf:
+          - $ref: '#/components/schemas/Normal'
+          - type: 'null'
+      additionalProperties: false
 tags:
 - name: service
   description: Health of the service
@@ -1280,3 +1991,7 @@ tags:
   description: Closed-loop runs
 - name: fmus
   description: The FMI 2.0 co-simulation units
+- name: campaigns
+  description: 'Fault campaigns: many seeded variations of a scenario, run as durable jobs'
+- name: figures
+  description: SVG figures in the paper's layout

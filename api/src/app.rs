@@ -1,4 +1,4 @@
-//! The router: routes, OpenAPI document, Swagger UI and the protective middleware.
+//! The router: routes, OpenAPI document, Swagger UI, the explorer page and the protective middleware.
 
 use std::future::Future;
 use std::time::Duration;
@@ -19,6 +19,7 @@ use utoipa_swagger_ui::SwaggerUi;
 
 use crate::config::Config;
 use crate::error::{problem_for_bare_errors, ApiError};
+use crate::explorer;
 use crate::openapi::ApiDoc;
 use crate::routes;
 use crate::state::AppState;
@@ -47,6 +48,7 @@ pub fn app(state: AppState) -> Router {
     let request_timeout = state.config.timeout() + IO_GRACE;
     let body_limit = state.config.body_limit;
     api.merge(SwaggerUi::new("/docs").url(OPENAPI_PATH, doc))
+        .merge(explorer::router())
         .fallback(|| async { ApiError::NotFound("no such route; the API is described at /openapi.json and /docs".to_owned()) })
         .layer(DefaultBodyLimit::max(body_limit))
         .with_state(state)

@@ -7,6 +7,7 @@
 //! - [`error`]: the one error type, rendered as `application/problem+json`;
 //! - [`budget`], [`pool`]: the compute budget and the worker pool behind the concurrency limit;
 //! - [`campaigns`]: fault campaigns as durable jobs (SQLite store, runner, progress);
+//! - [`explorer`]: the scenario explorer page at `/`, embedded in the binary;
 //! - [`params`]: query parameters;
 //! - [`config`], [`state`], [`openapi`], [`telemetry`].
 
@@ -16,6 +17,7 @@ pub mod campaigns;
 pub mod config;
 pub mod encode;
 pub mod error;
+pub mod explorer;
 pub mod extract;
 pub mod openapi;
 pub mod params;

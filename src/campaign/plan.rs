@@ -19,6 +19,8 @@ pub struct CampaignPlan {
     seed: u64,
     grid: usize,
     pub success: Success,
+    /// The base scenario, checked (what case `i` varies).
+    scenario: Scenario,
 }
 
 /// One case: its index, the values it gives the varied parameters (named by their
@@ -72,7 +74,7 @@ impl CampaignPlan {
                 format!("{total} cases of {:.0} steps exceed the budget of {MAX_TOTAL_STEPS:e} steps per campaign", steps / total as f64),
             ));
         }
-        Ok(Self { base, variations, samples, seed: spec.seed, grid: grid.unwrap_or(1), success: spec.success })
+        Ok(Self { base, variations, samples, seed: spec.seed, grid: grid.unwrap_or(1), success: spec.success, scenario })
     }
 
     /// Number of cases.
@@ -82,6 +84,11 @@ impl CampaignPlan {
 
     pub fn is_empty(&self) -> bool {
         self.len() == 0
+    }
+
+    /// The base scenario, before any variation.
+    pub fn base_scenario(&self) -> &Scenario {
+        &self.scenario
     }
 
     /// Case `index`: grid variations by mixed radix (the last one fastest), random

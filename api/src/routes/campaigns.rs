@@ -11,7 +11,9 @@ use axum::Json;
 use futures_util::stream::{self, Stream};
 use serde::Deserialize;
 use tokio::sync::watch;
-use utoipa::IntoParams;
+use utoipa::openapi::schema::{ObjectBuilder, Schema, Type};
+use utoipa::openapi::RefOr;
+use utoipa::{IntoParams, PartialSchema, ToSchema};
 
 use ftc::campaign::{self, CampaignSpec};
 use ftc::figures::{self, CaseMetric};
@@ -126,9 +128,29 @@ pub async fn get(State(state): State<AppState>, Path(id): Path<String>, format: 
 
 /// The event of a summary: `progress` while queued or running, `end` with the final status.
 fn event(summary: &CampaignSummary) -> Event {
-    let name = if summary.status.is_final() { "end" } else { "progress" };
+    let name = EVENTS[usize::from(summary.status.is_final())];
     Event::default().event(name).data(serde_json::to_string(summary).expect("a summary serializes"))
 }
+
+/// The names of the events, non-final first.
+const EVENTS: [&str; 2] = ["progress", "end"];
+
+/// One event of `GET /campaigns/{id}/events` in the OpenAPI document: the fields of a
+/// server-sent event, as OpenAPI 3.2 and schemathesis describe a `text/event-stream` item.
+pub struct CampaignEvent;
+
+impl PartialSchema for CampaignEvent {
+    fn schema() -> RefOr<Schema> {
+        let event = ObjectBuilder::new()
+            .schema_type(Type::String)
+            .enum_values(Some(EVENTS))
+            .description(Some("`progress` while the campaign is queued or running, `end` with its final status (the last event)"));
+        let data = ObjectBuilder::new().schema_type(Type::String).description(Some("The campaign's summary (`CampaignSummary`) as JSON"));
+        ObjectBuilder::new().property("event", event).required("event").property("data", data).required("data").build().into()
+    }
+}
+
+impl ToSchema for CampaignEvent {}
 
 /// One event now, one per change after, ending with the first final status.
 fn progress_events(updates: watch::Receiver<CampaignSummary>) -> impl Stream<Item = Result<Event, Infallible>> {
@@ -153,8 +175,7 @@ fn progress_events(updates: watch::Receiver<CampaignSummary>) -> impl Stream<Ite
     tag = "campaigns",
     params(("id" = String, Path, description = "Campaign id")),
     responses(
-        (status = 200, description = "`event: progress` / `event: end` with a CampaignSummary as `data`", content_type = "text/event-stream", body = String,
-            example = "event: progress\ndata: {\"id\":\"6f1c...\",\"status\":\"running\",\"progress\":{\"done\":3,\"total\":20}}\n\n"),
+        (status = 200, description = "`event: progress` / `event: end` with a CampaignSummary as `data`", content_type = "text/event-stream", body = CampaignEvent),
         NotFoundProblem,
     )
 )]

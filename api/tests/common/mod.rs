@@ -16,6 +16,7 @@ pub struct Server {
     pub base: String,
     pub client: reqwest::Client,
     stop: Option<oneshot::Sender<()>>,
+    served: Option<tokio::task::JoinHandle<std::io::Result<()>>>,
 }
 
 impl Server {
@@ -24,11 +25,17 @@ impl Server {
         let listener = TcpListener::bind("127.0.0.1:0").await.expect("binding a loopback port");
         let base = format!("http://{}", listener.local_addr().unwrap());
         let (stop, stopped) = oneshot::channel::<()>();
-        tokio::spawn(ftc_api::serve(listener, config, async {
+        let served = tokio::spawn(ftc_api::serve(listener, config, async {
             stopped.await.ok();
         }));
         let client = reqwest::Client::builder().timeout(Duration::from_secs(120)).build().unwrap();
-        Self { base, client, stop: Some(stop) }
+        Self { base, client, stop: Some(stop), served: Some(served) }
+    }
+
+    /// Shuts the server down gracefully and waits until it has stopped (campaigns included).
+    pub async fn shutdown(mut self) {
+        self.stop.take().expect("running").send(()).ok();
+        self.served.take().expect("running").await.expect("the server task").expect("the server stops cleanly");
     }
 
     /// The service with its default settings.
@@ -94,4 +101,19 @@ pub async fn problem(response: Response, status: StatusCode, kind: &str) -> Valu
 /// The problem `type` of the service's own errors.
 pub fn kind(slug: &str) -> String {
     format!("urn:ftc:problem:{slug}")
+}
+
+/// The texts of an SVG document, in document order (the first is the figure's title);
+/// panics unless it parses as XML with an `<svg>` root.
+pub fn svg_texts(svg: &str) -> Vec<String> {
+    let doc = roxmltree::Document::parse(svg).expect("well-formed SVG");
+    assert_eq!(doc.root_element().tag_name().name(), "svg");
+    doc.descendants().filter(|n| n.has_tag_name("text")).map(|n| n.text().unwrap_or_default().trim().to_owned()).collect()
+}
+
+/// A server storing its campaigns in a fresh temporary directory, with `config` otherwise.
+pub async fn with_data_dir(config: Config) -> (Server, tempfile::TempDir) {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let server = Server::start(Config { data_dir: dir.path().to_owned(), ..config }).await;
+    (server, dir)
 }

@@ -1,0 +1,126 @@
+//! What the campaign endpoints answer: status, progress, a campaign's summary, its page of cases.
+
+use serde::{Deserialize, Serialize};
+use utoipa::{IntoParams, ToSchema};
+
+use ftc::campaign::{Aggregates, CampaignSpec, CaseOutcome};
+
+use crate::error::ApiError;
+
+/// Where a campaign is in its life.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum CampaignStatus {
+    /// Waiting for the campaign before it to finish.
+    Queued,
+    /// Its cases are running.
+    Running,
+    /// Every case finished.
+    Completed,
+    /// Cancelled by `DELETE`; the cases finished until then are kept.
+    Cancelled,
+    /// The runner failed (see `message`); the cases finished until then are kept.
+    Failed,
+    /// The service stopped while the campaign was queued or running; `POST .../resume` runs the missing cases.
+    Interrupted,
+}
+
+impl CampaignStatus {
+    const ALL: [Self; 6] = [Self::Queued, Self::Running, Self::Completed, Self::Cancelled, Self::Failed, Self::Interrupted];
+
+    /// Whether the campaign has stopped (nothing runs or waits for it).
+    pub fn is_final(self) -> bool {
+        !matches!(self, Self::Queued | Self::Running)
+    }
+
+    /// The name in JSON and in the store.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Queued => "queued",
+            Self::Running => "running",
+            Self::Completed => "completed",
+            Self::Cancelled => "cancelled",
+            Self::Failed => "failed",
+            Self::Interrupted => "interrupted",
+        }
+    }
+
+    /// The status of `name` (see [`Self::name`]).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| s.name() == name)
+    }
+}
+
+/// Finished cases out of all cases.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
+pub struct Progress {
+    pub done: usize,
+    pub total: usize,
+}
+
+/// A campaign without its cases: what `POST`, the list and the events answer.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct CampaignSummary {
+    #[schema(example = "6f1c2b0e4d0a4b7e9b1f3a2c5d6e7f80")]
+    pub id: String,
+    pub status: CampaignStatus,
+    pub progress: Progress,
+    /// Why the campaign failed, where it did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub message: Option<String>,
+}
+
+/// A campaign with its document, its aggregates over every finished case and one page of those cases.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct CampaignDetail {
+    #[serde(flatten)]
+    pub summary: CampaignSummary,
+    /// The campaign document as posted.
+    pub spec: CampaignSpec,
+    /// Over every finished case, not only this page.
+    pub aggregates: Aggregates,
+    /// Position of the first case of this page among the finished cases (ordered by index).
+    pub offset: usize,
+    /// Most cases this page may hold.
+    pub limit: usize,
+    /// The finished cases of this page, by index.
+    pub cases: Vec<CaseOutcome>,
+}
+
+/// One page of the stored campaigns, oldest first.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct CampaignList {
+    /// Campaigns stored in all.
+    pub total: usize,
+    pub offset: usize,
+    pub limit: usize,
+    pub campaigns: Vec<CampaignSummary>,
+}
+
+/// Cases or campaigns a page holds when `limit` is not given.
+pub const DEFAULT_LIMIT: usize = 100;
+/// Most cases or campaigns one page may hold.
+pub const MAX_LIMIT: usize = 1000;
+
+/// Which part of a list to answer: `limit` items from position `offset`.
+#[derive(Debug, Clone, Copy, Default, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
+pub struct Paging {
+    /// Items to skip (default 0).
+    #[param(minimum = 0)]
+    pub offset: Option<usize>,
+    /// Items to answer at most (default 100, at most 1000).
+    #[param(minimum = 1, maximum = 1000)]
+    pub limit: Option<usize>,
+}
+
+impl Paging {
+    /// `(offset, limit)` with the defaults filled in, or why `limit` is out of range.
+    pub fn resolve(self) -> Result<(usize, usize), ApiError> {
+        let limit = self.limit.unwrap_or(DEFAULT_LIMIT);
+        if !(1..=MAX_LIMIT).contains(&limit) {
+            return Err(ApiError::InvalidParameter(format!("`limit` must be between 1 and {MAX_LIMIT}; got {limit}")));
+        }
+        Ok((self.offset.unwrap_or(0), limit))
+    }
+}

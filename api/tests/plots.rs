@@ -1,0 +1,42 @@
+//! `POST /v1/plots`: SVG figures of a posted scenario, against the real server.
+
+mod common;
+
+use common::{kind, problem, svg_texts, with_data_dir, Config};
+use reqwest::StatusCode;
+
+/// A quick scenario with the sigma_n fault inside its 25 s.
+const SCENARIO: &str = r#"{"duration": 25, "output_interval": 0.05}"#;
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn every_figure_is_an_svg_with_its_title() {
+    let (server, _dir) = with_data_dir(Config::default()).await;
+    for (figure, title, legend) in [
+        ("tracking", "Tracking: FTC, preset paper", "reference model"),
+        ("estimates", "LOE estimates: FTC, preset paper", "estimate σ^"),
+        ("controls", "Controls: FTC, preset paper", "limit"),
+        ("comparison", "Tracking: FTC vs baseline, preset paper", "baseline (no FTC)"),
+    ] {
+        let response = server.post(&format!("/v1/plots?figure={figure}"), SCENARIO).await;
+        assert_eq!(response.status(), StatusCode::OK, "{figure}");
+        assert_eq!(response.headers()["content-type"], "image/svg+xml", "{figure}");
+        let texts = svg_texts(&response.text().await.unwrap());
+        assert_eq!(texts[0], title, "{figure}");
+        assert!(texts.iter().any(|t| t == legend), "{figure}: the legend `{legend}` in {texts:?}");
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_bad_figure_or_scenario_is_422() {
+    let (server, _dir) = with_data_dir(Config { max_work: 60_000 * 17, ..Config::default() }).await;
+    let unknown = problem(server.post("/v1/plots?figure=pie", SCENARIO).await, StatusCode::UNPROCESSABLE_ENTITY, &kind("invalid-parameter")).await;
+    assert!(unknown["detail"].as_str().unwrap().contains("tracking"), "the known figures are named: {unknown}");
+    problem(server.post("/v1/plots", SCENARIO).await, StatusCode::UNPROCESSABLE_ENTITY, &kind("invalid-parameter")).await;
+    let invalid = problem(server.post("/v1/plots?figure=tracking", r#"{"step": -0.001}"#).await, StatusCode::UNPROCESSABLE_ENTITY, &kind("invalid-scenario")).await;
+    assert_eq!(invalid["field"], "/step");
+    // The paper fits the budget once; the comparison flies it twice.
+    assert_eq!(server.post("/v1/plots?figure=controls", "{}").await.status(), StatusCode::OK);
+    let budget = problem(server.post("/v1/plots?figure=comparison", "{}").await, StatusCode::UNPROCESSABLE_ENTITY, &kind("compute-budget")).await;
+    assert_eq!(budget["limit"], 60_000 * 17);
+    problem(server.post_with("/v1/plots?figure=tracking", "{}", "text/plain", None).await, StatusCode::UNSUPPORTED_MEDIA_TYPE, &kind("unsupported-media-type")).await;
+}
