@@ -6,7 +6,7 @@ mod common;
 use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
-use common::{kind, problem, svg_texts, with_data_dir, Config, Server};
+use common::{kind, problem, svg_texts, Config, Server};
 use reqwest::StatusCode;
 use serde_json::Value;
 
@@ -92,7 +92,7 @@ fn assert_close(served: &Value, expected: &Value, at: &str) {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_campaign_completes_with_the_cases_and_aggregates_of_the_core() {
-    let (server, _dir) = with_data_dir(Config::default()).await;
+    let server = Server::start(Config::default()).await;
     let id = create(&server, SMALL).await;
     let body = wait_for(&server, &id, status_is("completed")).await;
     assert_eq!(body["progress"], serde_json::json!({"done": 12, "total": 12}));
@@ -167,7 +167,7 @@ async fn events(server: &Server, id: &str) -> Vec<(String, Value)> {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn events_deliver_the_progress_and_end_with_the_final_status() {
-    let (server, _dir) = with_data_dir(Config::default()).await;
+    let server = Server::start(Config::default()).await;
     let id = create(&server, &many(60)).await;
     let seen = events(&server, &id).await;
     let (last, rest) = seen.split_last().unwrap();
@@ -187,7 +187,7 @@ async fn events_deliver_the_progress_and_end_with_the_final_status() {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn cancel_stops_a_large_campaign_within_a_second_and_keeps_its_cases() {
-    let (server, _dir) = with_data_dir(Config::default()).await;
+    let server = Server::start(Config::default()).await;
     let id = create(&server, &many(2000)).await;
     wait_for(&server, &id, |body| body["progress"]["done"].as_u64() >= Some(5)).await;
     let asked = Instant::now();
@@ -251,7 +251,7 @@ async fn rejected(server: &Server, body: &str, slug: &str) -> Value {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn invalid_campaigns_and_limits_answer_422_naming_the_field() {
-    let (server, _dir) = with_data_dir(Config { max_campaign_cases: 4, max_campaigns: 1, max_work: 100_000, ..Config::default() }).await;
+    let server = Server::start(Config { max_campaign_cases: 4, max_campaigns: 1, max_work: 100_000, ..Config::default() }).await;
     let body = rejected(&server, r#"{"variations": [{"path": "/gains/nope", "values": [1]}]}"#, "invalid-campaign").await;
     assert_eq!(body["field"], "/variations/0/path");
     assert_eq!(rejected(&server, r#"{"samples": "many"}"#, "invalid-campaign").await["field"], "/samples");

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{kind, problem, svg_texts, with_data_dir, Config};
+use common::{kind, problem, svg_texts, Config, Server};
 use reqwest::StatusCode;
 
 /// A quick scenario with the sigma_n fault inside its 25 s.
@@ -10,7 +10,7 @@ const SCENARIO: &str = r#"{"duration": 25, "output_interval": 0.05}"#;
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn every_figure_is_an_svg_with_its_title() {
-    let (server, _dir) = with_data_dir(Config::default()).await;
+    let server = Server::start(Config::default()).await;
     for (figure, title, legend) in [
         ("tracking", "Tracking: FTC, preset paper", "reference model"),
         ("estimates", "LOE estimates: FTC, preset paper", "estimate σ^"),
@@ -28,7 +28,7 @@ async fn every_figure_is_an_svg_with_its_title() {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_bad_figure_or_scenario_is_422() {
-    let (server, _dir) = with_data_dir(Config { max_work: 60_000 * 17, ..Config::default() }).await;
+    let server = Server::start(Config { max_work: 60_000 * 17, ..Config::default() }).await;
     let unknown = problem(server.post("/v1/plots?figure=pie", SCENARIO).await, StatusCode::UNPROCESSABLE_ENTITY, &kind("invalid-parameter")).await;
     assert!(unknown["detail"].as_str().unwrap().contains("tracking"), "the known figures are named: {unknown}");
     problem(server.post("/v1/plots", SCENARIO).await, StatusCode::UNPROCESSABLE_ENTITY, &kind("invalid-parameter")).await;

@@ -17,11 +17,19 @@ pub struct Server {
     pub client: reqwest::Client,
     stop: Option<oneshot::Sender<()>>,
     served: Option<tokio::task::JoinHandle<std::io::Result<()>>>,
+    /// The campaign store of a server started with the default data dir.
+    _data: Option<tempfile::TempDir>,
 }
 
 impl Server {
-    /// Starts the service with `config` (its address is ignored: 127.0.0.1, port 0).
-    pub async fn start(config: Config) -> Self {
+    /// Starts the service with `config` (its address is ignored: 127.0.0.1, port 0). With
+    /// the default data dir the campaigns go to a fresh temporary directory, so that tests
+    /// running in parallel never share a store; an explicit data dir is used as given.
+    pub async fn start(mut config: Config) -> Self {
+        let data = (config.data_dir == Config::default().data_dir).then(|| tempfile::tempdir().expect("a temporary directory"));
+        if let Some(dir) = &data {
+            config.data_dir = dir.path().to_owned();
+        }
         let listener = TcpListener::bind("127.0.0.1:0").await.expect("binding a loopback port");
         let base = format!("http://{}", listener.local_addr().unwrap());
         let (stop, stopped) = oneshot::channel::<()>();
@@ -29,7 +37,7 @@ impl Server {
             stopped.await.ok();
         }));
         let client = reqwest::Client::builder().timeout(Duration::from_secs(120)).build().unwrap();
-        Self { base, client, stop: Some(stop), served: Some(served) }
+        Self { base, client, stop: Some(stop), served: Some(served), _data: data }
     }
 
     /// Shuts the server down gracefully and waits until it has stopped (campaigns included).
@@ -109,11 +117,4 @@ pub fn svg_texts(svg: &str) -> Vec<String> {
     let doc = roxmltree::Document::parse(svg).expect("well-formed SVG");
     assert_eq!(doc.root_element().tag_name().name(), "svg");
     doc.descendants().filter(|n| n.has_tag_name("text")).map(|n| n.text().unwrap_or_default().trim().to_owned()).collect()
-}
-
-/// A server storing its campaigns in a fresh temporary directory, with `config` otherwise.
-pub async fn with_data_dir(config: Config) -> (Server, tempfile::TempDir) {
-    let dir = tempfile::tempdir().expect("a temporary directory");
-    let server = Server::start(Config { data_dir: dir.path().to_owned(), ..config }).await;
-    (server, dir)
 }
