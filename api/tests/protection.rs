@@ -37,8 +37,10 @@ async fn a_run_past_the_timeout_answers_503() {
 
 #[test]
 fn sigterm_lets_the_request_in_flight_finish() {
+    let data = tempfile::tempdir().expect("a temporary directory");
     let mut child = Command::new(env!("CARGO_BIN_EXE_ftc-api"))
-        .args(["--addr", "127.0.0.1:0"])
+        .args(["--addr", "127.0.0.1:0", "--data-dir"])
+        .arg(data.path())
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
         .spawn()
