@@ -19,14 +19,14 @@ const ACTUATORS = [
 
 const RUN_FIGURES = ["tracking", "estimates", "controls"];
 
-/** Scalar fields: element id, JSON Pointer, conversion from the scenario to the form. */
+/** Scalar fields: element id and JSON Pointer; `number` ones are read as numbers (empty is null). */
 const SIMPLE_FIELDS = [
   { id: "controller", pointer: "/controller" },
   { id: "mode", pointer: "/mode" },
   { id: "duration", pointer: "/duration", number: true },
   { id: "step", pointer: "/step", number: true },
   { id: "comm_step", pointer: "/comm_step", number: true },
-  { id: "m_max", pointer: "/gains/m_max", number: true, nullable: true },
+  { id: "m_max", pointer: "/gains/m_max", number: true },
 ];
 
 /** Parameters a campaign can vary: label, unit, default range, and the pointers in `scenario`. */
@@ -45,7 +45,7 @@ const CAMPAIGN_PARAMETERS = [
     paths: (s) => (s.reference?.chi?.sine ? ["/reference/chi/sine/amplitude"] : null) },
 ];
 
-const state = { scenario: null, gamma: null, jsonDirty: false, campaign: null, figureUrls: {} };
+const state = { scenario: null, gamma: null, jsonDirty: false, campaign: null, events: null, figureUrls: {} };
 
 const $ = (id) => document.getElementById(id);
 
@@ -376,7 +376,7 @@ async function withScenario(message, context, task) {
   const started = performance.now();
   try {
     const done = await task(scenario);
-    setStatus(`${done} (${((performance.now() - started) / 1000).toFixed(1)} s)`);
+    setStatus(`${done} (${((performance.now() - started) / 1000).toFixed(1)} s).`);
   } catch (error) {
     showProblem(error, context);
   } finally {
@@ -393,11 +393,16 @@ function metricsOnly(scenario) {
   return { ...scenario, output_interval: base * Math.max(1, Math.floor(scenario.duration / base)) };
 }
 
-async function showFigure(img, url, scenario) {
-  const blob = await (await request("POST", url, scenario, "image/svg+xml")).blob();
+/** Shows the SVG of `response` in `img`, through a blob: URL that replaces the image's previous one. */
+async function showSvg(img, response) {
+  const url = URL.createObjectURL(await response.blob());
   URL.revokeObjectURL(state.figureUrls[img.id]);
-  state.figureUrls[img.id] = URL.createObjectURL(blob);
-  img.src = state.figureUrls[img.id];
+  state.figureUrls[img.id] = url;
+  img.src = url;
+}
+
+async function showFigure(img, url, scenario) {
+  await showSvg(img, await request("POST", url, scenario, "image/svg+xml"));
 }
 
 /** Replaces the rows of `table`: the first cell of each is its header; a cell is text or `{text, metric, value, element}`. */
@@ -448,13 +453,19 @@ function showMetrics(result) {
     : `Completed: ${state.scenario.controller === "baseline" ? "baseline" : "FTC"} controller, ${format(state.scenario.duration)} s simulated.`;
 }
 
+/** Scrolls `section` into view when it starts below the window (the narrow layout puts results under the form). */
+function reveal(section) {
+  if (section.getBoundingClientRect().top > window.innerHeight) section.scrollIntoView();
+}
+
 async function run() {
   await withScenario("Running the scenario…", "scenario", async (scenario) => {
     const result = await postJson("/v1/simulations", metricsOnly(scenario));
     $("run-section").hidden = false;
     showMetrics(result);
     await Promise.all(RUN_FIGURES.map((figure) => showFigure($(`figure-${figure}`), `/v1/plots?figure=${figure}`, scenario)));
-    return `Run ${result.status}${result.status === "diverged" ? ` at t = ${format(result.diverged_at)} s` : ""}.`;
+    reveal($("run-section"));
+    return `Run ${result.status}${result.status === "diverged" ? ` at t = ${format(result.diverged_at)} s` : ""}`;
   });
 }
 
@@ -470,7 +481,8 @@ async function compare() {
       metricCell(`ratios.max_abs_error.${c.key}`, comparison.ratios.max_abs_error[c.key]),
     ]));
     await showFigure($("figure-comparison"), "/v1/plots?figure=comparison", scenario);
-    return "Comparison done.";
+    reveal($("compare-section"));
+    return "Comparison done";
   });
 }
 
@@ -489,7 +501,7 @@ function saveBlob(blob, name) {
 async function downloadResult(accept, name) {
   await withScenario(`Computing ${name}…`, "scenario", async (scenario) => {
     saveBlob(await (await request("POST", "/v1/simulations", scenario, accept)).blob(), name);
-    return `${name} downloaded.`;
+    return `${name} downloaded`;
   });
 }
 
@@ -507,7 +519,7 @@ function variationFields(i) {
   const optional = i > 0 ? '<option value="">none</option>' : "";
   div.innerHTML = `
     <div class="field"><label for="vary-${i}">Parameter ${i + 1}</label>
-      <select id="vary-${i}">${optional}${CAMPAIGN_PARAMETERS.map((p) => `<option value="${p.id}">${p.label} (${p.unit})</option>`).join("")}</select></div>
+      <select id="vary-${i}">${optional}${CAMPAIGN_PARAMETERS.map((p) => `<option value="${p.id}">${p.label}${p.unit === "1" ? "" : ` (${p.unit})`}</option>`).join("")}</select></div>
     <div class="field"><label for="vary-${i}-low">Low</label><input id="vary-${i}-low" type="number" step="any"></div>
     <div class="field"><label for="vary-${i}-high">High</label><input id="vary-${i}-high" type="number" step="any"></div>`;
   div.querySelector("select").addEventListener("change", () => showRange(i));
@@ -561,23 +573,25 @@ async function startCampaign() {
     const spec = campaignSpec(scenario);
     const summary = await postJson("/v1/campaigns", spec);
     state.campaign = summary.id;
+    state.events?.close();
     $("campaign-results").hidden = true;
     $("campaign-cancel").disabled = false;
     showProgress(summary);
     follow(summary.id);
-    return `Campaign ${summary.id} started with ${summary.progress.total} cases.`;
+    return `Campaign ${summary.id} started with ${summary.progress.total} cases`;
   });
 }
 
 /** Follows the campaign's server-sent events until its `end` event. */
 function follow(id) {
   const events = new EventSource(`/v1/campaigns/${id}/events`);
+  state.events = events;
   events.addEventListener("progress", (event) => showProgress(JSON.parse(event.data)));
   events.addEventListener("end", (event) => {
     events.close();
     const summary = JSON.parse(event.data);
     showProgress(summary);
-    if (state.campaign === id) $("campaign-cancel").disabled = true;
+    $("campaign-cancel").disabled = true;
     showCampaign(id, summary).catch((error) => setStatus(error.message));
   });
 }
@@ -600,11 +614,8 @@ async function showCampaign(id, summary) {
   const byIndex = new Map(detail.cases.map((c) => [c.index, c]));
   fillTable($("worst-cases"), detail.aggregates.worst_cases.map((index) => caseRow(detail.spec, byIndex.get(index))));
   const parameter = [detail.spec.variations[0].path].flat()[0];
-  $("campaign-caption").textContent = `RMS e_χ against ${parameter}; ${format(detail.aggregates.success_rate * 100)} % successes`;
-  const blob = await (await request("GET", `/v1/campaigns/${id}/plot?parameter=${encodeURIComponent(parameter)}`, undefined, "image/svg+xml")).blob();
-  URL.revokeObjectURL(state.figureUrls.campaign);
-  state.figureUrls.campaign = URL.createObjectURL(blob);
-  $("figure-campaign").src = state.figureUrls.campaign;
+  $("campaign-caption").textContent = `RMS e_χ against ${parameterLabel(detail.spec.scenario, parameter)}; ${format(detail.aggregates.success_rate * 100)} % successes`;
+  await showSvg($("figure-campaign"), await request("GET", `/v1/campaigns/${id}/plot?parameter=${encodeURIComponent(parameter)}`, undefined, "image/svg+xml"));
 }
 
 function caseRow(spec, outcome) {
@@ -613,10 +624,15 @@ function caseRow(spec, outcome) {
   open.textContent = "Open as a run";
   open.setAttribute("aria-label", `Open case ${outcome.index} as a single run`);
   open.addEventListener("click", () => openCase(spec, outcome));
-  const parameters = Object.entries(outcome.parameters).map(([path, value]) => `${path} = ${format(value)}`).join(", ");
+  const parameters = Object.entries(outcome.parameters).map(([path, value]) => `${parameterLabel(spec.scenario, path)} = ${format(value)}`).join(", ");
   const status = outcome.success ? outcome.status : `${outcome.status}, failed`;
   const row = [String(outcome.index), status, parameters, metricCell("rms_error.chi", outcome.metrics ? outcome.metrics.rms_error.chi * DEG : null)];
   return [...row, { element: open, text: "" }];
+}
+
+/** The label of the campaign parameter whose first pointer is `path` (else the pointer itself). */
+function parameterLabel(scenario, path) {
+  return CAMPAIGN_PARAMETERS.find((p) => p.paths(scenario)?.[0] === path)?.label ?? path;
 }
 
 /** The scenario of one case: the campaign's scenario with each variation's value set at its paths. */

@@ -1,0 +1,269 @@
+"""End-to-end tests of the explorer page at `/` in a real headless Chromium against the real
+service: run, compare, campaigns, downloads, errors beside their field, narrow window, and
+no request leaving the service's origin. A screenshot of each state goes to artifacts/."""
+
+import json
+import urllib.error
+import urllib.request
+from pathlib import Path
+
+import pytest
+from selenium.common.exceptions import TimeoutException
+from selenium.webdriver.common.by import By
+from selenium.webdriver.common.keys import Keys
+from selenium.webdriver.support.ui import Select, WebDriverWait
+
+ARTIFACTS = Path(__file__).resolve().parent / "artifacts"
+TIMEOUT = 60
+
+
+@pytest.fixture
+def page(browser, server_url):
+    """The page freshly loaded with its presets; afterwards, every resource it fetched came from the service."""
+    browser.set_window_size(1280, 800)
+    browser.get(server_url + "/")
+    wait_for(browser, lambda d: d.find_element(By.ID, "step").get_attribute("value") == "0.001")
+    yield browser
+    assert_only_own_origin(browser, server_url)
+
+
+def wait_for(driver, condition, timeout=TIMEOUT):
+    try:
+        return WebDriverWait(driver, timeout, poll_frequency=0.1).until(condition)
+    except TimeoutException:
+        pytest.fail(f"timed out; the status says: {status(driver)!r}")
+
+
+def by_id(driver, element_id):
+    return driver.find_element(By.ID, element_id)
+
+
+def status(driver) -> str:
+    return by_id(driver, "status").text
+
+
+def screenshot(driver, name, element_id=None):
+    if element_id:
+        driver.execute_script("arguments[0].scrollIntoView({block: 'start'})", by_id(driver, element_id))
+    ARTIFACTS.mkdir(exist_ok=True)
+    driver.save_screenshot(str(ARTIFACTS / f"{name}.png"))
+
+
+def act(driver, button_id, expected_status, press=lambda button: button.click()):
+    """Presses a button, waits for the work it starts (the status ends with "…" meanwhile), checks the status."""
+    driver.execute_script("document.getElementById('status').textContent = ''")
+    press(by_id(driver, button_id))
+    wait_for(driver, lambda d: status(d) != "" and not status(d).endswith("…"))
+    assert status(driver).startswith(expected_status), status(driver)
+
+
+def set_value(driver, element_id, value):
+    element = by_id(driver, element_id)
+    element.clear()
+    element.send_keys(str(value))
+
+
+def metric(driver, table_id, name) -> float:
+    return float(driver.find_element(By.CSS_SELECTOR, f'#{table_id} td[data-metric="{name}"]').get_attribute("data-value"))
+
+
+def figure_loaded(driver, element_id) -> bool:
+    return driver.execute_script(
+        "const img = document.getElementById(arguments[0]);"
+        "return img.src.startsWith('blob:') && img.complete && img.naturalWidth > 0;",
+        element_id,
+    )
+
+
+def assert_only_own_origin(driver, server_url):
+    """Every resource the page fetched (performance entries) is on the service's origin or a blob: of it."""
+    names = driver.execute_script("return performance.getEntriesByType('resource').map(e => e.name)")
+    foreign = [n for n in names if not (n.startswith(server_url + "/") or n.startswith("blob:" + server_url + "/"))]
+    assert not foreign, f"requests left the origin: {foreign}"
+    violations = [entry["message"] for entry in driver.get_log("browser") if "Content Security Policy" in entry["message"]]
+    assert not violations, violations
+
+
+def run_and_wait_for_figures(driver, expected_status="Run completed"):
+    act(driver, "run", expected_status)
+    for figure in ("tracking", "estimates", "controls"):
+        wait_for(driver, lambda d, f=figure: figure_loaded(d, f"figure-{f}"))
+
+
+def test_the_page_is_served_embedded_with_its_headers(server_url):
+    with urllib.request.urlopen(server_url + "/") as response:
+        assert response.headers["content-type"] == "text/html; charset=utf-8"
+        assert response.headers["cache-control"] == "no-cache"
+        assert "default-src 'none'" in response.headers["content-security-policy"]
+        etag = response.headers["etag"]
+        html = response.read().decode()
+    assert "/explorer/explorer.js" in html and "http:" not in html and "https:" not in html
+    request = urllib.request.Request(server_url + "/explorer/explorer.js", headers={"If-None-Match": etag})
+    with urllib.request.urlopen(request) as response:
+        assert response.headers["content-type"] == "text/javascript; charset=utf-8"
+    request = urllib.request.Request(server_url + "/", headers={"If-None-Match": etag})
+    with pytest.raises(urllib.error.HTTPError) as not_modified:
+        urllib.request.urlopen(request)
+    assert not_modified.value.code == 304
+
+
+def test_load_shows_the_paper_preset_with_labelled_controls(page):
+    options = [o.text for o in by_id(page, "preset").find_elements(By.TAG_NAME, "option")]
+    assert options[0] == "paper" and "nominal" in options
+    assert float(by_id(page, "chi-amplitude").get_attribute("value")) == pytest.approx(30)
+    assert float(by_id(page, "gamma-amplitude").get_attribute("value")) == pytest.approx(5)
+    assert by_id(page, "fault-n-shape").get_attribute("value") == "step"
+    assert by_id(page, "fault-T-shape").get_attribute("value") == "ramp"
+    assert json.loads(by_id(page, "scenario-json").get_attribute("value"))["preset"] == "paper"
+    unlabelled = page.execute_script(
+        "return [...document.querySelectorAll('input, select, textarea')].filter(e => e.labels.length === 0).map(e => e.id)"
+    )
+    assert unlabelled == []
+    assert status(page) == "Preset paper loaded."
+    screenshot(page, "01-loaded")
+
+
+def test_run_of_the_paper_shows_figures_and_metrics(page):
+    run_and_wait_for_figures(page)
+    rms_chi = metric(page, "tracking-metrics", "rms_error.chi")
+    assert 0.003 < rms_chi < 0.004, f"RMS e_chi {rms_chi} deg"
+    assert metric(page, "tracking-metrics", "rms_error.V") < 0.002
+    assert metric(page, "tracking-metrics", "rms_error.gamma") < 0.001
+    shown = page.find_element(By.CSS_SELECTOR, '#tracking-metrics td[data-metric="rms_error.chi"]').text
+    assert shown.startswith("0.0035"), shown
+    for actuator, sigma in (("T", 1.0), ("n", 0.6), ("mu", 0.8)):
+        assert metric(page, "estimate-metrics", f"sigma_hat_final.{actuator}") == pytest.approx(sigma, abs=0.02)
+    assert 0 < metric(page, "estimate-metrics", "sigma_convergence.n") < 5
+    assert "Completed: FTC controller" in by_id(page, "run-outcome").text
+    screenshot(page, "02-paper-run", "run-section")
+
+
+def test_a_stronger_thrust_fault_changes_the_numbers_and_a_step_diverges(page):
+    run_and_wait_for_figures(page)
+    before = metric(page, "tracking-metrics", "rms_error.V")
+    set_value(page, "fault-T-magnitude", 0.3)
+    scenario = json.loads(by_id(page, "scenario-json").get_attribute("value"))
+    assert scenario["faults"]["T"] == {"points": [[0, 1], [10, 1], [30, 0.3]]}, "the ramp of the paper to 0.3, without its recovery"
+    run_and_wait_for_figures(page)
+    after = metric(page, "tracking-metrics", "rms_error.V")
+    assert after != pytest.approx(before, rel=0.05), (before, after)
+    assert metric(page, "estimate-metrics", "sigma_hat_final.T") == pytest.approx(0.3, abs=0.02)
+    screenshot(page, "03-thrust-fault", "run-section")
+    Select(by_id(page, "fault-T-shape")).select_by_value("step")
+    assert not by_id(page, "fault-T-ramp").is_enabled()
+    run_and_wait_for_figures(page, "Run diverged at t = ")
+    outcome = by_id(page, "run-outcome")
+    assert "diverged" in outcome.get_attribute("class").split()
+    assert outcome.text.startswith("Diverged at t = 10."), outcome.text
+    screenshot(page, "04-diverged", "run-section")
+
+
+def test_compare_by_keyboard_overlays_the_baseline_with_ratios(page):
+    page.execute_script("document.getElementById('run').focus()")
+    page.switch_to.active_element.send_keys(Keys.TAB)
+    assert page.switch_to.active_element.get_attribute("id") == "compare"
+    act(page, "compare", "Comparison done", press=lambda button: button.send_keys(Keys.ENTER))
+    wait_for(page, lambda d: figure_loaded(d, "figure-comparison"))
+    assert metric(page, "ratios", "ratios.rms_error.chi") > 100
+    assert metric(page, "ratios", "baseline.rms_error.chi") > 2
+    assert metric(page, "ratios", "ftc.rms_error.chi") == pytest.approx(metric(page, "ratios", "baseline.rms_error.chi") / metric(page, "ratios", "ratios.rms_error.chi"), rel=1e-6)
+    screenshot(page, "05-compare", "compare-section")
+
+
+def start_campaign(driver, samples, expected_total):
+    Select(by_id(driver, "vary-0")).select_by_value("T-magnitude")
+    set_value(driver, "samples", samples)
+    act(driver, "campaign-start", "Campaign ")
+    assert f"{expected_total} cases" in status(driver)
+
+
+def test_a_small_campaign_runs_to_100_percent_and_opens_a_case(page):
+    start_campaign(page, 4, 4)
+    wait_for(page, lambda d: by_id(d, "campaign-status").text == "completed: 4 / 4 cases (100 %)")
+    assert page.execute_script("return document.getElementById('campaign-progress').value") == 4
+    wait_for(page, lambda d: figure_loaded(d, "figure-campaign"))
+    rows = page.find_elements(By.CSS_SELECTOR, "#worst-cases tbody tr")
+    assert len(rows) == 4
+    screenshot(page, "06-campaign-completed", "campaign-section")
+    parameter = float(rows[0].find_elements(By.TAG_NAME, "td")[1].text.split("= ")[1])
+    rows[0].find_element(By.TAG_NAME, "button").click()
+    wait_for(page, lambda d: status(d).startswith("Run completed"))
+    assert float(by_id(page, "fault-T-magnitude").get_attribute("value")) == pytest.approx(parameter, rel=0.01)
+    assert metric(page, "estimate-metrics", "sigma_hat_final.T") == pytest.approx(1.0, abs=0.02), "the paper's thrust recovers at 50 s"
+    screenshot(page, "07-campaign-case", "run-section")
+
+
+def test_a_large_campaign_can_be_cancelled(page):
+    start_campaign(page, 400, 400)
+    wait_for(page, lambda d: page.execute_script("return document.getElementById('campaign-progress').value") > 0)
+    by_id(page, "campaign-cancel").click()
+    wait_for(page, lambda d: by_id(d, "campaign-status").text.startswith("cancelled: "))
+    done = page.execute_script("return document.getElementById('campaign-progress').value")
+    assert 0 < done < 400
+    wait_for(page, lambda d: status(d).startswith("Campaign cancelled"))
+    screenshot(page, "08-campaign-cancelled", "campaign-section")
+
+
+def test_an_invalid_step_is_shown_beside_the_step_field(page):
+    set_value(page, "step", -0.001)
+    by_id(page, "step").send_keys(Keys.ENTER)
+    error = wait_for(page, lambda d: d.find_element(By.ID, "error-step"))
+    assert "/step" in error.text and "must be a finite number > 0" in error.text
+    field = page.find_element(By.CSS_SELECTOR, ".field:has(> #step)")
+    assert field.find_element(By.CLASS_NAME, "field-error") == error
+    step = by_id(page, "step")
+    assert step.get_attribute("aria-invalid") == "true"
+    assert "error-step" in step.get_attribute("aria-describedby")
+    assert page.switch_to.active_element == step
+    screenshot(page, "09-invalid-step")
+    set_value(page, "step", 0.001)
+    run_and_wait_for_figures(page)
+    assert page.find_elements(By.CLASS_NAME, "field-error") == []
+
+
+def type_json(driver, document):
+    driver.execute_script(
+        "const text = document.getElementById('scenario-json'); text.value = arguments[0]; text.dispatchEvent(new Event('input'))",
+        json.dumps(document),
+    )
+
+
+def test_the_advanced_json_is_merged_over_its_preset_and_its_errors_shown_beside_it(page):
+    by_id(page, "advanced").find_element(By.TAG_NAME, "summary").click()
+    type_json(page, {"preset": "nominal", "duration": 20})
+    run_and_wait_for_figures(page)
+    assert by_id(page, "duration").get_attribute("value") == "20"
+    assert by_id(page, "fault-T-shape").get_attribute("value") == "none"
+    assert metric(page, "estimate-metrics", "sigma_hat_final.T") == pytest.approx(1.0, abs=0.02)
+    type_json(page, {"plant": {"nope": 1}})
+    act(page, "run", "Invalid scenario at /plant/nope")
+    error = by_id(page, "error-scenario-json")
+    assert "unknown field" in error.text
+    screenshot(page, "10-json-error", "advanced")
+
+
+def test_downloads(page, downloads, server_url):
+    by_id(page, "download-scenario").click()
+    act(page, "download-csv", "result.csv downloaded")
+    wait_for(page, lambda d: (downloads / "result.csv").is_file() and (downloads / "scenario.json").is_file())
+    assert json.loads((downloads / "scenario.json").read_text())["step"] == 0.001
+    header = (downloads / "result.csv").read_text().splitlines()[0]
+    assert header.startswith('"time","V"')
+    sizes = page.execute_async_script(
+        "const done = arguments[arguments.length - 1];"
+        "Promise.all(['fmu-controller', 'fmu-plant'].map(id => fetch(document.getElementById(id).href).then(r => r.ok ? r.blob() : null)))"
+        ".then(blobs => done(blobs.map(b => b && b.size)));"
+    )
+    assert all(size and size > 1000 for size in sizes), sizes
+    assert by_id(page, "fmu-controller").get_attribute("href") == server_url + "/v1/fmus/FtcController"
+
+
+def test_a_narrow_window_stacks_without_horizontal_scrolling(page):
+    page.set_window_size(420, 900)
+    run_and_wait_for_figures(page)
+    overflow = page.execute_script("return document.documentElement.scrollWidth - document.documentElement.clientWidth")
+    assert overflow <= 0
+    form, results = (by_id(page, i).rect for i in ("scenario-form", "run-section"))
+    assert results["y"] >= form["y"] + form["height"], "the results come below the form"
+    screenshot(page, "11-narrow")
+    screenshot(page, "12-narrow-run", "run-section")
