@@ -169,7 +169,7 @@ fn sampled(s: &Scenario, steps: usize, every: usize, run: &mut Recorder) -> Resu
             break;
         }
         let h = grid_time(k + 1, steps, s.comm_step, s.duration) - t;
-        ctrl.do_step(h)?;
+        ctrl.do_step_applying(u, h)?;
         plant.do_step(h)?;
     }
     Ok(())
