@@ -43,6 +43,12 @@ impl SignalSet {
         self.last.set((t, v));
         v
     }
+
+    /// The first breakpoint of any of the three signals strictly after `t`
+    /// ([`crate::signal::Signal::next_breakpoint`]).
+    pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        self.signals.iter().filter_map(|s| s.next_breakpoint(t)).reduce(f64::min)
+    }
 }
 
 /// Built-in exogenous profiles of the plant: the true LOE factors multiply the

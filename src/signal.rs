@@ -48,6 +48,22 @@ impl Signal {
         }
     }
 
+    /// The first breakpoint strictly after `t`: the time of a point of a piecewise-linear
+    /// signal (a jump where the time repeats, a corner otherwise), the earliest over the
+    /// parts of a sum; `None` when the signal is smooth from `t` on. Integrators stop here
+    /// (a step across a jump or a corner loses its order) and Model Exchange FMUs report
+    /// it as their next time event.
+    pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        match self {
+            Signal::Constant(_) | Signal::Sine(_) => None,
+            Signal::Points(points) => {
+                let i = points.partition_point(|p| p[0] <= t);
+                points.get(i).map(|p| p[0])
+            }
+            Signal::Sum(parts) => parts.iter().filter_map(|p| p.next_breakpoint(t)).reduce(f64::min),
+        }
+    }
+
     /// Checks that the signal is well formed; `field` names it in the error.
     pub fn validate(&self, field: &str) -> Result<(), ValidationError> {
         match self {
@@ -127,6 +143,25 @@ mod tests {
         assert!((s.at(20.0 + 1e-9) - 0.6).abs() < 1e-9);
         assert!((s.at(25.0) - 0.7).abs() < 1e-12);
         assert_eq!(s.at(100.0), 0.8);
+    }
+
+    #[test]
+    fn next_breakpoint_is_strictly_later() {
+        let s = Signal::Points(vec![[0.0, 1.0], [10.0, 1.0], [30.0, 0.4], [30.0, 0.5], [50.0, 1.0]]);
+        assert_eq!(s.next_breakpoint(-1.0), Some(0.0));
+        assert_eq!(s.next_breakpoint(0.0), Some(10.0));
+        assert_eq!(s.next_breakpoint(10.0), Some(30.0));
+        assert_eq!(s.next_breakpoint(30.0), Some(50.0), "a jump is one breakpoint");
+        assert_eq!(s.next_breakpoint(50.0), None);
+        let sum = Signal::Sum(vec![
+            Signal::Points(vec![[0.0, 0.0], [20.0, 1.0]]),
+            Signal::Sine(Sine { amplitude: 1.0, omega: 1.0, phase: 0.0, offset: 0.0 }),
+            Signal::Points(vec![[5.0, 0.0], [25.0, 1.0]]),
+        ]);
+        assert_eq!(sum.next_breakpoint(1.0), Some(5.0));
+        assert_eq!(sum.next_breakpoint(5.0), Some(20.0));
+        assert_eq!(sum.next_breakpoint(25.0), None);
+        assert_eq!(Signal::Constant(1.0).next_breakpoint(0.0), None);
     }
 
     #[test]
