@@ -39,11 +39,11 @@ pub fn guid<M: Model>() -> String {
     format!("{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}", a >> 32, (a >> 16) & 0xffff, a & 0xffff, b >> 48, b & 0xffff_ffff_ffff)
 }
 
-fn escape(text: &str) -> String {
+pub(crate) fn escape(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
-fn value(var: &Variable, v: f64) -> String {
+pub(crate) fn value(var: &Variable, v: f64) -> String {
     match var.ty {
         Type::Real => format!("{v:?}"),
         Type::Integer => format!("{}", v as i64),
@@ -75,7 +75,7 @@ fn type_element(var: &Variable) -> String {
     format!("<{:?}{attrs}/>", var.ty)
 }
 
-fn causality(var: &Variable) -> &'static str {
+pub(crate) fn causality(var: &Variable) -> &'static str {
     match var.causality {
         Causality::Parameter => "parameter",
         Causality::Input => "input",

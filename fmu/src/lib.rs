@@ -9,15 +9,22 @@
 //! [`export`] is the C API, [`instance`] the state machine and value store shared
 //! by both models, [`description`] generates `modelDescription.xml` from the
 //! variable tables ([`variables`]) and [`package`] writes the `.fmu` archives.
+//! The closed loop as one file: [`system`] (components, connections, designs),
+//! [`ssp`] (`ClosedLoop.ssp`), [`osp`] (`osp/OspSystemStructure.xml`); [`compat`]
+//! writes the cross-check artifacts (`compat/`).
 
+pub mod compat;
 pub mod controller;
 pub mod description;
 pub mod export;
 pub mod fmi2;
 pub mod instance;
 pub mod model;
+pub mod osp;
 pub mod package;
 pub mod plant;
+pub mod ssp;
+pub mod system;
 pub mod variables;
 
 pub use controller::FtcController;

@@ -1,10 +1,15 @@
 //! `cargo run --release -p ftc-fmu`: writes `target/fmu/UavPlant.fmu` and
-//! `target/fmu/FtcController.fmu` around the cdylib built next to this binary.
+//! `target/fmu/FtcController.fmu` around the cdylib built next to this binary,
+//! then the closed loop `target/fmu/ClosedLoop.ssp`, `target/fmu/osp/` and the
+//! compatibility artifacts `target/fmu/compat/`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use ftc_fmu::compat::write_compat;
+use ftc_fmu::osp::write_osp;
 use ftc_fmu::package::write_fmu;
+use ftc_fmu::ssp::write_ssp;
 use ftc_fmu::{FtcController, Plant};
 
 fn run() -> Result<Vec<PathBuf>, String> {
@@ -23,7 +28,17 @@ fn run() -> Result<Vec<PathBuf>, String> {
     let out = target.join("fmu");
     std::fs::create_dir_all(&out).map_err(|e| format!("creating {}: {e}", out.display()))?;
     let write = |r: std::io::Result<PathBuf>| r.map_err(|e| format!("writing an FMU into {}: {e}", out.display()));
-    Ok(vec![write(write_fmu::<Plant>(&library, &out))?, write(write_fmu::<FtcController>(&library, &out))?])
+    let mut written = vec![write(write_fmu::<Plant>(&library, &out))?, write(write_fmu::<FtcController>(&library, &out))?];
+    written.extend(closed_loop_files(&out).map_err(|e| format!("writing the closed loop into {}: {e}", out.display()))?);
+    Ok(written)
+}
+
+/// The SSP, the OSP structures and the compatibility artifacts around the FMUs in `out`.
+fn closed_loop_files(out: &Path) -> std::io::Result<Vec<PathBuf>> {
+    let mut written = vec![write_ssp(out)?];
+    written.extend(write_osp(out)?);
+    written.extend(write_compat(out)?);
+    Ok(written)
 }
 
 fn main() -> ExitCode {
