@@ -3,6 +3,7 @@
 
     cargo run --release -p ftc-fmu                  # writes target/fmu/*.fmu
     python examples/ftc_cosim.py [--step 0.001] [--m-max 0.3] [--baseline] [--plot out.png]
+    python examples/ftc_cosim.py --ssp target/fmu/ClosedLoop.ssp [--parameter-set sampled-bounded]
 
 At every communication point t_k the master reads the plant's outputs x_k, sets them
 into the controller, reads the control u_k (direct feedthrough), sets it into the
@@ -14,12 +15,14 @@ also the master the pytest harness in tests/fmu uses.
 import argparse
 import math
 import pathlib
+import shutil
 import sys
 
 import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave, fmi2LastSuccessfulTime
+from fmpy.ssp.ssd import find_components, get_connections, read_ssd, read_ssv
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 FMU_DIR = ROOT / "target" / "fmu"
@@ -190,6 +193,46 @@ def fly(h=0.001, duration=60.0, ftc=True, m_max=0.0, scenario=1, fmu_dir=FMU_DIR
         controller.free()
 
 
+#: The wiring the masters above implement, as (start element, connector, end element, connector).
+WIRING = {("plant", n, "controller", n) for n in PLANT_OUTPUTS} | {("controller", n, "plant", n) for n in CONTROLS}
+
+
+def ssp_parameters(parameter_set):
+    """An SSP parameter set (fmpy.ssp.ssd.ParameterSet) as typed values by name."""
+    typed = {"Real": float, "Integer": int, "Boolean": lambda v: v in ("true", "1")}
+    return {p.name: typed[p.type](p.value) for p in parameter_set.parameters}
+
+
+def fly_ssp(ssp_path, parameter_set=None, h=0.001, duration=60.0, master=gauss_seidel):
+    """The system of an SSP (ClosedLoop.ssp) under `master`: the FMUs, the connections and the
+    controller's parameter set are read from the archive with fmpy's SSP reader, which validates
+    the SSD and every .ssv against the SSP 1.0 schemas. `parameter_set` names a set in the archive's
+    resources (`paper`, `sampled-bounded`); None takes the one the SSD binds to the controller.
+
+    fmpy's own `simulate_ssp` cannot run this loop: it sets every input connector to 0.0 before the
+    first step, and the controller refuses the measured airspeed V = 0 (docs/fmus.md)."""
+    ssd = read_ssd(str(ssp_path))
+    components = {c.name: c for c in find_components(ssd.system)}
+    wiring = {(a.parent.name, a.name, b.parent.name, b.name) for a, b in get_connections(ssd.system)}
+    if wiring != WIRING:
+        raise ValueError(f"{ssp_path}: the connections {sorted(wiring)} are not the closed loop {sorted(WIRING)}")
+    if parameter_set is None:
+        values = components["controller"].parameterBindings[0].parameterValues[0]
+    else:
+        values = read_ssv(str(ssp_path), resource=f"resources/{parameter_set}.ssv")
+    unzip_dir = pathlib.Path(extract(str(ssp_path)))
+    plant = Unit(unzip_dir / components["plant"].source, "plant")
+    controller = Unit(unzip_dir / components["controller"].source, "controller")
+    try:
+        controller.set(**ssp_parameters(values))
+        initialize(plant, controller)
+        return master(plant, controller, h, duration)
+    finally:
+        plant.free()
+        controller.free()
+        shutil.rmtree(unzip_dir, ignore_errors=True)
+
+
 def plot(rec, path):
     import matplotlib
 
@@ -214,9 +257,15 @@ def main(argv=None):
     parser.add_argument("--m-max", type=float, default=0.0, help="bound on the sliding gain m (0 = unbounded)")
     parser.add_argument("--baseline", action="store_true", help="the baseline controller without FTC")
     parser.add_argument("--jacobi", action="store_true", help="step both units in parallel as libcosim does (one step of delay)")
+    parser.add_argument("--ssp", metavar="SSP", help="fly the system of an SSP (target/fmu/ClosedLoop.ssp) with its parameter set")
+    parser.add_argument("--parameter-set", help="with --ssp: a parameter set of the archive (paper, sampled-bounded)")
     parser.add_argument("--plot", metavar="PNG", help="plot V, gamma, chi against the reference models (needs matplotlib)")
     args = parser.parse_args(argv)
-    rec = fly(h=args.step, duration=args.duration, ftc=not args.baseline, m_max=args.m_max, master=jacobi if args.jacobi else gauss_seidel)
+    master = jacobi if args.jacobi else gauss_seidel
+    if args.ssp:
+        rec = fly_ssp(args.ssp, args.parameter_set, h=args.step, duration=args.duration, master=master)
+    else:
+        rec = fly(h=args.step, duration=args.duration, ftc=not args.baseline, m_max=args.m_max, master=master)
     errors = tracking_errors(rec)
     status = "completed" if rec.diverged_at is None else f"diverged at t = {rec.diverged_at:.3f} s"
     print(

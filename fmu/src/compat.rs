@@ -54,7 +54,7 @@ fn find(table: &'static [Variable], name: &str, causality: Causality) -> u32 {
     table.iter().position(|v| v.name == name && v.causality == causality).expect("connections name variables") as u32
 }
 
-/// A table of inputs: time, then one column per connected input of a component.
+/// A table of inputs: time, then one column per input of a component.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InputTable {
     pub names: Vec<&'static str>,
@@ -70,10 +70,22 @@ impl InputTable {
             .variables
             .iter()
             .enumerate()
-            .filter(|(_, v)| v.causality == Causality::Input && system::is_connected(component, v))
+            .filter(|(_, v)| v.causality == Causality::Input)
             .map(|(vr, v)| (vr as u32, v))
             .collect();
         InputTable { names: inputs.iter().map(|(_, v)| v.name).collect(), vrs: inputs.iter().map(|(vr, _)| *vr).collect(), time: Vec::new(), rows: Vec::new() }
+    }
+
+    /// Appends the row at `t`: the connected inputs from `wired` (name, value), the others at their start values.
+    fn push(&mut self, component: &Component, t: f64, wired: &[(&str, f64)]) {
+        let row = self
+            .names
+            .iter()
+            .zip(&self.vrs)
+            .map(|(name, vr)| wired.iter().find(|(n, _)| n == name).map_or(component.variables[*vr as usize].start, |(_, v)| *v))
+            .collect();
+        self.time.push(t);
+        self.rows.push(row);
     }
 
     /// The inputs at `t`, as fmpy's `Input` interpolates a table: linear between
@@ -141,6 +153,7 @@ pub fn jacobi_closed_loop(duration: f64, h: f64) -> Result<Vec<InputTable>, Stri
             (index(&c.from), from, index(&c.to), find(c.to.variables, c.variable.name, Causality::Input), c.variable.depends_on.is_empty())
         })
         .collect();
+    let wire_names: Vec<(usize, &str)> = system::connections().iter().map(|c| (index(&c.to), c.variable.name)).collect();
     let mut tables: Vec<InputTable> = components.iter().map(InputTable::new).collect();
     let transfer = |slaves: &mut Vec<Box<dyn Slave>>, values: &[f64], only_states: bool| -> Result<(), String> {
         for ((_, _, to, input, state), v) in wires.iter().zip(values) {
@@ -167,8 +180,8 @@ pub fn jacobi_closed_loop(duration: f64, h: f64) -> Result<Vec<InputTable>, Stri
     for k in 0..=steps {
         let t = point(system::START_TIME, k, h);
         for (i, table) in tables.iter_mut().enumerate() {
-            table.time.push(t);
-            table.rows.push(wires.iter().zip(&values).filter(|((_, _, to, ..), _)| *to == i).map(|(_, v)| *v).collect());
+            let wired: Vec<(&str, f64)> = wire_names.iter().zip(&values).filter(|((to, _), _)| *to == i).map(|((_, name), v)| (*name, *v)).collect();
+            table.push(&components[i], t, &wired);
         }
         if k == steps {
             break;
@@ -242,8 +255,8 @@ pub fn readme<M: Model>(inputs: &InputTable, reference: &Reference) -> String {
          - `{id}.fmu`: the FMU.\n\
          - `{id}_in.csv`: its inputs {inputs} at every communication point ({rows_in} rows): what the unit receives \
          in the paper's closed loop of the two FMUs (UavPlant and FtcController, every output wired to the input of \
-         the same name) under a Jacobi master at {step} s, libcosim's ordering. Its other inputs are not in the table \
-         and keep their start values.\n\
+         the same name) under a Jacobi master at {step} s, libcosim's ordering; the inputs no connection feeds stay \
+         at their start values.\n\
          - `{id}_ref.csv`: the reference result {outputs}, one row every {REFERENCE_INTERVAL} s ({rows} rows).\n\
          - `{id}_ref.opt`: StartTime {start}, StopTime {stop}, StepSize {step} (the communication step), RelTol {REL_TOL}.\n\n\
          ## How the reference was computed\n\n\
@@ -330,16 +343,17 @@ mod tests {
     #[test]
     fn replays_reproduce_the_closed_loop() {
         let tables = jacobi_closed_loop(2.0, 0.001).unwrap();
-        assert_eq!(tables[0].names, ["T", "n", "mu"]);
-        assert_eq!(tables[1].names, ["V", "gamma", "chi"]);
+        assert_eq!(tables[0].names, ["T", "n", "mu", "sigma_T", "sigma_n", "sigma_mu", "w_V", "w_gamma", "w_chi"]);
+        assert_eq!(tables[1].names, ["V", "gamma", "chi", "r_V", "r_gamma", "r_chi"]);
         assert_eq!(tables[1].time.len(), 2001);
-        assert_eq!(tables[1].rows[0], [300.0, 0.0, 0.0]);
+        assert_eq!(tables[1].rows[0], [300.0, 0.0, 0.0, 300.0, 0.0, 0.0]);
+        assert!(tables[0].rows.iter().all(|r| r[3..] == [1.0, 1.0, 1.0, 0.0, 0.0, 0.0]), "unconnected inputs at their start values");
         let plant = reference::<Plant>(&tables[0], 0.0, 2.0, 0.001).unwrap();
         let controller = reference::<FtcController>(&tables[1], 0.0, 2.0, 0.001).unwrap();
         for (i, t) in plant.time.iter().enumerate() {
             let k = (t / 0.001).round() as usize;
-            assert_eq!(plant.rows[i], tables[1].rows[k], "the plant's x at {t} s is what the controller measured");
-            assert_eq!(controller.rows[i][..3], tables[0].rows[k][..], "the controller's u at {t} s is what the plant received");
+            assert_eq!(plant.rows[i], tables[1].rows[k][..3], "the plant's x at {t} s is what the controller measured");
+            assert_eq!(controller.rows[i][..3], tables[0].rows[k][..3], "the controller's u at {t} s is what the plant received");
         }
         let sigma_hat_n = controller.rows.last().unwrap()[4];
         assert!((sigma_hat_n - 1.0).abs() < 1e-3, "no fault on n before 20 s: {sigma_hat_n}");

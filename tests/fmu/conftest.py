@@ -23,7 +23,7 @@ def _cargo(*args):
 
 @pytest.fixture(scope="session")
 def fmu_dir():
-    if not all((FMU_DIR / f"{name}.fmu").is_file() for name in ("UavPlant", "FtcController")):
+    if not all((FMU_DIR / name).is_file() for name in ("UavPlant.fmu", "FtcController.fmu", "ClosedLoop.ssp", "osp/OspSystemStructure.xml")):
         _cargo("run", "--release", "-p", "ftc-fmu")
     return FMU_DIR
 
@@ -36,6 +36,11 @@ def plant_fmu(fmu_dir):
 @pytest.fixture(scope="session")
 def controller_fmu(fmu_dir):
     return fmu_dir / "FtcController.fmu"
+
+
+@pytest.fixture(scope="session")
+def ssp(fmu_dir):
+    return fmu_dir / "ClosedLoop.ssp"
 
 
 @pytest.fixture(scope="session")

@@ -25,17 +25,24 @@ log_output_level(CosimLogLevel.ERROR)
 
 
 class Execution:
-    """A libcosim execution with a fixed step, slaves and a time-series observer."""
+    """A libcosim execution with a fixed step, slaves and a time-series observer
+    (`execution`: one loaded from a system structure instead of an empty one)."""
 
-    def __init__(self, step):
+    def __init__(self, step, execution=None):
         self.steps_per_second = round(1 / step)
-        self.execution = CosimExecution.from_step_size(step_size=round(step * NS))
+        self.execution = execution or CosimExecution.from_step_size(step_size=round(step * NS))
         self.observer = CosimObserver.create_time_series(buffer_size=200_000)
         self.execution.add_observer(self.observer)
         self.vr = {}
 
     def add(self, fmu, name):
-        index = self.execution.add_local_slave(CosimLocalSlave(fmu_path=str(fmu), instance_name=name))
+        return self._variables(self.execution.add_local_slave(CosimLocalSlave(fmu_path=str(fmu), instance_name=name)))
+
+    def slave(self, name):
+        """A slave the system structure brought, by instance name."""
+        return self._variables(self.execution.slave_index_from_instance_name(name))
+
+    def _variables(self, index):
         self.vr[index] = {v.name.decode(): v.reference for v in self.execution.slave_variables(index)}
         return index
 
