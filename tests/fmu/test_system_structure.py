@@ -8,7 +8,8 @@ target/fmu/osp/OspSystemStructure*.xml (OSP-IS), written by `cargo run --release
   before the first step; the controller refuses V = 0), shown with its exact error.
   The SSP read with fmpy's reader under our Gauss-Seidel master reproduces the core.
 - libcosim (libcosimpy 0.0.6) loads the SSP and the OSP structures and computes
-  exactly what tests/fmu/test_libcosim.py's wire-up computes."""
+  exactly what tests/fmu/test_libcosim.py's wire-up computes.
+- fmu-manipulation-toolbox's fmucontainer builds one FMU from the SSP, and fmpy runs it."""
 
 import io
 import math
@@ -16,11 +17,12 @@ import pathlib
 import re
 import shutil
 import subprocess
+import sys
 import zipfile
 
 import numpy as np
 import pytest
-from fmpy import read_model_description
+from fmpy import read_model_description, simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import read_ssd
@@ -230,3 +232,24 @@ def test_the_osp_structure_carries_the_design(fmu_dir):
         "UavPlant.fmu",
     ]
     assert subprocess.run(["cmp", fmu_dir / "UavPlant.fmu", fmu_dir / "osp" / "UavPlant.fmu"]).returncode == 0
+
+
+def test_fmucontainer_builds_one_fmu_from_the_ssp(ssp, tmp_path, jacobi_1ms):
+    """fmu-manipulation-toolbox's fmucontainer turns the SSP into one FMU (its parallel, i.e.
+    Jacobi, scheduling); fmpy runs that FMU as libcosim runs the pair."""
+    shutil.copy(ssp, tmp_path / ssp.name)
+    fmucontainer = pathlib.Path(sys.executable).parent / "fmucontainer"
+    build = subprocess.run([str(fmucontainer), "-container", f"{ssp.name}:0.001"], cwd=tmp_path, capture_output=True, text=True)
+    assert build.returncode == 0, build.stdout + build.stderr
+    log = build.stdout + build.stderr
+    assert "Involved FMU #1: 'UavPlant.fmu'" in log and "'ClosedLoop.fmu' is available." in log
+    # It reports the inputs no connection feeds (they keep their start values).
+    assert "Input 'Port UavPlant.fmu/sigma_T' is not connected" in log
+    result = simulate_fmu(str(tmp_path / "ClosedLoop.fmu"), stop_time=60.0, output_interval=0.001, output=["uavplant.chi", "ftccontroller.mu"])
+    assert len(result) == 60001
+    # Step for step the same calls: equal bit for bit over the first steps, then round-off
+    # (the container's clock is a running sum of steps).
+    np.testing.assert_array_equal(result["ftccontroller.mu"][:10], jacobi_1ms["mu"][:10])
+    np.testing.assert_allclose(result["uavplant.chi"], jacobi_1ms["chi"], rtol=0, atol=1e-4)  # measured 1.4e-5 rad
+    rms_chi = math.sqrt(np.mean((result["uavplant.chi"] - jacobi_1ms["chi_m"]) ** 2))
+    assert abs(rms_chi / DEG - 0.130) < 0.005, rms_chi / DEG  # measured 0.1301 deg
