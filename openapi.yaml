@@ -357,21 +357,22 @@ paths:
     get:
       tags:
       - fmus
-      summary: Downloads an FMU (`FtcController` or `UavPlant`) when it has been built.
+      summary: Downloads an FMU (`FtcController`, `UavPlant`) or the closed loop as an SSP (`ClosedLoop`) when it has been built.
       operationId: downloadFmu
       parameters:
       - name: name
         in: path
-        description: 'Model name: `FtcController` or `UavPlant`'
+        description: '`FtcController` or `UavPlant` (an FMU), or `ClosedLoop` (both wired as an SSP 1.0 archive)'
         required: true
         schema:
           type: string
         example: FtcController
       responses:
         '200':
-          description: The FMU (a zip archive)
+          description: The FMU, or for `ClosedLoop` the SSP archive (zip archives)
           content:
             application/octet-stream: {}
+            application/x-ssp-package: {}
         '404':
           description: No such thing; `detail` says what exists or how to build it
           content:

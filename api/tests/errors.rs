@@ -114,7 +114,16 @@ async fn fmus_are_served_when_built_and_explained_when_not() {
 
     let body = problem(server.get("/v1/fmus/FtcController").await, StatusCode::NOT_FOUND, &kind("not-found")).await;
     assert!(body["detail"].as_str().unwrap().contains("cargo run --release -p ftc-fmu"), "{body}");
+    let body = problem(server.get("/v1/fmus/ClosedLoop").await, StatusCode::NOT_FOUND, &kind("not-found")).await;
+    assert!(body["detail"].as_str().unwrap().contains("ClosedLoop.ssp is not available"), "{body}");
     let body = problem(server.get("/v1/fmus/Other").await, StatusCode::NOT_FOUND, &kind("not-found")).await;
-    assert!(body["detail"].as_str().unwrap().contains("FtcController, UavPlant"), "{body}");
+    assert!(body["detail"].as_str().unwrap().contains("FtcController, UavPlant, ClosedLoop"), "{body}");
+
+    std::fs::write(dir.join("ClosedLoop.ssp"), b"PK\x03\x04 a stand-in SSP").unwrap();
+    let response = server.get("/v1/fmus/ClosedLoop").await;
+    assert_eq!(response.status(), StatusCode::OK);
+    assert_eq!(response.headers()["content-type"], "application/x-ssp-package");
+    assert_eq!(response.headers()["content-disposition"], "attachment; filename=\"ClosedLoop.ssp\"");
+    assert_eq!(&response.bytes().await.unwrap()[..], b"PK\x03\x04 a stand-in SSP");
     std::fs::remove_dir_all(dir).unwrap();
 }

@@ -251,11 +251,13 @@ def test_downloads(page, downloads, server_url):
     assert header.startswith('"time","V"')
     sizes = page.execute_async_script(
         "const done = arguments[arguments.length - 1];"
-        "Promise.all(['fmu-controller', 'fmu-plant'].map(id => fetch(document.getElementById(id).href).then(r => r.ok ? r.blob() : null)))"
+        "Promise.all(['fmu-controller', 'fmu-plant', 'fmu-closed-loop'].map(id => fetch(document.getElementById(id).href).then(r => r.ok ? r.blob() : null)))"
         ".then(blobs => done(blobs.map(b => b && b.size)));"
     )
     assert all(size and size > 1000 for size in sizes), sizes
     assert by_id(page, "fmu-controller").get_attribute("href") == server_url + "/v1/fmus/FtcController"
+    assert by_id(page, "fmu-closed-loop").get_attribute("href") == server_url + "/v1/fmus/ClosedLoop"
+    assert sizes[2] > sizes[0], "the SSP holds both FMUs"
 
 
 def test_a_narrow_window_stacks_without_horizontal_scrolling(page):
