@@ -23,8 +23,6 @@ import zipfile
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
-from fmpy.fmi1 import FMICallException
-from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import read_ssd
 from libcosimpy._internal import get_last_error_message
 from libcosimpy.CosimExecution import CosimExecution
@@ -129,12 +127,15 @@ def test_a_broken_connection_fails_validation(ssp, tmp_path):
                         r"The attribute 'endConnector' is required but missing.", found[0]), found[0]
 
 
-def test_fmpy_simulate_ssp_sets_zero_inputs_before_the_first_step(ssp, capfd):
+def test_fmpy_simulate_ssp_sets_zero_inputs_before_the_first_step(ssp):
     """fmpy 0.3.32's simulate_ssp starts every connector at 0.0 and sets the input connectors
-    before the first step: the controller measures V = 0 and discards the step, as it must."""
-    with pytest.raises(FMICallException, match=r"fmi2DoStep failed with status 2 \(discard\)"):
-        simulate_ssp(str(ssp), stop_time=1.0, step_size=0.001)
-    assert "fmi2DoStep: diverged at t = 0 s: airspeed V reached zero" in capfd.readouterr().out
+    before the first step: the controller measures V = 0 and discards the step, as it must.
+    (In a process of its own, so that fmpy's default logger prints where we can read it.)"""
+    script = f"from fmpy.ssp.simulation import simulate_ssp; simulate_ssp({str(ssp)!r}, stop_time=1.0, step_size=0.001)"
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    assert run.returncode == 1
+    assert run.stderr.strip().endswith("fmpy.fmi1.FMICallException: fmi2DoStep failed with status 2 (discard)."), run.stderr
+    assert "[DISCARD] fmi2DoStep: diverged at t = 0 s: airspeed V reached zero" in run.stdout, run.stdout
 
 
 @pytest.fixture(scope="module")
