@@ -7,11 +7,11 @@
 //!
 //! The inputs are the paper's closed loop of the two FMUs' glue layers
 //! ([`Instance`]) under a Jacobi master at 1 ms (libcosim's ordering, which is also
-//! how a fixed-step importer replays one unit on a table): every connected input
-//! at every communication point, for the first [`DURATION`] seconds (the rules'
-//! 1 MB per file allows no more at 1 ms; the thrust fault starts at 10 s). Inputs
-//! not in a table keep their start values (`scenario` = 1: the paper's faults,
-//! disturbance and references built in). The reference is the unit replayed on its
+//! how a fixed-step importer replays one unit on a table): every input at every
+//! communication point, for the first [`DURATION`] seconds (the rules' 1 MB per
+//! file allows no more at 1 ms; the thrust fault starts at 10 s). The inputs no
+//! connection feeds stay at their start values (`scenario` = 1: the paper's
+//! faults, disturbance and references built in). The reference is the unit replayed on its
 //! table the way fmpy's `simulate_fmu` drives it: inputs interpolated linearly at
 //! t_k and set, `fmi2DoStep` over [`system::STEP_SIZE`], outputs read at t_k+1;
 //! this reproduces the closed loop exactly, so the reference is the closed loop's
@@ -143,7 +143,9 @@ fn point(start: f64, k: usize, h: f64) -> f64 {
 /// plant's state) are propagated, so the controller starts from x(0).
 pub fn jacobi_closed_loop(duration: f64, h: f64) -> Result<Vec<InputTable>, String> {
     let components = system::components();
+    // In the order of `components`.
     let mut slaves: Vec<Box<dyn Slave>> = vec![Box::new(Instance::<Plant>::default()), Box::new(Instance::<FtcController>::default())];
+    debug_assert_eq!([components[0].identifier, components[1].identifier], [Plant::IDENTIFIER, FtcController::IDENTIFIER]);
     let index = |c: &Component| components.iter().position(|x| x.name == c.name).expect("a component of the system");
     // (from, output vr, to, input vr, depends on no input)
     let wires: Vec<(usize, u32, usize, u32, bool)> = system::connections()

@@ -11,6 +11,8 @@ from fmpy import read_model_description, simulate_fmu
 from fmpy.cross_check.validate_vendor_repo import validate_test_fmu
 from fmpy.util import read_csv, read_ref_opt_file
 
+from ftc_cosim import fly, jacobi
+
 MODELS = ["UavPlant", "FtcController"]
 
 
@@ -78,3 +80,16 @@ def test_the_references_are_the_closed_loop(fmu_dir):
         np.testing.assert_array_equal(controller[name], plant_in[name][k])
     assert abs(plant["V"] - 300).max() < 0.5 and math.degrees(plant["chi"].max()) > 20  # heading toward 30 deg sin(pi t / 18)
     assert abs(controller["sigma_hat_n"][-1] - 1.0) < 0.01 and controller["sigma_hat_T"].min() < 0.97  # thrust fault from 10 s
+
+
+def test_the_references_are_what_libcosims_ordering_computes(fmu_dir):
+    """The loop behind the tables is the Jacobi loop libcosim runs (tests/fmu/test_libcosim.py
+    checks libcosim against this master step for step)."""
+    rec = fly(h=0.001, duration=12.0, fmu_dir=fmu_dir, master=jacobi)
+    plant = read_csv(str(model_dir(fmu_dir, "UavPlant") / "UavPlant_ref.csv"))
+    controller = read_csv(str(model_dir(fmu_dir, "FtcController") / "FtcController_ref.csv"))
+    k = np.rint(plant["time"] / 0.001).astype(int)
+    for name in ("V", "gamma", "chi"):
+        np.testing.assert_allclose(plant[name], rec[name][k], rtol=1e-9, atol=1e-12, err_msg=name)
+    for name in ("T", "sigma_hat_T", "m"):
+        np.testing.assert_allclose(controller[name], rec[name][k], rtol=1e-9, atol=1e-12, err_msg=name)
