@@ -220,6 +220,21 @@ def test_libcosim_at_2ms_the_paper_diverges_and_the_bounded_structure_flies(ssp,
     assert s["m"].max() == pytest.approx(0.3)
 
 
+def test_libcosim_validates_the_osp_structure(fmu_dir, tmp_path):
+    """libcosim checks an OSP structure against the OSP-IS schema and its connections against the FMUs."""
+    osp = tmp_path / "osp"
+    shutil.copytree(fmu_dir / "osp", osp)
+    structure = (osp / "OspSystemStructure.xml").read_text()
+    dangling = osp / "dangling.xml"
+    dangling.write_text(structure.replace('name="mu" causality="input"', 'name="mu_cmd" causality="input"'))
+    with pytest.raises(AssertionError, match="Invalid system structure: No such variable: plant:mu_cmd"):
+        CosimExecution.from_osp_config_file(str(dangling))
+    misspelt = osp / "misspelt.xml"
+    misspelt.write_text(structure.replace("BaseStepSize>", "BaseStep>"))
+    with pytest.raises(AssertionError, match=f"Validation of {re.escape(str(misspelt))} failed"):
+        CosimExecution.from_osp_config_file(str(misspelt))
+
+
 def test_the_osp_structure_carries_the_design(fmu_dir):
     text = (fmu_dir / "osp" / "OspSystemStructure.xml").read_text()
     assert text.count("<VariableConnection>") == 6 and "<BaseStepSize>0.001</BaseStepSize>" in text
