@@ -105,6 +105,13 @@ impl PlantUnit {
         }
     }
 
+    /// The first breakpoint of the built-in profiles strictly after `t` (a time
+    /// event for Model Exchange), if there are profiles and they have one.
+    pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        let (faults, disturbance) = self.profiles.as_ref()?;
+        [faults.next_breakpoint(t), disturbance.next_breakpoint(t)].into_iter().flatten().reduce(f64::min)
+    }
+
     /// `x' = f(x, sigma(t) sat(u)) + w(t)` with the input `u` held.
     pub fn rates(&self, t: f64, x: &Vector3<f64>) -> Result<Vector3<f64>, &'static str> {
         self.uav.rates(x, &self.u, &self.true_sigma(t), &self.disturbance(t))
@@ -176,6 +183,12 @@ impl ControllerUnit {
             Some(s) => s.at(t),
             None => self.r,
         }
+    }
+
+    /// The first breakpoint of the built-in references strictly after `t` (a time
+    /// event for Model Exchange), if there are built-in references and they have one.
+    pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        self.references.as_ref()?.next_breakpoint(t)
     }
 
     /// The control `u(t)` for the current inputs and state (eq. 21).

@@ -11,8 +11,8 @@ use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use ftc::{simulate, Scenario};
-use ftc_fmu::description::guid;
-use ftc_fmu::export::*;
+use ftc_fmu::model::instantiation_token as guid;
+use ftc_fmu::fmi2::export::*;
 use ftc_fmu::fmi2::{CallbackFunctions, Component, FmuState, Status, CO_SIMULATION};
 use ftc_fmu::{controller, plant, FtcController, Model, Plant};
 

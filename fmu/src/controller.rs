@@ -12,85 +12,56 @@ use ftc::reference::ReferenceModel;
 use ftc::{ControllerKind, Divergence};
 use nalgebra::{SVector, Vector3};
 
-use crate::model::{airframe, airframe_params, concat, paper_scenario, set_vector3, vector3, Model, AIRFRAME_LEN, STEP};
+use crate::model::{airframe_params, paper_scenario, set_vector3, vector3, Model, AIRFRAME, STEP};
 use crate::variables::{Unit, Variable};
 
-// Value references (indices into VARIABLES).
-pub const V: usize = 0;
-pub const R_V: usize = 3;
-pub const T: usize = 6;
-pub const SIGMA_HAT_T: usize = 9;
-pub const V_HAT: usize = 12;
-pub const M: usize = 15;
-pub const V_M: usize = 16;
-pub const GAMMA1: usize = 19;
-pub const G: usize = 20;
-pub const DELTA0: usize = 21;
-pub const DELTA1: usize = 22;
-pub const ZETA: usize = 23;
-pub const A_V: usize = 24;
-pub const K_V: usize = 27;
-pub const P_V: usize = 30;
-pub const A_V_REF: usize = 33;
-pub const M0: usize = 34;
-pub const M_MAX: usize = 35;
-pub const SIGMA_MIN_T: usize = 36;
-pub const SIGMA_MAX_T: usize = 39;
-pub const SIGMA_HAT0_T: usize = 42;
-pub const RHO: usize = 45;
-pub const FTC: usize = RHO + AIRFRAME_LEN;
-pub const STEP_VR: usize = FTC + 1;
-pub const SCENARIO: usize = FTC + 2;
-
-/// Inputs the control `u` depends on directly: all of them.
-const ALL_INPUTS: &[&str] = &["V", "gamma", "chi", "r_V", "r_gamma", "r_chi"];
-/// The estimate is `x^` (a state) for the FTC, the measurement `x` for the baseline.
-const MEASUREMENT: &[&str] = &["V", "gamma", "chi"];
+/// Inputs and states the control `u` depends on directly: all of them.
+const ALL: &[&str] = &[
+    "V", "gamma", "chi", "r_V", "r_gamma", "r_chi", "x_hat_V", "x_hat_gamma", "x_hat_chi", "sigma_hat_T", "sigma_hat_n", "sigma_hat_mu", "m",
+    "u_n_T", "u_n_n", "u_n_mu", "V_m", "gamma_m", "gamma_m_dot", "chi_m",
+];
 
 const fn gain(name: &'static str, start: f64, unit: Option<Unit>, description: &'static str) -> Variable {
     Variable::parameter(name, start, unit, description)
 }
 
-const SIGNALS: [Variable; 19] = [
-    Variable::input("V", 300.0, Some(Unit::MetrePerSecond), "Measured airspeed V (plant output)"),
-    Variable::input("gamma", 0.0, Some(Unit::Radian), "Measured flight-path angle gamma (plant output)"),
-    Variable::input("chi", 0.0, Some(Unit::Radian), "Measured heading chi (plant output)"),
-    Variable::input("r_V", 300.0, Some(Unit::MetrePerSecond), "Airspeed reference r_V (ignored when scenario = 1: 300 m/s)"),
-    Variable::input("r_gamma", 0.0, Some(Unit::Radian), "Flight-path reference r_gamma (ignored when scenario = 1: the paper's 5 deg plateau)"),
-    Variable::input("r_chi", 0.0, Some(Unit::Radian), "Heading reference r_chi (ignored when scenario = 1: 30 deg sin(pi t / 18))"),
-    Variable::output("T", Some(Unit::Newton), ALL_INPUTS, "Commanded thrust T of the control law u (eq. 21)"),
-    Variable::output("n", None, ALL_INPUTS, "Commanded load factor n of the control law u (eq. 21)"),
-    Variable::output("mu", Some(Unit::Radian), ALL_INPUTS, "Commanded bank angle mu of the control law u (eq. 21)"),
-    Variable::output("sigma_hat_T", None, &[], "Estimated loss-of-effectiveness factor of the thrust sigma^_T (eq. 9)"),
-    Variable::output("sigma_hat_n", None, &[], "Estimated loss-of-effectiveness factor of the load factor sigma^_n (eq. 9)"),
-    Variable::output("sigma_hat_mu", None, &[], "Estimated loss-of-effectiveness factor of the bank angle sigma^_mu (eq. 9)"),
-    Variable::output("V_hat", Some(Unit::MetrePerSecond), MEASUREMENT, "Auxiliary-system estimate of the airspeed (x^ of eq. 8; V for the baseline)"),
-    Variable::output("gamma_hat", Some(Unit::Radian), MEASUREMENT, "Auxiliary-system estimate of gamma (x^ of eq. 8; gamma for the baseline)"),
-    Variable::output("chi_hat", Some(Unit::Radian), MEASUREMENT, "Auxiliary-system estimate of chi (x^ of eq. 8; chi for the baseline)"),
-    Variable::output("m", None, &[], "Adaptive sliding gain m (eq. 11)"),
-    Variable::output("V_m", Some(Unit::MetrePerSecond), &[], "Airspeed reference model output V_m"),
-    Variable::output("gamma_m", Some(Unit::Radian), &[], "Flight-path reference model output gamma_m"),
-    Variable::output("chi_m", Some(Unit::Radian), &[], "Heading reference model output chi_m"),
-];
-
-const GAINS: [Variable; 26] = [
-    gain("gamma1", 2.0, None, "Adaptation gain gamma1 of the LOE estimate (eq. 9)"),
-    gain("G", 1000.0, None, "Growth rate G of the sliding gain, m' = G x~^T x~ (eq. 11)"),
-    gain("delta0", 5.0, None, "delta0 of the smoothed sliding term (Remark 1)"),
-    gain("delta1", 0.0, None, "delta1 of the smoothed sliding term, delta = delta0 + delta1 ||x~|| (Remark 1)"),
-    gain("zeta", 50.0, Some(Unit::PerSecond), "Bandwidth zeta of the input filter u_n' = -zeta u_n + zeta u (eq. 19)"),
-    gain("A_V", -2.0, Some(Unit::PerSecond), "Hurwitz matrix A of the auxiliary system (eq. 8), diagonal entry for V"),
-    gain("A_gamma", -2.0, Some(Unit::PerSecond), "Hurwitz matrix A of the auxiliary system (eq. 8), diagonal entry for gamma"),
-    gain("A_chi", -2.0, Some(Unit::PerSecond), "Hurwitz matrix A of the auxiliary system (eq. 8), diagonal entry for chi"),
-    gain("K_V", 1.0, Some(Unit::PerSecond), "Tracking gain K (eq. 21, e^' = -K e^), diagonal entry for V"),
-    gain("K_gamma", 1.0, Some(Unit::PerSecond), "Tracking gain K (eq. 21, e^' = -K e^), diagonal entry for gamma"),
-    gain("K_chi", 1.0, Some(Unit::PerSecond), "Tracking gain K (eq. 21, e^' = -K e^), diagonal entry for chi"),
-    gain("P_V", 0.3, None, "P = P^T > 0 of eq. (9)-(10), diagonal entry for V"),
-    gain("P_gamma", 1800.0, None, "P = P^T > 0 of eq. (9)-(10), diagonal entry for gamma"),
-    gain("P_chi", 2000.0, None, "P = P^T > 0 of eq. (9)-(10), diagonal entry for chi"),
-    gain("a_V", 1.0, Some(Unit::PerSecond), "Bandwidth a_V of the airspeed reference model V_m' = -a_V (V_m - r_V)"),
-    gain("m0", 0.15, None, "Initial sliding gain m(0) > 0 (eq. 11)"),
-    Variable::bounded(
+crate::variable_table! { VARIABLES;
+    V = Variable::input("V", 300.0, Some(Unit::MetrePerSecond), "Measured airspeed V (plant output)"),
+    GAMMA = Variable::input("gamma", 0.0, Some(Unit::Radian), "Measured flight-path angle gamma (plant output)"),
+    CHI = Variable::input("chi", 0.0, Some(Unit::Radian), "Measured heading chi (plant output)"),
+    R_V = Variable::input("r_V", 300.0, Some(Unit::MetrePerSecond), "Airspeed reference r_V (ignored when scenario = 1: 300 m/s)"),
+    R_GAMMA = Variable::input("r_gamma", 0.0, Some(Unit::Radian), "Flight-path reference r_gamma (ignored when scenario = 1: the paper's 5 deg plateau)"),
+    R_CHI = Variable::input("r_chi", 0.0, Some(Unit::Radian), "Heading reference r_chi (ignored when scenario = 1: 30 deg sin(pi t / 18))"),
+    T = Variable::output("T", Some(Unit::Newton), ALL, "Commanded thrust T of the control law u (eq. 21)"),
+    N = Variable::output("n", None, ALL, "Commanded load factor n of the control law u (eq. 21)"),
+    MU = Variable::output("mu", Some(Unit::Radian), ALL, "Commanded bank angle mu of the control law u (eq. 21)"),
+    SIGMA_HAT_T = Variable::output("sigma_hat_T", None, &[], "Estimated loss-of-effectiveness factor of the thrust sigma^_T (eq. 9)"),
+    SIGMA_HAT_N = Variable::output("sigma_hat_n", None, &[], "Estimated loss-of-effectiveness factor of the load factor sigma^_n (eq. 9)"),
+    SIGMA_HAT_MU = Variable::output("sigma_hat_mu", None, &[], "Estimated loss-of-effectiveness factor of the bank angle sigma^_mu (eq. 9)"),
+    V_HAT = Variable::output("V_hat", Some(Unit::MetrePerSecond), &["V", "x_hat_V"], "Auxiliary-system estimate of the airspeed (x^ of eq. 8; V for the baseline)"),
+    GAMMA_HAT = Variable::output("gamma_hat", Some(Unit::Radian), &["gamma", "x_hat_gamma"], "Auxiliary-system estimate of gamma (x^ of eq. 8; gamma for the baseline)"),
+    CHI_HAT = Variable::output("chi_hat", Some(Unit::Radian), &["chi", "x_hat_chi"], "Auxiliary-system estimate of chi (x^ of eq. 8; chi for the baseline)"),
+    M = Variable::output("m", None, &[], "Adaptive sliding gain m (eq. 11)"),
+    V_M = Variable::output("V_m", Some(Unit::MetrePerSecond), &[], "Airspeed reference model output V_m"),
+    GAMMA_M = Variable::output("gamma_m", Some(Unit::Radian), &[], "Flight-path reference model output gamma_m"),
+    CHI_M = Variable::output("chi_m", Some(Unit::Radian), &[], "Heading reference model output chi_m"),
+    GAMMA1 = gain("gamma1", 2.0, None, "Adaptation gain gamma1 of the LOE estimate (eq. 9)"),
+    G = gain("G", 1000.0, None, "Growth rate G of the sliding gain, m' = G x~^T x~ (eq. 11)"),
+    DELTA0 = gain("delta0", 5.0, None, "delta0 of the smoothed sliding term (Remark 1)"),
+    DELTA1 = gain("delta1", 0.0, None, "delta1 of the smoothed sliding term, delta = delta0 + delta1 ||x~|| (Remark 1)"),
+    ZETA = gain("zeta", 50.0, Some(Unit::PerSecond), "Bandwidth zeta of the input filter u_n' = -zeta u_n + zeta u (eq. 19)"),
+    A_V = gain("A_V", -2.0, Some(Unit::PerSecond), "Hurwitz matrix A of the auxiliary system (eq. 8), diagonal entry for V"),
+    A_GAMMA = gain("A_gamma", -2.0, Some(Unit::PerSecond), "Hurwitz matrix A of the auxiliary system (eq. 8), diagonal entry for gamma"),
+    A_CHI = gain("A_chi", -2.0, Some(Unit::PerSecond), "Hurwitz matrix A of the auxiliary system (eq. 8), diagonal entry for chi"),
+    K_V = gain("K_V", 1.0, Some(Unit::PerSecond), "Tracking gain K (eq. 21, e^' = -K e^), diagonal entry for V"),
+    K_GAMMA = gain("K_gamma", 1.0, Some(Unit::PerSecond), "Tracking gain K (eq. 21, e^' = -K e^), diagonal entry for gamma"),
+    K_CHI = gain("K_chi", 1.0, Some(Unit::PerSecond), "Tracking gain K (eq. 21, e^' = -K e^), diagonal entry for chi"),
+    P_V = gain("P_V", 0.3, None, "P = P^T > 0 of eq. (9)-(10), diagonal entry for V"),
+    P_GAMMA = gain("P_gamma", 1800.0, None, "P = P^T > 0 of eq. (9)-(10), diagonal entry for gamma"),
+    P_CHI = gain("P_chi", 2000.0, None, "P = P^T > 0 of eq. (9)-(10), diagonal entry for chi"),
+    A_V_REF = gain("a_V", 1.0, Some(Unit::PerSecond), "Bandwidth a_V of the airspeed reference model V_m' = -a_V (V_m - r_V)"),
+    M0 = gain("m0", 0.15, None, "Initial sliding gain m(0) > 0 (eq. 11)"),
+    M_MAX = Variable::bounded(
         "m_max",
         0.0,
         0.0,
@@ -98,26 +69,53 @@ const GAINS: [Variable; 26] = [
         None,
         "Upper bound on the sliding gain m (not in the paper); 0 = unbounded as in the paper. 0.3 makes sampled loops fly at larger steps",
     ),
-    gain("sigma_min_T", 0.2, None, "Lower projection bound of sigma^_T (eq. 9)"),
-    gain("sigma_min_n", 0.2, None, "Lower projection bound of sigma^_n (eq. 9)"),
-    gain("sigma_min_mu", 0.2, None, "Lower projection bound of sigma^_mu (eq. 9)"),
-    gain("sigma_max_T", 1.2, None, "Upper projection bound of sigma^_T (eq. 9)"),
-    gain("sigma_max_n", 1.2, None, "Upper projection bound of sigma^_n (eq. 9)"),
-    gain("sigma_max_mu", 1.2, None, "Upper projection bound of sigma^_mu (eq. 9)"),
-    gain("sigma_hat0_T", 1.0, None, "Initial LOE estimate sigma^_T(0)"),
-    gain("sigma_hat0_n", 1.0, None, "Initial LOE estimate sigma^_n(0)"),
-    gain("sigma_hat0_mu", 1.0, None, "Initial LOE estimate sigma^_mu(0)"),
-];
-
-const SETTINGS: [Variable; 3] = [
-    Variable::boolean("ftc", true, "true: auxiliary system and reconfigurable controller (eq. 8-21); false: the baseline without FTC (Section 4.1)"),
-    STEP,
-    Variable::integer("scenario", 1, 0, 1, "1: the paper's Section 4 references are built in (the r inputs are ignored); 0: references from the r inputs"),
-];
-
-const PARTS: [Variable; 45] = concat(SIGNALS, GAINS);
-const WITH_AIRFRAME: [Variable; FTC] = concat(PARTS, airframe());
-static VARIABLES: [Variable; SCENARIO + 1] = concat(WITH_AIRFRAME, SETTINGS);
+    SIGMA_MIN_T = gain("sigma_min_T", 0.2, None, "Lower projection bound of sigma^_T (eq. 9)"),
+    SIGMA_MIN_N = gain("sigma_min_n", 0.2, None, "Lower projection bound of sigma^_n (eq. 9)"),
+    SIGMA_MIN_MU = gain("sigma_min_mu", 0.2, None, "Lower projection bound of sigma^_mu (eq. 9)"),
+    SIGMA_MAX_T = gain("sigma_max_T", 1.2, None, "Upper projection bound of sigma^_T (eq. 9)"),
+    SIGMA_MAX_N = gain("sigma_max_n", 1.2, None, "Upper projection bound of sigma^_n (eq. 9)"),
+    SIGMA_MAX_MU = gain("sigma_max_mu", 1.2, None, "Upper projection bound of sigma^_mu (eq. 9)"),
+    SIGMA_HAT0_T = gain("sigma_hat0_T", 1.0, None, "Initial LOE estimate sigma^_T(0)"),
+    SIGMA_HAT0_N = gain("sigma_hat0_n", 1.0, None, "Initial LOE estimate sigma^_n(0)"),
+    SIGMA_HAT0_MU = gain("sigma_hat0_mu", 1.0, None, "Initial LOE estimate sigma^_mu(0)"),
+    RHO = AIRFRAME[0],
+    W = AIRFRAME[1],
+    S = AIRFRAME[2],
+    CD0 = AIRFRAME[3],
+    K = AIRFRAME[4],
+    G_GRAVITY = AIRFRAME[5],
+    FTC = Variable::boolean("ftc", true, "true: auxiliary system and reconfigurable controller (eq. 8-21); false: the baseline without FTC (Section 4.1)"),
+    STEP_VR = STEP,
+    SCENARIO = Variable::integer("scenario", 1, 0, 1, "1: the paper's Section 4 references are built in (the r inputs are ignored); 0: references from the r inputs"),
+    X_HAT_V = Variable::state("x_hat_V", Some(Unit::MetrePerSecond), "Auxiliary-system state x^ for V (eq. 8; constant for the baseline)"),
+    X_HAT_GAMMA = Variable::state("x_hat_gamma", Some(Unit::Radian), "Auxiliary-system state x^ for gamma (eq. 8; constant for the baseline)"),
+    X_HAT_CHI = Variable::state("x_hat_chi", Some(Unit::Radian), "Auxiliary-system state x^ for chi (eq. 8; constant for the baseline)"),
+    U_N_T = Variable::state("u_n_T", Some(Unit::Newton), "Filtered thrust u_n of the input filter (eq. 19)"),
+    U_N_N = Variable::state("u_n_n", None, "Filtered load factor u_n of the input filter (eq. 19)"),
+    U_N_MU = Variable::state("u_n_mu", Some(Unit::Radian), "Filtered bank angle u_n of the input filter (eq. 19)"),
+    GAMMA_M_DOT = Variable::state("gamma_m_dot", Some(Unit::RadianPerSecond), "Rate gamma_m' of the second-order flight-path reference model"),
+    DER_X_HAT_V = Variable::derivative("der(x_hat_V)", "x_hat_V", Some(Unit::MetrePerSecondSquared), ALL, "x^' for V (eq. 8)"),
+    DER_X_HAT_GAMMA = Variable::derivative("der(x_hat_gamma)", "x_hat_gamma", Some(Unit::RadianPerSecond), ALL, "x^' for gamma (eq. 8)"),
+    DER_X_HAT_CHI = Variable::derivative("der(x_hat_chi)", "x_hat_chi", Some(Unit::RadianPerSecond), ALL, "x^' for chi (eq. 8)"),
+    DER_SIGMA_HAT_T = Variable::derivative("der(sigma_hat_T)", "sigma_hat_T", Some(Unit::PerSecond), ALL, "Projected adaptive law sigma^_T' (eq. 9)"),
+    DER_SIGMA_HAT_N = Variable::derivative("der(sigma_hat_n)", "sigma_hat_n", Some(Unit::PerSecond), ALL, "Projected adaptive law sigma^_n' (eq. 9)"),
+    DER_SIGMA_HAT_MU = Variable::derivative("der(sigma_hat_mu)", "sigma_hat_mu", Some(Unit::PerSecond), ALL, "Projected adaptive law sigma^_mu' (eq. 9)"),
+    DER_M = Variable::derivative("der(m)", "m", Some(Unit::PerSecond), ALL, "Sliding-gain growth m' = G x~^T x~ (eq. 11)"),
+    DER_U_N_T = Variable::derivative("der(u_n_T)", "u_n_T", None, ALL, "Input filter u_n' = -zeta u_n + zeta u for T (eq. 19), N/s"),
+    DER_U_N_N = Variable::derivative("der(u_n_n)", "u_n_n", Some(Unit::PerSecond), ALL, "Input filter u_n' for n (eq. 19)"),
+    DER_U_N_MU = Variable::derivative("der(u_n_mu)", "u_n_mu", Some(Unit::RadianPerSecond), ALL, "Input filter u_n' for mu (eq. 19)"),
+    DER_V_M = Variable::derivative("der(V_m)", "V_m", Some(Unit::MetrePerSecondSquared), &["V_m", "r_V"], "V_m' = -a_V (V_m - r_V)"),
+    DER_GAMMA_M = Variable::derivative("der(gamma_m)", "gamma_m", Some(Unit::RadianPerSecond), &["gamma_m_dot"], "gamma_m' = gamma_m_dot"),
+    DER_GAMMA_M_DOT = Variable::derivative(
+        "der(gamma_m_dot)",
+        "gamma_m_dot",
+        None,
+        &["gamma_m", "gamma_m_dot", "r_gamma"],
+        "gamma_m'' = -9 gamma_m - 6 gamma_m' + 9 r_gamma (rad/s2)",
+    ),
+    DER_CHI_M = Variable::derivative("der(chi_m)", "chi_m", Some(Unit::RadianPerSecond), &["chi_m", "r_chi"], "chi_m' = -chi_m + r_chi"),
+    TIME = Variable::time(),
+}
 
 fn diagonal(values: &[f64], vr: usize) -> [f64; 3] {
     vector3(values, vr).into()
@@ -175,6 +173,7 @@ impl Model for FtcController {
     const VARIABLES: &'static [Variable] = &VARIABLES;
     /// time, the 14 controller states, then whether a control was handed out and which.
     const STATE_LEN: usize = 1 + CONTROLLER_STATES + 4;
+    const LAYOUT_VERSION: u32 = 1;
 
     fn build(values: &[f64], start_time: f64) -> Result<Self, String> {
         let kind = if values[FTC] != 0.0 { ControllerKind::Ftc } else { ControllerKind::Baseline };
@@ -190,7 +189,7 @@ impl Model for FtcController {
         Ok(controller)
     }
 
-    /// The estimates first: they stay readable when the law itself fails.
+    /// The estimates and states first: they stay readable when the law itself fails.
     fn outputs(&mut self, values: &mut [f64]) -> Result<(), Divergence> {
         self.take_inputs(values);
         let s = &self.unit.state;
@@ -198,6 +197,9 @@ impl Model for FtcController {
         set_vector3(values, V_HAT, &self.unit.estimate());
         values[M] = s.m;
         set_vector3(values, V_M, &ReferenceModel::output(&s.reference));
+        set_vector3(values, X_HAT_V, &s.x_hat);
+        set_vector3(values, U_N_T, &s.u_n);
+        values[GAMMA_M_DOT] = s.reference[2];
         let u = self.unit.output()?;
         self.handed_out = Some(u);
         set_vector3(values, T, &u);
@@ -232,31 +234,82 @@ impl Model for FtcController {
         self.unit.state = ControllerState::from_vector(&SVector::from_column_slice(&s[1..h]));
         self.handed_out = (s[h] == 1.0).then(|| vector3(s, h + 1));
     }
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(self.unit.state.to_vector().as_slice());
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        self.unit.state = ControllerState::from_vector(&SVector::from_column_slice(x));
+    }
+
+    /// Eq. (8), (9), (11), (19) and the reference models with the control `u` of
+    /// eq. (21) just computed for the outputs.
+    fn derivatives(&mut self, values: &[f64], dx: &mut [f64]) -> Result<(), Divergence> {
+        self.take_inputs(values);
+        let u = vector3(values, T);
+        let t = self.unit.time;
+        let rates = self.unit.controller().rates(&self.unit.x, &u, &self.unit.state, &self.unit.reference(t));
+        dx.copy_from_slice(rates.to_vector().as_slice());
+        Ok(())
+    }
+
+    fn next_time_event(&self) -> Option<f64> {
+        self.unit.next_breakpoint(self.unit.time)
+    }
+
+    fn out_of_bounds(&self) -> bool {
+        let mut projected = self.unit.state;
+        self.unit.controller().project(&mut projected);
+        projected != self.unit.state
+    }
+
+    fn project(&mut self) {
+        let mut state = self.unit.state;
+        self.unit.controller().project(&mut state);
+        self.unit.state = state;
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::variables::{start_values, value_reference};
+    use crate::variables::{start_values, states, value_reference};
 
     #[test]
     fn value_references_name_their_variables() {
         let table = FtcController::VARIABLES;
         let named = [
             (V, "V"), (R_V, "r_V"), (T, "T"), (SIGMA_HAT_T, "sigma_hat_T"), (V_HAT, "V_hat"), (M, "m"), (V_M, "V_m"),
-            (GAMMA1, "gamma1"), (G, "G"), (DELTA0, "delta0"), (DELTA1, "delta1"), (ZETA, "zeta"), (A_V, "A_V"),
-            (K_V, "K_V"), (P_V, "P_V"), (A_V_REF, "a_V"), (M0, "m0"), (M_MAX, "m_max"), (SIGMA_MIN_T, "sigma_min_T"),
-            (SIGMA_MAX_T, "sigma_max_T"), (SIGMA_HAT0_T, "sigma_hat0_T"), (RHO, "rho"), (FTC, "ftc"), (STEP_VR, "step"),
-            (SCENARIO, "scenario"),
+            (GAMMA1, "gamma1"), (G, "G"), (A_V, "A_V"), (K_V, "K_V"), (P_V, "P_V"), (A_V_REF, "a_V"), (M_MAX, "m_max"),
+            (SIGMA_MIN_T, "sigma_min_T"), (SIGMA_MAX_T, "sigma_max_T"), (SIGMA_HAT0_T, "sigma_hat0_T"), (RHO, "rho"),
+            (G_GRAVITY, "g"), (FTC, "ftc"), (STEP_VR, "step"), (SCENARIO, "scenario"), (GAMMA_M_DOT, "gamma_m_dot"),
         ];
         for (vr, name) in named {
             assert_eq!(value_reference(table, name), Some(vr as u32), "{name}");
         }
-        assert_eq!(table.len(), SCENARIO + 1);
+    }
+
+    #[test]
+    fn states_follow_the_controller_state_vector() {
+        let expected = [X_HAT_V, X_HAT_GAMMA, X_HAT_CHI, SIGMA_HAT_T, SIGMA_HAT_N, SIGMA_HAT_MU, M, U_N_T, U_N_N, U_N_MU, V_M, GAMMA_M, GAMMA_M_DOT, CHI_M];
+        assert_eq!(states(FtcController::VARIABLES), expected);
+        assert_eq!(expected.len(), CONTROLLER_STATES);
     }
 
     #[test]
     fn start_values_are_the_papers_gains() {
         assert_eq!(gains(&start_values(FtcController::VARIABLES)), Gains::default());
+    }
+
+    #[test]
+    fn time_events_are_the_reference_corners() {
+        let mut controller = FtcController::build(&start_values(FtcController::VARIABLES), 0.0).unwrap();
+        let mut events = vec![];
+        while let Some(t) = controller.next_time_event() {
+            events.push(t);
+            controller.set_time(t);
+        }
+        assert_eq!(events, [15.0, 25.0, 35.0, 45.0], "r_gamma ramps up from 15 to 25 s and back from 35 to 45 s");
     }
 }

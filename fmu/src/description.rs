@@ -1,11 +1,12 @@
-//! `modelDescription.xml`, the GUID and `documentation/index.html` of a model,
-//! all generated from its variable table.
+//! The FMI 2.0 and FMI 3.0 `modelDescription.xml` and `documentation/index.html`
+//! of a model, all generated from its variable table. Both declare Model Exchange
+//! and Co-Simulation.
 
 use std::fmt::Write;
 
-use crate::export::LOG_CATEGORIES;
-use crate::model::Model;
-use crate::variables::{Causality, Type, Unit, Variable};
+use crate::instance::LOG_CATEGORIES;
+use crate::model::{instantiation_token, Model};
+use crate::variables::{derivatives, states, Causality, Type, Unit, Variable};
 
 const VERSION: &str = env!("CARGO_PKG_VERSION");
 
@@ -26,19 +27,6 @@ pub const STABILITY: &str = "<h2>Communication step</h2>\
     bounding it (<code>m_max</code>, not in the paper) is the remedy. The controller integrates its auxiliary \
     system with the control it last handed out, the one the plant holds, whatever the master's ordering.</p>";
 
-/// A 64-bit FNV-1a hash of `text`, started from `seed`.
-fn fnv1a(text: &str, seed: u64) -> u64 {
-    text.bytes().fold(seed, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3))
-}
-
-/// The GUID: a hash of everything the importer relies on (identifier, version,
-/// variable table), so any change of the interface changes it.
-pub fn guid<M: Model>() -> String {
-    let text = format!("{} {VERSION} {:?}", M::IDENTIFIER, M::VARIABLES);
-    let (a, b) = (fnv1a(&text, 0xcbf2_9ce4_8422_2325), fnv1a(&text, 0x8422_2325_cbf2_9ce4));
-    format!("{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}", a >> 32, (a >> 16) & 0xffff, a & 0xffff, b >> 48, b & 0xffff_ffff_ffff)
-}
-
 fn escape(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
@@ -55,8 +43,74 @@ fn units_of(table: &[Variable]) -> Vec<Unit> {
     Unit::ALL.into_iter().filter(|u| table.iter().any(|v| v.unit == Some(*u))).collect()
 }
 
-/// The element `<Real .../>`, `<Integer .../>` or `<Boolean .../>` of a variable.
-fn type_element(var: &Variable) -> String {
+/// The FMI 2.0 element `<Real .../>`, `<Integer .../>` or `<Boolean .../>` of a variable.
+fn type_element(table: &[Variable], var: &Variable) -> String {
+    let derivative = var.derivative_of.map_or(String::new(), |of| format!(" derivative=\"{}\"", index2(table, references(table, &[of])[0])));
+    format!("<{:?}{}{derivative}/>", var.ty, value_attributes(var))
+}
+
+fn causality(var: &Variable) -> &'static str {
+    match var.causality {
+        Causality::Parameter => "parameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+        Causality::Independent => "independent",
+    }
+}
+
+/// The value references of the variables named in `names`.
+fn references(table: &[Variable], names: &[&str]) -> Vec<usize> {
+    names.iter().map(|name| table.iter().position(|v| v.name == *name).expect("dependencies name variables")).collect()
+}
+
+/// The list of `dependencies="..."`, each variable named by `number` (FMI 2.0: its
+/// index, FMI 3.0: its value reference).
+fn dependencies(table: &[Variable], var: &Variable, number: impl Fn(usize) -> usize) -> String {
+    references(table, var.depends_on).iter().map(|&vr| number(vr).to_string()).collect::<Vec<_>>().join(" ")
+}
+
+/// The FMI 2.0 index of a variable: its 1-based position among the `<ScalarVariable>`
+/// elements, which leave out the independent variable.
+fn index2(table: &[Variable], vr: usize) -> usize {
+    1 + table[..vr].iter().filter(|v| v.causality != Causality::Independent).count()
+}
+
+/// Outputs, state derivatives, and the initial unknowns (outputs, calculated
+/// states, derivatives), each in value-reference order.
+struct Structure {
+    outputs: Vec<usize>,
+    derivatives: Vec<usize>,
+    initial_unknowns: Vec<usize>,
+}
+
+fn structure(table: &[Variable]) -> Structure {
+    let outputs: Vec<usize> = (0..table.len()).filter(|&vr| table[vr].causality == Causality::Output).collect();
+    let derivatives: Vec<usize> = derivatives(table).collect();
+    let states = states(table);
+    let initial_unknowns = (0..table.len()).filter(|vr| outputs.contains(vr) || derivatives.contains(vr) || states.contains(vr)).collect();
+    Structure { outputs, derivatives, initial_unknowns }
+}
+
+/// The XML header comment and the `<UnitDefinitions>` and `<LogCategories>` both versions share.
+fn units_and_categories(xml: &mut String, table: &[Variable]) {
+    writeln!(xml, "  <UnitDefinitions>").unwrap();
+    for unit in units_of(table) {
+        let base: String = unit.base().iter().map(|(name, exp)| format!(" {name}=\"{exp}\"")).collect();
+        let display = unit.display().map_or(String::new(), |(name, factor)| format!("<DisplayUnit name=\"{name}\" factor=\"{factor:?}\"/>"));
+        writeln!(xml, "    <Unit name=\"{}\"><BaseUnit{base}/>{display}</Unit>", unit.name()).unwrap();
+    }
+    writeln!(xml, "  </UnitDefinitions>").unwrap();
+    writeln!(xml, "  <LogCategories>").unwrap();
+    for (name, description) in LOG_CATEGORIES {
+        writeln!(xml, "    <Category name=\"{name}\" description=\"{}\"/>", escape(description)).unwrap();
+    }
+    writeln!(xml, "  </LogCategories>").unwrap();
+    writeln!(xml, "  <DefaultExperiment startTime=\"0.0\" stopTime=\"60.0\" stepSize=\"0.001\"/>").unwrap();
+}
+
+/// The attributes `start`, `min`, `max`, `unit`, `displayUnit` of a variable.
+fn value_attributes(var: &Variable) -> String {
     let mut attrs = String::new();
     if var.has_start() {
         write!(attrs, " start=\"{}\"", value(var, var.start)).unwrap();
@@ -72,19 +126,11 @@ fn type_element(var: &Variable) -> String {
             write!(attrs, " displayUnit=\"{display}\"").unwrap();
         }
     }
-    format!("<{:?}{attrs}/>", var.ty)
+    attrs
 }
 
-fn causality(var: &Variable) -> &'static str {
-    match var.causality {
-        Causality::Parameter => "parameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-    }
-}
-
-/// `modelDescription.xml` (FMI 2.0 Co-Simulation).
-pub fn model_description<M: Model>() -> String {
+/// The FMI 2.0 `modelDescription.xml`: Model Exchange and Co-Simulation.
+pub fn model_description_fmi2<M: Model>() -> String {
     let table = M::VARIABLES;
     let mut xml = String::new();
     let id = M::IDENTIFIER;
@@ -93,8 +139,15 @@ pub fn model_description<M: Model>() -> String {
         xml,
         "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{id}\" guid=\"{}\" description=\"{}\" version=\"{VERSION}\" \
          generationTool=\"ftc-fmu {VERSION}\" variableNamingConvention=\"flat\" numberOfEventIndicators=\"0\">",
-        guid::<M>(),
+        instantiation_token::<M>(),
         escape(M::DESCRIPTION)
+    )
+    .unwrap();
+    writeln!(
+        xml,
+        "  <ModelExchange modelIdentifier=\"{id}\" completedIntegratorStepNotNeeded=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" \
+         canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" \
+         providesDirectionalDerivative=\"false\"/>"
     )
     .unwrap();
     writeln!(
@@ -105,52 +158,109 @@ pub fn model_description<M: Model>() -> String {
          providesDirectionalDerivative=\"false\"/>"
     )
     .unwrap();
-    writeln!(xml, "  <UnitDefinitions>").unwrap();
-    for unit in units_of(table) {
-        let base: String = unit.base().iter().map(|(name, exp)| format!(" {name}=\"{exp}\"")).collect();
-        let display = unit.display().map_or(String::new(), |(name, factor)| format!("<DisplayUnit name=\"{name}\" factor=\"{factor:?}\"/>"));
-        writeln!(xml, "    <Unit name=\"{}\"><BaseUnit{base}/>{display}</Unit>", unit.name()).unwrap();
-    }
-    writeln!(xml, "  </UnitDefinitions>").unwrap();
-    writeln!(xml, "  <LogCategories>").unwrap();
-    for (name, description) in LOG_CATEGORIES {
-        writeln!(xml, "    <Category name=\"{name}\" description=\"{}\"/>", escape(description)).unwrap();
-    }
-    writeln!(xml, "  </LogCategories>").unwrap();
-    writeln!(xml, "  <DefaultExperiment startTime=\"0.0\" stopTime=\"60.0\" stepSize=\"0.001\"/>").unwrap();
+    units_and_categories(&mut xml, table);
     writeln!(xml, "  <ModelVariables>").unwrap();
-    for (vr, var) in table.iter().enumerate() {
+    // FMI 2.0 needs no independent variable (and FMI Library refuses one without a start).
+    for (vr, var) in table.iter().enumerate().filter(|(_, v)| v.causality != Causality::Independent) {
         let initial = var.initial().map_or(String::new(), |i| format!(" initial=\"{i}\""));
         writeln!(
             xml,
             "    <!-- {} --><ScalarVariable name=\"{}\" valueReference=\"{vr}\" description=\"{}\" causality=\"{}\" variability=\"{}\"{initial}>{}</ScalarVariable>",
-            vr + 1,
+            index2(table, vr),
             escape(var.name),
             escape(var.description),
             causality(var),
             var.variability(),
-            type_element(var)
+            type_element(table, var)
         )
         .unwrap();
     }
     writeln!(xml, "  </ModelVariables>").unwrap();
+    let structure = structure(table);
     writeln!(xml, "  <ModelStructure>").unwrap();
-    let outputs: Vec<(usize, &Variable)> = table.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).collect();
-    writeln!(xml, "    <Outputs>").unwrap();
-    for (vr, var) in &outputs {
-        let deps: Vec<String> = var
-            .depends_on
-            .iter()
-            .map(|name| (table.iter().position(|v| v.name == *name).expect("dependencies name variables") + 1).to_string())
-            .collect();
-        writeln!(xml, "      <Unknown index=\"{}\" dependencies=\"{}\"/>", vr + 1, deps.join(" ")).unwrap();
+    for (element, unknowns, with_dependencies) in
+        [("Outputs", &structure.outputs, true), ("Derivatives", &structure.derivatives, true), ("InitialUnknowns", &structure.initial_unknowns, false)]
+    {
+        writeln!(xml, "    <{element}>").unwrap();
+        for &vr in unknowns {
+            // Initial unknowns depend on parameters and inputs: no `dependencies` means all of them.
+            let deps = if with_dependencies { format!(" dependencies=\"{}\"", dependencies(table, &table[vr], |vr| index2(table, vr))) } else { String::new() };
+            writeln!(xml, "      <Unknown index=\"{}\"{deps}/>", index2(table, vr)).unwrap();
+        }
+        writeln!(xml, "    </{element}>").unwrap();
     }
-    writeln!(xml, "    </Outputs>").unwrap();
-    writeln!(xml, "    <InitialUnknowns>").unwrap();
-    for (vr, _) in &outputs {
-        writeln!(xml, "      <Unknown index=\"{}\"/>", vr + 1).unwrap();
+    writeln!(xml, "  </ModelStructure>").unwrap();
+    writeln!(xml, "</fmiModelDescription>").unwrap();
+    xml
+}
+
+/// The FMI 3.0 element name of a type.
+fn fmi3_type(ty: Type) -> &'static str {
+    match ty {
+        Type::Real => "Float64",
+        Type::Integer => "Int32",
+        Type::Boolean => "Boolean",
     }
-    writeln!(xml, "    </InitialUnknowns>").unwrap();
+}
+
+/// The FMI 3.0 `modelDescription.xml`: Model Exchange and Co-Simulation, the same
+/// variables and value references as FMI 2.0.
+pub fn model_description_fmi3<M: Model>() -> String {
+    let table = M::VARIABLES;
+    let mut xml = String::new();
+    let id = M::IDENTIFIER;
+    writeln!(xml, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>").unwrap();
+    writeln!(
+        xml,
+        "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{id}\" instantiationToken=\"{}\" description=\"{}\" version=\"{VERSION}\" \
+         generationTool=\"ftc-fmu {VERSION}\" variableNamingConvention=\"flat\">",
+        instantiation_token::<M>(),
+        escape(M::DESCRIPTION)
+    )
+    .unwrap();
+    writeln!(
+        xml,
+        "  <ModelExchange modelIdentifier=\"{id}\" needsCompletedIntegratorStep=\"true\" canBeInstantiatedOnlyOncePerProcess=\"false\" \
+         canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"false\" providesAdjointDerivatives=\"false\"/>"
+    )
+    .unwrap();
+    writeln!(
+        xml,
+        "  <CoSimulation modelIdentifier=\"{id}\" canHandleVariableCommunicationStepSize=\"true\" maxOutputDerivativeOrder=\"0\" \
+         canBeInstantiatedOnlyOncePerProcess=\"false\" canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" \
+         providesDirectionalDerivatives=\"false\" providesAdjointDerivatives=\"false\" hasEventMode=\"false\" \
+         providesIntermediateUpdate=\"false\" canReturnEarlyAfterIntermediateUpdate=\"false\"/>"
+    )
+    .unwrap();
+    units_and_categories(&mut xml, table);
+    writeln!(xml, "  <ModelVariables>").unwrap();
+    for (vr, var) in table.iter().enumerate() {
+        let initial = var.initial().map_or(String::new(), |i| format!(" initial=\"{i}\""));
+        let derivative = var.derivative_of.map_or(String::new(), |of| format!(" derivative=\"{}\"", references(table, &[of])[0]));
+        writeln!(
+            xml,
+            "    <{ty} name=\"{}\" valueReference=\"{vr}\" description=\"{}\" causality=\"{}\" variability=\"{}\"{initial}{}{derivative}/>",
+            escape(var.name),
+            escape(var.description),
+            causality(var),
+            var.variability(),
+            value_attributes(var),
+            ty = fmi3_type(var.ty),
+        )
+        .unwrap();
+    }
+    writeln!(xml, "  </ModelVariables>").unwrap();
+    let structure = structure(table);
+    writeln!(xml, "  <ModelStructure>").unwrap();
+    for &vr in &structure.outputs {
+        writeln!(xml, "    <Output valueReference=\"{vr}\" dependencies=\"{}\"/>", dependencies(table, &table[vr], |vr| vr)).unwrap();
+    }
+    for &vr in &structure.derivatives {
+        writeln!(xml, "    <ContinuousStateDerivative valueReference=\"{vr}\" dependencies=\"{}\"/>", dependencies(table, &table[vr], |vr| vr)).unwrap();
+    }
+    for &vr in &structure.initial_unknowns {
+        writeln!(xml, "    <InitialUnknown valueReference=\"{vr}\"/>").unwrap();
+    }
     writeln!(xml, "  </ModelStructure>").unwrap();
     writeln!(xml, "</fmiModelDescription>").unwrap();
     xml
@@ -177,10 +287,12 @@ pub fn documentation<M: Model>() -> String {
          <style>body{{font-family:sans-serif;max-width:60em;margin:auto}}td,th{{border-bottom:1px solid #ccc;padding:2px 6px;text-align:left}}</style></head>\n\
          <body><h1>{id}</h1><p>{}.</p>{}\n{STABILITY}\n<h2>Variables</h2><p>Angles are in rad (displayed in deg).</p>\
          <table><tr><th>name</th><th>value reference</th><th>causality</th><th>type</th><th>start</th><th>unit</th><th>description</th></tr>\n{rows}</table>\
-         <p>Generated by ftc-fmu {VERSION}; GUID {}. FMI 2.0 Co-Simulation, binaries/linux64.</p></body></html>\n",
+         <p>Generated by ftc-fmu {VERSION}; instantiation token (GUID) {}. Model Exchange and Co-Simulation; the FMI 2.0 archive has \
+         binaries/linux64, the FMI 3.0 archive binaries/x86_64-linux (the same library). In Model Exchange the paper's fault jumps \
+         and reference corners are time events, and a state leaving its projection bounds (eq. 9) is a step event.</p></body></html>\n",
         escape(M::DESCRIPTION),
         M::DOCUMENTATION,
-        guid::<M>(),
+        instantiation_token::<M>(),
         id = M::IDENTIFIER,
     )
 }
@@ -191,24 +303,39 @@ mod tests {
     use crate::{FtcController, Plant};
 
     #[test]
-    fn guids_are_distinct_and_shaped_like_uuids() {
-        let (p, c) = (guid::<Plant>(), guid::<FtcController>());
+    fn tokens_are_distinct_and_shaped_like_uuids() {
+        let (p, c) = (instantiation_token::<Plant>(), instantiation_token::<FtcController>());
         assert_ne!(p, c);
         for g in [&p, &c] {
             let groups: Vec<usize> = g.trim_matches(['{', '}']).split('-').map(str::len).collect();
             assert_eq!(groups, [8, 4, 4, 4, 12], "{g}");
         }
-        assert_eq!(p, guid::<Plant>());
+        assert_eq!(p, instantiation_token::<Plant>());
     }
 
     #[test]
     fn one_scalar_variable_per_table_entry() {
-        let xml = model_description::<FtcController>();
-        assert_eq!(xml.matches("<ScalarVariable ").count(), FtcController::VARIABLES.len());
+        let xml = model_description_fmi2::<FtcController>();
+        assert_eq!(xml.matches("<ScalarVariable ").count(), FtcController::VARIABLES.len() - 1, "all but time");
         assert!(xml.contains("<ScalarVariable name=\"ftc\" valueReference=\"51\""));
         assert!(xml.contains("<Boolean start=\"true\"/>"));
         assert!(xml.contains("<Unit name=\"rad\"><BaseUnit rad=\"1\"/><DisplayUnit name=\"deg\" factor=\"57.29577951308232\"/></Unit>"));
-        let plant = model_description::<Plant>();
+        let plant = model_description_fmi2::<Plant>();
         assert!(plant.contains("<Unknown index=\"10\" dependencies=\"\"/>"), "V depends on no input");
+    }
+
+    #[test]
+    fn derivatives_name_their_states_and_dependencies() {
+        let plant = model_description_fmi2::<Plant>();
+        // der(V) (index 27) of V (index 10) depends on V, gamma, T, n, sigma_T, sigma_n, w_V.
+        assert!(plant.contains("name=\"der(V)\" valueReference=\"26\""), "{plant}");
+        assert!(plant.contains("<Real unit=\"m/s2\" derivative=\"10\"/>"));
+        assert!(plant.contains("<Unknown index=\"27\" dependencies=\"10 11 1 2 4 5 7\"/>"));
+        let fmi3 = model_description_fmi3::<Plant>();
+        assert!(fmi3.contains("<ContinuousStateDerivative valueReference=\"26\" dependencies=\"9 10 0 1 3 4 6\"/>"), "{fmi3}");
+        assert!(fmi3.contains("<Float64 name=\"der(V)\" valueReference=\"26\""));
+        assert!(fmi3.contains("derivative=\"9\"/>"));
+        assert!(fmi3.contains("<Int32 name=\"scenario\" valueReference=\"25\""));
+        assert_eq!(fmi3.matches("<InitialUnknown ").count(), 6, "V, gamma, chi and their derivatives");
     }
 }

@@ -1,11 +1,12 @@
 //! `cargo run --release -p ftc-fmu`: writes `target/fmu/UavPlant.fmu` and
-//! `target/fmu/FtcController.fmu` around the cdylib built next to this binary.
+//! `target/fmu/FtcController.fmu` (FMI 2.0) and `target/fmu/fmi3/UavPlant.fmu` and
+//! `target/fmu/fmi3/FtcController.fmu` (FMI 3.0) around the cdylib built next to
+//! this binary.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use ftc_fmu::package::write_fmu;
-use ftc_fmu::{FtcController, Plant};
+use ftc_fmu::package::write_all;
 
 fn run() -> Result<Vec<PathBuf>, String> {
     let exe = std::env::current_exe().map_err(|e| format!("locating this program: {e}"))?;
@@ -22,8 +23,8 @@ fn run() -> Result<Vec<PathBuf>, String> {
     let target = profile_dir.parent().ok_or("the profile directory has no parent")?;
     let out = target.join("fmu");
     std::fs::create_dir_all(&out).map_err(|e| format!("creating {}: {e}", out.display()))?;
-    let write = |r: std::io::Result<PathBuf>| r.map_err(|e| format!("writing an FMU into {}: {e}", out.display()));
-    Ok(vec![write(write_fmu::<Plant>(&library, &out))?, write(write_fmu::<FtcController>(&library, &out))?])
+    let archives = write_all(&library, &out).map_err(|e| format!("writing an FMU into {}: {e}", out.display()))?;
+    Ok(archives.into_iter().map(|a| a.path).collect())
 }
 
 fn main() -> ExitCode {

@@ -1,6 +1,8 @@
-//! What a model supplies to the FMI glue layer ([`crate::instance`]): its variable
-//! table, how it is built from the parameter values at `fmi2ExitInitializationMode`,
-//! its outputs, its step and its state for `fmi2GetFMUstate`.
+//! What a model supplies to the FMI glue ([`crate::instance`]), whatever the FMI
+//! version: its variable table, how it is built from the parameter values at the
+//! end of initialization, its outputs, its step (Co-Simulation), its continuous
+//! states, derivatives and time events (Model Exchange) and its state for FMU
+//! state snapshots. Also the instantiation token (FMI 2.0 GUID) derived from it.
 
 use ftc::uav::UavParams;
 use ftc::Divergence;
@@ -8,7 +10,7 @@ use nalgebra::Vector3;
 
 use crate::variables::{Unit, Variable};
 
-/// One co-simulation model behind an FMU.
+/// One model behind an FMU, for Co-Simulation and Model Exchange alike.
 pub trait Model: Clone + Sized + 'static {
     /// `modelIdentifier`: the FMU's file name and its shared library's name.
     const IDENTIFIER: &'static str;
@@ -20,6 +22,9 @@ pub trait Model: Clone + Sized + 'static {
     const VARIABLES: &'static [Variable];
     /// Number of `f64` in [`Model::save`].
     const STATE_LEN: usize;
+    /// Version of the layout of [`Model::save`]: bump it when the meaning of the
+    /// saved values changes, so an old serialized FMU state is refused.
+    const LAYOUT_VERSION: u32;
 
     /// The model at `start_time` from the current parameter and input values.
     fn build(values: &[f64], start_time: f64) -> Result<Self, String>;
@@ -35,6 +40,37 @@ pub trait Model: Clone + Sized + 'static {
     fn save(&self) -> Vec<f64>;
     /// Restores what [`Model::save`] returned on a model built from the same parameters.
     fn restore(&mut self, state: &[f64]);
+
+    /// Model Exchange: the continuous states, in the order of
+    /// [`crate::variables::states`].
+    fn continuous_states(&self, x: &mut [f64]);
+    /// Model Exchange: sets the continuous states.
+    fn set_continuous_states(&mut self, x: &[f64]);
+    /// Model Exchange: the state derivatives at the model's time, states and the
+    /// inputs in `values`; called with the outputs in `values` up to date.
+    fn derivatives(&mut self, values: &[f64], dx: &mut [f64]) -> Result<(), Divergence>;
+    /// Model Exchange: the next time event strictly after the model's time (a
+    /// breakpoint of a built-in signal: a fault jump or a ramp's corner).
+    fn next_time_event(&self) -> Option<f64>;
+    /// Model Exchange: whether a state lies outside its projection bounds (eq. 9;
+    /// a step event: [`Model::project`] runs in event mode).
+    fn out_of_bounds(&self) -> bool;
+    /// Clamps the states to their projection bounds.
+    fn project(&mut self);
+}
+
+/// The instantiation token (FMI 2.0: GUID): a hash of everything the importer
+/// relies on (identifier, version, variable table), so any change of the
+/// interface changes it. FMI 2.0 and 3.0 archives of one model share it.
+pub fn instantiation_token<M: Model>() -> String {
+    let text = format!("{} {} {:?}", M::IDENTIFIER, env!("CARGO_PKG_VERSION"), M::VARIABLES);
+    let (a, b) = (fnv1a(&text, 0xcbf2_9ce4_8422_2325), fnv1a(&text, 0x8422_2325_cbf2_9ce4));
+    format!("{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}", a >> 32, (a >> 16) & 0xffff, a & 0xffff, b >> 48, b & 0xffff_ffff_ffff)
+}
+
+/// A 64-bit FNV-1a hash of `text`, started from `seed`.
+fn fnv1a(text: &str, seed: u64) -> u64 {
+    text.bytes().fold(seed, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3))
 }
 
 /// `scenario` = 1: the paper's Section 4 profiles are built in (SPEC section 8).
@@ -52,11 +88,12 @@ pub fn set_vector3(values: &mut [f64], vr: usize, v: &Vector3<f64>) {
     values[vr..vr + 3].copy_from_slice(v.as_slice());
 }
 
-/// Number of variables of [`airframe`].
+/// Number of variables of [`AIRFRAME`].
 pub const AIRFRAME_LEN: usize = 6;
 
-/// The Table 1 constants of eq. (26) both models use, as parameters.
-pub const fn airframe() -> [Variable; AIRFRAME_LEN] {
+/// The Table 1 constants of eq. (26) both models use, as parameters, in the order
+/// [`airframe_params`] reads them: rho, W, S, CD0, k, g.
+pub const AIRFRAME: [Variable; AIRFRAME_LEN] = {
     let d = UavParams { rho: 1.2251, w: 14515.0, s: 37.16, cd0: 0.02, k: 0.1, g: 9.81, t_max: 113_868.0, n_max: 7.0, saturate: false };
     [
         Variable::parameter("rho", d.rho, Some(Unit::KilogramPerCubicMetre), "Air density rho (Table 1)"),
@@ -71,7 +108,7 @@ pub const fn airframe() -> [Variable; AIRFRAME_LEN] {
         Variable::parameter("k", d.k, None, "Induced drag coefficient k (Table 1)"),
         Variable::parameter("g", d.g, Some(Unit::MetrePerSecondSquared), "Gravitational acceleration g"),
     ]
-}
+};
 
 /// The airframe constants stored from value reference `vr` on (see [`airframe`]).
 pub fn airframe_params(values: &[f64], vr: usize) -> UavParams {
@@ -84,22 +121,6 @@ pub fn airframe_params(values: &[f64], vr: usize) -> UavParams {
         g: values[vr + 5],
         ..UavParams::default()
     }
-}
-
-/// `[a.., b..]` in a constant context (variable tables are built from shared parts).
-pub const fn concat<const A: usize, const B: usize, const N: usize>(a: [Variable; A], b: [Variable; B]) -> [Variable; N] {
-    assert!(A + B == N, "concat: N must be A + B");
-    let mut out = [Variable::parameter("", 0.0, None, ""); N];
-    let mut i = 0;
-    while i < A {
-        out[i] = a[i];
-        i += 1;
-    }
-    while i < N {
-        out[i] = b[i - A];
-        i += 1;
-    }
-    out
 }
 
 /// The integration sub-step parameter both models have.

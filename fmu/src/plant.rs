@@ -7,62 +7,57 @@ use ftc::uav::UavParams;
 use ftc::Divergence;
 use nalgebra::Vector3;
 
-use crate::model::{airframe, airframe_params, concat, paper_scenario, set_vector3, vector3, Model, AIRFRAME_LEN, STEP};
+use crate::model::{airframe_params, paper_scenario, set_vector3, vector3, Model, AIRFRAME, STEP};
 use crate::variables::{Unit, Variable};
 
-// Value references (indices into VARIABLES).
-pub const T: usize = 0;
-pub const SIGMA_T: usize = 3;
-pub const W_V: usize = 6;
-pub const V: usize = 9;
-pub const RHO: usize = 12;
-pub const T_MAX: usize = RHO + AIRFRAME_LEN;
-pub const N_MAX: usize = T_MAX + 1;
-pub const SATURATE: usize = T_MAX + 2;
-pub const V0: usize = T_MAX + 3;
-pub const STEP_VR: usize = V0 + 3;
-pub const SCENARIO: usize = STEP_VR + 1;
+/// Inputs the derivative of V depends on (eq. 26): the state and every input of its row.
+const DER_V: &[&str] = &["V", "gamma", "T", "n", "sigma_T", "sigma_n", "w_V"];
+const DER_GAMMA: &[&str] = &["V", "gamma", "n", "mu", "sigma_n", "sigma_mu", "w_gamma"];
+const DER_CHI: &[&str] = &["V", "gamma", "n", "mu", "sigma_n", "sigma_mu", "w_chi"];
 
-const OWN: [Variable; 12] = [
-    Variable::input("T", 40_982.5, Some(Unit::Newton), "Commanded thrust T (input u1 of eq. 26); start: trim at 300 m/s"),
-    Variable::input("n", 1.0, None, "Commanded load factor n (input u2 of eq. 26)"),
-    Variable::input("mu", 0.0, Some(Unit::Radian), "Commanded bank angle mu (input u3 of eq. 26)"),
-    Variable::input(
+crate::variable_table! { VARIABLES;
+    T = Variable::input("T", 40_982.5, Some(Unit::Newton), "Commanded thrust T (input u1 of eq. 26); start: trim at 300 m/s"),
+    N = Variable::input("n", 1.0, None, "Commanded load factor n (input u2 of eq. 26)"),
+    MU = Variable::input("mu", 0.0, Some(Unit::Radian), "Commanded bank angle mu (input u3 of eq. 26)"),
+    SIGMA_T = Variable::input(
         "sigma_T",
         1.0,
         None,
         "Loss-of-effectiveness factor of the thrust, applied T = sigma_T T (eq. 2); scenario = 1 multiplies it by the paper's sigma_T(t)",
     ),
-    Variable::input("sigma_n", 1.0, None, "Loss-of-effectiveness factor of the load factor (eq. 2); scenario = 1 multiplies it by the paper's sigma_n(t)"),
-    Variable::input("sigma_mu", 1.0, None, "Loss-of-effectiveness factor of the bank angle (eq. 2); scenario = 1 multiplies it by the paper's sigma_mu(t)"),
-    Variable::input("w_V", 0.0, Some(Unit::MetrePerSecondSquared), "Additive disturbance on V' (eq. 1); scenario = 1 adds 0.2 cos(2t)"),
-    Variable::input("w_gamma", 0.0, Some(Unit::RadianPerSecond), "Additive disturbance on gamma' (eq. 1); scenario = 1 adds 0.0002 sin(t)"),
-    Variable::input("w_chi", 0.0, Some(Unit::RadianPerSecond), "Additive disturbance on chi' (eq. 1); scenario = 1 adds 0.0002 cos(t)"),
-    Variable::output("V", Some(Unit::MetrePerSecond), &[], "Airspeed V (state x1 of eq. 25)"),
-    Variable::output("gamma", Some(Unit::Radian), &[], "Flight-path angle gamma (state x2 of eq. 25)"),
-    Variable::output("chi", Some(Unit::Radian), &[], "Heading angle chi (state x3 of eq. 25)"),
-];
-
-const LIMITS: [Variable; 7] = [
-    Variable::parameter("T_max", 113_868.0, Some(Unit::Newton), "Maximum thrust T_max (Table 1); used when saturate = true"),
-    Variable::parameter("n_max", 7.0, None, "Maximum load factor n_max (Table 1); used when saturate = true"),
-    Variable::boolean("saturate", false, "Clamp the commanded T to [0, T_max] and n to [-n_max, n_max] at the actuator (not in the paper)"),
-    Variable::bounded("V0", 300.0, 1e-3, 1e4, Some(Unit::MetrePerSecond), "Initial airspeed V(0) (Section 4: 300 m/s)"),
-    Variable::bounded("gamma0", 0.0, -1.5, 1.5, Some(Unit::Radian), "Initial flight-path angle gamma(0)"),
-    Variable::bounded("chi0", 0.0, -1e3, 1e3, Some(Unit::Radian), "Initial heading chi(0)"),
-    STEP,
-];
-
-const SCENARIO_VARIABLE: Variable = Variable::integer(
-    "scenario",
-    1,
-    0,
-    1,
-    "1: the paper's Section 4 faults and disturbance are built in (the sigma inputs multiply sigma(t), the w inputs add to w(t)); 0: from the inputs only",
-);
-
-const PARTS: [Variable; 12 + AIRFRAME_LEN] = concat(OWN, airframe());
-static VARIABLES: [Variable; SCENARIO + 1] = concat(concat::<{ 12 + AIRFRAME_LEN }, 7, { SCENARIO }>(PARTS, LIMITS), [SCENARIO_VARIABLE]);
+    SIGMA_N = Variable::input("sigma_n", 1.0, None, "Loss-of-effectiveness factor of the load factor (eq. 2); scenario = 1 multiplies it by the paper's sigma_n(t)"),
+    SIGMA_MU = Variable::input("sigma_mu", 1.0, None, "Loss-of-effectiveness factor of the bank angle (eq. 2); scenario = 1 multiplies it by the paper's sigma_mu(t)"),
+    W_V = Variable::input("w_V", 0.0, Some(Unit::MetrePerSecondSquared), "Additive disturbance on V' (eq. 1); scenario = 1 adds 0.2 cos(2t)"),
+    W_GAMMA = Variable::input("w_gamma", 0.0, Some(Unit::RadianPerSecond), "Additive disturbance on gamma' (eq. 1); scenario = 1 adds 0.0002 sin(t)"),
+    W_CHI = Variable::input("w_chi", 0.0, Some(Unit::RadianPerSecond), "Additive disturbance on chi' (eq. 1); scenario = 1 adds 0.0002 cos(t)"),
+    V = Variable::output("V", Some(Unit::MetrePerSecond), &[], "Airspeed V (state x1 of eq. 25)"),
+    GAMMA = Variable::output("gamma", Some(Unit::Radian), &[], "Flight-path angle gamma (state x2 of eq. 25)"),
+    CHI = Variable::output("chi", Some(Unit::Radian), &[], "Heading angle chi (state x3 of eq. 25)"),
+    RHO = AIRFRAME[0],
+    W = AIRFRAME[1],
+    S = AIRFRAME[2],
+    CD0 = AIRFRAME[3],
+    K = AIRFRAME[4],
+    G = AIRFRAME[5],
+    T_MAX = Variable::parameter("T_max", 113_868.0, Some(Unit::Newton), "Maximum thrust T_max (Table 1); used when saturate = true"),
+    N_MAX = Variable::parameter("n_max", 7.0, None, "Maximum load factor n_max (Table 1); used when saturate = true"),
+    SATURATE = Variable::boolean("saturate", false, "Clamp the commanded T to [0, T_max] and n to [-n_max, n_max] at the actuator (not in the paper)"),
+    V0 = Variable::bounded("V0", 300.0, 1e-3, 1e4, Some(Unit::MetrePerSecond), "Initial airspeed V(0) (Section 4: 300 m/s)"),
+    GAMMA0 = Variable::bounded("gamma0", 0.0, -1.5, 1.5, Some(Unit::Radian), "Initial flight-path angle gamma(0)"),
+    CHI0 = Variable::bounded("chi0", 0.0, -1e3, 1e3, Some(Unit::Radian), "Initial heading chi(0)"),
+    STEP_VR = STEP,
+    SCENARIO = Variable::integer(
+        "scenario",
+        1,
+        0,
+        1,
+        "1: the paper's Section 4 faults and disturbance are built in (the sigma inputs multiply sigma(t), the w inputs add to w(t)); 0: from the inputs only",
+    ),
+    DER_V_VR = Variable::derivative("der(V)", "V", Some(Unit::MetrePerSecondSquared), DER_V, "Airspeed rate V' (eq. 26)"),
+    DER_GAMMA_VR = Variable::derivative("der(gamma)", "gamma", Some(Unit::RadianPerSecond), DER_GAMMA, "Flight-path angle rate gamma' (eq. 26)"),
+    DER_CHI_VR = Variable::derivative("der(chi)", "chi", Some(Unit::RadianPerSecond), DER_CHI, "Heading rate chi' (eq. 26)"),
+    TIME = Variable::time(),
+}
 
 /// The `UavPlant` FMU: inputs `u`, `sigma`, `w`; outputs `x = [V, gamma, chi]`; no
 /// direct feedthrough (the outputs are integrated states).
@@ -93,6 +88,7 @@ impl Model for Plant {
     const VARIABLES: &'static [Variable] = &VARIABLES;
     /// time, x, u, sigma, w.
     const STATE_LEN: usize = 13;
+    const LAYOUT_VERSION: u32 = 1;
 
     fn build(values: &[f64], start_time: f64) -> Result<Self, String> {
         let params = UavParams {
@@ -138,31 +134,68 @@ impl Model for Plant {
         let u = &mut self.unit;
         (u.time, u.x, u.u, u.sigma, u.w) = (s[0], v(1), v(4), v(7), v(10));
     }
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(self.unit.x.as_slice());
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        self.unit.x = Vector3::from_column_slice(x);
+    }
+
+    /// Eq. (26) at the model's time: `x' = f(x, sigma(t) u) + w(t)`.
+    fn derivatives(&mut self, values: &[f64], dx: &mut [f64]) -> Result<(), Divergence> {
+        self.take_inputs(values);
+        let rates = self.unit.rates(self.unit.time, &self.unit.x).map_err(|r| Divergence::new(self.unit.time, r))?;
+        dx.copy_from_slice(rates.as_slice());
+        Ok(())
+    }
+
+    fn next_time_event(&self) -> Option<f64> {
+        self.unit.next_breakpoint(self.unit.time)
+    }
+
+    fn out_of_bounds(&self) -> bool {
+        false
+    }
+
+    fn project(&mut self) {}
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::variables::value_reference;
+    use crate::variables::{start_values, states, value_reference};
 
     #[test]
     fn value_references_name_their_variables() {
         let table = Plant::VARIABLES;
-        for (vr, name) in [(T, "T"), (SIGMA_T, "sigma_T"), (W_V, "w_V"), (V, "V"), (RHO, "rho"), (T_MAX, "T_max"), (N_MAX, "n_max")] {
+        for (vr, name) in [(T, "T"), (SIGMA_T, "sigma_T"), (W_V, "w_V"), (V, "V"), (RHO, "rho"), (G, "g"), (T_MAX, "T_max"), (N_MAX, "n_max")] {
             assert_eq!(value_reference(table, name), Some(vr as u32), "{name}");
         }
-        for (vr, name) in [(SATURATE, "saturate"), (V0, "V0"), (STEP_VR, "step"), (SCENARIO, "scenario")] {
+        for (vr, name) in [(SATURATE, "saturate"), (V0, "V0"), (STEP_VR, "step"), (SCENARIO, "scenario"), (DER_CHI_VR, "der(chi)")] {
             assert_eq!(value_reference(table, name), Some(vr as u32), "{name}");
         }
-        assert_eq!(table.len(), SCENARIO + 1);
+        assert_eq!(states(table), [V, GAMMA, CHI]);
     }
 
     #[test]
     fn start_values_are_the_core_defaults() {
-        let values = crate::variables::start_values(Plant::VARIABLES);
+        let values = start_values(Plant::VARIABLES);
         let d = UavParams::default();
         assert_eq!(UavParams { t_max: values[T_MAX], n_max: values[N_MAX], ..airframe_params(&values, RHO) }, d);
         let trim = ftc::uav::Uav::new(d).trim(&Vector3::new(300.0, 0.0, 0.0));
         assert!((values[T] - trim[0]).abs() < 0.5, "T start {} vs trim {}", values[T], trim[0]);
+    }
+
+    #[test]
+    fn time_events_are_the_fault_breakpoints() {
+        let mut plant = Plant::build(&start_values(Plant::VARIABLES), 0.0).unwrap();
+        let mut events = vec![];
+        while let Some(t) = plant.next_time_event() {
+            events.push(t);
+            plant.set_time(t);
+        }
+        assert_eq!(events, [10.0, 20.0, 30.0, 50.0], "sigma_T ramps at 10, 30, 50 s; sigma_n and sigma_mu jump at 20 s");
     }
 }

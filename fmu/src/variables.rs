@@ -1,11 +1,37 @@
 //! The variable table of a model: one entry per FMI variable. The instance code
-//! (get/set, checks) and `modelDescription.xml` are both generated from it.
+//! (get/set, checks), the value-reference constants ([`variable_table!`]) and both
+//! `modelDescription.xml` files are generated from it.
 //!
 //! The value reference of a variable is its index in the table, for every type,
 //! so one `[f64]` store indexed by value reference holds every value of an instance
 //! (Integer and Boolean values are stored exactly as `f64`).
 
-/// FMI 2.0 base type of a variable.
+/// Declares a model's variable table and one value-reference constant per entry,
+/// both from one list, so the constants cannot drift from the table:
+///
+/// ```ignore
+/// variable_table! { VARIABLES;
+///     V = Variable::input("V", 300.0, ..),
+///     GAMMA = Variable::input("gamma", 0.0, ..),
+/// }
+/// ```
+/// gives `pub const V: usize = 0; pub const GAMMA: usize = 1;` and
+/// `static VARIABLES: [Variable; 2]`.
+#[macro_export]
+macro_rules! variable_table {
+    ($table:ident; $($vr:ident = $var:expr),+ $(,)?) => {
+        #[allow(non_camel_case_types, clippy::upper_case_acronyms, dead_code)]
+        #[repr(usize)]
+        enum ValueReferences { $($vr),+ }
+        $(
+            #[doc = concat!("Value reference of `", stringify!($vr), "`.")]
+            pub const $vr: usize = ValueReferences::$vr as usize;
+        )+
+        static $table: [$crate::variables::Variable; [$(ValueReferences::$vr),+].len()] = [$($var),+];
+    };
+}
+
+/// Base type of a variable (FMI 2.0 `Real`/`Integer`/`Boolean`, FMI 3.0 `Float64`/`Int32`/`Boolean`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Type {
     Real,
@@ -13,7 +39,7 @@ pub enum Type {
     Boolean,
 }
 
-/// FMI 2.0 causality; it fixes variability and `initial` (see [`Variable::variability`]).
+/// Causality; it fixes variability and `initial` (see [`Variable::variability`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
     /// `parameter`, `fixed`, `initial="exact"`: set before initialization only.
@@ -22,6 +48,11 @@ pub enum Causality {
     Input,
     /// `output`, `continuous`, `initial="calculated"`.
     Output,
+    /// `local`, `continuous`, `initial="calculated"`: a continuous state of Model
+    /// Exchange that is no output, or a state derivative.
+    Local,
+    /// `independent`, `continuous`: the time (FMI 3.0 requires one).
+    Independent,
 }
 
 /// One FMI variable.
@@ -37,8 +68,11 @@ pub struct Variable {
     pub max: Option<f64>,
     pub unit: Option<Unit>,
     pub description: &'static str,
-    /// For outputs: the inputs (by name) the output depends on directly.
+    /// For outputs and state derivatives: the inputs and continuous states (by name)
+    /// the value depends on directly.
     pub depends_on: &'static [&'static str],
+    /// For a state derivative: the name of the state it is the derivative of.
+    pub derivative_of: Option<&'static str>,
 }
 
 /// The units the models use, with their SI base-unit exponents.
@@ -119,6 +153,7 @@ impl Variable {
         unit: None,
         description: "",
         depends_on: &[],
+        derivative_of: None,
     };
 
     /// A Real parameter.
@@ -151,6 +186,32 @@ impl Variable {
         Variable { causality: Causality::Output, depends_on, ..Self::parameter(name, 0.0, unit, description) }
     }
 
+    /// A continuous state of Model Exchange that is not an output.
+    pub const fn state(name: &'static str, unit: Option<Unit>, description: &'static str) -> Self {
+        Variable { causality: Causality::Local, ..Self::parameter(name, 0.0, unit, description) }
+    }
+
+    /// The derivative `name` of the state `of`, depending on the states and inputs named in `depends_on`.
+    pub const fn derivative(
+        name: &'static str,
+        of: &'static str,
+        unit: Option<Unit>,
+        depends_on: &'static [&'static str],
+        description: &'static str,
+    ) -> Self {
+        Variable { causality: Causality::Local, depends_on, derivative_of: Some(of), ..Self::parameter(name, 0.0, unit, description) }
+    }
+
+    /// The independent variable `time`.
+    pub const fn time() -> Self {
+        Variable { causality: Causality::Independent, ..Self::parameter("time", 0.0, Some(Unit::Second), "Simulation time") }
+    }
+
+    /// Computed by the model (outputs, states, derivatives), never set by the importer.
+    pub fn is_calculated(&self) -> bool {
+        matches!(self.causality, Causality::Output | Causality::Local)
+    }
+
     pub fn variability(&self) -> &'static str {
         match (self.causality, self.ty) {
             (Causality::Parameter, _) => "fixed",
@@ -163,12 +224,13 @@ impl Variable {
         match self.causality {
             Causality::Parameter => Some("exact"),
             Causality::Input => None,
-            Causality::Output => Some("calculated"),
+            Causality::Output | Causality::Local => Some("calculated"),
+            Causality::Independent => None,
         }
     }
 
     pub fn has_start(&self) -> bool {
-        self.causality != Causality::Output
+        matches!(self.causality, Causality::Parameter | Causality::Input)
     }
 
     /// Why `value` cannot be stored in this variable, if it cannot.
@@ -194,4 +256,21 @@ pub fn start_values(table: &[Variable]) -> Vec<f64> {
 /// The value reference of the variable called `name` (for tests and importers).
 pub fn value_reference(table: &[Variable], name: &str) -> Option<u32> {
     table.iter().position(|v| v.name == name).map(|i| i as u32)
+}
+
+/// The value references of the variables named in `names`.
+pub fn value_references(table: &[Variable], names: &[&str]) -> Vec<usize> {
+    names.iter().map(|n| value_reference(table, n).unwrap_or_else(|| panic!("no variable {n}")) as usize).collect()
+}
+
+/// The value references of the state derivatives, in the table's order: the order
+/// of the continuous-state vector of Model Exchange.
+pub fn derivatives(table: &[Variable]) -> impl Iterator<Item = usize> + '_ {
+    table.iter().enumerate().filter(|(_, v)| v.derivative_of.is_some()).map(|(vr, _)| vr)
+}
+
+/// The value references of the continuous states, in the order of their derivatives.
+pub fn states(table: &[Variable]) -> Vec<usize> {
+    let names: Vec<&str> = derivatives(table).filter_map(|vr| table[vr].derivative_of).collect();
+    value_references(table, &names)
 }

@@ -10,8 +10,8 @@ use ftc::gains::Gains;
 use ftc::preset::{paper_disturbance, paper_faults, paper_reference};
 use ftc::uav::UavParams;
 use ftc::ControllerKind;
-use ftc_fmu::description::guid;
-use ftc_fmu::export::*;
+use ftc_fmu::model::instantiation_token as guid;
+use ftc_fmu::fmi2::export::*;
 use ftc_fmu::fmi2::{CallbackFunctions, CallbackLogger, Component, FmuState, Status, CO_SIMULATION, LAST_SUCCESSFUL_TIME, TERMINATED};
 use ftc_fmu::variables::value_reference;
 use ftc_fmu::{FtcController, Model, Plant};
@@ -153,12 +153,12 @@ fn instantiation_checks_its_arguments_and_passes_name_and_environment_back() {
         assert!(fmi2Instantiate(name.as_ptr(), CO_SIMULATION, plant_guid.as_ptr(), ptr::null(), ptr::null(), 0, 0).is_null());
         assert!(fmi2Instantiate(ptr::null(), CO_SIMULATION, plant_guid.as_ptr(), ptr::null(), &*imp.callbacks, 0, 0).is_null());
         assert_eq!(imp.last().4, "fmi2Instantiate: instanceName must be a non-empty string");
-        assert!(fmi2Instantiate(name.as_ptr(), 0, plant_guid.as_ptr(), ptr::null(), &*imp.callbacks, 0, 0).is_null());
-        assert_eq!(imp.last().4, "fmi2Instantiate: plant: only fmi2CoSimulation (1) is supported, got fmuType 0");
+        assert!(fmi2Instantiate(name.as_ptr(), 2, plant_guid.as_ptr(), ptr::null(), &*imp.callbacks, 0, 0).is_null());
+        assert_eq!(imp.last().4, "fmi2Instantiate: plant: fmuType 2 is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)");
         assert!(fmi2Instantiate(name.as_ptr(), CO_SIMULATION, c"{nope}".as_ptr(), ptr::null(), &*imp.callbacks, 0, 0).is_null());
         let (n, status, category, format, message) = imp.last();
         assert_eq!((n.as_str(), *status, category.as_str(), format.as_str()), ("plant", Status::Error, "logStatusError", "%s"));
-        assert!(message.starts_with("fmi2Instantiate: plant: unknown GUID {nope}"), "{message}");
+        assert!(message.starts_with("fmi2Instantiate: plant: unknown instantiation token {nope}"), "{message}");
         assert!(fmi2Instantiate(name.as_ptr(), CO_SIMULATION, ptr::null(), ptr::null(), &*imp.callbacks, 0, 0).is_null());
     }
     // fmuResourceLocation may be NULL; the GUID picks the model.
@@ -285,17 +285,28 @@ fn fmu_states_are_reused_in_place_exactly_sized_and_checked() {
         assert_eq!(get::<Plant>(c, &["V"]), after);
         let mut size = 0;
         assert_eq!(fmi2SerializedFMUstateSize(c, state, &mut size), Status::Ok);
-        assert_eq!(size, 36 + 8 * (Plant::VARIABLES.len() + Plant::STATE_LEN));
+        // magic, token, 7 words, start time; then every value and the model state.
+        assert_eq!(size, 8 + 38 + 28 + 8 + 8 * (Plant::VARIABLES.len() + Plant::STATE_LEN));
         let mut bytes = vec![0 as c_char; size];
         assert_eq!(fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size - 1), Status::Error);
         assert_eq!(imp.last().4, format!("fmi2SerializeFMUstate: size = {}, but the serialized FMU state has {size} bytes", size - 1));
         assert_eq!(fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size), Status::Ok);
         let mut copy: FmuState = ptr::null_mut();
-        bytes[8] = 99; // format version
+        bytes[46] = 99; // format version
         assert_eq!(fmi2DeSerializeFMUstate(c, bytes.as_ptr(), size, &mut copy), Status::Error);
-        assert_eq!(imp.last().4, "fmi2DeSerializeFMUstate: serialized state format 99 is not the supported 1");
+        assert_eq!(imp.last().4, "fmi2DeSerializeFMUstate: serialized state format 99 is not the supported 2");
         assert!(copy.is_null());
-        bytes[8] = 1;
+        bytes[46] = 2;
+        bytes[50] = 7; // the model's layout version
+        assert_eq!(fmi2DeSerializeFMUstate(c, bytes.as_ptr(), size, &mut copy), Status::Error);
+        assert_eq!(imp.last().4, "fmi2DeSerializeFMUstate: serialized UavPlant state layout 7 is not the supported 1");
+        bytes[50] = 1;
+        // The state is bound to the model's instantiation token.
+        let token = guid::<FtcController>();
+        let mut foreign_bytes = bytes.clone();
+        foreign_bytes[8..46].copy_from_slice(&token.as_bytes().iter().map(|&b| b as c_char).collect::<Vec<_>>());
+        assert_eq!(fmi2DeSerializeFMUstate(c, foreign_bytes.as_ptr(), size, &mut copy), Status::Error);
+        assert_eq!(imp.last().4, format!("fmi2DeSerializeFMUstate: the serialized state belongs to instantiation token {token}, not UavPlant {}", guid::<Plant>()));
         assert_eq!(fmi2DeSerializeFMUstate(c, bytes.as_ptr(), size, &mut copy), Status::Ok);
         assert_eq!(fmi2DoStep(c, 0.1, 0.1, 1), Status::Ok);
         assert_eq!(fmi2SetFMUstate(c, copy), Status::Ok);
@@ -311,7 +322,7 @@ fn fmu_states_are_reused_in_place_exactly_sized_and_checked() {
         let mut foreign: FmuState = ptr::null_mut();
         assert_eq!(fmi2GetFMUstate(other, &mut foreign), Status::Ok);
         assert_eq!(fmi2SetFMUstate(c, foreign), Status::Error);
-        assert_eq!(imp.last().4, "fmi2SetFMUstate: the FMU state was not taken from a UavPlant instance");
+        assert_eq!(imp.last().4, "fmi2SetFMUstate: the FMU state was not taken from a UavPlant CoSimulation instance");
         assert_eq!(fmi2FreeFMUstate(other, &mut foreign), Status::Ok);
         fmi2FreeInstance(other);
         fmi2FreeInstance(c);

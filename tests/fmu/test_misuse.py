@@ -87,7 +87,7 @@ def test_wrong_guid_is_rejected(plant_fmu, log):
         fmu.instantiate(callbacks=log.callbacks)
     name, status, category, message = log.last()
     assert (name, status, category) == ("wrong", fmi2Error, "logStatusError")
-    assert "unknown GUID {00000000-0000-0000-0000-000000000000}" in message and md.guid in message
+    assert "unknown instantiation token {00000000-0000-0000-0000-000000000000}" in message and md.guid in message
     fmu.freeLibrary()
 
 
@@ -105,16 +105,18 @@ def test_do_step_before_initialization_and_after_terminate(plant, log):
     assert status_of(plant.fmu.doStep, 0.001, 0.0) == fmi2Error
     assert log.last()[3] == "fmi2DoStep: communicationStepSize = 0 must be a finite number > 0"
     assert status_of(plant.fmu.doStep, 0.001, -0.001) == fmi2Error
+    before = plant.get(["V"])
+    assert math.isfinite(before[0]) and abs(before[0] - 300.0) < 0.01
     plant.fmu.terminate()
     assert status_of(plant.fmu.doStep, 0.001, 0.001) == fmi2Error
     assert log.last()[3] == "fmi2DoStep: illegal call in state Terminated"
-    assert plant.get(["V"]) != [math.nan], "values stay readable after terminate"
+    assert plant.get(["V"]) == before, "values stay readable after terminate"
 
 
 def test_fixed_parameter_cannot_be_set_after_initialization(plant, log):
     start(plant)
     assert status_of(plant.fmu.setReal, plant.vrs(["V0"]), [250.0]) == fmi2Error
-    assert log.last()[3] == "fmi2SetReal: V0 is a fixed parameter and cannot be set after initialization (fmi2Reset first)"
+    assert log.last()[3] == "fmi2SetReal: V0 is a fixed parameter and cannot be set after initialization (reset first)"
     assert plant.get(["V0", "V"]) == [300.0, 300.0]
     assert status_of(plant.fmu.setInteger, plant.vrs(["scenario"]), [0]) == fmi2Error
     # Inputs stay settable, and the instance steps on.
@@ -243,7 +245,9 @@ def test_reset_then_rerun_is_identical(fmu_dir):
         controller.free()
 
 
-SERIALIZED_SIZE = {"UavPlant": 36 + 8 * (26 + 13), "FtcController": 36 + 8 * (54 + 19)}
+# Header: magic, instantiation token, 7 words, start time; then every variable and the model state.
+HEADER = 8 + 38 + 4 * 7 + 8
+SERIALIZED_SIZE = {"UavPlant": HEADER + 8 * (30 + 13), "FtcController": HEADER + 8 * (76 + 19)}
 
 
 def test_fmu_state_round_trip_reproduces_the_trajectory(fmu_dir):

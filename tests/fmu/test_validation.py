@@ -82,7 +82,10 @@ def test_controller_interface(controller_fmu):
     assert v["ftc"].type == "Boolean" and v["ftc"].start == "true"
     assert (v["G"].start, v["P_gamma"].start, v["m0"].start, v["m_max"].start) == ("1000.0", "1800.0", "0.15", "0.0")
     deps = {u.variable.name: sorted(d.name for d in u.dependencies) for u in md.outputs}
-    # Direct feedthrough: the control depends on every input; the estimate on the measurement (baseline: x^ = x).
-    assert deps["T"] == deps["n"] == deps["mu"] == sorted(["V", "gamma", "chi", "r_V", "r_gamma", "r_chi"])
-    assert deps["V_hat"] == sorted(["V", "gamma", "chi"])
+    # Direct feedthrough: the control depends on every input and every continuous state; the estimate on
+    # the measurement (baseline: x^ = x) or the state x^.
+    states = ["x_hat_V", "x_hat_gamma", "x_hat_chi", "sigma_hat_T", "sigma_hat_n", "sigma_hat_mu", "m", "u_n_T", "u_n_n", "u_n_mu"]
+    states += ["V_m", "gamma_m", "gamma_m_dot", "chi_m"]
+    assert deps["T"] == deps["n"] == deps["mu"] == sorted(["V", "gamma", "chi", "r_V", "r_gamma", "r_chi"] + states)
+    assert deps["V_hat"] == sorted(["V", "x_hat_V"])
     assert deps["sigma_hat_T"] == deps["m"] == deps["chi_m"] == []

@@ -1,5 +1,8 @@
-//! The C types of the FMI 2.0 headers (`fmi2TypesPlatform.h`, `fmi2FunctionTypes.h`),
-//! written by hand for the x86_64/aarch64 Linux ABI and checked at compile time.
+//! FMI 2.0: the C types of the headers (`fmi2TypesPlatform.h`, `fmi2FunctionTypes.h`),
+//! written by hand for the x86_64/aarch64 Linux ABI and checked at compile time, and
+//! the exported C API ([`export`]) for Model Exchange and Co-Simulation.
+
+pub mod export;
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 use std::mem::{align_of, offset_of, size_of};
@@ -34,8 +37,34 @@ pub enum Status {
     Pending = 5,
 }
 
+impl From<crate::instance::Status> for Status {
+    fn from(status: crate::instance::Status) -> Self {
+        use crate::instance::Status as S;
+        match status {
+            S::Ok => Status::Ok,
+            S::Warning => Status::Warning,
+            S::Discard => Status::Discard,
+            S::Error => Status::Error,
+            S::Fatal => Status::Fatal,
+        }
+    }
+}
+
 /// `fmi2Type`: `fmi2ModelExchange` = 0, `fmi2CoSimulation` = 1.
+pub const MODEL_EXCHANGE: c_int = 0;
 pub const CO_SIMULATION: c_int = 1;
+
+/// `fmi2EventInfo`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default)]
+pub struct EventInfo {
+    pub new_discrete_states_needed: Boolean,
+    pub terminate_simulation: Boolean,
+    pub nominals_of_continuous_states_changed: Boolean,
+    pub values_of_continuous_states_changed: Boolean,
+    pub next_event_time_defined: Boolean,
+    pub next_event_time: Real,
+}
 
 /// `fmi2StatusKind`.
 pub const DO_STEP_STATUS: c_int = 0;
@@ -73,4 +102,5 @@ const _: () = {
     assert!(offset_of!(CallbackFunctions, free_memory) == 16);
     assert!(offset_of!(CallbackFunctions, step_finished) == 24);
     assert!(offset_of!(CallbackFunctions, component_environment) == 32);
+    assert!(size_of::<EventInfo>() == 32 && offset_of!(EventInfo, next_event_time) == 24);
 };
