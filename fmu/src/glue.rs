@@ -1,3 +1,5 @@
+#![allow(clippy::missing_safety_doc)] // the contract of every unsafe function here is the FMI calling convention
+
 //! What both C APIs share: the handle behind an instance pointer (the importer's
 //! logger and the [`Fmu`]), the one call wrapper (state-machine check,
 //! `catch_unwind`, logging of every failure), checked views of the importer's

@@ -4,7 +4,7 @@
 //! `fmi2Fatal` with a log line, never an unwind across the C ABI) and logs every
 //! failure through the importer's logger ([`crate::glue`]).
 
-#![allow(non_snake_case, clippy::missing_safety_doc)]
+#![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
 
 use std::ffi::{c_char, c_int, CString};
 use std::ptr;
