@@ -199,6 +199,23 @@ pub unsafe fn array_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Outcome<&'a
     }
 }
 
+/// Runs `body` on `given` converted to `f64`, on the stack for up to 32 values
+/// (a set call runs at every stage of an integrator).
+pub fn converted<T: Copy>(given: &[T], convert: fn(T) -> f64, body: impl FnOnce(&[f64]) -> Outcome) -> Outcome {
+    let mut buffer = [0.0; 32];
+    let mut heap = Vec::new();
+    let values = if given.len() <= buffer.len() {
+        &mut buffer[..given.len()]
+    } else {
+        heap.resize(given.len(), 0.0);
+        &mut heap[..]
+    };
+    for (v, &g) in values.iter_mut().zip(given) {
+        *v = convert(g);
+    }
+    body(values)
+}
+
 /// The value behind an output pointer, or an error naming it.
 pub unsafe fn out<'a, T>(ptr: *mut T, what: &str) -> Outcome<&'a mut T> {
     // SAFETY: the importer passes a valid pointer for the result, or NULL.

@@ -175,6 +175,8 @@ pub struct Instance<M: Model> {
     last_step: Status,
     /// Value references of the state derivatives, in state order.
     derivative_vrs: Vec<usize>,
+    /// Value references of the outputs and the states that are no output.
+    output_vrs: Vec<usize>,
 }
 
 /// Identifies the serialized format; bump [`FORMAT_VERSION`] when the header changes.
@@ -216,6 +218,7 @@ impl<M: Model> Instance<M> {
             terminated: false,
             last_step: Status::Ok,
             derivative_vrs: derivatives(M::VARIABLES).collect(),
+            output_vrs: (0..M::VARIABLES.len()).filter(|&vr| M::VARIABLES[vr].is_calculated() && M::VARIABLES[vr].derivative_of.is_none()).collect(),
         }
     }
 
@@ -228,14 +231,15 @@ impl<M: Model> Instance<M> {
     /// inputs and the model state (before initialization ends, with a model built
     /// provisionally from the current values). An output that is not a finite
     /// number is a divergence, never a value.
-    fn refresh(values: &mut [f64], model: &mut Option<M>, start_time: f64) -> Result<(), String> {
-        let result = match model {
+    fn refresh(&mut self) -> Result<(), String> {
+        let values = &mut self.values;
+        let result = match &mut self.model {
             Some(model) => model.outputs(values),
-            None => M::build(values, start_time)?.outputs(values),
+            None => M::build(values, self.start_time)?.outputs(values),
         };
         result.map_err(|d| d.to_string())?;
-        match M::VARIABLES.iter().zip(values.iter()).find(|(var, v)| var.is_calculated() && var.derivative_of.is_none() && !v.is_finite()) {
-            Some((var, v)) => Err(format!("{} = {v} is not a finite number", var.name)),
+        match self.output_vrs.iter().find(|&&vr| !values[vr].is_finite()) {
+            Some(&vr) => Err(format!("{} = {} is not a finite number", M::VARIABLES[vr].name, values[vr])),
             None => Ok(()),
         }
     }
@@ -244,7 +248,7 @@ impl<M: Model> Instance<M> {
         if self.outputs_current || self.state == State::Error {
             return Ok(());
         }
-        Self::refresh(&mut self.values, &mut self.model, self.start_time).map_err(Failure::model)?;
+        self.refresh().map_err(Failure::model)?;
         self.outputs_current = true;
         self.outputs_known = self.model.is_some();
         Ok(())
@@ -381,6 +385,7 @@ impl<M: Model> Instance<M> {
             terminated: flags & 2 != 0,
             last_step,
             derivative_vrs: self.derivative_vrs.clone(),
+            output_vrs: self.output_vrs.clone(),
         })
     }
 

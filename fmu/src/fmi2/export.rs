@@ -136,8 +136,8 @@ unsafe fn get<T>(c: Component, function: &'static str, ty: Type, vr: *const Valu
 unsafe fn set<T: Copy>(c: Component, function: &'static str, allowed: u32, ty: Type, vr: *const ValueReference, n: usize, value: *const T, convert: fn(T) -> f64) -> Status {
     call(c, function, allowed, |h| {
         let vrs = unsafe { array(vr, n, "vr[]") }?;
-        let values: Vec<f64> = unsafe { array(value, n, "value[]") }?.iter().map(|&v| convert(v)).collect();
-        h.fmu.set(ty, vrs, &values)
+        let given = unsafe { array(value, n, "value[]") }?;
+        glue::converted(given, convert, |values| h.fmu.set(ty, vrs, values))
     })
 }
 

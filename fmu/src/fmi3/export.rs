@@ -171,8 +171,8 @@ unsafe fn set<T: Copy>(c: Instance, function: &'static str, allowed: u32, ty: Ty
     call(c, function, allowed, |h| {
         scalars(n_vr, n_values)?;
         let vrs = unsafe { array(vr, n_vr, "valueReferences[]") }?;
-        let values: Vec<f64> = unsafe { array(value, n_values, "values[]") }?.iter().map(|&v| convert(v)).collect();
-        h.fmu.set(ty, vrs, &values)
+        let given = unsafe { array(value, n_values, "values[]") }?;
+        glue::converted(given, convert, |values| h.fmu.set(ty, vrs, values))
     })
 }
 
