@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Fly the paper's scenario with the two FMUs under a Gauss-Seidel master in fmpy.
 
-    cargo run --release -p ftc-fmu                  # writes target/fmu/*.fmu
-    python examples/ftc_cosim.py [--step 0.001] [--m-max 0.3] [--baseline] [--plot out.png]
+    cargo run --release -p ftc-fmu                  # writes target/fmu/*.fmu and target/fmu/fmi3/*.fmu
+    python examples/ftc_cosim.py [--step 0.001] [--m-max 0.3] [--baseline] [--fmi3] [--plot out.png]
 
 At every communication point t_k the master reads the plant's outputs x_k, sets them
 into the controller, reads the control u_k (direct feedthrough), sets it into the
@@ -20,6 +20,7 @@ import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave, fmi2LastSuccessfulTime
+from fmpy.fmi3 import FMU3Slave
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 FMU_DIR = ROOT / "target" / "fmu"
@@ -32,20 +33,28 @@ SIGNALS = PLANT_OUTPUTS + CONTROLS + ESTIMATES
 
 
 class Unit:
-    """One FMU instance addressed by variable names."""
+    """One FMU instance addressed by variable names: an FMI 2.0 archive through
+    fmpy's FMU2Slave, an FMI 3.0 archive (target/fmu/fmi3) through FMU3Slave."""
 
     def __init__(self, fmu_path, instance_name, unzip_dir=None, logger=None):
         self.path = pathlib.Path(fmu_path)
         self.description = read_model_description(str(self.path))
         self.unzip_dir = unzip_dir or extract(str(self.path))
         self.variables = {v.name: v for v in self.description.modelVariables}
-        self.fmu = FMU2Slave(
+        self.fmi3 = self.description.fmiVersion == "3.0"
+        kind = FMU3Slave if self.fmi3 else FMU2Slave
+        self.fmu = kind(
             guid=self.description.guid,
             unzipDirectory=self.unzip_dir,
             modelIdentifier=self.description.coSimulation.modelIdentifier,
             instanceName=instance_name,
         )
-        self.fmu.instantiate(callbacks=logger)
+        if self.fmi3:
+            self.fmu.instantiate(logMessage=logger)
+        else:
+            self.fmu.instantiate(callbacks=logger)
+        self.get_real = self.fmu.getFloat64 if self.fmi3 else self.fmu.getReal
+        self.set_real = self.fmu.setFloat64 if self.fmi3 else self.fmu.setReal
 
     def vrs(self, names):
         return [self.variables[n].valueReference for n in names]
@@ -54,16 +63,34 @@ class Unit:
         """Sets variables by name, each through the setter of its type."""
         for name, value in values.items():
             v = self.variables[name]
-            if v.type == "Real":
-                self.fmu.setReal([v.valueReference], [float(value)])
-            elif v.type == "Integer":
-                self.fmu.setInteger([v.valueReference], [int(value)])
+            if v.type in ("Real", "Float64"):
+                self.set_real([v.valueReference], [float(value)])
+            elif v.type in ("Integer", "Int32"):
+                (self.fmu.setInt32 if self.fmi3 else self.fmu.setInteger)([v.valueReference], [int(value)])
             else:
                 self.fmu.setBoolean([v.valueReference], [bool(value)])
 
     def get(self, names):
-        """Reads Real variables by name."""
-        return self.fmu.getReal(self.vrs(names))
+        """Reads Real (Float64) variables by name."""
+        return self.get_real(self.vrs(names))
+
+    def start(self, start_time=0.0):
+        """Into initialization mode at `start_time`."""
+        if self.fmi3:
+            self.fmu.enterInitializationMode(startTime=start_time)
+        else:
+            self.fmu.setupExperiment(startTime=start_time)
+            self.fmu.enterInitializationMode()
+
+    def step(self, t, h):
+        """One doStep; raises FMICallException when it is discarded."""
+        self.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+
+    def last_successful_time(self):
+        """After a discarded step (FMI 3.0: the independent variable `time`)."""
+        if self.fmi3:
+            return self.get(["time"])[0]
+        return self.fmu.getRealStatus(fmi2LastSuccessfulTime)
 
     def free(self):
         self.fmu.freeInstance()
@@ -72,9 +99,8 @@ class Unit:
 def initialize(plant, controller, start_time=0.0):
     """Initializes both units, the plant's initial outputs propagated to the controller."""
     for unit in (plant, controller):
-        unit.fmu.setupExperiment(startTime=start_time)
-        unit.fmu.enterInitializationMode()
-    controller.fmu.setReal(controller.vrs(PLANT_OUTPUTS), plant.get(PLANT_OUTPUTS))
+        unit.start(start_time)
+    controller.set_real(controller.vrs(PLANT_OUTPUTS), plant.get(PLANT_OUTPUTS))
     plant.fmu.exitInitializationMode()
     controller.fmu.exitInitializationMode()
 
@@ -107,10 +133,10 @@ class Recording:
 
 def exchange(plant, controller, plant_vrs, controller_vrs):
     """One Gauss-Seidel exchange at t_k: x_k into the controller, u_k into the plant."""
-    x = plant.fmu.getReal(plant_vrs["x"])
-    controller.fmu.setReal(controller_vrs["x"], x)
-    outputs = controller.fmu.getReal(controller_vrs["outputs"])
-    plant.fmu.setReal(plant_vrs["u"], outputs[:3])
+    x = plant.get_real(plant_vrs["x"])
+    controller.set_real(controller_vrs["x"], x)
+    outputs = controller.get_real(controller_vrs["outputs"])
+    plant.set_real(plant_vrs["u"], outputs[:3])
     return x + outputs
 
 
@@ -134,9 +160,9 @@ def gauss_seidel(plant, controller, h, duration, on_step=None, first=0):
         step = points[k + 1] - t
         for unit in (controller, plant):
             try:
-                unit.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+                unit.step(t, step)
             except FMICallException:
-                rec.diverged_at = unit.fmu.getRealStatus(fmi2LastSuccessfulTime)
+                rec.diverged_at = unit.last_successful_time()
                 return rec
     return rec
 
@@ -150,20 +176,20 @@ def jacobi(plant, controller, h, duration):
     rec = Recording(len(points))
     x_vrs, u_vrs = plant.vrs(PLANT_OUTPUTS), plant.vrs(CONTROLS)
     measured, outputs = controller.vrs(PLANT_OUTPUTS), controller.vrs(CONTROLS + ESTIMATES)
-    x, y = plant.fmu.getReal(x_vrs), controller.fmu.getReal(outputs)
+    x, y = plant.get_real(x_vrs), controller.get_real(outputs)
     for k, t in enumerate(points):
         rec.push(t, x + y)
         if k + 1 == len(points):
             break
-        controller.fmu.setReal(measured, x)
-        plant.fmu.setReal(u_vrs, y[:3])
+        controller.set_real(measured, x)
+        plant.set_real(u_vrs, y[:3])
         for unit in (controller, plant):
             try:
-                unit.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=points[k + 1] - t)
+                unit.step(t, points[k + 1] - t)
             except FMICallException:
-                rec.diverged_at = unit.fmu.getRealStatus(fmi2LastSuccessfulTime)
+                rec.diverged_at = unit.last_successful_time()
                 return rec
-        x, y = plant.fmu.getReal(x_vrs), controller.fmu.getReal(outputs)
+        x, y = plant.get_real(x_vrs), controller.get_real(outputs)
     return rec
 
 
@@ -214,9 +240,12 @@ def main(argv=None):
     parser.add_argument("--m-max", type=float, default=0.0, help="bound on the sliding gain m (0 = unbounded)")
     parser.add_argument("--baseline", action="store_true", help="the baseline controller without FTC")
     parser.add_argument("--jacobi", action="store_true", help="step both units in parallel as libcosim does (one step of delay)")
+    parser.add_argument("--fmi3", action="store_true", help="the FMI 3.0 archives of target/fmu/fmi3")
     parser.add_argument("--plot", metavar="PNG", help="plot V, gamma, chi against the reference models (needs matplotlib)")
     args = parser.parse_args(argv)
-    rec = fly(h=args.step, duration=args.duration, ftc=not args.baseline, m_max=args.m_max, master=jacobi if args.jacobi else gauss_seidel)
+    master = jacobi if args.jacobi else gauss_seidel
+    fmu_dir = FMU_DIR / "fmi3" if args.fmi3 else FMU_DIR
+    rec = fly(h=args.step, duration=args.duration, ftc=not args.baseline, m_max=args.m_max, fmu_dir=fmu_dir, master=master)
     errors = tracking_errors(rec)
     status = "completed" if rec.diverged_at is None else f"diverged at t = {rec.diverged_at:.3f} s"
     print(

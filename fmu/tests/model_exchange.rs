@@ -27,11 +27,14 @@ fn core(duration: f64) -> SimResult {
     result
 }
 
+/// A signal of the recording by sample index.
+type Column<'a> = (&'static str, Box<dyn Fn(usize) -> f64 + 'a>);
+
 /// Every recorded signal equals the core's to `tol` relative to the signal's largest magnitude.
 fn assert_matches(rec: &Recording, core: &SimResult, tol: f64) {
     assert_eq!(rec.time.len(), core.time.len());
     assert_eq!(rec.time, core.time, "the same grid");
-    let columns: [(&str, Box<dyn Fn(usize) -> f64>); 13] = [
+    let columns: [Column; 13] = [
         ("V", Box::new(|k| rec.x[k][0])),
         ("gamma", Box::new(|k| rec.x[k][1])),
         ("chi", Box::new(|k| rec.x[k][2])),

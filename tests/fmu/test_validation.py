@@ -12,34 +12,52 @@ from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
 FMUS = ["UavPlant", "FtcController"]
+#: Every archive: (FMI version, path under target/fmu, platform folder of its binary).
+ARCHIVES = [(version, f"{folder}{name}.fmu", platform) for version, folder, platform in [("2", "", "linux64"), ("3", "fmi3/", "x86_64-linux")] for name in FMUS]
+IDS = [path for _, path, _ in ARCHIVES]
 
 
-@pytest.mark.parametrize("name", FMUS)
-def test_fmpy_validation_finds_no_problem(fmu_dir, name):
-    assert validate_fmu(str(fmu_dir / f"{name}.fmu")) == []
+@pytest.mark.parametrize("version,path,platform", ARCHIVES, ids=IDS)
+def test_fmpy_validation_finds_no_problem(fmu_dir, version, path, platform):
+    assert validate_fmu(str(fmu_dir / path)) == []
 
 
-@pytest.mark.parametrize("name", FMUS)
-def test_fmutool_check_passes(fmu_dir, name):
+@pytest.mark.parametrize("version,path,platform", ARCHIVES, ids=IDS)
+def test_fmutool_check_passes(fmu_dir, version, path, platform):
     fmutool = str(pathlib.Path(sys.executable).with_name("fmutool"))
-    out = subprocess.run([fmutool, "-input", str(fmu_dir / f"{name}.fmu"), "-check"], capture_output=True, text=True)
+    out = subprocess.run([fmutool, "-input", str(fmu_dir / path), "-check"], capture_output=True, text=True)
     log = out.stdout + out.stderr
     assert out.returncode == 0, log
-    assert "This FMU seems to be compliant with FMI-2.0." in log
-    assert "No semantic error against the FMI-2 standard." in log
+    assert f"This FMU seems to be compliant with FMI-{version}.0." in log
+    assert f"No semantic error against the FMI-{version} standard." in log
     assert "ERROR" not in log and "WARNING" not in log, log
 
 
-@pytest.mark.parametrize("name", FMUS)
-def test_archive_layout(fmu_dir, name):
-    with zipfile.ZipFile(fmu_dir / f"{name}.fmu") as z:
+@pytest.mark.parametrize("version,path,platform", ARCHIVES, ids=IDS)
+def test_archive_layout(fmu_dir, version, path, platform):
+    name = pathlib.Path(path).stem
+    with zipfile.ZipFile(fmu_dir / path) as z:
         names = z.namelist()
-        assert sorted(names) == sorted(["modelDescription.xml", f"binaries/linux64/{name}.so", "documentation/index.html"])
+        assert sorted(names) == sorted(["modelDescription.xml", f"binaries/{platform}/{name}.so", "documentation/index.html"])
         assert all("\\" not in n for n in names)
         html = z.read("documentation/index.html").decode()
     assert f"<h1>{name}</h1>" in html
     assert "Communication step" in html and "m_max" in html
     assert "<code>V</code>" in html or "<code>T</code>" in html
+    md = read_model_description(str(fmu_dir / path))
+    assert md.fmiVersion == f"{version}.0"
+    # Both interfaces, one instantiation token for both versions of a model.
+    assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier == name
+    assert md.guid == read_model_description(str(fmu_dir / f"{name}.fmu")).guid
+
+
+def test_controller_states_and_derivatives(controller_fmu):
+    md = read_model_description(str(controller_fmu))
+    states = [d.variable.derivative.name for d in md.derivatives]
+    assert states == ["x_hat_V", "x_hat_gamma", "x_hat_chi", "sigma_hat_T", "sigma_hat_n", "sigma_hat_mu", "m", "u_n_T", "u_n_n", "u_n_mu", "V_m", "gamma_m", "gamma_m_dot", "chi_m"]
+    deps = {d.variable.name: sorted(v.name for v in d.dependencies) for d in md.derivatives}
+    assert deps["der(gamma_m)"] == ["gamma_m_dot"] and deps["der(chi_m)"] == ["chi_m", "r_chi"]
+    assert len(deps["der(sigma_hat_T)"]) == 20, "the adaptive law depends on every input and state through u"
 
 
 def variables(fmu):

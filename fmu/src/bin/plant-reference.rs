@@ -4,9 +4,10 @@
 //!
 //! Reads a JSON document on stdin:
 //! `{"comm_step": h, "duration": t_end, "scenario": 0|1, "initial": [V0, gamma0, chi0],
-//!   "inputs": {"T": [[t, v], ...], "n": [...], "mu": [...]}}`
+//!   "inputs": {"T": [[t, v], ...], "n": [...], "mu": [...]}, "step": s}`
 //! (each input piecewise linear as a `points` signal, sampled at every
-//! communication point `k h` and held over the step), and writes
+//! communication point `k h` and held over the step; RK4 sub-steps of at most
+//! `step`, by default `h`), and writes
 //! `{"time": [...], "V": [...], "gamma": [...], "chi": [...]}` with the plant's
 //! outputs at every communication point (after the step that ends there).
 
@@ -42,7 +43,11 @@ fn run(doc: &Value) -> Result<Value, String> {
     let u = [signal("T")?, signal("n")?, signal("mu")?];
     let profiles = (number(doc, "scenario")? == 1.0)
         .then(|| PlantProfiles { faults: paper_faults().to_array(), disturbance: paper_disturbance().to_array() });
-    let mut plant = PlantUnit::new(UavParams::default(), initial.into(), h, profiles);
+    let step = match doc.get("step") {
+        Some(_) => number(doc, "step")?,
+        None => h,
+    };
+    let mut plant = PlantUnit::new(UavParams::default(), initial.into(), step, profiles);
     let steps = ((duration / h) - 1e-9).ceil() as usize;
     let (mut time, mut x) = (vec![0.0], vec![plant.x]);
     for k in 0..steps {
