@@ -357,7 +357,10 @@ paths:
     get:
       tags:
       - fmus
-      summary: Downloads an FMU (`FtcController` or `UavPlant`) when it has been built.
+      summary: |-
+        Downloads an FMU (`FtcController` or `UavPlant`) when it has been built: FMI 2.0
+        by default, FMI 3.0 with `?fmi_version=3`. Both declare Model Exchange and
+        Co-Simulation.
       operationId: downloadFmu
       parameters:
       - name: name
@@ -367,6 +370,13 @@ paths:
         schema:
           type: string
         example: FtcController
+      - name: fmi_version
+        in: query
+        description: '`2` (default) or `3`: the FMI version of the archive.'
+        required: false
+        schema:
+          $ref: '#/components/schemas/FmiVersion'
+        example: '3'
       responses:
         '200':
           description: The FMU (a zip archive)
@@ -374,6 +384,12 @@ paths:
             application/octet-stream: {}
         '404':
           description: No such thing; `detail` says what exists or how to build it
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: '`fmi_version` is neither `2` nor `3`'
           content:
             application/problem+json:
               schema:
@@ -863,6 +879,12 @@ components:
         mu:
           $ref: '#/components/schemas/Signal'
       additionalProperties: false
+    FmiVersion:
+      type: string
+      description: Which FMI version of an archive to answer.
+      enum:
+      - '2'
+      - '3'
     Gains:
       type: object
       description: |-
@@ -1990,7 +2012,7 @@ tags:
 - name: simulations
   description: Closed-loop runs
 - name: fmus
-  description: The FMI 2.0 co-simulation units
+  description: The FMUs, FMI 2.0 and FMI 3.0, each with Model Exchange and Co-Simulation
 - name: campaigns
   description: 'Fault campaigns: many seeded variations of a scenario, run as durable jobs'
 - name: figures

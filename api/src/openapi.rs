@@ -31,11 +31,11 @@ use crate::error::{Problem, PROBLEM_JSON};
         (name = "service", description = "Health of the service"),
         (name = "presets", description = "Named scenarios to start from"),
         (name = "simulations", description = "Closed-loop runs"),
-        (name = "fmus", description = "The FMI 2.0 co-simulation units"),
+        (name = "fmus", description = "The FMUs, FMI 2.0 and FMI 3.0, each with Model Exchange and Co-Simulation"),
         (name = "campaigns", description = "Fault campaigns: many seeded variations of a scenario, run as durable jobs"),
         (name = "figures", description = "SVG figures in the paper's layout"),
     ),
-    components(schemas(Problem))
+    components(schemas(Problem, crate::routes::FmiVersion))
 )]
 pub struct ApiDoc;
 

@@ -116,5 +116,18 @@ async fn fmus_are_served_when_built_and_explained_when_not() {
     assert!(body["detail"].as_str().unwrap().contains("cargo run --release -p ftc-fmu"), "{body}");
     let body = problem(server.get("/v1/fmus/Other").await, StatusCode::NOT_FOUND, &kind("not-found")).await;
     assert!(body["detail"].as_str().unwrap().contains("FtcController, UavPlant"), "{body}");
+
+    // FMI 3.0 on request, from target/fmu/fmi3.
+    std::fs::create_dir_all(dir.join("fmi3")).unwrap();
+    std::fs::write(dir.join("fmi3").join("UavPlant.fmu"), b"PK\x03\x04 the FMI 3.0 stand-in").unwrap();
+    let response = server.get("/v1/fmus/UavPlant?fmi_version=3").await;
+    assert_eq!(response.status(), StatusCode::OK);
+    assert_eq!(response.headers()["content-disposition"], "attachment; filename=\"UavPlant.fmu\"");
+    assert_eq!(&response.bytes().await.unwrap()[..], b"PK\x03\x04 the FMI 3.0 stand-in");
+    assert_eq!(&server.get("/v1/fmus/UavPlant?fmi_version=2").await.bytes().await.unwrap()[..], b"PK\x03\x04 a stand-in archive");
+    let body = problem(server.get("/v1/fmus/FtcController?fmi_version=3").await, StatusCode::NOT_FOUND, &kind("not-found")).await;
+    assert!(body["detail"].as_str().unwrap().contains("FMI 3.0"), "{body}");
+    let body = problem(server.get("/v1/fmus/UavPlant?fmi_version=4").await, StatusCode::UNPROCESSABLE_ENTITY, &kind("invalid-parameter")).await;
+    assert!(body["detail"].as_str().unwrap().contains("fmi_version"), "{body}");
     std::fs::remove_dir_all(dir).unwrap();
 }

@@ -20,7 +20,7 @@ LOOPBACK_ONLY = "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1"
 
 def build_fmus() -> None:
     """Builds the FMUs the service serves when they are missing."""
-    if not all((FMU_DIR / f"{name}.fmu").is_file() for name in ("FtcController", "UavPlant")):
+    if not all((FMU_DIR / folder / f"{name}.fmu").is_file() for name in ("FtcController", "UavPlant") for folder in ("", "fmi3")):
         subprocess.run(["cargo", "run", "--release", "-p", "ftc-fmu"], cwd=ROOT, check=True)
 
 

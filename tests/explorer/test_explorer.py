@@ -251,11 +251,12 @@ def test_downloads(page, downloads, server_url):
     assert header.startswith('"time","V"')
     sizes = page.execute_async_script(
         "const done = arguments[arguments.length - 1];"
-        "Promise.all(['fmu-controller', 'fmu-plant'].map(id => fetch(document.getElementById(id).href).then(r => r.ok ? r.blob() : null)))"
+        "Promise.all(['fmu-controller', 'fmu-plant', 'fmu3-controller', 'fmu3-plant'].map(id => fetch(document.getElementById(id).href).then(r => r.ok ? r.blob() : null)))"
         ".then(blobs => done(blobs.map(b => b && b.size)));"
     )
     assert all(size and size > 1000 for size in sizes), sizes
     assert by_id(page, "fmu-controller").get_attribute("href") == server_url + "/v1/fmus/FtcController"
+    assert by_id(page, "fmu3-plant").get_attribute("href") == server_url + "/v1/fmus/UavPlant?fmi_version=3"
 
 
 def test_a_narrow_window_stacks_without_horizontal_scrolling(page):

@@ -23,7 +23,7 @@ def _cargo(*args):
 
 @pytest.fixture(scope="session")
 def fmu_dir():
-    if not all((FMU_DIR / f"{name}.fmu").is_file() for name in ("UavPlant", "FtcController")):
+    if not all((FMU_DIR / folder / f"{name}.fmu").is_file() for name in ("UavPlant", "FtcController") for folder in ("", "fmi3")):
         _cargo("run", "--release", "-p", "ftc-fmu")
     return FMU_DIR
 

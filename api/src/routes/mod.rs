@@ -8,6 +8,7 @@ use crate::state::AppState;
 mod campaigns;
 mod comparisons;
 mod fmus;
+pub use fmus::FmiVersion;
 mod health;
 mod plots;
 mod presets;
