@@ -357,7 +357,10 @@ paths:
     get:
       tags:
       - fmus
-      summary: Downloads an FMU (`FtcController`, `UavPlant`) or the closed loop as an SSP (`ClosedLoop`) when it has been built.
+      summary: |-
+        Downloads an FMU (`FtcController` or `UavPlant`) when it has been built: FMI 2.0
+        by default, FMI 3.0 with `?fmi_version=3`, both declaring Model Exchange and
+        Co-Simulation; or the closed loop of both as an SSP 1.0 archive (`ClosedLoop`).
       operationId: downloadFmu
       parameters:
       - name: name
@@ -367,6 +370,13 @@ paths:
         schema:
           type: string
         example: FtcController
+      - name: fmi_version
+        in: query
+        description: '`2` (default) or `3`: the FMI version of the archive (FMUs only; the SSP holds the FMI 2.0 units).'
+        required: false
+        schema:
+          $ref: '#/components/schemas/FmiVersion'
+        example: '3'
       responses:
         '200':
           description: The FMU, or for `ClosedLoop` the SSP archive (zip archives)
@@ -375,6 +385,12 @@ paths:
             application/x-ssp-package: {}
         '404':
           description: No such thing; `detail` says what exists or how to build it
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: '`fmi_version` is neither `2` nor `3`'
           content:
             application/problem+json:
               schema:
@@ -864,6 +880,12 @@ components:
         mu:
           $ref: '#/components/schemas/Signal'
       additionalProperties: false
+    FmiVersion:
+      type: string
+      description: Which FMI version of an archive to answer.
+      enum:
+      - '2'
+      - '3'
     Gains:
       type: object
       description: |-
@@ -1991,7 +2013,7 @@ tags:
 - name: simulations
   description: Closed-loop runs
 - name: fmus
-  description: The FMI 2.0 co-simulation units
+  description: The FMUs, FMI 2.0 and FMI 3.0, each with Model Exchange and Co-Simulation
 - name: campaigns
   description: 'Fault campaigns: many seeded variations of a scenario, run as durable jobs'
 - name: figures

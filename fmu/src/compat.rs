@@ -22,8 +22,9 @@ use std::fmt::Write as _;
 use std::io;
 use std::path::{Path, PathBuf};
 
-use crate::instance::{Failure, Instance, Slave};
+use crate::instance::{Failure, Fmu, Instance, Interface};
 use crate::model::Model;
+use crate::package::FmiVersion;
 use crate::system::{self, Component};
 use crate::variables::{Causality, Type, Variable};
 use crate::{FtcController, Plant};
@@ -41,7 +42,7 @@ pub const REL_TOL: f64 = 1e-4;
 
 /// The folder of one FMU's artifacts below `compat/`.
 pub fn model_dir(component: &Component) -> PathBuf {
-    ["2.0", "cs", crate::package::PLATFORM, "ftc-fmu", VERSION, component.identifier].iter().collect()
+    ["2.0", "cs", FmiVersion::Fmi2.platform(), "ftc-fmu", VERSION, component.identifier].iter().collect()
 }
 
 /// The outputs recorded in `_ref.csv`.
@@ -125,7 +126,7 @@ fn fmi(what: &str, failure: Failure) -> String {
     format!("{what}: {:?} {}", failure.status, failure.message)
 }
 
-fn get(slave: &mut dyn Slave, vrs: &[u32]) -> Result<Vec<f64>, String> {
+fn get(slave: &mut dyn Fmu, vrs: &[u32]) -> Result<Vec<f64>, String> {
     let mut out = vec![0.0; vrs.len()];
     slave.get(Type::Real, vrs, &mut |i, v| out[i] = v).map_err(|f| fmi("fmi2GetReal", f))?;
     Ok(out)
@@ -144,7 +145,7 @@ fn point(start: f64, k: usize, h: f64) -> f64 {
 pub fn jacobi_closed_loop(duration: f64, h: f64) -> Result<Vec<InputTable>, String> {
     let components = system::components();
     // In the order of `components`.
-    let mut slaves: Vec<Box<dyn Slave>> = vec![Box::new(Instance::<Plant>::default()), Box::new(Instance::<FtcController>::default())];
+    let mut slaves: Vec<Box<dyn Fmu>> = vec![Box::new(Instance::<Plant>::new(Interface::CoSimulation)), Box::new(Instance::<FtcController>::new(Interface::CoSimulation))];
     debug_assert_eq!([components[0].identifier, components[1].identifier], [Plant::IDENTIFIER, FtcController::IDENTIFIER]);
     let index = |c: &Component| components.iter().position(|x| x.name == c.name).expect("a component of the system");
     // (from, output vr, to, input vr, depends on no input)
@@ -157,7 +158,7 @@ pub fn jacobi_closed_loop(duration: f64, h: f64) -> Result<Vec<InputTable>, Stri
         .collect();
     let wire_names: Vec<(usize, &str)> = system::connections().iter().map(|c| (index(&c.to), c.variable.name)).collect();
     let mut tables: Vec<InputTable> = components.iter().map(InputTable::new).collect();
-    let transfer = |slaves: &mut Vec<Box<dyn Slave>>, values: &[f64], only_states: bool| -> Result<(), String> {
+    let transfer = |slaves: &mut Vec<Box<dyn Fmu>>, values: &[f64], only_states: bool| -> Result<(), String> {
         for ((_, _, to, input, state), v) in wires.iter().zip(values) {
             if *state || !only_states {
                 slaves[*to].set(Type::Real, &[*input], &[*v]).map_err(|f| fmi("fmi2SetReal", f))?;
@@ -165,7 +166,7 @@ pub fn jacobi_closed_loop(duration: f64, h: f64) -> Result<Vec<InputTable>, Stri
         }
         Ok(())
     };
-    let read = |slaves: &mut Vec<Box<dyn Slave>>| -> Result<Vec<f64>, String> {
+    let read = |slaves: &mut Vec<Box<dyn Fmu>>| -> Result<Vec<f64>, String> {
         wires.iter().map(|(from, output, ..)| Ok(get(slaves[*from].as_mut(), &[*output])?[0])).collect()
     };
     for slave in slaves.iter_mut() {
@@ -216,7 +217,7 @@ impl Reference {
 pub fn reference<M: Model>(inputs: &InputTable, start: f64, stop: f64, h: f64) -> Result<Reference, String> {
     let recorded = reference_variables(M::VARIABLES);
     let vrs: Vec<u32> = recorded.iter().map(|(vr, _)| *vr).collect();
-    let mut slave = Instance::<M>::default();
+    let mut slave = Instance::<M>::new(Interface::CoSimulation);
     slave.setup_experiment(start).map_err(|f| fmi("fmi2SetupExperiment", f))?;
     slave.enter_initialization_mode().map_err(|f| fmi("fmi2EnterInitializationMode", f))?;
     slave.set(Type::Real, &inputs.vrs, &inputs.at(start)).map_err(|f| fmi("fmi2SetReal", f))?;

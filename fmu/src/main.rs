@@ -1,5 +1,7 @@
 //! `cargo run --release -p ftc-fmu`: writes `target/fmu/UavPlant.fmu` and
-//! `target/fmu/FtcController.fmu` around the cdylib built next to this binary,
+//! `target/fmu/FtcController.fmu` (FMI 2.0) and `target/fmu/fmi3/UavPlant.fmu` and
+//! `target/fmu/fmi3/FtcController.fmu` (FMI 3.0) around the cdylib built next to
+//! this binary,
 //! then the closed loop `target/fmu/ClosedLoop.ssp`, `target/fmu/osp/` and the
 //! compatibility artifacts `target/fmu/compat/`.
 
@@ -8,9 +10,8 @@ use std::process::ExitCode;
 
 use ftc_fmu::compat::write_compat;
 use ftc_fmu::osp::write_osp;
-use ftc_fmu::package::write_fmu;
+use ftc_fmu::package::write_all;
 use ftc_fmu::ssp::write_ssp;
-use ftc_fmu::{FtcController, Plant};
 
 fn run() -> Result<Vec<PathBuf>, String> {
     let exe = std::env::current_exe().map_err(|e| format!("locating this program: {e}"))?;
@@ -27,8 +28,8 @@ fn run() -> Result<Vec<PathBuf>, String> {
     let target = profile_dir.parent().ok_or("the profile directory has no parent")?;
     let out = target.join("fmu");
     std::fs::create_dir_all(&out).map_err(|e| format!("creating {}: {e}", out.display()))?;
-    let write = |r: std::io::Result<PathBuf>| r.map_err(|e| format!("writing an FMU into {}: {e}", out.display()));
-    let mut written = vec![write(write_fmu::<Plant>(&library, &out))?, write(write_fmu::<FtcController>(&library, &out))?];
+    let archives = write_all(&library, &out).map_err(|e| format!("writing an FMU into {}: {e}", out.display()))?;
+    let mut written: Vec<PathBuf> = archives.into_iter().map(|a| a.path).collect();
     written.extend(closed_loop_files(&out).map_err(|e| format!("writing the closed loop into {}: {e}", out.display()))?);
     Ok(written)
 }

@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipWriter};
 
-use crate::description::{escape, value};
+use crate::description::{causality, escape, value};
 use crate::system::{self, Component, Design, DESIGNS};
 use crate::variables::{Causality, Type, Unit, Variable};
 
@@ -51,17 +51,9 @@ pub fn connectors(component: &Component) -> Vec<&'static Variable> {
         .filter(|v| match v.causality {
             Causality::Output => true,
             Causality::Input => system::is_connected(component, v),
-            Causality::Parameter => false,
+            Causality::Parameter | Causality::Local | Causality::Independent => false,
         })
         .collect()
-}
-
-fn kind(var: &Variable) -> &'static str {
-    match var.causality {
-        Causality::Output => "output",
-        Causality::Input => "input",
-        Causality::Parameter => "parameter",
-    }
 }
 
 fn type_element(var: &Variable) -> String {
@@ -95,7 +87,7 @@ pub fn system_structure() -> String {
         writeln!(w, "      <ssd:Component name=\"{}\" type=\"{FMU_TYPE}\" source=\"{}\">", component.name, resource(&component)).unwrap();
         writeln!(w, "        <ssd:Connectors>").unwrap();
         for var in connectors(&component) {
-            writeln!(w, "          <ssd:Connector name=\"{}\" kind=\"{}\">{}</ssd:Connector>", escape(var.name), kind(var), type_element(var)).unwrap();
+            writeln!(w, "          <ssd:Connector name=\"{}\" kind=\"{}\">{}</ssd:Connector>", escape(var.name), causality(var), type_element(var)).unwrap();
         }
         writeln!(w, "        </ssd:Connectors>").unwrap();
         if component == Design::component() {

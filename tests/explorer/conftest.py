@@ -20,7 +20,8 @@ LOOPBACK_ONLY = "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1"
 
 def build_fmus() -> None:
     """Builds the FMUs the service serves when they are missing."""
-    if not all((FMU_DIR / name).is_file() for name in ("FtcController.fmu", "UavPlant.fmu", "ClosedLoop.ssp")):
+    wanted = [FMU_DIR / folder / f"{name}.fmu" for name in ("FtcController", "UavPlant") for folder in ("", "fmi3")]
+    if not all(path.is_file() for path in [*wanted, FMU_DIR / "ClosedLoop.ssp"]):
         subprocess.run(["cargo", "run", "--release", "-p", "ftc-fmu"], cwd=ROOT, check=True)
 
 

@@ -23,7 +23,8 @@ def _cargo(*args):
 
 @pytest.fixture(scope="session")
 def fmu_dir():
-    if not all((FMU_DIR / name).is_file() for name in ("UavPlant.fmu", "FtcController.fmu", "ClosedLoop.ssp", "osp/OspSystemStructure.xml")):
+    wanted = [FMU_DIR / folder / f"{name}.fmu" for name in ("UavPlant", "FtcController") for folder in ("", "fmi3")]
+    if not all(path.is_file() for path in [*wanted, FMU_DIR / "ClosedLoop.ssp", FMU_DIR / "osp" / "OspSystemStructure.xml"]):
         _cargo("run", "--release", "-p", "ftc-fmu")
     return FMU_DIR
 
