@@ -3,20 +3,22 @@ Co-Simulation and as Model Exchange, then the misuse sequences, for FMI 2.0 and
 FMI 3.0 (fmu/examples/memcheck.rs opens each archive's binary with dlopen). No
 suppression file: the release build of the driver and the library runs clean."""
 
+import pathlib
 import re
 import shutil
 import subprocess
 
 import pytest
 
-from conftest import RELEASE, ROOT, _cargo
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+RELEASE = ROOT / "target" / "release"
 
 
 @pytest.fixture(scope="module")
 def driver():
     exe = RELEASE / "examples" / "memcheck"
     if not exe.is_file():
-        _cargo("build", "--release", "-p", "ftc-fmu", "--example", "memcheck")
+        subprocess.run(["cargo", "build", "--release", "-p", "ftc-fmu", "--example", "memcheck"], cwd=ROOT, check=True)
     return exe
 
 
