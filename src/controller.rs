@@ -125,6 +125,8 @@ pub struct Controller<P> {
     reference: ReferenceModel,
     k: Vector3<f64>,
     zeta: f64,
+    command_limits: bool,
+    predict_measurement: bool,
 }
 
 impl<P: NonAffinePlant> Controller<P> {
@@ -136,6 +138,8 @@ impl<P: NonAffinePlant> Controller<P> {
             reference: ReferenceModel::new(gains.a_v),
             k: gains.k.into(),
             zeta: gains.zeta,
+            command_limits: gains.command_limits,
+            predict_measurement: gains.predict_measurement,
         }
     }
 
@@ -181,11 +185,21 @@ impl<P: NonAffinePlant> Controller<P> {
             }
             ControllerKind::Baseline => fn_term + self.k.component_mul(&(x - x_m)) - x_m_rate,
         };
-        Ok(-inverse_solve(&fd, &bracket)?)
+        let u = -inverse_solve(&fd, &bracket)?;
+        Ok(if self.command_limits { self.plant.limit(&u) } else { u })
     }
 
     /// Time derivative of the controller state with measured `x`, applied command `u`, reference `r`.
+    /// With command limits, `u` is taken as the actuators deliver it (limited), so that the
+    /// input filter cannot wind up and the auxiliary system learns from what acted.
     pub fn rates(&self, x: &Vector3<f64>, u: &Vector3<f64>, s: &ControllerState, r: &Vector3<f64>) -> ControllerState {
+        let delivered;
+        let u = if self.command_limits {
+            delivered = self.plant.limit(u);
+            &delivered
+        } else {
+            u
+        };
         let (x_hat, sigma_hat, m) = match self.kind {
             ControllerKind::Ftc => {
                 let o = self.observer.rates(&self.plant, x, u, &s.x_hat, &s.sigma_hat, s.m);
@@ -199,6 +213,18 @@ impl<P: NonAffinePlant> Controller<P> {
             m,
             u_n: (u - s.u_n) * self.zeta,
             reference: self.reference.rates(&s.reference, r),
+        }
+    }
+
+    /// The rate at which a sampled loop extrapolates a measurement `x` held over a
+    /// communication step with control `u`: the model's `f(x, u, sigma^)` when the gains ask
+    /// for prediction (FTC only), else zero (the measurement is held).
+    pub fn measurement_rate(&self, x: &Vector3<f64>, u: &Vector3<f64>, s: &ControllerState) -> Vector3<f64> {
+        if self.predict_measurement && self.kind == ControllerKind::Ftc {
+            let u = if self.command_limits { self.plant.limit(u) } else { *u };
+            self.plant.f(x, &u, &s.sigma_hat)
+        } else {
+            Vector3::zeros()
         }
     }
 

@@ -203,9 +203,11 @@ impl ControllerUnit {
     pub fn do_step_applying(&mut self, u: Vector3<f64>, h: f64) -> Result<(), Divergence> {
         let (n, hs) = rk4::substeps(h, self.step);
         let t0 = self.time;
+        let drift = self.controller.measurement_rate(&self.x, &u, &self.state);
+        let measured = |t: f64| if drift == Vector3::zeros() { self.x } else { self.x + drift * (t - t0) };
         for i in 0..n {
             let t = t0 + i as f64 * hs;
-            let rates = |t: f64, s: &ControllerState| Ok::<_, Divergence>(self.controller.rates(&self.x, &u, s, &self.reference(t)));
+            let rates = |t: f64, s: &ControllerState| Ok::<_, Divergence>(self.controller.rates(&measured(t), &u, s, &self.reference(t)));
             let mut state = rk4::step(rates, t, &self.state, hs)?;
             if !state.is_finite() {
                 return Err(Divergence::new(t + hs, "controller state is not finite"));

@@ -47,6 +47,15 @@ pub struct Gains {
     /// Initial LOE estimate sigma^(0).
     #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub sigma_hat0: [f64; 3],
+    /// Limit the command to the plant's T in [0, T_max], |n| <= n_max, |mu| <= mu_max, with
+    /// the input filter (eq. 19) and the auxiliary system fed the limited command (not in
+    /// the paper; false = the paper's unlimited law).
+    pub command_limits: bool,
+    /// In a communication step of the sampled loop, extrapolate the held measurement with
+    /// the model, `x(t) = x_k + (t - t_k) f(x_k, u_k, sigma^_k)`, instead of holding it, so
+    /// that x~ does not ramp with the plant's motion over the step (not in the paper; no
+    /// effect in continuous mode).
+    pub predict_measurement: bool,
 }
 
 impl Default for Gains {
@@ -67,6 +76,8 @@ impl Default for Gains {
             sigma_min: [0.2; 3],
             sigma_max: [1.2; 3],
             sigma_hat0: [1.0; 3],
+            command_limits: false,
+            predict_measurement: false,
         }
     }
 }

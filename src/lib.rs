@@ -6,6 +6,7 @@
 //! - [`uav`]: the 3-DOF point-mass aircraft of Section 4 (eq. 25-26);
 //! - [`observer`]: the adaptive sliding-mode auxiliary system (eq. 8-11, Remark 1);
 //! - [`controller`]: the reconfigurable controller (eq. 17-21) and the baseline;
+//! - [`design`]: the paper's design and the robust one beside it (gains, limits);
 //! - [`reference`]: the reference models (eq. 5, Section 4);
 //! - [`signal`], [`scenario`], [`preset`]: scenario descriptions;
 //! - [`cosim`]: the plant and the controller as co-simulation units;
@@ -17,6 +18,7 @@
 pub mod campaign;
 pub mod controller;
 pub mod cosim;
+pub mod design;
 pub mod engine;
 pub mod error;
 pub mod figures;
@@ -33,6 +35,7 @@ pub mod signal;
 pub mod uav;
 
 pub use controller::ControllerKind;
+pub use design::Design;
 pub use engine::simulate;
 pub use error::{Divergence, ValidationError};
 pub use result::{SimResult, Status};

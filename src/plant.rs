@@ -25,6 +25,11 @@ pub trait NonAffinePlant {
     /// Why `x` lies outside the domain where `f` and its Jacobians are defined, if it does.
     fn singular_state(&self, x: &Vector3<f64>) -> Option<&'static str>;
 
+    /// `u` clamped to the actuators' command limits (none unless a plant has them).
+    fn limit(&self, u: &Vector3<f64>) -> Vector3<f64> {
+        *u
+    }
+
     /// `f(x, u, sigma)` in plain floating point.
     fn f(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> Vector3<f64> {
         self.rhs(x, u, sigma)

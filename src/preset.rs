@@ -3,6 +3,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use crate::controller::ControllerKind;
+use crate::design::Design;
 use crate::gains::Gains;
 use crate::scenario::{FaultSignals, Initial, Mode, Scenario, StateSignals};
 use crate::signal::{Signal, Sine};
@@ -12,11 +13,12 @@ use crate::uav::UavParams;
 pub const DEFAULT: &str = "paper";
 
 /// Every preset with a one-line description.
-pub const PRESETS: [(&str, &str); 4] = [
+pub const PRESETS: [(&str, &str); 5] = [
     ("paper", "Section 4 of the paper: faults on all three actuators, continuous mode, RK4 at 1 ms"),
     ("paper-sampled", "the paper's scenario as a Gauss-Seidel co-simulation of the two units at 1 ms"),
     ("paper-sampled-bounded", "co-simulation at 10 ms with the sliding gain bounded (m_max = 0.3)"),
     ("nominal", "the paper's references without faults or disturbance"),
+    ("robust", "the paper's scenario flown by the robust design (bounded m, command limits with anti-windup, actuator saturation on)"),
 ];
 
 pub fn names() -> Vec<&'static str> {
@@ -91,6 +93,7 @@ pub fn build(name: &str) -> Option<Scenario> {
             disturbance: StateSignals { v: Signal::Constant(0.0), gamma: Signal::Constant(0.0), chi: Signal::Constant(0.0) },
             ..base
         },
+        "robust" => Scenario { plant: UavParams { saturate: true, ..base.plant }, gains: Design::Robust.gains(), ..base },
         _ => return None,
     };
     Some(Scenario { preset: name.to_owned(), ..scenario })

@@ -8,6 +8,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::plant::NonAffinePlant;
 
+/// Default bank-angle command limit (rad): 150 deg. Table 1 gives none. The paper's own
+/// run commands up to 94 deg (with sigma_mu = 0.8 the aircraft banks 75 deg); the LOE
+/// model scales the commanded angle, so flying the paper's heading profile with
+/// sigma_mu = 0.5 takes a command of about 140 deg. 150 deg keeps that margin and stops
+/// the command short of inverting the lift vector.
+pub const MU_MAX: f64 = 150.0 * std::f64::consts::PI / 180.0;
+
 /// Table 1 of the paper plus gravity and actuator saturation.
 ///
 /// **Units of `W`.** Table 1 calls `W` a weight but gives kilograms; the default
@@ -38,7 +45,10 @@ pub struct UavParams {
     pub t_max: f64,
     /// Maximum load factor n_max.
     pub n_max: f64,
-    /// Clamp commanded thrust to [0, T_max] and load factor to [-n_max, n_max] at the actuator.
+    /// Largest commanded bank angle mu_max (rad); not in Table 1, see [`MU_MAX`].
+    pub mu_max: f64,
+    /// Clamp commanded thrust to [0, T_max], load factor to [-n_max, n_max] and bank angle
+    /// to [-mu_max, mu_max] at the actuator.
     pub saturate: bool,
 }
 
@@ -53,6 +63,7 @@ impl Default for UavParams {
             g: 9.81,
             t_max: 113_868.0,
             n_max: 7.0,
+            mu_max: MU_MAX,
             saturate: false,
         }
     }
@@ -109,8 +120,13 @@ impl Uav {
         if !self.params.saturate {
             return *u;
         }
-        let n_max = self.params.n_max;
-        Vector3::new(u[0].clamp(0.0, self.params.t_max), u[1].clamp(-n_max, n_max), u[2])
+        self.limit(u)
+    }
+
+    /// Per channel, whether `u` sits at (or beyond) a command limit.
+    pub fn at_limit(&self, u: &Vector3<f64>) -> [bool; 3] {
+        let UavParams { t_max, n_max, mu_max, .. } = self.params;
+        [u[0] <= 0.0 || u[0] >= t_max, u[1].abs() >= n_max, u[2].abs() >= mu_max]
     }
 }
 
@@ -230,6 +246,12 @@ impl NonAffinePlant for Uav {
     fn f_and_jacobian_sigma(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
         let (f, h) = self.f_and_jacobian_applied(x, u, sigma);
         (f, scale_columns(h, u))
+    }
+
+    /// T in [0, T_max], |n| <= n_max, |mu| <= mu_max.
+    fn limit(&self, u: &Vector3<f64>) -> Vector3<f64> {
+        let UavParams { t_max, n_max, mu_max, .. } = self.params;
+        Vector3::new(u[0].clamp(0.0, t_max), u[1].clamp(-n_max, n_max), u[2].clamp(-mu_max, mu_max))
     }
 
     fn singular_state(&self, x: &Vector3<f64>) -> Option<&'static str> {

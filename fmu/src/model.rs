@@ -57,7 +57,7 @@ pub const AIRFRAME_LEN: usize = 6;
 
 /// The Table 1 constants of eq. (26) both models use, as parameters.
 pub const fn airframe() -> [Variable; AIRFRAME_LEN] {
-    let d = UavParams { rho: 1.2251, w: 14515.0, s: 37.16, cd0: 0.02, k: 0.1, g: 9.81, t_max: 113_868.0, n_max: 7.0, saturate: false };
+    let d = UavParams { rho: 1.2251, w: 14515.0, s: 37.16, cd0: 0.02, k: 0.1, g: 9.81, t_max: 113_868.0, n_max: 7.0, mu_max: ftc::uav::MU_MAX, saturate: false };
     [
         Variable::parameter("rho", d.rho, Some(Unit::KilogramPerCubicMetre), "Air density rho (Table 1)"),
         Variable::parameter(
