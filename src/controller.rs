@@ -127,6 +127,7 @@ pub struct Controller<P> {
     zeta: f64,
     command_limits: bool,
     predict_measurement: bool,
+    filtered_regressor: bool,
 }
 
 impl<P: NonAffinePlant> Controller<P> {
@@ -140,6 +141,7 @@ impl<P: NonAffinePlant> Controller<P> {
             zeta: gains.zeta,
             command_limits: gains.command_limits,
             predict_measurement: gains.predict_measurement,
+            filtered_regressor: gains.filtered_regressor,
         }
     }
 
@@ -202,7 +204,8 @@ impl<P: NonAffinePlant> Controller<P> {
         };
         let (x_hat, sigma_hat, m) = match self.kind {
             ControllerKind::Ftc => {
-                let o = self.observer.rates(&self.plant, x, u, &s.x_hat, &s.sigma_hat, s.m);
+                let u_g1 = if self.filtered_regressor { &s.u_n } else { u };
+                let o = self.observer.rates(&self.plant, x, u, u_g1, &s.x_hat, &s.sigma_hat, s.m);
                 (o.x_hat, o.sigma_hat, o.m)
             }
             ControllerKind::Baseline => (Vector3::zeros(), Vector3::zeros(), 0.0),

@@ -37,10 +37,11 @@ impl Design {
             Design::Robust => Gains {
                 gamma1: 16.0,
                 a: [-20.0, -2.0, -2.0],
-                p: [0.0125, 1800.0, 2000.0],
+                p: [0.00625, 180.0, 200.0],
                 m_max: Some(0.3),
                 command_limits: true,
                 predict_measurement: true,
+                filtered_regressor: true,
                 ..paper
             },
         }

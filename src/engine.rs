@@ -13,6 +13,7 @@ use crate::controller::{Controller, ControllerState};
 use crate::cosim::{ControllerUnit, PlantProfiles, PlantUnit, SignalSet};
 use crate::error::Divergence;
 use crate::metrics::MetricsAccumulator;
+use crate::noise::MeasurementNoise;
 use crate::plant::NonAffinePlant;
 use crate::reference::ReferenceModel;
 use crate::result::{Sample, SimResult, Status, Trajectories};
@@ -98,15 +99,17 @@ fn continuous(s: &Scenario, steps: usize, every: usize, run: &mut Recorder) -> R
     let references = SignalSet::new(s.reference.to_array());
     let faults = SignalSet::new(s.faults.to_array());
     let disturbance = SignalSet::new(s.disturbance.to_array());
+    let noise = MeasurementNoise::new(s.noise);
     let x0 = Vector3::new(s.initial.v, s.initial.gamma, s.initial.chi);
     let mut y = ClosedLoop { x: x0, c: controller.initial_state(&x0, &uav.trim(&x0), &s.gains) };
 
     // One stage of the closed loop: the state derivative, the control and the reference at (t, y).
     let stage = |t: f64, y: &ClosedLoop| -> Result<(ClosedLoop, Vector3<f64>, Vector3<f64>), &'static str> {
         let r = references.at(t);
-        let u = controller.control(&y.x, &y.c, &r)?;
+        let x_meas = noise.measure(t, &y.x);
+        let u = controller.control(&x_meas, &y.c, &r)?;
         let x = uav.rates(&y.x, &u, &faults.at(t), &disturbance.at(t))?;
-        Ok((ClosedLoop { x, c: controller.rates(&y.x, &u, &y.c, &r) }, u, r))
+        Ok((ClosedLoop { x, c: controller.rates(&x_meas, &u, &y.c, &r) }, u, r))
     };
     let rhs = |t: f64, y: &ClosedLoop| stage(t, y).map(|(dy, ..)| dy);
 
@@ -117,9 +120,11 @@ fn continuous(s: &Scenario, steps: usize, every: usize, run: &mut Recorder) -> R
         run.metrics(t, &y.x, &x_m, &sigma, &y.c.sigma_hat);
         // The first RK4 stage is the law at the sample: its control is the output.
         let (k1, u, r) = stage(t, &y).map_err(|e| Divergence::new(t, e))?;
+        run.metrics.push_limits(t, uav.at_limit(&u));
         if k % every == 0 || k == steps {
-            let x_hat = controller.estimate(&y.x, &y.c);
-            run.output(&Sample { t, x: y.x, x_m, r, u, sigma, sigma_hat: y.c.sigma_hat, x_hat, m: y.c.m });
+            let x_meas = noise.measure(t, &y.x);
+            let x_hat = controller.estimate(&x_meas, &y.c);
+            run.output(&Sample { t, x: y.x, x_m, r, u, sigma, sigma_hat: y.c.sigma_hat, x_hat, m: y.c.m, x_meas });
         }
         if k == steps {
             break;
@@ -153,17 +158,19 @@ pub fn units(s: &Scenario) -> (PlantUnit, ControllerUnit) {
 /// plant output, the plant reads the control, then both step with inputs held.
 fn sampled(s: &Scenario, steps: usize, every: usize, run: &mut Recorder) -> Result<(), Divergence> {
     let (mut plant, mut ctrl) = units(s);
+    let noise = MeasurementNoise::new(s.noise);
     for k in 0..=steps {
         let t = grid_time(k, steps, s.comm_step, s.duration);
-        ctrl.x = plant.x;
+        ctrl.x = noise.measure(t, &plant.x);
         let u = ctrl.output()?;
         plant.u = u;
         let sigma = plant.true_sigma(t);
         let x_m = ReferenceModel::output(&ctrl.state.reference);
         run.metrics(t, &plant.x, &x_m, &sigma, &ctrl.state.sigma_hat);
+        run.metrics.push_limits(t, plant.uav().at_limit(&u));
         if k % every == 0 || k == steps {
             let cs = &ctrl.state;
-            run.output(&Sample { t, x: plant.x, x_m, r: ctrl.reference(t), u, sigma, sigma_hat: cs.sigma_hat, x_hat: ctrl.estimate(), m: cs.m });
+            run.output(&Sample { t, x: plant.x, x_m, r: ctrl.reference(t), u, sigma, sigma_hat: cs.sigma_hat, x_hat: ctrl.estimate(), m: cs.m, x_meas: ctrl.x });
         }
         if k == steps {
             break;

@@ -56,6 +56,10 @@ pub struct Gains {
     /// that x~ does not ramp with the plant's motion over the step (not in the paper; no
     /// effect in continuous mode).
     pub predict_measurement: bool,
+    /// Take the regressor `g1 = df/dsigma` of eq. (9) at the filtered command `u_n` (eq. 19)
+    /// instead of `u`, so that measurement noise, to which `u` reacts at once, does not bias
+    /// sigma^ (not in the paper).
+    pub filtered_regressor: bool,
 }
 
 impl Default for Gains {
@@ -78,6 +82,7 @@ impl Default for Gains {
             sigma_hat0: [1.0; 3],
             command_limits: false,
             predict_measurement: false,
+            filtered_regressor: false,
         }
     }
 }

@@ -12,6 +12,7 @@
 //! - [`cosim`]: the plant and the controller as co-simulation units;
 //! - [`engine`]: the closed loop in continuous and sampled semantics;
 //! - [`campaign`]: seeded fault campaigns over many variations of a scenario;
+//! - [`noise`]: seeded measurement noise and bias;
 //! - [`metrics`], [`result`]: what a run returns.
 //! - [`figures`]: SVG figures of results (tracking, estimates, controls, comparison).
 
@@ -24,6 +25,7 @@ pub mod error;
 pub mod figures;
 pub mod gains;
 pub mod metrics;
+pub mod noise;
 pub mod observer;
 pub mod plant;
 pub mod preset;

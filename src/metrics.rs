@@ -56,6 +56,103 @@ pub struct Metrics {
     /// Convergence of sigma^ after each change of the true sigma (tolerance 0.02).
     #[cfg_attr(feature = "openapi", schema(value_type = PerActuator<Vec<Convergence>>))]
     pub sigma_convergence: PerActuator<Vec<Convergence>>,
+    /// Per actuator, the fraction of the run its command sat at (or beyond) a limit:
+    /// T at 0 or T_max, |n| at n_max, |mu| at mu_max.
+    #[cfg_attr(feature = "openapi", schema(value_type = PerActuator<f64>))]
+    pub saturation: PerActuator<f64>,
+    /// Recovery of the tracking after each fault onset (any sigma starting to change):
+    /// when |e| was back within [`RECOVERY_BAND`] on every channel for good.
+    pub recovery: Vec<Recovery>,
+}
+
+/// The band |e| must return to for a run to count as recovered after a fault:
+/// 1 m/s in V, 0.05 deg in gamma, 0.1 deg in chi.
+pub const RECOVERY_BAND: [f64; 3] = [1.0, 0.05 * std::f64::consts::PI / 180.0, 0.1 * std::f64::consts::PI / 180.0];
+
+/// How long the tracking took to return to [`RECOVERY_BAND`] after a fault onset.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct Recovery {
+    /// Last time every true LOE factor held its old value (s).
+    pub fault_at: f64,
+    /// First time after which |e| stayed within the band on every channel until the next
+    /// onset or the end (s); null if it never did.
+    pub recovered_at: Option<f64>,
+    /// `recovered_at - fault_at` (s).
+    pub time_to_recover: Option<f64>,
+}
+
+/// Fraction of time each command sat at a limit, holding each sample's flags until the next.
+#[derive(Debug, Clone, Default)]
+struct SaturationAccumulator {
+    last: Option<(f64, [bool; 3])>,
+    start: Option<f64>,
+    at_limit: Vector3<f64>,
+}
+
+impl SaturationAccumulator {
+    fn push(&mut self, t: f64, at_limit: [bool; 3]) {
+        if let Some((last_t, last)) = self.last {
+            let dt = t - last_t;
+            for (i, sat) in last.iter().enumerate() {
+                if *sat {
+                    self.at_limit[i] += dt;
+                }
+            }
+        }
+        self.start.get_or_insert(t);
+        self.last = Some((t, at_limit));
+    }
+
+    fn finish(&self) -> PerActuator<f64> {
+        let span = match (self.start, self.last) {
+            (Some(start), Some((end, _))) if end > start => end - start,
+            _ => return PerActuator { t: 0.0, n: 0.0, mu: 0.0 },
+        };
+        let f = self.at_limit / span;
+        PerActuator { t: f[0], n: f[1], mu: f[2] }
+    }
+}
+
+/// Fault onsets (any sigma starting to change) and the return of |e| to the band after each.
+#[derive(Debug, Clone, Default)]
+struct RecoveryTracker {
+    last: Option<(f64, Vector3<f64>)>,
+    changing: bool,
+    open: Option<(f64, Option<f64>)>,
+    done: Vec<Recovery>,
+}
+
+impl RecoveryTracker {
+    fn push(&mut self, t: f64, error: &Vector3<f64>, sigma: &Vector3<f64>) {
+        if let Some((last_t, last_sigma)) = self.last {
+            let changed = (sigma - last_sigma).abs().max() > 1e-12;
+            if changed && !self.changing {
+                self.close();
+                self.open = Some((last_t, None));
+            }
+            self.changing = changed;
+        }
+        if let Some((_, good_since)) = &mut self.open {
+            if (0..3).all(|i| error[i].abs() <= RECOVERY_BAND[i]) {
+                good_since.get_or_insert(t);
+            } else {
+                *good_since = None;
+            }
+        }
+        self.last = Some((t, *sigma));
+    }
+
+    fn close(&mut self) {
+        if let Some((fault_at, recovered_at)) = self.open.take() {
+            self.done.push(Recovery { fault_at, recovered_at, time_to_recover: recovered_at.map(|r| r - fault_at) });
+        }
+    }
+
+    fn finish(mut self) -> Vec<Recovery> {
+        self.close();
+        self.done
+    }
 }
 
 #[derive(Debug, Clone, Default)]
@@ -108,6 +205,8 @@ pub struct MetricsAccumulator {
     last: Option<(f64, Vector3<f64>)>,
     sigma_hat: Vector3<f64>,
     trackers: [ConvergenceTracker; 3],
+    saturation: SaturationAccumulator,
+    recovery: RecoveryTracker,
 }
 
 impl MetricsAccumulator {
@@ -124,6 +223,12 @@ impl MetricsAccumulator {
         for (i, tracker) in self.trackers.iter_mut().enumerate() {
             tracker.push(t, sigma[i], sigma_hat[i]);
         }
+        self.recovery.push(t, error, sigma);
+    }
+
+    /// Which commands sit at a limit at time `t` (held until the next push).
+    pub fn push_limits(&mut self, t: f64, at_limit: [bool; 3]) {
+        self.saturation.push(t, at_limit);
     }
 
     pub fn finish(self) -> Metrics {
@@ -135,6 +240,8 @@ impl MetricsAccumulator {
             iae: self.iae.into(),
             sigma_hat_final: PerActuator { t: self.sigma_hat[0], n: self.sigma_hat[1], mu: self.sigma_hat[2] },
             sigma_convergence: PerActuator { t, n, mu },
+            saturation: self.saturation.finish(),
+            recovery: self.recovery.finish(),
         }
     }
 }
@@ -178,5 +285,35 @@ mod tests {
         assert!((events[0].fault_at - 2.0).abs() < 1e-9);
         assert!((events[0].converged_at.unwrap() - 5.1).abs() < 1e-9, "{events:?}");
         assert!((m.sigma_hat_final.n - (0.6 + 0.4 * (-8.0f64).exp())).abs() < 1e-12);
+    }
+
+    #[test]
+    fn saturation_fraction_is_time_weighted() {
+        let mut acc = MetricsAccumulator::default();
+        // T at a limit over [1, 3) of [0, 4] (uneven steps), n never, mu throughout.
+        for (t, sat_t) in [(0.0, false), (1.0, true), (1.5, true), (3.0, false), (4.0, false)] {
+            acc.push(t, &Vector3::zeros(), &Vector3::repeat(1.0), &Vector3::repeat(1.0));
+            acc.push_limits(t, [sat_t, false, true]);
+        }
+        let s = acc.finish().saturation;
+        assert_eq!((s.t, s.n, s.mu), (0.5, 0.0, 1.0));
+    }
+
+    #[test]
+    fn time_to_recover_after_each_onset() {
+        let mut acc = MetricsAccumulator::default();
+        let band_chi = RECOVERY_BAND[2];
+        for k in 0..=100 {
+            let t = k as f64 * 0.1;
+            // A step of sigma_T at 2 s (error out of band until 3.05 s) and of sigma_mu at 6 s
+            // (the error never leaves the band).
+            let sigma = Vector3::new(if t <= 2.0 { 1.0 } else { 0.5 }, 1.0, if t <= 6.0 { 1.0 } else { 0.8 });
+            let chi_error = if t > 2.0 && t < 3.05 { 3.0 * band_chi } else { 0.5 * band_chi };
+            acc.push(t, &Vector3::new(0.0, 0.0, chi_error), &sigma, &sigma);
+        }
+        let r = acc.finish().recovery;
+        assert_eq!(r.len(), 2, "{r:?}");
+        assert!((r[0].fault_at - 2.0).abs() < 1e-9 && (r[0].time_to_recover.unwrap() - 1.1).abs() < 1e-9, "{r:?}");
+        assert!((r[1].fault_at - 6.0).abs() < 1e-9 && (r[1].time_to_recover.unwrap() - 0.1).abs() < 1e-9, "{r:?}");
     }
 }

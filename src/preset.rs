@@ -5,6 +5,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use crate::controller::ControllerKind;
 use crate::design::Design;
 use crate::gains::Gains;
+use crate::noise::Noise;
 use crate::scenario::{FaultSignals, Initial, Mode, Scenario, StateSignals};
 use crate::signal::{Signal, Sine};
 use crate::uav::UavParams;
@@ -72,6 +73,7 @@ fn paper() -> Scenario {
         faults: paper_faults(),
         disturbance: paper_disturbance(),
         gains: Gains::default(),
+        noise: Noise::default(),
     }
 }
 

@@ -10,7 +10,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use crate::metrics::Metrics;
 
 /// Every output signal: name, unit, description. The order is the column order.
-pub const SIGNALS: [(&str, &str, &str); 22] = [
+pub const SIGNALS: [(&str, &str, &str); 25] = [
     ("V", "m/s", "airspeed V"),
     ("gamma", "rad", "flight-path angle gamma"),
     ("chi", "rad", "heading angle chi"),
@@ -33,6 +33,9 @@ pub const SIGNALS: [(&str, &str, &str); 22] = [
     ("gamma_hat", "rad", "auxiliary system flight-path angle"),
     ("chi_hat", "rad", "auxiliary system heading"),
     ("m", "1", "adaptive sliding gain"),
+    ("V_meas", "m/s", "airspeed as the controller measures it (with noise and bias)"),
+    ("gamma_meas", "rad", "flight-path angle as the controller measures it"),
+    ("chi_meas", "rad", "heading as the controller measures it"),
 ];
 
 /// One sample of the closed loop.
@@ -47,6 +50,8 @@ pub struct Sample {
     pub sigma_hat: Vector3<f64>,
     pub x_hat: Vector3<f64>,
     pub m: f64,
+    /// The state the controller measured.
+    pub x_meas: Vector3<f64>,
 }
 
 impl Sample {
@@ -57,6 +62,7 @@ impl Sample {
             v[3 * i..3 * i + 3].copy_from_slice(vec.as_slice());
         }
         v[21] = self.m;
+        v[22..25].copy_from_slice(self.x_meas.as_slice());
         v
     }
 }

@@ -2,7 +2,7 @@
 //!
 //! Every field of a scenario document is optional; missing fields come from the
 //! preset it names (default `"paper"`). Sections (`plant`, `initial`, `gains`,
-//! `reference`, `faults`, `disturbance`) merge key by key; signals replace whole.
+//! `reference`, `faults`, `disturbance`, `noise`) merge key by key; signals replace whole.
 
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
@@ -10,6 +10,7 @@ use serde_json::{Map, Value};
 use crate::controller::ControllerKind;
 use crate::error::ValidationError;
 use crate::gains::Gains;
+use crate::noise::Noise;
 use crate::preset;
 use crate::signal::Signal;
 use crate::uav::UavParams;
@@ -102,10 +103,13 @@ pub struct Scenario {
     pub faults: FaultSignals,
     pub disturbance: StateSignals,
     pub gains: Gains,
+    /// Noise and bias on the measured state (none by default).
+    #[serde(default)]
+    pub noise: Noise,
 }
 
 /// Sections of a scenario that merge key by key over the preset.
-const SECTIONS: [&str; 6] = ["plant", "initial", "gains", "reference", "faults", "disturbance"];
+const SECTIONS: [&str; 7] = ["plant", "initial", "gains", "reference", "faults", "disturbance", "noise"];
 
 impl Scenario {
     /// A named preset (see [`preset::names`]).
@@ -233,6 +237,9 @@ impl Scenario {
         for (name, s) in ["T", "n", "mu"].iter().zip(&self.faults.to_array()) {
             s.validate(&format!("/faults/{name}"))?;
         }
+
+        check("/plant/mu_max", p.mu_max, p.mu_max > 0.0, "must be a finite number > 0 (rad)")?;
+        self.noise.validate()?;
 
         let g = &self.gains;
         positive("/gains/gamma1", g.gamma1)?;
