@@ -1,6 +1,6 @@
 //! Speed of the paper scenario (`cargo bench --bench scenario`).
 //!
-//! `library/*` runs [`ftc::simulate`], recording all 22 output signals at every step
+//! `library/*` runs [`ftc::simulate`] (`robust_*`: the robust design), recording all 25 output signals at every step
 //! unless the name says otherwise (`output_10ms`: every 10th step, metrics still every step);
 //! `hand_written/*` is the yardstick of the core issue: a plain RK4 loop over the
 //! same closed loop with hand-derived Jacobians, fixed-size arrays, no recording.
@@ -149,6 +149,9 @@ fn paper(c: &mut Criterion) {
         ("library/continuous_1ms_output_10ms", r#"{"output_interval": 0.01}"#),
         ("library/continuous_10ms", r#"{"step": 0.01, "output_interval": 0.01}"#),
         ("library/sampled_1ms", r#"{"mode": "sampled"}"#),
+        // The robust design beside the paper's (issue: per-step cost within 1.2x).
+        ("library/robust_continuous_1ms_output_10ms", r#"{"preset": "robust", "output_interval": 0.01}"#),
+        ("library/robust_sampled_1ms", r#"{"preset": "robust", "mode": "sampled"}"#),
     ] {
         let s = scenario(doc);
         group.bench_function(name, |b| b.iter(|| ftc::simulate(black_box(&s))));

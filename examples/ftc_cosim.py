@@ -176,13 +176,14 @@ def tracking_errors(rec):
     return {axis: rms(rec[axis] - rec[axis + "_m"]) for axis in PLANT_OUTPUTS}
 
 
-def fly(h=0.001, duration=60.0, ftc=True, m_max=0.0, scenario=1, fmu_dir=FMU_DIR, master=gauss_seidel):
-    """The paper's wire-up: both FMUs with `scenario`, one run of `master`."""
+def fly(h=0.001, duration=60.0, ftc=True, m_max=0.0, scenario=1, fmu_dir=FMU_DIR, master=gauss_seidel, design=0):
+    """The paper's wire-up: both FMUs with `scenario`, one run of `master`; the
+    controller's `design` 0 (the paper's) or 1 (robust)."""
     plant = Unit(pathlib.Path(fmu_dir) / "UavPlant.fmu", "plant")
     controller = Unit(pathlib.Path(fmu_dir) / "FtcController.fmu", "controller")
     try:
         plant.set(scenario=scenario)
-        controller.set(scenario=scenario, ftc=ftc, m_max=m_max)
+        controller.set(scenario=scenario, ftc=ftc, m_max=m_max, design=design)
         initialize(plant, controller)
         return master(plant, controller, h, duration)
     finally:
@@ -213,10 +214,12 @@ def main(argv=None):
     parser.add_argument("--duration", type=float, default=60.0)
     parser.add_argument("--m-max", type=float, default=0.0, help="bound on the sliding gain m (0 = unbounded)")
     parser.add_argument("--baseline", action="store_true", help="the baseline controller without FTC")
+    parser.add_argument("--robust", action="store_true", help="the controller's robust design (design = 1)")
     parser.add_argument("--jacobi", action="store_true", help="step both units in parallel as libcosim does (one step of delay)")
     parser.add_argument("--plot", metavar="PNG", help="plot V, gamma, chi against the reference models (needs matplotlib)")
     args = parser.parse_args(argv)
-    rec = fly(h=args.step, duration=args.duration, ftc=not args.baseline, m_max=args.m_max, master=jacobi if args.jacobi else gauss_seidel)
+    master = jacobi if args.jacobi else gauss_seidel
+    rec = fly(h=args.step, duration=args.duration, ftc=not args.baseline, m_max=args.m_max, master=master, design=int(args.robust))
     errors = tracking_errors(rec)
     status = "completed" if rec.diverged_at is None else f"diverged at t = {rec.diverged_at:.3f} s"
     print(

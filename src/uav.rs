@@ -8,12 +8,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::plant::NonAffinePlant;
 
-/// Default bank-angle command limit (rad): 150 deg. Table 1 gives none. The paper's own
-/// run commands up to 94 deg (with sigma_mu = 0.8 the aircraft banks 75 deg); the LOE
-/// model scales the commanded angle, so flying the paper's heading profile with
-/// sigma_mu = 0.5 takes a command of about 140 deg. 150 deg keeps that margin and stops
-/// the command short of inverting the lift vector.
-pub const MU_MAX: f64 = 150.0 * std::f64::consts::PI / 180.0;
+/// Default bank-angle command limit (rad): 160 deg. Table 1 gives none. The LOE model
+/// scales the commanded angle (the aircraft banks sigma_mu mu): the paper's own run
+/// commands up to 94 deg (banking 75 deg at sigma_mu = 0.8), and flying the paper's
+/// heading profile with sigma_mu = 0.5 takes commands up to about 150 deg. With 150 deg
+/// one such case in ten missed RMS e_gamma <= 0.05 deg (`abrupt-single-mu` campaign);
+/// 160 deg flies them all and keeps the command short of 180 deg.
+pub const MU_MAX: f64 = 160.0 * std::f64::consts::PI / 180.0;
 
 /// Table 1 of the paper plus gravity and actuator saturation.
 ///

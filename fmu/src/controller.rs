@@ -9,7 +9,7 @@ use ftc::gains::Gains;
 use ftc::plant::NonAffinePlant;
 use ftc::preset::paper_reference;
 use ftc::reference::ReferenceModel;
-use ftc::{ControllerKind, Divergence};
+use ftc::{ControllerKind, Design, Divergence};
 use nalgebra::{SVector, Vector3};
 
 use crate::model::{airframe, airframe_params, concat, paper_scenario, set_vector3, vector3, Model, AIRFRAME_LEN, STEP};
@@ -41,6 +41,7 @@ pub const RHO: usize = 45;
 pub const FTC: usize = RHO + AIRFRAME_LEN;
 pub const STEP_VR: usize = FTC + 1;
 pub const SCENARIO: usize = FTC + 2;
+pub const DESIGN: usize = FTC + 3;
 
 /// Inputs the control `u` depends on directly: all of them.
 const ALL_INPUTS: &[&str] = &["V", "gamma", "chi", "r_V", "r_gamma", "r_chi"];
@@ -109,22 +110,40 @@ const GAINS: [Variable; 26] = [
     gain("sigma_hat0_mu", 1.0, None, "Initial LOE estimate sigma^_mu(0)"),
 ];
 
-const SETTINGS: [Variable; 3] = [
+const SETTINGS: [Variable; 4] = [
     Variable::boolean("ftc", true, "true: auxiliary system and reconfigurable controller (eq. 8-21); false: the baseline without FTC (Section 4.1)"),
     STEP,
     Variable::integer("scenario", 1, 0, 1, "1: the paper's Section 4 references are built in (the r inputs are ignored); 0: references from the r inputs"),
+    Variable::integer(
+        "design",
+        0,
+        0,
+        1,
+        "0: the paper's design with the gain parameters above; 1: the robust design (its own gains, the gain parameters are ignored): \
+         bounded sliding gain m_max = 0.3, command limited to T in [0, 113868 N], |n| <= 7, |mu| <= 160 deg with anti-windup, LOE \
+         estimation from the delivered command, measurement extrapolated over the communication step; flies communication steps up to 20 ms",
+    ),
 ];
 
 const PARTS: [Variable; 45] = concat(SIGNALS, GAINS);
 const WITH_AIRFRAME: [Variable; FTC] = concat(PARTS, airframe());
-static VARIABLES: [Variable; SCENARIO + 1] = concat(WITH_AIRFRAME, SETTINGS);
+static VARIABLES: [Variable; DESIGN + 1] = concat(WITH_AIRFRAME, SETTINGS);
 
 fn diagonal(values: &[f64], vr: usize) -> [f64; 3] {
     vector3(values, vr).into()
 }
 
-/// The gains of SPEC section 8 from their parameters.
+/// The gains of the chosen `design`: the robust design's own, or the paper's design with
+/// the gain parameters of SPEC section 8.
 fn gains(v: &[f64]) -> Gains {
+    match Design::from_index(v[DESIGN] as i64) {
+        Some(Design::Robust) => Design::Robust.gains(),
+        _ => paper_gains(v),
+    }
+}
+
+/// The gains of SPEC section 8 from their parameters.
+fn paper_gains(v: &[f64]) -> Gains {
     Gains {
         gamma1: v[GAMMA1],
         g: v[G],
@@ -140,6 +159,7 @@ fn gains(v: &[f64]) -> Gains {
         sigma_min: diagonal(v, SIGMA_MIN_T),
         sigma_max: diagonal(v, SIGMA_MAX_T),
         sigma_hat0: diagonal(v, SIGMA_HAT0_T),
+        ..Gains::default()
     }
 }
 
@@ -247,16 +267,19 @@ mod tests {
             (GAMMA1, "gamma1"), (G, "G"), (DELTA0, "delta0"), (DELTA1, "delta1"), (ZETA, "zeta"), (A_V, "A_V"),
             (K_V, "K_V"), (P_V, "P_V"), (A_V_REF, "a_V"), (M0, "m0"), (M_MAX, "m_max"), (SIGMA_MIN_T, "sigma_min_T"),
             (SIGMA_MAX_T, "sigma_max_T"), (SIGMA_HAT0_T, "sigma_hat0_T"), (RHO, "rho"), (FTC, "ftc"), (STEP_VR, "step"),
-            (SCENARIO, "scenario"),
+            (SCENARIO, "scenario"), (DESIGN, "design"),
         ];
         for (vr, name) in named {
             assert_eq!(value_reference(table, name), Some(vr as u32), "{name}");
         }
-        assert_eq!(table.len(), SCENARIO + 1);
+        assert_eq!(table.len(), DESIGN + 1);
     }
 
     #[test]
     fn start_values_are_the_papers_gains() {
-        assert_eq!(gains(&start_values(FtcController::VARIABLES)), Gains::default());
+        let mut values = start_values(FtcController::VARIABLES);
+        assert_eq!(gains(&values), Gains::default());
+        values[DESIGN] = 1.0;
+        assert_eq!(gains(&values), Design::Robust.gains());
     }
 }
