@@ -795,6 +795,21 @@ components:
       - completed
       - diverged
       - invalid
+    ChannelNoise:
+      type: object
+      description: Noise of one measured channel (SI units, rad for angles).
+      properties:
+        sd:
+          type: number
+          format: double
+          description: Standard deviation of the Gaussian part.
+          default: 0.0
+        bias:
+          type: number
+          format: double
+          description: Constant bias.
+          default: 0.0
+      additionalProperties: false
     Comparison:
       type: object
       description: One scenario flown by both controllers.
@@ -983,6 +998,28 @@ components:
           - 1.0
           maxItems: 3
           minItems: 3
+        command_limits:
+          type: boolean
+          description: |-
+            Limit the command to the plant's T in [0, T_max], |n| <= n_max, |mu| <= mu_max, with
+            the input filter (eq. 19) and the auxiliary system fed the limited command (not in
+            the paper; false = the paper's unlimited law).
+          default: false
+        predict_measurement:
+          type: boolean
+          description: |-
+            In a communication step of the sampled loop, extrapolate the held measurement with
+            the model, `x(t) = x_k + (t - t_k) f(x_k, u_k, sigma^_k)`, instead of holding it, so
+            that x~ does not ramp with the plant's motion over the step (not in the paper; no
+            effect in continuous mode).
+          default: false
+        filtered_regressor:
+          type: boolean
+          description: |-
+            Take the regressor `g1 = df/dsigma` of eq. (9) at the filtered command `u_n` (eq. 19)
+            instead of `u`, so that measurement noise, to which `u` reacts at once, does not bias
+            sigma^ (not in the paper).
+          default: false
       additionalProperties: false
     Health:
       type: object
@@ -1061,6 +1098,8 @@ components:
       - iae
       - sigma_hat_final
       - sigma_convergence
+      - saturation
+      - recovery
       properties:
         rms_error:
           $ref: '#/components/schemas/PerState'
@@ -1074,12 +1113,56 @@ components:
         sigma_convergence:
           $ref: '#/components/schemas/PerActuator_Vec_Convergence'
           description: Convergence of sigma^ after each change of the true sigma (tolerance 0.02).
+        saturation:
+          $ref: '#/components/schemas/PerActuator_f64'
+          description: |-
+            Per actuator, the fraction of the run its command sat at (or beyond) a limit:
+            T at 0 or T_max, |n| at n_max, |mu| at mu_max.
+        recovery:
+          type: array
+          items:
+            $ref: '#/components/schemas/Recovery'
+          description: |-
+            Recovery of the tracking after each fault onset (any sigma starting to change):
+            when |e| was back within the band (1 m/s in V, 0.05 deg in gamma, 0.1 deg in chi)
+            on every channel for good.
     Mode:
       type: string
       description: The closed-loop semantics (SPEC section 7).
       enum:
       - continuous
       - sampled
+    Noise:
+      type: object
+      description: 'The scenario''s `noise` section: per measured state, the seed and the draw rate.'
+      properties:
+        V:
+          $ref: '#/components/schemas/ChannelNoise'
+          default:
+            bias: 0.0
+            sd: 0.0
+        gamma:
+          $ref: '#/components/schemas/ChannelNoise'
+          default:
+            bias: 0.0
+            sd: 0.0
+        chi:
+          $ref: '#/components/schemas/ChannelNoise'
+          default:
+            bias: 0.0
+            sd: 0.0
+        seed:
+          type: integer
+          format: int64
+          description: Seed of the ChaCha8 draws.
+          default: 0
+          minimum: 0
+        rate:
+          type: number
+          format: double
+          description: Draws per second (Hz); each is held until the next.
+          default: 100.0
+      additionalProperties: false
     Normal:
       type: object
       description: A normal distribution.
@@ -1307,6 +1390,30 @@ components:
           $ref: '#/components/schemas/ErrorRatios'
         max_abs_error:
           $ref: '#/components/schemas/ErrorRatios'
+    Recovery:
+      type: object
+      description: How long the tracking took to return to [`RECOVERY_BAND`] after a fault onset.
+      required:
+      - fault_at
+      properties:
+        fault_at:
+          type: number
+          format: double
+          description: Last time every true LOE factor held its old value (s).
+        recovered_at:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: |-
+            First time after which |e| stayed within the band on every channel until the next
+            onset or the end (s); null if it never did.
+        time_to_recover:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: '`recovered_at - fault_at` (s).'
     Scenario:
       type: object
       description: A complete, validated closed-loop scenario.
@@ -1360,6 +1467,9 @@ components:
           $ref: '#/components/schemas/StateSignals'
         gains:
           $ref: '#/components/schemas/Gains'
+        noise:
+          $ref: '#/components/schemas/Noise'
+          description: Noise and bias on the measured state (none by default).
       additionalProperties: false
     ScenarioDocument:
       type: object
@@ -1374,6 +1484,7 @@ components:
           - paper-sampled
           - paper-sampled-bounded
           - nominal
+          - robust
         controller:
           $ref: '#/components/schemas/ControllerKind'
         mode:
@@ -1406,6 +1517,9 @@ components:
           $ref: '#/components/schemas/StateSignalsDocument'
         gains:
           $ref: '#/components/schemas/Gains'
+        noise:
+          $ref: '#/components/schemas/Noise'
+          description: Noise and bias on the measured state (none by default).
       additionalProperties: false
       examples:
       - {}
@@ -1643,6 +1757,9 @@ components:
       - gamma_hat
       - chi_hat
       - m
+      - V_meas
+      - gamma_meas
+      - chi_meas
       properties:
         V:
           type: array
@@ -1776,6 +1893,24 @@ components:
             type: number
             format: double
           description: adaptive sliding gain (1)
+        V_meas:
+          type: array
+          items:
+            type: number
+            format: double
+          description: airspeed as the controller measures it (with noise and bias) (m/s)
+        gamma_meas:
+          type: array
+          items:
+            type: number
+            format: double
+          description: flight-path angle as the controller measures it (rad)
+        chi_meas:
+          type: array
+          items:
+            type: number
+            format: double
+          description: heading as the controller measures it (rad)
       additionalProperties: false
     UavParams:
       type: object
@@ -1827,9 +1962,16 @@ components:
           format: double
           description: Maximum load factor n_max.
           default: 7.0
+        mu_max:
+          type: number
+          format: double
+          description: Largest commanded bank angle mu_max (rad); not in Table 1, see [`MU_MAX`].
+          default: 2.792526803190927
         saturate:
           type: boolean
-          description: Clamp commanded thrust to [0, T_max] and load factor to [-n_max, n_max] at the actuator.
+          description: |-
+            Clamp commanded thrust to [0, T_max], load factor to [-n_max, n_max] and bank angle
+            to [-mu_max, mu_max] at the actuator.
           default: false
       additionalProperties: false
     Units:
@@ -1859,6 +2001,9 @@ components:
       - gamma_hat
       - chi_hat
       - m
+      - V_meas
+      - gamma_meas
+      - chi_meas
       properties:
         time:
           type: string
@@ -1952,6 +2097,18 @@ components:
           type: string
           enum:
           - '1'
+        V_meas:
+          type: string
+          enum:
+          - m/s
+        gamma_meas:
+          type: string
+          enum:
+          - rad
+        chi_meas:
+          type: string
+          enum:
+          - rad
       additionalProperties: false
     Variation:
       type: object

@@ -61,7 +61,8 @@ pub struct Metrics {
     #[cfg_attr(feature = "openapi", schema(value_type = PerActuator<f64>))]
     pub saturation: PerActuator<f64>,
     /// Recovery of the tracking after each fault onset (any sigma starting to change):
-    /// when |e| was back within [`RECOVERY_BAND`] on every channel for good.
+    /// when |e| was back within the band (1 m/s in V, 0.05 deg in gamma, 0.1 deg in chi)
+    /// on every channel for good.
     pub recovery: Vec<Recovery>,
 }
 

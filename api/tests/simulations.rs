@@ -108,6 +108,7 @@ async fn presets_list_and_round_trip() {
     let list: Value = server.get("/v1/presets").await.json().await.unwrap();
     let names: Vec<&str> = list.as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
     assert_eq!(names, ftc::preset::names());
+    assert!(names.contains(&"robust"), "the robust design is listed from the core presets: {names:?}");
 
     let response = server.get("/v1/presets/nominal").await;
     assert_eq!(response.status(), StatusCode::OK);

@@ -109,7 +109,7 @@ def test_the_page_is_served_embedded_with_its_headers(server_url):
 
 def test_load_shows_the_paper_preset_with_labelled_controls(page):
     options = [o.text for o in by_id(page, "preset").find_elements(By.TAG_NAME, "option")]
-    assert options[0] == "paper" and "nominal" in options
+    assert options[0] == "paper" and "nominal" in options and "robust" in options
     assert float(by_id(page, "chi-amplitude").get_attribute("value")) == pytest.approx(30)
     assert float(by_id(page, "gamma-amplitude").get_attribute("value")) == pytest.approx(5)
     assert by_id(page, "fault-n-shape").get_attribute("value") == "step"
