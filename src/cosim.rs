@@ -153,6 +153,10 @@ pub struct ControllerUnit {
     pub x: Vector3<f64>,
     /// Reference inputs `[r_V, r_gamma, r_chi]` (ignored when built-in references are set).
     pub r: Vector3<f64>,
+    /// With measurement prediction: the measurement the last step held and where the
+    /// model extrapolated it to by the step's end. A master that reads the output before it
+    /// sets the new measurement (Jacobi) gets the law at the extrapolated one.
+    pub extrapolated: Option<(Vector3<f64>, Vector3<f64>)>,
 }
 
 impl ControllerUnit {
@@ -163,7 +167,7 @@ impl ControllerUnit {
         let state = controller.initial_state(&x0, &controller.plant().trim(&x0), gains);
         let references = references.map(SignalSet::new);
         let r = references.as_ref().map_or(Vector3::new(x0[0], 0.0, 0.0), |s| s.at(0.0));
-        Self { controller, references, step, time: 0.0, state, x: x0, r }
+        Self { controller, references, step, time: 0.0, state, x: x0, r, extrapolated: None }
     }
 
     pub fn controller(&self) -> &Controller<Uav> {
@@ -179,10 +183,16 @@ impl ControllerUnit {
     }
 
     /// The control `u(t)` for the current inputs and state (eq. 21).
+    /// With measurement prediction, a measurement still equal to the one the last step
+    /// held counts as not yet updated and the law takes its extrapolation instead.
     pub fn output(&self) -> Result<Vector3<f64>, Divergence> {
         check_inputs(&[&self.x, &self.r], self.time)?;
+        let x = match self.extrapolated {
+            Some((held, extrapolated)) if held == self.x => extrapolated,
+            _ => self.x,
+        };
         self.controller
-            .control(&self.x, &self.state, &self.reference(self.time))
+            .control(&x, &self.state, &self.reference(self.time))
             .map_err(|r| Divergence::new(self.time, r))
     }
 
@@ -217,6 +227,7 @@ impl ControllerUnit {
             self.time = t0 + (i + 1) as f64 * hs;
         }
         self.time = t0 + h;
+        self.extrapolated = (drift != Vector3::zeros()).then(|| (self.x, measured(self.time)));
         Ok(())
     }
 }

@@ -53,8 +53,9 @@ pub struct Gains {
     pub command_limits: bool,
     /// In a communication step of the sampled loop, extrapolate the held measurement with
     /// the model, `x(t) = x_k + (t - t_k) f(x_k, u_k, sigma^_k)`, instead of holding it, so
-    /// that x~ does not ramp with the plant's motion over the step (not in the paper; no
-    /// effect in continuous mode).
+    /// that x~ does not ramp with the plant's motion over the step; an output read before the
+    /// new measurement is set (a Jacobi master) takes the law at that extrapolation (not in
+    /// the paper; no effect in continuous mode).
     pub predict_measurement: bool,
     /// Take the regressor `g1 = df/dsigma` of eq. (9) at the filtered command `u_n` (eq. 19)
     /// instead of `u`, so that measurement noise, to which `u` reacts at once, does not bias

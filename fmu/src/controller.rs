@@ -193,8 +193,9 @@ impl Model for FtcController {
         trim), so a master should propagate the plant's initial outputs to them during initialization. With <code>ftc</code> \
         = false it is the baseline dynamic inversion of Section 4.1.</p>";
     const VARIABLES: &'static [Variable] = &VARIABLES;
-    /// time, the 14 controller states, then whether a control was handed out and which.
-    const STATE_LEN: usize = 1 + CONTROLLER_STATES + 4;
+    /// time, the 14 controller states, whether a control was handed out and which, then
+    /// whether the last step extrapolated its measurement, the held and the extrapolated one.
+    const STATE_LEN: usize = 1 + CONTROLLER_STATES + 4 + 7;
 
     fn build(values: &[f64], start_time: f64) -> Result<Self, String> {
         let kind = if values[FTC] != 0.0 { ControllerKind::Ftc } else { ControllerKind::Baseline };
@@ -243,7 +244,8 @@ impl Model for FtcController {
 
     fn save(&self) -> Vec<f64> {
         let handed_out = self.handed_out.map_or([0.0; 4], |u| [1.0, u[0], u[1], u[2]]);
-        [&[self.unit.time][..], self.unit.state.to_vector().as_slice(), &handed_out].concat()
+        let extrapolated = self.unit.extrapolated.map_or([0.0; 7], |(x, e)| [1.0, x[0], x[1], x[2], e[0], e[1], e[2]]);
+        [&[self.unit.time][..], self.unit.state.to_vector().as_slice(), &handed_out, &extrapolated].concat()
     }
 
     fn restore(&mut self, s: &[f64]) {
@@ -251,6 +253,8 @@ impl Model for FtcController {
         self.unit.time = s[0];
         self.unit.state = ControllerState::from_vector(&SVector::from_column_slice(&s[1..h]));
         self.handed_out = (s[h] == 1.0).then(|| vector3(s, h + 1));
+        let e = h + 4;
+        self.unit.extrapolated = (s[e] == 1.0).then(|| (vector3(s, e + 1), vector3(s, e + 4)));
     }
 }
 

@@ -243,7 +243,7 @@ def test_reset_then_rerun_is_identical(fmu_dir):
         controller.free()
 
 
-SERIALIZED_SIZE = {"UavPlant": 36 + 8 * (26 + 13), "FtcController": 36 + 8 * (54 + 19)}
+SERIALIZED_SIZE = {"UavPlant": 36 + 8 * (26 + 13), "FtcController": 36 + 8 * (55 + 26)}
 
 
 def test_fmu_state_round_trip_reproduces_the_trajectory(fmu_dir):

@@ -60,16 +60,16 @@ def libcosim_closed_loop(plant_fmu, controller_fmu, step, duration=60.0):
     return completed, s
 
 
-# libcosim steps both units in parallel (Jacobi): the plant holds a control computed from
-# the measurement one communication step old. RMS e_chi grows linearly with that delay,
-# about 0.047 deg per ms (measured 0.048, 0.095, 0.237, 0.469, 0.920 deg); the loop
-# never diverges and sigma^ converges at every step.
-@pytest.mark.parametrize("h, rms_chi_deg", [(0.001, 0.2), (0.002, 0.2), (0.005, 0.3), (0.01, 0.6), (0.02, 1.1)])
-def test_t3_libcosim_flies_every_step_within_its_delay_bound(plant_fmu, controller_fmu, h, rms_chi_deg):
+# libcosim steps both units in parallel (Jacobi): it reads the controller's output before
+# it sets the new measurement. The robust design then outputs the law at its own
+# extrapolation of the measurement to the step's end, which removes the one-step delay
+# (RMS e_chi without it: 0.048, 0.095, 0.237, 0.469, 0.920 deg; with it 0.0085-0.0166 deg).
+@pytest.mark.parametrize("h", STEPS)
+def test_t3_libcosim_meets_the_target(plant_fmu, controller_fmu, h):
     completed, s = libcosim_closed_loop(plant_fmu, controller_fmu, h)
     assert completed
     rms_chi = math.sqrt(np.mean((s["chi"] - s["chi_m"]) ** 2))
-    assert rms_chi <= rms_chi_deg * DEG, f"RMS e_chi {rms_chi / DEG:.3f} deg"
+    assert rms_chi <= 0.2 * DEG, f"RMS e_chi {rms_chi / DEG:.4f} deg"  # measured 0.0085-0.0166 deg
     final = np.array([s["sigma_hat_T"][-1], s["sigma_hat_n"][-1], s["sigma_hat_mu"][-1]])
     assert np.all(np.abs(final - [1.0, 0.6, 0.8]) <= 0.03), final
 
