@@ -1017,9 +1017,9 @@ components:
         filtered_regressor:
           type: boolean
           description: |-
-            Take the regressor `g1 = df/dsigma` of eq. (9) at the filtered command `u_n` (eq. 19)
-            instead of `u`, so that measurement noise, to which `u` reacts at once, does not bias
-            sigma^ (not in the paper).
+            Scale the regressor `g1 = df/dsigma = H diag(u)` of eq. (9) by the filtered command
+            `u_n` (eq. 19) instead of `u`, so that measurement noise, to which `u` reacts at once,
+            does not bias sigma^ (not in the paper).
           default: false
       additionalProperties: false
     Health:

@@ -214,10 +214,14 @@ impl ControllerUnit {
         let (n, hs) = rk4::substeps(h, self.step);
         let t0 = self.time;
         let drift = self.controller.measurement_rate(&self.x, &u, &self.state);
-        let measured = |t: f64| if drift == Vector3::zeros() { self.x } else { self.x + drift * (t - t0) };
         for i in 0..n {
             let t = t0 + i as f64 * hs;
-            let rates = |t: f64, s: &ControllerState| Ok::<_, Divergence>(self.controller.rates(&measured(t), &u, s, &self.reference(t)));
+            // x~ = x^ - (x_k + drift (t - t0)) with f at the held x_k: shifting x^ instead of
+            // the measurement keeps the plant terms of x_k (cached) over the whole step.
+            let rates = |t: f64, s: &ControllerState| {
+                let shifted = ControllerState { x_hat: s.x_hat - drift * (t - t0), ..*s };
+                Ok::<_, Divergence>(self.controller.rates(&self.x, &u, &shifted, &self.reference(t)))
+            };
             let mut state = rk4::step(rates, t, &self.state, hs)?;
             if !state.is_finite() {
                 return Err(Divergence::new(t + hs, "controller state is not finite"));
@@ -227,7 +231,7 @@ impl ControllerUnit {
             self.time = t0 + (i + 1) as f64 * hs;
         }
         self.time = t0 + h;
-        self.extrapolated = (drift != Vector3::zeros()).then(|| (self.x, measured(self.time)));
+        self.extrapolated = (drift != Vector3::zeros()).then(|| (self.x, self.x + drift * h));
         Ok(())
     }
 }

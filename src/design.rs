@@ -2,14 +2,10 @@
 //! paper's (Section 4) and a robust one beside it that keeps the paper's structure and
 //! adds what a flight-control engineer adds to a published law.
 
-use serde::{Deserialize, Serialize};
-
 use crate::gains::Gains;
 
 /// Which design yields the gains and limits.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Design {
     /// Section 4 of the paper: unbounded sliding gain, unlimited command.
     #[default]

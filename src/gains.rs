@@ -57,9 +57,9 @@ pub struct Gains {
     /// new measurement is set (a Jacobi master) takes the law at that extrapolation (not in
     /// the paper; no effect in continuous mode).
     pub predict_measurement: bool,
-    /// Take the regressor `g1 = df/dsigma` of eq. (9) at the filtered command `u_n` (eq. 19)
-    /// instead of `u`, so that measurement noise, to which `u` reacts at once, does not bias
-    /// sigma^ (not in the paper).
+    /// Scale the regressor `g1 = df/dsigma = H diag(u)` of eq. (9) by the filtered command
+    /// `u_n` (eq. 19) instead of `u`, so that measurement noise, to which `u` reacts at once,
+    /// does not bias sigma^ (not in the paper).
     pub filtered_regressor: bool,
 }
 

@@ -8,11 +8,11 @@
 //! ```
 //! with `x~ = x^ - x` and `g1 = df/dsigma` at `sigma^`.
 //!
-//! Robust design (not in the paper): `g1` may be taken at the filtered command `u_n` of
-//! eq. (19) instead of `u`. The law reacts at once to measurement noise in `x~`, so `g1(u)`
-//! correlates with `x~` and the gradient of eq. (9) drifts sigma^ even at the true sigma;
-//! `u_n` lags the noise by the filter and the drift (measured: 0.05 -> 0.01 on sigma_n)
-//! mostly goes.
+//! Robust design (not in the paper): `g1 = H diag(u)` (`H` the Jacobian with respect to
+//! the applied input) may be scaled by the filtered command `u_n` of eq. (19) instead of
+//! `u`. The law reacts at once to measurement noise in `x~`, so `g1(u)` correlates with
+//! `x~` and the gradient of eq. (9) drifts sigma^ even at the true sigma; `u_n` lags the
+//! noise by the filter and the drift (measured: 0.05 -> 0.01 on sigma_n) mostly goes.
 
 use nalgebra::Vector3;
 
@@ -69,7 +69,7 @@ impl AuxiliarySystem {
     }
 
     /// Eq. (8), (9) and (11) at measured state `x`, applied input `u` and estimates, with
-    /// the regressor `g1` of eq. (9) taken at `u_g1` (the paper: `u` itself).
+    /// the regressor of eq. (9) `H diag(u_g1)` (the paper: `u_g1 = u`, i.e. `g1`).
     #[allow(clippy::too_many_arguments)]
     pub fn rates<P: NonAffinePlant>(
         &self,
@@ -82,8 +82,11 @@ impl AuxiliarySystem {
         m: f64,
     ) -> ObserverRates {
         let x_tilde = x_hat - x;
-        let (f, g1) = plant.f_and_jacobian_sigma(x, u, sigma_hat);
-        let g1 = if u_g1 == u { g1 } else { plant.f_and_jacobian_sigma(x, u_g1, sigma_hat).1 };
+        let (f, g1) = if u_g1 == u {
+            plant.f_and_jacobian_sigma(x, u, sigma_hat)
+        } else {
+            plant.f_and_applied_jacobian_times(x, u, sigma_hat, u_g1)
+        };
         let px = self.p.component_mul(&x_tilde);
         let sigma_rate = g1.tr_mul(&px) * (-2.0 * self.gamma1);
         let mut m_rate = self.g * x_tilde.norm_squared();

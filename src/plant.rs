@@ -46,6 +46,15 @@ pub trait NonAffinePlant {
     fn f_and_jacobian_sigma(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
         ad::f_and_jacobian(self, x, u, sigma, ad::Wrt::Loe)
     }
+
+    /// `f(x, u, sigma)` and `H diag(w)`, `H = df/d(sigma u)` the Jacobian with respect to the
+    /// applied input (eq. 3: `f(x, u, sigma) = f(x, sigma u)`): with `w = u` that is `g1`, with
+    /// `w = u_n` the regressor of the robust design at the same cost.
+    fn f_and_applied_jacobian_times(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>, w: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+        let (f, fd) = self.f_and_jacobian_u(x, u, sigma);
+        let scale = w.component_div(sigma);
+        (f, Matrix3::from_columns(&[fd.column(0) * scale[0], fd.column(1) * scale[1], fd.column(2) * scale[2]]))
+    }
 }
 
 /// The Jacobians of any [`NonAffinePlant`] by forward-mode automatic differentiation.

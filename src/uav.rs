@@ -255,6 +255,11 @@ impl NonAffinePlant for Uav {
         Vector3::new(u[0].clamp(0.0, t_max), u[1].clamp(-n_max, n_max), u[2].clamp(-mu_max, mu_max))
     }
 
+    fn f_and_applied_jacobian_times(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>, w: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+        let (f, h) = self.f_and_jacobian_applied(x, u, sigma);
+        (f, scale_columns(h, w))
+    }
+
     fn singular_state(&self, x: &Vector3<f64>) -> Option<&'static str> {
         if !x.iter().all(|v| v.is_finite()) {
             Some("plant state is not finite")
