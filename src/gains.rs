@@ -47,6 +47,20 @@ pub struct Gains {
     /// Initial LOE estimate sigma^(0).
     #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub sigma_hat0: [f64; 3],
+    /// Limit the command to the plant's T in [0, T_max], |n| <= n_max, |mu| <= mu_max, with
+    /// the input filter (eq. 19) and the auxiliary system fed the limited command (not in
+    /// the paper; false = the paper's unlimited law).
+    pub command_limits: bool,
+    /// In a communication step of the sampled loop, extrapolate the held measurement with
+    /// the model, `x(t) = x_k + (t - t_k) f(x_k, u_k, sigma^_k)`, instead of holding it, so
+    /// that x~ does not ramp with the plant's motion over the step; an output read before the
+    /// new measurement is set (a Jacobi master) takes the law at that extrapolation (not in
+    /// the paper; no effect in continuous mode).
+    pub predict_measurement: bool,
+    /// Scale the regressor `g1 = df/dsigma = H diag(u)` of eq. (9) by the filtered command
+    /// `u_n` (eq. 19) instead of `u`, so that measurement noise, to which `u` reacts at once,
+    /// does not bias sigma^ (not in the paper).
+    pub filtered_regressor: bool,
 }
 
 impl Default for Gains {
@@ -67,6 +81,9 @@ impl Default for Gains {
             sigma_min: [0.2; 3],
             sigma_max: [1.2; 3],
             sigma_hat0: [1.0; 3],
+            command_limits: false,
+            predict_measurement: false,
+            filtered_regressor: false,
         }
     }
 }

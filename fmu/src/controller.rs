@@ -9,7 +9,7 @@ use ftc::gains::Gains;
 use ftc::plant::NonAffinePlant;
 use ftc::preset::paper_reference;
 use ftc::reference::ReferenceModel;
-use ftc::{ControllerKind, Divergence};
+use ftc::{ControllerKind, Design, Divergence};
 use nalgebra::{SVector, Vector3};
 
 use crate::model::{airframe_params, paper_scenario, set_vector3, vector3, Model, AIRFRAME, STEP};
@@ -87,6 +87,15 @@ crate::variable_table! { VARIABLES;
     FTC = Variable::boolean("ftc", true, "true: auxiliary system and reconfigurable controller (eq. 8-21); false: the baseline without FTC (Section 4.1)"),
     STEP_VR = STEP,
     SCENARIO = Variable::integer("scenario", 1, 0, 1, "1: the paper's Section 4 references are built in (the r inputs are ignored); 0: references from the r inputs"),
+    DESIGN = Variable::integer(
+        "design",
+        0,
+        0,
+        1,
+        "0: the paper's design with the gain parameters above; 1: the robust design (its own gains, the gain parameters are ignored): \
+         bounded sliding gain m_max = 0.3, command limited to T in [0, 113868 N], |n| <= 7, |mu| <= 160 deg with anti-windup, LOE \
+         estimation from the delivered command, measurement extrapolated over the communication step; flies communication steps up to 20 ms",
+    ),
     X_HAT_V = Variable::state("x_hat_V", Some(Unit::MetrePerSecond), "Auxiliary-system state x^ for V (eq. 8; constant for the baseline)"),
     X_HAT_GAMMA = Variable::state("x_hat_gamma", Some(Unit::Radian), "Auxiliary-system state x^ for gamma (eq. 8; constant for the baseline)"),
     X_HAT_CHI = Variable::state("x_hat_chi", Some(Unit::Radian), "Auxiliary-system state x^ for chi (eq. 8; constant for the baseline)"),
@@ -123,6 +132,14 @@ fn diagonal(values: &[f64], vr: usize) -> [f64; 3] {
 
 /// The gains of SPEC section 8 from their parameters.
 fn gains(v: &[f64]) -> Gains {
+    match Design::from_index(v[DESIGN] as i64) {
+        Some(Design::Robust) => Design::Robust.gains(),
+        _ => paper_gains(v),
+    }
+}
+
+/// The gains of SPEC section 8 from their parameters.
+fn paper_gains(v: &[f64]) -> Gains {
     Gains {
         gamma1: v[GAMMA1],
         g: v[G],
@@ -138,6 +155,7 @@ fn gains(v: &[f64]) -> Gains {
         sigma_min: diagonal(v, SIGMA_MIN_T),
         sigma_max: diagonal(v, SIGMA_MAX_T),
         sigma_hat0: diagonal(v, SIGMA_HAT0_T),
+        ..Gains::default()
     }
 }
 
@@ -172,8 +190,10 @@ impl Model for FtcController {
         = false it is the baseline dynamic inversion of Section 4.1.</p>";
     const VARIABLES: &'static [Variable] = &VARIABLES;
     /// time, the 14 controller states, then whether a control was handed out and which.
-    const STATE_LEN: usize = 1 + CONTROLLER_STATES + 4;
-    const LAYOUT_VERSION: u32 = 1;
+    /// time, the 14 controller states, whether a control was handed out and which, then
+    /// whether the last step extrapolated its measurement, the held and the extrapolated one.
+    const STATE_LEN: usize = 1 + CONTROLLER_STATES + 4 + 7;
+    const LAYOUT_VERSION: u32 = 2;
 
     fn build(values: &[f64], start_time: f64) -> Result<Self, String> {
         let kind = if values[FTC] != 0.0 { ControllerKind::Ftc } else { ControllerKind::Baseline };
@@ -225,7 +245,8 @@ impl Model for FtcController {
 
     fn save(&self) -> Vec<f64> {
         let handed_out = self.handed_out.map_or([0.0; 4], |u| [1.0, u[0], u[1], u[2]]);
-        [&[self.unit.time][..], self.unit.state.to_vector().as_slice(), &handed_out].concat()
+        let extrapolated = self.unit.extrapolated.map_or([0.0; 7], |(x, e)| [1.0, x[0], x[1], x[2], e[0], e[1], e[2]]);
+        [&[self.unit.time][..], self.unit.state.to_vector().as_slice(), &handed_out, &extrapolated].concat()
     }
 
     fn restore(&mut self, s: &[f64]) {
@@ -233,6 +254,8 @@ impl Model for FtcController {
         self.unit.time = s[0];
         self.unit.state = ControllerState::from_vector(&SVector::from_column_slice(&s[1..h]));
         self.handed_out = (s[h] == 1.0).then(|| vector3(s, h + 1));
+        let e = h + 4;
+        self.unit.extrapolated = (s[e] == 1.0).then(|| (vector3(s, e + 1), vector3(s, e + 4)));
     }
 
     fn continuous_states(&self, x: &mut [f64]) {
@@ -283,7 +306,7 @@ mod tests {
             (V, "V"), (R_V, "r_V"), (T, "T"), (SIGMA_HAT_T, "sigma_hat_T"), (V_HAT, "V_hat"), (M, "m"), (V_M, "V_m"),
             (GAMMA1, "gamma1"), (G, "G"), (A_V, "A_V"), (K_V, "K_V"), (P_V, "P_V"), (A_V_REF, "a_V"), (M_MAX, "m_max"),
             (SIGMA_MIN_T, "sigma_min_T"), (SIGMA_MAX_T, "sigma_max_T"), (SIGMA_HAT0_T, "sigma_hat0_T"), (RHO, "rho"),
-            (G_GRAVITY, "g"), (FTC, "ftc"), (STEP_VR, "step"), (SCENARIO, "scenario"), (GAMMA_M_DOT, "gamma_m_dot"),
+            (G_GRAVITY, "g"), (FTC, "ftc"), (STEP_VR, "step"), (SCENARIO, "scenario"), (DESIGN, "design"), (GAMMA_M_DOT, "gamma_m_dot"),
         ];
         for (vr, name) in named {
             assert_eq!(value_reference(table, name), Some(vr as u32), "{name}");
@@ -299,7 +322,10 @@ mod tests {
 
     #[test]
     fn start_values_are_the_papers_gains() {
-        assert_eq!(gains(&start_values(FtcController::VARIABLES)), Gains::default());
+        let mut values = start_values(FtcController::VARIABLES);
+        assert_eq!(gains(&values), Gains::default());
+        values[DESIGN] = 1.0;
+        assert_eq!(gains(&values), Design::Robust.gains());
     }
 
     #[test]

@@ -88,16 +88,19 @@ pub struct Design {
 }
 
 /// The designs shipped as parameter sets; the first one is the default bound in
-/// the SSD and written as the OSP initial values. The robust design (issue 9) is
-/// one more entry, `Design { name: "robust", settings: &[("design", 1.0)], .. }`,
-/// once the controller has its `design` parameter ([`Design::parameters`] refuses
-/// a setting that names no parameter).
-pub const DESIGNS: [Design; 2] = [
+/// the SSD and written as the OSP initial values ([`Design::parameters`] refuses a
+/// setting that names no parameter).
+pub const DESIGNS: [Design; 3] = [
     Design { name: "paper", description: "The paper's design (Section 4): the gains of SPEC section 5, unbounded sliding gain m", settings: &[] },
     Design {
         name: "sampled-bounded",
         description: "The paper's gains with the sliding gain bounded, m_max = 0.3 (not in the paper): flies Gauss-Seidel up to 10 ms, Jacobi up to 20 ms",
         settings: &[("m_max", 0.3)],
+    },
+    Design {
+        name: "robust",
+        description: "The robust design (controller design = 1): bounded m, command limits with anti-windup, LOE estimation from the delivered command, measurement extrapolated over the communication step; flies 1-20 ms under Gauss-Seidel and libcosim",
+        settings: &[("design", 1.0)],
     },
 ];
 
@@ -150,8 +153,10 @@ mod tests {
         let paper = DESIGNS[0].parameters().unwrap();
         assert!(paper.iter().all(|(v, value)| *value == v.start));
         assert_eq!(paper.len(), FtcController::VARIABLES.iter().filter(|v| v.causality == Causality::Parameter).count());
-        let robust = Design { name: "robust", description: "", settings: &[("no_such_gain", 1.0)] };
-        assert_eq!(robust.parameters().unwrap_err(), "design `robust`: `no_such_gain` is no parameter of FtcController");
+        let robust = DESIGNS[2].parameters().unwrap();
+        assert_eq!(robust.iter().find(|(v, _)| v.name == "design").unwrap().1, 1.0);
+        let unknown = Design { name: "other", description: "", settings: &[("no_such_gain", 1.0)] };
+        assert_eq!(unknown.parameters().unwrap_err(), "design `other`: `no_such_gain` is no parameter of FtcController");
         let negative = Design { name: "x", description: "", settings: &[("m_max", -1.0)] };
         assert!(negative.parameters().unwrap_err().contains("m_max = -1 is outside"));
     }

@@ -247,7 +247,7 @@ def test_reset_then_rerun_is_identical(fmu_dir):
 
 # Header: magic, instantiation token, 7 words, start time; then every variable and the model state.
 HEADER = 8 + 38 + 4 * 7 + 8
-SERIALIZED_SIZE = {"UavPlant": HEADER + 8 * (30 + 13), "FtcController": HEADER + 8 * (76 + 19)}
+SERIALIZED_SIZE = {"UavPlant": HEADER + 8 * (30 + 13), "FtcController": HEADER + 8 * (77 + 26)}
 
 
 def test_fmu_state_round_trip_reproduces_the_trajectory(fmu_dir):

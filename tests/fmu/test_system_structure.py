@@ -95,6 +95,7 @@ def test_the_ssp_validates_and_describes_the_loop(ssp):
             "resources/FtcController.fmu",
             "resources/UavPlant.fmu",
             "resources/paper.ssv",
+            "resources/robust.ssv",
             "resources/sampled-bounded.ssv",
         ]
         ssd_text = archive.read("SystemStructure.ssd").decode()
@@ -164,6 +165,15 @@ def test_the_bounded_set_flies_at_10ms(ssp, cli_sampled):
     assert rec["m"].max() == pytest.approx(0.3)
     # The paper's set at 10 ms diverges (about 2.1 s).
     assert 1.0 < fly_ssp(ssp, "paper", h=0.01, duration=5.0).diverged_at < 3.0
+
+
+def test_the_robust_set_flies_at_20ms(ssp):
+    """The robust parameter set (design = 1) at the coarsest step of issue 9's T3."""
+    rec = fly_ssp(ssp, "robust", h=0.02)
+    assert rec.diverged_at is None
+    assert tracking_errors(rec)["chi"] < 0.2 * DEG  # README: 0.012 deg in the core
+    for axis, truth in (("T", 1.0), ("n", 0.6), ("mu", 0.8)):
+        assert abs(rec[f"sigma_hat_{axis}"][-1] - truth) <= 0.03, axis
 
 
 @pytest.fixture(scope="module")
@@ -241,9 +251,12 @@ def test_the_osp_structure_carries_the_design(fmu_dir):
     assert '<InitialValue variable="m_max"><Real value="0.0"/></InitialValue>' in text
     bounded = (fmu_dir / "osp" / "OspSystemStructure_sampled-bounded.xml").read_text()
     assert '<InitialValue variable="m_max"><Real value="0.3"/></InitialValue>' in bounded
+    robust = (fmu_dir / "osp" / "OspSystemStructure_robust.xml").read_text()
+    assert '<InitialValue variable="design"><Integer value="1"/></InitialValue>' in robust
     assert sorted(p.name for p in (fmu_dir / "osp").iterdir()) == [
         "FtcController.fmu",
         "OspSystemStructure.xml",
+        "OspSystemStructure_robust.xml",
         "OspSystemStructure_sampled-bounded.xml",
         "UavPlant.fmu",
     ]
