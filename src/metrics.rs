@@ -118,16 +118,42 @@ impl SaturationAccumulator {
 /// Fault onsets (any sigma starting to change) and the return of |e| to the band after each.
 #[derive(Debug, Clone, Default)]
 struct RecoveryTracker {
-    last: Option<(f64, Vector3<f64>)>,
-    changing: bool,
-    open: Option<(f64, Option<f64>)>,
-    done: Vec<Recovery>,
+    last_sigma: Option<Vector3<f64>>,
+    windows: OnsetWindows,
 }
 
 impl RecoveryTracker {
     fn push(&mut self, t: f64, error: &Vector3<f64>, sigma: &Vector3<f64>) {
-        if let Some((last_t, last_sigma)) = self.last {
-            let changed = (sigma - last_sigma).abs().max() > 1e-12;
+        let changed = self.last_sigma.is_some_and(|last| (sigma - last).abs().max() > 1e-12);
+        self.windows.push(t, changed, (0..3).all(|i| error[i].abs() <= RECOVERY_BAND[i]));
+        self.last_sigma = Some(*sigma);
+    }
+
+    fn finish(self) -> Vec<Recovery> {
+        let window = |(fault_at, recovered_at): (f64, Option<f64>)| Recovery {
+            fault_at,
+            recovered_at,
+            time_to_recover: recovered_at.map(|r| r - fault_at),
+        };
+        self.windows.finish().into_iter().map(window).collect()
+    }
+}
+
+/// Windows that open when the true LOE factors start to change (at the last time they held
+/// their old value) and record from when a condition held for good, until the next onset
+/// or the end: `(onset, held since)`.
+#[derive(Debug, Clone, Default)]
+struct OnsetWindows {
+    last_t: Option<f64>,
+    changing: bool,
+    open: Option<(f64, Option<f64>)>,
+    done: Vec<(f64, Option<f64>)>,
+}
+
+impl OnsetWindows {
+    /// `changed`: whether sigma differs from the last push; `good`: the condition now.
+    fn push(&mut self, t: f64, changed: bool, good: bool) {
+        if let Some(last_t) = self.last_t {
             if changed && !self.changing {
                 self.close();
                 self.open = Some((last_t, None));
@@ -135,22 +161,22 @@ impl RecoveryTracker {
             self.changing = changed;
         }
         if let Some((_, good_since)) = &mut self.open {
-            if (0..3).all(|i| error[i].abs() <= RECOVERY_BAND[i]) {
+            if good {
                 good_since.get_or_insert(t);
             } else {
                 *good_since = None;
             }
         }
-        self.last = Some((t, *sigma));
+        self.last_t = Some(t);
     }
 
     fn close(&mut self) {
-        if let Some((fault_at, recovered_at)) = self.open.take() {
-            self.done.push(Recovery { fault_at, recovered_at, time_to_recover: recovered_at.map(|r| r - fault_at) });
+        if let Some(window) = self.open.take() {
+            self.done.push(window);
         }
     }
 
-    fn finish(mut self) -> Vec<Recovery> {
+    fn finish(mut self) -> Vec<(f64, Option<f64>)> {
         self.close();
         self.done
     }
@@ -158,41 +184,24 @@ impl RecoveryTracker {
 
 #[derive(Debug, Clone, Default)]
 struct ConvergenceTracker {
-    last: Option<(f64, f64)>,
-    changing: bool,
-    open: Option<(f64, Option<f64>)>,
-    done: Vec<Convergence>,
+    last_sigma: Option<f64>,
+    windows: OnsetWindows,
 }
 
 impl ConvergenceTracker {
     fn push(&mut self, t: f64, sigma: f64, sigma_hat: f64) {
-        if let Some((last_t, last_sigma)) = self.last {
-            let changed = (sigma - last_sigma).abs() > 1e-12;
-            if changed && !self.changing {
-                self.close();
-                self.open = Some((last_t, None));
-            }
-            self.changing = changed;
-        }
-        if let Some((_, good_since)) = &mut self.open {
-            if (sigma_hat - sigma).abs() < CONVERGENCE_TOLERANCE {
-                good_since.get_or_insert(t);
-            } else {
-                *good_since = None;
-            }
-        }
-        self.last = Some((t, sigma));
+        let changed = self.last_sigma.is_some_and(|last| (sigma - last).abs() > 1e-12);
+        self.windows.push(t, changed, (sigma_hat - sigma).abs() < CONVERGENCE_TOLERANCE);
+        self.last_sigma = Some(sigma);
     }
 
-    fn close(&mut self) {
-        if let Some((fault_at, converged_at)) = self.open.take() {
-            self.done.push(Convergence { fault_at, converged_at, time_to_converge: converged_at.map(|c| c - fault_at) });
-        }
-    }
-
-    fn finish(mut self) -> Vec<Convergence> {
-        self.close();
-        self.done
+    fn finish(self) -> Vec<Convergence> {
+        let window = |(fault_at, converged_at): (f64, Option<f64>)| Convergence {
+            fault_at,
+            converged_at,
+            time_to_converge: converged_at.map(|c| c - fault_at),
+        };
+        self.windows.finish().into_iter().map(window).collect()
     }
 }
 
