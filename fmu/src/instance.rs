@@ -254,13 +254,21 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// The state derivatives into the value store (Model Exchange, after initialization).
+    /// The state derivatives into the value store.
     fn update_derivatives(&mut self) -> Outcome {
         if self.derivatives_current || self.state == State::Error {
             return Ok(());
         }
         self.update_outputs()?;
-        let model = self.model.as_mut().ok_or_else(|| Failure::usage("the derivatives are known after initialization only"))?;
+        // Before initialization ends (the derivatives are initial unknowns): a provisional model.
+        let mut provisional;
+        let model = match self.model.as_mut() {
+            Some(model) => model,
+            None => {
+                provisional = M::build(&self.values, self.start_time).map_err(Failure::model)?;
+                &mut provisional
+            }
+        };
         let mut buffer = [0.0; MAX_STATES];
         let dx = &mut buffer[..self.derivative_vrs.len()];
         model.derivatives(&self.values, dx).map_err(|d| Failure::model(d.to_string()))?;
@@ -453,7 +461,7 @@ impl<M: Model> Fmu for Instance<M> {
             calculated |= var.is_calculated();
             derivative |= var.derivative_of.is_some();
         }
-        if derivative && self.model.is_some() {
+        if derivative {
             self.update_derivatives()?;
         } else if calculated {
             self.update_outputs()?;

@@ -139,6 +139,14 @@ fn the_model_exchange_state_machine_gives_exact_statuses() {
     unsafe {
         assert_eq!(fmi2SetupExperiment(cs, 0, 0.0, 0.0, 0, 0.0), Status::Ok);
         assert_eq!(fmi2EnterInitializationMode(cs), Status::Ok);
+        // The derivatives are initial unknowns: readable in initialization mode. More thrust than trim accelerates.
+        let (t, der_v) = ([ftc_fmu::plant::T as u32], [ftc_fmu::plant::DER_V_VR as u32]);
+        assert_eq!(fmi2SetReal(cs, t.as_ptr(), 1, [60_000.0].as_ptr()), Status::Ok);
+        let mut rate = [f64::NAN];
+        assert_eq!(fmi2GetReal(cs, der_v.as_ptr(), 1, rate.as_mut_ptr()), Status::Ok);
+        // c14 (T - T_trim) plus the paper's disturbance w_V(0) = 0.2 cos(0) (scenario = 1).
+        let expected = 9.81 / 14515.0 * (60_000.0 - 40_982.5) + 0.2;
+        assert!(rate[0] > 0.0 && (rate[0] - expected).abs() < 0.01, "V' = {} vs about {expected}", rate[0]);
         assert_eq!(fmi2ExitInitializationMode(cs), Status::Ok);
         assert_eq!(fmi2EnterEventMode(cs), Status::Error);
         assert_eq!(fmi2SetTime(cs, 0.0), Status::Error);
