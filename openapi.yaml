@@ -1064,6 +1064,7 @@ components:
       properties:
         rms_error:
           $ref: '#/components/schemas/PerState'
+          description: '`sqrt(int e^2 dt / T)` over the run (trapezoidal).'
         max_abs_error:
           $ref: '#/components/schemas/PerState'
         iae:
@@ -1316,6 +1317,9 @@ components:
       - mode
       - duration
       - step
+      - solver
+      - rtol
+      - atol
       - comm_step
       - output_interval
       - plant
@@ -1339,7 +1343,18 @@ components:
         step:
           type: number
           format: double
-          description: RK4 step (s); in sampled mode the largest internal sub-step of each unit.
+          description: RK4 step (s); in sampled mode the largest internal sub-step of each unit; unused by dopri5.
+        solver:
+          $ref: '#/components/schemas/Solver'
+          description: Integrator of the continuous mode.
+        rtol:
+          type: number
+          format: double
+          description: Relative error tolerance of dopri5 (per step, per state component).
+        atol:
+          type: number
+          format: double
+          description: Absolute error tolerance of dopri5 (state units).
         comm_step:
           type: number
           format: double
@@ -1347,7 +1362,7 @@ components:
         output_interval:
           type: number
           format: double
-          description: Spacing of the output samples (s); metrics always use every step.
+          description: Spacing of the output samples (s); metrics always use every step (time-weighted).
         plant:
           $ref: '#/components/schemas/UavParams'
         initial:
@@ -1385,7 +1400,18 @@ components:
         step:
           type: number
           format: double
-          description: RK4 step (s); in sampled mode the largest internal sub-step of each unit.
+          description: RK4 step (s); in sampled mode the largest internal sub-step of each unit; unused by dopri5.
+        solver:
+          $ref: '#/components/schemas/Solver'
+          description: Integrator of the continuous mode.
+        rtol:
+          type: number
+          format: double
+          description: Relative error tolerance of dopri5 (per step, per state component).
+        atol:
+          type: number
+          format: double
+          description: Absolute error tolerance of dopri5 (state units).
         comm_step:
           type: number
           format: double
@@ -1393,7 +1419,7 @@ components:
         output_interval:
           type: number
           format: double
-          description: Spacing of the output samples (s); metrics always use every step.
+          description: Spacing of the output samples (s); metrics always use every step (time-weighted).
         plant:
           $ref: '#/components/schemas/UavParams'
         initial:
@@ -1486,6 +1512,7 @@ components:
       - signals
       - units
       - metrics
+      - solver_stats
       properties:
         status:
           $ref: '#/components/schemas/Status'
@@ -1512,6 +1539,9 @@ components:
           $ref: '#/components/schemas/Units'
         metrics:
           $ref: '#/components/schemas/Metrics'
+        solver_stats:
+          $ref: '#/components/schemas/SolverStats'
+          description: 'Steps of the integration (sampled mode: the communication steps).'
     Sine:
       type: object
       description: Parameters of a [`Signal::Sine`].
@@ -1533,6 +1563,51 @@ components:
           type: number
           format: double
       additionalProperties: false
+    Solver:
+      type: string
+      description: The integrator of the continuous mode (SPEC section 9).
+      enum:
+      - rk4
+      - dopri5
+    SolverStats:
+      type: object
+      description: Step statistics of a run (`solver_stats` in the result).
+      required:
+      - accepted
+      - rejected
+      - max_consecutive_rejections
+      - rhs_evaluations
+      - min_step
+      - max_step
+      properties:
+        accepted:
+          type: integer
+          format: int64
+          description: 'Accepted steps (rk4: every step; sampled mode: communication steps).'
+          minimum: 0
+        rejected:
+          type: integer
+          format: int64
+          description: Rejected steps (error estimate above tolerance, or a stage the closed loop could not evaluate).
+          minimum: 0
+        max_consecutive_rejections:
+          type: integer
+          format: int64
+          description: Most rejections in a row before a step was accepted.
+          minimum: 0
+        rhs_evaluations:
+          type: integer
+          format: int64
+          description: Evaluations of the closed-loop right-hand side.
+          minimum: 0
+        min_step:
+          type: number
+          format: double
+          description: Smallest accepted step (s); a step cut short to land on a breakpoint or on the end counts.
+        max_step:
+          type: number
+          format: double
+          description: Largest accepted step (s).
     StateBounds:
       type: object
       description: Optional bounds per state channel (SI units, rad for angles).

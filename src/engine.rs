@@ -1,7 +1,8 @@
 //! The closed-loop engine: both semantics of SPEC section 7.
 //!
-//! - **continuous**: plant and controller as one ODE (17 states), classic RK4 with a
-//!   fixed `step`, the control law evaluated at every stage;
+//! - **continuous**: plant and controller as one ODE (17 states), the control law
+//!   evaluated at every stage; classic RK4 with a fixed `step`, or dopri5
+//!   ([`crate::dopri5`]) under error control, stopping at the signals' breakpoints;
 //! - **sampled**: the two units of [`crate::cosim`] under a Gauss-Seidel master with
 //!   communication step `comm_step`, exactly as an FMI master runs the two FMUs.
 
@@ -9,55 +10,82 @@ use std::ops::{Add, Mul};
 
 use nalgebra::Vector3;
 
-use crate::controller::{Controller, ControllerState};
+use crate::controller::{Controller, ControllerState, CONTROLLER_STATES};
 use crate::cosim::{ControllerUnit, PlantProfiles, PlantUnit, SignalSet};
+use crate::dopri5::{Components, Dopri5, SolverStats, Tolerances};
 use crate::error::Divergence;
 use crate::metrics::MetricsAccumulator;
 use crate::plant::NonAffinePlant;
 use crate::reference::ReferenceModel;
-use crate::result::{Sample, SimResult, Status, Trajectories};
+use crate::result::{Cancelled, Recording, RunSummary, Sample, SampleSink, SimResult, Status};
 use crate::rk4;
-use crate::scenario::{Mode, Scenario};
+use crate::scenario::{Mode, Scenario, Solver, MAX_STEPS};
 use crate::uav::Uav;
 
-/// Runs a validated scenario to its end or to divergence.
+/// Runs a validated scenario to its end or to divergence, keeping every sample.
 pub fn simulate(scenario: &Scenario) -> SimResult {
-    let (steps, every) = scenario.grid();
-    let mut run = Recorder::new(steps / every + 2);
-    let outcome = match scenario.mode {
-        Mode::Continuous => continuous(scenario, steps, every, &mut run),
-        Mode::Sampled => sampled(scenario, steps, every, &mut run),
+    let mut recording = Recording::with_capacity(scenario.sample_capacity());
+    let summary = run(scenario, &mut recording).expect("a recording takes every sample");
+    summary.with_samples(recording)
+}
+
+/// Runs a validated scenario, handing each output sample to `sink` as it is computed;
+/// stops early with [`Cancelled`] when the sink refuses one.
+pub fn run(scenario: &Scenario, sink: &mut dyn SampleSink) -> Result<RunSummary, Cancelled> {
+    let mut run = Recorder::new(sink);
+    let outcome = match (scenario.mode, scenario.solver) {
+        (Mode::Continuous, Solver::Rk4) => continuous_rk4(scenario, &mut run),
+        (Mode::Continuous, Solver::Dopri5) => continuous_dopri5(scenario, &mut run),
+        (Mode::Sampled, _) => sampled(scenario, &mut run),
     };
     run.finish(outcome)
 }
 
-/// Collects output samples and metrics.
-struct Recorder {
-    time: Vec<f64>,
-    signals: Trajectories,
-    metrics: MetricsAccumulator,
+/// Why a run stopped before its end.
+enum Stop {
+    Diverged(Divergence),
+    Cancelled,
 }
 
-impl Recorder {
-    fn new(capacity: usize) -> Self {
-        Self { time: Vec::with_capacity(capacity), signals: Trajectories::with_capacity(capacity), metrics: MetricsAccumulator::default() }
+impl From<Divergence> for Stop {
+    fn from(d: Divergence) -> Self {
+        Self::Diverged(d)
+    }
+}
+
+/// Hands output samples to the sink and accumulates metrics and step statistics.
+struct Recorder<'a> {
+    sink: &'a mut dyn SampleSink,
+    metrics: MetricsAccumulator,
+    stats: SolverStats,
+}
+
+impl<'a> Recorder<'a> {
+    fn new(sink: &'a mut dyn SampleSink) -> Self {
+        Self { sink, metrics: MetricsAccumulator::default(), stats: SolverStats::default() }
     }
 
     fn metrics(&mut self, t: f64, x: &Vector3<f64>, x_m: &Vector3<f64>, sigma: &Vector3<f64>, sigma_hat: &Vector3<f64>) {
         self.metrics.push(t, &(x - x_m), sigma, sigma_hat);
     }
 
-    fn output(&mut self, sample: &Sample) {
-        self.time.push(sample.t);
-        self.signals.push(&sample.values());
+    fn output(&mut self, sample: &Sample) -> Result<(), Stop> {
+        self.sink.sample(sample.t, &sample.values()).map_err(|Cancelled| Stop::Cancelled)
     }
 
-    fn finish(self, outcome: Result<(), Divergence>) -> SimResult {
+    /// One fixed step of size `h` that took `evaluations` right-hand sides.
+    fn fixed_step(&mut self, h: f64, evaluations: u64) {
+        self.stats.record_accepted(h);
+        self.stats.rhs_evaluations += evaluations;
+    }
+
+    fn finish(self, outcome: Result<(), Stop>) -> Result<RunSummary, Cancelled> {
         let (status, diverged_at, message) = match outcome {
             Ok(()) => (Status::Completed, None, None),
-            Err(d) => (Status::Diverged, Some(d.time), Some(d.reason)),
+            Err(Stop::Diverged(d)) => (Status::Diverged, Some(d.time), Some(d.reason)),
+            Err(Stop::Cancelled) => return Err(Cancelled),
         };
-        SimResult { status, diverged_at, message, time: self.time, signals: self.signals, units: Default::default(), metrics: self.metrics.finish() }
+        Ok(RunSummary { status, diverged_at, message, metrics: self.metrics.finish(), solver_stats: self.stats })
     }
 }
 
@@ -89,53 +117,161 @@ impl Mul<f64> for ClosedLoop {
     }
 }
 
-/// The paper's setting: one ODE, the law at every RK4 stage.
-fn continuous(s: &Scenario, steps: usize, every: usize, run: &mut Recorder) -> Result<(), Divergence> {
-    // The controller's model and the plant share the scenario's constants (and one
-    // cache of the state terms of eq. 26).
-    let controller = Controller::new(Uav::new(s.plant), s.controller, &s.gains);
-    let uav = controller.plant();
-    let references = SignalSet::new(s.reference.to_array());
-    let faults = SignalSet::new(s.faults.to_array());
-    let disturbance = SignalSet::new(s.disturbance.to_array());
-    let x0 = Vector3::new(s.initial.v, s.initial.gamma, s.initial.chi);
-    let mut y = ClosedLoop { x: x0, c: controller.initial_state(&x0, &uav.trim(&x0), &s.gains) };
+impl Components for ClosedLoop {
+    type Array = [f64; 3 + CONTROLLER_STATES];
+    #[inline]
+    fn components(&self) -> Self::Array {
+        let mut out = [0.0; 3 + CONTROLLER_STATES];
+        out[..3].copy_from_slice(self.x.as_slice());
+        out[3..].copy_from_slice(self.c.to_vector().as_slice());
+        out
+    }
+}
 
-    // One stage of the closed loop: the state derivative, the control and the reference at (t, y).
-    let stage = |t: f64, y: &ClosedLoop| -> Result<(ClosedLoop, Vector3<f64>, Vector3<f64>), &'static str> {
-        let r = references.at(t);
-        let u = controller.control(&y.x, &y.c, &r)?;
-        let x = uav.rates(&y.x, &u, &faults.at(t), &disturbance.at(t))?;
-        Ok((ClosedLoop { x, c: controller.rates(&y.x, &u, &y.c, &r) }, u, r))
-    };
-    let rhs = |t: f64, y: &ClosedLoop| stage(t, y).map(|(dy, ..)| dy);
+/// The paper's setting (SPEC section 7): plant, controller and the exogenous signals
+/// as one ODE, the control law evaluated at every stage.
+struct Continuous {
+    controller: Controller<Uav>,
+    references: SignalSet,
+    faults: SignalSet,
+    disturbance: SignalSet,
+}
 
+impl Continuous {
+    /// The loop of `s` and its initial state (`u_n(0)` at trim).
+    fn new(s: &Scenario) -> (Self, ClosedLoop) {
+        // The controller's model and the plant share the scenario's constants (and one
+        // cache of the state terms of eq. 26).
+        let controller = Controller::new(Uav::new(s.plant), s.controller, &s.gains);
+        let x0 = Vector3::new(s.initial.v, s.initial.gamma, s.initial.chi);
+        let c0 = controller.initial_state(&x0, &controller.plant().trim(&x0), &s.gains);
+        let references = SignalSet::new(s.reference.to_array());
+        let faults = SignalSet::new(s.faults.to_array());
+        let disturbance = SignalSet::new(s.disturbance.to_array());
+        (Self { controller, references, faults, disturbance }, ClosedLoop { x: x0, c: c0 })
+    }
+
+    /// One stage: the state derivative, the control and the reference at `(t, y)`.
+    #[inline]
+    fn stage(&self, t: f64, y: &ClosedLoop) -> Result<(ClosedLoop, Vector3<f64>, Vector3<f64>), &'static str> {
+        let r = self.references.at(t);
+        let u = self.controller.control(&y.x, &y.c, &r)?;
+        let x = self.controller.plant().rates(&y.x, &u, &self.faults.at(t), &self.disturbance.at(t))?;
+        Ok((ClosedLoop { x, c: self.controller.rates(&y.x, &u, &y.c, &r) }, u, r))
+    }
+
+    #[inline]
+    fn rhs(&self, t: f64, y: &ClosedLoop) -> Result<ClosedLoop, &'static str> {
+        self.stage(t, y).map(|(dy, ..)| dy)
+    }
+
+    /// The first time strictly after `t` at which an exogenous signal jumps or has a
+    /// corner. Another source of breakpoints is one more `min` here.
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        [&self.references, &self.faults, &self.disturbance].iter().filter_map(|set| set.next_breakpoint(t)).reduce(f64::min)
+    }
+
+    /// Adds the metrics at `(t, y)`.
+    fn measure(&self, run: &mut Recorder, t: f64, y: &ClosedLoop) {
+        run.metrics(t, &y.x, &ReferenceModel::output(&y.c.reference), &self.faults.at(t), &y.c.sigma_hat);
+    }
+
+    /// The output sample at `(t, y)` with the control `u` and reference `r` there.
+    fn sample(&self, t: f64, y: &ClosedLoop, u: Vector3<f64>, r: Vector3<f64>) -> Sample {
+        let x_m = ReferenceModel::output(&y.c.reference);
+        let x_hat = self.controller.estimate(&y.x, &y.c);
+        Sample { t, x: y.x, x_m, r, u, sigma: self.faults.at(t), sigma_hat: y.c.sigma_hat, x_hat, m: y.c.m }
+    }
+
+    /// A state the run may continue from: finite and away from the plant's singularities.
+    fn check(&self, t: f64, y: &ClosedLoop) -> Result<(), Divergence> {
+        if !(y.x.iter().all(|v| v.is_finite()) && y.c.is_finite()) {
+            return Err(Divergence::new(t, "closed-loop state is not finite"));
+        }
+        match self.controller.plant().singular_state(&y.x) {
+            Some(reason) => Err(Divergence::new(t, reason)),
+            None => Ok(()),
+        }
+    }
+}
+
+/// Continuous mode with RK4 at the fixed `step`.
+fn continuous_rk4(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
+    let (lp, mut y) = Continuous::new(s);
+    let (steps, every) = s.grid();
+    let rhs = |t: f64, y: &ClosedLoop| lp.rhs(t, y);
     for k in 0..=steps {
         let t = grid_time(k, steps, s.step, s.duration);
-        let sigma = faults.at(t);
-        let x_m = ReferenceModel::output(&y.c.reference);
-        run.metrics(t, &y.x, &x_m, &sigma, &y.c.sigma_hat);
+        lp.measure(run, t, &y);
         // The first RK4 stage is the law at the sample: its control is the output.
-        let (k1, u, r) = stage(t, &y).map_err(|e| Divergence::new(t, e))?;
+        let (k1, u, r) = lp.stage(t, &y).map_err(|e| Divergence::new(t, e))?;
         if k % every == 0 || k == steps {
-            let x_hat = controller.estimate(&y.x, &y.c);
-            run.output(&Sample { t, x: y.x, x_m, r, u, sigma, sigma_hat: y.c.sigma_hat, x_hat, m: y.c.m });
+            run.output(&lp.sample(t, &y, u, r))?;
         }
         if k == steps {
             break;
         }
         let h = grid_time(k + 1, steps, s.step, s.duration) - t;
         let mut next = rk4::step_from(rhs, t, &y, &k1, h).map_err(|e| Divergence::new(t, e))?;
-        if !(next.x.iter().all(|v| v.is_finite()) && next.c.is_finite()) {
-            return Err(Divergence::new(t + h, "closed-loop state is not finite"));
-        }
-        if let Some(reason) = uav.singular_state(&next.x) {
-            return Err(Divergence::new(t + h, reason));
-        }
-        controller.project(&mut next.c);
+        run.fixed_step(h, 4);
+        lp.check(t + h, &next)?;
+        lp.controller.project(&mut next.c);
         y = next;
     }
     Ok(())
+}
+
+/// Continuous mode with dopri5: error-controlled steps that end exactly at every
+/// breakpoint of the signals, output samples from the dense output, metrics at every
+/// step end and every sample.
+fn continuous_dopri5(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
+    let (lp, y0) = Continuous::new(s);
+    let mut rhs = |t: f64, y: &ClosedLoop| lp.rhs(t, y);
+    let tol = Tolerances { rtol: s.rtol, atol: s.atol };
+    let mut solver = Dopri5::new(&mut rhs, 0.0, y0, tol, s.duration, MAX_STEPS)?;
+    let outputs = ((s.duration / s.output_interval) - 1e-9).ceil().max(1.0) as usize;
+    let output_time = |j: usize| if j == outputs { s.duration } else { j as f64 * s.output_interval };
+    let output = |t: f64, y: &ClosedLoop, run: &mut Recorder| -> Result<(), Stop> {
+        let r = lp.references.at(t);
+        let u = lp.controller.control(&y.x, &y.c, &r).map_err(|e| Divergence::new(t, e))?;
+        lp.measure(run, t, y);
+        run.output(&lp.sample(t, y, u, r))
+    };
+    let mut drive = |solver: &mut Dopri5<ClosedLoop>, run: &mut Recorder| -> Result<(), Stop> {
+        output(0.0, &y0, run)?;
+        let mut j = 1;
+        while solver.time() < s.duration {
+            let t = solver.time();
+            let stop = lp.next_breakpoint(t).map_or(s.duration, |b| b.min(s.duration));
+            let step = solver.step(&mut rhs, stop)?;
+            let mut y1 = step.y1;
+            lp.check(step.t1, &y1)?;
+            let mut sampled_end = false;
+            while j <= outputs && output_time(j) <= step.t1 {
+                let t_out = output_time(j);
+                let mut y = step.at(t_out);
+                lp.controller.project(&mut y.c);
+                output(t_out, &y, run)?;
+                sampled_end = t_out == step.t1;
+                j += 1;
+            }
+            if !sampled_end {
+                lp.measure(run, step.t1, &y1);
+            }
+            let before = y1.c;
+            lp.controller.project(&mut y1.c);
+            let at_breakpoint = step.t1 == stop && stop < s.duration;
+            if at_breakpoint || y1.c != before {
+                // Restart from the projected state, with the signals' values just after a jump.
+                let t_eval = if at_breakpoint { step.t1.next_up() } else { step.t1 };
+                solver.restart(&mut rhs, step.t1, t_eval, y1)?;
+            }
+        }
+        Ok(())
+    };
+    let outcome = drive(&mut solver, run);
+    run.stats = solver.stats;
+    outcome
 }
 
 /// The two units of [`crate::cosim`] for a scenario, as the sampled mode wires them:
@@ -151,8 +287,9 @@ pub fn units(s: &Scenario) -> (PlantUnit, ControllerUnit) {
 
 /// Gauss-Seidel co-simulation: at each communication point the controller reads the
 /// plant output, the plant reads the control, then both step with inputs held.
-fn sampled(s: &Scenario, steps: usize, every: usize, run: &mut Recorder) -> Result<(), Divergence> {
+fn sampled(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
     let (mut plant, mut ctrl) = units(s);
+    let (steps, every) = s.grid();
     for k in 0..=steps {
         let t = grid_time(k, steps, s.comm_step, s.duration);
         ctrl.x = plant.x;
@@ -163,7 +300,7 @@ fn sampled(s: &Scenario, steps: usize, every: usize, run: &mut Recorder) -> Resu
         run.metrics(t, &plant.x, &x_m, &sigma, &ctrl.state.sigma_hat);
         if k % every == 0 || k == steps {
             let cs = &ctrl.state;
-            run.output(&Sample { t, x: plant.x, x_m, r: ctrl.reference(t), u, sigma, sigma_hat: cs.sigma_hat, x_hat: ctrl.estimate(), m: cs.m });
+            run.output(&Sample { t, x: plant.x, x_m, r: ctrl.reference(t), u, sigma, sigma_hat: cs.sigma_hat, x_hat: ctrl.estimate(), m: cs.m })?;
         }
         if k == steps {
             break;
@@ -171,6 +308,7 @@ fn sampled(s: &Scenario, steps: usize, every: usize, run: &mut Recorder) -> Resu
         let h = grid_time(k + 1, steps, s.comm_step, s.duration) - t;
         ctrl.do_step_applying(u, h)?;
         plant.do_step(h)?;
+        run.fixed_step(h, 0);
     }
     Ok(())
 }

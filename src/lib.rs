@@ -10,6 +10,7 @@
 //! - [`signal`], [`scenario`], [`preset`]: scenario descriptions;
 //! - [`cosim`]: the plant and the controller as co-simulation units;
 //! - [`engine`]: the closed loop in continuous and sampled semantics;
+//! - [`rk4`], [`dopri5`]: its integrators (fixed step; error-controlled with dense output);
 //! - [`campaign`]: seeded fault campaigns over many variations of a scenario;
 //! - [`metrics`], [`result`]: what a run returns.
 //! - [`figures`]: SVG figures of results (tracking, estimates, controls, comparison).
@@ -17,6 +18,7 @@
 pub mod campaign;
 pub mod controller;
 pub mod cosim;
+pub mod dopri5;
 pub mod engine;
 pub mod error;
 pub mod figures;

@@ -1,4 +1,7 @@
 //! Tracking and estimation metrics, accumulated at every integration (or communication) step.
+//!
+//! Every integral is time-weighted (trapezoidal between consecutive samples), so the
+//! figures hold for variable steps: RMS is `sqrt(int e^2 dt / T)`, not a mean over samples.
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -48,6 +51,7 @@ pub struct Convergence {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct Metrics {
+    /// `sqrt(int e^2 dt / T)` over the run (trapezoidal).
     pub rms_error: PerState,
     pub max_abs_error: PerState,
     /// Integral of |e| over time (trapezoidal).
@@ -101,8 +105,9 @@ impl ConvergenceTracker {
 /// Streaming accumulator: push every step, then [`MetricsAccumulator::finish`].
 #[derive(Debug, Clone, Default)]
 pub struct MetricsAccumulator {
-    count: usize,
-    sum_sq: Vector3<f64>,
+    start: Option<f64>,
+    /// Integral of e^2 over time (trapezoidal).
+    ise: Vector3<f64>,
     max_abs: Vector3<f64>,
     iae: Vector3<f64>,
     last: Option<(f64, Vector3<f64>)>,
@@ -113,11 +118,12 @@ pub struct MetricsAccumulator {
 impl MetricsAccumulator {
     pub fn push(&mut self, t: f64, error: &Vector3<f64>, sigma: &Vector3<f64>, sigma_hat: &Vector3<f64>) {
         let abs = error.abs();
-        self.count += 1;
-        self.sum_sq += error.component_mul(error);
         self.max_abs = self.max_abs.sup(&abs);
+        self.start.get_or_insert(t);
         if let Some((last_t, last_abs)) = self.last {
-            self.iae += (last_abs + abs) * (0.5 * (t - last_t));
+            let half_dt = 0.5 * (t - last_t);
+            self.iae += (last_abs + abs) * half_dt;
+            self.ise += (last_abs.component_mul(&last_abs) + abs.component_mul(&abs)) * half_dt;
         }
         self.last = Some((t, abs));
         self.sigma_hat = *sigma_hat;
@@ -127,7 +133,12 @@ impl MetricsAccumulator {
     }
 
     pub fn finish(self) -> Metrics {
-        let rms = (self.sum_sq / self.count.max(1) as f64).map(f64::sqrt);
+        let span = match (self.start, self.last) {
+            (Some(start), Some((end, _))) => end - start,
+            _ => 0.0,
+        };
+        // A run of a single sample has no duration: its RMS is that sample's |e|.
+        let rms = if span > 0.0 { (self.ise / span).map(f64::sqrt) } else { self.last.map_or(Vector3::zeros(), |(_, abs)| abs) };
         let [t, n, mu] = self.trackers.map(ConvergenceTracker::finish);
         Metrics {
             rms_error: rms.into(),
@@ -151,11 +162,31 @@ mod tests {
             acc.push(t, &Vector3::new(e, 0.0, 2.0 * e), &ones, &ones);
         }
         let m = acc.finish();
-        assert!((m.rms_error.v - (11.0f64 / 3.0).sqrt()).abs() < 1e-12);
+        // int e^2 = (1 + 9) / 2 + (9 + 1) / 2 = 10 over 2 s.
+        assert!((m.rms_error.v - 5.0f64.sqrt()).abs() < 1e-12);
         assert_eq!(m.max_abs_error.v, 3.0);
         assert_eq!(m.max_abs_error.chi, 6.0);
         assert_eq!(m.iae.v, 4.0);
         assert_eq!(m.rms_error.gamma, 0.0);
+    }
+
+    #[test]
+    fn rms_is_time_weighted() {
+        // e = 1 on [0, 1], e = 0 on [1, 3] (with a jump just after 1 s): sampled
+        // densely on the first second, sparsely after it, the RMS is sqrt(1/3) either way.
+        let mut acc = MetricsAccumulator::default();
+        let ones = Vector3::repeat(1.0);
+        for k in 0..=100 {
+            acc.push(k as f64 * 0.01, &Vector3::repeat(1.0), &ones, &ones);
+        }
+        for t in [1.0 + 1e-12, 2.0, 3.0] {
+            acc.push(t, &Vector3::zeros(), &ones, &ones);
+        }
+        let m = acc.finish();
+        assert!((m.rms_error.v - (1.0f64 / 3.0).sqrt()).abs() < 1e-9, "{}", m.rms_error.v);
+        let mut single = MetricsAccumulator::default();
+        single.push(0.0, &Vector3::new(-2.0, 0.0, 0.0), &ones, &ones);
+        assert_eq!(single.finish().rms_error.v, 2.0);
     }
 
     #[test]

@@ -4,7 +4,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use crate::controller::ControllerKind;
 use crate::gains::Gains;
-use crate::scenario::{FaultSignals, Initial, Mode, Scenario, StateSignals};
+use crate::scenario::{FaultSignals, Initial, Mode, Scenario, Solver, StateSignals, DEFAULT_ATOL, DEFAULT_RTOL};
 use crate::signal::{Signal, Sine};
 use crate::uav::UavParams;
 
@@ -62,6 +62,9 @@ fn paper() -> Scenario {
         mode: Mode::Continuous,
         duration: 60.0,
         step: 0.001,
+        solver: Solver::Rk4,
+        rtol: DEFAULT_RTOL,
+        atol: DEFAULT_ATOL,
         comm_step: 0.001,
         output_interval: 0.001,
         plant: UavParams::default(),

@@ -7,6 +7,7 @@ use serde::de::Error as _;
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
+use crate::dopri5::SolverStats;
 use crate::metrics::Metrics;
 
 /// Every output signal: name, unit, description. The order is the column order.
@@ -58,6 +59,58 @@ impl Sample {
         }
         v[21] = self.m;
         v
+    }
+}
+
+/// The receiver of a run's output samples, called as the run computes them: the hook
+/// through which a result is streamed (Arrow batches over HTTP) instead of collected.
+pub trait SampleSink {
+    /// One sample: its time and the values in [`SIGNALS`] order. An error stops the run
+    /// (the receiver has gone: no one wants the rest).
+    fn sample(&mut self, t: f64, values: &[f64; SIGNALS.len()]) -> Result<(), Cancelled>;
+}
+
+/// A run stopped because its [`SampleSink`] refused a sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("the run was cancelled: the receiver of its samples has gone")]
+pub struct Cancelled;
+
+/// The samples of a run kept in memory: what [`SimResult`] holds.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Recording {
+    pub time: Vec<f64>,
+    pub signals: Trajectories,
+}
+
+impl Recording {
+    pub fn with_capacity(samples: usize) -> Self {
+        Self { time: Vec::with_capacity(samples), signals: Trajectories::with_capacity(samples) }
+    }
+}
+
+impl SampleSink for Recording {
+    fn sample(&mut self, t: f64, values: &[f64; SIGNALS.len()]) -> Result<(), Cancelled> {
+        self.time.push(t);
+        self.signals.push(values);
+        Ok(())
+    }
+}
+
+/// Everything a run returns besides its samples.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunSummary {
+    pub status: Status,
+    pub diverged_at: Option<f64>,
+    pub message: Option<String>,
+    pub metrics: Metrics,
+    pub solver_stats: SolverStats,
+}
+
+impl RunSummary {
+    /// The result of a run whose samples are in `recording`.
+    pub fn with_samples(self, recording: Recording) -> SimResult {
+        let Self { status, diverged_at, message, metrics, solver_stats } = self;
+        SimResult { status, diverged_at, message, time: recording.time, signals: recording.signals, units: Units, metrics, solver_stats }
     }
 }
 
@@ -152,6 +205,8 @@ pub struct SimResult {
     pub signals: Trajectories,
     pub units: Units,
     pub metrics: Metrics,
+    /// Steps of the integration (sampled mode: the communication steps).
+    pub solver_stats: SolverStats,
 }
 
 /// OpenAPI schemas of the hand-serialized maps: one required property per signal.

@@ -31,6 +31,24 @@ pub enum Mode {
     Sampled,
 }
 
+/// The integrator of the continuous mode (SPEC section 9).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "lowercase")]
+pub enum Solver {
+    /// Classic RK4 with the fixed `step` (the paper's setting).
+    #[default]
+    Rk4,
+    /// Dormand-Prince 5(4) with error control by `rtol` and `atol`, dense output at the
+    /// output samples and exact stops at the signals' breakpoints (continuous mode only).
+    Dopri5,
+}
+
+/// Default relative tolerance of dopri5.
+pub const DEFAULT_RTOL: f64 = 1e-6;
+/// Default absolute tolerance of dopri5.
+pub const DEFAULT_ATOL: f64 = 1e-8;
+
 /// Initial plant state.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
@@ -90,11 +108,17 @@ pub struct Scenario {
     pub mode: Mode,
     /// Simulated time (s).
     pub duration: f64,
-    /// RK4 step (s); in sampled mode the largest internal sub-step of each unit.
+    /// RK4 step (s); in sampled mode the largest internal sub-step of each unit; unused by dopri5.
     pub step: f64,
+    /// Integrator of the continuous mode.
+    pub solver: Solver,
+    /// Relative error tolerance of dopri5 (per step, per state component).
+    pub rtol: f64,
+    /// Absolute error tolerance of dopri5 (state units).
+    pub atol: f64,
     /// Communication step of the sampled mode (s): at most `step` (one sub-step) or a whole multiple of it.
     pub comm_step: f64,
-    /// Spacing of the output samples (s); metrics always use every step.
+    /// Spacing of the output samples (s); metrics always use every step (time-weighted).
     pub output_interval: f64,
     pub plant: UavParams,
     pub initial: Initial,
@@ -163,12 +187,28 @@ impl Scenario {
         }
     }
 
+    /// Whether the output samples lie on the fixed step grid (everything but dopri5,
+    /// whose dense output samples at any `output_interval`).
+    fn uses_fixed_grid(&self) -> bool {
+        self.solver == Solver::Rk4 || self.mode == Mode::Sampled
+    }
+
     /// Number of base steps (the last may be shorter) and samples between outputs.
     pub fn grid(&self) -> (usize, usize) {
         let base = self.base_step();
         let steps = ((self.duration / base) - 1e-9).ceil().max(1.0) as usize;
         let every = ((self.output_interval / base).round() as usize).max(1);
         (steps, every)
+    }
+
+    /// How many output samples a run of the scenario holds at most.
+    pub fn sample_capacity(&self) -> usize {
+        if self.uses_fixed_grid() {
+            let (steps, every) = self.grid();
+            steps / every + 2
+        } else {
+            (self.duration / self.output_interval) as usize + 2
+        }
     }
 
     /// Checks ranges and consistency; the error names the offending field.
@@ -180,6 +220,13 @@ impl Scenario {
         positive("/step", self.step)?;
         positive("/comm_step", self.comm_step)?;
         positive("/output_interval", self.output_interval)?;
+        if self.solver == Solver::Dopri5 {
+            if self.mode == Mode::Sampled {
+                return Err(ValidationError::new("/solver", "dopri5 integrates the continuous mode only; the sampled mode's units step with RK4"));
+            }
+            check("/rtol", self.rtol, self.rtol >= 1e-13 && self.rtol <= 0.1, "must lie within [1e-13, 0.1]")?;
+            check("/atol", self.atol, self.atol > 0.0, "must be a finite number > 0")?;
+        }
         if self.mode == Mode::Sampled && self.comm_step > self.step {
             let ratio = self.comm_step / self.step;
             if (ratio - ratio.round()).abs() > 1e-6 * ratio {
@@ -197,7 +244,7 @@ impl Scenario {
             ));
         }
         let base = self.base_step();
-        if self.output_interval > base {
+        if self.uses_fixed_grid() && self.output_interval > base {
             let ratio = self.output_interval / base;
             if (ratio - ratio.round()).abs() > 1e-6 * ratio {
                 return Err(ValidationError::new(
@@ -206,7 +253,7 @@ impl Scenario {
                 ));
             }
         }
-        let samples = self.duration / self.output_interval.max(base);
+        let samples = self.duration / if self.uses_fixed_grid() { self.output_interval.max(base) } else { self.output_interval };
         if samples > MAX_SAMPLES as f64 {
             return Err(ValidationError::new(
                 "/output_interval",

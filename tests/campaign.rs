@@ -103,3 +103,19 @@ fn campaign_figure_shows_successes_and_failures_apart() {
     assert!("rms_error.psi".parse::<ftc::figures::CaseMetric>().is_err());
     assert!(ftc::figures::campaign(&cases, "/controller", metric).is_err(), "a non-numeric parameter cannot be an axis");
 }
+
+#[test]
+fn dopri5_campaign_matches_rk4_case_by_case() {
+    let rk4 = run_all(&plan(&ONSET.replace("SEED", "7")), 2);
+    let dopri5 = run_all(&plan(&ONSET.replace("SEED", "7").replace(r#""duration": 30,"#, r#""duration": 30, "solver": "dopri5","#)), 2);
+    for (a, b) in rk4.iter().zip(&dopri5) {
+        assert_eq!(a.parameters, b.parameters, "the same draws");
+        assert_eq!(b.status, CaseStatus::Completed);
+        let (ma, mb) = (a.metrics.as_ref().unwrap(), b.metrics.as_ref().unwrap());
+        for (x, y) in [(ma.rms_error.v, mb.rms_error.v), (ma.rms_error.gamma, mb.rms_error.gamma), (ma.rms_error.chi, mb.rms_error.chi)] {
+            assert!((x / y - 1.0).abs() < 0.01, "case {}: RMS {x} (rk4 1 ms) vs {y} (dopri5)", a.index);
+        }
+        assert!((ma.sigma_hat_final.n - mb.sigma_hat_final.n).abs() < 1e-3);
+        assert_eq!(a.success, b.success, "case {}", a.index);
+    }
+}

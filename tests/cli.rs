@@ -116,3 +116,18 @@ fn campaign_prints_aggregates_and_cases() {
     assert_eq!(code, 2);
     assert!(err.contains("/variations/0/path"), "{err}");
 }
+
+#[test]
+fn simulate_with_dopri5() {
+    let (code, out, err) = ftc(&["simulate", "--solver", "dopri5", "--rtol", "1e-7", "--output-interval", "1"], None);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["time"].as_array().unwrap().len(), 61);
+    let stats = &v["solver_stats"];
+    let accepted = stats["accepted"].as_u64().unwrap();
+    assert!(accepted > 1000 && accepted < 10_000, "{stats}");
+    assert!(stats["max_step"].as_f64().unwrap() > 0.01, "{stats}");
+    let (code, _, err) = ftc(&["simulate", "--solver", "dopri5", "--rtol", "2"], None);
+    assert_ne!(code, 0);
+    assert!(err.contains("/rtol"), "{err}");
+}

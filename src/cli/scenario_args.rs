@@ -16,6 +16,12 @@ enum ControllerArg {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
+enum SolverArg {
+    Rk4,
+    Dopri5,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 enum ModeArg {
     Continuous,
     Sampled,
@@ -43,6 +49,15 @@ pub struct ScenarioArgs {
     /// RK4 step (s); in sampled mode the largest internal sub-step.
     #[arg(long)]
     step: Option<f64>,
+    /// Integrator of the continuous mode: fixed-step RK4 or error-controlled Dormand-Prince 5(4).
+    #[arg(long, value_enum)]
+    solver: Option<SolverArg>,
+    /// Relative error tolerance of dopri5.
+    #[arg(long)]
+    rtol: Option<f64>,
+    /// Absolute error tolerance of dopri5.
+    #[arg(long)]
+    atol: Option<f64>,
     /// Communication step of the sampled mode (s): at most the step, or a whole multiple of it.
     #[arg(long)]
     comm_step: Option<f64>,
@@ -78,7 +93,18 @@ impl ScenarioArgs {
         if let Some(m) = self.mode {
             set("mode", match m { ModeArg::Continuous => "continuous", ModeArg::Sampled => "sampled" }.into());
         }
-        for (key, value) in [("duration", self.duration), ("step", self.step), ("comm_step", self.comm_step), ("output_interval", self.output_interval)] {
+        if let Some(solver) = self.solver {
+            set("solver", match solver { SolverArg::Rk4 => "rk4", SolverArg::Dopri5 => "dopri5" }.into());
+        }
+        let numbers = [
+            ("duration", self.duration),
+            ("step", self.step),
+            ("rtol", self.rtol),
+            ("atol", self.atol),
+            ("comm_step", self.comm_step),
+            ("output_interval", self.output_interval),
+        ];
+        for (key, value) in numbers {
             if let Some(v) = value {
                 set(key, v.into());
             }
