@@ -12,9 +12,10 @@
 //! - [`engine`]: the closed loop in continuous and sampled semantics;
 //! - [`rk4`], [`dopri5`]: its integrators (fixed step; error-controlled with dense output);
 //! - [`campaign`]: seeded fault campaigns over many variations of a scenario;
-//! - [`metrics`], [`result`]: what a run returns.
+//! - [`metrics`], [`result`]: what a run returns; [`arrow`]: results as Arrow IPC streams.
 //! - [`figures`]: SVG figures of results (tracking, estimates, controls, comparison).
 
+pub mod arrow;
 pub mod campaign;
 pub mod controller;
 pub mod cosim;

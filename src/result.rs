@@ -260,6 +260,17 @@ mod schema {
 }
 
 impl SimResult {
+    /// Everything but the samples.
+    pub fn summary(&self) -> RunSummary {
+        RunSummary {
+            status: self.status,
+            diverged_at: self.diverged_at,
+            message: self.message.clone(),
+            metrics: self.metrics.clone(),
+            solver_stats: self.solver_stats,
+        }
+    }
+
     /// CSV: one header line `"time","V",...`, then one row per sample.
     pub fn write_csv(&self, mut out: impl Write) -> io::Result<()> {
         let mut line = String::from("\"time\"");

@@ -131,3 +131,30 @@ fn simulate_with_dopri5() {
     assert_ne!(code, 0);
     assert!(err.contains("/rtol"), "{err}");
 }
+
+#[test]
+fn simulate_writes_an_arrow_stream() {
+    use arrow_array::cast::AsArray;
+    use arrow_array::types::Float64Type;
+
+    let dir = std::env::temp_dir().join(format!("ftc-cli-arrow-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("paper.arrows");
+    let (code, out, err) = ftc(&["simulate", "--duration", "2", "--format", "arrow", "--output", file.to_str().unwrap()], None);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.is_empty() && err.contains("completed"));
+    let (_, json, _) = ftc(&["simulate", "--duration", "2"], None);
+    let json: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let reader = arrow_ipc::reader::StreamReader::try_new(std::fs::File::open(&file).unwrap(), None).unwrap();
+    assert_eq!(reader.schema().field_with_name("V").unwrap().metadata()["unit"], "m/s");
+    let batches: Vec<_> = reader.map(Result::unwrap).collect();
+    let column = |name: &str| -> Vec<u64> {
+        batches.iter().flat_map(|b| b.column_by_name(name).unwrap().as_primitive::<Float64Type>().values().iter().map(|v| v.to_bits()).collect::<Vec<_>>()).collect()
+    };
+    let expected = |values: &serde_json::Value| -> Vec<u64> { values.as_array().unwrap().iter().map(|v| v.as_f64().unwrap().to_bits()).collect() };
+    assert!(column("time") == expected(&json["time"]), "time column");
+    for (name, ..) in ftc::result::SIGNALS {
+        assert!(column(name) == expected(&json["signals"][name]), "{name}: the Arrow column equals the JSON one bit for bit");
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}

@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 use clap::ValueEnum;
 
+use ftc::result::RunSummary;
 use ftc::Status;
 
 use super::scenario_args::ScenarioArgs;
@@ -14,13 +15,15 @@ use super::scenario_args::ScenarioArgs;
 enum Format {
     Json,
     Csv,
+    /// Arrow IPC stream (`.arrows`), written batch by batch as the run computes.
+    Arrow,
 }
 
 #[derive(clap::Args)]
 pub struct SimulateArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// Output format.
+    /// Output format (arrow: an Arrow IPC stream, `.arrows`).
     #[arg(long, value_enum, default_value = "json")]
     format: Format,
     /// Write the result here instead of standard output.
@@ -31,17 +34,35 @@ pub struct SimulateArgs {
 /// Runs the scenario the arguments describe and writes its result.
 pub fn run(args: &SimulateArgs) -> Result<ExitCode, String> {
     let scenario = args.scenario.scenario()?;
-    let result = ftc::simulate(&scenario);
     let out: Box<dyn Write> = match &args.output {
         Some(path) => Box::new(std::fs::File::create(path).map_err(|e| format!("creating {}: {e}", path.display()))?),
         None => Box::new(io::stdout().lock()),
     };
     let mut out = io::BufWriter::new(out);
-    match args.format {
-        Format::Json => serde_json::to_writer(&mut out, &result).map_err(|e| e.to_string())?,
-        Format::Csv => result.write_csv(&mut out).map_err(|e| e.to_string())?,
-    }
+    let summary = match args.format {
+        Format::Arrow => {
+            let mut sink = ftc::arrow::ArrowSink::new(&mut out).map_err(|e| e.to_string())?;
+            let summary = ftc::engine::run(&scenario, &mut sink).map_err(|e| e.to_string())?;
+            sink.finish(&summary).map_err(|e| e.to_string())?;
+            summary
+        }
+        Format::Json | Format::Csv => {
+            let result = ftc::simulate(&scenario);
+            if matches!(args.format, Format::Csv) {
+                result.write_csv(&mut out).map_err(|e| e.to_string())?;
+            } else {
+                serde_json::to_writer(&mut out, &result).map_err(|e| e.to_string())?;
+            }
+            result.summary()
+        }
+    };
     out.flush().map_err(|e| e.to_string())?;
+    report(&summary);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// One line on standard error: the metrics of a completed run, or where it diverged.
+fn report(result: &RunSummary) {
     let rms = &result.metrics.rms_error;
     match result.status {
         Status::Completed => eprintln!(
@@ -56,6 +77,4 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, String> {
             result.message.as_deref().unwrap_or_default()
         ),
     }
-    Ok(ExitCode::SUCCESS)
 }
-
