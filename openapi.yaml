@@ -99,7 +99,8 @@ paths:
       - campaigns
       summary: |-
         A campaign: status, progress, aggregates over every finished case and one page of the
-        finished cases (`offset`, `limit`); with `Accept: text/csv` every finished case as CSV.
+        finished cases (`offset`, `limit`); with `Accept: text/csv` every finished case as CSV,
+        with `Accept: application/vnd.apache.arrow.stream` as one Arrow record batch (the CSV's columns, typed).
       operationId: getCampaign
       parameters:
       - name: id
@@ -136,6 +137,9 @@ paths:
               example: |
                 "index","status","success",...
                 0,completed,true,...
+            application/vnd.apache.arrow.stream:
+              schema:
+                $ref: '#/components/schemas/ArrowStream'
         '404':
           description: No such thing; `detail` says what exists or how to build it
           content:
@@ -143,7 +147,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
         '406':
-          description: Neither JSON nor CSV is acceptable to the client
+          description: Neither JSON, CSV nor Arrow is acceptable to the client
           content:
             application/problem+json:
               schema:
@@ -510,10 +514,17 @@ paths:
     post:
       tags:
       - simulations
-      summary: 'Runs one scenario and returns its result: JSON by default, CSV for `Accept: text/csv`.'
+      summary: |-
+        Runs one scenario and returns its result: JSON by default, CSV for `Accept: text/csv`,
+        an Arrow IPC stream for `Accept: application/vnd.apache.arrow.stream`.
       description: |-
         Results hold one sample per `output_interval` (default: every step, 60,001 samples for
         the paper); enlarge `output_interval` to get less. Metrics always use every step.
+
+        Arrow: `time` and every signal as Float64 columns, batches of 8192 samples sent while
+        the run computes; units in the schema (field metadata `unit`, schema metadata
+        `units`); `status`, `metrics`, `solver_stats` (and `diverged_at`, `message`) in the
+        custom metadata of the last batch. A client that disconnects stops the run.
       operationId: runSimulation
       requestBody:
         content:
@@ -534,6 +545,9 @@ paths:
               example: |
                 "time","V",...
                 0,300,...
+            application/vnd.apache.arrow.stream:
+              schema:
+                $ref: '#/components/schemas/ArrowStream'
         '400':
           description: The body is not JSON; `field` is where the parser stopped
           content:
@@ -541,7 +555,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
         '406':
-          description: Neither JSON nor CSV is acceptable to the client
+          description: Neither JSON, CSV nor Arrow is acceptable to the client
           content:
             application/problem+json:
               schema:
@@ -629,6 +643,10 @@ components:
           description: |-
             Up to ten case indices, worst first: failures (invalid, diverged, missed
             criterion), then by RMS heading error.
+    ArrowStream:
+      type: string
+      description: An Arrow IPC stream (binary)
+      contentMediaType: application/vnd.apache.arrow.stream
     CampaignDetail:
       allOf:
       - $ref: '#/components/schemas/CampaignSummary'

@@ -70,6 +70,12 @@ pub trait SampleSink {
     fn sample(&mut self, t: f64, values: &[f64; SIGNALS.len()]) -> Result<(), Cancelled>;
 }
 
+impl<S: SampleSink + ?Sized> SampleSink for &mut S {
+    fn sample(&mut self, t: f64, values: &[f64; SIGNALS.len()]) -> Result<(), Cancelled> {
+        (**self).sample(t, values)
+    }
+}
+
 /// A run stopped because its [`SampleSink`] refused a sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
 #[error("the run was cancelled: the receiver of its samples has gone")]

@@ -11,7 +11,8 @@ use futures_util::stream::{self, StreamExt};
 use serde::Serialize;
 use tokio::sync::mpsc::{unbounded_channel, UnboundedSender};
 
-use ftc::SimResult;
+use ftc::result::{Cancelled, Recording, SampleSink, SIGNALS};
+use ftc::{Scenario, SimResult};
 
 use crate::error::ApiError;
 use crate::extract::ResultFormat;
@@ -21,6 +22,8 @@ use crate::pool::Pool;
 pub const JSON: &str = "application/json";
 /// Media type of CSV results.
 pub const CSV: &str = "text/csv; charset=utf-8";
+
+pub mod arrow;
 
 /// Bytes per streamed chunk.
 const CHUNK: usize = 1024 * 1024;
@@ -36,6 +39,11 @@ pub struct ChunkWriter {
 impl ChunkWriter {
     fn new(chunks: UnboundedSender<Chunk>) -> Self {
         Self { buffer: Vec::with_capacity(CHUNK), chunks }
+    }
+
+    /// A handle that tells whether the client has gone (the response body was dropped).
+    pub fn client(&self) -> Client {
+        Client(self.chunks.clone())
     }
 
     fn send(&mut self) -> io::Result<()> {
@@ -58,6 +66,49 @@ impl Write for ChunkWriter {
     }
 }
 
+/// Whether the client of a streamed response is still there.
+pub struct Client(UnboundedSender<Chunk>);
+
+impl Client {
+    pub fn gone(&self) -> bool {
+        self.0.is_closed()
+    }
+}
+
+/// A [`SampleSink`] that stops the run as soon as the client has gone, so a cancelled
+/// request frees its worker at the next sample instead of computing for no one.
+pub struct UntilGone<'a, S> {
+    pub sink: S,
+    pub client: &'a Client,
+}
+
+impl<S: SampleSink> SampleSink for UntilGone<'_, S> {
+    fn sample(&mut self, t: f64, values: &[f64; SIGNALS.len()]) -> Result<(), Cancelled> {
+        if self.client.gone() {
+            return Err(Cancelled);
+        }
+        self.sink.sample(t, values)
+    }
+}
+
+fn client_gone(Cancelled: Cancelled) -> io::Error {
+    io::Error::new(io::ErrorKind::BrokenPipe, "the client has gone")
+}
+
+/// Runs `scenario` and writes its result in `format`: Arrow batch by batch while it
+/// runs, JSON and CSV once it has ended. Either way the run stops when the client goes.
+pub fn simulate(scenario: &Scenario, format: ResultFormat, out: &mut ChunkWriter) -> io::Result<()> {
+    let client = out.client();
+    match format {
+        ResultFormat::Arrow => arrow::stream_run(scenario, &client, out),
+        ResultFormat::Json | ResultFormat::Csv => {
+            let mut recording = Recording::with_capacity(scenario.sample_capacity());
+            let summary = ftc::engine::run(scenario, &mut UntilGone { sink: &mut recording, client: &client }).map_err(client_gone)?;
+            write_result(&summary.with_samples(recording), format, out)
+        }
+    }
+}
+
 /// Writes `value` as JSON (serialized directly, no intermediate `Value`).
 pub fn write_json(value: &impl Serialize, out: &mut impl Write) -> io::Result<()> {
     serde_json::to_writer(&mut *out, value).map_err(io::Error::other)
@@ -68,6 +119,7 @@ pub fn write_result(result: &SimResult, format: ResultFormat, out: &mut impl Wri
     match format {
         ResultFormat::Json => write_json(result, out),
         ResultFormat::Csv => result.write_csv(out),
+        ResultFormat::Arrow => ftc::arrow::write_result(result, out).map(drop).map_err(io::Error::other),
     }
 }
 
@@ -76,6 +128,7 @@ impl ResultFormat {
         match self {
             Self::Json => JSON,
             Self::Csv => CSV,
+            Self::Arrow => ftc::arrow::MEDIA_TYPE,
         }
     }
 }

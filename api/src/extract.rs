@@ -72,6 +72,8 @@ fn json_error(field: String, error: serde_json::Error) -> ApiError {
 pub enum ResultFormat {
     Json,
     Csv,
+    /// An Arrow IPC stream (`application/vnd.apache.arrow.stream`).
+    Arrow,
 }
 
 impl<S: Send + Sync> FromRequestParts<S> for ResultFormat {
@@ -83,7 +85,7 @@ impl<S: Send + Sync> FromRequestParts<S> for ResultFormat {
     }
 }
 
-/// Picks JSON or CSV from an `Accept` header: the highest quality wins, JSON on a tie or when absent.
+/// Picks JSON, CSV or Arrow from an `Accept` header: the highest quality wins, JSON on a tie or when absent.
 fn negotiate(accept: &str) -> Option<ResultFormat> {
     if accept.trim().is_empty() {
         return Some(ResultFormat::Json);
@@ -99,6 +101,7 @@ fn negotiate(accept: &str) -> Option<ResultFormat> {
         let format = match media.as_str() {
             "application/json" | "application/*" | "*/*" => ResultFormat::Json,
             "text/csv" | "text/*" => ResultFormat::Csv,
+            ftc::arrow::MEDIA_TYPE => ResultFormat::Arrow,
             _ => continue,
         };
         if quality > 0.0 && best.is_none_or(|(q, f)| quality > q || (quality == q && format == ResultFormat::Json && f != format)) {
@@ -121,6 +124,8 @@ mod tests {
         assert_eq!(negotiate("*/*"), Some(ResultFormat::Json));
         assert_eq!(negotiate("image/png"), None);
         assert_eq!(negotiate("text/csv;q=0"), None);
+        assert_eq!(negotiate("application/vnd.apache.arrow.stream"), Some(ResultFormat::Arrow));
+        assert_eq!(negotiate("application/vnd.apache.arrow.stream, application/json;q=0.5"), Some(ResultFormat::Arrow));
     }
 
     #[test]

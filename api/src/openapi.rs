@@ -44,6 +44,23 @@ pub fn to_yaml(api: &utoipa::openapi::OpenApi) -> String {
     api.to_yaml().expect("an OpenAPI document serializes to YAML")
 }
 
+/// An Arrow IPC stream (`application/vnd.apache.arrow.stream`): binary, read with any
+/// Arrow library (pyarrow `ipc.open_stream`, polars `read_ipc_stream`).
+pub struct ArrowStream;
+
+impl PartialSchema for ArrowStream {
+    fn schema() -> RefOr<Schema> {
+        ObjectBuilder::new()
+            .schema_type(Type::String)
+            .content_media_type(ftc::arrow::MEDIA_TYPE)
+            .description(Some("An Arrow IPC stream (binary)"))
+            .build()
+            .into()
+    }
+}
+
+impl ToSchema for ArrowStream {}
+
 /// A scenario document as sent by a client: every field optional, missing fields
 /// from the preset, sections merged key by key, signals replaced whole (SPEC section 8).
 pub struct ScenarioDocument;

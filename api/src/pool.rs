@@ -3,8 +3,9 @@
 //! At most `workers` computations run at once on tokio's blocking threads; up to
 //! `queue` more wait for a worker. A request beyond that is turned away at once
 //! with 503 and `Retry-After` instead of queueing without bound. A computation
-//! keeps its worker until it finishes, even when its client has gone or timed out,
-//! so the limit always matches the CPU actually in use.
+//! keeps its worker until it finishes, so the limit always matches the CPU actually
+//! in use; a simulation finishes early when its client has gone (it checks at every
+//! output sample, [`crate::encode::UntilGone`]).
 
 use std::sync::Arc;
 use std::time::Duration;

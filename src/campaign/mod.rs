@@ -12,11 +12,13 @@ mod csv;
 mod plan;
 mod run;
 mod spec;
+mod table;
 
 pub use aggregate::{Aggregates, PerStateStatistic, Statistic};
 pub use csv::write_csv;
 pub use plan::{Case, CampaignPlan};
 pub use run::{run, run_case, CaseOutcome, CaseStatus};
+pub use table::{case_table, Column};
 pub use spec::{CampaignSpec, Distribution, Normal, Paths, StateBounds, Success, Variation};
 
 /// Most cases one campaign may have.

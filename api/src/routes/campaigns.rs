@@ -23,7 +23,7 @@ use crate::campaigns::model::{CampaignDetail, CampaignList, CampaignSummary, Pag
 use crate::encode;
 use crate::error::{ApiError, Problem};
 use crate::extract::{self, ResultFormat};
-use crate::openapi::NotFoundProblem;
+use crate::openapi::{ArrowStream, NotFoundProblem};
 use crate::params::Params;
 use crate::routes::plots;
 use crate::state::AppState;
@@ -91,7 +91,8 @@ pub async fn list(State(state): State<AppState>, Params(paging): Params<Paging>)
 }
 
 /// A campaign: status, progress, aggregates over every finished case and one page of the
-/// finished cases (`offset`, `limit`); with `Accept: text/csv` every finished case as CSV.
+/// finished cases (`offset`, `limit`); with `Accept: text/csv` every finished case as CSV,
+/// with `Accept: application/vnd.apache.arrow.stream` as one Arrow record batch (the CSV's columns, typed).
 #[utoipa::path(
     get,
     path = "/campaigns/{id}",
@@ -102,8 +103,9 @@ pub async fn list(State(state): State<AppState>, Params(paging): Params<Paging>)
         (status = 200, description = "The campaign", content(
             (CampaignDetail = "application/json"),
             (String = "text/csv", example = "\"index\",\"status\",\"success\",...\n0,completed,true,...\n"),
+            (ArrowStream = "application/vnd.apache.arrow.stream"),
         )),
-        (status = 406, description = "Neither JSON nor CSV is acceptable to the client", body = Problem, content_type = "application/problem+json"),
+        (status = 406, description = "Neither JSON, CSV nor Arrow is acceptable to the client", body = Problem, content_type = "application/problem+json"),
         (status = 422, description = "`offset` or `limit` is malformed or out of range", body = Problem, content_type = "application/problem+json"),
         NotFoundProblem,
     )
@@ -122,6 +124,11 @@ pub async fn get(State(state): State<AppState>, Path(id): Path<String>, format: 
                 })
                 .await?;
             Ok(([(header::CONTENT_TYPE, encode::CSV)], csv).into_response())
+        }
+        ResultFormat::Arrow => {
+            let cases = state.campaigns.call(move |c| Ok(c.cases(&id)?.1)).await?;
+            let body = encode::arrow::cases(&cases).map_err(|e| ApiError::Internal(format!("writing Arrow: {e}")))?;
+            Ok(([(header::CONTENT_TYPE, ftc::arrow::MEDIA_TYPE)], body).into_response())
         }
     }
 }
