@@ -99,7 +99,8 @@ paths:
       - campaigns
       summary: |-
         A campaign: status, progress, aggregates over every finished case and one page of the
-        finished cases (`offset`, `limit`); with `Accept: text/csv` every finished case as CSV.
+        finished cases (`offset`, `limit`); with `Accept: text/csv` every finished case as CSV,
+        with `Accept: application/vnd.apache.arrow.stream` as one Arrow record batch (the CSV's columns, typed).
       operationId: getCampaign
       parameters:
       - name: id
@@ -136,6 +137,9 @@ paths:
               example: |
                 "index","status","success",...
                 0,completed,true,...
+            application/vnd.apache.arrow.stream:
+              schema:
+                $ref: '#/components/schemas/ArrowStream'
         '404':
           description: No such thing; `detail` says what exists or how to build it
           content:
@@ -143,7 +147,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
         '406':
-          description: Neither JSON nor CSV is acceptable to the client
+          description: Neither JSON, CSV nor Arrow is acceptable to the client
           content:
             application/problem+json:
               schema:
@@ -527,10 +531,17 @@ paths:
     post:
       tags:
       - simulations
-      summary: 'Runs one scenario and returns its result: JSON by default, CSV for `Accept: text/csv`.'
+      summary: |-
+        Runs one scenario and returns its result: JSON by default, CSV for `Accept: text/csv`,
+        an Arrow IPC stream for `Accept: application/vnd.apache.arrow.stream`.
       description: |-
         Results hold one sample per `output_interval` (default: every step, 60,001 samples for
         the paper); enlarge `output_interval` to get less. Metrics always use every step.
+
+        Arrow: `time` and every signal as Float64 columns, batches of 8192 samples sent while
+        the run computes; units in the schema (field metadata `unit`, schema metadata
+        `units`); `status`, `metrics`, `solver_stats` (and `diverged_at`, `message`) in the
+        custom metadata of the last batch. A client that disconnects stops the run.
       operationId: runSimulation
       requestBody:
         content:
@@ -551,6 +562,9 @@ paths:
               example: |
                 "time","V",...
                 0,300,...
+            application/vnd.apache.arrow.stream:
+              schema:
+                $ref: '#/components/schemas/ArrowStream'
         '400':
           description: The body is not JSON; `field` is where the parser stopped
           content:
@@ -558,7 +572,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
         '406':
-          description: Neither JSON nor CSV is acceptable to the client
+          description: Neither JSON, CSV nor Arrow is acceptable to the client
           content:
             application/problem+json:
               schema:
@@ -646,6 +660,10 @@ components:
           description: |-
             Up to ten case indices, worst first: failures (invalid, diverged, missed
             criterion), then by RMS heading error.
+    ArrowStream:
+      type: string
+      description: An Arrow IPC stream (binary)
+      contentMediaType: application/vnd.apache.arrow.stream
     CampaignDetail:
       allOf:
       - $ref: '#/components/schemas/CampaignSummary'
@@ -1127,6 +1145,7 @@ components:
       properties:
         rms_error:
           $ref: '#/components/schemas/PerState'
+          description: '`sqrt(int e^2 dt / T)` over the run (trapezoidal).'
         max_abs_error:
           $ref: '#/components/schemas/PerState'
         iae:
@@ -1447,6 +1466,9 @@ components:
       - mode
       - duration
       - step
+      - solver
+      - rtol
+      - atol
       - comm_step
       - output_interval
       - plant
@@ -1470,7 +1492,18 @@ components:
         step:
           type: number
           format: double
-          description: RK4 step (s); in sampled mode the largest internal sub-step of each unit.
+          description: RK4 step (s); in sampled mode the largest internal sub-step of each unit; unused by dopri5.
+        solver:
+          $ref: '#/components/schemas/Solver'
+          description: Integrator of the continuous mode.
+        rtol:
+          type: number
+          format: double
+          description: Relative error tolerance of dopri5 (per step, per state component).
+        atol:
+          type: number
+          format: double
+          description: Absolute error tolerance of dopri5 (state units).
         comm_step:
           type: number
           format: double
@@ -1478,7 +1511,7 @@ components:
         output_interval:
           type: number
           format: double
-          description: Spacing of the output samples (s); metrics always use every step.
+          description: Spacing of the output samples (s); metrics always use every step (time-weighted).
         plant:
           $ref: '#/components/schemas/UavParams'
         initial:
@@ -1520,7 +1553,18 @@ components:
         step:
           type: number
           format: double
-          description: RK4 step (s); in sampled mode the largest internal sub-step of each unit.
+          description: RK4 step (s); in sampled mode the largest internal sub-step of each unit; unused by dopri5.
+        solver:
+          $ref: '#/components/schemas/Solver'
+          description: Integrator of the continuous mode.
+        rtol:
+          type: number
+          format: double
+          description: Relative error tolerance of dopri5 (per step, per state component).
+        atol:
+          type: number
+          format: double
+          description: Absolute error tolerance of dopri5 (state units).
         comm_step:
           type: number
           format: double
@@ -1528,7 +1572,7 @@ components:
         output_interval:
           type: number
           format: double
-          description: Spacing of the output samples (s); metrics always use every step.
+          description: Spacing of the output samples (s); metrics always use every step (time-weighted).
         plant:
           $ref: '#/components/schemas/UavParams'
         initial:
@@ -1624,6 +1668,7 @@ components:
       - signals
       - units
       - metrics
+      - solver_stats
       properties:
         status:
           $ref: '#/components/schemas/Status'
@@ -1650,6 +1695,9 @@ components:
           $ref: '#/components/schemas/Units'
         metrics:
           $ref: '#/components/schemas/Metrics'
+        solver_stats:
+          $ref: '#/components/schemas/SolverStats'
+          description: 'Steps of the integration (sampled mode: the communication steps).'
     Sine:
       type: object
       description: Parameters of a [`Signal::Sine`].
@@ -1671,6 +1719,51 @@ components:
           type: number
           format: double
       additionalProperties: false
+    Solver:
+      type: string
+      description: The integrator of the continuous mode (SPEC section 9).
+      enum:
+      - rk4
+      - dopri5
+    SolverStats:
+      type: object
+      description: Step statistics of a run (`solver_stats` in the result).
+      required:
+      - accepted
+      - rejected
+      - max_consecutive_rejections
+      - rhs_evaluations
+      - min_step
+      - max_step
+      properties:
+        accepted:
+          type: integer
+          format: int64
+          description: 'Accepted steps (rk4: every step; sampled mode: communication steps).'
+          minimum: 0
+        rejected:
+          type: integer
+          format: int64
+          description: Rejected steps (error estimate above tolerance, or a stage the closed loop could not evaluate).
+          minimum: 0
+        max_consecutive_rejections:
+          type: integer
+          format: int64
+          description: Most rejections in a row before a step was accepted.
+          minimum: 0
+        rhs_evaluations:
+          type: integer
+          format: int64
+          description: Evaluations of the closed-loop right-hand side.
+          minimum: 0
+        min_step:
+          type: number
+          format: double
+          description: Smallest accepted step (s); a step cut short to land on a breakpoint or on the end counts.
+        max_step:
+          type: number
+          format: double
+          description: Largest accepted step (s).
     StateBounds:
       type: object
       description: Optional bounds per state channel (SI units, rad for angles).

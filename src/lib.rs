@@ -11,15 +11,18 @@
 //! - [`signal`], [`scenario`], [`preset`]: scenario descriptions;
 //! - [`cosim`]: the plant and the controller as co-simulation units;
 //! - [`engine`]: the closed loop in continuous and sampled semantics;
+//! - [`rk4`], [`dopri5`]: its integrators (fixed step; error-controlled with dense output);
 //! - [`campaign`]: seeded fault campaigns over many variations of a scenario;
 //! - [`noise`]: seeded measurement noise and bias;
-//! - [`metrics`], [`result`]: what a run returns.
+//! - [`metrics`], [`result`]: what a run returns; [`arrow`]: results as Arrow IPC streams.
 //! - [`figures`]: SVG figures of results (tracking, estimates, controls, comparison).
 
+pub mod arrow;
 pub mod campaign;
 pub mod controller;
 pub mod cosim;
 pub mod design;
+pub mod dopri5;
 pub mod engine;
 pub mod error;
 pub mod figures;

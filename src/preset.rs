@@ -6,7 +6,7 @@ use crate::controller::ControllerKind;
 use crate::design::Design;
 use crate::gains::Gains;
 use crate::noise::Noise;
-use crate::scenario::{FaultSignals, Initial, Mode, Scenario, StateSignals};
+use crate::scenario::{FaultSignals, Initial, Mode, Scenario, Solver, StateSignals, DEFAULT_ATOL, DEFAULT_RTOL};
 use crate::signal::{Signal, Sine};
 use crate::uav::UavParams;
 
@@ -65,6 +65,9 @@ fn paper() -> Scenario {
         mode: Mode::Continuous,
         duration: 60.0,
         step: 0.001,
+        solver: Solver::Rk4,
+        rtol: DEFAULT_RTOL,
+        atol: DEFAULT_ATOL,
         comm_step: 0.001,
         output_interval: 0.001,
         plant: UavParams::default(),

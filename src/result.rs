@@ -7,6 +7,7 @@ use serde::de::Error as _;
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
+use crate::dopri5::SolverStats;
 use crate::metrics::Metrics;
 
 /// Every output signal: name, unit, description. The order is the column order.
@@ -64,6 +65,64 @@ impl Sample {
         v[21] = self.m;
         v[22..25].copy_from_slice(self.x_meas.as_slice());
         v
+    }
+}
+
+/// The receiver of a run's output samples, called as the run computes them: the hook
+/// through which a result is streamed (Arrow batches over HTTP) instead of collected.
+pub trait SampleSink {
+    /// One sample: its time and the values in [`SIGNALS`] order. An error stops the run
+    /// (the receiver has gone: no one wants the rest).
+    fn sample(&mut self, t: f64, values: &[f64; SIGNALS.len()]) -> Result<(), Cancelled>;
+}
+
+impl<S: SampleSink + ?Sized> SampleSink for &mut S {
+    fn sample(&mut self, t: f64, values: &[f64; SIGNALS.len()]) -> Result<(), Cancelled> {
+        (**self).sample(t, values)
+    }
+}
+
+/// A run stopped because its [`SampleSink`] refused a sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("the run was cancelled: the receiver of its samples has gone")]
+pub struct Cancelled;
+
+/// The samples of a run kept in memory: what [`SimResult`] holds.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Recording {
+    pub time: Vec<f64>,
+    pub signals: Trajectories,
+}
+
+impl Recording {
+    pub fn with_capacity(samples: usize) -> Self {
+        Self { time: Vec::with_capacity(samples), signals: Trajectories::with_capacity(samples) }
+    }
+}
+
+impl SampleSink for Recording {
+    fn sample(&mut self, t: f64, values: &[f64; SIGNALS.len()]) -> Result<(), Cancelled> {
+        self.time.push(t);
+        self.signals.push(values);
+        Ok(())
+    }
+}
+
+/// Everything a run returns besides its samples.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunSummary {
+    pub status: Status,
+    pub diverged_at: Option<f64>,
+    pub message: Option<String>,
+    pub metrics: Metrics,
+    pub solver_stats: SolverStats,
+}
+
+impl RunSummary {
+    /// The result of a run whose samples are in `recording`.
+    pub fn with_samples(self, recording: Recording) -> SimResult {
+        let Self { status, diverged_at, message, metrics, solver_stats } = self;
+        SimResult { status, diverged_at, message, time: recording.time, signals: recording.signals, units: Units, metrics, solver_stats }
     }
 }
 
@@ -158,6 +217,8 @@ pub struct SimResult {
     pub signals: Trajectories,
     pub units: Units,
     pub metrics: Metrics,
+    /// Steps of the integration (sampled mode: the communication steps).
+    pub solver_stats: SolverStats,
 }
 
 /// OpenAPI schemas of the hand-serialized maps: one required property per signal.
@@ -211,6 +272,17 @@ mod schema {
 }
 
 impl SimResult {
+    /// Everything but the samples.
+    pub fn summary(&self) -> RunSummary {
+        RunSummary {
+            status: self.status,
+            diverged_at: self.diverged_at,
+            message: self.message.clone(),
+            metrics: self.metrics.clone(),
+            solver_stats: self.solver_stats,
+        }
+    }
+
     /// CSV: one header line `"time","V",...`, then one row per sample.
     pub fn write_csv(&self, mut out: impl Write) -> io::Result<()> {
         let mut line = String::from("\"time\"");
