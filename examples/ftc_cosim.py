@@ -196,13 +196,16 @@ def jacobi(plant, controller, h, duration):
     return rec
 
 
-def rms(values):
-    return float(np.sqrt(np.mean(np.square(values))))
+def rms(time, values):
+    """The RMS of `values` over time as the core's metrics define it: the trapezoidal
+    integral of their square divided by the length of the run."""
+    return float(np.sqrt(np.trapezoid(np.square(values), time) / (time[-1] - time[0])))
 
 
 def tracking_errors(rec):
     """RMS of e = x - x_m over the run (SI units, rad for angles)."""
-    return {axis: rms(rec[axis] - rec[axis + "_m"]) for axis in PLANT_OUTPUTS}
+    time = rec.time[: rec.samples]
+    return {axis: rms(time, rec[axis] - rec[axis + "_m"]) for axis in PLANT_OUTPUTS}
 
 
 def fly(h=0.001, duration=60.0, ftc=True, m_max=0.0, scenario=1, fmu_dir=FMU_DIR, master=gauss_seidel, design=0):

@@ -57,9 +57,12 @@ fn assert_matches(rec: &Recording, core: &SimResult, tol: f64) {
     }
 }
 
+/// RMS of e_chi = chi - chi_m as the core's metrics define it: the time-weighted
+/// (trapezoidal) integral of e^2 over the run, divided by its length.
 fn rms_heading_error_deg(rec: &Recording) -> f64 {
-    let sum: f64 = rec.x.iter().zip(&rec.estimates).map(|(x, e)| (x[2] - e[6]).powi(2)).sum();
-    (sum / rec.x.len() as f64).sqrt().to_degrees()
+    let e2: Vec<f64> = rec.x.iter().zip(&rec.estimates).map(|(x, e)| (x[2] - e[6]).powi(2)).collect();
+    let ise: f64 = rec.time.windows(2).zip(e2.windows(2)).map(|(t, e)| 0.5 * (e[0] + e[1]) * (t[1] - t[0])).sum();
+    (ise / (rec.time[rec.time.len() - 1] - rec.time[0])).sqrt().to_degrees()
 }
 
 #[test]
