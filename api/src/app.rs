@@ -17,6 +17,7 @@ use utoipa::OpenApi as _;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_swagger_ui::SwaggerUi;
 
+use crate::campaigns::fleet::Fleet;
 use crate::config::Config;
 use crate::error::{problem_for_bare_errors, ApiError};
 use crate::explorer;
@@ -51,6 +52,7 @@ pub fn app(state: AppState) -> Router {
         .merge(explorer::router())
         .fallback(|| async { ApiError::NotFound("no such route; the API is described at /openapi.json and /docs".to_owned()) })
         .layer(DefaultBodyLimit::max(body_limit))
+        .layer(axum::middleware::from_fn_with_state(state.clone(), crate::auth::require_token))
         .with_state(state)
         .layer(
             ServiceBuilder::new()
@@ -72,8 +74,25 @@ pub fn app(state: AppState) -> Router {
 /// Serves `config` on `listener` until `shutdown` completes, then lets the requests in flight
 /// finish and stops the campaigns (the running one after its cases in flight; both it and the
 /// queued ones are then `interrupted`) before returning.
+///
+/// With `config.nats` the campaigns run on the worker fleet behind that server: it fails at
+/// once when the server is unreachable or refuses the credentials.
 pub async fn serve(listener: TcpListener, config: Config, shutdown: impl Future<Output = ()> + Send + 'static) -> std::io::Result<()> {
-    let state = AppState::new(config)?;
+    let fleet = fleet(&config).await?;
+    serve_with(listener, config, fleet, shutdown).await
+}
+
+/// The worker fleet of `config.nats`, connected and set up; `None` without `--nats`.
+pub async fn fleet(config: &Config) -> std::io::Result<Option<Fleet>> {
+    match &config.nats {
+        Some(url) => Ok(Some(crate::campaigns::fleet::connect(url, "ftc-api").await?.set_up(config.delivery()).await?)),
+        None => Ok(None),
+    }
+}
+
+/// [`serve`] with the fleet connected already ([`fleet`]).
+pub async fn serve_with(listener: TcpListener, config: Config, fleet: Option<Fleet>, shutdown: impl Future<Output = ()> + Send + 'static) -> std::io::Result<()> {
+    let state = AppState::new(config, fleet)?;
     let campaigns = state.campaigns.clone();
     let stop = campaigns.clone();
     let served = axum::serve(listener, app(state))

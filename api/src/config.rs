@@ -31,12 +31,53 @@ pub struct Config {
     /// Folder of the campaign store (`campaigns.sqlite`), created when missing.
     #[arg(long, env = "FTC_DATA_DIR", default_value = "ftc-data")]
     pub data_dir: PathBuf,
-    /// Most cases one campaign may have (more: 422 `limit`).
-    #[arg(long, env = "FTC_MAX_CAMPAIGN_CASES", default_value_t = 10_000)]
-    pub max_campaign_cases: usize,
+    /// Most cases one campaign may have (more: 422 `limit`); default 10,000, with `--nats` 1,000,000.
+    #[arg(long, env = "FTC_MAX_CAMPAIGN_CASES")]
+    pub max_campaign_cases: Option<usize>,
     /// Most campaigns the store keeps (more: 422 `limit`; delete finished ones to make room).
     #[arg(long, env = "FTC_MAX_CAMPAIGNS", default_value_t = 100)]
     pub max_campaigns: usize,
+    /// Run campaigns on a worker fleet through this NATS JetStream server (`nats://host:4222`;
+    /// credentials from FTC_NATS_USER/FTC_NATS_PASSWORD or FTC_NATS_TOKEN, or their _FILE forms).
+    #[arg(long, env = "FTC_NATS")]
+    pub nats: Option<String>,
+    /// Cases per batch of the fleet's work queue.
+    #[arg(long, env = "FTC_NATS_BATCH", default_value_t = 16, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    pub nats_batch: u64,
+    /// Time a worker has to acknowledge a batch, or send a progress ack, before the batch is delivered again (s).
+    #[arg(long, env = "FTC_NATS_ACK_WAIT", default_value_t = 30.0, value_parser = positive_seconds)]
+    pub nats_ack_wait: f64,
+    /// Deliveries of a batch before its cases are marked `failed`.
+    #[arg(long, env = "FTC_NATS_MAX_DELIVER", default_value_t = 5, value_parser = clap::value_parser!(i64).range(1..=1000))]
+    pub nats_max_deliver: i64,
+    /// Bearer token that the mutating campaign requests (create, cancel, resume) must send as
+    /// `Authorization: Bearer TOKEN`; none by default. Prefer the variable to the option.
+    #[arg(long, env = "FTC_API_TOKEN", hide_env_values = true)]
+    pub api_token: Option<Secret>,
+    /// With an API token, require it on every `/v1` request but `GET /v1/health`, reads included.
+    #[arg(long, env = "FTC_API_TOKEN_READS")]
+    pub api_token_reads: bool,
+}
+
+/// A secret setting: kept out of `Debug` output (and so out of the logs).
+#[derive(Clone, PartialEq, Eq)]
+pub struct Secret(pub String);
+
+impl std::fmt::Debug for Secret {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("(hidden)")
+    }
+}
+
+impl std::str::FromStr for Secret {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Self, String> {
+        if text.is_empty() {
+            return Err("the token is empty".to_owned());
+        }
+        Ok(Self(text.to_owned()))
+    }
 }
 
 fn positive_seconds(text: &str) -> Result<f64, String> {
@@ -54,6 +95,11 @@ impl Config {
     /// The per-request time limit.
     pub fn timeout(&self) -> Duration {
         Duration::from_secs_f64(self.timeout)
+    }
+
+    /// How the fleet redelivers batches.
+    pub fn delivery(&self) -> crate::campaigns::fleet::Delivery {
+        crate::campaigns::fleet::Delivery { ack_wait: Duration::from_secs_f64(self.nats_ack_wait), max_deliver: self.nats_max_deliver }
     }
 }
 

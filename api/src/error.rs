@@ -74,6 +74,9 @@ pub enum ApiError {
     /// No representation matches the `Accept` header.
     #[error("not acceptable")]
     NotAcceptable,
+    /// The service has an API token and the request did not send it.
+    #[error("{0}")]
+    Unauthorized(String),
     /// A named thing (preset, FMU, route) does not exist.
     #[error("{0}")]
     NotFound(String),
@@ -91,6 +94,17 @@ pub enum ApiError {
     Internal(String),
 }
 
+impl From<crate::campaigns::store::StoreError> for ApiError {
+    fn from(e: crate::campaigns::store::StoreError) -> Self {
+        use crate::campaigns::store::StoreError;
+        match e {
+            StoreError::NotFound(_) => Self::NotFound(e.to_string()),
+            StoreError::Full { max } => Self::Limit { field: None, detail: e.to_string(), limit: max as u64 },
+            StoreError::Backend(_) => Self::Internal(e.to_string()),
+        }
+    }
+}
+
 impl ApiError {
     fn status(&self) -> StatusCode {
         match self {
@@ -103,6 +117,7 @@ impl ApiError {
             | Self::Figure(_)
             | Self::BudgetExceeded { .. } => StatusCode::UNPROCESSABLE_ENTITY,
             Self::Conflict(_) => StatusCode::CONFLICT,
+            Self::Unauthorized(_) => StatusCode::UNAUTHORIZED,
             Self::BodyTooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
             Self::UnsupportedMediaType => StatusCode::UNSUPPORTED_MEDIA_TYPE,
             Self::NotAcceptable => StatusCode::NOT_ACCEPTABLE,
@@ -131,6 +146,7 @@ impl ApiError {
             Self::Limit { field, detail, limit } => ("limit", "Limit exceeded", detail.clone(), field.clone(), Some(*limit)),
             Self::Figure(detail) => ("figure", "Figure unavailable", detail.clone(), None, None),
             Self::Conflict(detail) => ("conflict", "Conflict", detail.clone(), None, None),
+            Self::Unauthorized(detail) => ("unauthorized", "Unauthorized", detail.clone(), None, None),
             Self::BudgetExceeded { work, limit } => (
                 "compute-budget",
                 "Compute budget exceeded",
@@ -198,8 +214,14 @@ impl IntoResponse for ApiError {
         let problem = self.problem();
         let body = serde_json::to_vec(&problem).expect("a problem serializes");
         let mut response = (self.status(), [(header::CONTENT_TYPE, HeaderValue::from_static(PROBLEM_JSON))], body).into_response();
-        if let Self::Overloaded { retry_after } = self {
-            response.headers_mut().insert(header::RETRY_AFTER, HeaderValue::from(retry_after));
+        match self {
+            Self::Overloaded { retry_after } => {
+                response.headers_mut().insert(header::RETRY_AFTER, HeaderValue::from(retry_after));
+            }
+            Self::Unauthorized(_) => {
+                response.headers_mut().insert(header::WWW_AUTHENTICATE, HeaderValue::from_static("Bearer"));
+            }
+            _ => {}
         }
         response
     }

@@ -6,12 +6,14 @@
 //! - [`extract`], [`encode`]: typed request extractors and response bodies;
 //! - [`error`]: the one error type, rendered as `application/problem+json`;
 //! - [`budget`], [`pool`]: the compute budget and the worker pool behind the concurrency limit;
-//! - [`campaigns`]: fault campaigns as durable jobs (SQLite store, runner, progress);
+//! - [`campaigns`]: fault campaigns as durable jobs (store, local or NATS fleet executor, progress);
+//! - [`auth`]: the optional API token of the mutating campaign requests;
 //! - [`explorer`]: the scenario explorer page at `/`, embedded in the binary;
 //! - [`params`]: query parameters;
 //! - [`config`], [`state`], [`openapi`], [`telemetry`].
 
 pub mod app;
+pub mod auth;
 pub mod budget;
 pub mod campaigns;
 pub mod config;

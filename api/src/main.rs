@@ -5,6 +5,7 @@ use std::io::Write;
 use clap::{Parser, Subcommand};
 
 use ftc_api::telemetry::{self, LogFormat};
+use ftc_api::campaigns::fleet::{run_worker, WorkerArgs};
 use ftc_api::Config;
 
 #[derive(Parser)]
@@ -23,21 +24,43 @@ struct Cli {
 enum Command {
     /// Print the OpenAPI document as YAML (the content of openapi.yaml).
     Openapi,
+    /// Run campaign cases for a service started with `--nats`: pull batches from the fleet's
+    /// work queue on this machine's cores until stopped (SIGINT/SIGTERM).
+    Worker(WorkerArgs),
 }
 
 #[tokio::main]
-async fn main() -> std::io::Result<()> {
+async fn main() -> std::process::ExitCode {
+    match run().await {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("ftc-api: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+async fn run() -> std::io::Result<()> {
     let cli = Cli::parse();
-    if let Some(Command::Openapi) = cli.command {
-        print!("{}", ftc_api::openapi::to_yaml(&ftc_api::openapi()));
-        return Ok(());
+    match cli.command {
+        Some(Command::Openapi) => {
+            print!("{}", ftc_api::openapi::to_yaml(&ftc_api::openapi()));
+            return Ok(());
+        }
+        Some(Command::Worker(args)) => {
+            telemetry::init(cli.log_format);
+            return run_worker(args, telemetry::shutdown_signal()).await;
+        }
+        None => {}
     }
     telemetry::init(cli.log_format);
+    // With --nats, connect before listening: an unreachable server or wrong credentials end here.
+    let fleet = ftc_api::app::fleet(&cli.config).await?;
     let listener = tokio::net::TcpListener::bind(cli.config.addr).await?;
     let addr = listener.local_addr()?;
     // The first line of standard output names the address, for scripts that start the server on port 0.
     println!("listening on http://{addr}");
     std::io::stdout().flush()?;
-    tracing::info!(%addr, workers = cli.config.workers, queue = cli.config.queue, "serving; API docs at /docs");
-    ftc_api::serve(listener, cli.config, telemetry::shutdown_signal()).await
+    tracing::info!(%addr, workers = cli.config.workers, queue = cli.config.queue, nats = cli.config.nats, "serving; API docs at /docs");
+    ftc_api::app::serve_with(listener, cli.config, fleet, telemetry::shutdown_signal()).await
 }

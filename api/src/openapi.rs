@@ -35,9 +35,29 @@ use crate::error::{Problem, PROBLEM_JSON};
         (name = "campaigns", description = "Fault campaigns: many seeded variations of a scenario, run as durable jobs"),
         (name = "figures", description = "SVG figures in the paper's layout"),
     ),
-    components(schemas(Problem))
+    components(schemas(Problem)),
+    modifiers(&BearerAuth)
 )]
 pub struct ApiDoc;
+
+/// Name of the security scheme of the mutating campaign operations.
+pub const BEARER: &str = "bearer";
+
+/// The security scheme `bearer`: the token of `--api-token` / `FTC_API_TOKEN`, when the service has one.
+pub struct BearerAuth;
+
+impl utoipa::Modify for BearerAuth {
+    fn modify(&self, api: &mut utoipa::openapi::OpenApi) {
+        use utoipa::openapi::security::{HttpAuthScheme, HttpBuilder, SecurityScheme};
+        let scheme = HttpBuilder::new()
+            .scheme(HttpAuthScheme::Bearer)
+            .description(Some(
+                "The token of `--api-token` / `FTC_API_TOKEN`. Without one configured the service asks for none; with one, the operations that create, cancel or resume campaigns need it (and every `/v1` read but health with `--api-token-reads`); a missing or wrong token gets 401 problem+json.",
+            ))
+            .build();
+        api.components.get_or_insert_with(Default::default).add_security_scheme(BEARER, SecurityScheme::Http(scheme));
+    }
+}
 
 /// The document as YAML, the form committed as `openapi.yaml`.
 pub fn to_yaml(api: &utoipa::openapi::OpenApi) -> String {
@@ -167,6 +187,17 @@ pub struct NotFoundProblem;
 impl IntoResponses for NotFoundProblem {
     fn responses() -> BTreeMap<String, RefOr<Response>> {
         responses(&[(StatusCode::NOT_FOUND, problem("No such thing; `detail` says what exists or how to build it"))])
+    }
+}
+
+/// The response of an operation that needs the API token, when one is configured.
+pub struct UnauthorizedProblem;
+
+impl IntoResponses for UnauthorizedProblem {
+    fn responses() -> BTreeMap<String, RefOr<Response>> {
+        let mut unauthorized = problem("The service has an API token and the request did not send it as `Authorization: Bearer TOKEN`");
+        unauthorized.headers.insert("WWW-Authenticate".to_owned(), HeaderBuilder::new().schema(Some(ObjectBuilder::new().schema_type(Type::String).build())).build().into());
+        responses(&[(StatusCode::UNAUTHORIZED, unauthorized)])
     }
 }
 

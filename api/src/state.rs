@@ -2,6 +2,7 @@
 
 use std::sync::Arc;
 
+use crate::campaigns::fleet::Fleet;
 use crate::campaigns::Campaigns;
 use crate::config::Config;
 use crate::pool::Pool;
@@ -15,10 +16,11 @@ pub struct AppState {
 }
 
 impl AppState {
-    /// The state of a service with `config`; opens the campaign store and starts its runner.
-    pub fn new(config: Config) -> std::io::Result<Self> {
+    /// The state of a service with `config`; opens the campaign store and starts its
+    /// executor (the worker fleet behind `fleet` when given).
+    pub fn new(config: Config, fleet: Option<Fleet>) -> std::io::Result<Self> {
         let pool = Pool::new(config.workers, config.queue, config.timeout());
-        let campaigns = Campaigns::open(&config)?;
+        let campaigns = Campaigns::open(&config, fleet)?;
         Ok(Self { config: Arc::new(config), pool, campaigns })
     }
 }

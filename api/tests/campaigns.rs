@@ -251,7 +251,7 @@ async fn rejected(server: &Server, body: &str, slug: &str) -> Value {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn invalid_campaigns_and_limits_answer_422_naming_the_field() {
-    let server = Server::start(Config { max_campaign_cases: 4, max_campaigns: 1, max_work: 100_000, ..Config::default() }).await;
+    let server = Server::start(Config { max_campaign_cases: Some(4), max_campaigns: 1, max_work: 100_000, ..Config::default() }).await;
     let body = rejected(&server, r#"{"variations": [{"path": "/gains/nope", "values": [1]}]}"#, "invalid-campaign").await;
     assert_eq!(body["field"], "/variations/0/path");
     assert_eq!(rejected(&server, r#"{"samples": "many"}"#, "invalid-campaign").await["field"], "/samples");

@@ -1,9 +1,15 @@
 //! What a campaign says as a whole: success rate, statistics of each metric, worst cases.
+//!
+//! [`Tally`] keeps the part of the aggregates that folds case by case (counts and
+//! compensated sums), so that a store can keep it up to date as cases land; the order
+//! statistics (95th percentile, worst, the worst cases) come from the sorted values, which
+//! a store answers from its indexes. [`Aggregates::of`] builds both from a list of cases,
+//! so the two ways give the same numbers.
 
 use serde::{Deserialize, Serialize};
 
 use super::run::{CaseOutcome, CaseStatus};
-use crate::metrics::PerState;
+use crate::metrics::Metrics;
 
 /// Mean, 95th percentile and worst (largest) value of a metric over completed cases.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -14,15 +20,9 @@ pub struct Statistic {
     pub worst: f64,
 }
 
-impl Statistic {
-    fn of(mut values: Vec<f64>) -> Option<Self> {
-        if values.is_empty() {
-            return None;
-        }
-        values.sort_by(f64::total_cmp);
-        let rank = ((0.95 * values.len() as f64).ceil() as usize).clamp(1, values.len());
-        Some(Self { mean: values.iter().sum::<f64>() / values.len() as f64, p95: values[rank - 1], worst: values[values.len() - 1] })
-    }
+/// Position (from 1) of the 95th percentile among `n` sorted values (nearest rank).
+pub fn p95_rank(n: usize) -> usize {
+    ((0.95 * n as f64).ceil() as usize).clamp(1, n.max(1))
 }
 
 /// Statistics of one metric per state channel.
@@ -35,12 +35,101 @@ pub struct PerStateStatistic {
     pub chi: Statistic,
 }
 
-impl PerStateStatistic {
-    fn of(cases: &[&CaseOutcome], metric: impl Fn(&crate::metrics::Metrics) -> PerState) -> Option<Self> {
-        let values = |channel: fn(&PerState) -> f64| {
-            Statistic::of(cases.iter().filter_map(|c| c.metrics.as_ref()).map(|m| channel(&metric(m))).collect())
+/// Metric channels a campaign aggregates: RMS, max |e| and IAE, each of V, gamma, chi.
+pub const CHANNELS: usize = 9;
+
+/// The [`CHANNELS`] values of `metrics`, in the order rms (V, gamma, chi), max |e|, IAE.
+pub fn channels(metrics: &Metrics) -> [f64; CHANNELS] {
+    let [a, b, c] = [metrics.rms_error, metrics.max_abs_error, metrics.iae];
+    [a.v, a.gamma, a.chi, b.v, b.gamma, b.chi, c.v, c.gamma, c.chi]
+}
+
+/// How bad a case is, for the worst cases: failures first (`success` false), then by RMS
+/// heading error, largest first (infinite without metrics or when it is not a number).
+pub fn badness(case: &CaseOutcome) -> (bool, f64) {
+    let rms_chi = case.metrics.as_ref().map_or(f64::INFINITY, |m| m.rms_error.chi);
+    (case.success, if rms_chi.is_nan() { f64::INFINITY } else { rms_chi })
+}
+
+/// A sum with Neumaier's compensation: the rounding errors are carried apart, so the
+/// result hardly depends on the order the terms come in (cases land in any order).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct CompensatedSum {
+    sum: f64,
+    compensation: f64,
+}
+
+impl CompensatedSum {
+    pub fn add(&mut self, x: f64) {
+        let t = self.sum + x;
+        self.compensation += if self.sum.abs() >= x.abs() { (self.sum - t) + x } else { (x - t) + self.sum };
+        self.sum = t;
+    }
+
+    pub fn value(&self) -> f64 {
+        self.sum + self.compensation
+    }
+}
+
+/// The aggregates that fold case by case: counts and the metric sums of completed cases.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Tally {
+    pub finished: usize,
+    pub completed: usize,
+    pub diverged: usize,
+    pub invalid: usize,
+    pub failed: usize,
+    pub successes: usize,
+    pub sums: [CompensatedSum; CHANNELS],
+}
+
+impl Tally {
+    /// Counts one more finished case.
+    pub fn add(&mut self, case: &CaseOutcome) {
+        self.finished += 1;
+        self.successes += usize::from(case.success);
+        match case.status {
+            CaseStatus::Completed => {
+                self.completed += 1;
+                if let Some(metrics) = &case.metrics {
+                    for (sum, value) in self.sums.iter_mut().zip(channels(metrics)) {
+                        sum.add(value);
+                    }
+                }
+            }
+            CaseStatus::Diverged => self.diverged += 1,
+            CaseStatus::Invalid => self.invalid += 1,
+            CaseStatus::Failed => self.failed += 1,
+        }
+    }
+
+    /// The aggregates, given the value at (1-based) `rank` among the sorted values of a
+    /// channel over the completed cases (`None` when there is none), and the worst cases.
+    pub fn aggregates(&self, mut ranked: impl FnMut(usize, usize) -> Option<f64>, worst_cases: Vec<usize>) -> Aggregates {
+        let n = self.completed;
+        let mut statistic = |channel: usize| -> Option<Statistic> {
+            if n == 0 {
+                return None;
+            }
+            let (p95, worst) = (ranked(channel, p95_rank(n))?, ranked(channel, n)?);
+            Some(Statistic { mean: self.sums[channel].value() / n as f64, p95, worst })
         };
-        Some(Self { v: values(|p| p.v)?, gamma: values(|p| p.gamma)?, chi: values(|p| p.chi)? })
+        let mut per_state = |first: usize| -> Option<PerStateStatistic> {
+            Some(PerStateStatistic { v: statistic(first)?, gamma: statistic(first + 1)?, chi: statistic(first + 2)? })
+        };
+        Aggregates {
+            finished: self.finished,
+            completed: self.completed,
+            diverged: self.diverged,
+            invalid: self.invalid,
+            failed: self.failed,
+            successes: self.successes,
+            success_rate: if self.finished == 0 { 0.0 } else { self.successes as f64 / self.finished as f64 },
+            rms_error: per_state(0),
+            max_abs_error: per_state(3),
+            iae: per_state(6),
+            worst_cases,
+        }
     }
 }
 
@@ -52,6 +141,8 @@ pub struct Aggregates {
     pub completed: usize,
     pub diverged: usize,
     pub invalid: usize,
+    /// Cases that could not be run (a fleet gave up on their batch); `message` says why.
+    pub failed: usize,
     pub successes: usize,
     /// `successes / finished` (0 when nothing finished).
     pub success_rate: f64,
@@ -59,31 +150,32 @@ pub struct Aggregates {
     pub rms_error: Option<PerStateStatistic>,
     pub max_abs_error: Option<PerStateStatistic>,
     pub iae: Option<PerStateStatistic>,
-    /// Up to ten case indices, worst first: failures (invalid, diverged, missed
+    /// Up to ten case indices, worst first: failures (invalid, diverged, failed, missed
     /// criterion), then by RMS heading error.
     pub worst_cases: Vec<usize>,
 }
 
+/// Most case indices [`Aggregates::worst_cases`] names.
+pub const WORST_CASES: usize = 10;
+
 impl Aggregates {
     pub fn of(cases: &[CaseOutcome]) -> Self {
-        let count = |status| cases.iter().filter(|c| c.status == status).count();
-        let completed: Vec<&CaseOutcome> = cases.iter().filter(|c| c.status == CaseStatus::Completed).collect();
-        let successes = cases.iter().filter(|c| c.success).count();
-        let mut ranked: Vec<&CaseOutcome> = cases.iter().collect();
-        let rms_chi = |c: &CaseOutcome| c.metrics.as_ref().map_or(f64::INFINITY, |m| m.rms_error.chi);
-        ranked.sort_by(|a, b| a.success.cmp(&b.success).then(rms_chi(b).total_cmp(&rms_chi(a))).then(a.index.cmp(&b.index)));
-        Self {
-            finished: cases.len(),
-            completed: completed.len(),
-            diverged: count(CaseStatus::Diverged),
-            invalid: count(CaseStatus::Invalid),
-            successes,
-            success_rate: if cases.is_empty() { 0.0 } else { successes as f64 / cases.len() as f64 },
-            rms_error: PerStateStatistic::of(&completed, |m| m.rms_error),
-            max_abs_error: PerStateStatistic::of(&completed, |m| m.max_abs_error),
-            iae: PerStateStatistic::of(&completed, |m| m.iae),
-            worst_cases: ranked.iter().take(10).map(|c| c.index).collect(),
+        let mut tally = Tally::default();
+        cases.iter().for_each(|c| tally.add(c));
+        let mut sorted: Vec<Vec<f64>> = vec![Vec::new(); CHANNELS];
+        for metrics in cases.iter().filter(|c| c.status == CaseStatus::Completed).filter_map(|c| c.metrics.as_ref()) {
+            for (values, value) in sorted.iter_mut().zip(channels(metrics)) {
+                values.push(value);
+            }
         }
+        sorted.iter_mut().for_each(|values| values.sort_by(f64::total_cmp));
+        let mut ranked: Vec<&CaseOutcome> = cases.iter().collect();
+        ranked.sort_by(|a, b| {
+            let ((sa, ra), (sb, rb)) = (badness(a), badness(b));
+            sa.cmp(&sb).then(rb.total_cmp(&ra)).then(a.index.cmp(&b.index))
+        });
+        let worst = ranked.iter().take(WORST_CASES).map(|c| c.index).collect();
+        tally.aggregates(|channel, rank| sorted[channel].get(rank - 1).copied(), worst)
     }
 }
 
@@ -92,12 +184,25 @@ mod tests {
     use super::*;
 
     #[test]
-    fn percentile_and_mean() {
-        let s = Statistic::of((1..=100).map(f64::from).collect()).unwrap();
-        assert_eq!(s.mean, 50.5);
-        assert_eq!(s.p95, 95.0);
-        assert_eq!(s.worst, 100.0);
-        assert_eq!(Statistic::of(vec![3.0]).unwrap().p95, 3.0);
-        assert!(Statistic::of(vec![]).is_none());
+    fn percentile_rank() {
+        assert_eq!(p95_rank(100), 95);
+        assert_eq!(p95_rank(1), 1);
+        assert_eq!(p95_rank(20), 19);
+        assert_eq!(p95_rank(21), 20);
+    }
+
+    #[test]
+    fn compensated_sums_do_not_depend_on_the_order() {
+        let values: Vec<f64> = (1..=1000).map(|i| 1.0 / f64::from(i) + 1e-3 * f64::from(i % 7)).collect();
+        let sum = |values: &mut dyn Iterator<Item = &f64>| {
+            let mut s = CompensatedSum::default();
+            values.for_each(|&v| s.add(v));
+            s.value()
+        };
+        let forward = sum(&mut values.iter());
+        assert_eq!(forward, sum(&mut values.iter().rev()));
+        let mut s = CompensatedSum::default();
+        [1e16, 1.0, -1e16].iter().for_each(|&v| s.add(v));
+        assert_eq!(s.value(), 1.0, "a naive sum gives 0");
     }
 }

@@ -21,6 +21,7 @@ pub fn write_csv(cases: &[CaseOutcome], mut out: impl Write) -> io::Result<()> {
             CaseStatus::Completed => "completed",
             CaseStatus::Diverged => "diverged",
             CaseStatus::Invalid => "invalid",
+            CaseStatus::Failed => "failed",
         };
         let mut row = vec![c.index.to_string(), status.to_owned(), c.success.to_string()];
         row.extend(parameters.iter().map(|p| c.parameters.get(*p).map_or(String::new(), |v| v.to_string())));

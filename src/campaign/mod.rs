@@ -11,15 +11,17 @@ mod aggregate;
 mod csv;
 mod plan;
 mod run;
+mod shard;
 mod spec;
 
-pub use aggregate::{Aggregates, PerStateStatistic, Statistic};
+pub use aggregate::{badness, channels, p95_rank, Aggregates, CompensatedSum, PerStateStatistic, Statistic, Tally, CHANNELS, WORST_CASES};
 pub use csv::write_csv;
-pub use plan::{Case, CampaignPlan};
+pub use plan::{Case, CampaignPlan, PlanLimits};
 pub use run::{run, run_case, CaseOutcome, CaseStatus};
+pub use shard::Shard;
 pub use spec::{CampaignSpec, Distribution, Normal, Paths, StateBounds, Success, Variation};
 
-/// Most cases one campaign may have.
+/// Most cases one campaign may have on one machine ([`PlanLimits::default`]).
 pub const MAX_CASES: usize = 10_000;
-/// Most integration steps, summed over the cases, one campaign may take.
+/// Most integration steps, summed over the cases, one campaign may take on one machine.
 pub const MAX_TOTAL_STEPS: f64 = 1e9;

@@ -32,12 +32,32 @@ pub struct Case {
     pub scenario: Result<Scenario, ValidationError>,
 }
 
+/// How large a campaign may be: cases, and integration steps summed over the cases.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanLimits {
+    pub cases: usize,
+    pub total_steps: f64,
+}
+
+impl Default for PlanLimits {
+    /// What one machine runs in reasonable time: [`MAX_CASES`] cases, [`MAX_TOTAL_STEPS`] steps.
+    fn default() -> Self {
+        Self { cases: MAX_CASES, total_steps: MAX_TOTAL_STEPS }
+    }
+}
+
 fn prefixed(prefix: &str, e: ValidationError) -> ValidationError {
     ValidationError::new(&format!("{prefix}{}", e.field), e.message)
 }
 
 impl CampaignPlan {
+    /// The plan of `spec` within the limits of one machine ([`PlanLimits::default`]).
     pub fn new(spec: &CampaignSpec) -> Result<Self, ValidationError> {
+        Self::within(spec, PlanLimits::default())
+    }
+
+    /// The plan of `spec`, or the first field that makes it invalid or exceeds `limits`.
+    pub fn within(spec: &CampaignSpec, limits: PlanLimits) -> Result<Self, ValidationError> {
         let base = Scenario::complete(spec.scenario.clone()).map_err(|e| prefixed("/scenario", e))?;
         let scenario = Scenario::from_complete(base.clone()).map_err(|e| prefixed("/scenario", e))?;
         spec.success.validate()?;
@@ -64,14 +84,16 @@ impl CampaignPlan {
             Distribution::Grid(values) => n.checked_mul(values.len()),
             _ => Some(n),
         });
-        let total = grid.and_then(|g| g.checked_mul(samples)).filter(|t| *t <= MAX_CASES).ok_or_else(|| {
-            ValidationError::new("/variations", format!("the campaign has more than {MAX_CASES} cases"))
-        })?;
+        let max = limits.cases;
+        let total = grid
+            .and_then(|g| g.checked_mul(samples))
+            .filter(|t| *t <= max)
+            .ok_or_else(|| ValidationError::new("/variations", format!("the campaign has more than {max} cases")))?;
         let steps = total as f64 * scenario.duration / scenario.step;
-        if steps > MAX_TOTAL_STEPS {
+        if steps > limits.total_steps {
             return Err(ValidationError::new(
                 "/samples",
-                format!("{total} cases of {:.0} steps exceed the budget of {MAX_TOTAL_STEPS:e} steps per campaign", steps / total as f64),
+                format!("{total} cases of {:.0} steps exceed the budget of {:e} steps per campaign", steps / total as f64, limits.total_steps),
             ));
         }
         Ok(Self { base, variations, samples, seed: spec.seed, grid: grid.unwrap_or(1), success: spec.success, scenario })

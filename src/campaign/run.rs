@@ -21,6 +21,8 @@ pub enum CaseStatus {
     Diverged,
     /// The variation made the scenario invalid; `message` says why.
     Invalid,
+    /// The case could not be run (a worker fleet gave up on it); `message` says why.
+    Failed,
 }
 
 /// The result of one case: metrics, no trajectories.
@@ -39,24 +41,22 @@ pub struct CaseOutcome {
     pub message: Option<String>,
 }
 
+impl CaseOutcome {
+    /// Case `index` of the plan as one that did not run: `status` (invalid or failed) and why.
+    pub fn unrun(plan: &CampaignPlan, index: usize, status: CaseStatus, message: String) -> Self {
+        let parameters = plan.case(index).parameters.into_iter().collect();
+        Self { index, status, success: false, parameters, metrics: None, diverged_at: None, message: Some(message) }
+    }
+}
+
 /// Runs case `index` of the plan.
 pub fn run_case(plan: &CampaignPlan, index: usize) -> CaseOutcome {
     let case = plan.case(index);
-    let parameters = case.parameters.into_iter().collect();
     let mut scenario = match case.scenario {
         Ok(s) => s,
-        Err(e) => {
-            return CaseOutcome {
-                index,
-                status: CaseStatus::Invalid,
-                success: false,
-                parameters,
-                metrics: None,
-                diverged_at: None,
-                message: Some(e.to_string()),
-            }
-        }
+        Err(e) => return CaseOutcome::unrun(plan, index, CaseStatus::Invalid, e.to_string()),
     };
+    let parameters = case.parameters.into_iter().collect();
     // Cases keep metrics only: record the first and last samples.
     scenario.output_interval = scenario.duration;
     let result = simulate(&scenario);

@@ -9,7 +9,7 @@ use clap::ValueEnum;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::{json, Value};
 
-use ftc::campaign::{self, Aggregates, CampaignPlan, CampaignSpec};
+use ftc::campaign::{self, Aggregates, CampaignPlan, CampaignSpec, Shard};
 use ftc::figures::{self, CaseMetric};
 
 use super::input::read_object;
@@ -30,8 +30,8 @@ pub struct CampaignArgs {
     threads: Option<usize>,
     /// Run only shard K of N (the cases K, K+N, K+2N, ...; K from 0), so that machines
     /// can share a campaign; the aggregates then cover this shard.
-    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
-    shard: Option<(usize, usize)>,
+    #[arg(long, value_name = "K/N")]
+    shard: Option<Shard>,
     /// JSON (aggregates and cases) or CSV (one row per case).
     #[arg(long, value_enum, default_value = "json")]
     format: Format,
@@ -52,24 +52,17 @@ pub struct CampaignArgs {
     quiet: bool,
 }
 
-fn parse_shard(text: &str) -> Result<(usize, usize), String> {
-    let bad = || format!("`{text}` is not K/N with 0 <= K < N");
-    let (k, n) = text.split_once('/').ok_or_else(bad)?;
-    let (k, n): (usize, usize) = (k.parse().map_err(|_| bad())?, n.parse().map_err(|_| bad())?);
-    if k < n { Ok((k, n)) } else { Err(bad()) }
-}
-
 /// Runs every case of the campaign and writes the cases and their aggregates.
 pub fn run(args: &CampaignArgs) -> Result<ExitCode, String> {
     let spec: CampaignSpec = serde_path_to_error::deserialize(Value::Object(read_object(&args.spec, "a campaign")?))
         .map_err(|e| format!("invalid campaign: {}: {}", e.path(), e.inner()))?;
     let plan = CampaignPlan::new(&spec).map_err(|e| format!("invalid campaign: {e}"))?;
-    let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(plan.len().div_ceil(args.shard.map_or(1, |s| s.1)) as u64) };
+    let shard = args.shard.unwrap_or(Shard::ALL);
+    let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(shard.len(plan.len()) as u64) };
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} cases, {per_sec}, eta {eta} {msg}").expect("a valid template"),
     );
-    let (k, n) = args.shard.unwrap_or((0, 1));
-    let indices: Vec<usize> = (k..plan.len()).step_by(n).collect();
+    let indices: Vec<usize> = shard.indices(plan.len()).collect();
     let cases = campaign::run(&plan, &indices, args.threads, &AtomicBool::new(false), |_| bar.inc(1));
     let aggregates = Aggregates::of(&cases);
     bar.finish_with_message(format!("{} of {} succeeded", aggregates.successes, cases.len()));

@@ -1,28 +1,40 @@
-//! Fault campaigns as durable jobs: the job store (SQLite, campaigns and their cases by
-//! index), the runner, and [`Campaigns`], the operations the handlers call.
+//! Fault campaigns as durable jobs: the store ([`store::CampaignStore`], SQLite by
+//! default), the executors ([`executor::Executor`]: the service's own threads, or a worker
+//! fleet over NATS JetStream), and [`Campaigns`], the operations the handlers call.
 //!
-//! Progress and the server-sent events come from the store and from the summary the runner
-//! publishes. A restart loses no finished case: campaigns that were queued or running are
-//! `interrupted`, and [`Campaigns::resume`] runs their missing cases.
+//! Progress and the server-sent events come from the store and from the summary the
+//! executor publishes. A restart loses no finished case: the local executor marks the
+//! campaigns that were queued or running `interrupted` ([`Campaigns::resume`] runs their
+//! missing cases); a fleet carries on with them.
 
+pub mod executor;
+pub mod fleet;
 pub mod model;
 mod runner;
+pub mod sqlite;
 pub mod store;
 
 use std::sync::atomic::Ordering;
-use std::sync::{mpsc, Arc, Mutex};
-use std::thread::JoinHandle;
+use std::sync::Arc;
 
 use tokio::sync::watch;
 
-use ftc::campaign::{Aggregates, CampaignPlan, CampaignSpec, CaseOutcome};
+use ftc::campaign::{CampaignPlan, CampaignSpec, CaseOutcome, PlanLimits};
 
 use crate::budget;
 use crate::config::Config;
 use crate::error::ApiError;
+use executor::{Executor, ExecutorHealth, Job, Live, Shared};
 use model::{CampaignDetail, CampaignList, CampaignStatus, CampaignSummary, Progress};
-use runner::{Live, Message, Shared};
-use store::{Record, Store};
+use store::Record;
+
+/// Most cases one campaign may have with a worker fleet (on one machine:
+/// `ftc::campaign::MAX_CASES`); see docs/campaigns.md for what bounds it.
+pub const FLEET_MAX_CASES: usize = 1_000_000;
+
+/// Integration steps per case on average that a campaign's budget allows (the core's
+/// `MAX_TOTAL_STEPS / MAX_CASES`): the steps budget grows with the case limit.
+const STEPS_PER_CASE: f64 = ftc::campaign::MAX_TOTAL_STEPS / ftc::campaign::MAX_CASES as f64;
 
 /// The service's limits on campaigns.
 #[derive(Debug, Clone, Copy)]
@@ -30,6 +42,7 @@ struct Limits {
     cases: usize,
     campaigns: usize,
     work: u64,
+    plan: PlanLimits,
 }
 
 /// The campaigns of the service; cheap to clone. Every method but [`Self::stop`] and
@@ -37,19 +50,27 @@ struct Limits {
 #[derive(Debug, Clone)]
 pub struct Campaigns {
     shared: Arc<Shared>,
-    /// The runner's queue; locked while queueing and while stopping, so nothing is queued after the stop.
-    jobs: Arc<Mutex<mpsc::Sender<Message>>>,
-    thread: Arc<Mutex<Option<JoinHandle<()>>>>,
+    executor: Arc<dyn Executor>,
     limits: Limits,
 }
 
 impl Campaigns {
-    /// Opens the store in `config.data_dir` and starts the runner with `config.workers` threads per campaign.
-    pub fn open(config: &Config) -> std::io::Result<Self> {
-        let shared = Arc::new(Shared::new(Store::open(&config.data_dir)?, config.workers));
-        let (jobs, thread) = runner::spawn(shared.clone())?;
-        let limits = Limits { cases: config.max_campaign_cases, campaigns: config.max_campaigns, work: config.max_work };
-        Ok(Self { shared, jobs: Arc::new(Mutex::new(jobs)), thread: Arc::new(Mutex::new(Some(thread))), limits })
+    /// Opens the store in `config.data_dir` and starts the executor: the fleet behind
+    /// `fleet` when given, else the service's own `config.workers` threads per campaign.
+    /// Takes over the campaigns the store holds as queued or running.
+    pub fn open(config: &Config, fleet: Option<fleet::Fleet>) -> std::io::Result<Self> {
+        let store = Arc::new(sqlite::SqliteStore::open(&config.data_dir)?);
+        let shared = Arc::new(Shared::new(store.clone()));
+        let (executor, default_cases): (Arc<dyn Executor>, usize) = match fleet {
+            Some(fleet) => (Arc::new(fleet::FleetExecutor::start(shared.clone(), fleet, config.nats_batch as usize)), FLEET_MAX_CASES),
+            None => (Arc::new(runner::LocalExecutor::spawn(shared.clone(), config.workers)?), ftc::campaign::MAX_CASES),
+        };
+        let cases = config.max_campaign_cases.unwrap_or(default_cases);
+        let plan = PlanLimits { cases: cases.max(default_cases), total_steps: cases.max(default_cases) as f64 * STEPS_PER_CASE };
+        let limits = Limits { cases, campaigns: config.max_campaigns, work: config.max_work, plan };
+        let active = store::CampaignStore::active(store.as_ref()).map_err(std::io::Error::other)?;
+        executor.adopt(active);
+        Ok(Self { shared, executor, limits })
     }
 
     /// Runs `operation` on a blocking thread, off the async runtime.
@@ -58,12 +79,8 @@ impl Campaigns {
         tokio::task::spawn_blocking(move || operation(&campaigns)).await.map_err(|e| ApiError::Internal(format!("campaign operation failed: {e}")))?
     }
 
-    fn store(&self) -> &Store {
-        &self.shared.store
-    }
-
-    fn record(&self, id: &str) -> Result<Record, ApiError> {
-        self.store().get(id)?.ok_or_else(|| ApiError::NotFound(format!("no campaign `{id}`")))
+    fn plan(&self, spec: &CampaignSpec) -> Result<CampaignPlan, ApiError> {
+        CampaignPlan::within(spec, self.limits.plan).map_err(ApiError::InvalidCampaign)
     }
 
     /// Checks the service's limits on a valid campaign.
@@ -85,12 +102,12 @@ impl Campaigns {
         Ok(())
     }
 
-    /// Validates `spec` (the core's `CampaignPlan::new`), checks the limits, stores the campaign and queues it.
+    /// Validates `spec` (the core's `CampaignPlan`), checks the limits, stores the campaign and queues it.
     pub fn create(&self, spec: CampaignSpec) -> Result<CampaignSummary, ApiError> {
-        let plan = CampaignPlan::new(&spec).map_err(ApiError::InvalidCampaign)?;
+        let plan = self.plan(&spec)?;
         self.check(&spec, &plan)?;
         let id = uuid::Uuid::new_v4().simple().to_string();
-        self.store().insert(&id, &spec, plan.len(), self.limits.campaigns)?;
+        self.shared.store.insert(&id, &spec, plan.len(), self.limits.campaigns)?;
         let summary = CampaignSummary { id, status: CampaignStatus::Queued, progress: Progress { done: 0, total: plan.len() }, message: None };
         let indices = (0..plan.len()).collect();
         self.enqueue(plan, indices, summary)
@@ -98,24 +115,24 @@ impl Campaigns {
 
     /// Queues a stopped campaign again to run its missing cases.
     pub fn resume(&self, id: &str) -> Result<CampaignSummary, ApiError> {
-        let Record { spec, summary } = self.record(id)?;
-        if !summary.status.is_final() || self.shared.live().contains_key(id) {
+        let Record { spec, summary, .. } = self.shared.store.get(id)?;
+        if !summary.status.is_final() || self.shared.running(id).is_some() {
             return Err(ApiError::Conflict(format!("campaign `{id}` is {}; only a stopped campaign can be resumed", summary.status.name())));
         }
         if summary.progress.done == summary.progress.total {
             return Err(ApiError::Conflict(format!("every case of campaign `{id}` has finished; there is nothing to resume")));
         }
-        let plan = CampaignPlan::new(&spec).map_err(ApiError::InvalidCampaign)?;
-        let finished = self.store().finished(id)?;
+        let plan = self.plan(&spec)?;
+        let finished = self.shared.store.finished(id)?;
         let missing = (0..plan.len()).filter(|i| !finished.contains(i)).collect();
-        self.store().set_status(id, CampaignStatus::Queued, None)?;
+        self.shared.store.set_status(id, CampaignStatus::Queued, None)?;
         self.enqueue(plan, missing, CampaignSummary { status: CampaignStatus::Queued, message: None, ..summary })
     }
 
-    /// Publishes the campaign of `summary` as live and hands its `indices` to the runner.
+    /// Publishes the campaign of `summary` as live and hands its `indices` to the executor.
     fn enqueue(&self, plan: CampaignPlan, indices: Vec<usize>, summary: CampaignSummary) -> Result<CampaignSummary, ApiError> {
         let id = summary.id.clone();
-        let live = Arc::new(Live::new(summary.clone()));
+        let live = Arc::new(Live::new(Arc::new(plan), summary.clone()));
         {
             let mut map = self.shared.live();
             if map.contains_key(&id) {
@@ -123,81 +140,76 @@ impl Campaigns {
             }
             map.insert(id.clone(), live.clone());
         }
-        let jobs = self.jobs.lock().unwrap_or_else(|p| p.into_inner());
-        if self.shared.stopping.load(Ordering::SeqCst) || jobs.send(Message::Run { id: id.clone(), plan: Box::new(plan), indices, live: live.clone() }).is_err() {
-            drop(jobs);
-            live.claim();
-            self.shared.finish(&id, &live, CampaignStatus::Interrupted, None);
-            return Ok(live.progress.borrow().clone());
+        if let Err(job) = self.executor.submit(Job { id: id.clone(), indices, live }) {
+            job.live.claim();
+            self.shared.finish(&id, &job.live, CampaignStatus::Interrupted, None);
+            return Ok(job.live.progress.borrow().clone());
         }
         Ok(summary)
     }
 
     /// The campaign `id` with its aggregates and the finished cases `offset..offset + limit`.
     pub fn detail(&self, id: &str, offset: usize, limit: usize) -> Result<CampaignDetail, ApiError> {
-        let (Record { spec, summary }, cases) = self.cases(id)?;
-        let aggregates = Aggregates::of(&cases);
-        let cases = cases.into_iter().skip(offset).take(limit).collect();
+        let Record { spec, summary, .. } = self.shared.store.get(id)?;
+        let aggregates = self.shared.store.aggregates(id)?;
+        let cases = self.shared.store.cases(id, offset, limit)?;
         Ok(CampaignDetail { summary, spec, aggregates, offset, limit, cases })
     }
 
     /// The campaign `id` and every finished case of it, by index (`progress.done` counts them).
     pub fn cases(&self, id: &str) -> Result<(Record, Vec<CaseOutcome>), ApiError> {
-        let mut record = self.record(id)?;
-        let cases = self.store().cases(id)?;
-        record.summary.progress.done = cases.len();
+        let record = self.shared.store.get(id)?;
+        let cases = self.shared.store.cases(id, 0, usize::MAX)?;
         Ok((record, cases))
     }
 
     /// The stored campaigns `offset..offset + limit`, oldest first.
     pub fn list(&self, offset: usize, limit: usize) -> Result<CampaignList, ApiError> {
-        let (records, total) = self.store().list(offset, limit)?;
+        let (records, total) = self.shared.store.list(offset, limit)?;
         Ok(CampaignList { total, offset, limit, campaigns: records.into_iter().map(|r| r.summary).collect() })
     }
 
     /// The summary of campaign `id` as it changes; its last value has a final status.
     pub fn watch(&self, id: &str) -> Result<watch::Receiver<CampaignSummary>, ApiError> {
-        if let Some(live) = self.shared.live().get(id) {
+        if let Some(live) = self.shared.running(id) {
             return Ok(live.progress.subscribe());
         }
-        Ok(watch::channel(self.record(id)?.summary).1)
+        Ok(watch::channel(self.shared.store.get(id)?.summary).1)
     }
 
     /// Cancels campaign `id` when it is queued or running (`Some`: its summary; the cases
     /// running finish, no new one starts), or removes a stopped one with its cases (`None`).
     pub fn cancel(&self, id: &str) -> Result<Option<CampaignSummary>, ApiError> {
-        let live = self.shared.live().get(id).cloned();
-        let Some(live) = live else {
-            self.record(id)?;
-            self.store().delete(id)?;
+        let Some(live) = self.shared.running(id) else {
+            self.shared.store.get(id)?;
+            self.shared.store.delete(id)?;
             return Ok(None);
         };
         live.cancel.store(true, Ordering::SeqCst);
         if live.claim() {
             self.shared.finish(id, &live, CampaignStatus::Cancelled, None);
+        } else {
+            self.executor.cancel(id, live.clone());
         }
         let summary = live.progress.borrow().clone();
         Ok(Some(summary))
     }
 
-    /// Starts the shutdown: the running campaign stops after the cases in flight, the queued
-    /// ones are interrupted, nothing new is queued. Does not block.
-    pub fn stop(&self) {
-        let jobs = self.jobs.lock().unwrap_or_else(|p| p.into_inner());
-        self.shared.stopping.store(true, Ordering::SeqCst);
-        for live in self.shared.live().values() {
-            live.cancel.store(true, Ordering::SeqCst);
-        }
-        jobs.send(Message::Stop).ok();
+    /// Whether the executor can run campaigns now.
+    pub fn health(&self) -> ExecutorHealth {
+        self.executor.health()
     }
 
-    /// Waits until the runner has stopped (after [`Self::stop`]) and every status is stored.
+    /// Starts the shutdown (see the executor's `stop`). Does not block.
+    pub fn stop(&self) {
+        self.executor.stop();
+    }
+
+    /// Waits until the executor has stopped (after [`Self::stop`]) and every status is stored.
     pub async fn join(&self) {
-        let thread = self.thread.lock().unwrap_or_else(|p| p.into_inner()).take();
-        if let Some(thread) = thread {
-            if !matches!(tokio::task::spawn_blocking(move || thread.join()).await, Ok(Ok(()))) {
-                tracing::error!("the campaign runner panicked");
-            }
+        let executor = self.executor.clone();
+        if tokio::task::spawn_blocking(move || executor.join()).await.is_err() {
+            tracing::error!("the campaign executor panicked");
         }
     }
 }

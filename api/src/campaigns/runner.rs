@@ -1,105 +1,124 @@
-//! The campaign runner: one thread that runs the queued campaigns one after the other, the
-//! cases of each on a rayon pool of the service's workers (`ftc::campaign::run`), writing
-//! every finished case to the store as it finishes and publishing the progress.
+//! The local executor: one thread that runs the queued campaigns one after the other, the
+//! cases of each on a rayon pool of the service's workers (`ftc::campaign::run`), storing
+//! every finished case as it finishes.
 
-use std::collections::HashMap;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{mpsc, Arc, Mutex, MutexGuard};
+use std::sync::{mpsc, Arc, Mutex};
 use std::thread::JoinHandle;
 
-use tokio::sync::watch;
+use ftc::campaign;
 
-use ftc::campaign::{self, CampaignPlan};
+use super::executor::{Executor, ExecutorHealth, Job, Live, Shared};
+use super::model::CampaignStatus;
+use super::store::Record;
 
-use super::model::{CampaignStatus, CampaignSummary};
-use super::store::Store;
-
-/// A campaign that is queued or running: its cancel flag and its published summary.
-#[derive(Debug)]
-pub struct Live {
-    /// Checked by `campaign::run` before each case.
-    pub cancel: AtomicBool,
-    /// Set by whoever takes the campaign out of the queue: the runner to run it, or a cancel.
-    claimed: AtomicBool,
-    /// The summary as it changes; the last value sent has a final status.
-    pub progress: watch::Sender<CampaignSummary>,
-}
-
-impl Live {
-    pub fn new(summary: CampaignSummary) -> Self {
-        Self { cancel: AtomicBool::new(false), claimed: AtomicBool::new(false), progress: watch::Sender::new(summary) }
-    }
-
-    /// Takes the campaign out of the queue; true for the one caller that did.
-    pub fn claim(&self) -> bool {
-        !self.claimed.swap(true, Ordering::SeqCst)
-    }
-}
-
-/// What the runner is asked to do.
-pub enum Message {
-    /// Run the cases `indices` of the campaign `id` (the plan boxed: it holds the whole base scenario).
-    Run { id: String, plan: Box<CampaignPlan>, indices: Vec<usize>, live: Arc<Live> },
+/// What the runner thread is asked to do.
+enum Message {
+    Run(Job),
     /// Leave the loop. Sent once `stopping` is set, so the campaigns queued before it are
     /// taken as interrupted and no campaign is queued after it.
     Stop,
 }
 
-/// What the runner shares with the handlers.
+/// The executor of the service's own threads.
 #[derive(Debug)]
-pub struct Shared {
-    pub store: Arc<Store>,
-    /// The queued and running campaigns by id.
-    live: Mutex<HashMap<String, Arc<Live>>>,
+pub struct LocalExecutor {
+    shared: Arc<Shared>,
     /// Set when the service shuts down: what runs stops, what waits is interrupted.
-    pub stopping: AtomicBool,
-    /// Threads of the rayon pool of a campaign.
+    stopping: Arc<AtomicBool>,
+    /// The runner's queue; locked while queueing and while stopping, so nothing is queued after the stop.
+    jobs: Mutex<mpsc::Sender<Message>>,
+    thread: Mutex<Option<JoinHandle<()>>>,
+}
+
+impl LocalExecutor {
+    /// Starts the runner thread, with `threads` rayon threads per campaign.
+    pub fn spawn(shared: Arc<Shared>, threads: usize) -> std::io::Result<Self> {
+        let (jobs, queue) = mpsc::channel();
+        let stopping = Arc::new(AtomicBool::new(false));
+        let runner = Runner { shared: shared.clone(), stopping: stopping.clone(), threads: threads.max(1) };
+        let thread = std::thread::Builder::new().name("ftc-campaigns".to_owned()).spawn(move || {
+            for message in queue {
+                match message {
+                    Message::Run(job) => runner.execute(&job),
+                    Message::Stop => break,
+                }
+            }
+        })?;
+        Ok(Self { shared, stopping, jobs: Mutex::new(jobs), thread: Mutex::new(Some(thread)) })
+    }
+}
+
+impl Executor for LocalExecutor {
+    fn submit(&self, job: Job) -> Result<(), Job> {
+        let jobs = self.jobs.lock().unwrap_or_else(|p| p.into_inner());
+        if self.stopping.load(Ordering::SeqCst) {
+            return Err(job);
+        }
+        jobs.send(Message::Run(job)).map_err(|e| match e.0 {
+            Message::Run(job) => job,
+            Message::Stop => unreachable!("only jobs are sent here"),
+        })
+    }
+
+    /// The runner sees the flag before the next case and ends the campaign.
+    fn cancel(&self, _id: &str, _live: Arc<Live>) {}
+
+    /// Nothing survives the process: what was queued or running is interrupted.
+    fn adopt(&self, records: Vec<Record>) {
+        for record in records {
+            if let Err(e) = self.shared.store.set_status(&record.summary.id, CampaignStatus::Interrupted, None) {
+                tracing::error!(campaign = record.summary.id, error = %e, "marking the campaign interrupted");
+            }
+        }
+    }
+
+    /// The running campaign stops after its cases in flight, the queued ones are interrupted.
+    fn stop(&self) {
+        let jobs = self.jobs.lock().unwrap_or_else(|p| p.into_inner());
+        self.stopping.store(true, Ordering::SeqCst);
+        for live in self.shared.live().values() {
+            live.cancel.store(true, Ordering::SeqCst);
+        }
+        jobs.send(Message::Stop).ok();
+    }
+
+    fn join(&self) {
+        let thread = self.thread.lock().unwrap_or_else(|p| p.into_inner()).take();
+        if thread.is_some_and(|t| t.join().is_err()) {
+            tracing::error!("the campaign runner panicked");
+        }
+    }
+
+    fn health(&self) -> ExecutorHealth {
+        ExecutorHealth { executor: "local", connected: true }
+    }
+}
+
+/// The runner thread's part.
+struct Runner {
+    shared: Arc<Shared>,
+    stopping: Arc<AtomicBool>,
     threads: usize,
 }
 
-impl Shared {
-    pub fn new(store: Store, threads: usize) -> Self {
-        Self { store: Arc::new(store), live: Mutex::new(HashMap::new()), stopping: AtomicBool::new(false), threads: threads.max(1) }
-    }
-
-    /// The queued and running campaigns.
-    pub fn live(&self) -> MutexGuard<'_, HashMap<String, Arc<Live>>> {
-        self.live.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
-    }
-
-    /// Records the final `status` of campaign `id` in the store and in its summary, and forgets it.
-    pub fn finish(&self, id: &str, live: &Arc<Live>, status: CampaignStatus, message: Option<String>) {
-        if let Err(e) = self.store.set_status(id, status, message.as_deref()) {
-            tracing::error!(campaign = id, error = %e, "storing the final status");
-        }
-        live.progress.send_modify(|s| {
-            s.status = status;
-            s.message = message;
-        });
-        let mut map = self.live();
-        if map.get(id).is_some_and(|l| Arc::ptr_eq(l, live)) {
-            map.remove(id);
-        }
-        tracing::info!(campaign = id, status = status.name(), "campaign stopped");
-    }
-
-    fn execute(&self, id: &str, plan: &CampaignPlan, indices: &[usize], live: &Arc<Live>) {
+impl Runner {
+    fn execute(&self, Job { id, indices, live }: &Job) {
+        let shared = &self.shared;
         if !live.claim() {
             return; // cancelled while queued
         }
         if self.stopping.load(Ordering::SeqCst) {
-            return self.finish(id, live, CampaignStatus::Interrupted, None);
+            return shared.finish(id, live, CampaignStatus::Interrupted, None);
         }
-        if let Err(e) = self.store.set_status(id, CampaignStatus::Running, None) {
-            return self.finish(id, live, CampaignStatus::Failed, Some(e.to_string()));
+        if let Err(e) = shared.start(id, live) {
+            return shared.finish(id, live, CampaignStatus::Failed, Some(e.to_string()));
         }
-        live.progress.send_modify(|s| s.status = CampaignStatus::Running);
         let failure: Mutex<Option<String>> = Mutex::new(None);
         let run = catch_unwind(AssertUnwindSafe(|| {
-            campaign::run(plan, indices, Some(self.threads), &live.cancel, |case| match self.store.add_case(id, case) {
-                Ok(()) => live.progress.send_modify(|s| s.progress.done += 1),
-                Err(e) => {
+            campaign::run(&live.plan, indices, Some(self.threads), &live.cancel, |case| {
+                if let Err(e) = shared.land(id, live, std::slice::from_ref(case)) {
                     failure.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert_with(|| format!("storing case {}: {e}", case.index));
                     live.cancel.store(true, Ordering::SeqCst);
                 }
@@ -116,25 +135,12 @@ impl Shared {
             None if self.stopping.load(Ordering::SeqCst) => CampaignStatus::Interrupted,
             None => CampaignStatus::Cancelled,
         };
-        self.finish(id, live, status, failure);
+        shared.finish(id, live, status, failure);
     }
 }
 
-fn panic_message(panic: &(dyn std::any::Any + Send)) -> String {
+/// The message of a caught panic.
+pub fn panic_message(panic: &(dyn std::any::Any + Send)) -> String {
     let text = panic.downcast_ref::<&str>().copied().or_else(|| panic.downcast_ref::<String>().map(String::as_str));
     format!("a case panicked: {}", text.unwrap_or("(no message)"))
-}
-
-/// Starts the runner thread; it takes messages until [`Message::Stop`] or until every sender is gone.
-pub fn spawn(shared: Arc<Shared>) -> std::io::Result<(mpsc::Sender<Message>, JoinHandle<()>)> {
-    let (jobs, queue) = mpsc::channel();
-    let thread = std::thread::Builder::new().name("ftc-campaigns".to_owned()).spawn(move || {
-        for message in queue {
-            match message {
-                Message::Run { id, plan, indices, live } => shared.execute(&id, &plan, &indices, &live),
-                Message::Stop => break,
-            }
-        }
-    })?;
-    Ok((jobs, thread))
 }

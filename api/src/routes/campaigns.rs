@@ -23,7 +23,7 @@ use crate::campaigns::model::{CampaignDetail, CampaignList, CampaignSummary, Pag
 use crate::encode;
 use crate::error::{ApiError, Problem};
 use crate::extract::{self, ResultFormat};
-use crate::openapi::NotFoundProblem;
+use crate::openapi::{NotFoundProblem, UnauthorizedProblem};
 use crate::params::Params;
 use crate::routes::plots;
 use crate::state::AppState;
@@ -58,6 +58,7 @@ fn accepted(summary: CampaignSummary) -> Response {
     post,
     path = "/campaigns",
     operation_id = "createCampaign",
+    security(("bearer" = [])),
     tag = "campaigns",
     request_body(content = CampaignSpec, content_type = "application/json"),
     responses(
@@ -67,6 +68,7 @@ fn accepted(summary: CampaignSummary) -> Response {
         (status = 413, description = "The body exceeds the size limit", body = Problem, content_type = "application/problem+json"),
         (status = 415, description = "The body is not sent as `application/json`", body = Problem, content_type = "application/problem+json"),
         (status = 422, description = "The campaign is invalid (`invalid-campaign`, `field` names it) or exceeds a limit of the service (`limit`)", body = Problem, content_type = "application/problem+json"),
+        UnauthorizedProblem,
     )
 )]
 pub async fn create(State(state): State<AppState>, CampaignJson(spec): CampaignJson) -> Result<Response, ApiError> {
@@ -191,12 +193,14 @@ pub async fn events(State(state): State<AppState>, Path(id): Path<String>) -> Re
     delete,
     path = "/campaigns/{id}",
     operation_id = "cancelCampaign",
+    security(("bearer" = [])),
     tag = "campaigns",
     params(("id" = String, Path, description = "Campaign id")),
     responses(
         (status = 202, description = "Cancelling; the summary at the time of the request", body = CampaignSummary),
         (status = 204, description = "The stopped campaign and its cases are removed"),
         NotFoundProblem,
+        UnauthorizedProblem,
     )
 )]
 pub async fn cancel(State(state): State<AppState>, Path(id): Path<String>) -> Result<Response, ApiError> {
@@ -212,6 +216,7 @@ pub async fn cancel(State(state): State<AppState>, Path(id): Path<String>) -> Re
     post,
     path = "/campaigns/{id}/resume",
     operation_id = "resumeCampaign",
+    security(("bearer" = [])),
     tag = "campaigns",
     params(("id" = String, Path, description = "Campaign id")),
     responses(
@@ -219,6 +224,7 @@ pub async fn cancel(State(state): State<AppState>, Path(id): Path<String>) -> Re
             headers(("Location" = String, description = "The campaign: `/v1/campaigns/{id}`"))),
         (status = 409, description = "The campaign is queued or running, or every case has finished", body = Problem, content_type = "application/problem+json"),
         NotFoundProblem,
+        UnauthorizedProblem,
     )
 )]
 pub async fn resume(State(state): State<AppState>, Path(id): Path<String>) -> Result<Response, ApiError> {

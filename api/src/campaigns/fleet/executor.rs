@@ -1,0 +1,355 @@
+//! The service's side of the fleet: it publishes a campaign's document and its case
+//! indices in batches, ingests the finished cases into the store (idempotently by
+//! campaign and index), ends a campaign when its last case lands, turns batches the
+//! server gave up on (max deliveries) into `failed` cases, and cancels.
+
+use std::future::{Future, IntoFuture};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+use async_nats::connection::State;
+use async_nats::jetstream::message::PublishMessage;
+use futures_util::StreamExt;
+use serde::Deserialize;
+use tokio::sync::watch;
+use tokio::task::JoinHandle;
+
+use ftc::campaign::{CampaignPlan, CaseOutcome, CaseStatus};
+
+use super::{campaign_of, cancel_subject, from_cbor, max_deliveries_advisory, to_cbor, work_subject, Batch, Fleet, UNLIMITED};
+use crate::campaigns::executor::{Executor, ExecutorHealth, Job, Live, Shared};
+use crate::campaigns::model::CampaignStatus;
+use crate::campaigns::store::{Record, StoreError};
+
+/// Pause between two tries of an operation on the server while it is unreachable.
+const RETRY: Duration = Duration::from_millis(500);
+/// Finished cases ingested in one store transaction at most.
+const INGEST_CHUNK: usize = 1024;
+
+/// The executor of a worker fleet.
+#[derive(Debug)]
+pub struct FleetExecutor {
+    inner: Arc<Inner>,
+    tasks: Mutex<Vec<JoinHandle<()>>>,
+}
+
+#[derive(Debug)]
+struct Inner {
+    shared: Arc<Shared>,
+    fleet: Fleet,
+    /// Cases per batch of the work queue.
+    batch: usize,
+    runtime: tokio::runtime::Handle,
+    /// True once the service stops.
+    stop: watch::Sender<bool>,
+}
+
+impl FleetExecutor {
+    /// Starts ingesting the results and watching for failed batches. Call within the runtime.
+    pub fn start(shared: Arc<Shared>, fleet: Fleet, batch: usize) -> Self {
+        let inner = Arc::new(Inner { shared, fleet, batch: batch.max(1), runtime: tokio::runtime::Handle::current(), stop: watch::Sender::new(false) });
+        let tasks = vec![inner.runtime.spawn(inner.clone().ingest()), inner.runtime.spawn(inner.clone().watch_failures())];
+        Self { inner, tasks: Mutex::new(tasks) }
+    }
+
+    fn spawn(&self, task: impl Future<Output = ()> + Send + 'static) {
+        let handle = self.inner.runtime.spawn(task);
+        let mut tasks = self.tasks.lock().unwrap_or_else(|p| p.into_inner());
+        tasks.retain(|t| !t.is_finished());
+        tasks.push(handle);
+    }
+}
+
+impl Executor for FleetExecutor {
+    fn submit(&self, job: Job) -> Result<(), Job> {
+        if *self.inner.stop.borrow() {
+            return Err(job);
+        }
+        job.live.claim();
+        self.spawn(self.inner.clone().dispatch(job, false));
+        Ok(())
+    }
+
+    /// Ends the campaign at once (results still arriving are dropped), then tells the
+    /// workers, purges its pending batches and removes its document.
+    fn cancel(&self, id: &str, live: Arc<Live>) {
+        self.inner.shared.finish(id, &live, CampaignStatus::Cancelled, None);
+        self.spawn(self.inner.clone().withdraw(id.to_owned()));
+    }
+
+    /// The fleet runs on while the service is away: go on ingesting, and send the cases of
+    /// a campaign whose batches were not all published.
+    fn adopt(&self, records: Vec<Record>) {
+        for Record { spec, summary, dispatched } in records {
+            let id = summary.id.clone();
+            let plan = match CampaignPlan::within(&spec, UNLIMITED) {
+                Ok(plan) => Arc::new(plan),
+                Err(e) => {
+                    let _ = self.inner.shared.store.set_status(&id, CampaignStatus::Failed, Some(&e.to_string()));
+                    continue;
+                }
+            };
+            let (done, total) = (summary.progress.done, summary.progress.total);
+            let live = Arc::new(Live::new(plan, summary));
+            live.claim();
+            self.inner.shared.live().insert(id.clone(), live.clone());
+            if done == total {
+                self.inner.complete(&id, &live);
+            } else if !dispatched {
+                tracing::info!(campaign = id, "publishing the cases of a campaign that was not fully dispatched");
+                let finished = self.inner.shared.store.finished(&id).unwrap_or_default();
+                let indices = (0..total).filter(|i| !finished.contains(i)).collect();
+                self.spawn(self.inner.clone().dispatch(Job { id, indices, live }, true));
+            }
+        }
+    }
+
+    /// Stops ingesting; the campaigns stay running on the fleet for the next start.
+    fn stop(&self) {
+        self.inner.stop.send_replace(true);
+    }
+
+    fn join(&self) {
+        let tasks = std::mem::take(&mut *self.tasks.lock().unwrap_or_else(|p| p.into_inner()));
+        self.inner.runtime.block_on(async {
+            for task in tasks {
+                let _ = task.await;
+            }
+        });
+    }
+
+    fn health(&self) -> ExecutorHealth {
+        ExecutorHealth { executor: "nats", connected: self.inner.fleet.connection.client.connection_state() == State::Connected }
+    }
+}
+
+/// The server's word that a batch reached `max_deliver`.
+#[derive(Debug, Deserialize)]
+struct MaxDeliveries {
+    stream_seq: u64,
+    deliveries: u64,
+}
+
+impl Inner {
+    fn stopped(&self) -> bool {
+        *self.stop.borrow()
+    }
+
+    /// Runs `operation` until it succeeds, every [`RETRY`] while the server is unreachable;
+    /// `None` when `give_up` holds first.
+    async fn retry<T, E: std::fmt::Display, F: Future<Output = Result<T, E>>>(&self, what: &str, give_up: impl Fn() -> bool, operation: impl Fn() -> F) -> Option<T> {
+        let mut warned = false;
+        loop {
+            match operation().await {
+                Ok(value) => return Some(value),
+                Err(e) if !warned => {
+                    tracing::warn!(error = %e, "{what}; retrying while the NATS server is unreachable");
+                    warned = true;
+                }
+                Err(_) => {}
+            }
+            if give_up() || self.stopped() {
+                return None;
+            }
+            tokio::time::sleep(RETRY).await;
+        }
+    }
+
+    /// Runs a store operation off the runtime.
+    async fn blocking<T: Send + 'static>(self: &Arc<Self>, operation: impl FnOnce(&Shared) -> Result<T, StoreError> + Send + 'static) -> Result<T, StoreError> {
+        let inner = self.clone();
+        tokio::task::spawn_blocking(move || operation(&inner.shared)).await.unwrap_or_else(|e| Err(StoreError::Backend(e.to_string())))
+    }
+
+    /// Marks the campaign running, publishes its document and its `indices` in batches
+    /// (after purging its old batches when `purge` is set), then records it dispatched.
+    async fn dispatch(self: Arc<Self>, Job { id, indices, live }: Job, purge: bool) {
+        let started = {
+            let (id, live) = (id.clone(), live.clone());
+            self.blocking(move |shared| {
+                shared.start(&id, &live)?;
+                shared.store.set_dispatched(&id, false)?;
+                Ok(shared.store.get(&id)?.spec)
+            })
+            .await
+        };
+        let spec = match started {
+            Ok(spec) => to_cbor(&spec),
+            Err(e) => return self.shared.finish(&id, &live, CampaignStatus::Failed, Some(e.to_string())),
+        };
+        let cancelled = || live.is_cancelled();
+        let documents = &self.fleet.documents;
+        if self.retry("storing the campaign document", cancelled, || documents.put(&id, spec.clone())).await.is_none() {
+            return;
+        }
+        let subject = work_subject(&id);
+        if purge && self.retry("purging old batches", cancelled, || self.fleet.work.purge().filter(&subject).into_future()).await.is_none() {
+            return;
+        }
+        let js = &self.fleet.connection.jetstream;
+        let dispatch = uuid::Uuid::new_v4().simple().to_string();
+        for chunk in indices.chunks(self.batch) {
+            // The message id lets the server drop a batch that a retry publishes twice.
+            let message = || PublishMessage::build().payload(to_cbor(&Batch { indices: chunk.to_vec() })).message_id(format!("{dispatch}.{}", chunk[0]));
+            let publish = || async { js.send_publish(subject.clone(), message()).await?.await.map_err(async_nats::Error::from) };
+            if self.retry("publishing a batch", cancelled, publish).await.is_none() {
+                return;
+            }
+        }
+        let marked = {
+            let id = id.clone();
+            self.blocking(move |shared| shared.store.set_dispatched(&id, true)).await
+        };
+        if let Err(e) = marked {
+            tracing::error!(campaign = id, error = %e, "recording the campaign dispatched");
+        }
+        tracing::info!(campaign = id, cases = indices.len(), batch = self.batch, "campaign dispatched to the fleet");
+    }
+
+    /// Tells the workers that campaign `id` is cancelled, purges its batches, removes its document.
+    async fn withdraw(self: Arc<Self>, id: String) {
+        let client = &self.fleet.connection.client;
+        let never = || false;
+        self.retry("announcing the cancel", never, || client.publish(cancel_subject(&id), bytes::Bytes::new())).await;
+        let subject = work_subject(&id);
+        self.retry("purging the batches of a cancelled campaign", never, || self.fleet.work.purge().filter(&subject).into_future()).await;
+        self.retry("removing the document of a stopped campaign", never, || self.fleet.documents.delete(&id)).await;
+    }
+
+    /// Ends campaign `id`, whose every case has landed, and removes its document.
+    fn complete(self: &Arc<Self>, id: &str, live: &Arc<Live>) {
+        self.shared.finish(id, live, CampaignStatus::Completed, None);
+        let documents = self.fleet.documents.clone();
+        let id = id.to_owned();
+        self.runtime.spawn(async move {
+            if let Err(e) = documents.delete(&id).await {
+                tracing::warn!(campaign = id, error = %e, "removing the document of a completed campaign");
+            }
+        });
+    }
+
+    /// Stores `cases` of the live campaign `id` and completes it when they were its last.
+    async fn land(self: &Arc<Self>, id: String, live: Arc<Live>, cases: Vec<CaseOutcome>) -> Result<(), StoreError> {
+        let done = {
+            let (id, live) = (id.clone(), live.clone());
+            self.blocking(move |shared| shared.land(&id, &live, &cases)).await?
+        };
+        if done == live.progress.borrow().progress.total && self.shared.running(&id).is_some_and(|l| Arc::ptr_eq(&l, &live)) {
+            self.complete(&id, &live);
+        }
+        Ok(())
+    }
+
+    /// Pulls the finished cases, stores those of live campaigns in chunks, then acknowledges
+    /// them: a case is acknowledged only once stored, so none is lost, and one delivered
+    /// twice is stored once.
+    async fn ingest(self: Arc<Self>) {
+        let mut stop = self.stop.subscribe();
+        while !self.stopped() {
+            let stream = self.fleet.ingest.stream().max_messages_per_batch(INGEST_CHUNK).heartbeat(Duration::from_secs(2)).expires(Duration::from_secs(10));
+            let messages = match stream.messages().await {
+                Ok(messages) => messages,
+                Err(e) => {
+                    tracing::warn!(error = %e, "pulling results; retrying");
+                    tokio::time::sleep(RETRY).await;
+                    continue;
+                }
+            };
+            let mut chunks = messages.ready_chunks(INGEST_CHUNK);
+            loop {
+                let chunk = tokio::select! {
+                    _ = stop.changed() => return,
+                    chunk = chunks.next() => chunk,
+                };
+                let Some(chunk) = chunk else { break };
+                let (messages, errors): (Vec<_>, Vec<_>) = chunk.into_iter().partition(Result::is_ok);
+                let messages: Vec<_> = messages.into_iter().flatten().collect();
+                self.ingest_chunk(&messages).await;
+                if let Some(Err(e)) = errors.into_iter().next() {
+                    tracing::warn!(error = %e, "pulling results; pulling again");
+                    break;
+                }
+            }
+        }
+    }
+
+    async fn ingest_chunk(self: &Arc<Self>, messages: &[async_nats::jetstream::Message]) {
+        let mut by_campaign: std::collections::BTreeMap<&str, Vec<CaseOutcome>> = Default::default();
+        for message in messages {
+            let Some(id) = campaign_of(&message.subject) else { continue };
+            match from_cbor::<CaseOutcome>(&message.payload) {
+                Ok(case) => by_campaign.entry(id).or_default().push(case),
+                Err(e) => tracing::warn!(campaign = id, error = %e, "dropping an undecodable result"),
+            }
+        }
+        for (id, cases) in by_campaign {
+            // Results of a campaign that is not live (cancelled, removed) are dropped.
+            let Some(live) = self.shared.running(id) else { continue };
+            let total = live.progress.borrow().progress.total;
+            let cases: Vec<CaseOutcome> = cases.into_iter().filter(|c| c.index < total).collect();
+            if let Err(e) = self.land(id.to_owned(), live, cases).await {
+                // Not acknowledged: the server redelivers them after the ack wait.
+                tracing::error!(campaign = id, error = %e, "storing results");
+                return;
+            }
+        }
+        for message in messages {
+            if let Err(e) = message.ack().await {
+                tracing::warn!(error = %e, "acknowledging a result (it will be delivered again and stored once)");
+            }
+        }
+    }
+
+    /// Marks the cases of every batch that reached the consumer's `max_deliver` `failed`,
+    /// and removes the batch from the work queue.
+    async fn watch_failures(self: Arc<Self>) {
+        let client = &self.fleet.connection.client;
+        let Some(mut advisories) = self.retry("subscribing to the max-deliveries advisories", || false, || client.subscribe(max_deliveries_advisory())).await else {
+            return;
+        };
+        let mut stop = self.stop.subscribe();
+        loop {
+            let advisory = tokio::select! {
+                _ = stop.changed() => return,
+                advisory = advisories.next() => advisory,
+            };
+            let Some(advisory) = advisory else { return };
+            match serde_json::from_slice::<MaxDeliveries>(&advisory.payload) {
+                Ok(advisory) => self.fail_batch(advisory).await,
+                Err(e) => tracing::warn!(error = %e, "undecodable max-deliveries advisory"),
+            }
+        }
+    }
+
+    async fn fail_batch(self: &Arc<Self>, MaxDeliveries { stream_seq, deliveries }: MaxDeliveries) {
+        let work = &self.fleet.work;
+        let Some(message) = self.retry("reading a failed batch", || false, || work.get_raw_message(stream_seq)).await else { return };
+        let batch = from_cbor::<Batch>(&message.payload);
+        if let (Some(id), Ok(batch)) = (campaign_of(&message.subject), batch) {
+            if let Some(live) = self.shared.running(id) {
+                let why = format!("its batch was delivered {deliveries} times without being acknowledged (a worker crashed, panicked or ran out of time on it)");
+                tracing::warn!(campaign = id, cases = ?batch.indices, "{why}; marking the cases failed");
+                let total = live.plan.len();
+                let failed = batch.indices.iter().filter(|&&i| i < total).map(|&i| CaseOutcome::unrun(&live.plan, i, CaseStatus::Failed, why.clone())).collect();
+                if let Err(e) = self.land(id.to_owned(), live, failed).await {
+                    tracing::error!(campaign = id, error = %e, "storing failed cases");
+                }
+            }
+        }
+        self.retry("removing a failed batch", || false, || work.delete_message(stream_seq)).await;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_advisory_names_the_batch() {
+        let advisory: MaxDeliveries = serde_json::from_str(
+            r#"{"type":"io.nats.jetstream.advisory.v1.max_deliver","id":"x","timestamp":"2026-01-01T00:00:00Z","stream":"FTC_WORK","consumer":"workers","stream_seq":42,"deliveries":3}"#,
+        )
+        .unwrap();
+        assert_eq!((advisory.stream_seq, advisory.deliveries), (42, 3));
+    }
+}

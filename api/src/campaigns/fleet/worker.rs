@@ -1,0 +1,244 @@
+//! `ftc-api worker`: a process of the fleet. It pulls batches of case indices from the
+//! work queue, runs each case with the engine of a single run (`ftc::campaign::run_case`)
+//! on its own threads, publishes each finished case to the results stream, and
+//! acknowledges the batch once every result is stored by the server (sending progress
+//! acks while a long batch runs). A cancelled campaign's cases stop before the next case.
+
+use std::collections::HashMap;
+use std::future::Future;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+use async_nats::jetstream::consumer::PullConsumer;
+use async_nats::jetstream::{kv, AckKind, Message};
+use futures_util::StreamExt;
+
+use ftc::campaign::{run_case, CampaignPlan, CampaignSpec};
+
+use super::{campaign_of, cancel_subject, connect, from_cbor, result_subject, to_cbor, Batch, Connection, UNLIMITED, WORK, WORKERS};
+use crate::campaigns::runner::panic_message;
+
+/// The settings of `ftc-api worker`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct WorkerArgs {
+    /// The fleet's NATS server (credentials from FTC_NATS_USER/FTC_NATS_PASSWORD or FTC_NATS_TOKEN, or their _FILE forms).
+    #[arg(long, env = "FTC_NATS")]
+    pub nats: String,
+    /// Batches (and so cases) run at once (default: the number of cores).
+    #[arg(long, env = "FTC_WORKER_THREADS")]
+    pub threads: Option<usize>,
+}
+
+/// Pause between two tries while the server (or the service's set-up) is not there.
+const RETRY: Duration = Duration::from_millis(500);
+
+/// What the worker's batch loops share.
+struct Worker {
+    connection: Connection,
+    documents: kv::Store,
+    consumer: PullConsumer,
+    /// Ack wait of the consumer: a running batch sends a progress ack three times per period.
+    ack_wait: Duration,
+    /// The plans of the campaigns seen, by id.
+    plans: Mutex<HashMap<String, Arc<CampaignPlan>>>,
+    /// The cancel flag of each campaign with a batch running, by id.
+    cancels: Mutex<HashMap<String, Arc<AtomicBool>>>,
+}
+
+/// How a batch ended.
+enum Outcome {
+    /// Every case ran and its result is stored by the server.
+    Done,
+    /// The campaign was cancelled or removed: nothing more to do for it.
+    Dropped,
+    /// A case panicked, or a result could not be published: the batch is delivered again.
+    Failed(String),
+}
+
+/// Connects to `args.nats` and runs batches until `shutdown` completes; then finishes the
+/// batches running and returns. Fails at once when the server is unreachable or refuses
+/// the credentials.
+pub async fn run_worker(args: WorkerArgs, shutdown: impl Future<Output = ()> + Send) -> std::io::Result<()> {
+    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).max(1);
+    let connection = connect(&args.nats, "ftc-api worker").await?;
+    let (documents, consumer) = wait_for_the_service(&connection).await?;
+    let ack_wait = consumer.cached_info().config.ack_wait;
+    let worker = Arc::new(Worker { connection, documents, consumer, ack_wait, plans: Mutex::default(), cancels: Mutex::default() });
+    tracing::info!(nats = worker.connection.url, threads, ack_wait = ?ack_wait, "worker pulling batches");
+    println!("worker ready");
+    let stopping = Arc::new(AtomicBool::new(false));
+    let cancels = tokio::spawn(worker.clone().hear_cancels());
+    let loops: Vec<_> = (0..threads).map(|_| tokio::spawn(worker.clone().pull(stopping.clone()))).collect();
+    shutdown.await;
+    tracing::info!("stopping after the batches running");
+    stopping.store(true, Ordering::SeqCst);
+    for task in loops {
+        let _ = task.await;
+    }
+    cancels.abort();
+    worker.connection.client.flush().await.ok();
+    Ok(())
+}
+
+/// The documents bucket and the work consumer, once the service has created them.
+async fn wait_for_the_service(connection: &Connection) -> std::io::Result<(kv::Store, PullConsumer)> {
+    let mut warned = false;
+    loop {
+        let found = async {
+            let documents = connection.documents(false).await?;
+            let work = connection.jetstream.get_stream(WORK).await.map_err(std::io::Error::other)?;
+            let consumer: PullConsumer = work.get_consumer(WORKERS).await.map_err(std::io::Error::other)?;
+            Ok::<_, std::io::Error>((documents, consumer))
+        };
+        match found.await {
+            Ok(found) => return Ok(found),
+            Err(e) if !warned => {
+                tracing::warn!(error = %e, "the work queue is not there yet; waiting for `ftc-api --nats` to create it");
+                warned = true;
+            }
+            Err(_) => {}
+        }
+        tokio::time::sleep(RETRY).await;
+    }
+}
+
+impl Worker {
+    /// Raises the cancel flag of each campaign the service cancels.
+    async fn hear_cancels(self: Arc<Self>) {
+        let Ok(mut cancels) = self.connection.client.subscribe(cancel_subject("*")).await else {
+            tracing::error!("cannot subscribe to the cancels");
+            return;
+        };
+        while let Some(message) = cancels.next().await {
+            let Some(id) = campaign_of(&message.subject) else { continue };
+            tracing::info!(campaign = id, "campaign cancelled");
+            self.plans.lock().unwrap_or_else(|p| p.into_inner()).remove(id);
+            if let Some(flag) = self.cancels.lock().unwrap_or_else(|p| p.into_inner()).remove(id) {
+                flag.store(true, Ordering::SeqCst);
+            }
+        }
+    }
+
+    /// One batch loop: pull a batch, run it, acknowledge it, until `stopping`.
+    async fn pull(self: Arc<Self>, stopping: Arc<AtomicBool>) {
+        while !stopping.load(Ordering::SeqCst) {
+            let fetched = self.consumer.fetch().max_messages(1).expires(Duration::from_secs(1)).messages().await;
+            let mut batch = match fetched {
+                Ok(batch) => batch,
+                Err(e) => {
+                    tracing::debug!(error = %e, "pulling a batch");
+                    tokio::time::sleep(RETRY).await;
+                    continue;
+                }
+            };
+            let mut got = false;
+            while let Some(message) = batch.next().await {
+                match message {
+                    Ok(message) => {
+                        got = true;
+                        self.handle(message).await;
+                    }
+                    Err(e) => tracing::debug!(error = %e, "pulling a batch"),
+                }
+            }
+            if !got {
+                // `fetch` answers at once when the queue is empty: wait a little before asking again.
+                tokio::time::sleep(Duration::from_millis(100)).await;
+            }
+        }
+    }
+
+    /// The plan of campaign `id`: cached, or from its document; `None` once the campaign is gone.
+    async fn plan(&self, id: &str) -> Result<Option<Arc<CampaignPlan>>, String> {
+        if let Some(plan) = self.plans.lock().unwrap_or_else(|p| p.into_inner()).get(id) {
+            return Ok(Some(plan.clone()));
+        }
+        let Some(document) = self.documents.get(id).await.map_err(|e| format!("reading the campaign document: {e}"))? else { return Ok(None) };
+        let spec: CampaignSpec = from_cbor(&document).map_err(|e| format!("decoding the campaign document: {e}"))?;
+        let plan = Arc::new(CampaignPlan::within(&spec, UNLIMITED).map_err(|e| format!("the campaign document is invalid: {e}"))?);
+        self.plans.lock().unwrap_or_else(|p| p.into_inner()).insert(id.to_owned(), plan.clone());
+        Ok(Some(plan))
+    }
+
+    async fn handle(self: &Arc<Self>, message: Message) {
+        let Some(id) = campaign_of(&message.subject).map(str::to_owned) else {
+            message.ack_with(AckKind::Term).await.ok();
+            return;
+        };
+        let delivered = message.info().map_or(0, |i| i.delivered);
+        let outcome = tokio::select! {
+            outcome = self.run_batch(&id, &message) => outcome,
+            () = self.progress_acks(&message) => unreachable!("progress acks never end"),
+        };
+        let acked = match outcome {
+            Outcome::Done => message.double_ack().await,
+            Outcome::Dropped => message.ack_with(AckKind::Term).await,
+            Outcome::Failed(why) => {
+                tracing::error!(campaign = id, delivered, "{why}; the batch will be delivered again");
+                message.ack_with(AckKind::Nak(Some(Duration::from_secs(1)))).await
+            }
+        };
+        if let Err(e) = acked {
+            tracing::warn!(campaign = id, error = %e, "acknowledging a batch (it may run again; its cases are stored once)");
+        }
+    }
+
+    /// Tells the server, three times per ack wait, that the batch is still running.
+    async fn progress_acks(&self, message: &Message) {
+        let period = (self.ack_wait / 3).max(Duration::from_millis(100));
+        loop {
+            tokio::time::sleep(period).await;
+            message.ack_with(AckKind::Progress).await.ok();
+        }
+    }
+
+    async fn run_batch(self: &Arc<Self>, id: &str, message: &Message) -> Outcome {
+        let plan = match self.plan(id).await {
+            Ok(Some(plan)) => plan,
+            Ok(None) => return Outcome::Dropped,
+            Err(why) => return Outcome::Failed(why),
+        };
+        let batch: Batch = match from_cbor(&message.payload) {
+            Ok(batch) => batch,
+            Err(e) => return Outcome::Failed(format!("decoding a batch: {e}")),
+        };
+        let cancel = self.cancels.lock().unwrap_or_else(|p| p.into_inner()).entry(id.to_owned()).or_default().clone();
+        let (results, mut finished) = tokio::sync::mpsc::unbounded_channel();
+        let cases = {
+            let (plan, cancel) = (plan.clone(), cancel.clone());
+            tokio::task::spawn_blocking(move || {
+                for index in batch.indices.into_iter().filter(|&i| i < plan.len()) {
+                    if cancel.load(Ordering::SeqCst) {
+                        return Ok(false);
+                    }
+                    let case = catch_unwind(AssertUnwindSafe(|| run_case(&plan, index))).map_err(|p| format!("case {index}: {}", panic_message(p.as_ref())))?;
+                    if results.send(case).is_err() {
+                        return Ok(false);
+                    }
+                }
+                Ok(true)
+            })
+        };
+        let subject = result_subject(id);
+        let mut acks = Vec::new();
+        while let Some(case) = finished.recv().await {
+            match self.connection.jetstream.publish(subject.clone(), to_cbor(&case)).await {
+                Ok(ack) => acks.push(ack),
+                Err(e) => return Outcome::Failed(format!("publishing case {}: {e}", case.index)),
+            }
+        }
+        let ran = cases.await.unwrap_or_else(|e| Err(e.to_string()));
+        for ack in acks {
+            if let Err(e) = ack.await {
+                return Outcome::Failed(format!("storing a result on the server: {e}"));
+            }
+        }
+        match ran {
+            Ok(true) => Outcome::Done,
+            Ok(false) => Outcome::Dropped,
+            Err(why) => Outcome::Failed(why),
+        }
+    }
+}

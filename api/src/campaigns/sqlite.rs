@@ -1,0 +1,384 @@
+//! The embedded campaign store: one SQLite file with the campaigns, their finished cases
+//! by index and the running part of their aggregates.
+//!
+//! Documents and cases are stored as CBOR, so every double (a drawn parameter, a metric)
+//! comes back bit for bit: a resumed campaign draws and aggregates exactly as the first run.
+//! Beside each case, its metric channels and its badness are plain columns with an index
+//! each, so the order statistics of the aggregates (95th percentile, worst, the worst
+//! cases) are index look-ups; the counts and sums (`Tally`) live in the campaign's row and
+//! grow in the transaction that stores the case. Nothing decodes the cases to answer them.
+//!
+//! One connection behind a mutex; WAL journaling with `synchronous = NORMAL` makes a
+//! finished case durable once its insert returns, whatever happens to the process afterwards.
+
+use std::collections::HashSet;
+use std::path::Path;
+use std::sync::{Mutex, MutexGuard};
+
+use rusqlite::{params, params_from_iter, Connection, OptionalExtension};
+
+use ftc::campaign::{badness, channels, Aggregates, CampaignSpec, CaseOutcome, CaseStatus, Tally, CHANNELS, WORST_CASES};
+
+use super::model::{CampaignStatus, CampaignSummary, Progress};
+use super::store::{CampaignStore, Record, StoreError};
+
+/// Name of the database file in the data directory.
+pub const FILE: &str = "campaigns.sqlite";
+
+/// `PRAGMA user_version` of this schema; 0 is the first one (no aggregate columns).
+const VERSION: i64 = 1;
+
+const SCHEMA: &str = "
+    CREATE TABLE IF NOT EXISTS campaigns (
+        seq        INTEGER PRIMARY KEY AUTOINCREMENT,
+        id         TEXT NOT NULL UNIQUE,
+        spec       BLOB NOT NULL,
+        total      INTEGER NOT NULL,
+        status     TEXT NOT NULL,
+        message    TEXT
+    );
+    CREATE TABLE IF NOT EXISTS cases (
+        campaign TEXT NOT NULL REFERENCES campaigns(id) ON DELETE CASCADE,
+        idx      INTEGER NOT NULL,
+        outcome  BLOB NOT NULL,
+        PRIMARY KEY (campaign, idx)
+    ) WITHOUT ROWID;
+";
+
+/// The metric channel columns `m0..m8` (null unless the case completed).
+fn channel_columns() -> impl Iterator<Item = String> {
+    (0..CHANNELS).map(|c| format!("m{c}"))
+}
+
+/// What schema 1 adds to schema 0, and its indexes.
+fn upgrade() -> String {
+    let mut sql = String::from(
+        "ALTER TABLE campaigns ADD COLUMN tally BLOB;
+         ALTER TABLE campaigns ADD COLUMN dispatched INTEGER NOT NULL DEFAULT 0;
+         ALTER TABLE cases ADD COLUMN success INTEGER NOT NULL DEFAULT 0;
+         ALTER TABLE cases ADD COLUMN badness REAL;",
+    );
+    for m in channel_columns() {
+        sql += &format!("ALTER TABLE cases ADD COLUMN {m} REAL; CREATE INDEX cases_{m} ON cases (campaign, {m}) WHERE {m} IS NOT NULL;");
+    }
+    sql + "CREATE INDEX cases_badness ON cases (campaign, success, badness DESC, idx);"
+}
+
+/// The store; share it behind an `Arc`.
+#[derive(Debug)]
+pub struct SqliteStore {
+    db: Mutex<Connection>,
+}
+
+fn backend(e: impl std::fmt::Display) -> StoreError {
+    StoreError::Backend(e.to_string())
+}
+
+impl From<rusqlite::Error> for StoreError {
+    fn from(e: rusqlite::Error) -> Self {
+        backend(e)
+    }
+}
+
+/// SQLite integers are `i64`; counts and indices are `usize`.
+fn int(n: usize) -> i64 {
+    i64::try_from(n).unwrap_or(i64::MAX)
+}
+
+fn count(row: &rusqlite::Row<'_>, column: usize) -> rusqlite::Result<usize> {
+    Ok(usize::try_from(row.get::<_, i64>(column)?).unwrap_or(0))
+}
+
+/// `value` as CBOR.
+fn encode(value: &impl serde::Serialize) -> rusqlite::Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    ciborium::into_writer(value, &mut bytes).map_err(|e| rusqlite::Error::ToSqlConversionFailure(Box::new(e)))?;
+    Ok(bytes)
+}
+
+/// The value of the CBOR in `column`.
+fn decode<T: serde::de::DeserializeOwned>(row: &rusqlite::Row<'_>, column: usize) -> rusqlite::Result<T> {
+    let bytes: Vec<u8> = row.get(column)?;
+    ciborium::from_reader(bytes.as_slice()).map_err(|e| rusqlite::Error::FromSqlConversionFailure(column, rusqlite::types::Type::Blob, Box::new(e)))
+}
+
+/// The tally in `column` (none before the first case).
+fn tally(row: &rusqlite::Row<'_>, column: usize) -> rusqlite::Result<Tally> {
+    match row.get_ref(column)? {
+        rusqlite::types::ValueRef::Null => Ok(Tally::default()),
+        _ => decode(row, column),
+    }
+}
+
+/// Stores `case` of campaign `id` with its aggregate columns unless its index is stored; true when it was new.
+fn insert_case(tx: &rusqlite::Transaction<'_>, id: &str, case: &CaseOutcome) -> rusqlite::Result<bool> {
+    let metrics = case.metrics.as_ref().filter(|_| case.status == CaseStatus::Completed).map(channels);
+    let values: [Option<f64>; CHANNELS] = std::array::from_fn(|c| metrics.map(|m| m[c]));
+    let (success, bad) = badness(case);
+    let sql = format!(
+        "INSERT OR IGNORE INTO cases (campaign, idx, outcome, success, badness, {}) VALUES (?1, ?2, ?3, ?4, ?5, {})",
+        channel_columns().collect::<Vec<_>>().join(", "),
+        (6..6 + CHANNELS).map(|i| format!("?{i}")).collect::<Vec<_>>().join(", ")
+    );
+    let mut insert = tx.prepare_cached(&sql)?;
+    let mut args: Vec<Box<dyn rusqlite::ToSql>> = vec![Box::new(id.to_owned()), Box::new(int(case.index)), Box::new(encode(case)?), Box::new(success), Box::new(bad)];
+    args.extend(values.into_iter().map(|v| Box::new(v) as Box<dyn rusqlite::ToSql>));
+    Ok(insert.execute(params_from_iter(args))? == 1)
+}
+
+impl SqliteStore {
+    /// Opens (or creates) the store in `dir`, upgrading a store of the first schema.
+    pub fn open(dir: &Path) -> std::io::Result<Self> {
+        std::fs::create_dir_all(dir)?;
+        let db = Connection::open(dir.join(FILE)).and_then(|mut db| {
+            db.busy_timeout(std::time::Duration::from_secs(5))?;
+            db.pragma_update(None, "journal_mode", "WAL")?;
+            db.pragma_update(None, "synchronous", "NORMAL")?;
+            db.pragma_update(None, "foreign_keys", "ON")?;
+            let version: i64 = db.pragma_query_value(None, "user_version", |row| row.get(0))?;
+            if version < VERSION {
+                let tx = db.transaction()?;
+                tx.execute_batch(SCHEMA)?;
+                tx.execute_batch(&upgrade())?;
+                Self::backfill(&tx)?;
+                tx.pragma_update(None, "user_version", VERSION)?;
+                tx.commit()?;
+            }
+            Ok(db)
+        });
+        let db = db.map_err(|e| std::io::Error::other(format!("opening the campaign store in {}: {e}", dir.display())))?;
+        Ok(Self { db: Mutex::new(db) })
+    }
+
+    /// Fills the aggregate columns of the cases a store of schema 0 holds, once.
+    fn backfill(tx: &rusqlite::Transaction<'_>) -> rusqlite::Result<()> {
+        let old: Vec<(String, CaseOutcome)> = {
+            let mut query = tx.prepare("SELECT campaign, outcome FROM cases")?;
+            let rows = query.query_map([], |row| Ok((row.get(0)?, decode(row, 1)?)))?;
+            rows.collect::<Result<_, _>>()?
+        };
+        tx.execute("DELETE FROM cases", [])?;
+        let mut tallies = std::collections::HashMap::<String, Tally>::new();
+        for (id, case) in &old {
+            insert_case(tx, id, case)?;
+            tallies.entry(id.clone()).or_default().add(case);
+        }
+        for (id, tally) in tallies {
+            tx.execute("UPDATE campaigns SET tally = ?2 WHERE id = ?1", params![id, encode(&tally)?])?;
+        }
+        Ok(())
+    }
+
+    fn db(&self) -> MutexGuard<'_, Connection> {
+        self.db.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    const RECORD: &str = "SELECT id, spec, total, status, message, tally, dispatched FROM campaigns";
+
+    fn record(row: &rusqlite::Row<'_>) -> rusqlite::Result<Record> {
+        let status: String = row.get(3)?;
+        let summary = CampaignSummary {
+            id: row.get(0)?,
+            status: CampaignStatus::from_name(&status).unwrap_or(CampaignStatus::Failed),
+            progress: Progress { done: tally(row, 5)?.finished, total: count(row, 2)? },
+            message: row.get(4)?,
+        };
+        Ok(Record { spec: decode(row, 1)?, summary, dispatched: row.get(6)? })
+    }
+
+    /// Runs the update `sql` of campaign `id` (`?1`), or answers that there is none.
+    fn update(&self, id: &str, sql: &str, values: impl rusqlite::Params) -> Result<(), StoreError> {
+        match self.db().execute(sql, values)? {
+            0 => Err(StoreError::NotFound(id.to_owned())),
+            _ => Ok(()),
+        }
+    }
+}
+
+impl CampaignStore for SqliteStore {
+    fn insert(&self, id: &str, spec: &CampaignSpec, total: usize, max: usize) -> Result<(), StoreError> {
+        let spec = encode(spec)?;
+        let mut db = self.db();
+        let tx = db.transaction()?;
+        let stored = tx.query_row("SELECT COUNT(*) FROM campaigns", [], |row| count(row, 0))?;
+        if stored >= max {
+            return Err(StoreError::Full { max });
+        }
+        tx.execute("INSERT INTO campaigns (id, spec, total, status) VALUES (?1, ?2, ?3, 'queued')", params![id, spec, int(total)])?;
+        tx.commit()?;
+        Ok(())
+    }
+
+    fn set_status(&self, id: &str, status: CampaignStatus, message: Option<&str>) -> Result<(), StoreError> {
+        self.update(id, "UPDATE campaigns SET status = ?2, message = ?3 WHERE id = ?1", params![id, status.name(), message])
+    }
+
+    fn set_dispatched(&self, id: &str, dispatched: bool) -> Result<(), StoreError> {
+        self.update(id, "UPDATE campaigns SET dispatched = ?2 WHERE id = ?1", params![id, dispatched])
+    }
+
+    fn add_cases(&self, id: &str, cases: &[CaseOutcome]) -> Result<usize, StoreError> {
+        let mut db = self.db();
+        let tx = db.transaction()?;
+        let mut tally = tx
+            .query_row("SELECT tally FROM campaigns WHERE id = ?1", [id], |row| tally(row, 0))
+            .optional()?
+            .ok_or_else(|| StoreError::NotFound(id.to_owned()))?;
+        let mut added = 0;
+        for case in cases {
+            if insert_case(&tx, id, case)? {
+                tally.add(case);
+                added += 1;
+            }
+        }
+        if added > 0 {
+            tx.execute("UPDATE campaigns SET tally = ?2 WHERE id = ?1", params![id, encode(&tally)?])?;
+        }
+        tx.commit()?;
+        Ok(added)
+    }
+
+    fn get(&self, id: &str) -> Result<Record, StoreError> {
+        let record = self.db().query_row(&format!("{} WHERE id = ?1", Self::RECORD), [id], Self::record).optional()?;
+        record.ok_or_else(|| StoreError::NotFound(id.to_owned()))
+    }
+
+    fn list(&self, offset: usize, limit: usize) -> Result<(Vec<Record>, usize), StoreError> {
+        let db = self.db();
+        let total = db.query_row("SELECT COUNT(*) FROM campaigns", [], |row| count(row, 0))?;
+        let mut query = db.prepare(&format!("{} ORDER BY seq LIMIT ?1 OFFSET ?2", Self::RECORD))?;
+        let records = query.query_map(params![int(limit), int(offset)], Self::record)?.collect::<Result<_, _>>()?;
+        Ok((records, total))
+    }
+
+    fn active(&self) -> Result<Vec<Record>, StoreError> {
+        let db = self.db();
+        let mut query = db.prepare(&format!("{} WHERE status IN ('queued', 'running') ORDER BY seq", Self::RECORD))?;
+        let records = query.query_map([], Self::record)?.collect::<Result<_, _>>()?;
+        Ok(records)
+    }
+
+    fn cases(&self, id: &str, offset: usize, limit: usize) -> Result<Vec<CaseOutcome>, StoreError> {
+        let db = self.db();
+        let mut query = db.prepare_cached("SELECT outcome FROM cases WHERE campaign = ?1 ORDER BY idx LIMIT ?2 OFFSET ?3")?;
+        let rows = query.query_map(params![id, int(limit), int(offset)], |row| decode(row, 0))?;
+        Ok(rows.collect::<Result<_, _>>()?)
+    }
+
+    fn aggregates(&self, id: &str) -> Result<Aggregates, StoreError> {
+        let db = self.db();
+        let tally = db
+            .query_row("SELECT tally FROM campaigns WHERE id = ?1", [id], |row| tally(row, 0))
+            .optional()?
+            .ok_or_else(|| StoreError::NotFound(id.to_owned()))?;
+        let mut worst = db.prepare_cached("SELECT idx FROM cases WHERE campaign = ?1 ORDER BY success, badness DESC, idx LIMIT ?2")?;
+        let worst_cases = worst.query_map(params![id, int(WORST_CASES)], |row| count(row, 0))?.collect::<Result<_, _>>()?;
+        let mut failure = None;
+        let aggregates = tally.aggregates(
+            |channel, rank| {
+                let sql = format!("SELECT m{channel} FROM cases WHERE campaign = ?1 AND m{channel} IS NOT NULL ORDER BY m{channel} LIMIT 1 OFFSET ?2");
+                let value = db.prepare_cached(&sql).and_then(|mut q| q.query_row(params![id, int(rank - 1)], |row| row.get(0)).optional());
+                value.unwrap_or_else(|e| {
+                    failure = Some(e);
+                    None
+                })
+            },
+            worst_cases,
+        );
+        match failure {
+            Some(e) => Err(e.into()),
+            None => Ok(aggregates),
+        }
+    }
+
+    fn finished(&self, id: &str) -> Result<HashSet<usize>, StoreError> {
+        let db = self.db();
+        let mut query = db.prepare("SELECT idx FROM cases WHERE campaign = ?1")?;
+        let rows = query.query_map([id], |row| count(row, 0))?;
+        Ok(rows.collect::<Result<_, _>>()?)
+    }
+
+    fn delete(&self, id: &str) -> Result<(), StoreError> {
+        self.db().execute("DELETE FROM campaigns WHERE id = ?1", [id])?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec() -> CampaignSpec {
+        serde_json::from_str(r#"{"scenario": {"duration": 1}, "variations": [{"path": "/gains/zeta", "values": [50, -1, 40, 60]}]}"#).unwrap()
+    }
+
+    #[test]
+    fn a_reopened_store_keeps_campaigns_and_cases() {
+        let dir = tempfile::tempdir().unwrap();
+        let spec = spec();
+        let plan = ftc::campaign::CampaignPlan::new(&spec).unwrap();
+        let case = ftc::campaign::run_case(&plan, 1);
+        {
+            let store = SqliteStore::open(dir.path()).unwrap();
+            store.insert("a", &spec, 4, 2).unwrap();
+            store.insert("b", &spec, 4, 2).unwrap();
+            assert!(matches!(store.insert("c", &spec, 4, 2), Err(StoreError::Full { max: 2 })));
+            store.set_status("a", CampaignStatus::Running, None).unwrap();
+            store.set_status("b", CampaignStatus::Completed, None).unwrap();
+            store.set_dispatched("a", true).unwrap();
+            assert_eq!(store.add_cases("a", std::slice::from_ref(&case)).unwrap(), 1);
+            assert!(matches!(store.set_status("z", CampaignStatus::Running, None), Err(StoreError::NotFound(id)) if id == "z"));
+        }
+        let store = SqliteStore::open(dir.path()).unwrap();
+        let a = store.get("a").unwrap();
+        assert_eq!((a.summary.status, a.dispatched), (CampaignStatus::Running, true));
+        assert_eq!(a.summary.progress, Progress { done: 1, total: 4 });
+        assert_eq!(a.spec, spec);
+        assert_eq!(store.cases("a", 0, 10).unwrap(), [case], "bit for bit");
+        assert_eq!(store.finished("a").unwrap(), HashSet::from([1]));
+        assert_eq!(store.active().unwrap().iter().map(|r| r.summary.id.as_str()).collect::<Vec<_>>(), ["a"]);
+        let (page, total) = store.list(1, 10).unwrap();
+        assert_eq!((page.len(), page[0].summary.id.as_str(), total), (1, "b", 2));
+        store.delete("a").unwrap();
+        assert!(matches!(store.get("a"), Err(StoreError::NotFound(_))));
+        assert!(store.cases("a", 0, 10).unwrap().is_empty(), "the cases go with their campaign");
+    }
+
+    #[test]
+    fn ingest_is_idempotent_and_the_aggregates_match_the_core() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = SqliteStore::open(dir.path()).unwrap();
+        let spec = spec();
+        let plan = ftc::campaign::CampaignPlan::new(&spec).unwrap();
+        let cases = ftc::campaign::run(&plan, &[0, 1, 2, 3], Some(1), &Default::default(), |_| {});
+        store.insert("a", &spec, 4, 9).unwrap();
+        assert_eq!(store.aggregates("a").unwrap(), Aggregates::of(&[]));
+        assert_eq!(store.add_cases("a", &[cases[3].clone(), cases[1].clone()]).unwrap(), 2);
+        assert_eq!(store.add_cases("a", &cases).unwrap(), 2, "cases 1 and 3 arrive twice, are stored once");
+        assert_eq!(store.add_cases("a", &cases).unwrap(), 0);
+        assert_eq!(store.get("a").unwrap().summary.progress.done, 4);
+        assert_eq!(store.cases("a", 1, 2).unwrap(), &cases[1..3]);
+        assert_eq!(store.aggregates("a").unwrap(), Aggregates::of(&cases), "bit for bit");
+        assert!(matches!(store.add_cases("z", &cases), Err(StoreError::NotFound(_))));
+    }
+
+    #[test]
+    fn a_store_of_the_first_schema_is_upgraded_with_its_aggregates() {
+        let dir = tempfile::tempdir().unwrap();
+        let spec = spec();
+        let plan = ftc::campaign::CampaignPlan::new(&spec).unwrap();
+        let cases = ftc::campaign::run(&plan, &[0, 1, 2], Some(1), &Default::default(), |_| {});
+        {
+            let db = Connection::open(dir.path().join(FILE)).unwrap();
+            db.execute_batch(SCHEMA).unwrap();
+            db.execute("INSERT INTO campaigns (id, spec, total, status) VALUES ('a', ?1, 4, 'interrupted')", [encode(&spec).unwrap()]).unwrap();
+            for case in &cases {
+                db.execute("INSERT INTO cases (campaign, idx, outcome) VALUES ('a', ?1, ?2)", params![int(case.index), encode(case).unwrap()]).unwrap();
+            }
+        }
+        let store = SqliteStore::open(dir.path()).unwrap();
+        assert_eq!(store.get("a").unwrap().summary.progress, Progress { done: 3, total: 4 });
+        assert_eq!(store.aggregates("a").unwrap(), Aggregates::of(&cases));
+        assert_eq!(store.cases("a", 0, 9).unwrap(), cases);
+    }
+}
