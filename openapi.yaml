@@ -75,6 +75,16 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '401':
+          description: 'The service has an API token and the request did not send it as `Authorization: Bearer TOKEN`'
+          headers:
+            WWW-Authenticate:
+              schema:
+                type: string
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '413':
           description: The body exceeds the size limit
           content:
@@ -93,6 +103,8 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+      security:
+      - bearer: []
   /v1/campaigns/{id}:
     get:
       tags:
@@ -178,12 +190,24 @@ paths:
                 $ref: '#/components/schemas/CampaignSummary'
         '204':
           description: The stopped campaign and its cases are removed
+        '401':
+          description: 'The service has an API token and the request did not send it as `Authorization: Bearer TOKEN`'
+          headers:
+            WWW-Authenticate:
+              schema:
+                type: string
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '404':
           description: No such thing; `detail` says what exists or how to build it
           content:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+      security:
+      - bearer: []
   /v1/campaigns/{id}/events:
     get:
       tags:
@@ -286,6 +310,16 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/CampaignSummary'
+        '401':
+          description: 'The service has an API token and the request did not send it as `Authorization: Bearer TOKEN`'
+          headers:
+            WWW-Authenticate:
+              schema:
+                type: string
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '404':
           description: No such thing; `detail` says what exists or how to build it
           content:
@@ -298,6 +332,8 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+      security:
+      - bearer: []
   /v1/comparisons:
     post:
       tags:
@@ -585,6 +621,7 @@ components:
       - completed
       - diverged
       - invalid
+      - failed
       - successes
       - success_rate
       - worst_cases
@@ -600,6 +637,10 @@ components:
           minimum: 0
         invalid:
           type: integer
+          minimum: 0
+        failed:
+          type: integer
+          description: Cases that could not be run (a fleet gave up on their batch); `message` says why.
           minimum: 0
         successes:
           type: integer
@@ -627,7 +668,7 @@ components:
             type: integer
             minimum: 0
           description: |-
-            Up to ten case indices, worst first: failures (invalid, diverged, missed
+            Up to ten case indices, worst first: failures (invalid, diverged, failed, missed
             criterion), then by RMS heading error.
     CampaignDetail:
       allOf:
@@ -795,6 +836,7 @@ components:
       - completed
       - diverged
       - invalid
+      - failed
     Comparison:
       type: object
       description: One scenario flown by both controllers.
@@ -837,6 +879,20 @@ components:
           - number
           - 'null'
           format: double
+    ExecutorHealth:
+      type: object
+      description: Whether the executor can run campaigns right now.
+      required:
+      - executor
+      - connected
+      properties:
+        executor:
+          type: string
+          description: '`local` (the service''s own threads) or `nats` (a worker fleet).'
+          example: local
+        connected:
+          type: boolean
+          description: 'False while the fleet''s server is unreachable: campaigns wait, single runs still work.'
     FaultSignals:
       type: object
       description: 'One LOE factor signal per actuator (eq. 2): thrust, load factor, bank angle.'
@@ -993,10 +1049,13 @@ components:
       - workers
       - queue
       - in_flight
+      - campaigns
       properties:
         status:
           type: string
-          description: Always `ok` when the service answers.
+          description: |-
+            `ok`, or `degraded` while the campaigns' worker fleet is unreachable (campaigns
+            wait and resume when it is back; single runs still work).
           example: ok
         version:
           type: string
@@ -1014,6 +1073,9 @@ components:
           type: integer
           description: Simulations running or waiting right now.
           minimum: 0
+        campaigns:
+          $ref: '#/components/schemas/ExecutorHealth'
+          description: What runs the campaigns, and whether it is reachable.
     Initial:
       type: object
       description: Initial plant state.
@@ -1982,6 +2044,11 @@ components:
           - $ref: '#/components/schemas/Normal'
           - type: 'null'
       additionalProperties: false
+  securitySchemes:
+    bearer:
+      type: http
+      scheme: bearer
+      description: The token of `--api-token` / `FTC_API_TOKEN`. Without one configured the service asks for none; with one, the operations that create, cancel or resume campaigns need it (and every `/v1` read but health with `--api-token-reads`); a missing or wrong token gets 401 problem+json.
 tags:
 - name: service
   description: Health of the service

@@ -6,7 +6,7 @@ mod common;
 use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
-use common::{kind, problem, svg_texts, Config, Server};
+use common::{campaign, create, kind, problem, status_is, svg_texts, wait_for, Config, Server};
 use reqwest::StatusCode;
 use serde_json::Value;
 
@@ -23,42 +23,6 @@ const SMALL: &str = r#"{"scenario": {"duration": 10, "output_interval": 0.01},
 /// `n` cases of 10 s.
 fn many(n: usize) -> String {
     format!(r#"{{"scenario": {{"duration": 10}}, "variations": [{{"path": "/gains/zeta", "uniform": [40, 60]}}], "samples": {n}, "seed": 1}}"#)
-}
-
-/// POSTs a campaign, checks the 202 and its Location, and returns the campaign's id.
-async fn create(server: &Server, spec: &str) -> String {
-    let response = server.post("/v1/campaigns", spec).await;
-    assert_eq!(response.status(), StatusCode::ACCEPTED);
-    let location = response.headers()["location"].to_str().unwrap().to_owned();
-    let body: Value = response.json().await.unwrap();
-    let id = body["id"].as_str().unwrap().to_owned();
-    assert_eq!(location, format!("/v1/campaigns/{id}"));
-    assert_eq!(body["status"], "queued");
-    assert_eq!(body["progress"]["done"], 0);
-    id
-}
-
-async fn campaign(server: &Server, id: &str) -> Value {
-    let response = server.get(&format!("/v1/campaigns/{id}?limit=1000")).await;
-    assert_eq!(response.status(), StatusCode::OK);
-    response.json().await.unwrap()
-}
-
-/// Polls the campaign every 10 ms until `until` holds (at most 60 s).
-async fn wait_for(server: &Server, id: &str, until: impl Fn(&Value) -> bool) -> Value {
-    let deadline = Instant::now() + Duration::from_secs(60);
-    loop {
-        let body = campaign(server, id).await;
-        if until(&body) {
-            return body;
-        }
-        assert!(Instant::now() < deadline, "the campaign never got there: {}", body["progress"]);
-        tokio::time::sleep(Duration::from_millis(10)).await;
-    }
-}
-
-fn status_is(status: &'static str) -> impl Fn(&Value) -> bool {
-    move |body| body["status"] == status
 }
 
 /// Every case of `spec`, run in-process with the core.

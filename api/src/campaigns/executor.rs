@@ -26,11 +26,17 @@ pub struct Live {
     claimed: AtomicBool,
     /// The summary as it changes; the last value sent has a final status.
     pub progress: watch::Sender<CampaignSummary>,
+    /// Held while cases land and while the campaign ends, so that no case lands after its end.
+    gate: Mutex<()>,
 }
 
 impl Live {
     pub fn new(plan: Arc<CampaignPlan>, summary: CampaignSummary) -> Self {
-        Self { plan, cancel: AtomicBool::new(false), claimed: AtomicBool::new(false), progress: watch::Sender::new(summary) }
+        Self { plan, cancel: AtomicBool::new(false), claimed: AtomicBool::new(false), progress: watch::Sender::new(summary), gate: Mutex::new(()) }
+    }
+
+    fn gate(&self) -> MutexGuard<'_, ()> {
+        self.gate.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
     }
 
     /// Takes the campaign out of the queue; true for the one caller that did.
@@ -75,15 +81,24 @@ impl Shared {
     }
 
     /// Stores the finished `cases` of campaign `id` (those not stored yet) and publishes the
-    /// progress; returns the finished cases stored in all.
+    /// progress, unless the campaign has ended; returns the finished cases stored in all.
     pub fn land(&self, id: &str, live: &Live, cases: &[CaseOutcome]) -> Result<usize, StoreError> {
+        let _gate = live.gate();
+        if live.progress.borrow().status.is_final() {
+            return Ok(live.progress.borrow().progress.done);
+        }
         let added = self.store.add_cases(id, cases)?;
         live.progress.send_modify(|s| s.progress.done += added);
         Ok(live.progress.borrow().progress.done)
     }
 
     /// Records the final `status` of campaign `id` in the store and in its summary, and forgets it.
+    /// A campaign ends once: a second call does nothing.
     pub fn finish(&self, id: &str, live: &Arc<Live>, status: CampaignStatus, message: Option<String>) {
+        let gate = live.gate();
+        if live.progress.borrow().status.is_final() {
+            return;
+        }
         if let Err(e) = self.store.set_status(id, status, message.as_deref()) {
             tracing::error!(campaign = id, error = %e, "storing the final status");
         }
@@ -91,6 +106,7 @@ impl Shared {
             s.status = status;
             s.message = message;
         });
+        drop(gate);
         let mut map = self.live();
         if map.get(id).is_some_and(|l| Arc::ptr_eq(l, live)) {
             map.remove(id);
@@ -98,11 +114,15 @@ impl Shared {
         tracing::info!(campaign = id, status = status.name(), "campaign stopped");
     }
 
-    /// Marks campaign `id` running in the store and in its summary.
-    pub fn start(&self, id: &str, live: &Live) -> Result<(), StoreError> {
+    /// Marks campaign `id` running in the store and in its summary; false when it has ended (cancelled) already.
+    pub fn start(&self, id: &str, live: &Live) -> Result<bool, StoreError> {
+        let _gate = live.gate();
+        if live.progress.borrow().status.is_final() {
+            return Ok(false);
+        }
         self.store.set_status(id, CampaignStatus::Running, None)?;
         live.progress.send_modify(|s| s.status = CampaignStatus::Running);
-        Ok(())
+        Ok(true)
     }
 }
 
@@ -125,7 +145,8 @@ pub trait Executor: Send + Sync + std::fmt::Debug {
     /// claimed already) and ends it as `cancelled` when they have stopped.
     fn cancel(&self, id: &str, live: Arc<Live>);
 
-    /// Takes over the campaigns the store holds as queued or running, when the service starts.
+    /// Takes over the campaigns the store holds as queued or running; called once, when the
+    /// service starts, before any [`Self::submit`].
     fn adopt(&self, records: Vec<Record>);
 
     /// Starts the shutdown; does not block.

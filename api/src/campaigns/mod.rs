@@ -62,7 +62,7 @@ impl Campaigns {
         let store = Arc::new(sqlite::SqliteStore::open(&config.data_dir)?);
         let shared = Arc::new(Shared::new(store.clone()));
         let (executor, default_cases): (Arc<dyn Executor>, usize) = match fleet {
-            Some(fleet) => (Arc::new(fleet::FleetExecutor::start(shared.clone(), fleet, config.nats_batch as usize)), FLEET_MAX_CASES),
+            Some(fleet) => (Arc::new(fleet::FleetExecutor::new(shared.clone(), fleet, config.nats_batch as usize)), FLEET_MAX_CASES),
             None => (Arc::new(runner::LocalExecutor::spawn(shared.clone(), config.workers)?), ftc::campaign::MAX_CASES),
         };
         let cases = config.max_campaign_cases.unwrap_or(default_cases);

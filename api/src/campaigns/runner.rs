@@ -112,8 +112,10 @@ impl Runner {
         if self.stopping.load(Ordering::SeqCst) {
             return shared.finish(id, live, CampaignStatus::Interrupted, None);
         }
-        if let Err(e) = shared.start(id, live) {
-            return shared.finish(id, live, CampaignStatus::Failed, Some(e.to_string()));
+        match shared.start(id, live) {
+            Ok(true) => {}
+            Ok(false) => return,
+            Err(e) => return shared.finish(id, live, CampaignStatus::Failed, Some(e.to_string())),
         }
         let failure: Mutex<Option<String>> = Mutex::new(None);
         let run = catch_unwind(AssertUnwindSafe(|| {

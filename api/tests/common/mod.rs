@@ -2,7 +2,9 @@
 
 #![allow(dead_code)] // each test binary uses a part of this module
 
-use std::time::Duration;
+pub mod fleet;
+
+use std::time::{Duration, Instant};
 
 use reqwest::{Response, StatusCode};
 use serde_json::Value;
@@ -117,4 +119,40 @@ pub fn svg_texts(svg: &str) -> Vec<String> {
     let doc = roxmltree::Document::parse(svg).expect("well-formed SVG");
     assert_eq!(doc.root_element().tag_name().name(), "svg");
     doc.descendants().filter(|n| n.has_tag_name("text")).map(|n| n.text().unwrap_or_default().trim().to_owned()).collect()
+}
+
+/// POSTs a campaign, checks the 202 and its Location, and returns the campaign's id.
+pub async fn create(server: &Server, spec: &str) -> String {
+    let response = server.post("/v1/campaigns", spec).await;
+    assert_eq!(response.status(), StatusCode::ACCEPTED);
+    let location = response.headers()["location"].to_str().unwrap().to_owned();
+    let body: Value = response.json().await.unwrap();
+    let id = body["id"].as_str().unwrap().to_owned();
+    assert_eq!(location, format!("/v1/campaigns/{id}"));
+    assert_eq!(body["status"], "queued");
+    assert_eq!(body["progress"]["done"], 0);
+    id
+}
+
+pub async fn campaign(server: &Server, id: &str) -> Value {
+    let response = server.get(&format!("/v1/campaigns/{id}?limit=1000")).await;
+    assert_eq!(response.status(), StatusCode::OK);
+    response.json().await.unwrap()
+}
+
+/// Polls the campaign every 10 ms until `until` holds (at most 60 s).
+pub async fn wait_for(server: &Server, id: &str, until: impl Fn(&Value) -> bool) -> Value {
+    let deadline = Instant::now() + Duration::from_secs(60);
+    loop {
+        let body = campaign(server, id).await;
+        if until(&body) {
+            return body;
+        }
+        assert!(Instant::now() < deadline, "the campaign never got there: {}", body["progress"]);
+        tokio::time::sleep(Duration::from_millis(10)).await;
+    }
+}
+
+pub fn status_is(status: &'static str) -> impl Fn(&Value) -> bool {
+    move |body| body["status"] == status
 }

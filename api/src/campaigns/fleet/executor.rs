@@ -45,11 +45,10 @@ struct Inner {
 }
 
 impl FleetExecutor {
-    /// Starts ingesting the results and watching for failed batches. Call within the runtime.
-    pub fn start(shared: Arc<Shared>, fleet: Fleet, batch: usize) -> Self {
+    /// The executor on `fleet`; it starts ingesting in [`Executor::adopt`]. Call within the runtime.
+    pub fn new(shared: Arc<Shared>, fleet: Fleet, batch: usize) -> Self {
         let inner = Arc::new(Inner { shared, fleet, batch: batch.max(1), runtime: tokio::runtime::Handle::current(), stop: watch::Sender::new(false) });
-        let tasks = vec![inner.runtime.spawn(inner.clone().ingest()), inner.runtime.spawn(inner.clone().watch_failures())];
-        Self { inner, tasks: Mutex::new(tasks) }
+        Self { inner, tasks: Mutex::new(Vec::new()) }
     }
 
     fn spawn(&self, task: impl Future<Output = ()> + Send + 'static) {
@@ -77,8 +76,9 @@ impl Executor for FleetExecutor {
         self.spawn(self.inner.clone().withdraw(id.to_owned()));
     }
 
-    /// The fleet runs on while the service is away: go on ingesting, and send the cases of
-    /// a campaign whose batches were not all published.
+    /// The fleet runs on while the service is away: take its campaigns back as live, send
+    /// the cases of a campaign whose batches were not all published, then start ingesting
+    /// (only then: the results of a campaign that is not live are dropped).
     fn adopt(&self, records: Vec<Record>) {
         for Record { spec, summary, dispatched } in records {
             let id = summary.id.clone();
@@ -102,6 +102,8 @@ impl Executor for FleetExecutor {
                 self.spawn(self.inner.clone().dispatch(Job { id, indices, live }, true));
             }
         }
+        self.spawn(self.inner.clone().ingest());
+        self.spawn(self.inner.clone().watch_failures());
     }
 
     /// Stops ingesting; the campaigns stay running on the fleet for the next start.
@@ -111,9 +113,14 @@ impl Executor for FleetExecutor {
 
     fn join(&self) {
         let tasks = std::mem::take(&mut *self.tasks.lock().unwrap_or_else(|p| p.into_inner()));
+        let client = self.inner.fleet.connection.client.clone();
         self.inner.runtime.block_on(async {
             for task in tasks {
                 let _ = task.await;
+            }
+            // Close the connection: no pull request of this service may take results any more.
+            if tokio::time::timeout(Duration::from_secs(2), client.drain()).await.is_err() {
+                tracing::warn!("closing the NATS connection timed out");
             }
         });
     }
@@ -167,14 +174,17 @@ impl Inner {
         let started = {
             let (id, live) = (id.clone(), live.clone());
             self.blocking(move |shared| {
-                shared.start(&id, &live)?;
+                if !shared.start(&id, &live)? {
+                    return Ok(None);
+                }
                 shared.store.set_dispatched(&id, false)?;
-                Ok(shared.store.get(&id)?.spec)
+                Ok(Some(shared.store.get(&id)?.spec))
             })
             .await
         };
         let spec = match started {
-            Ok(spec) => to_cbor(&spec),
+            Ok(Some(spec)) => to_cbor(&spec),
+            Ok(None) => return, // cancelled before it started
             Err(e) => return self.shared.finish(&id, &live, CampaignStatus::Failed, Some(e.to_string())),
         };
         let cancelled = || live.is_cancelled();

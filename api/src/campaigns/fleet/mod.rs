@@ -251,7 +251,8 @@ impl Connection {
         let ingest = consumer::pull::Config {
             durable_name: Some(INGEST.to_owned()),
             ack_policy: consumer::AckPolicy::Explicit,
-            ack_wait: Duration::from_secs(30),
+            // Results a stopped service had pulled but not stored come back after this.
+            ack_wait: Duration::from_secs(10),
             max_ack_pending: 100_000,
             ..Default::default()
         };

@@ -33,6 +33,8 @@ pub struct WorkerArgs {
 
 /// Pause between two tries while the server (or the service's set-up) is not there.
 const RETRY: Duration = Duration::from_millis(500);
+/// How long a pull request waits for a batch.
+const PULL: Duration = Duration::from_secs(1);
 
 /// What the worker's batch loops share.
 struct Worker {
@@ -124,28 +126,19 @@ impl Worker {
     /// One batch loop: pull a batch, run it, acknowledge it, until `stopping`.
     async fn pull(self: Arc<Self>, stopping: Arc<AtomicBool>) {
         while !stopping.load(Ordering::SeqCst) {
-            let fetched = self.consumer.fetch().max_messages(1).expires(Duration::from_secs(1)).messages().await;
-            let mut batch = match fetched {
-                Ok(batch) => batch,
-                Err(e) => {
+            // Bounded: while the server is away a pull request gets no answer at all.
+            let next = tokio::time::timeout(PULL + RETRY, async {
+                let mut batch = self.consumer.fetch().max_messages(1).expires(PULL).messages().await?;
+                batch.next().await.transpose().map_err(async_nats::Error::from)
+            });
+            match next.await {
+                Ok(Ok(Some(message))) => self.handle(message).await,
+                Ok(Ok(None)) => tokio::time::sleep(Duration::from_millis(100)).await, // the queue is empty
+                Ok(Err(e)) => {
                     tracing::debug!(error = %e, "pulling a batch");
                     tokio::time::sleep(RETRY).await;
-                    continue;
                 }
-            };
-            let mut got = false;
-            while let Some(message) = batch.next().await {
-                match message {
-                    Ok(message) => {
-                        got = true;
-                        self.handle(message).await;
-                    }
-                    Err(e) => tracing::debug!(error = %e, "pulling a batch"),
-                }
-            }
-            if !got {
-                // `fetch` answers at once when the queue is empty: wait a little before asking again.
-                tokio::time::sleep(Duration::from_millis(100)).await;
+                Err(_) => tracing::debug!("no answer to a pull request"),
             }
         }
     }
