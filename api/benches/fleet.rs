@@ -160,17 +160,20 @@ async fn main() {
     let spec = campaign(n, 0.001);
     let created: Value = client.post(format!("{base}/v1/campaigns")).header("content-type", "application/json").body(spec.clone()).send().await.unwrap().json().await.unwrap();
     let id = created["id"].as_str().unwrap().to_owned();
-    let plan = CampaignPlan::new(&serde_json::from_str(&spec).unwrap()).unwrap();
+    let plan = CampaignPlan::within(&serde_json::from_str(&spec).unwrap(), ftc_api::campaigns::fleet::UNLIMITED).unwrap();
     let rows: Vec<bytes::Bytes> = (0..n).map(|i| ftc_api::campaigns::fleet::to_cbor(&run_case(&plan, i))).collect();
     let js = async_nats::jetstream::new(async_nats::connect(&url).await.unwrap());
     let subject = ftc_api::campaigns::fleet::result_subject(&id);
     let started = Instant::now();
-    let mut acks = Vec::with_capacity(n);
-    for row in rows {
-        acks.push(js.publish(subject.clone(), row).await.unwrap());
-    }
-    for ack in acks {
-        ack.await.unwrap();
+    // In chunks: the client holds a bounded number of unacknowledged publishes.
+    for chunk in rows.chunks(1000) {
+        let mut acks = Vec::with_capacity(chunk.len());
+        for row in chunk {
+            acks.push(js.publish(subject.clone(), row.clone()).await.unwrap());
+        }
+        for ack in acks {
+            ack.await.unwrap();
+        }
     }
     let published = started.elapsed();
     let took = completion(&client, &base, &id, started).await;
