@@ -129,7 +129,7 @@ impl Worker {
             // Bounded: while the server is away a pull request gets no answer at all.
             let next = tokio::time::timeout(PULL + RETRY, async {
                 let mut batch = self.consumer.fetch().max_messages(1).expires(PULL).messages().await?;
-                batch.next().await.transpose().map_err(async_nats::Error::from)
+                batch.next().await.transpose()
             });
             match next.await {
                 Ok(Ok(Some(message))) => self.handle(message).await,
