@@ -53,6 +53,7 @@ fn status(s: CaseStatus) -> &'static str {
         CaseStatus::Completed => "completed",
         CaseStatus::Diverged => "diverged",
         CaseStatus::Invalid => "invalid",
+        CaseStatus::Failed => "failed",
     }
 }
 
