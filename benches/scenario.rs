@@ -2,6 +2,7 @@
 //!
 //! `library/*` runs [`ftc::simulate`], recording all 22 output signals at every step
 //! unless the name says otherwise (`output_10ms`: every 10th step, metrics still every step);
+//! `dopri5/*` runs the error-controlled integrator at its default tolerance;
 //! `hand_written/*` is the yardstick of the core issue: a plain RK4 loop over the
 //! same closed loop with hand-derived Jacobians, fixed-size arrays, no recording.
 
@@ -149,6 +150,20 @@ fn paper(c: &mut Criterion) {
         ("library/continuous_1ms_output_10ms", r#"{"output_interval": 0.01}"#),
         ("library/continuous_10ms", r#"{"step": 0.01, "output_interval": 0.01}"#),
         ("library/sampled_1ms", r#"{"mode": "sampled"}"#),
+        // dopri5 at the default tolerance: samples every 10 ms from the dense output, or
+        // only the metrics (samples at 0 and 60 s); the baseline; the faults made abrupt.
+        ("dopri5/output_10ms", r#"{"solver": "dopri5", "output_interval": 0.01}"#),
+        ("dopri5/metrics_only", r#"{"solver": "dopri5", "output_interval": 60}"#),
+        ("dopri5/baseline_metrics_only", r#"{"solver": "dopri5", "controller": "baseline", "output_interval": 60}"#),
+        (
+            "dopri5/abrupt_metrics_only",
+            r#"{"solver": "dopri5", "output_interval": 60, "gains": {"m_max": 0.3}, "faults": {"T": {"points": [[0, 1], [10, 1], [10, 0.5]]}}}"#,
+        ),
+        ("library/baseline_1ms_output_10ms", r#"{"controller": "baseline", "output_interval": 0.01}"#),
+        (
+            "library/abrupt_1ms_output_10ms",
+            r#"{"output_interval": 0.01, "gains": {"m_max": 0.3}, "faults": {"T": {"points": [[0, 1], [10, 1], [10, 0.5]]}}}"#,
+        ),
     ] {
         let s = scenario(doc);
         group.bench_function(name, |b| b.iter(|| ftc::simulate(black_box(&s))));

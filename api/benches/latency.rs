@@ -5,8 +5,10 @@
 //! - `in_process/<case>/simulate`: [`ftc::simulate`] alone, the compute;
 //! - `in_process/<case>/simulate_json`: the compute plus encoding the JSON body (into
 //!   `io::sink`, as the service encodes straight into the chunks it sends);
-//! - `http/<case>/json`, `http/paper/csv`: `POST /v1/simulations` to the real server on a
-//!   loopback port, the whole body read by the client.
+//! - `in_process/<case>/simulate_arrow`: the run streamed into an Arrow IPC stream;
+//! - `http/<case>/json`, `http/paper/csv`, `http/paper/arrow`: `POST /v1/simulations` to the
+//!   real server on a loopback port, the whole body read by the client;
+//! - `http/paper/arrow_first_byte`: until the first chunk of the Arrow stream arrives.
 
 use std::hint::black_box;
 use std::time::Duration;
@@ -35,6 +37,13 @@ fn in_process(c: &mut Criterion) {
         group.bench_function(format!("{case}/simulate_json"), |b| {
             b.iter(|| write_result(&ftc::simulate(black_box(&scenario)), ResultFormat::Json, &mut std::io::sink()).unwrap())
         });
+        group.bench_function(format!("{case}/simulate_arrow"), |b| {
+            b.iter(|| {
+                let mut sink = ftc::arrow::ArrowSink::new(std::io::sink()).unwrap();
+                let summary = ftc::engine::run(black_box(&scenario), &mut sink).unwrap();
+                sink.finish(&summary).unwrap();
+            })
+        });
     }
     group.finish();
 }
@@ -49,9 +58,13 @@ fn http(c: &mut Criterion) {
     });
     let client = reqwest::Client::new();
     let mut group = group(c, "http");
-    let runs = CASES.iter().map(|&(case, doc)| (case, doc, "json")).chain([("paper", "{}", "csv")]);
+    let runs = CASES.iter().map(|&(case, doc)| (case, doc, "json")).chain([("paper", "{}", "csv"), ("paper", "{}", "arrow")]);
     for (case, doc, format) in runs {
-        let accept = if format == "csv" { "text/csv" } else { "application/json" };
+        let accept = match format {
+            "csv" => "text/csv",
+            "arrow" => ftc::arrow::MEDIA_TYPE,
+            _ => "application/json",
+        };
         group.bench_function(format!("{case}/{format}"), |b| {
             b.to_async(&runtime).iter(|| async {
                 let response = client
@@ -67,6 +80,20 @@ fn http(c: &mut Criterion) {
             })
         });
     }
+    // Time to the first byte of the Arrow stream (the schema; the run then stops: the client has gone).
+    group.bench_function("paper/arrow_first_byte", |b| {
+        b.to_async(&runtime).iter(|| async {
+            let mut response = client
+                .post(format!("{base}/v1/simulations"))
+                .header("content-type", "application/json")
+                .header("accept", ftc::arrow::MEDIA_TYPE)
+                .body("{}")
+                .send()
+                .await
+                .unwrap();
+            response.chunk().await.unwrap().map(|c| c.len())
+        })
+    });
     group.finish();
 }
 
