@@ -23,6 +23,8 @@ const RUN_FIGURES = ["tracking", "estimates", "controls"];
 const SIMPLE_FIELDS = [
   { id: "controller", pointer: "/controller" },
   { id: "mode", pointer: "/mode" },
+  { id: "solver", pointer: "/solver" },
+  { id: "rtol", pointer: "/rtol", number: true },
   { id: "duration", pointer: "/duration", number: true },
   { id: "step", pointer: "/step", number: true },
   { id: "comm_step", pointer: "/comm_step", number: true },

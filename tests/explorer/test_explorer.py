@@ -221,6 +221,21 @@ def test_an_invalid_step_is_shown_beside_the_step_field(page):
     assert page.find_elements(By.CLASS_NAME, "field-error") == []
 
 
+def test_dopri5_gives_the_paper_figures_and_its_tolerance_errors_beside_the_field(page):
+    Select(by_id(page, "solver")).select_by_value("dopri5")
+    scenario = json.loads(by_id(page, "scenario-json").get_attribute("value"))
+    assert scenario["solver"] == "dopri5" and scenario["rtol"] == 1e-6
+    run_and_wait_for_figures(page)
+    rms_chi = metric(page, "tracking-metrics", "rms_error.chi")
+    assert 0.003 < rms_chi < 0.004, f"RMS e_chi {rms_chi} deg"
+    assert metric(page, "estimate-metrics", "sigma_hat_final.n") == pytest.approx(0.6, abs=0.02)
+    set_value(page, "rtol", 2)
+    by_id(page, "rtol").send_keys(Keys.ENTER)
+    error = wait_for(page, lambda d: d.find_element(By.ID, "error-rtol"))
+    assert "/rtol" in error.text, error.text
+    screenshot(page, "10-dopri5-rtol")
+
+
 def type_json(driver, document):
     driver.execute_script(
         "const text = document.getElementById('scenario-json'); text.value = arguments[0]; text.dispatchEvent(new Event('input'))",
