@@ -75,6 +75,16 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '401':
+          description: 'The service has an API token and the request did not send it as `Authorization: Bearer TOKEN`'
+          headers:
+            WWW-Authenticate:
+              schema:
+                type: string
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '413':
           description: The body exceeds the size limit
           content:
@@ -93,6 +103,8 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+      security:
+      - bearer: []
   /v1/campaigns/{id}:
     get:
       tags:
@@ -182,12 +194,24 @@ paths:
                 $ref: '#/components/schemas/CampaignSummary'
         '204':
           description: The stopped campaign and its cases are removed
+        '401':
+          description: 'The service has an API token and the request did not send it as `Authorization: Bearer TOKEN`'
+          headers:
+            WWW-Authenticate:
+              schema:
+                type: string
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '404':
           description: No such thing; `detail` says what exists or how to build it
           content:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+      security:
+      - bearer: []
   /v1/campaigns/{id}/events:
     get:
       tags:
@@ -290,6 +314,16 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/CampaignSummary'
+        '401':
+          description: 'The service has an API token and the request did not send it as `Authorization: Bearer TOKEN`'
+          headers:
+            WWW-Authenticate:
+              schema:
+                type: string
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '404':
           description: No such thing; `detail` says what exists or how to build it
           content:
@@ -302,6 +336,8 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+      security:
+      - bearer: []
   /v1/comparisons:
     post:
       tags:
@@ -616,6 +652,7 @@ components:
       - completed
       - diverged
       - invalid
+      - failed
       - successes
       - success_rate
       - worst_cases
@@ -631,6 +668,10 @@ components:
           minimum: 0
         invalid:
           type: integer
+          minimum: 0
+        failed:
+          type: integer
+          description: Cases that could not be run (a fleet gave up on their batch); `message` says why.
           minimum: 0
         successes:
           type: integer
@@ -658,7 +699,7 @@ components:
             type: integer
             minimum: 0
           description: |-
-            Up to ten case indices, worst first: failures (invalid, diverged, missed
+            Up to ten case indices, worst first: failures (invalid, diverged, failed, missed
             criterion), then by RMS heading error.
     ArrowStream:
       type: string
@@ -830,6 +871,7 @@ components:
       - completed
       - diverged
       - invalid
+      - failed
     ChannelNoise:
       type: object
       description: Noise of one measured channel (SI units, rad for angles).
@@ -887,6 +929,20 @@ components:
           - number
           - 'null'
           format: double
+    ExecutorHealth:
+      type: object
+      description: Whether the executor can run campaigns right now.
+      required:
+      - executor
+      - connected
+      properties:
+        executor:
+          type: string
+          description: '`local` (the service''s own threads) or `nats` (a worker fleet).'
+          example: local
+        connected:
+          type: boolean
+          description: 'False while the fleet''s server is unreachable: campaigns wait, single runs still work.'
     FaultSignals:
       type: object
       description: 'One LOE factor signal per actuator (eq. 2): thrust, load factor, bank angle.'
@@ -1072,10 +1128,13 @@ components:
       - workers
       - queue
       - in_flight
+      - campaigns
       properties:
         status:
           type: string
-          description: Always `ok` when the service answers.
+          description: |-
+            `ok`, or `degraded` while the campaigns' worker fleet is unreachable (campaigns
+            wait and resume when it is back; single runs still work).
           example: ok
         version:
           type: string
@@ -1093,6 +1152,9 @@ components:
           type: integer
           description: Simulations running or waiting right now.
           minimum: 0
+        campaigns:
+          $ref: '#/components/schemas/ExecutorHealth'
+          description: What runs the campaigns, and whether it is reachable.
     Initial:
       type: object
       description: Initial plant state.
@@ -2256,6 +2318,11 @@ components:
           - $ref: '#/components/schemas/Normal'
           - type: 'null'
       additionalProperties: false
+  securitySchemes:
+    bearer:
+      type: http
+      scheme: bearer
+      description: The token of `--api-token` / `FTC_API_TOKEN`. Without one configured the service asks for none; with one, the operations that create, cancel or resume campaigns need it (and every `/v1` read but health with `--api-token-reads`); a missing or wrong token gets 401 problem+json.
 tags:
 - name: service
   description: Health of the service
