@@ -12,70 +12,17 @@
 //! `FTC_BENCH_CASES` sets the cases of part 1 (default 120). Not a criterion benchmark:
 //! each figure is one timed campaign.
 
-use std::net::TcpStream;
 use std::path::Path;
-use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use serde_json::Value;
-use tokio::net::TcpListener;
 
 use ftc::campaign::{run_case, CampaignPlan, CampaignSpec};
-use ftc_api::Config;
 
-struct Killed(Child);
-
-impl Drop for Killed {
-    fn drop(&mut self) {
-        self.0.kill().ok();
-        self.0.wait().ok();
-    }
-}
-
-fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port()
-}
-
-fn nats(dir: &Path) -> (Killed, String) {
-    let port = free_port();
-    let child = Command::new("nats-server")
-        .args(["-js", "-a", "127.0.0.1", "-p", &port.to_string(), "-sd", dir.to_str().unwrap()])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("nats-server (Debian package nats-server)");
-    let deadline = Instant::now() + Duration::from_secs(10);
-    while TcpStream::connect(("127.0.0.1", port)).is_err() {
-        assert!(Instant::now() < deadline, "nats-server did not start");
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    (Killed(child), format!("nats://127.0.0.1:{port}"))
-}
-
-fn worker(url: &str, threads: usize) -> Killed {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ftc-api"))
-        .args(["worker", "--nats", url, "--threads", &threads.to_string()])
-        .env("RUST_LOG", "warn")
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("ftc-api worker");
-    let mut line = String::new();
-    std::io::BufRead::read_line(&mut std::io::BufReader::new(child.stdout.take().unwrap()), &mut line).unwrap();
-    assert_eq!(line.trim(), "worker ready");
-    Killed(child)
-}
-
-/// A service on `config` in this process; its base URL and the stop signal.
-async fn service(config: Config) -> (String, tokio::sync::oneshot::Sender<()>, tokio::task::JoinHandle<std::io::Result<()>>) {
-    let listener = TcpListener::bind("127.0.0.1:0").await.unwrap();
-    let base = format!("http://{}", listener.local_addr().unwrap());
-    let (stop, stopped) = tokio::sync::oneshot::channel::<()>();
-    let served = tokio::spawn(ftc_api::serve(listener, config, async {
-        stopped.await.ok();
-    }));
-    (base, stop, served)
-}
+#[path = "../tests/common/mod.rs"]
+mod common;
+use common::fleet::{Nats, Worker};
+use common::{Config, Server};
 
 /// Posts `spec` and waits until the campaign completes; its id and the wall time.
 async fn run(client: &reqwest::Client, base: &str, spec: &str) -> (String, Duration) {
@@ -112,17 +59,15 @@ async fn main() {
 
     // 1. Throughput: local executor with 2 threads, fleet of 2 workers x 1 thread.
     let dir = tempfile::tempdir().unwrap();
-    let (base, stop, served) = service(Config { data_dir: dir.path().join("local"), workers: 2, ..Config::default() }).await;
-    let (_, local) = run(&client, &base, &paper).await;
-    stop.send(()).ok();
-    served.await.unwrap().unwrap();
-    let (_server, url) = nats(&dir.path().join("nats"));
-    let (base, stop, served) = service(fleet_config(&url, &dir.path().join("fleet"), 1)).await;
-    let workers = [worker(&url, 1), worker(&url, 1)];
-    let (_, fleet) = run(&client, &base, &paper).await;
+    let server = Server::start(Config { data_dir: dir.path().join("local"), workers: 2, ..Config::default() }).await;
+    let (_, local) = run(&client, &server.base, &paper).await;
+    server.shutdown().await;
+    let nats = Nats::start();
+    let server = Server::start(fleet_config(&nats.url(), &dir.path().join("fleet"), 1)).await;
+    let workers = [Worker::start(&nats.url(), 1), Worker::start(&nats.url(), 1)];
+    let (_, fleet) = run(&client, &server.base, &paper).await;
     drop(workers);
-    stop.send(()).ok();
-    served.await.unwrap().unwrap();
+    server.shutdown().await;
     let rate = |d: Duration| cases as f64 / d.as_secs_f64();
     println!("throughput, {cases} paper-sized cases (60 s at 1 ms):");
     println!("  local executor, 2 threads:      {:7.1} cases/s ({:.2} s)", rate(local), local.as_secs_f64());
@@ -141,13 +86,12 @@ async fn main() {
     println!("per-case queue overhead, 1 worker x 1 thread (compute of a near-empty case: {:.1} us, subtracted):", compute * 1e6);
     for (batch, n) in [(1u64, 1000usize), (16, 4000), (256, 8000)] {
         let dir = tempfile::tempdir().unwrap();
-        let (_server, url) = nats(&dir.path().join("nats"));
-        let (base, stop, served) = service(fleet_config(&url, &dir.path().join("store"), batch)).await;
-        let one = worker(&url, 1);
-        let (_, took) = run(&client, &base, &campaign(n, 0.001)).await;
+        let nats = Nats::start();
+        let server = Server::start(fleet_config(&nats.url(), dir.path(), batch)).await;
+        let one = Worker::start(&nats.url(), 1);
+        let (_, took) = run(&client, &server.base, &campaign(n, 0.001)).await;
         drop(one);
-        stop.send(()).ok();
-        served.await.unwrap().unwrap();
+        server.shutdown().await;
         let per_case = took.as_secs_f64() / n as f64 - compute;
         println!("  batch {batch:3}: {:8.1} us/case ({n} cases in {:.2} s)", per_case * 1e6, took.as_secs_f64());
     }
@@ -155,8 +99,10 @@ async fn main() {
     // 3. The service's ingest rate: results published straight into the results stream.
     let n = 20_000;
     let dir = tempfile::tempdir().unwrap();
-    let (_server, url) = nats(&dir.path().join("nats"));
-    let (base, stop, served) = service(fleet_config(&url, &dir.path().join("store"), 256)).await;
+    let nats = Nats::start();
+    let url = nats.url();
+    let server = Server::start(fleet_config(&url, dir.path(), 256)).await;
+    let base = server.base.clone();
     let spec = campaign(n, 0.001);
     let created: Value = client.post(format!("{base}/v1/campaigns")).header("content-type", "application/json").body(spec.clone()).send().await.unwrap().json().await.unwrap();
     let id = created["id"].as_str().unwrap().to_owned();
@@ -177,8 +123,7 @@ async fn main() {
     }
     let published = started.elapsed();
     let took = completion(&client, &base, &id, started).await;
-    stop.send(()).ok();
-    served.await.unwrap().unwrap();
+    server.shutdown().await;
     let ingest = n as f64 / took.as_secs_f64();
     println!("ingest of {n} results by one service (published in {:.2} s): {:.0} cases/s ({:.1} us/case)", published.as_secs_f64(), ingest, 1e6 / ingest);
     let per_worker = rate(fleet) / 2.0;

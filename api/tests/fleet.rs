@@ -107,19 +107,32 @@ async fn a_restarted_service_resumes_ingesting_what_the_fleet_ran_meanwhile() {
     let dir = tempfile::tempdir().unwrap();
     let server = Server::start(on_fleet(&nats, dir.path())).await;
     let _workers = [Worker::start(&nats.url(), 1), Worker::start(&nats.url(), 1)];
-    let id = create(&server, &many(200, 10)).await;
+    let id = create(&server, &many(400, 30)).await;
     wait_for(&server, &id, |body| done(body) >= 30).await;
     server.shutdown().await;
     let (stored, _) = rows(dir.path(), &id);
-    tokio::time::sleep(Duration::from_millis(1500)).await; // the workers go on meanwhile
+    assert!(stored < 400, "the service stopped mid-campaign ({stored} cases stored)");
+
+    // The workers go on meanwhile: their results wait in the results stream. The service
+    // comes back once 60 of them are there, with most of the campaign still to run.
+    let js = async_nats::jetstream::new(async_nats::connect(nats.url()).await.unwrap());
+    let deadline = Instant::now() + Duration::from_secs(30);
+    loop {
+        let waiting = js.get_stream("FTC_RESULTS").await.unwrap().info().await.unwrap().state.messages;
+        if waiting >= 60 {
+            break;
+        }
+        assert!(Instant::now() < deadline, "the fleet ran {waiting} cases in 30 s without the service");
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
 
     let server = Server::start(on_fleet(&nats, dir.path())).await;
     let adopted = campaign(&server, &id).await;
     assert_eq!(adopted["status"], "running", "the fleet carries on; nothing is interrupted");
     assert!(done(&adopted) >= stored);
     let completed = wait_for(&server, &id, status_is("completed")).await;
-    assert_eq!(done(&completed), 200);
-    assert_eq!(rows(dir.path(), &id), (200, 200), "no case lost or stored twice");
+    assert_eq!(done(&completed), 400);
+    assert_eq!(rows(dir.path(), &id), (400, 400), "no case lost or stored twice");
     server.shutdown().await;
 }
 

@@ -2,18 +2,13 @@
 //! `ftc-api worker` processes; each is stopped (killed) on drop.
 
 use std::io::{BufRead, BufReader};
-use std::net::TcpStream;
 use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// A free loopback port (bound, then released for the server to take).
-fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port()
-}
-
 /// A running `nats-server -js`.
 pub struct Nats {
+    /// The client port, chosen by the server at its first start and kept across restarts.
     pub port: u16,
     /// JetStream's file storage; kept across [`Nats::restart`].
     pub store: tempfile::TempDir,
@@ -32,7 +27,7 @@ impl Nats {
     pub fn start_with(args: &[&str]) -> Self {
         let store = tempfile::tempdir().expect("a temporary directory");
         let log = store.path().join("nats.log");
-        let mut nats = Self { port: free_port(), store, args: args.iter().map(|a| a.to_string()).collect(), child: None, log };
+        let mut nats = Self { port: 0, store, args: args.iter().map(|a| a.to_string()).collect(), child: None, log };
         nats.spawn();
         nats
     }
@@ -41,22 +36,37 @@ impl Nats {
         format!("nats://127.0.0.1:{}", self.port)
     }
 
+    /// Starts the server on `self.port` (the first time on a port the server picks itself:
+    /// a port picked here and released would be free for another test's listener to take
+    /// before the server binds it) and waits until it listens, as its ports file says.
     fn spawn(&mut self) {
-        let port = self.port.to_string();
+        let port = if self.port == 0 { "-1".to_owned() } else { self.port.to_string() };
         let dir = self.store.path().join("js");
-        let child = Command::new("nats-server")
+        let ports = self.store.path().join("ports");
+        std::fs::create_dir_all(&ports).unwrap();
+        let mut child = Command::new("nats-server")
             .args(["-js", "-a", "127.0.0.1", "-p", &port, "-sd", dir.to_str().unwrap(), "-l", self.log.to_str().unwrap()])
+            .args(["--ports_file_dir", ports.to_str().unwrap()])
             .args(&self.args)
             .stdout(Stdio::null())
             .stderr(Stdio::null())
             .spawn()
             .expect("nats-server is installed (Debian package nats-server; tests/run-all installs it)");
-        self.child = Some(child);
+        let file = ports.join(format!("nats-server_{}.ports", child.id()));
         let deadline = Instant::now() + Duration::from_secs(10);
-        while TcpStream::connect(("127.0.0.1", self.port)).is_err() {
-            assert!(Instant::now() < deadline, "nats-server did not listen on {}", self.port);
-            std::thread::sleep(Duration::from_millis(20));
-        }
+        let url = loop {
+            let listed: Option<serde_json::Value> = std::fs::read_to_string(&file).ok().and_then(|text| serde_json::from_str(&text).ok());
+            if let Some(url) = listed.as_ref().and_then(|ports| ports["nats"][0].as_str()) {
+                break url.to_owned();
+            }
+            if let Some(status) = child.try_wait().unwrap() {
+                panic!("nats-server on port {port} ended ({status}):\n{}", self.log());
+            }
+            assert!(Instant::now() < deadline, "nats-server did not listen within 10 s:\n{}", self.log());
+            std::thread::sleep(Duration::from_millis(10));
+        };
+        self.port = url.rsplit(':').next().and_then(|p| p.parse().ok()).unwrap_or_else(|| panic!("a port in {url}"));
+        self.child = Some(child);
     }
 
     /// Kills the server (SIGKILL).
@@ -98,15 +108,17 @@ pub struct Worker {
 }
 
 impl Worker {
-    /// Starts a worker with `threads` threads on `url` and waits until it pulls.
+    /// Starts a worker with `threads` threads on `url` and waits until it pulls; when it
+    /// ends first, panics with its exit status and what it wrote to standard error.
     pub fn start(url: &str, threads: usize) -> Self {
         let mut child = ftc_api()
             .args(["worker", "--nats", url, "--threads", &threads.to_string()])
             .stdout(Stdio::piped())
-            .stderr(Stdio::null())
+            .stderr(Stdio::piped())
             .spawn()
             .expect("starting ftc-api worker");
         let stdout = child.stdout.take().unwrap();
+        let stderr = child.stderr.take().unwrap();
         let (ready, seen) = std::sync::mpsc::channel();
         std::thread::spawn(move || {
             for line in BufReader::new(stdout).lines().map_while(Result::ok) {
@@ -115,7 +127,24 @@ impl Worker {
                 }
             }
         });
-        seen.recv_timeout(Duration::from_secs(20)).expect("the worker got ready");
+        // Standard error is drained all along (a full pipe would stall the worker) and kept.
+        let said = std::sync::Arc::new(std::sync::Mutex::new(String::new()));
+        let log = said.clone();
+        std::thread::spawn(move || {
+            for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+                let mut log = log.lock().unwrap();
+                log.push_str(&line);
+                log.push('\n');
+            }
+        });
+        if let Err(e) = seen.recv_timeout(Duration::from_secs(20)) {
+            let status = match e {
+                std::sync::mpsc::RecvTimeoutError::Disconnected => child.wait().map(|s| s.to_string()),
+                std::sync::mpsc::RecvTimeoutError::Timeout => child.kill().and_then(|_| child.wait()).map(|s| format!("not ready after 20 s ({s})")),
+            };
+            std::thread::sleep(Duration::from_millis(100)); // the rest of standard error
+            panic!("the worker on {url} did not get ready: {status:?}; it said:\n{}", said.lock().unwrap());
+        }
         Self { child }
     }
 

@@ -39,7 +39,26 @@ impl Server {
             stopped.await.ok();
         }));
         let client = reqwest::Client::builder().timeout(Duration::from_secs(120)).build().unwrap();
-        Self { base, client, stop: Some(stop), served: Some(served), _data: data }
+        let server = Self { base, client, stop: Some(stop), served: Some(served), _data: data };
+        server.until_serving().await
+    }
+
+    /// Waits until the service answers (with `--nats` it sets up the fleet first); panics
+    /// with the service's error when it ended instead.
+    async fn until_serving(mut self) -> Self {
+        let deadline = Instant::now() + Duration::from_secs(30);
+        loop {
+            let answered = self.client.get(self.url("/v1/health")).timeout(Duration::from_secs(30)).send().await;
+            if answered.is_ok() {
+                return self;
+            }
+            if self.served.as_ref().is_some_and(|served| served.is_finished()) {
+                let ended = self.served.take().unwrap().await;
+                panic!("the service ended before serving: {ended:?}");
+            }
+            assert!(Instant::now() < deadline, "the service did not answer /v1/health within 30 s: {answered:?}");
+            tokio::time::sleep(Duration::from_millis(20)).await;
+        }
     }
 
     /// Shuts the server down gracefully and waits until it has stopped (campaigns included).
