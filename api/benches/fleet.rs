@@ -9,7 +9,7 @@
 //! 3. the service's ingest rate (results stored per second) with the results published
 //!    straight into the results stream, the bound of a fleet's throughput.
 //!
-//! `FTC_BENCH_CASES` sets the cases of part 1 (default 120). Not a criterion benchmark:
+//! `FTC_BENCH_CASES` sets the cases of part 1 (default 400: long enough that the spread between runs stays below the queue's cost). Not a criterion benchmark:
 //! each figure is one timed campaign.
 
 use std::path::Path;
@@ -53,7 +53,7 @@ fn fleet_config(url: &str, dir: &Path, batch: u64) -> Config {
 
 #[tokio::main]
 async fn main() {
-    let cases: usize = std::env::var("FTC_BENCH_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(120);
+    let cases: usize = std::env::var("FTC_BENCH_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(400);
     let client = reqwest::Client::new();
     let paper = campaign(cases, 60.0);
 

@@ -12,6 +12,7 @@ use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use async_nats::jetstream::consumer::PullConsumer;
+use async_nats::jetstream::context::PublishAckFuture;
 use async_nats::jetstream::{kv, AckKind, Message};
 use futures_util::StreamExt;
 
@@ -51,7 +52,7 @@ struct Worker {
 
 /// How a batch ended.
 enum Outcome {
-    /// Every case ran and its result is stored by the server.
+    /// Every case ran and its result is published (settling waits until the server stored it).
     Done,
     /// The campaign was cancelled or removed: nothing more to do for it.
     Dropped,
@@ -123,8 +124,12 @@ impl Worker {
         }
     }
 
-    /// One batch loop: pull a batch, run it, acknowledge it, until `stopping`.
+    /// One batch loop: pull a batch, run it, acknowledge it, until `stopping`. A batch is
+    /// settled (its results confirmed stored, then the batch acknowledged) while the loop
+    /// pulls and runs the next one, so that the round trips to the server do not hold the
+    /// core idle between two batches; at most one batch per loop is settling.
     async fn pull(self: Arc<Self>, stopping: Arc<AtomicBool>) {
+        let mut settling: Option<tokio::task::JoinHandle<()>> = None;
         while !stopping.load(Ordering::SeqCst) {
             // Bounded: while the server is away a pull request gets no answer at all.
             let next = tokio::time::timeout(PULL + RETRY, async {
@@ -132,7 +137,13 @@ impl Worker {
                 batch.next().await.transpose()
             });
             match next.await {
-                Ok(Ok(Some(message))) => self.handle(message).await,
+                Ok(Ok(Some(message))) => {
+                    let ran = self.handle(message).await;
+                    if let Some(previous) = settling.take() {
+                        let _ = previous.await;
+                    }
+                    settling = Some(tokio::spawn(ran.settle()));
+                }
                 Ok(Ok(None)) => tokio::time::sleep(Duration::from_millis(100)).await, // the queue is empty
                 Ok(Err(e)) => {
                     tracing::debug!(error = %e, "pulling a batch");
@@ -140,6 +151,9 @@ impl Worker {
                 }
                 Err(_) => tracing::debug!("no answer to a pull request"),
             }
+        }
+        if let Some(last) = settling {
+            let _ = last.await;
         }
     }
 
@@ -155,27 +169,16 @@ impl Worker {
         Ok(Some(plan))
     }
 
-    async fn handle(self: &Arc<Self>, message: Message) {
+    /// Runs the batch of `message`, publishing each case's result as it finishes.
+    async fn handle(self: &Arc<Self>, message: Message) -> Ran {
         let Some(id) = campaign_of(&message.subject).map(str::to_owned) else {
-            message.ack_with(AckKind::Term).await.ok();
-            return;
+            return Ran { message, id: String::new(), outcome: Outcome::Dropped, stored: Vec::new() };
         };
-        let delivered = message.info().map_or(0, |i| i.delivered);
-        let outcome = tokio::select! {
-            outcome = self.run_batch(&id, &message) => outcome,
+        let (outcome, stored) = tokio::select! {
+            ran = self.run_batch(&id, &message) => ran,
             () = self.progress_acks(&message) => unreachable!("progress acks never end"),
         };
-        let acked = match outcome {
-            Outcome::Done => message.double_ack().await,
-            Outcome::Dropped => message.ack_with(AckKind::Term).await,
-            Outcome::Failed(why) => {
-                tracing::error!(campaign = id, delivered, "{why}; the batch will be delivered again");
-                message.ack_with(AckKind::Nak(Some(Duration::from_secs(1)))).await
-            }
-        };
-        if let Err(e) = acked {
-            tracing::warn!(campaign = id, error = %e, "acknowledging a batch (it may run again; its cases are stored once)");
-        }
+        Ran { message, id, outcome, stored }
     }
 
     /// Tells the server, three times per ack wait, that the batch is still running.
@@ -187,15 +190,17 @@ impl Worker {
         }
     }
 
-    async fn run_batch(self: &Arc<Self>, id: &str, message: &Message) -> Outcome {
+    /// Runs the cases of the batch in `message` and publishes their results; how it ended,
+    /// and the server's confirmations still to come.
+    async fn run_batch(self: &Arc<Self>, id: &str, message: &Message) -> (Outcome, Vec<PublishAckFuture>) {
         let plan = match self.plan(id).await {
             Ok(Some(plan)) => plan,
-            Ok(None) => return Outcome::Dropped,
-            Err(why) => return Outcome::Failed(why),
+            Ok(None) => return (Outcome::Dropped, Vec::new()),
+            Err(why) => return (Outcome::Failed(why), Vec::new()),
         };
         let batch: Batch = match from_cbor(&message.payload) {
             Ok(batch) => batch,
-            Err(e) => return Outcome::Failed(format!("decoding a batch: {e}")),
+            Err(e) => return (Outcome::Failed(format!("decoding a batch: {e}")), Vec::new()),
         };
         let cancel = self.cancels.lock().unwrap_or_else(|p| p.into_inner()).entry(id.to_owned()).or_default().clone();
         let (results, mut finished) = tokio::sync::mpsc::unbounded_channel();
@@ -215,23 +220,54 @@ impl Worker {
             })
         };
         let subject = result_subject(id);
-        let mut acks = Vec::new();
+        let mut stored = Vec::new();
         while let Some(case) = finished.recv().await {
             match self.connection.jetstream.publish(subject.clone(), to_cbor(&case)).await {
-                Ok(ack) => acks.push(ack),
-                Err(e) => return Outcome::Failed(format!("publishing case {}: {e}", case.index)),
+                Ok(ack) => stored.push(ack),
+                Err(e) => return (Outcome::Failed(format!("publishing case {}: {e}", case.index)), stored),
             }
         }
-        let ran = cases.await.unwrap_or_else(|e| Err(e.to_string()));
-        for ack in acks {
-            if let Err(e) = ack.await {
-                return Outcome::Failed(format!("storing a result on the server: {e}"));
-            }
-        }
-        match ran {
+        let outcome = match cases.await.unwrap_or_else(|e| Err(e.to_string())) {
             Ok(true) => Outcome::Done,
             Ok(false) => Outcome::Dropped,
             Err(why) => Outcome::Failed(why),
+        };
+        (outcome, stored)
+    }
+}
+
+/// A batch that ran: how it ended and the server's confirmations of its published results.
+struct Ran {
+    message: Message,
+    id: String,
+    outcome: Outcome,
+    stored: Vec<PublishAckFuture>,
+}
+
+impl Ran {
+    /// Acknowledges the batch once the server confirms every result stored (a result it
+    /// did not store sends the batch round again), terminates a dropped one, and has a
+    /// failed one delivered again.
+    async fn settle(self) {
+        let Ran { message, id, mut outcome, stored } = self;
+        for ack in stored {
+            if let Err(e) = ack.await {
+                if matches!(outcome, Outcome::Done) {
+                    outcome = Outcome::Failed(format!("storing a result on the server: {e}"));
+                }
+            }
+        }
+        let delivered = message.info().map_or(0, |i| i.delivered);
+        let acked = match outcome {
+            Outcome::Done => message.double_ack().await,
+            Outcome::Dropped => message.ack_with(AckKind::Term).await,
+            Outcome::Failed(why) => {
+                tracing::error!(campaign = id, delivered, "{why}; the batch will be delivered again");
+                message.ack_with(AckKind::Nak(Some(Duration::from_secs(1)))).await
+            }
+        };
+        if let Err(e) = acked {
+            tracing::warn!(campaign = id, error = %e, "acknowledging a batch (it may run again; its cases are stored once)");
         }
     }
 }
