@@ -1,6 +1,6 @@
 //! Campaigns on a worker fleet: a real `nats-server -js` on a loopback port, `ftc-api worker`
 //! processes, and the service with `--nats`. The same cases as the local executor, and every
-//! failure the fleet must survive: a killed worker, a restarted service, a restarted or
+//! failure the fleet must survive: a killed worker, a restarted or killed service, a restarted or
 //! unreachable NATS server, cancel, batches that keep failing, wrong credentials.
 
 mod common;
@@ -8,7 +8,7 @@ mod common;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use common::fleet::{exits_within, ftc_api, Nats, Worker};
+use common::fleet::{exits_within, ftc_api, Nats, Service, Worker};
 use common::{campaign, create, status_is, wait_for, Config, Server};
 use serde_json::Value;
 
@@ -134,6 +134,28 @@ async fn a_restarted_service_resumes_ingesting_what_the_fleet_ran_meanwhile() {
     assert_eq!(done(&completed), 400);
     assert_eq!(rows(dir.path(), &id), (400, 400), "no case lost or stored twice");
     server.shutdown().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_service_killed_mid_campaign_loses_no_case_and_duplicates_none() {
+    let nats = Nats::start();
+    let dir = tempfile::tempdir().unwrap();
+    let service = Service::start(&nats.url(), dir.path());
+    let _workers = [Worker::start(&nats.url(), 1), Worker::start(&nats.url(), 1)];
+    let id = create(&service.server, &many(400, 30)).await;
+    wait_for(&service.server, &id, |body| done(body) >= 30).await;
+    service.kill(); // results it had pulled but not committed are delivered again
+    let (stored, _) = rows(dir.path(), &id);
+    assert!(stored < 400, "killed mid-campaign ({stored} cases stored)");
+
+    let service = Service::start(&nats.url(), dir.path());
+    let adopted = campaign(&service.server, &id).await;
+    assert_eq!(adopted["status"], "running", "nothing is interrupted");
+    let completed = wait_for(&service.server, &id, status_is("completed")).await;
+    assert_eq!((done(&completed), &completed["aggregates"]["finished"]), (400, &Value::from(400)));
+    assert_eq!(rows(dir.path(), &id), (400, 400), "no case lost or stored twice");
+    let indices: Vec<u64> = all_cases(&service.server, &id).await.iter().map(|c| c["index"].as_u64().unwrap()).collect();
+    assert_eq!(indices, (0..400).collect::<Vec<_>>());
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

@@ -162,6 +162,42 @@ impl Drop for Worker {
     }
 }
 
+/// An `ftc-api` service process (`kill -9`-able, unlike the in-process [`super::Server`]).
+pub struct Service {
+    child: Child,
+    /// A client of it.
+    pub server: super::Server,
+}
+
+impl Service {
+    /// Starts `ftc-api --nats url` with the store in `dir`, and waits until it listens.
+    pub fn start(url: &str, dir: &std::path::Path) -> Self {
+        let mut child = ftc_api()
+            .args(["--addr", "127.0.0.1:0", "--data-dir", dir.to_str().unwrap(), "--nats", url, "--nats-ack-wait", "2", "--nats-batch", "8"])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .expect("starting ftc-api");
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().unwrap()).read_line(&mut line).expect("the service's first line");
+        let base = line.trim().strip_prefix("listening on ").unwrap_or_else(|| panic!("the service did not listen: {line:?} ({:?})", child.try_wait()));
+        Self { server: super::Server::at(base.to_owned()), child }
+    }
+
+    /// `kill -9`.
+    pub fn kill(mut self) {
+        self.child.kill().ok();
+        self.child.wait().ok();
+    }
+}
+
+impl Drop for Service {
+    fn drop(&mut self) {
+        self.child.kill().ok();
+        self.child.wait().ok();
+    }
+}
+
 /// Runs `command` until it exits (at most `limit`), returning its status and standard error.
 pub fn exits_within(mut command: Command, limit: Duration) -> (std::process::ExitStatus, String) {
     let mut child = command.stdout(Stdio::null()).stderr(Stdio::piped()).spawn().expect("starting ftc-api");

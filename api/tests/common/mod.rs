@@ -43,6 +43,12 @@ impl Server {
         server.until_serving().await
     }
 
+    /// A client of the service of another process, listening at `base`.
+    pub fn at(base: String) -> Self {
+        let client = reqwest::Client::builder().timeout(Duration::from_secs(120)).build().unwrap();
+        Self { base, client, stop: None, served: None, _data: None }
+    }
+
     /// Waits until the service answers (with `--nats` it sets up the fleet first); panics
     /// with the service's error when it ended instead.
     async fn until_serving(mut self) -> Self {
