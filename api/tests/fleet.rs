@@ -1,7 +1,8 @@
 //! Campaigns on a worker fleet: a real `nats-server -js` on a loopback port, `ftc-api worker`
 //! processes, and the service with `--nats`. The same cases as the local executor, and every
 //! failure the fleet must survive: a killed worker, a restarted or killed service, a restarted or
-//! unreachable NATS server, cancel, batches that keep failing, wrong credentials.
+//! unreachable NATS server, cancel, batches that keep failing (with the workers' reason),
+//! wrong credentials.
 
 mod common;
 
@@ -272,6 +273,35 @@ async fn a_batch_that_keeps_failing_marks_its_cases_failed() {
         assert!(case["message"].as_str().unwrap().contains("delivered 2 times"), "{case}");
         assert!(case["parameters"]["/gains/zeta"].is_number(), "a failed case still names its parameters");
         assert_eq!((&case["success"], &case["metrics"]), (&Value::from(false), &Value::Null));
+    }
+    server.shutdown().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_batch_no_worker_can_run_is_failed_with_the_workers_reason() {
+    let nats = Nats::start();
+    let dir = tempfile::tempdir().unwrap();
+    let config = Config { nats_max_deliver: 2, nats_batch: 16, ..on_fleet(&nats, dir.path()) };
+    let server = Server::start(config).await;
+    let id = create(&server, &many(16, 5)).await;
+
+    // Once the campaign is dispatched (its document stored, its one batch queued), its
+    // document is spoilt: a worker cannot decode it, reports why and has the batch
+    // delivered again, twice.
+    let js = async_nats::jetstream::new(async_nats::connect(nats.url()).await.unwrap());
+    let deadline = Instant::now() + Duration::from_secs(10);
+    while js.get_stream("FTC_WORK").await.unwrap().info().await.unwrap().state.messages < 1 {
+        assert!(Instant::now() < deadline, "the batch was never queued");
+        tokio::time::sleep(Duration::from_millis(10)).await;
+    }
+    js.get_key_value("ftc-campaigns").await.unwrap().put(&id, bytes::Bytes::from_static(b"not a campaign")).await.unwrap();
+    let _worker = Worker::start(&nats.url(), 1);
+
+    let completed = wait_for(&server, &id, status_is("completed")).await;
+    assert_eq!((&completed["aggregates"]["failed"], &completed["aggregates"]["completed"]), (&Value::from(16), &Value::from(0)));
+    for case in completed["cases"].as_array().unwrap() {
+        let message = case["message"].as_str().unwrap();
+        assert!(message.contains("delivered 2 times") && message.contains("decoding the campaign document"), "{message}");
     }
     server.shutdown().await;
 }

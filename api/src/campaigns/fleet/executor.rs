@@ -16,7 +16,7 @@ use tokio::task::JoinHandle;
 
 use ftc::campaign::{CampaignPlan, CaseOutcome, CaseStatus};
 
-use super::{campaign_of, cancel_subject, from_cbor, max_deliveries_advisory, to_cbor, work_subject, Batch, Fleet, UNLIMITED};
+use super::{campaign_of, cancel_subject, failure_subject, from_cbor, max_deliveries_advisory, to_cbor, work_subject, Batch, Failure, Fleet, UNLIMITED};
 use crate::campaigns::executor::{Executor, ExecutorHealth, Job, Live, Shared};
 use crate::campaigns::model::CampaignStatus;
 use crate::campaigns::store::{Record, StoreError};
@@ -25,6 +25,8 @@ use crate::campaigns::store::{Record, StoreError};
 const RETRY: Duration = Duration::from_millis(500);
 /// Finished cases ingested in one store transaction at most.
 const INGEST_CHUNK: usize = 1024;
+/// Failure reasons kept for batches still being delivered again (the oldest go first).
+const MAX_REASONS: usize = 10_000;
 
 /// The executor of a worker fleet.
 #[derive(Debug)]
@@ -310,34 +312,60 @@ impl Inner {
         }
     }
 
-    /// Marks the cases of every batch that reached the consumer's `max_deliver` `failed`,
-    /// and removes the batch from the work queue.
+    /// Marks the cases of every batch that reached the consumer's `max_deliver` `failed`
+    /// with the reason its last worker reported, and removes the batch from the work queue.
     async fn watch_failures(self: Arc<Self>) {
         let client = &self.fleet.connection.client;
         let Some(mut advisories) = self.retry("subscribing to the max-deliveries advisories", || false, || client.subscribe(max_deliveries_advisory())).await else {
             return;
         };
+        let Some(mut reports) = self.retry("subscribing to the workers' failure reports", || false, || client.subscribe(failure_subject("*"))).await else {
+            return;
+        };
+        // The last reason reported for each batch still being delivered again, by sequence.
+        let mut reasons = std::collections::BTreeMap::<u64, String>::new();
         let mut stop = self.stop.subscribe();
         loop {
-            let advisory = tokio::select! {
+            // Reports first: a worker reports before it has the batch delivered again, so
+            // the report of a batch's last delivery is in hand before the server's advisory.
+            tokio::select! {
+                biased;
                 _ = stop.changed() => return,
-                advisory = advisories.next() => advisory,
-            };
-            let Some(advisory) = advisory else { return };
-            match serde_json::from_slice::<MaxDeliveries>(&advisory.payload) {
-                Ok(advisory) => self.fail_batch(advisory).await,
-                Err(e) => tracing::warn!(error = %e, "undecodable max-deliveries advisory"),
+                Some(report) = reports.next() => match from_cbor::<Failure>(&report.payload) {
+                    Ok(Failure { stream_seq, why }) => {
+                        reasons.insert(stream_seq, why);
+                        while reasons.len() > MAX_REASONS {
+                            reasons.pop_first();
+                        }
+                    }
+                    Err(e) => tracing::warn!(error = %e, "undecodable failure report"),
+                },
+                advisory = advisories.next() => {
+                    let Some(advisory) = advisory else { return };
+                    match serde_json::from_slice::<MaxDeliveries>(&advisory.payload) {
+                        Ok(advisory) => {
+                            let reason = reasons.remove(&advisory.stream_seq);
+                            self.fail_batch(advisory, reason).await
+                        }
+                        Err(e) => tracing::warn!(error = %e, "undecodable max-deliveries advisory"),
+                    }
+                }
             }
         }
     }
 
-    async fn fail_batch(self: &Arc<Self>, MaxDeliveries { stream_seq, deliveries }: MaxDeliveries) {
+    /// Marks the cases of the batch at `stream_seq` `failed`, with the last `reason` a
+    /// worker reported for it (none when its workers crashed or ran out of time).
+    async fn fail_batch(self: &Arc<Self>, MaxDeliveries { stream_seq, deliveries }: MaxDeliveries, reason: Option<String>) {
         let work = &self.fleet.work;
         let Some(message) = self.retry("reading a failed batch", || false, || work.get_raw_message(stream_seq)).await else { return };
         let batch = from_cbor::<Batch>(&message.payload);
         if let (Some(id), Ok(batch)) = (campaign_of(&message.subject), batch) {
             if let Some(live) = self.shared.running(id) {
-                let why = format!("its batch was delivered {deliveries} times without being acknowledged (a worker crashed, panicked or ran out of time on it)");
+                let why = match reason {
+                    Some(reason) => format!("its batch was delivered {deliveries} times without being acknowledged; the last worker to run it reported: {reason}"),
+                    None => format!("its batch was delivered {deliveries} times without being acknowledged (a worker crashed or ran out of time on it)"),
+                };
                 tracing::warn!(campaign = id, cases = ?batch.indices, "{why}; marking the cases failed");
                 let total = live.plan.len();
                 let failed = batch.indices.iter().filter(|&&i| i < total).map(|&i| CaseOutcome::unrun(&live.plan, i, CaseStatus::Failed, why.clone())).collect();

@@ -9,8 +9,11 @@
 //!   `ftc.results.<campaign>` (the case's row as CBOR), pulled by the service's durable
 //!   consumer [`INGEST`] and stored idempotently by (campaign, index);
 //! - cancel: `ftc.cancel.<campaign>` (plain NATS, to every worker);
+//! - a batch a worker could not run: `ftc.failures.<campaign>` (plain NATS, a [`Failure`]
+//!   with the worker's reason, before it has the batch delivered again);
 //! - a batch delivered `max_deliver` times without an ack: the server's advisory
-//!   [`max_deliveries_advisory`], on which the service marks the batch's cases `failed`.
+//!   [`max_deliveries_advisory`], on which the service marks the batch's cases `failed`
+//!   with the last reason a worker reported for it.
 
 mod executor;
 mod worker;
@@ -49,6 +52,11 @@ pub fn cancel_subject(id: &str) -> String {
     format!("ftc.cancel.{id}")
 }
 
+/// Subject on which the workers report a batch of campaign `id` they could not run.
+pub fn failure_subject(id: &str) -> String {
+    format!("ftc.failures.{id}")
+}
+
 /// The campaign id of a `ftc.<kind>.<id>` subject.
 pub fn campaign_of(subject: &str) -> Option<&str> {
     subject.splitn(3, '.').nth(2).filter(|id| !id.is_empty())
@@ -61,6 +69,15 @@ pub fn max_deliveries_advisory() -> String {
 
 /// The plan limits of a fleet's campaign: the service checked its own limits already.
 pub const UNLIMITED: ftc::campaign::PlanLimits = ftc::campaign::PlanLimits { cases: usize::MAX, total_steps: f64::INFINITY };
+
+/// A worker's report of a batch it could not run (a case panicked, the campaign document
+/// could not be read, a result could not be stored).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Failure {
+    /// The batch's sequence number in [`WORK`].
+    pub stream_seq: u64,
+    pub why: String,
+}
 
 /// One message of [`WORK`]: the case indices of a batch.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

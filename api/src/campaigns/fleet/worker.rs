@@ -18,7 +18,7 @@ use futures_util::StreamExt;
 
 use ftc::campaign::{run_case, CampaignPlan, CampaignSpec};
 
-use super::{campaign_of, cancel_subject, connect, from_cbor, result_subject, to_cbor, Batch, Connection, UNLIMITED, WORK, WORKERS};
+use super::{campaign_of, cancel_subject, connect, failure_subject, from_cbor, result_subject, to_cbor, Batch, Connection, Failure, UNLIMITED, WORK, WORKERS};
 use crate::campaigns::runner::panic_message;
 
 /// The settings of `ftc-api worker`.
@@ -172,13 +172,13 @@ impl Worker {
     /// Runs the batch of `message`, publishing each case's result as it finishes.
     async fn handle(self: &Arc<Self>, message: Message) -> Ran {
         let Some(id) = campaign_of(&message.subject).map(str::to_owned) else {
-            return Ran { message, id: String::new(), outcome: Outcome::Dropped, stored: Vec::new() };
+            return Ran { message, id: String::new(), outcome: Outcome::Dropped, stored: Vec::new(), client: self.connection.client.clone() };
         };
         let (outcome, stored) = tokio::select! {
             ran = self.run_batch(&id, &message) => ran,
             () = self.progress_acks(&message) => unreachable!("progress acks never end"),
         };
-        Ran { message, id, outcome, stored }
+        Ran { message, id, outcome, stored, client: self.connection.client.clone() }
     }
 
     /// Tells the server, three times per ack wait, that the batch is still running.
@@ -242,14 +242,16 @@ struct Ran {
     id: String,
     outcome: Outcome,
     stored: Vec<PublishAckFuture>,
+    /// For the report of a failed batch.
+    client: async_nats::Client,
 }
 
 impl Ran {
     /// Acknowledges the batch once the server confirms every result stored (a result it
     /// did not store sends the batch round again), terminates a dropped one, and has a
-    /// failed one delivered again.
+    /// failed one delivered again after reporting why to the service.
     async fn settle(self) {
-        let Ran { message, id, mut outcome, stored } = self;
+        let Ran { message, id, mut outcome, stored, client } = self;
         for ack in stored {
             if let Err(e) = ack.await {
                 if matches!(outcome, Outcome::Done) {
@@ -263,6 +265,10 @@ impl Ran {
             Outcome::Dropped => message.ack_with(AckKind::Term).await,
             Outcome::Failed(why) => {
                 tracing::error!(campaign = id, delivered, "{why}; the batch will be delivered again");
+                if let Ok(info) = message.info() {
+                    let report = to_cbor(&Failure { stream_seq: info.stream_sequence, why });
+                    client.publish(failure_subject(&id), report).await.ok();
+                }
                 message.ack_with(AckKind::Nak(Some(Duration::from_secs(1)))).await
             }
         };
