@@ -1816,7 +1816,9 @@ components:
         rhs_evaluations:
           type: integer
           format: int64
-          description: Evaluations of the closed-loop right-hand side.
+          description: |-
+            Evaluations of the closed-loop right-hand side (sampled mode: RK4 stages of each
+            unit's own right-hand side, four per sub-step of `step` within a communication step).
           minimum: 0
         min_step:
           type: number

@@ -41,7 +41,8 @@ pub struct SolverStats {
     pub rejected: u64,
     /// Most rejections in a row before a step was accepted.
     pub max_consecutive_rejections: u64,
-    /// Evaluations of the closed-loop right-hand side.
+    /// Evaluations of the closed-loop right-hand side (sampled mode: RK4 stages of each
+    /// unit's own right-hand side, four per sub-step of `step` within a communication step).
     pub rhs_evaluations: u64,
     /// Smallest accepted step (s); a step cut short to land on a breakpoint or on the end counts.
     pub min_step: f64,

@@ -330,7 +330,7 @@ fn sampled(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
         let h = grid_time(k + 1, steps, s.comm_step, s.duration) - t;
         ctrl.do_step_applying(u, h)?;
         plant.do_step(h)?;
-        run.fixed_step(h, 0);
+        run.fixed_step(h, 4 * crate::rk4::substeps(h, s.step).0 as u64);
     }
     Ok(())
 }

@@ -127,6 +127,17 @@ fn rk4_statistics_count_every_step() {
 }
 
 #[test]
+fn sampled_statistics_count_the_sub_steps_of_each_communication_step() {
+    // 100 communication steps of 10 ms, each integrated in ten RK4 sub-steps of 1 ms.
+    let s = run(r#"{"mode": "sampled", "comm_step": 0.01, "step": 0.001, "duration": 1, "output_interval": 0.01}"#).solver_stats;
+    assert_eq!((s.accepted, s.rejected, s.rhs_evaluations), (100, 0, 4000));
+    // 200 communication steps of 5 ms, each in ten sub-steps of 0.5 ms.
+    let s = run(r#"{"mode": "sampled", "comm_step": 0.005, "step": 0.0005, "duration": 1, "output_interval": 0.01}"#).solver_stats;
+    assert_eq!((s.accepted, s.rhs_evaluations), (200, 200 * 10 * 4));
+    assert!((s.max_step - 0.005).abs() < 1e-12);
+}
+
+#[test]
 fn a_diverging_run_stops_cleanly_under_dopri5() {
     // SPEC section 1: W as a force breaks the paper's gains; whatever happens, no NaN.
     let r = run(r#"{"solver": "dopri5", "controller": "ftc", "plant": {"W": 142392.15}, "output_interval": 0.01}"#);
