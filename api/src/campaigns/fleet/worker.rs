@@ -259,15 +259,14 @@ impl Ran {
                 }
             }
         }
-        let delivered = message.info().map_or(0, |i| i.delivered);
         let acked = match outcome {
             Outcome::Done => message.double_ack().await,
             Outcome::Dropped => message.ack_with(AckKind::Term).await,
             Outcome::Failed(why) => {
+                let (delivered, stream_seq) = message.info().map_or((0, None), |i| (i.delivered, Some(i.stream_sequence)));
                 tracing::error!(campaign = id, delivered, "{why}; the batch will be delivered again");
-                if let Ok(info) = message.info() {
-                    let report = to_cbor(&Failure { stream_seq: info.stream_sequence, why });
-                    client.publish(failure_subject(&id), report).await.ok();
+                if let Some(stream_seq) = stream_seq {
+                    client.publish(failure_subject(&id), to_cbor(&Failure { stream_seq, why })).await.ok();
                 }
                 message.ack_with(AckKind::Nak(Some(Duration::from_secs(1)))).await
             }
