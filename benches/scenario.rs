@@ -65,11 +65,29 @@ mod hand_written {
     }
 
     fn profiles(t: f64) -> (V3, V3, V3) {
-        let st = if t <= 10.0 { 1.0 } else if t <= 30.0 { 1.5 * (2.6 / 3.0 - 0.02 * t) } else if t <= 50.0 { 1.5 * (0.02 * t - 1.0 / 3.0) } else { 1.0 };
+        let st = if t <= 10.0 {
+            1.0
+        } else if t <= 30.0 {
+            1.5 * (2.6 / 3.0 - 0.02 * t)
+        } else if t <= 50.0 {
+            1.5 * (0.02 * t - 1.0 / 3.0)
+        } else {
+            1.0
+        };
         let late = t > 20.0;
         let sigma = [st, if late { 0.6 } else { 1.0 }, if late { 0.8 } else { 1.0 }];
         let w = [0.2 * (2.0 * t).cos(), 0.0002 * t.sin(), 0.0002 * t.cos()];
-        let rg = if t <= 15.0 { 0.0 } else if t <= 25.0 { 0.5 * (t - 15.0) } else if t <= 35.0 { 5.0 } else if t <= 45.0 { 0.5 * (45.0 - t) } else { 0.0 };
+        let rg = if t <= 15.0 {
+            0.0
+        } else if t <= 25.0 {
+            0.5 * (t - 15.0)
+        } else if t <= 35.0 {
+            5.0
+        } else if t <= 45.0 {
+            0.5 * (45.0 - t)
+        } else {
+            0.0
+        };
         let r = [300.0, rg.to_radians(), 30f64.to_radians() * (std::f64::consts::PI * t / 18.0).sin()];
         (sigma, w, r)
     }
@@ -176,7 +194,6 @@ fn paper(c: &mut Criterion) {
     }
     group.finish();
 }
-
 
 criterion_group!(benches, paper);
 criterion_main!(benches);

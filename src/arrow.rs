@@ -15,7 +15,9 @@ use std::io::Write;
 use std::sync::Arc;
 
 use arrow_array::{ArrayRef, Float64Array, RecordBatch};
-use arrow_ipc::writer::{write_message, DictionaryTracker, EncodedData, IpcDataGenerator, IpcWriteContext, IpcWriteOptions, StreamWriter};
+use arrow_ipc::writer::{
+    write_message, DictionaryTracker, EncodedData, IpcDataGenerator, IpcWriteContext, IpcWriteOptions, StreamWriter,
+};
 use arrow_schema::{ArrowError, DataType, Field, Schema, SchemaRef};
 
 use crate::result::{Cancelled, RunSummary, SampleSink, SimResult, Units, SIGNALS};
@@ -32,10 +34,14 @@ const COLUMNS: usize = SIGNALS.len() + 1;
 /// The schema of a result stream.
 pub fn schema() -> Schema {
     let field = |name: &str, unit: &str, description: &str| {
-        Field::new(name, DataType::Float64, false)
-            .with_metadata(HashMap::from([("unit".to_owned(), unit.to_owned()), ("description".to_owned(), description.to_owned())]))
+        Field::new(name, DataType::Float64, false).with_metadata(HashMap::from([
+            ("unit".to_owned(), unit.to_owned()),
+            ("description".to_owned(), description.to_owned()),
+        ]))
     };
-    let fields: Vec<Field> = std::iter::once(field("time", "s", "sample time")).chain(SIGNALS.iter().map(|(n, u, d)| field(n, u, d))).collect();
+    let fields: Vec<Field> = std::iter::once(field("time", "s", "sample time"))
+        .chain(SIGNALS.iter().map(|(n, u, d)| field(n, u, d)))
+        .collect();
     let units = serde_json::to_string(&Units).expect("units serialize");
     Schema::new(fields).with_metadata(HashMap::from([("units".to_owned(), units)]))
 }
@@ -81,8 +87,11 @@ impl<W: Write> ArrowSink<W> {
 
     /// The batch of the samples not yet written (the columns are emptied).
     fn take_batch(&mut self) -> Result<RecordBatch, ArrowError> {
-        let columns: Vec<ArrayRef> =
-            self.columns.iter_mut().map(|c| Arc::new(Float64Array::from(std::mem::replace(c, Vec::with_capacity(BATCH_ROWS)))) as ArrayRef).collect();
+        let columns: Vec<ArrayRef> = self
+            .columns
+            .iter_mut()
+            .map(|c| Arc::new(Float64Array::from(std::mem::replace(c, Vec::with_capacity(BATCH_ROWS)))) as ArrayRef)
+            .collect();
         RecordBatch::try_new(self.schema.clone(), columns)
     }
 
@@ -143,11 +152,22 @@ pub fn write_result<W: Write>(result: &SimResult, out: W) -> Result<W, ArrowErro
 /// Writes `batch` as a record batch message whose custom metadata is `metadata`
 /// (arrow-rs writes messages without custom metadata: the message that
 /// [`IpcDataGenerator`] encodes is rebuilt with it, the body left as it is).
-fn write_batch_with_metadata<W: Write>(out: &mut W, batch: &RecordBatch, metadata: &HashMap<String, String>) -> Result<(), ArrowError> {
+fn write_batch_with_metadata<W: Write>(
+    out: &mut W,
+    batch: &RecordBatch,
+    metadata: &HashMap<String, String>,
+) -> Result<(), ArrowError> {
     let options = IpcWriteOptions::default();
-    let (_, encoded) = IpcDataGenerator::default().encode(batch, &mut DictionaryTracker::new(false), &options, &mut IpcWriteContext::default())?;
-    let message = arrow_ipc::root_as_message(&encoded.ipc_message).map_err(|e| ArrowError::IpcError(format!("re-reading a batch message: {e}")))?;
-    let header = message.header_as_record_batch().ok_or_else(|| ArrowError::IpcError("not a record batch message".into()))?;
+    let (_, encoded) = IpcDataGenerator::default().encode(
+        batch,
+        &mut DictionaryTracker::new(false),
+        &options,
+        &mut IpcWriteContext::default(),
+    )?;
+    let message = arrow_ipc::root_as_message(&encoded.ipc_message)
+        .map_err(|e| ArrowError::IpcError(format!("re-reading a batch message: {e}")))?;
+    let header =
+        message.header_as_record_batch().ok_or_else(|| ArrowError::IpcError("not a record batch message".into()))?;
 
     let mut fbb = flatbuffers::FlatBufferBuilder::new();
     let nodes: Vec<arrow_ipc::FieldNode> = header.nodes().map(|v| v.iter().copied().collect()).unwrap_or_default();
@@ -180,7 +200,11 @@ fn write_batch_with_metadata<W: Write>(out: &mut W, batch: &RecordBatch, metadat
     builder.add_custom_metadata(custom_metadata);
     let root = builder.finish();
     fbb.finish(root, None);
-    write_message(out, EncodedData { ipc_message: fbb.finished_data().to_vec(), arrow_data: encoded.arrow_data }, &options)?;
+    write_message(
+        out,
+        EncodedData { ipc_message: fbb.finished_data().to_vec(), arrow_data: encoded.arrow_data },
+        &options,
+    )?;
     Ok(())
 }
 
@@ -199,7 +223,11 @@ mod tests {
         let bytes = write_result(&r, Vec::new()).unwrap();
         // 8 bytes per value plus a few kB of framing.
         let values = 8 * r.time.len() * COLUMNS;
-        assert!(bytes.len() >= values && bytes.len() < values + 16 * 1024, "{} bytes for {values} value bytes", bytes.len());
+        assert!(
+            bytes.len() >= values && bytes.len() < values + 16 * 1024,
+            "{} bytes for {values} value bytes",
+            bytes.len()
+        );
         let reader = StreamReader::try_new(bytes.as_slice(), None).unwrap();
         let schema = reader.schema();
         assert_eq!(schema.field(0).name(), "time");
@@ -207,7 +235,12 @@ mod tests {
         assert!(schema.metadata()["units"].contains(r#""T":"N""#));
         let batches: Vec<RecordBatch> = reader.map(Result::unwrap).collect();
         assert_eq!(batches.len(), r.time.len().div_ceil(BATCH_ROWS));
-        let column = |name: &str| -> Vec<f64> { batches.iter().flat_map(|b| b.column_by_name(name).unwrap().as_primitive::<Float64Type>().values().to_vec()).collect() };
+        let column = |name: &str| -> Vec<f64> {
+            batches
+                .iter()
+                .flat_map(|b| b.column_by_name(name).unwrap().as_primitive::<Float64Type>().values().to_vec())
+                .collect()
+        };
         assert_eq!(column("time"), r.time);
         for (name, ..) in SIGNALS {
             let expected: Vec<u64> = r.signals.get(name).unwrap().iter().map(|v| v.to_bits()).collect();
@@ -229,8 +262,12 @@ mod tests {
                 break;
             }
             let message = arrow_ipc::root_as_message(&bytes[at + 8..at + 8 + len]).unwrap();
-            let metadata: HashMap<String, String> =
-                message.custom_metadata().map(|kvs| kvs.iter().map(|kv| (kv.key().unwrap().to_owned(), kv.value().unwrap().to_owned())).collect()).unwrap_or_default();
+            let metadata: HashMap<String, String> = message
+                .custom_metadata()
+                .map(|kvs| {
+                    kvs.iter().map(|kv| (kv.key().unwrap().to_owned(), kv.value().unwrap().to_owned())).collect()
+                })
+                .unwrap_or_default();
             messages.push((message.header_type(), metadata));
             at += 8 + len + message.bodyLength() as usize;
         }

@@ -68,7 +68,13 @@ impl Mul<f64> for ControllerState {
     type Output = Self;
     #[inline]
     fn mul(self, k: f64) -> Self {
-        Self { x_hat: self.x_hat * k, sigma_hat: self.sigma_hat * k, m: self.m * k, u_n: self.u_n * k, reference: self.reference * k }
+        Self {
+            x_hat: self.x_hat * k,
+            sigma_hat: self.sigma_hat * k,
+            m: self.m * k,
+            u_n: self.u_n * k,
+            reference: self.reference * k,
+        }
     }
 }
 
@@ -159,17 +165,16 @@ impl<P: NonAffinePlant> Controller<P> {
             ControllerKind::Ftc => gains.sigma_hat0.into(),
             ControllerKind::Baseline => Vector3::repeat(1.0),
         };
-        ControllerState {
-            x_hat: *x0,
-            sigma_hat,
-            m: gains.m0,
-            u_n: *u_trim,
-            reference: ReferenceModel::initial(x0),
-        }
+        ControllerState { x_hat: *x0, sigma_hat, m: gains.m0, u_n: *u_trim, reference: ReferenceModel::initial(x0) }
     }
 
     /// The control `u` of eq. (21) (or of the baseline) at measured state `x` and reference `r`.
-    pub fn control(&self, x: &Vector3<f64>, s: &ControllerState, r: &Vector3<f64>) -> Result<Vector3<f64>, &'static str> {
+    pub fn control(
+        &self,
+        x: &Vector3<f64>,
+        s: &ControllerState,
+        r: &Vector3<f64>,
+    ) -> Result<Vector3<f64>, &'static str> {
         if let Some(reason) = self.plant.singular_state(x) {
             return Err(reason);
         }
@@ -181,7 +186,9 @@ impl<P: NonAffinePlant> Controller<P> {
             ControllerKind::Ftc => {
                 let x_tilde = s.x_hat - x;
                 let e_hat = s.x_hat - x_m;
-                self.observer.a_times(&x_tilde) + fn_term + self.observer.sliding_term(&x_tilde, s.m)
+                self.observer.a_times(&x_tilde)
+                    + fn_term
+                    + self.observer.sliding_term(&x_tilde, s.m)
                     + self.k.component_mul(&e_hat)
                     - x_m_rate
             }

@@ -82,7 +82,16 @@ impl PlantUnit {
     pub fn new(params: UavParams, x0: Vector3<f64>, step: f64, profiles: Option<PlantProfiles>) -> Self {
         let uav = Uav::new(params);
         let profiles = profiles.map(|p| (SignalSet::new(p.faults), SignalSet::new(p.disturbance)));
-        Self { u: uav.trim(&x0), uav, profiles, step, time: 0.0, x: x0, sigma: Vector3::repeat(1.0), w: Vector3::zeros() }
+        Self {
+            u: uav.trim(&x0),
+            uav,
+            profiles,
+            step,
+            time: 0.0,
+            x: x0,
+            sigma: Vector3::repeat(1.0),
+            w: Vector3::zeros(),
+        }
     }
 
     pub fn uav(&self) -> &Uav {
@@ -169,7 +178,14 @@ pub struct ControllerUnit {
 impl ControllerUnit {
     /// `model` holds the plant constants the controller inverts; `references` are
     /// built-in reference signals evaluated at every stage (else `r` is held).
-    pub fn new(model: UavParams, kind: ControllerKind, gains: &Gains, x0: Vector3<f64>, step: f64, references: Option<Signals3>) -> Self {
+    pub fn new(
+        model: UavParams,
+        kind: ControllerKind,
+        gains: &Gains,
+        x0: Vector3<f64>,
+        step: f64,
+        references: Option<Signals3>,
+    ) -> Self {
         let controller = Controller::new(Uav::new(model), kind, gains);
         let state = controller.initial_state(&x0, &controller.plant().trim(&x0), gains);
         let references = references.map(SignalSet::new);
@@ -204,9 +220,7 @@ impl ControllerUnit {
             Some((held, extrapolated)) if held == self.x => extrapolated,
             _ => self.x,
         };
-        self.controller
-            .control(&x, &self.state, &self.reference(self.time))
-            .map_err(|r| Divergence::new(self.time, r))
+        self.controller.control(&x, &self.state, &self.reference(self.time)).map_err(|r| Divergence::new(self.time, r))
     }
 
     /// The estimate of the plant state (x^, or x for the baseline).

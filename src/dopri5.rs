@@ -161,7 +161,19 @@ impl<Y: Components> Dopri5<Y> {
     {
         let dy = f(t, &y).map_err(|e| Divergence::new(t, e))?;
         let stats = SolverStats { rhs_evaluations: 1, ..SolverStats::default() };
-        let mut solver = Self { t, y, dy, h: h_max, h_max, tol, max_steps, previous_error: 1e-4, rejected_last: false, consecutive_rejections: 0, stats };
+        let mut solver = Self {
+            t,
+            y,
+            dy,
+            h: h_max,
+            h_max,
+            tol,
+            max_steps,
+            previous_error: 1e-4,
+            rejected_last: false,
+            consecutive_rejections: 0,
+            stats,
+        };
         solver.h = solver.initial_step(f);
         Ok(solver)
     }
@@ -172,7 +184,8 @@ impl<Y: Components> Dopri5<Y> {
     where
         F: FnMut(f64, &Y) -> Result<Y, &'static str>,
     {
-        let scale: Vec<f64> = self.y.components().as_ref().iter().map(|v| self.tol.atol + self.tol.rtol * v.abs()).collect();
+        let scale: Vec<f64> =
+            self.y.components().as_ref().iter().map(|v| self.tol.atol + self.tol.rtol * v.abs()).collect();
         let norm = |v: &Y| rms_scaled(v.components().as_ref(), &scale);
         let (d0, d1) = (norm(&self.y), norm(&self.dy));
         let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 }.min(self.h_max);
@@ -223,7 +236,10 @@ impl<Y: Components> Dopri5<Y> {
             let reaches = t + 1.01 * proposed >= t_stop;
             let h = if reaches { t_stop - t } else { proposed };
             if h <= 1e-12 * t.abs().max(1.0) {
-                return Err(Divergence::new(t, "dopri5 step size underflow: the closed loop is singular or too stiff here"));
+                return Err(Divergence::new(
+                    t,
+                    "dopri5 step size underflow: the closed loop is singular or too stiff here",
+                ));
             }
             let trial = self.trial(f, t, &y, &k1, h);
             self.stats.rhs_evaluations += 6;

@@ -68,7 +68,15 @@ impl<'a> Recorder<'a> {
 
     /// The metrics at `t`: tracking errors of the true state `x`, the estimates, and
     /// which of the commands `u` sit at a limit of `plant`.
-    fn metrics(&mut self, t: f64, x: &Vector3<f64>, x_m: &Vector3<f64>, sigma: &Vector3<f64>, sigma_hat: &Vector3<f64>, at_limit: [bool; 3]) {
+    fn metrics(
+        &mut self,
+        t: f64,
+        x: &Vector3<f64>,
+        x_m: &Vector3<f64>,
+        sigma: &Vector3<f64>,
+        sigma_hat: &Vector3<f64>,
+        at_limit: [bool; 3],
+    ) {
         self.metrics.push(t, &(x - x_m), sigma, sigma_hat);
         self.metrics.push_limits(t, at_limit);
     }
@@ -95,7 +103,11 @@ impl<'a> Recorder<'a> {
 
 /// Time of base step `k` of `steps`, the last one ending exactly at `duration`.
 fn grid_time(k: usize, steps: usize, base: f64, duration: f64) -> f64 {
-    if k == steps { duration } else { k as f64 * base }
+    if k == steps {
+        duration
+    } else {
+        k as f64 * base
+    }
 }
 
 /// The continuous closed loop: plant state and controller state as one ODE.
@@ -322,7 +334,18 @@ fn sampled(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
         run.metrics(t, &plant.x, &x_m, &sigma, &ctrl.state.sigma_hat, plant.uav().at_limit(&u));
         if k % every == 0 || k == steps {
             let cs = &ctrl.state;
-            run.output(&Sample { t, x: plant.x, x_m, r: ctrl.reference(t), u, sigma, sigma_hat: cs.sigma_hat, x_hat: ctrl.estimate(), m: cs.m, x_meas: ctrl.x })?;
+            run.output(&Sample {
+                t,
+                x: plant.x,
+                x_m,
+                r: ctrl.reference(t),
+                u,
+                sigma,
+                sigma_hat: cs.sigma_hat,
+                x_hat: ctrl.estimate(),
+                m: cs.m,
+                x_meas: ctrl.x,
+            })?;
         }
         if k == steps {
             break;

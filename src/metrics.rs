@@ -253,7 +253,11 @@ impl MetricsAccumulator {
             _ => 0.0,
         };
         // A run of a single sample has no duration: its RMS is that sample's |e|.
-        let rms = if span > 0.0 { (self.ise / span).map(f64::sqrt) } else { self.last.map_or(Vector3::zeros(), |(_, abs)| abs) };
+        let rms = if span > 0.0 {
+            (self.ise / span).map(f64::sqrt)
+        } else {
+            self.last.map_or(Vector3::zeros(), |(_, abs)| abs)
+        };
         let [t, n, mu] = self.trackers.map(ConvergenceTracker::finish);
         Metrics {
             rms_error: rms.into(),

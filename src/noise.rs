@@ -45,7 +45,13 @@ pub struct Noise {
 impl Default for Noise {
     /// No noise, no bias (the paper's measurements), 100 Hz when switched on.
     fn default() -> Self {
-        Self { v: ChannelNoise::default(), gamma: ChannelNoise::default(), chi: ChannelNoise::default(), seed: 0, rate: 100.0 }
+        Self {
+            v: ChannelNoise::default(),
+            gamma: ChannelNoise::default(),
+            chi: ChannelNoise::default(),
+            seed: 0,
+            rate: 100.0,
+        }
     }
 }
 
@@ -63,14 +69,20 @@ impl Noise {
     pub fn validate(&self) -> Result<(), ValidationError> {
         for (name, c) in ["V", "gamma", "chi"].iter().zip(self.channels()) {
             if !(c.sd.is_finite() && c.sd >= 0.0) {
-                return Err(ValidationError::new(&format!("/noise/{name}/sd"), format!("must be a finite number >= 0; got {}", c.sd)));
+                return Err(ValidationError::new(
+                    &format!("/noise/{name}/sd"),
+                    format!("must be a finite number >= 0; got {}", c.sd),
+                ));
             }
             if !c.bias.is_finite() {
                 return Err(ValidationError::new(&format!("/noise/{name}/bias"), "must be a finite number"));
             }
         }
         if !(self.rate.is_finite() && self.rate > 0.0) {
-            return Err(ValidationError::new("/noise/rate", format!("must be a finite number > 0 (Hz); got {}", self.rate)));
+            return Err(ValidationError::new(
+                "/noise/rate",
+                format!("must be a finite number > 0 (Hz); got {}", self.rate),
+            ));
         }
         Ok(())
     }
@@ -128,7 +140,11 @@ impl MeasurementNoise {
     /// What the controller measures at `t` when the plant is at `x`.
     #[inline]
     pub fn measure(&self, t: f64, x: &Vector3<f64>) -> Vector3<f64> {
-        if self.active { x + self.at(t) } else { *x }
+        if self.active {
+            x + self.at(t)
+        } else {
+            *x
+        }
     }
 
     /// The next tick strictly after `t`, where the held sample changes (none when inactive).

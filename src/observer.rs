@@ -99,7 +99,11 @@ impl AuxiliarySystem {
                 let rate = sigma_rate[i];
                 let at_lower = sigma_hat[i] <= self.sigma_min[i] && rate < 0.0;
                 let at_upper = sigma_hat[i] >= self.sigma_max[i] && rate > 0.0;
-                if at_lower || at_upper { 0.0 } else { rate }
+                if at_lower || at_upper {
+                    0.0
+                } else {
+                    rate
+                }
             }),
             m: m_rate,
         }

@@ -15,12 +15,8 @@ use num_dual::{DualNum, DualSVec64};
 /// `rhs` is written once over any [`DualNum`] so that the Jacobians below are exact.
 pub trait NonAffinePlant {
     /// `f(x, u, sigma)` of eq. (4), evaluated over the number type `D`.
-    fn rhs<D: DualNum<Primitive = f64> + Copy>(
-        &self,
-        x: &Vector3<D>,
-        u: &Vector3<D>,
-        sigma: &Vector3<D>,
-    ) -> Vector3<D>;
+    fn rhs<D: DualNum<Primitive = f64> + Copy>(&self, x: &Vector3<D>, u: &Vector3<D>, sigma: &Vector3<D>)
+        -> Vector3<D>;
 
     /// Why `x` lies outside the domain where `f` and its Jacobians are defined, if it does.
     fn singular_state(&self, x: &Vector3<f64>) -> Option<&'static str>;
@@ -37,20 +33,36 @@ pub trait NonAffinePlant {
 
     /// `(f, df/du)` at `(x, u, sigma)`: `F(x, u_n, sigma^)` and `Fd` of eq. (17).
     /// Automatic differentiation unless a plant supplies its own.
-    fn f_and_jacobian_u(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+    fn f_and_jacobian_u(
+        &self,
+        x: &Vector3<f64>,
+        u: &Vector3<f64>,
+        sigma: &Vector3<f64>,
+    ) -> (Vector3<f64>, Matrix3<f64>) {
         ad::f_and_jacobian(self, x, u, sigma, ad::Wrt::Input)
     }
 
     /// `(f, df/dsigma)` at `(x, u, sigma)`: `f(x, u, sigma^)` and `g1` of eq. (6).
     /// Automatic differentiation unless a plant supplies its own.
-    fn f_and_jacobian_sigma(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+    fn f_and_jacobian_sigma(
+        &self,
+        x: &Vector3<f64>,
+        u: &Vector3<f64>,
+        sigma: &Vector3<f64>,
+    ) -> (Vector3<f64>, Matrix3<f64>) {
         ad::f_and_jacobian(self, x, u, sigma, ad::Wrt::Loe)
     }
 
     /// `f(x, u, sigma)` and `H diag(w)`, `H = df/d(sigma u)` the Jacobian with respect to the
     /// applied input (eq. 3: `f(x, u, sigma) = f(x, sigma u)`): with `w = u` that is `g1`, with
     /// `w = u_n` the regressor of the robust design at the same cost.
-    fn f_and_applied_jacobian_times(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>, w: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+    fn f_and_applied_jacobian_times(
+        &self,
+        x: &Vector3<f64>,
+        u: &Vector3<f64>,
+        sigma: &Vector3<f64>,
+        w: &Vector3<f64>,
+    ) -> (Vector3<f64>, Matrix3<f64>) {
         let (f, fd) = self.f_and_jacobian_u(x, u, sigma);
         let scale = w.component_div(sigma);
         (f, Matrix3::from_columns(&[fd.column(0) * scale[0], fd.column(1) * scale[1], fd.column(2) * scale[2]]))

@@ -95,10 +95,16 @@ pub fn build(name: &str) -> Option<Scenario> {
         },
         "nominal" => Scenario {
             faults: FaultSignals { t: Signal::Constant(1.0), n: Signal::Constant(1.0), mu: Signal::Constant(1.0) },
-            disturbance: StateSignals { v: Signal::Constant(0.0), gamma: Signal::Constant(0.0), chi: Signal::Constant(0.0) },
+            disturbance: StateSignals {
+                v: Signal::Constant(0.0),
+                gamma: Signal::Constant(0.0),
+                chi: Signal::Constant(0.0),
+            },
             ..base
         },
-        "robust" => Scenario { plant: UavParams { saturate: true, ..base.plant }, gains: Design::Robust.gains(), ..base },
+        "robust" => {
+            Scenario { plant: UavParams { saturate: true, ..base.plant }, gains: Design::Robust.gains(), ..base }
+        }
         _ => return None,
     };
     Some(Scenario { preset: name.to_owned(), ..scenario })

@@ -31,12 +31,7 @@ impl ReferenceModel {
 
     /// The state derivative for the reference `r = [r_V, r_gamma, r_chi]`.
     pub fn rates(&self, s: &ReferenceState, r: &Vector3<f64>) -> ReferenceState {
-        Vector4::new(
-            -self.a_v * (s[0] - r[0]),
-            s[2],
-            -9.0 * s[1] - 6.0 * s[2] + 9.0 * r[1],
-            -s[3] + r[2],
-        )
+        Vector4::new(-self.a_v * (s[0] - r[0]), s[2], -9.0 * s[1] - 6.0 * s[2] + 9.0 * r[1], -s[3] + r[2])
     }
 
     /// `x_m' = Am x_m + Bm r`, the feed-forward term of eq. (21), from the state rates.

@@ -122,7 +122,16 @@ impl RunSummary {
     /// The result of a run whose samples are in `recording`.
     pub fn with_samples(self, recording: Recording) -> SimResult {
         let Self { status, diverged_at, message, metrics, solver_stats } = self;
-        SimResult { status, diverged_at, message, time: recording.time, signals: recording.signals, units: Units, metrics, solver_stats }
+        SimResult {
+            status,
+            diverged_at,
+            message,
+            time: recording.time,
+            signals: recording.signals,
+            units: Units,
+            metrics,
+            solver_stats,
+        }
     }
 }
 
@@ -224,7 +233,9 @@ pub struct SimResult {
 /// OpenAPI schemas of the hand-serialized maps: one required property per signal.
 #[cfg(feature = "openapi")]
 mod schema {
-    use utoipa::openapi::schema::{AdditionalProperties, ArrayBuilder, KnownFormat, ObjectBuilder, Schema, SchemaFormat, Type};
+    use utoipa::openapi::schema::{
+        AdditionalProperties, ArrayBuilder, KnownFormat, ObjectBuilder, Schema, SchemaFormat, Type,
+    };
     use utoipa::openapi::RefOr;
     use utoipa::{PartialSchema, ToSchema};
 
@@ -232,7 +243,9 @@ mod schema {
 
     /// An object with exactly the properties `(name, schema)`, all required.
     fn closed_object(description: &str, properties: impl IntoIterator<Item = (String, Schema)>) -> RefOr<Schema> {
-        let mut object = ObjectBuilder::new().description(Some(description)).additional_properties(Some(AdditionalProperties::FreeForm(false)));
+        let mut object = ObjectBuilder::new()
+            .description(Some(description))
+            .additional_properties(Some(AdditionalProperties::FreeForm(false)));
         for (name, schema) in properties {
             object = object.property(name.clone(), schema).required(name);
         }
@@ -245,7 +258,11 @@ mod schema {
                 "Columnar trajectories: one array per signal, one value per sample (aligned with `time`).",
                 SIGNALS.iter().map(|(name, unit, description)| {
                     let column = ArrayBuilder::new()
-                        .items(ObjectBuilder::new().schema_type(Type::Number).format(Some(SchemaFormat::KnownFormat(KnownFormat::Double))))
+                        .items(
+                            ObjectBuilder::new()
+                                .schema_type(Type::Number)
+                                .format(Some(SchemaFormat::KnownFormat(KnownFormat::Double))),
+                        )
                         .description(Some(format!("{description} ({unit})")));
                     (name.to_string(), column.build().into())
                 }),

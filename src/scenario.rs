@@ -145,7 +145,8 @@ impl Scenario {
 
     /// Parses a scenario document (JSON text), merges it over its preset and validates it.
     pub fn from_json_str(text: &str) -> Result<Self, ValidationError> {
-        let value: Value = serde_json::from_str(text).map_err(|e| ValidationError::new("", format!("malformed JSON: {e}")))?;
+        let value: Value =
+            serde_json::from_str(text).map_err(|e| ValidationError::new("", format!("malformed JSON: {e}")))?;
         Self::from_value(value)
     }
 
@@ -226,7 +227,10 @@ impl Scenario {
         positive("/output_interval", self.output_interval)?;
         if self.solver == Solver::Dopri5 {
             if self.mode == Mode::Sampled {
-                return Err(ValidationError::new("/solver", "dopri5 integrates the continuous mode only; the sampled mode's units step with RK4"));
+                return Err(ValidationError::new(
+                    "/solver",
+                    "dopri5 integrates the continuous mode only; the sampled mode's units step with RK4",
+                ));
             }
             check("/rtol", self.rtol, self.rtol >= 1e-13 && self.rtol <= 0.1, "must lie within [1e-13, 0.1]")?;
             check("/atol", self.atol, self.atol > 0.0, "must be a finite number > 0")?;
@@ -253,11 +257,15 @@ impl Scenario {
             if (ratio - ratio.round()).abs() > 1e-6 * ratio {
                 return Err(ValidationError::new(
                     "/output_interval",
-                    format!("must be a whole multiple of the {} ({base} s)", if self.mode == Mode::Sampled { "comm_step" } else { "step" }),
+                    format!(
+                        "must be a whole multiple of the {} ({base} s)",
+                        if self.mode == Mode::Sampled { "comm_step" } else { "step" }
+                    ),
                 ));
             }
         }
-        let samples = self.duration / if self.uses_fixed_grid() { self.output_interval.max(base) } else { self.output_interval };
+        let samples =
+            self.duration / if self.uses_fixed_grid() { self.output_interval.max(base) } else { self.output_interval };
         if samples > MAX_SAMPLES as f64 {
             return Err(ValidationError::new(
                 "/output_interval",
@@ -273,10 +281,17 @@ impl Scenario {
         non_negative("/plant/k", p.k)?;
 
         positive("/initial/V", self.initial.v)?;
-        check("/initial/gamma", self.initial.gamma, self.initial.gamma.abs() < std::f64::consts::FRAC_PI_2, "must lie strictly between -pi/2 and pi/2 rad")?;
+        check(
+            "/initial/gamma",
+            self.initial.gamma,
+            self.initial.gamma.abs() < std::f64::consts::FRAC_PI_2,
+            "must lie strictly between -pi/2 and pi/2 rad",
+        )?;
         check("/initial/chi", self.initial.chi, true, "")?;
 
-        for (section, signals) in [("reference", self.reference.to_array()), ("disturbance", self.disturbance.to_array())] {
+        for (section, signals) in
+            [("reference", self.reference.to_array()), ("disturbance", self.disturbance.to_array())]
+        {
             for (name, s) in ["V", "gamma", "chi"].iter().zip(&signals) {
                 s.validate(&format!("/{section}/{name}"))?;
             }
@@ -304,7 +319,12 @@ impl Scenario {
             positive(&format!("/gains/K/{i}"), g.k[i])?;
             positive(&format!("/gains/P/{i}"), g.p[i])?;
             positive(&format!("/gains/sigma_min/{i}"), g.sigma_min[i])?;
-            check(&format!("/gains/sigma_max/{i}"), g.sigma_max[i], g.sigma_max[i] > g.sigma_min[i], "must be a finite number > sigma_min")?;
+            check(
+                &format!("/gains/sigma_max/{i}"),
+                g.sigma_max[i],
+                g.sigma_max[i] > g.sigma_min[i],
+                "must be a finite number > sigma_min",
+            )?;
             check(
                 &format!("/gains/sigma_hat0/{i}"),
                 g.sigma_hat0[i],
@@ -396,7 +416,10 @@ mod tests {
         assert_eq!(err(r#"{"step": -0.001}"#).field, "/step");
         assert_eq!(err(r#"{"step": 0}"#).field, "/step");
         assert_eq!(err(r#"{"mode": "sampled", "comm_step": 0.0015}"#).field, "/comm_step");
-        assert!(Scenario::from_json_str(r#"{"mode": "sampled", "comm_step": 0.0005}"#).is_ok(), "one sub-step of comm_step");
+        assert!(
+            Scenario::from_json_str(r#"{"mode": "sampled", "comm_step": 0.0005}"#).is_ok(),
+            "one sub-step of comm_step"
+        );
         assert!(Scenario::from_json_str(r#"{"mode": "sampled", "comm_step": 0.003}"#).is_ok());
         assert_eq!(err(r#"{"duration": 1e6}"#).field, "/duration");
         assert_eq!(err(r#"{"gains": {"sigma_min": [0.0, 0.2, 0.2]}}"#).field, "/gains/sigma_min/0");

@@ -85,7 +85,9 @@ impl Signal {
                 Ok(())
             }
             Signal::Sine(s) => {
-                for (name, v) in [("amplitude", s.amplitude), ("omega", s.omega), ("phase", s.phase), ("offset", s.offset)] {
+                for (name, v) in
+                    [("amplitude", s.amplitude), ("omega", s.omega), ("phase", s.phase), ("offset", s.offset)]
+                {
                     finite(&format!("{field}/sine/{name}"), v)?;
                 }
                 Ok(())

@@ -178,7 +178,10 @@ impl Uav {
         let load = sigma[1] * u[1];
         let inv_v2 = inv_v * inv_v;
         let f = Vector3::new(
-            self.c11 * x[0] * x[0] + self.c12 * load * load * inv_v2 + self.c13 * sin_gamma + self.c14 * sigma[0] * u[0],
+            self.c11 * x[0] * x[0]
+                + self.c12 * load * load * inv_v2
+                + self.c13 * sin_gamma
+                + self.c14 * sigma[0] * u[0],
             (self.c21 * cos_gamma + self.c22 * load * cos_mu) * inv_v,
             self.c31 * load * sin_mu * inv_vcg,
         );
@@ -189,12 +192,23 @@ impl Uav {
     /// `f(x, u, sigma) = f(x, sigma u)`), so that `df/du = H diag(sigma)` and
     /// `df/dsigma = H diag(u)`.
     #[inline]
-    fn f_and_jacobian_applied(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+    fn f_and_jacobian_applied(
+        &self,
+        x: &Vector3<f64>,
+        u: &Vector3<f64>,
+        sigma: &Vector3<f64>,
+    ) -> (Vector3<f64>, Matrix3<f64>) {
         let p = self.partials(x, u, sigma);
         let h = Matrix3::new(
-            self.c14, 2.0 * self.c12 * p.load * p.inv_v2, 0.0,
-            0.0, self.c22 * p.cos_mu * p.inv_v, -self.c22 * p.load * p.sin_mu * p.inv_v,
-            0.0, self.c31 * p.sin_mu * p.inv_vcg, self.c31 * p.load * p.cos_mu * p.inv_vcg,
+            self.c14,
+            2.0 * self.c12 * p.load * p.inv_v2,
+            0.0,
+            0.0,
+            self.c22 * p.cos_mu * p.inv_v,
+            -self.c22 * p.load * p.sin_mu * p.inv_v,
+            0.0,
+            self.c31 * p.sin_mu * p.inv_vcg,
+            self.c31 * p.load * p.cos_mu * p.inv_vcg,
         );
         (p.f, h)
     }
@@ -238,13 +252,23 @@ impl NonAffinePlant for Uav {
     /// Hand-derived `(f, df/du)` of eq. (26): the benchmark in `benches/scenario.rs`
     /// shows it about 3x faster than automatic differentiation; the tests check it
     /// against both automatic differentiation and finite differences.
-    fn f_and_jacobian_u(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+    fn f_and_jacobian_u(
+        &self,
+        x: &Vector3<f64>,
+        u: &Vector3<f64>,
+        sigma: &Vector3<f64>,
+    ) -> (Vector3<f64>, Matrix3<f64>) {
         let (f, h) = self.f_and_jacobian_applied(x, u, sigma);
         (f, scale_columns(h, sigma))
     }
 
     /// Hand-derived `(f, df/dsigma)` of eq. (26), see [`Uav::f_and_jacobian_u`].
-    fn f_and_jacobian_sigma(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+    fn f_and_jacobian_sigma(
+        &self,
+        x: &Vector3<f64>,
+        u: &Vector3<f64>,
+        sigma: &Vector3<f64>,
+    ) -> (Vector3<f64>, Matrix3<f64>) {
         let (f, h) = self.f_and_jacobian_applied(x, u, sigma);
         (f, scale_columns(h, u))
     }
@@ -255,7 +279,13 @@ impl NonAffinePlant for Uav {
         Vector3::new(u[0].clamp(0.0, t_max), u[1].clamp(-n_max, n_max), u[2].clamp(-mu_max, mu_max))
     }
 
-    fn f_and_applied_jacobian_times(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>, w: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+    fn f_and_applied_jacobian_times(
+        &self,
+        x: &Vector3<f64>,
+        u: &Vector3<f64>,
+        sigma: &Vector3<f64>,
+        w: &Vector3<f64>,
+    ) -> (Vector3<f64>, Matrix3<f64>) {
         let (f, h) = self.f_and_jacobian_applied(x, u, sigma);
         (f, scale_columns(h, w))
     }
@@ -278,10 +308,7 @@ mod tests {
     use super::*;
     use crate::plant::ad;
 
-    fn finite_difference(
-        f: impl Fn(&Vector3<f64>) -> Vector3<f64>,
-        at: &Vector3<f64>,
-    ) -> Matrix3<f64> {
+    fn finite_difference(f: impl Fn(&Vector3<f64>) -> Vector3<f64>, at: &Vector3<f64>) -> Matrix3<f64> {
         let mut jac = Matrix3::zeros();
         for j in 0..3 {
             let h = 1e-6 * at[j].abs().max(1.0);

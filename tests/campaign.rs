@@ -92,7 +92,9 @@ fn campaign_figure_shows_successes_and_failures_apart() {
     let metric: ftc::figures::CaseMetric = "rms_error.chi".parse().unwrap();
     let svg = ftc::figures::campaign(&cases, "/faults/mu/points/2/1", metric).unwrap();
     let doc = roxmltree::Document::parse(&svg).unwrap();
-    let circles = |fill: &str| doc.descendants().filter(|n| n.has_tag_name("circle") && n.attribute("fill") == Some(fill)).count();
+    let circles = |fill: &str| {
+        doc.descendants().filter(|n| n.has_tag_name("circle") && n.attribute("fill") == Some(fill)).count()
+    };
     // One legend dot per series plus one dot per case: FTC succeeds, the baseline fails.
     assert_eq!(circles("#2CA02C"), 1 + 3, "success dots");
     assert_eq!(circles("#D62728"), 1 + 3, "failure dots");
@@ -101,18 +103,28 @@ fn campaign_figure_shows_successes_and_failures_apart() {
     assert!(text.contains("RMS e_chi (deg)") && text.contains("/faults/mu/points/2/1"));
     assert!(text.contains("0.50") && !text.contains("0.6000000"), "tick labels are rounded");
     assert!("rms_error.psi".parse::<ftc::figures::CaseMetric>().is_err());
-    assert!(ftc::figures::campaign(&cases, "/controller", metric).is_err(), "a non-numeric parameter cannot be an axis");
+    assert!(
+        ftc::figures::campaign(&cases, "/controller", metric).is_err(),
+        "a non-numeric parameter cannot be an axis"
+    );
 }
 
 #[test]
 fn dopri5_campaign_matches_rk4_case_by_case() {
     let rk4 = run_all(&plan(&ONSET.replace("SEED", "7")), 2);
-    let dopri5 = run_all(&plan(&ONSET.replace("SEED", "7").replace(r#""duration": 30,"#, r#""duration": 30, "solver": "dopri5","#)), 2);
+    let dopri5 = run_all(
+        &plan(&ONSET.replace("SEED", "7").replace(r#""duration": 30,"#, r#""duration": 30, "solver": "dopri5","#)),
+        2,
+    );
     for (a, b) in rk4.iter().zip(&dopri5) {
         assert_eq!(a.parameters, b.parameters, "the same draws");
         assert_eq!(b.status, CaseStatus::Completed);
         let (ma, mb) = (a.metrics.as_ref().unwrap(), b.metrics.as_ref().unwrap());
-        for (x, y) in [(ma.rms_error.v, mb.rms_error.v), (ma.rms_error.gamma, mb.rms_error.gamma), (ma.rms_error.chi, mb.rms_error.chi)] {
+        for (x, y) in [
+            (ma.rms_error.v, mb.rms_error.v),
+            (ma.rms_error.gamma, mb.rms_error.gamma),
+            (ma.rms_error.chi, mb.rms_error.chi),
+        ] {
             assert!((x / y - 1.0).abs() < 0.01, "case {}: RMS {x} (rk4 1 ms) vs {y} (dopri5)", a.index);
         }
         assert!((ma.sigma_hat_final.n - mb.sigma_hat_final.n).abs() < 1e-3);

@@ -52,7 +52,20 @@ fn options_override_the_scenario_file() {
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("s.json");
     std::fs::write(&file, r#"{"duration": 5, "mode": "sampled", "comm_step": 0.01, "gains": {"m0": 0.2}}"#).unwrap();
-    let (code, out, err) = ftc(&["simulate", "--scenario", file.to_str().unwrap(), "--duration", "0.1", "--m-max", "0.3", "--output-interval", "0.01"], None);
+    let (code, out, err) = ftc(
+        &[
+            "simulate",
+            "--scenario",
+            file.to_str().unwrap(),
+            "--duration",
+            "0.1",
+            "--m-max",
+            "0.3",
+            "--output-interval",
+            "0.01",
+        ],
+        None,
+    );
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["time"].as_array().unwrap().len(), 11, "duration from the option, comm_step from the file");
@@ -112,7 +125,8 @@ fn campaign_prints_aggregates_and_cases() {
     let (code, _, err) = ftc(&["campaign", "--spec", "-", "--shard", "3/3"], Some(spec));
     assert_eq!(code, 2);
     assert!(err.contains("K/N"), "{err}");
-    let (code, _, err) = ftc(&["campaign", "--spec", "-"], Some(r#"{"variations": [{"path": "/nope", "values": [1]}]}"#));
+    let (code, _, err) =
+        ftc(&["campaign", "--spec", "-"], Some(r#"{"variations": [{"path": "/nope", "values": [1]}]}"#));
     assert_eq!(code, 2);
     assert!(err.contains("/variations/0/path"), "{err}");
 }
@@ -140,7 +154,8 @@ fn simulate_writes_an_arrow_stream() {
     let dir = std::env::temp_dir().join(format!("ftc-cli-arrow-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("paper.arrows");
-    let (code, out, err) = ftc(&["simulate", "--duration", "2", "--format", "arrow", "--output", file.to_str().unwrap()], None);
+    let (code, out, err) =
+        ftc(&["simulate", "--duration", "2", "--format", "arrow", "--output", file.to_str().unwrap()], None);
     assert_eq!(code, 0, "{err}");
     assert!(out.is_empty() && err.contains("completed"));
     let (_, json, _) = ftc(&["simulate", "--duration", "2"], None);
@@ -149,12 +164,28 @@ fn simulate_writes_an_arrow_stream() {
     assert_eq!(reader.schema().field_with_name("V").unwrap().metadata()["unit"], "m/s");
     let batches: Vec<_> = reader.map(Result::unwrap).collect();
     let column = |name: &str| -> Vec<u64> {
-        batches.iter().flat_map(|b| b.column_by_name(name).unwrap().as_primitive::<Float64Type>().values().iter().map(|v| v.to_bits()).collect::<Vec<_>>()).collect()
+        batches
+            .iter()
+            .flat_map(|b| {
+                b.column_by_name(name)
+                    .unwrap()
+                    .as_primitive::<Float64Type>()
+                    .values()
+                    .iter()
+                    .map(|v| v.to_bits())
+                    .collect::<Vec<_>>()
+            })
+            .collect()
     };
-    let expected = |values: &serde_json::Value| -> Vec<u64> { values.as_array().unwrap().iter().map(|v| v.as_f64().unwrap().to_bits()).collect() };
+    let expected = |values: &serde_json::Value| -> Vec<u64> {
+        values.as_array().unwrap().iter().map(|v| v.as_f64().unwrap().to_bits()).collect()
+    };
     assert!(column("time") == expected(&json["time"]), "time column");
     for (name, ..) in ftc::result::SIGNALS {
-        assert!(column(name) == expected(&json["signals"][name]), "{name}: the Arrow column equals the JSON one bit for bit");
+        assert!(
+            column(name) == expected(&json["signals"][name]),
+            "{name}: the Arrow column equals the JSON one bit for bit"
+        );
     }
     std::fs::remove_dir_all(dir).unwrap();
 }

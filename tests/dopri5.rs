@@ -26,7 +26,11 @@ fn agrees_with_rk4(scenario: &str) -> SimResult {
     let r = run(&format!(r#"{{{scenario}{sep}"solver": "dopri5", "output_interval": 0.01}}"#));
     assert_eq!(r.status, Status::Completed, "{:?}", r.message);
     let (a, b) = (&r.metrics, &reference.metrics);
-    for (name, x, y) in [("V", a.rms_error.v, b.rms_error.v), ("gamma", a.rms_error.gamma, b.rms_error.gamma), ("chi", a.rms_error.chi, b.rms_error.chi)] {
+    for (name, x, y) in [
+        ("V", a.rms_error.v, b.rms_error.v),
+        ("gamma", a.rms_error.gamma, b.rms_error.gamma),
+        ("chi", a.rms_error.chi, b.rms_error.chi),
+    ] {
         assert!((x / y - 1.0).abs() < 0.01, "{scenario}: RMS e_{name} {x} vs RK4 {y}");
     }
     let (s, t) = (&a.sigma_hat_final, &b.sigma_hat_final);
@@ -71,7 +75,13 @@ fn halving_rtol_reduces_the_error() {
     let reference = run(r#"{"step": 0.0001, "output_interval": 0.01}"#);
     let errors: Vec<f64> = [1e-4, 5e-5, 2.5e-5, 1.25e-5]
         .iter()
-        .map(|rtol| max_diff(&run(&format!(r#"{{"solver": "dopri5", "rtol": {rtol}, "output_interval": 0.01}}"#)), &reference, "V"))
+        .map(|rtol| {
+            max_diff(
+                &run(&format!(r#"{{"solver": "dopri5", "rtol": {rtol}, "output_interval": 0.01}}"#)),
+                &reference,
+                "V",
+            )
+        })
         .collect();
     for w in errors.windows(2) {
         assert!(w[1] < 0.75 * w[0], "error in V against RK4 0.1 ms as rtol halves: {errors:?}");
@@ -129,10 +139,12 @@ fn rk4_statistics_count_every_step() {
 #[test]
 fn sampled_statistics_count_the_sub_steps_of_each_communication_step() {
     // 100 communication steps of 10 ms, each integrated in ten RK4 sub-steps of 1 ms.
-    let s = run(r#"{"mode": "sampled", "comm_step": 0.01, "step": 0.001, "duration": 1, "output_interval": 0.01}"#).solver_stats;
+    let s = run(r#"{"mode": "sampled", "comm_step": 0.01, "step": 0.001, "duration": 1, "output_interval": 0.01}"#)
+        .solver_stats;
     assert_eq!((s.accepted, s.rejected, s.rhs_evaluations), (100, 0, 4000));
     // 200 communication steps of 5 ms, each in ten sub-steps of 0.5 ms.
-    let s = run(r#"{"mode": "sampled", "comm_step": 0.005, "step": 0.0005, "duration": 1, "output_interval": 0.01}"#).solver_stats;
+    let s = run(r#"{"mode": "sampled", "comm_step": 0.005, "step": 0.0005, "duration": 1, "output_interval": 0.01}"#)
+        .solver_stats;
     assert_eq!((s.accepted, s.rhs_evaluations), (200, 200 * 10 * 4));
     assert!((s.max_step - 0.005).abs() < 1e-12);
 }

@@ -105,7 +105,8 @@ impl Svg {
         let mut above = f64::MIN;
         rows.iter()
             .map(|(row, times)| {
-                let labels: Vec<(f64, f64)> = values.iter().filter(|(_, _, y)| *y > above && y < row).map(|(v, _, y)| (*y, *v)).collect();
+                let labels: Vec<(f64, f64)> =
+                    values.iter().filter(|(_, _, y)| *y > above && y < row).map(|(v, _, y)| (*y, *v)).collect();
                 above = *row;
                 assert!(times.len() >= 3 && labels.len() >= 3, "tick labels of a panel: {times:?} {labels:?}");
                 (Linear::fit(times), Linear::fit(&labels))
@@ -148,7 +149,11 @@ fn assert_spans_time(svg: &Svg, style: &Style, axes: &[(Linear, Linear)], end: f
     for (points, (t, _)) in series.iter().zip(axes) {
         assert!(points.len() <= MAX_POINTS, "`{}` decimated: {} points", style.label, points.len());
         let (lo, hi) = x_span(points);
-        assert!((lo - t.at(0.0)).abs() <= 1.0 && (hi - t.at(end)).abs() <= 1.0, "`{}` spans {lo}..{hi} px", style.label);
+        assert!(
+            (lo - t.at(0.0)).abs() <= 1.0 && (hi - t.at(end)).abs() <= 1.0,
+            "`{}` spans {lo}..{hi} px",
+            style.label
+        );
     }
 }
 
@@ -238,7 +243,8 @@ fn controls_show_commands_in_kn_and_deg_with_limits() {
 
     // The limits are horizontal dashes: T_max in the thrust panel, then +-n_max.
     let legend = svg.texts.iter().find(|t| t.3 == style::LIMIT.label).unwrap().1;
-    let dashes = svg.lines_of(&style::LIMIT).into_iter().filter(|p| p.len() == 2 && p[0].1 == p[1].1 && p[0].1 != legend);
+    let dashes =
+        svg.lines_of(&style::LIMIT).into_iter().filter(|p| p.len() == 2 && p[0].1 == p[1].1 && p[0].1 != legend);
     let mut ys: Vec<f64> = dashes.map(|p| p[0].1).collect();
     ys.sort_by(f64::total_cmp);
     ys.dedup();
@@ -255,7 +261,10 @@ fn comparison_overlays_ftc_and_baseline() {
     let (scenario, ftc, baseline) = paper();
     let svg = Svg::parse(&figures::comparison(ftc, baseline, scenario).unwrap());
     assert_eq!(svg.title(), "Tracking: FTC vs baseline, preset paper");
-    assert_texts(&svg, &["V (m/s)", "γ (deg)", "χ (deg)", "FTC", "baseline (no FTC)", "reference model", "fault onset"]);
+    assert_texts(
+        &svg,
+        &["V (m/s)", "γ (deg)", "χ (deg)", "FTC", "baseline (no FTC)", "reference model", "fault onset"],
+    );
     let axes = svg.axes();
     for style in [style::FTC, style::BASELINE, style::MODEL] {
         assert_spans_time(&svg, &style, &axes, 60.0);
@@ -269,11 +278,16 @@ fn comparison_overlays_ftc_and_baseline() {
 
 #[test]
 fn a_diverged_run_says_so_and_marks_the_time() {
-    let scenario = Scenario::from_json_str(r#"{"mode": "sampled", "comm_step": 0.01, "output_interval": 0.01}"#).unwrap();
+    let scenario =
+        Scenario::from_json_str(r#"{"mode": "sampled", "comm_step": 0.01, "output_interval": 0.01}"#).unwrap();
     let result = simulate(&scenario);
     assert_eq!(result.status, Status::Diverged);
     let at = result.diverged_at.unwrap();
-    for svg in [figures::tracking(&result, &scenario), figures::estimates(&result, &scenario), figures::controls(&result, &scenario)] {
+    for svg in [
+        figures::tracking(&result, &scenario),
+        figures::estimates(&result, &scenario),
+        figures::controls(&result, &scenario),
+    ] {
         let svg = Svg::parse(&svg.unwrap());
         assert!(svg.title().ends_with(&format!("diverged at t = {at:.3} s")), "{}", svg.title());
         assert_texts(&svg, &["diverged"]);
@@ -318,7 +332,8 @@ fn cli_writes_the_figure() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let svg = Svg::parse(&std::fs::read_to_string(&path).unwrap());
     assert_eq!(svg.title(), "Controls: baseline, preset paper");
-    let out = Command::new(env!("CARGO_BIN_EXE_ftc")).args(["plot", "--figure", "radar", "-o"]).arg(&path).output().unwrap();
+    let out =
+        Command::new(env!("CARGO_BIN_EXE_ftc")).args(["plot", "--figure", "radar", "-o"]).arg(&path).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("tracking"));
     std::fs::remove_dir_all(&dir).unwrap();
@@ -334,7 +349,8 @@ fn committed_figures_are_the_paper_preset() {
         (Figure::Comparison, "Tracking: FTC vs baseline, preset paper"),
     ] {
         let path = dir.join(format!("{figure}.svg"));
-        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}; run docs/figures/regenerate", path.display()));
+        let text = std::fs::read_to_string(&path)
+            .unwrap_or_else(|e| panic!("{}: {e}; run docs/figures/regenerate", path.display()));
         let svg = Svg::parse(&text);
         assert_eq!(svg.title(), title, "{}", path.display());
         assert_eq!(svg.axes().len(), 3);

@@ -43,7 +43,10 @@ fn ftc_reproduces_section_4_at_1ms() {
     // SPEC section 6: thrust 40.4-106.4 kN, n 1.0-5.2, |mu| up to about 94 deg.
     let thrust = r.signals.get("T").unwrap();
     let (t_min, t_max) = thrust.iter().fold((f64::MAX, f64::MIN), |(lo, hi), &v| (lo.min(v), hi.max(v)));
-    assert!((40_000.0..41_000.0).contains(&t_min) && (106_000.0..107_000.0).contains(&t_max), "T in [{t_min}, {t_max}]");
+    assert!(
+        (40_000.0..41_000.0).contains(&t_min) && (106_000.0..107_000.0).contains(&t_max),
+        "T in [{t_min}, {t_max}]"
+    );
     let n_max = r.signals.get("n").unwrap().iter().cloned().fold(f64::MIN, f64::max);
     assert!((5.0..5.4).contains(&n_max), "n_max {n_max}");
     let mu_max = r.signals.get("mu").unwrap().iter().map(|v| deg(v.abs())).fold(0.0, f64::max);
@@ -129,7 +132,9 @@ fn sampled_10ms_with_unbounded_sliding_gain_diverges_cleanly() {
 #[test]
 fn bounded_sliding_gain_flies_sampled_2ms_and_10ms() {
     for (comm_step, max_chi_deg) in [(0.002, 0.5), (0.01, 3.0)] {
-        let r = run(&format!(r#"{{"mode": "sampled", "comm_step": {comm_step}, "output_interval": {comm_step}, "gains": {{"m_max": 0.3}}}}"#));
+        let r = run(&format!(
+            r#"{{"mode": "sampled", "comm_step": {comm_step}, "output_interval": {comm_step}, "gains": {{"m_max": 0.3}}}}"#
+        ));
         assert_eq!(r.status, Status::Completed, "comm_step {comm_step}: {:?}", r.message);
         assert_clean(&r);
         let chi = deg(r.metrics.rms_error.chi);
@@ -143,7 +148,8 @@ fn bounded_sliding_gain_flies_sampled_2ms_and_10ms() {
 fn weight_as_a_force_is_reported_cleanly() {
     // SPEC section 1: W = 14515 * 9.81 N breaks the paper's gains; whatever the outcome, no NaN.
     for controller in ["ftc", "baseline"] {
-        let r = run(&format!(r#"{{"controller": "{controller}", "plant": {{"W": 142392.15}}, "output_interval": 0.01}}"#));
+        let r =
+            run(&format!(r#"{{"controller": "{controller}", "plant": {{"W": 142392.15}}, "output_interval": 0.01}}"#));
         assert_clean(&r);
         match r.status {
             Status::Completed => assert!(r.diverged_at.is_none()),

@@ -43,7 +43,11 @@ fn assert_none_diverged(cases: &[CaseOutcome]) {
     for c in cases {
         assert_eq!(c.status, CaseStatus::Completed, "{}", describe(c));
         let m = c.metrics.as_ref().unwrap();
-        assert!(m.rms_error.v.is_finite() && m.rms_error.gamma.is_finite() && m.rms_error.chi.is_finite(), "{}", describe(c));
+        assert!(
+            m.rms_error.v.is_finite() && m.rms_error.gamma.is_finite() && m.rms_error.chi.is_finite(),
+            "{}",
+            describe(c)
+        );
     }
 }
 
@@ -178,7 +182,11 @@ fn the_robust_command_stays_within_the_limits() {
     assert!(column("T").contains(&s.plant.t_max) && column("mu").iter().any(|mu| mu.abs() == s.plant.mu_max));
     assert!(r.metrics.saturation.t > 0.5 && r.metrics.saturation.mu > 0.1, "{:?}", r.metrics.saturation);
     // The estimates learn from the delivered command: unbiased while saturated.
-    assert!((r.metrics.sigma_hat_final.t - 0.3).abs() < 0.03 && (r.metrics.sigma_hat_final.mu - 0.3).abs() < 0.03, "{:?}", r.metrics.sigma_hat_final);
+    assert!(
+        (r.metrics.sigma_hat_final.t - 0.3).abs() < 0.03 && (r.metrics.sigma_hat_final.mu - 0.3).abs() < 0.03,
+        "{:?}",
+        r.metrics.sigma_hat_final
+    );
     // The paper's scenario under the robust design never touches a limit.
     let paper_faults = simulate(&Scenario::preset("robust").unwrap()).metrics.saturation;
     assert_eq!((paper_faults.t, paper_faults.n, paper_faults.mu), (0.0, 0.0, 0.0));

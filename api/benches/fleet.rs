@@ -27,14 +27,24 @@ use common::{Config, Server};
 /// Posts `spec` and waits until the campaign completes; its id and the wall time.
 async fn run(client: &reqwest::Client, base: &str, spec: &str) -> (String, Duration) {
     let started = Instant::now();
-    let created: Value = client.post(format!("{base}/v1/campaigns")).header("content-type", "application/json").body(spec.to_owned()).send().await.unwrap().json().await.unwrap();
+    let created: Value = client
+        .post(format!("{base}/v1/campaigns"))
+        .header("content-type", "application/json")
+        .body(spec.to_owned())
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
     let id = created["id"].as_str().expect("created").to_owned();
     (id.clone(), completion(client, base, &id, started).await)
 }
 
 async fn completion(client: &reqwest::Client, base: &str, id: &str, started: Instant) -> Duration {
     loop {
-        let body: Value = client.get(format!("{base}/v1/campaigns/{id}?limit=1")).send().await.unwrap().json().await.unwrap();
+        let body: Value =
+            client.get(format!("{base}/v1/campaigns/{id}?limit=1")).send().await.unwrap().json().await.unwrap();
         if body["status"] == "completed" {
             return started.elapsed();
         }
@@ -44,7 +54,9 @@ async fn completion(client: &reqwest::Client, base: &str, id: &str, started: Ins
 }
 
 fn campaign(cases: usize, duration: f64) -> String {
-    format!(r#"{{"scenario": {{"duration": {duration}}}, "variations": [{{"path": "/gains/zeta", "uniform": [40, 60]}}], "samples": {cases}, "seed": 3}}"#)
+    format!(
+        r#"{{"scenario": {{"duration": {duration}}}, "variations": [{{"path": "/gains/zeta", "uniform": [40, 60]}}], "samples": {cases}, "seed": 3}}"#
+    )
 }
 
 fn fleet_config(url: &str, dir: &Path, batch: u64) -> Config {
@@ -83,7 +95,10 @@ async fn main() {
         std::hint::black_box(run_case(&plan, 0));
     }
     let compute = started.elapsed().as_secs_f64() / reps as f64;
-    println!("per-case queue overhead, 1 worker x 1 thread (compute of a near-empty case: {:.1} us, subtracted):", compute * 1e6);
+    println!(
+        "per-case queue overhead, 1 worker x 1 thread (compute of a near-empty case: {:.1} us, subtracted):",
+        compute * 1e6
+    );
     for (batch, n) in [(1u64, 1000usize), (16, 4000), (256, 8000)] {
         let dir = tempfile::tempdir().unwrap();
         let nats = Nats::start();
@@ -104,9 +119,19 @@ async fn main() {
     let server = Server::start(fleet_config(&url, dir.path(), 256)).await;
     let base = server.base.clone();
     let spec = campaign(n, 0.001);
-    let created: Value = client.post(format!("{base}/v1/campaigns")).header("content-type", "application/json").body(spec.clone()).send().await.unwrap().json().await.unwrap();
+    let created: Value = client
+        .post(format!("{base}/v1/campaigns"))
+        .header("content-type", "application/json")
+        .body(spec.clone())
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
     let id = created["id"].as_str().unwrap().to_owned();
-    let plan = CampaignPlan::within(&serde_json::from_str(&spec).unwrap(), ftc_api::campaigns::fleet::UNLIMITED).unwrap();
+    let plan =
+        CampaignPlan::within(&serde_json::from_str(&spec).unwrap(), ftc_api::campaigns::fleet::UNLIMITED).unwrap();
     let rows: Vec<bytes::Bytes> = (0..n).map(|i| ftc_api::campaigns::fleet::to_cbor(&run_case(&plan, i))).collect();
     let js = async_nats::jetstream::new(async_nats::connect(&url).await.unwrap());
     let subject = ftc_api::campaigns::fleet::result_subject(&id);
@@ -125,9 +150,19 @@ async fn main() {
     let took = completion(&client, &base, &id, started).await;
     server.shutdown().await;
     let ingest = n as f64 / took.as_secs_f64();
-    println!("ingest of {n} results by one service (published in {:.2} s): {:.0} cases/s ({:.1} us/case)", published.as_secs_f64(), ingest, 1e6 / ingest);
+    println!(
+        "ingest of {n} results by one service (published in {:.2} s): {:.0} cases/s ({:.1} us/case)",
+        published.as_secs_f64(),
+        ingest,
+        1e6 / ingest
+    );
     let per_worker = rate(fleet) / 2.0;
     for w in [100.0, 1000.0] {
-        println!("  {w:5} workers x {per_worker:.1} paper cases/s = {:8.0} cases/s offered; the service ingests {:.0}: {}", w * per_worker, ingest, if w * per_worker > ingest { "ingest-bound" } else { "compute-bound" });
+        println!(
+            "  {w:5} workers x {per_worker:.1} paper cases/s = {:8.0} cases/s offered; the service ingests {:.0}: {}",
+            w * per_worker,
+            ingest,
+            if w * per_worker > ingest { "ingest-bound" } else { "compute-bound" }
+        );
     }
 }

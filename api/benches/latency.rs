@@ -13,8 +13,8 @@
 use std::hint::black_box;
 use std::time::Duration;
 
-use criterion::{criterion_group, criterion_main, BenchmarkGroup, Criterion};
 use criterion::measurement::WallTime;
+use criterion::{criterion_group, criterion_main, BenchmarkGroup, Criterion};
 use ftc::Scenario;
 use ftc_api::encode::write_result;
 use ftc_api::extract::ResultFormat;
@@ -35,7 +35,9 @@ fn in_process(c: &mut Criterion) {
         let scenario = Scenario::from_json_str(doc).unwrap();
         group.bench_function(format!("{case}/simulate"), |b| b.iter(|| ftc::simulate(black_box(&scenario))));
         group.bench_function(format!("{case}/simulate_json"), |b| {
-            b.iter(|| write_result(&ftc::simulate(black_box(&scenario)), ResultFormat::Json, &mut std::io::sink()).unwrap())
+            b.iter(|| {
+                write_result(&ftc::simulate(black_box(&scenario)), ResultFormat::Json, &mut std::io::sink()).unwrap()
+            })
         });
         group.bench_function(format!("{case}/simulate_arrow"), |b| {
             b.iter(|| {
@@ -58,7 +60,8 @@ fn http(c: &mut Criterion) {
     });
     let client = reqwest::Client::new();
     let mut group = group(c, "http");
-    let runs = CASES.iter().map(|&(case, doc)| (case, doc, "json")).chain([("paper", "{}", "csv"), ("paper", "{}", "arrow")]);
+    let runs =
+        CASES.iter().map(|&(case, doc)| (case, doc, "json")).chain([("paper", "{}", "csv"), ("paper", "{}", "arrow")]);
     for (case, doc, format) in runs {
         let accept = match format {
             "csv" => "text/csv",

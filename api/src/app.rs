@@ -77,7 +77,11 @@ pub fn app(state: AppState) -> Router {
 ///
 /// With `config.nats` the campaigns run on the worker fleet behind that server: it fails at
 /// once when the server is unreachable or refuses the credentials.
-pub async fn serve(listener: TcpListener, config: Config, shutdown: impl Future<Output = ()> + Send + 'static) -> std::io::Result<()> {
+pub async fn serve(
+    listener: TcpListener,
+    config: Config,
+    shutdown: impl Future<Output = ()> + Send + 'static,
+) -> std::io::Result<()> {
     let fleet = fleet(&config).await?;
     serve_with(listener, config, fleet, shutdown).await
 }
@@ -91,7 +95,12 @@ pub async fn fleet(config: &Config) -> std::io::Result<Option<Fleet>> {
 }
 
 /// [`serve`] with the fleet connected already ([`fleet`]).
-pub async fn serve_with(listener: TcpListener, config: Config, fleet: Option<Fleet>, shutdown: impl Future<Output = ()> + Send + 'static) -> std::io::Result<()> {
+pub async fn serve_with(
+    listener: TcpListener,
+    config: Config,
+    fleet: Option<Fleet>,
+    shutdown: impl Future<Output = ()> + Send + 'static,
+) -> std::io::Result<()> {
     let state = AppState::new(config, fleet)?;
     let campaigns = state.campaigns.clone();
     let stop = campaigns.clone();

@@ -32,7 +32,9 @@ fn check(headers: &HeaderMap, token: &str) -> Result<(), ApiError> {
     match sent.and_then(|v| v.strip_prefix("Bearer ")) {
         Some(sent) if same(sent.trim().as_bytes(), token.as_bytes()) => Ok(()),
         Some(_) => Err(ApiError::Unauthorized("the bearer token is wrong".to_owned())),
-        None => Err(ApiError::Unauthorized("this request needs the service's API token as `Authorization: Bearer TOKEN`".to_owned())),
+        None => Err(ApiError::Unauthorized(
+            "this request needs the service's API token as `Authorization: Bearer TOKEN`".to_owned(),
+        )),
     }
 }
 

@@ -38,6 +38,9 @@ mod tests {
         let bounded = Scenario::preset("paper-sampled-bounded").unwrap();
         assert_eq!(work(&bounded), 6_000 * 10 * 17, "10 ms communication steps of ten 1 ms sub-steps");
         assert!(check(&paper, 2, 2 * 60_000 * 17).is_ok());
-        assert!(matches!(check(&paper, 2, 60_000 * 17), Err(ApiError::BudgetExceeded { work: 2_040_000, limit: 1_020_000 })));
+        assert!(matches!(
+            check(&paper, 2, 60_000 * 17),
+            Err(ApiError::BudgetExceeded { work: 2_040_000, limit: 1_020_000 })
+        ));
     }
 }

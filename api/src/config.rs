@@ -99,7 +99,10 @@ impl Config {
 
     /// How the fleet redelivers batches.
     pub fn delivery(&self) -> crate::campaigns::fleet::Delivery {
-        crate::campaigns::fleet::Delivery { ack_wait: Duration::from_secs_f64(self.nats_ack_wait), max_deliver: self.nats_max_deliver }
+        crate::campaigns::fleet::Delivery {
+            ack_wait: Duration::from_secs_f64(self.nats_ack_wait),
+            max_deliver: self.nats_max_deliver,
+        }
     }
 }
 

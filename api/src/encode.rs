@@ -62,7 +62,11 @@ impl Write for ChunkWriter {
     }
 
     fn flush(&mut self) -> io::Result<()> {
-        if self.buffer.is_empty() { Ok(()) } else { self.send() }
+        if self.buffer.is_empty() {
+            Ok(())
+        } else {
+            self.send()
+        }
     }
 }
 
@@ -103,7 +107,8 @@ pub fn simulate(scenario: &Scenario, format: ResultFormat, out: &mut ChunkWriter
         ResultFormat::Arrow => arrow::stream_run(scenario, &client, out),
         ResultFormat::Json | ResultFormat::Csv => {
             let mut recording = Recording::with_capacity(scenario.sample_capacity());
-            let summary = ftc::engine::run(scenario, &mut UntilGone { sink: &mut recording, client: &client }).map_err(client_gone)?;
+            let summary = ftc::engine::run(scenario, &mut UntilGone { sink: &mut recording, client: &client })
+                .map_err(client_gone)?;
             write_result(&summary.with_samples(recording), format, out)
         }
     }
@@ -157,7 +162,8 @@ where
             }
         }
     });
-    let first = received.recv().await.ok_or_else(|| ApiError::Internal("the worker ended without output".to_owned()))??;
+    let first =
+        received.recv().await.ok_or_else(|| ApiError::Internal("the worker ended without output".to_owned()))??;
     let rest = stream::poll_fn(move |cx| received.poll_recv(cx));
     let body = Body::from_stream(stream::once(async { Ok(first) }).chain(rest));
     Ok(([(header::CONTENT_TYPE, content_type)], body).into_response())

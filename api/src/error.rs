@@ -202,7 +202,14 @@ impl ApiError {
             }
             Self::Internal(message) => ("internal", "Internal error", message.clone(), None, None),
         };
-        Problem { kind: format!("urn:ftc:problem:{slug}"), title: title.to_owned(), status: status.as_u16(), detail, field, limit }
+        Problem {
+            kind: format!("urn:ftc:problem:{slug}"),
+            title: title.to_owned(),
+            status: status.as_u16(),
+            detail,
+            field,
+            limit,
+        }
     }
 }
 
@@ -213,7 +220,8 @@ impl IntoResponse for ApiError {
         }
         let problem = self.problem();
         let body = serde_json::to_vec(&problem).expect("a problem serializes");
-        let mut response = (self.status(), [(header::CONTENT_TYPE, HeaderValue::from_static(PROBLEM_JSON))], body).into_response();
+        let mut response =
+            (self.status(), [(header::CONTENT_TYPE, HeaderValue::from_static(PROBLEM_JSON))], body).into_response();
         match self {
             Self::Overloaded { retry_after } => {
                 response.headers_mut().insert(header::RETRY_AFTER, HeaderValue::from(retry_after));
@@ -231,7 +239,8 @@ impl IntoResponse for ApiError {
 /// (405, 408, 413, ...) a problem+json body, so every error has the same shape.
 pub async fn problem_for_bare_errors(response: Response) -> Response {
     let status = response.status();
-    if (status.is_client_error() || status.is_server_error()) && !response.headers().contains_key(header::CONTENT_TYPE) {
+    if (status.is_client_error() || status.is_server_error()) && !response.headers().contains_key(header::CONTENT_TYPE)
+    {
         let (parts, _) = response.into_parts();
         let mut problem = ApiError::Http(status).into_response();
         for (name, value) in &parts.headers {

@@ -49,7 +49,8 @@ impl Asset {
         let mut response = if fresh {
             StatusCode::NOT_MODIFIED.into_response()
         } else {
-            ([(header::CONTENT_TYPE, self.content_type), (header::X_CONTENT_TYPE_OPTIONS, "nosniff")], self.body).into_response()
+            ([(header::CONTENT_TYPE, self.content_type), (header::X_CONTENT_TYPE_OPTIONS, "nosniff")], self.body)
+                .into_response()
         };
         let headers = response.headers_mut();
         headers.insert(header::ETAG, HeaderValue::from_str(&etag).expect("a hex ETag is a valid header"));

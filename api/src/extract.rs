@@ -80,7 +80,8 @@ impl<S: Send + Sync> FromRequestParts<S> for ResultFormat {
     type Rejection = ApiError;
 
     async fn from_request_parts(parts: &mut Parts, _state: &S) -> Result<Self, Self::Rejection> {
-        let accept = parts.headers.get_all(header::ACCEPT).iter().filter_map(|v| v.to_str().ok()).collect::<Vec<_>>().join(",");
+        let accept =
+            parts.headers.get_all(header::ACCEPT).iter().filter_map(|v| v.to_str().ok()).collect::<Vec<_>>().join(",");
         negotiate(&accept).ok_or(ApiError::NotAcceptable)
     }
 }
@@ -104,7 +105,9 @@ fn negotiate(accept: &str) -> Option<ResultFormat> {
             ftc::arrow::MEDIA_TYPE => ResultFormat::Arrow,
             _ => continue,
         };
-        if quality > 0.0 && best.is_none_or(|(q, f)| quality > q || (quality == q && format == ResultFormat::Json && f != format)) {
+        if quality > 0.0
+            && best.is_none_or(|(q, f)| quality > q || (quality == q && format == ResultFormat::Json && f != format))
+        {
             best = Some((quality, format));
         }
     }
@@ -131,7 +134,9 @@ mod tests {
     #[test]
     fn parse_errors_name_the_place() {
         assert!(matches!(parse(b"{\"step\": 1e999}"), Err(ApiError::NonFinite { field }) if field == "/step"));
-        assert!(matches!(parse(b"{\"gains\": {\"P\": [1, 2,"), Err(ApiError::MalformedJson { field, .. }) if field == "/gains/P"));
+        assert!(
+            matches!(parse(b"{\"gains\": {\"P\": [1, 2,"), Err(ApiError::MalformedJson { field, .. }) if field == "/gains/P")
+        );
         assert!(matches!(parse(b"{} x"), Err(ApiError::MalformedJson { field, .. }) if field.is_empty()));
         assert_eq!(parse(b" {\"duration\": 2} ").unwrap(), serde_json::json!({"duration": 2}));
     }

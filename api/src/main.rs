@@ -4,12 +4,16 @@ use std::io::Write;
 
 use clap::{Parser, Subcommand};
 
-use ftc_api::telemetry::{self, LogFormat};
 use ftc_api::campaigns::fleet::{run_worker, WorkerArgs};
+use ftc_api::telemetry::{self, LogFormat};
 use ftc_api::Config;
 
 #[derive(Parser)]
-#[command(name = "ftc-api", version, about = "HTTP service: run the fault-tolerant control scenarios over REST (OpenAPI at /openapi.json, Swagger UI at /docs)")]
+#[command(
+    name = "ftc-api",
+    version,
+    about = "HTTP service: run the fault-tolerant control scenarios over REST (OpenAPI at /openapi.json, Swagger UI at /docs)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,

@@ -4,12 +4,12 @@
 use std::collections::BTreeMap;
 
 use axum::http::StatusCode;
+use serde_json::json;
 use utoipa::openapi::content::Content;
 use utoipa::openapi::header::HeaderBuilder;
 use utoipa::openapi::response::{Response, ResponseBuilder};
 use utoipa::openapi::schema::{Object, ObjectBuilder, Schema, Type};
 use utoipa::openapi::{Ref, RefOr};
-use serde_json::json;
 use utoipa::{IntoResponses, OpenApi, PartialSchema, ToSchema};
 
 use ftc::gains::Gains;
@@ -127,9 +127,7 @@ fn partial(mut object: Object) -> Object {
 
 impl PartialSchema for ScenarioDocument {
     fn schema() -> RefOr<Schema> {
-        let RefOr::T(Schema::Object(scenario)) = Scenario::schema() else {
-            unreachable!("a scenario is an object")
-        };
+        let RefOr::T(Schema::Object(scenario)) = Scenario::schema() else { unreachable!("a scenario is an object") };
         let mut object = partial(scenario);
         let preset = ObjectBuilder::new()
             .schema_type(Type::String)
@@ -163,7 +161,10 @@ impl ToSchema for ScenarioDocument {
 
 /// A problem+json response with the given description.
 fn problem(description: &str) -> Response {
-    ResponseBuilder::new().description(description).content(PROBLEM_JSON, Content::new(Some(Ref::from_schema_name(Problem::name())))).build()
+    ResponseBuilder::new()
+        .description(description)
+        .content(PROBLEM_JSON, Content::new(Some(Ref::from_schema_name(Problem::name()))))
+        .build()
 }
 
 /// The responses as an OpenAPI map, keyed by status code.
@@ -176,7 +177,8 @@ pub struct ScenarioProblems;
 
 impl IntoResponses for ScenarioProblems {
     fn responses() -> BTreeMap<String, RefOr<Response>> {
-        let mut overloaded = problem("Every worker is busy and the queue is full, or the run did not finish in time; retry later");
+        let mut overloaded =
+            problem("Every worker is busy and the queue is full, or the run did not finish in time; retry later");
         overloaded.headers.insert(
             "Retry-After".to_owned(),
             HeaderBuilder::new()
@@ -212,8 +214,12 @@ pub struct UnauthorizedProblem;
 
 impl IntoResponses for UnauthorizedProblem {
     fn responses() -> BTreeMap<String, RefOr<Response>> {
-        let mut unauthorized = problem("The service has an API token and the request did not send it as `Authorization: Bearer TOKEN`");
-        unauthorized.headers.insert("WWW-Authenticate".to_owned(), HeaderBuilder::new().schema(Some(ObjectBuilder::new().schema_type(Type::String).build())).build().into());
+        let mut unauthorized =
+            problem("The service has an API token and the request did not send it as `Authorization: Bearer TOKEN`");
+        unauthorized.headers.insert(
+            "WWW-Authenticate".to_owned(),
+            HeaderBuilder::new().schema(Some(ObjectBuilder::new().schema_type(Type::String).build())).build().into(),
+        );
         responses(&[(StatusCode::UNAUTHORIZED, unauthorized)])
     }
 }

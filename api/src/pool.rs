@@ -63,7 +63,11 @@ impl Pool {
         T: Send + 'static,
         F: FnOnce() -> T + Send + 'static,
     {
-        let admitted = self.admitted.clone().try_acquire_owned().map_err(|_| ApiError::Overloaded { retry_after: RETRY_AFTER_SECONDS })?;
+        let admitted = self
+            .admitted
+            .clone()
+            .try_acquire_owned()
+            .map_err(|_| ApiError::Overloaded { retry_after: RETRY_AFTER_SECONDS })?;
         let work = async {
             let running = self.running.clone().acquire_owned().await.expect("the pool's semaphore is never closed");
             tokio::task::spawn_blocking(move || {
@@ -73,6 +77,8 @@ impl Pool {
             .await
             .map_err(|e| ApiError::Internal(format!("simulation worker failed: {e}")))
         };
-        tokio::time::timeout(self.timeout, work).await.map_err(|_| ApiError::Timeout { seconds: self.timeout.as_secs_f64() })?
+        tokio::time::timeout(self.timeout, work)
+            .await
+            .map_err(|_| ApiError::Timeout { seconds: self.timeout.as_secs_f64() })?
     }
 }

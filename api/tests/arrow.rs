@@ -26,7 +26,18 @@ fn read(bytes: &[u8]) -> (arrow_schema::SchemaRef, Vec<RecordBatch>) {
 }
 
 fn column(batches: &[RecordBatch], name: &str) -> Vec<u64> {
-    batches.iter().flat_map(|b| b.column_by_name(name).unwrap().as_primitive::<Float64Type>().values().iter().map(|v| v.to_bits()).collect::<Vec<_>>()).collect()
+    batches
+        .iter()
+        .flat_map(|b| {
+            b.column_by_name(name)
+                .unwrap()
+                .as_primitive::<Float64Type>()
+                .values()
+                .iter()
+                .map(|v| v.to_bits())
+                .collect::<Vec<_>>()
+        })
+        .collect()
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
@@ -81,7 +92,12 @@ async fn the_first_batch_arrives_before_the_run_ends() {
 async fn a_cancelled_request_stops_its_run() {
     let server = Server::start(Config { workers: 1, ..Config::default() }).await;
     for accept in [ARROW, "application/json"] {
-        let request = server.client.post(server.url("/v1/simulations")).header("content-type", "application/json").header("accept", accept).body(LONG);
+        let request = server
+            .client
+            .post(server.url("/v1/simulations"))
+            .header("content-type", "application/json")
+            .header("accept", accept)
+            .body(LONG);
         let client = tokio::spawn(async move {
             // Arrow: read the schema, then hang up mid-stream; JSON: wait for an answer that starts only at the end.
             let mut response = request.send().await.unwrap();
@@ -93,7 +109,11 @@ async fn a_cancelled_request_stops_its_run() {
         client.abort();
         let gone = Instant::now();
         server.wait_in_flight(0).await;
-        assert!(gone.elapsed() < Duration::from_millis(500), "{accept}: the run kept its worker {:?} after the client left", gone.elapsed());
+        assert!(
+            gone.elapsed() < Duration::from_millis(500),
+            "{accept}: the run kept its worker {:?} after the client left",
+            gone.elapsed()
+        );
         // The single worker answers the next request at once.
         let quick = server.post("/v1/simulations", r#"{"duration": 1, "output_interval": 0.1}"#).await;
         assert_eq!(quick.status(), StatusCode::OK);
@@ -117,17 +137,30 @@ async fn campaign_cases_as_arrow() {
         assert!(Instant::now() < deadline, "{body}");
         tokio::time::sleep(Duration::from_millis(20)).await;
     }
-    let response = server.client.get(server.url(&format!("/v1/campaigns/{id}"))).header("accept", ARROW).send().await.unwrap();
+    let response =
+        server.client.get(server.url(&format!("/v1/campaigns/{id}"))).header("accept", ARROW).send().await.unwrap();
     assert_eq!(response.status(), StatusCode::OK);
     assert_eq!(response.headers()["content-type"], ARROW);
     let (schema, batches) = read(&response.bytes().await.unwrap());
-    let csv = server.client.get(server.url(&format!("/v1/campaigns/{id}"))).header("accept", "text/csv").send().await.unwrap().text().await.unwrap();
+    let csv = server
+        .client
+        .get(server.url(&format!("/v1/campaigns/{id}")))
+        .header("accept", "text/csv")
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
     let header: Vec<String> = csv.lines().next().unwrap().split(',').map(|h| h.trim_matches('"').to_owned()).collect();
     let names: Vec<String> = schema.fields().iter().map(|f| f.name().clone()).collect();
     assert_eq!(names, header, "the CSV's columns");
     let batch = &batches[0];
     assert_eq!(batch.num_rows(), 6);
-    assert_eq!(batch.column_by_name("index").unwrap().as_primitive::<UInt64Type>().values().to_vec(), [0, 1, 2, 3, 4, 5]);
+    assert_eq!(
+        batch.column_by_name("index").unwrap().as_primitive::<UInt64Type>().values().to_vec(),
+        [0, 1, 2, 3, 4, 5]
+    );
     assert_eq!(batch.column_by_name("/controller").unwrap().as_string::<i32>().value(1), "baseline");
     let zeta = batch.column_by_name("/gains/zeta").unwrap().as_primitive::<Float64Type>();
     assert_eq!(zeta.value(4), -1.0);

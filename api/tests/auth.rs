@@ -17,7 +17,8 @@ fn with_token(reads: bool) -> Config {
 async fn campaign_mutations_need_the_token_and_reads_stay_open() {
     let server = Server::start(with_token(false)).await;
     let post = |token: Option<&'static str>| {
-        let mut request = server.client.post(server.url("/v1/campaigns")).header("content-type", "application/json").body(SHORT);
+        let mut request =
+            server.client.post(server.url("/v1/campaigns")).header("content-type", "application/json").body(SHORT);
         if let Some(token) = token {
             request = request.bearer_auth(token);
         }

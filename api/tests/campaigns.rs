@@ -22,7 +22,9 @@ const SMALL: &str = r#"{"scenario": {"duration": 10, "output_interval": 0.01},
 
 /// `n` cases of 10 s.
 fn many(n: usize) -> String {
-    format!(r#"{{"scenario": {{"duration": 10}}, "variations": [{{"path": "/gains/zeta", "uniform": [40, 60]}}], "samples": {n}, "seed": 1}}"#)
+    format!(
+        r#"{{"scenario": {{"duration": 10}}, "variations": [{{"path": "/gains/zeta", "uniform": [40, 60]}}], "samples": {n}, "seed": 1}}"#
+    )
 }
 
 /// Every case of `spec`, run in-process with the core.
@@ -79,11 +81,22 @@ async fn a_campaign_completes_with_the_cases_and_aggregates_of_the_core() {
     let default_page: Value = server.get(&format!("/v1/campaigns/{id}")).await.json().await.unwrap();
     assert_eq!((default_page["limit"].as_u64(), default_page["cases"].as_array().unwrap().len()), (Some(100), 12));
     for query in ["limit=0", "limit=1001", "offset=-1", "limit=many"] {
-        problem(server.get(&format!("/v1/campaigns/{id}?{query}")).await, StatusCode::UNPROCESSABLE_ENTITY, &kind("invalid-parameter")).await;
+        problem(
+            server.get(&format!("/v1/campaigns/{id}?{query}")).await,
+            StatusCode::UNPROCESSABLE_ENTITY,
+            &kind("invalid-parameter"),
+        )
+        .await;
     }
 
     // CSV: a header and one row per case, as the core writes them.
-    let response = server.client.get(server.url(&format!("/v1/campaigns/{id}"))).header("accept", "text/csv").send().await.unwrap();
+    let response = server
+        .client
+        .get(server.url(&format!("/v1/campaigns/{id}")))
+        .header("accept", "text/csv")
+        .send()
+        .await
+        .unwrap();
     assert_eq!(response.headers()["content-type"], "text/csv; charset=utf-8");
     let csv = response.text().await.unwrap();
     let mut core_csv = Vec::new();
@@ -91,7 +104,9 @@ async fn a_campaign_completes_with_the_cases_and_aggregates_of_the_core() {
     let core_csv = String::from_utf8(core_csv).unwrap();
     assert_eq!(csv.lines().count(), 13);
     assert_eq!(csv.lines().next(), core_csv.lines().next());
-    let first_columns = |text: &str| text.lines().skip(1).map(|l| l.split(',').take(3).collect::<Vec<_>>().join(",")).collect::<Vec<_>>();
+    let first_columns = |text: &str| {
+        text.lines().skip(1).map(|l| l.split(',').take(3).collect::<Vec<_>>().join(",")).collect::<Vec<_>>()
+    };
     assert_eq!(first_columns(&csv), first_columns(&core_csv));
     assert!(csv.lines().nth(1).unwrap().starts_with("0,"), "{csv}");
 
@@ -103,11 +118,24 @@ async fn a_campaign_completes_with_the_cases_and_aggregates_of_the_core() {
     let texts = svg_texts(&plot.text().await.unwrap());
     assert_eq!(texts[0], format!("Campaign: {} of 8 cases succeed (4 not shown)", aggregates.successes));
     assert!(texts.iter().any(|t| t == "/faults/n/points/1/0"), "the first variation on the x axis: {texts:?}");
-    let other = svg_texts(&server.get(&format!("/v1/campaigns/{id}/plot?parameter=/gains/zeta&metric=iae.V")).await.text().await.unwrap());
+    let other = svg_texts(
+        &server.get(&format!("/v1/campaigns/{id}/plot?parameter=/gains/zeta&metric=iae.V")).await.text().await.unwrap(),
+    );
     assert!(other.iter().any(|t| t == "/gains/zeta") && other.iter().any(|t| t.starts_with("IAE e_V")), "{other:?}");
-    problem(server.get(&format!("/v1/campaigns/{id}/plot?metric=rms.chi")).await, StatusCode::UNPROCESSABLE_ENTITY, &kind("invalid-parameter")).await;
-    problem(server.get(&format!("/v1/campaigns/{id}/plot?parameter=/controller")).await, StatusCode::UNPROCESSABLE_ENTITY, &kind("figure")).await;
-    problem(server.post(&format!("/v1/campaigns/{id}/resume"), "").await, StatusCode::CONFLICT, &kind("conflict")).await;
+    problem(
+        server.get(&format!("/v1/campaigns/{id}/plot?metric=rms.chi")).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        &kind("invalid-parameter"),
+    )
+    .await;
+    problem(
+        server.get(&format!("/v1/campaigns/{id}/plot?parameter=/controller")).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        &kind("figure"),
+    )
+    .await;
+    problem(server.post(&format!("/v1/campaigns/{id}/resume"), "").await, StatusCode::CONFLICT, &kind("conflict"))
+        .await;
 
     // DELETE of a stopped campaign removes it.
     let deleted = server.client.delete(server.url(&format!("/v1/campaigns/{id}"))).send().await.unwrap();
@@ -139,11 +167,14 @@ async fn events_deliver_the_progress_and_end_with_the_final_status() {
     assert_eq!((last.1["id"].as_str(), &last.1["status"]), (Some(id.as_str()), &Value::from("completed")));
     assert_eq!(last.1["progress"], serde_json::json!({"done": 60, "total": 60}));
     assert!(!rest.is_empty(), "progress before the end");
-    let done: Vec<u64> = rest.iter().map(|(name, data)| {
-        assert_eq!(name, "progress");
-        assert!(data["status"] == "queued" || data["status"] == "running", "{data}");
-        data["progress"]["done"].as_u64().unwrap()
-    }).collect();
+    let done: Vec<u64> = rest
+        .iter()
+        .map(|(name, data)| {
+            assert_eq!(name, "progress");
+            assert!(data["status"] == "queued" || data["status"] == "running", "{data}");
+            data["progress"]["done"].as_u64().unwrap()
+        })
+        .collect();
     assert!(done.windows(2).all(|w| w[0] <= w[1]) && *done.last().unwrap() <= 60, "progress only grows: {done:?}");
     // A stopped campaign answers its end at once.
     assert_eq!(events(&server, &id).await, [("end".to_owned(), last.1.clone())]);
@@ -215,19 +246,24 @@ async fn rejected(server: &Server, body: &str, slug: &str) -> Value {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn invalid_campaigns_and_limits_answer_422_naming_the_field() {
-    let server = Server::start(Config { max_campaign_cases: Some(4), max_campaigns: 1, max_work: 100_000, ..Config::default() }).await;
-    let body = rejected(&server, r#"{"variations": [{"path": "/gains/nope", "values": [1]}]}"#, "invalid-campaign").await;
+    let server =
+        Server::start(Config { max_campaign_cases: Some(4), max_campaigns: 1, max_work: 100_000, ..Config::default() })
+            .await;
+    let body =
+        rejected(&server, r#"{"variations": [{"path": "/gains/nope", "values": [1]}]}"#, "invalid-campaign").await;
     assert_eq!(body["field"], "/variations/0/path");
     assert_eq!(rejected(&server, r#"{"samples": "many"}"#, "invalid-campaign").await["field"], "/samples");
     assert_eq!(rejected(&server, r#"{"scenario": {"step": -1}}"#, "invalid-campaign").await["field"], "/scenario/step");
     let grid = r#"{"scenario": {"duration": 1}, "variations": [{"path": "/gains/zeta", "values": [1, 2, 3, 4, 5]}]}"#;
     let too_many = rejected(&server, grid, "limit").await;
     assert_eq!((too_many["field"].as_str(), too_many["limit"].as_u64()), (Some("/variations"), Some(4)));
-    let drawn = r#"{"scenario": {"duration": 1}, "variations": [{"path": "/gains/zeta", "uniform": [1, 2]}], "samples": 5}"#;
+    let drawn =
+        r#"{"scenario": {"duration": 1}, "variations": [{"path": "/gains/zeta", "uniform": [1, 2]}], "samples": 5}"#;
     assert_eq!(rejected(&server, drawn, "limit").await["field"], "/samples");
     let long = rejected(&server, r#"{"scenario": {"duration": 10}}"#, "limit").await;
     assert_eq!((long["field"].as_str(), long["limit"].as_u64()), (Some("/scenario/duration"), Some(100_000)));
-    problem(server.post("/v1/campaigns", "{\"scenario\": ").await, StatusCode::BAD_REQUEST, &kind("malformed-json")).await;
+    problem(server.post("/v1/campaigns", "{\"scenario\": ").await, StatusCode::BAD_REQUEST, &kind("malformed-json"))
+        .await;
 
     let short = r#"{"scenario": {"duration": 1}}"#;
     let id = create(&server, short).await;

@@ -18,7 +18,8 @@ async fn malformed_json_is_a_400_naming_where_it_broke() {
     let server = Server::default().await;
     rejects(&server, r#"{"gains": {"P": [0.3, 1800"#, StatusCode::BAD_REQUEST, "malformed-json", "/gains/P").await;
     rejects(&server, "{} trailing", StatusCode::BAD_REQUEST, "malformed-json", "").await;
-    let body = problem(server.post("/v1/simulations", "").await, StatusCode::BAD_REQUEST, &kind("malformed-json")).await;
+    let body =
+        problem(server.post("/v1/simulations", "").await, StatusCode::BAD_REQUEST, &kind("malformed-json")).await;
     assert!(body["detail"].as_str().unwrap().contains("EOF"), "{body}");
 }
 
@@ -27,8 +28,20 @@ async fn unknown_fields_are_422_naming_the_field() {
     let server = Server::default().await;
     rejects(&server, r#"{"warp": 9}"#, StatusCode::UNPROCESSABLE_ENTITY, "invalid-scenario", "/warp").await;
     rejects(&server, r#"{"gains": {"Q": 1}}"#, StatusCode::UNPROCESSABLE_ENTITY, "invalid-scenario", "/gains/Q").await;
-    rejects(&server, r#"{"faults": {"T": {"ramp": 1}}}"#, StatusCode::UNPROCESSABLE_ENTITY, "invalid-scenario", "/faults/T").await;
-    let body = problem(server.post("/v1/simulations", r#"{"warp": 9}"#).await, StatusCode::UNPROCESSABLE_ENTITY, &kind("invalid-scenario")).await;
+    rejects(
+        &server,
+        r#"{"faults": {"T": {"ramp": 1}}}"#,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "invalid-scenario",
+        "/faults/T",
+    )
+    .await;
+    let body = problem(
+        server.post("/v1/simulations", r#"{"warp": 9}"#).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        &kind("invalid-scenario"),
+    )
+    .await;
     assert!(body["detail"].as_str().unwrap().contains("expected one of"), "{body}");
 }
 
@@ -52,20 +65,41 @@ async fn out_of_range_and_mistyped_values_are_422_naming_the_field() {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn non_finite_numbers_are_422_naming_the_field() {
     let server = Server::default().await;
-    rejects(&server, r#"{"initial": {"V": 1e999}}"#, StatusCode::UNPROCESSABLE_ENTITY, "non-finite-number", "/initial/V").await;
-    rejects(&server, r#"{"gains": {"P": [0.3, -1e400, 1]}}"#, StatusCode::UNPROCESSABLE_ENTITY, "non-finite-number", "/gains/P/1").await;
+    rejects(
+        &server,
+        r#"{"initial": {"V": 1e999}}"#,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "non-finite-number",
+        "/initial/V",
+    )
+    .await;
+    rejects(
+        &server,
+        r#"{"gains": {"P": [0.3, -1e400, 1]}}"#,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        "non-finite-number",
+        "/gains/P/1",
+    )
+    .await;
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn the_compute_budget_is_a_422_that_names_the_limit() {
     let server = Server::start(Config { max_work: 2_000_000, ..Config::default() }).await;
     // 200 s at 1 ms: 200,000 steps x 17 states.
-    let body = problem(server.post("/v1/simulations", r#"{"duration": 200, "output_interval": 0.1}"#).await, StatusCode::UNPROCESSABLE_ENTITY, &kind("compute-budget")).await;
+    let body = problem(
+        server.post("/v1/simulations", r#"{"duration": 200, "output_interval": 0.1}"#).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        &kind("compute-budget"),
+    )
+    .await;
     assert_eq!(body["limit"], 2_000_000);
     assert_eq!(body["field"], "/duration");
     assert!(body["detail"].as_str().unwrap().contains("3400000 state-steps"), "{body}");
     // A comparison is two runs: the paper (2 x 1,020,000) no longer fits, one run does.
-    let body = problem(server.post("/v1/comparisons", "{}").await, StatusCode::UNPROCESSABLE_ENTITY, &kind("compute-budget")).await;
+    let body =
+        problem(server.post("/v1/comparisons", "{}").await, StatusCode::UNPROCESSABLE_ENTITY, &kind("compute-budget"))
+            .await;
     assert!(body["detail"].as_str().unwrap().contains("2040000 state-steps"), "{body}");
     assert_eq!(server.post("/v1/simulations", r#"{"output_interval": 1}"#).await.status(), StatusCode::OK);
 }
@@ -75,17 +109,29 @@ async fn bodies_over_the_limit_are_413() {
     let server = Server::start(Config { body_limit: 1024, ..Config::default() }).await;
     let big = format!(r#"{{"faults": {{"T": {{"points": [{}[0, 1]]}}}}}}"#, "[0, 1], ".repeat(200));
     assert!(big.len() > 1024);
-    let body = problem(server.post("/v1/simulations", &big).await, StatusCode::PAYLOAD_TOO_LARGE, &kind("body-too-large")).await;
+    let body =
+        problem(server.post("/v1/simulations", &big).await, StatusCode::PAYLOAD_TOO_LARGE, &kind("body-too-large"))
+            .await;
     assert_eq!(body["limit"], 1024);
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn media_types_are_checked() {
     let server = Server::default().await;
-    problem(server.post_with("/v1/simulations", "{}", "text/plain", None).await, StatusCode::UNSUPPORTED_MEDIA_TYPE, &kind("unsupported-media-type")).await;
+    problem(
+        server.post_with("/v1/simulations", "{}", "text/plain", None).await,
+        StatusCode::UNSUPPORTED_MEDIA_TYPE,
+        &kind("unsupported-media-type"),
+    )
+    .await;
     let response = server.client.post(server.url("/v1/simulations")).body("{}").send().await.unwrap();
     problem(response, StatusCode::UNSUPPORTED_MEDIA_TYPE, &kind("unsupported-media-type")).await;
-    problem(server.post_with("/v1/simulations", "{}", "application/json", Some("image/png")).await, StatusCode::NOT_ACCEPTABLE, &kind("not-acceptable")).await;
+    problem(
+        server.post_with("/v1/simulations", "{}", "application/json", Some("image/png")).await,
+        StatusCode::NOT_ACCEPTABLE,
+        &kind("not-acceptable"),
+    )
+    .await;
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
@@ -126,10 +172,20 @@ async fn fmus_are_served_when_built_and_explained_when_not() {
     assert_eq!(response.status(), StatusCode::OK);
     assert_eq!(response.headers()["content-disposition"], "attachment; filename=\"UavPlant.fmu\"");
     assert_eq!(&response.bytes().await.unwrap()[..], b"PK\x03\x04 the FMI 3.0 stand-in");
-    assert_eq!(&server.get("/v1/fmus/UavPlant?fmi_version=2").await.bytes().await.unwrap()[..], b"PK\x03\x04 a stand-in archive");
-    let body = problem(server.get("/v1/fmus/FtcController?fmi_version=3").await, StatusCode::NOT_FOUND, &kind("not-found")).await;
+    assert_eq!(
+        &server.get("/v1/fmus/UavPlant?fmi_version=2").await.bytes().await.unwrap()[..],
+        b"PK\x03\x04 a stand-in archive"
+    );
+    let body =
+        problem(server.get("/v1/fmus/FtcController?fmi_version=3").await, StatusCode::NOT_FOUND, &kind("not-found"))
+            .await;
     assert!(body["detail"].as_str().unwrap().contains("FMI 3.0"), "{body}");
-    let body = problem(server.get("/v1/fmus/UavPlant?fmi_version=4").await, StatusCode::UNPROCESSABLE_ENTITY, &kind("invalid-parameter")).await;
+    let body = problem(
+        server.get("/v1/fmus/UavPlant?fmi_version=4").await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        &kind("invalid-parameter"),
+    )
+    .await;
     assert!(body["detail"].as_str().unwrap().contains("fmi_version"), "{body}");
 
     std::fs::write(dir.join("ClosedLoop.ssp"), b"PK\x03\x04 a stand-in SSP").unwrap();

@@ -23,7 +23,9 @@ const MIXED: &str = r#"{"scenario": {"duration": 10},
 
 /// `n` cases of `duration` s.
 fn many(n: usize, duration: u32) -> String {
-    format!(r#"{{"scenario": {{"duration": {duration}}}, "variations": [{{"path": "/gains/zeta", "uniform": [40, 60]}}], "samples": {n}, "seed": 5}}"#)
+    format!(
+        r#"{{"scenario": {{"duration": {duration}}}, "variations": [{{"path": "/gains/zeta", "uniform": [40, 60]}}], "samples": {n}, "seed": 5}}"#
+    )
 }
 
 /// The settings of a service on the fleet of `nats`, storing in `dir`.
@@ -34,7 +36,11 @@ fn on_fleet(nats: &Nats, dir: &Path) -> Config {
 /// Rows per case index of campaign `id` in the store of `dir`: (rows, distinct indices).
 fn rows(dir: &Path, id: &str) -> (u64, u64) {
     let db = rusqlite::Connection::open(dir.join("campaigns.sqlite")).unwrap();
-    let (n, distinct): (i64, i64) = db.query_row("SELECT COUNT(*), COUNT(DISTINCT idx) FROM cases WHERE campaign = ?1", [id], |row| Ok((row.get(0)?, row.get(1)?))).unwrap();
+    let (n, distinct): (i64, i64) = db
+        .query_row("SELECT COUNT(*), COUNT(DISTINCT idx) FROM cases WHERE campaign = ?1", [id], |row| {
+            Ok((row.get(0)?, row.get(1)?))
+        })
+        .unwrap();
     (n as u64, distinct as u64)
 }
 
@@ -46,7 +52,8 @@ fn done(body: &Value) -> u64 {
 async fn all_cases(server: &Server, id: &str) -> Vec<Value> {
     let mut cases = Vec::new();
     loop {
-        let page: Value = server.get(&format!("/v1/campaigns/{id}?offset={}&limit=1000", cases.len())).await.json().await.unwrap();
+        let page: Value =
+            server.get(&format!("/v1/campaigns/{id}?offset={}&limit=1000", cases.len())).await.json().await.unwrap();
         let page = page["cases"].as_array().unwrap().clone();
         if page.is_empty() {
             return cases;
@@ -66,13 +73,21 @@ async fn the_fleet_gives_the_cases_and_aggregates_of_the_local_executor_bit_for_
     let dir = tempfile::tempdir().unwrap();
     let server = Server::start(on_fleet(&nats, dir.path())).await;
     let health: Value = server.get("/v1/health").await.json().await.unwrap();
-    assert_eq!((&health["status"], &health["campaigns"]), (&Value::from("ok"), &serde_json::json!({"executor": "nats", "connected": true})));
+    assert_eq!(
+        (&health["status"], &health["campaigns"]),
+        (&Value::from("ok"), &serde_json::json!({"executor": "nats", "connected": true}))
+    );
     let _workers = [Worker::start(&nats.url(), 1), Worker::start(&nats.url(), 1)];
     let id = create(&server, MIXED).await;
     let served = wait_for(&server, &id, status_is("completed")).await;
     assert_eq!(served["progress"], serde_json::json!({"done": 200, "total": 200}));
     let aggregates = &served["aggregates"];
-    assert!(aggregates["invalid"] == 100 && aggregates["diverged"].as_u64() > Some(10) && aggregates["completed"].as_u64() > Some(10), "{aggregates}");
+    assert!(
+        aggregates["invalid"] == 100
+            && aggregates["diverged"].as_u64() > Some(10)
+            && aggregates["completed"].as_u64() > Some(10),
+        "{aggregates}"
+    );
     // JSON numbers are the shortest text that reads back as the same double: equal text, equal bits.
     assert_eq!(served["cases"], expected["cases"]);
     assert_eq!(served["aggregates"], expected["aggregates"]);
@@ -155,7 +170,8 @@ async fn a_service_killed_mid_campaign_loses_no_case_and_duplicates_none() {
     let completed = wait_for(&service.server, &id, status_is("completed")).await;
     assert_eq!((done(&completed), &completed["aggregates"]["finished"]), (400, &Value::from(400)));
     assert_eq!(rows(dir.path(), &id), (400, 400), "no case lost or stored twice");
-    let indices: Vec<u64> = all_cases(&service.server, &id).await.iter().map(|c| c["index"].as_u64().unwrap()).collect();
+    let indices: Vec<u64> =
+        all_cases(&service.server, &id).await.iter().map(|c| c["index"].as_u64().unwrap()).collect();
     assert_eq!(indices, (0..400).collect::<Vec<_>>());
 }
 
@@ -265,9 +281,13 @@ async fn a_batch_that_keeps_failing_marks_its_cases_failed() {
     // The server gives up on batch A when a worker next pulls; the worker runs batch B.
     let _worker = Worker::start(&nats.url(), 2);
     let completed = wait_for(&server, &id, status_is("completed")).await;
-    assert_eq!((done(&completed), &completed["aggregates"]["failed"], &completed["aggregates"]["completed"]), (32, &Value::from(16), &Value::from(16)));
+    assert_eq!(
+        (done(&completed), &completed["aggregates"]["failed"], &completed["aggregates"]["completed"]),
+        (32, &Value::from(16), &Value::from(16))
+    );
     assert_eq!(rows(dir.path(), &id), (32, 32));
-    let failed: Vec<&Value> = completed["cases"].as_array().unwrap().iter().filter(|c| c["status"] == "failed").collect();
+    let failed: Vec<&Value> =
+        completed["cases"].as_array().unwrap().iter().filter(|c| c["status"] == "failed").collect();
     assert_eq!(failed.len(), 16);
     for case in failed {
         assert!(case["message"].as_str().unwrap().contains("delivered 2 times"), "{case}");
@@ -294,21 +314,35 @@ async fn a_batch_no_worker_can_run_is_failed_with_the_workers_reason() {
         assert!(Instant::now() < deadline, "the batch was never queued");
         tokio::time::sleep(Duration::from_millis(10)).await;
     }
-    js.get_key_value("ftc-campaigns").await.unwrap().put(&id, bytes::Bytes::from_static(b"not a campaign")).await.unwrap();
+    js.get_key_value("ftc-campaigns")
+        .await
+        .unwrap()
+        .put(&id, bytes::Bytes::from_static(b"not a campaign"))
+        .await
+        .unwrap();
     let _worker = Worker::start(&nats.url(), 1);
 
     let completed = wait_for(&server, &id, status_is("completed")).await;
-    assert_eq!((&completed["aggregates"]["failed"], &completed["aggregates"]["completed"]), (&Value::from(16), &Value::from(0)));
+    assert_eq!(
+        (&completed["aggregates"]["failed"], &completed["aggregates"]["completed"]),
+        (&Value::from(16), &Value::from(0))
+    );
     for case in completed["cases"].as_array().unwrap() {
         let message = case["message"].as_str().unwrap();
-        assert!(message.contains("delivered 2 times") && message.contains("decoding the campaign document"), "{message}");
+        assert!(
+            message.contains("delivered 2 times") && message.contains("decoding the campaign document"),
+            "{message}"
+        );
     }
     server.shutdown().await;
 }
 
 #[test]
 fn an_unreachable_server_or_wrong_credentials_end_the_service_and_the_worker_at_once() {
-    let closed = format!("nats://127.0.0.1:{}", std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port());
+    let closed = format!(
+        "nats://127.0.0.1:{}",
+        std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port()
+    );
     let dir = tempfile::tempdir().unwrap();
     let data = dir.path().to_str().unwrap();
     let service = |url: &str| {
@@ -317,7 +351,10 @@ fn an_unreachable_server_or_wrong_credentials_end_the_service_and_the_worker_at_
         command
     };
     let (status, stderr) = exits_within(service(&closed), Duration::from_secs(15));
-    assert!(!status.success() && stderr.contains("cannot connect to NATS at") && stderr.contains(&closed), "{status}: {stderr}");
+    assert!(
+        !status.success() && stderr.contains("cannot connect to NATS at") && stderr.contains(&closed),
+        "{status}: {stderr}"
+    );
     let mut worker = ftc_api();
     worker.args(["worker", "--nats", &closed]);
     let (status, stderr) = exits_within(worker, Duration::from_secs(15));
@@ -344,7 +381,11 @@ fn an_unreachable_server_or_wrong_credentials_end_the_service_and_the_worker_at_
     let secret = dir.path().join("password");
     std::fs::write(&secret, "right\n").unwrap();
     let mut right = service(&nats.url());
-    right.env("FTC_NATS_USER", "ftc").env("FTC_NATS_PASSWORD_FILE", &secret).stdout(std::process::Stdio::piped()).stderr(std::process::Stdio::null());
+    right
+        .env("FTC_NATS_USER", "ftc")
+        .env("FTC_NATS_PASSWORD_FILE", &secret)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null());
     let mut child = right.spawn().unwrap();
     let mut line = String::new();
     std::io::BufRead::read_line(&mut std::io::BufReader::new(child.stdout.take().unwrap()), &mut line).unwrap();

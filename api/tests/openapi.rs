@@ -13,9 +13,13 @@ async fn committed_openapi_yaml_matches_the_served_document() {
     assert_eq!(response.status(), StatusCode::OK);
     let served: Value = response.json().await.unwrap();
     assert_eq!(served["openapi"], "3.1.0");
-    let committed = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../openapi.yaml")).expect("openapi.yaml at the top level");
+    let committed = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../openapi.yaml"))
+        .expect("openapi.yaml at the top level");
     let committed: Value = yaml_serde::from_str(&committed).expect("openapi.yaml is YAML");
-    assert!(served == committed, "openapi.yaml is stale; regenerate it with `cargo run -p ftc-api -- openapi > openapi.yaml`");
+    assert!(
+        served == committed,
+        "openapi.yaml is stale; regenerate it with `cargo run -p ftc-api -- openapi > openapi.yaml`"
+    );
     assert_eq!(served, serde_json::to_value(ftc_api::openapi()).unwrap(), "served as generated");
 }
 

@@ -29,14 +29,35 @@ async fn every_figure_is_an_svg_with_its_title() {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_bad_figure_or_scenario_is_422() {
     let server = Server::start(Config { max_work: 60_000 * 17, ..Config::default() }).await;
-    let unknown = problem(server.post("/v1/plots?figure=pie", SCENARIO).await, StatusCode::UNPROCESSABLE_ENTITY, &kind("invalid-parameter")).await;
+    let unknown = problem(
+        server.post("/v1/plots?figure=pie", SCENARIO).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        &kind("invalid-parameter"),
+    )
+    .await;
     assert!(unknown["detail"].as_str().unwrap().contains("tracking"), "the known figures are named: {unknown}");
-    problem(server.post("/v1/plots", SCENARIO).await, StatusCode::UNPROCESSABLE_ENTITY, &kind("invalid-parameter")).await;
-    let invalid = problem(server.post("/v1/plots?figure=tracking", r#"{"step": -0.001}"#).await, StatusCode::UNPROCESSABLE_ENTITY, &kind("invalid-scenario")).await;
+    problem(server.post("/v1/plots", SCENARIO).await, StatusCode::UNPROCESSABLE_ENTITY, &kind("invalid-parameter"))
+        .await;
+    let invalid = problem(
+        server.post("/v1/plots?figure=tracking", r#"{"step": -0.001}"#).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        &kind("invalid-scenario"),
+    )
+    .await;
     assert_eq!(invalid["field"], "/step");
     // The paper fits the budget once; the comparison flies it twice.
     assert_eq!(server.post("/v1/plots?figure=controls", "{}").await.status(), StatusCode::OK);
-    let budget = problem(server.post("/v1/plots?figure=comparison", "{}").await, StatusCode::UNPROCESSABLE_ENTITY, &kind("compute-budget")).await;
+    let budget = problem(
+        server.post("/v1/plots?figure=comparison", "{}").await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        &kind("compute-budget"),
+    )
+    .await;
     assert_eq!(budget["limit"], 60_000 * 17);
-    problem(server.post_with("/v1/plots?figure=tracking", "{}", "text/plain", None).await, StatusCode::UNSUPPORTED_MEDIA_TYPE, &kind("unsupported-media-type")).await;
+    problem(
+        server.post_with("/v1/plots?figure=tracking", "{}", "text/plain", None).await,
+        StatusCode::UNSUPPORTED_MEDIA_TYPE,
+        &kind("unsupported-media-type"),
+    )
+    .await;
 }

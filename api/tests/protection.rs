@@ -15,12 +15,13 @@ const LONG: &str = r#"{"duration": 100, "step": 0.0001, "output_interval": 1}"#;
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_full_queue_answers_503_with_retry_after_instead_of_queueing() {
     let server = Server::start(Config { workers: 1, queue: 1, ..Config::default() }).await;
-    let (first, second, turned_away) = tokio::join!(server.post("/v1/simulations", LONG), server.post("/v1/simulations", LONG), async {
-        server.wait_in_flight(2).await;
-        let response = server.post("/v1/simulations", r#"{"duration": 1}"#).await;
-        assert_eq!(response.headers()["retry-after"], "1");
-        problem(response, StatusCode::SERVICE_UNAVAILABLE, &kind("overloaded")).await
-    });
+    let (first, second, turned_away) =
+        tokio::join!(server.post("/v1/simulations", LONG), server.post("/v1/simulations", LONG), async {
+            server.wait_in_flight(2).await;
+            let response = server.post("/v1/simulations", r#"{"duration": 1}"#).await;
+            assert_eq!(response.headers()["retry-after"], "1");
+            problem(response, StatusCode::SERVICE_UNAVAILABLE, &kind("overloaded")).await
+        });
     assert!(turned_away["detail"].as_str().unwrap().contains("queue is full"));
     assert_eq!(first.status(), StatusCode::OK, "the running request completes");
     assert_eq!(second.status(), StatusCode::OK, "the queued request completes");
@@ -31,7 +32,8 @@ async fn a_full_queue_answers_503_with_retry_after_instead_of_queueing() {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_run_past_the_timeout_answers_503() {
     let server = Server::start(Config { timeout: 0.05, ..Config::default() }).await;
-    let body = problem(server.post("/v1/simulations", LONG).await, StatusCode::SERVICE_UNAVAILABLE, &kind("timeout")).await;
+    let body =
+        problem(server.post("/v1/simulations", LONG).await, StatusCode::SERVICE_UNAVAILABLE, &kind("timeout")).await;
     assert!(body["detail"].as_str().unwrap().contains("within 0.05 s"), "{body}");
 }
 
@@ -53,7 +55,8 @@ fn sigterm_lets_the_request_in_flight_finish() {
     let runtime = tokio::runtime::Runtime::new().unwrap();
     let status = runtime.block_on(async {
         let client = reqwest::Client::new();
-        let request = client.post(format!("{base}/v1/simulations")).header("content-type", "application/json").body(LONG).send();
+        let request =
+            client.post(format!("{base}/v1/simulations")).header("content-type", "application/json").body(LONG).send();
         let signal = async {
             for _ in 0..3000 {
                 let health: Value = client.get(format!("{base}/v1/health")).send().await.unwrap().json().await.unwrap();

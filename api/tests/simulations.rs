@@ -50,12 +50,14 @@ async fn the_baseline_loses_track() {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn csv_has_one_header_line_and_one_row_per_sample() {
     let server = Server::default().await;
-    let response = server.post_with("/v1/simulations", r#"{"output_interval": 0.01}"#, "application/json", Some("text/csv")).await;
+    let response =
+        server.post_with("/v1/simulations", r#"{"output_interval": 0.01}"#, "application/json", Some("text/csv")).await;
     assert_eq!(response.status(), StatusCode::OK);
     assert_eq!(response.headers()["content-type"], "text/csv; charset=utf-8");
     let text = response.text().await.unwrap();
     let lines: Vec<&str> = text.lines().collect();
-    let header: Vec<String> = std::iter::once("time").chain(SIGNALS.iter().map(|(n, ..)| *n)).map(|n| format!("\"{n}\"")).collect();
+    let header: Vec<String> =
+        std::iter::once("time").chain(SIGNALS.iter().map(|(n, ..)| *n)).map(|n| format!("\"{n}\"")).collect();
     assert_eq!(lines[0], header.join(","));
     assert_eq!(lines.len(), 1 + 6_001, "header plus one row per 10 ms sample");
     for line in &lines[1..] {
@@ -113,12 +115,19 @@ async fn presets_list_and_round_trip() {
     let response = server.get("/v1/presets/nominal").await;
     assert_eq!(response.status(), StatusCode::OK);
     let mut nominal: Value = response.json().await.unwrap();
-    assert_eq!(serde_json::from_value::<ftc::Scenario>(nominal.clone()).unwrap(), ftc::Scenario::preset("nominal").unwrap());
+    assert_eq!(
+        serde_json::from_value::<ftc::Scenario>(nominal.clone()).unwrap(),
+        ftc::Scenario::preset("nominal").unwrap()
+    );
     nominal["duration"] = 1.0.into();
     let result = simulate(&server, &nominal.to_string()).await;
     assert_eq!(result.status, Status::Completed);
     assert_eq!(result.time.len(), 1_001);
-    assert_eq!(result.signals.get("sigma_T").unwrap().iter().copied().fold(f64::NAN, f64::min), 1.0, "nominal: no fault");
+    assert_eq!(
+        result.signals.get("sigma_T").unwrap().iter().copied().fold(f64::NAN, f64::min),
+        1.0,
+        "nominal: no fault"
+    );
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

@@ -12,10 +12,10 @@ use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use ftc::{simulate, Scenario};
-use ftc_fmu::model::instantiation_token as guid;
 use ftc_fmu::fmi2::export::*;
 use ftc_fmu::fmi2::{CallbackFunctions, Component, FmuState, Status, CO_SIMULATION};
 use ftc_fmu::fmi3::export as fmi3;
+use ftc_fmu::model::instantiation_token as guid;
 use ftc_fmu::{controller, plant, FtcController, Model, Plant};
 
 const H: f64 = 0.001;
@@ -93,7 +93,20 @@ struct Loop3 {
 fn instantiate3<M: Model>() -> *mut std::ffi::c_void {
     let token = std::ffi::CString::new(guid::<M>()).unwrap();
     let c = unsafe {
-        fmi3::fmi3InstantiateCoSimulation(c"bench".as_ptr(), token.as_ptr(), ptr::null(), false, false, false, false, ptr::null(), 0, ptr::null_mut(), None, ptr::null())
+        fmi3::fmi3InstantiateCoSimulation(
+            c"bench".as_ptr(),
+            token.as_ptr(),
+            ptr::null(),
+            false,
+            false,
+            false,
+            false,
+            ptr::null(),
+            0,
+            ptr::null_mut(),
+            None,
+            ptr::null(),
+        )
     };
     unsafe {
         assert_eq!(fmi3::fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0), 0);
@@ -144,7 +157,13 @@ impl Loop3 {
 }
 
 fn bench(c: &mut Criterion) {
-    let callbacks = CallbackFunctions { logger: None, allocate_memory: None, free_memory: None, step_finished: None, component_environment: ptr::null_mut() };
+    let callbacks = CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: ptr::null_mut(),
+    };
     let mut lp = Loop::new(&callbacks);
     c.bench_function("controller fmi2DoStep, 1 ms", |b| {
         b.iter_custom(|iters| {

@@ -64,8 +64,12 @@ fn bench(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("core continuous engine (in process)", |b| b.iter(|| black_box(simulate(&scenario))));
     group.bench_function("both models called directly (Rust, no C ABI)", |b| b.iter(|| black_box(direct(0.001, 60.0))));
-    group.bench_function("both units as FMI 2.0 Model Exchange under the RK4 master", |b| b.iter(|| black_box(run::<Fmi2>(0.001, 60.0, false))));
-    group.bench_function("both units as FMI 3.0 Model Exchange under the RK4 master", |b| b.iter(|| black_box(run::<Fmi3>(0.001, 60.0, false))));
+    group.bench_function("both units as FMI 2.0 Model Exchange under the RK4 master", |b| {
+        b.iter(|| black_box(run::<Fmi2>(0.001, 60.0, false)))
+    });
+    group.bench_function("both units as FMI 3.0 Model Exchange under the RK4 master", |b| {
+        b.iter(|| black_box(run::<Fmi3>(0.001, 60.0, false)))
+    });
     group.finish();
 }
 

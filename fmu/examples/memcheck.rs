@@ -38,7 +38,10 @@ macro_rules! f {
 /// Extracts `binaries/<platform>/<id>.so` of an archive into `dir` and opens it.
 fn open(archive: &Path, dir: &Path) -> Library {
     let mut zip = zip::ZipArchive::new(std::fs::File::open(archive).unwrap()).unwrap();
-    let name = (0..zip.len()).map(|i| zip.by_index(i).unwrap().name().unwrap().to_string()).find(|n| n.ends_with(".so")).expect("a binary");
+    let name = (0..zip.len())
+        .map(|i| zip.by_index(i).unwrap().name().unwrap().to_string())
+        .find(|n| n.ends_with(".so"))
+        .expect("a binary");
     let target = dir.join(name.replace('/', "_"));
     std::io::copy(&mut zip.by_name(&name).unwrap(), &mut std::fs::File::create(&target).unwrap()).unwrap();
     unsafe { Library::new(&target) }.unwrap()
@@ -46,7 +49,14 @@ fn open(archive: &Path, dir: &Path) -> Library {
 
 static mut MESSAGES: usize = 0;
 
-unsafe extern "C" fn count2(_env: *mut c_void, _name: *const c_char, _status: Status, _category: *const c_char, _format: *const c_char, _message: *const c_char) {
+unsafe extern "C" fn count2(
+    _env: *mut c_void,
+    _name: *const c_char,
+    _status: Status,
+    _category: *const c_char,
+    _format: *const c_char,
+    _message: *const c_char,
+) {
     unsafe { MESSAGES += 1 };
 }
 
@@ -59,7 +69,13 @@ fn callbacks2() -> CallbackFunctions {
     // SAFETY: on the 64-bit Linux ABIs a call through the variadic type with these six
     // pointer-sized arguments reaches `count2` as declared.
     let logger: CallbackLogger = unsafe { std::mem::transmute(count2 as unsafe extern "C" fn(_, _, _, _, _, _)) };
-    CallbackFunctions { logger: Some(logger), allocate_memory: None, free_memory: None, step_finished: None, component_environment: ptr::null_mut() }
+    CallbackFunctions {
+        logger: Some(logger),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: ptr::null_mut(),
+    }
 }
 
 fn vr<M: Model>(names: [&str; 3]) -> [u32; 3] {
@@ -73,7 +89,34 @@ const STEPS: usize = 6000;
 
 /// The FMI functions of one library, each typed as this crate's own export.
 #[allow(non_camel_case_types)]
-struct Api2<instantiate, free, setup, enter, exit, get, set, set_int, do_step, terminate, reset, get_state, set_state, free_state, size_of, serialize, deserialize, set_time, set_x, get_x, get_dx, completed, event_mode, new_states, continuous, logging> {
+struct Api2<
+    instantiate,
+    free,
+    setup,
+    enter,
+    exit,
+    get,
+    set,
+    set_int,
+    do_step,
+    terminate,
+    reset,
+    get_state,
+    set_state,
+    free_state,
+    size_of,
+    serialize,
+    deserialize,
+    set_time,
+    set_x,
+    get_x,
+    get_dx,
+    completed,
+    event_mode,
+    new_states,
+    continuous,
+    logging,
+> {
     instantiate: instantiate,
     free: free,
     setup: setup,
@@ -138,7 +181,10 @@ macro_rules! api2 {
 /// The FMI 2.0 archives: CS and ME closed loops and misuse.
 fn fmi2(plant_lib: &Library, ctrl_lib: &Library) {
     let cb = callbacks2();
-    let (tp, tc) = (CString::new(ftc_fmu::model::instantiation_token::<Plant>()).unwrap(), CString::new(ftc_fmu::model::instantiation_token::<FtcController>()).unwrap());
+    let (tp, tc) = (
+        CString::new(ftc_fmu::model::instantiation_token::<Plant>()).unwrap(),
+        CString::new(ftc_fmu::model::instantiation_token::<FtcController>()).unwrap(),
+    );
     let ok = |s: Status| assert_eq!(s, Status::Ok);
     let (px, pu, cx, cu) = (vr::<Plant>(X), vr::<Plant>(U), vr::<FtcController>(X), vr::<FtcController>(U));
     let m_max = [value_reference(FtcController::VARIABLES, "m_max").unwrap()];
@@ -147,7 +193,8 @@ fn fmi2(plant_lib: &Library, ctrl_lib: &Library) {
     unsafe {
         // Co-Simulation, Gauss-Seidel.
         let p: *mut c_void = (pa.instantiate)(c"plant".as_ptr(), CO_SIMULATION, tp.as_ptr(), ptr::null(), &cb, 0, 0);
-        let c: *mut c_void = (ca.instantiate)(c"controller".as_ptr(), CO_SIMULATION, tc.as_ptr(), ptr::null(), &cb, 0, 0);
+        let c: *mut c_void =
+            (ca.instantiate)(c"controller".as_ptr(), CO_SIMULATION, tc.as_ptr(), ptr::null(), &cb, 0, 0);
         ok((ca.set)(c, m_max.as_ptr(), 1, [0.3].as_ptr()));
         for (u, a) in [(p, &pa), (c, &ca)] {
             ok((a.setup)(u, 0, 0.0, 0.0, 0, 0.0));
@@ -185,7 +232,10 @@ fn fmi2(plant_lib: &Library, ctrl_lib: &Library) {
         assert_eq!((pa.get)(p, ptr::null(), 3, x.as_mut_ptr()), Status::Error);
         assert_eq!((pa.set)(p, [9999u32].as_ptr(), 1, [1.0].as_ptr()), Status::Error);
         assert_eq!((pa.set)(p, pu.as_ptr(), 1, [f64::NAN].as_ptr()), Status::Discard);
-        assert_eq!((pa.set_int)(p, [value_reference(Plant::VARIABLES, "scenario").unwrap()].as_ptr(), 1, [0].as_ptr()), Status::Error);
+        assert_eq!(
+            (pa.set_int)(p, [value_reference(Plant::VARIABLES, "scenario").unwrap()].as_ptr(), 1, [0].as_ptr()),
+            Status::Error
+        );
         assert_eq!((pa.logging)(p, 1, 1, [c"nope".as_ptr()].as_ptr()), Status::Error);
         ok((pa.logging)(p, 1, 0, ptr::null()));
         assert_eq!((pa.set_time)(p, 1.0), Status::Error, "ME function on a CS instance");
@@ -201,13 +251,15 @@ fn fmi2(plant_lib: &Library, ctrl_lib: &Library) {
         ok((pa.get)(p, px.as_ptr(), 3, x.as_mut_ptr()));
         (pa.free)(p);
         (ca.free)(c);
-        let refused: *mut c_void = (pa.instantiate)(c"bad".as_ptr(), CO_SIMULATION, c"{nope}".as_ptr(), ptr::null(), &cb, 0, 0);
+        let refused: *mut c_void =
+            (pa.instantiate)(c"bad".as_ptr(), CO_SIMULATION, c"{nope}".as_ptr(), ptr::null(), &cb, 0, 0);
         assert!(refused.is_null());
         (pa.free)(ptr::null_mut());
 
         // Model Exchange, RK4.
         let p: *mut c_void = (pa.instantiate)(c"plant".as_ptr(), MODEL_EXCHANGE, tp.as_ptr(), ptr::null(), &cb, 0, 0);
-        let c: *mut c_void = (ca.instantiate)(c"controller".as_ptr(), MODEL_EXCHANGE, tc.as_ptr(), ptr::null(), &cb, 0, 0);
+        let c: *mut c_void =
+            (ca.instantiate)(c"controller".as_ptr(), MODEL_EXCHANGE, tc.as_ptr(), ptr::null(), &cb, 0, 0);
         let mut info = EventInfo::default();
         for (u, a) in [(p, &pa), (c, &ca)] {
             ok((a.setup)(u, 0, 0.0, 0.0, 0, 0.0));
@@ -255,7 +307,11 @@ fn fmi2(plant_lib: &Library, ctrl_lib: &Library) {
 }
 
 /// Classic RK4 over 60 s at `H`; `after(t, y)` handles events after each step.
-fn rk4(rhs: &mut impl FnMut(f64, &[f64; 17]) -> [f64; 17], mut y: [f64; 17], mut after: impl FnMut(f64, &[f64; 17])) -> [f64; 17] {
+fn rk4(
+    rhs: &mut impl FnMut(f64, &[f64; 17]) -> [f64; 17],
+    mut y: [f64; 17],
+    mut after: impl FnMut(f64, &[f64; 17]),
+) -> [f64; 17] {
     let axpy = |y: &[f64; 17], k: &[f64; 17], a: f64| -> [f64; 17] { std::array::from_fn(|i| y[i] + k[i] * a) };
     for k in 0..STEPS {
         let t = k as f64 * H;
@@ -272,7 +328,36 @@ fn rk4(rhs: &mut impl FnMut(f64, &[f64; 17]) -> [f64; 17], mut y: [f64; 17], mut
 
 /// The FMI functions of one library, each typed as this crate's own export.
 #[allow(non_camel_case_types)]
-struct Api3<cs, me, scheduled, free, enter, exit, get, set, set_int, get_string, do_step, terminate, reset, get_state, set_state, free_state, size_of, serialize, deserialize, set_time, set_x, get_x, get_dx, completed, event_mode, update, continuous, logging> {
+struct Api3<
+    cs,
+    me,
+    scheduled,
+    free,
+    enter,
+    exit,
+    get,
+    set,
+    set_int,
+    get_string,
+    do_step,
+    terminate,
+    reset,
+    get_state,
+    set_state,
+    free_state,
+    size_of,
+    serialize,
+    deserialize,
+    set_time,
+    set_x,
+    get_x,
+    get_dx,
+    completed,
+    event_mode,
+    update,
+    continuous,
+    logging,
+> {
     cs: cs,
     me: me,
     scheduled: scheduled,
@@ -340,7 +425,10 @@ macro_rules! api3 {
 
 /// The FMI 3.0 archives: CS and ME closed loops and misuse.
 fn fmi3(plant_lib: &Library, ctrl_lib: &Library) {
-    let (tp, tc) = (CString::new(ftc_fmu::model::instantiation_token::<Plant>()).unwrap(), CString::new(ftc_fmu::model::instantiation_token::<FtcController>()).unwrap());
+    let (tp, tc) = (
+        CString::new(ftc_fmu::model::instantiation_token::<Plant>()).unwrap(),
+        CString::new(ftc_fmu::model::instantiation_token::<FtcController>()).unwrap(),
+    );
     let ok = |s: i32| assert_eq!(s, 0);
     let (px, pu, cx, cu) = (vr::<Plant>(X), vr::<Plant>(U), vr::<FtcController>(X), vr::<FtcController>(U));
     let m_max = [value_reference(FtcController::VARIABLES, "m_max").unwrap()];
@@ -348,8 +436,34 @@ fn fmi3(plant_lib: &Library, ctrl_lib: &Library) {
     let pa = api3!(plant_lib);
     let ca = api3!(ctrl_lib);
     unsafe {
-        let p: *mut c_void = (pa.cs)(c"plant".as_ptr(), tp.as_ptr(), ptr::null(), false, false, false, false, ptr::null(), 0, ptr::null_mut(), log, ptr::null());
-        let c: *mut c_void = (ca.cs)(c"controller".as_ptr(), tc.as_ptr(), ptr::null(), false, false, false, false, ptr::null(), 0, ptr::null_mut(), log, ptr::null());
+        let p: *mut c_void = (pa.cs)(
+            c"plant".as_ptr(),
+            tp.as_ptr(),
+            ptr::null(),
+            false,
+            false,
+            false,
+            false,
+            ptr::null(),
+            0,
+            ptr::null_mut(),
+            log,
+            ptr::null(),
+        );
+        let c: *mut c_void = (ca.cs)(
+            c"controller".as_ptr(),
+            tc.as_ptr(),
+            ptr::null(),
+            false,
+            false,
+            false,
+            false,
+            ptr::null(),
+            0,
+            ptr::null_mut(),
+            log,
+            ptr::null(),
+        );
         ok((ca.set)(c, m_max.as_ptr(), 1, [0.3].as_ptr(), 1));
         for (u, a) in [(p, &pa), (c, &ca)] {
             ok((a.enter)(u, false, 0.0, 0.0, false, 0.0));
@@ -383,7 +497,10 @@ fn fmi3(plant_lib: &Library, ctrl_lib: &Library) {
         assert_eq!((pa.get)(p, px.as_ptr(), 3, x.as_mut_ptr(), 2), 3, "nValues");
         assert_eq!((pa.get)(p, ptr::null(), 3, x.as_mut_ptr(), 3), 3);
         assert_eq!((pa.set)(p, pu.as_ptr(), 1, [f64::NAN].as_ptr(), 1), 2);
-        assert_eq!((pa.set_int)(p, [value_reference(Plant::VARIABLES, "scenario").unwrap()].as_ptr(), 1, [0].as_ptr(), 1), 3);
+        assert_eq!(
+            (pa.set_int)(p, [value_reference(Plant::VARIABLES, "scenario").unwrap()].as_ptr(), 1, [0].as_ptr(), 1),
+            3
+        );
         let mut s: *const c_char = ptr::null();
         assert_eq!((pa.get_string)(p, [0u32].as_ptr(), 1, &mut s, 1), 3);
         assert_eq!((pa.logging)(p, true, 1, [c"nope".as_ptr()].as_ptr()), 3);
@@ -396,20 +513,50 @@ fn fmi3(plant_lib: &Library, ctrl_lib: &Library) {
         ok((pa.set)(p, [value_reference(Plant::VARIABLES, "V0").unwrap()].as_ptr(), 1, [1.0].as_ptr(), 1));
         ok((pa.exit)(p));
         ok((pa.set)(p, pu.as_ptr(), 1, [0.0].as_ptr(), 1));
-        assert_eq!((pa.do_step)(p, 0.0, 0.01, true, &mut event, &mut stop, &mut early, &mut last), 2, "the aircraft stops");
+        assert_eq!(
+            (pa.do_step)(p, 0.0, 0.01, true, &mut event, &mut stop, &mut early, &mut last),
+            2,
+            "the aircraft stops"
+        );
         assert!(stop);
         ok((pa.get)(p, px.as_ptr(), 3, x.as_mut_ptr(), 3));
         (pa.free)(p);
         (ca.free)(c);
-        let refused: *mut c_void = (pa.cs)(c"bad".as_ptr(), c"{nope}".as_ptr(), ptr::null(), false, false, false, false, ptr::null(), 0, ptr::null_mut(), log, ptr::null());
+        let refused: *mut c_void = (pa.cs)(
+            c"bad".as_ptr(),
+            c"{nope}".as_ptr(),
+            ptr::null(),
+            false,
+            false,
+            false,
+            false,
+            ptr::null(),
+            0,
+            ptr::null_mut(),
+            log,
+            ptr::null(),
+        );
         assert!(refused.is_null());
-        let refused: *mut c_void = (pa.scheduled)(c"s".as_ptr(), tp.as_ptr(), ptr::null(), false, false, ptr::null_mut(), log, ptr::null(), ptr::null(), ptr::null());
+        let refused: *mut c_void = (pa.scheduled)(
+            c"s".as_ptr(),
+            tp.as_ptr(),
+            ptr::null(),
+            false,
+            false,
+            ptr::null_mut(),
+            log,
+            ptr::null(),
+            ptr::null(),
+            ptr::null(),
+        );
         assert!(refused.is_null());
         (pa.free)(ptr::null_mut());
 
         let p: *mut c_void = (pa.me)(c"plant".as_ptr(), tp.as_ptr(), ptr::null(), false, false, ptr::null_mut(), log);
-        let c: *mut c_void = (ca.me)(c"controller".as_ptr(), tc.as_ptr(), ptr::null(), false, false, ptr::null_mut(), log);
-        let (mut needed, mut stop, mut nominals, mut changed, mut defined, mut next) = (false, false, false, false, false, 0.0);
+        let c: *mut c_void =
+            (ca.me)(c"controller".as_ptr(), tc.as_ptr(), ptr::null(), false, false, ptr::null_mut(), log);
+        let (mut needed, mut stop, mut nominals, mut changed, mut defined, mut next) =
+            (false, false, false, false, false, 0.0);
         for (u, a) in [(p, &pa), (c, &ca)] {
             ok((a.enter)(u, false, 0.0, 0.0, false, 0.0));
             ok((a.exit)(u));
@@ -441,7 +588,15 @@ fn fmi3(plant_lib: &Library, ctrl_lib: &Library) {
                 ok((a.completed)(u, true, &mut enter_event, &mut stop));
                 if enter_event || t.fract().abs() < 1e-9 {
                     ok((a.event_mode)(u));
-                    ok((a.update)(u, ptr::null_mut(), ptr::null_mut(), ptr::null_mut(), &mut changed, &mut defined, &mut next));
+                    ok((a.update)(
+                        u,
+                        ptr::null_mut(),
+                        ptr::null_mut(),
+                        ptr::null_mut(),
+                        &mut changed,
+                        &mut defined,
+                        &mut next,
+                    ));
                     ok((a.continuous)(u));
                 }
             }

@@ -47,7 +47,13 @@ pub fn model_dir(component: &Component) -> PathBuf {
 
 /// The outputs recorded in `_ref.csv`.
 pub fn reference_variables(table: &'static [Variable]) -> Vec<(u32, &'static Variable)> {
-    table.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).take(MAX_REFERENCE_VARIABLES).map(|(vr, v)| (vr as u32, v)).collect()
+    table
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .take(MAX_REFERENCE_VARIABLES)
+        .map(|(vr, v)| (vr as u32, v))
+        .collect()
 }
 
 /// The variable `name` of `table` with its value reference.
@@ -74,7 +80,12 @@ impl InputTable {
             .filter(|(_, v)| v.causality == Causality::Input)
             .map(|(vr, v)| (vr as u32, v))
             .collect();
-        InputTable { names: inputs.iter().map(|(_, v)| v.name).collect(), vrs: inputs.iter().map(|(vr, _)| *vr).collect(), time: Vec::new(), rows: Vec::new() }
+        InputTable {
+            names: inputs.iter().map(|(_, v)| v.name).collect(),
+            vrs: inputs.iter().map(|(vr, _)| *vr).collect(),
+            time: Vec::new(),
+            rows: Vec::new(),
+        }
     }
 
     /// Appends the row at `t`: the connected inputs from `wired` (name, value), the others at their start values.
@@ -83,7 +94,9 @@ impl InputTable {
             .names
             .iter()
             .zip(&self.vrs)
-            .map(|(name, vr)| wired.iter().find(|(n, _)| n == name).map_or(component.variables[*vr as usize].start, |(_, v)| *v))
+            .map(|(name, vr)| {
+                wired.iter().find(|(n, _)| n == name).map_or(component.variables[*vr as usize].start, |(_, v)| *v)
+            })
             .collect();
         self.time.push(t);
         self.rows.push(row);
@@ -113,7 +126,8 @@ impl InputTable {
 /// A CSV by the cross-check rules: a header of quoted names, `time` first, commas.
 fn csv(names: &[&str], time: &[f64], rows: &[Vec<f64>]) -> String {
     let mut out = String::new();
-    let header: Vec<String> = std::iter::once("time").chain(names.iter().copied()).map(|n| format!("\"{n}\"")).collect();
+    let header: Vec<String> =
+        std::iter::once("time").chain(names.iter().copied()).map(|n| format!("\"{n}\"")).collect();
     writeln!(out, "{}", header.join(",")).unwrap();
     for (t, row) in time.iter().zip(rows) {
         let cells: Vec<String> = std::iter::once(t).chain(row).map(f64::to_string).collect();
@@ -145,18 +159,31 @@ fn point(start: f64, k: usize, h: f64) -> f64 {
 pub fn jacobi_closed_loop(duration: f64, h: f64) -> Result<Vec<InputTable>, String> {
     let components = system::components();
     // In the order of `components`.
-    let mut slaves: Vec<Box<dyn Fmu>> = vec![Box::new(Instance::<Plant>::new(Interface::CoSimulation)), Box::new(Instance::<FtcController>::new(Interface::CoSimulation))];
-    debug_assert_eq!([components[0].identifier, components[1].identifier], [Plant::IDENTIFIER, FtcController::IDENTIFIER]);
+    let mut slaves: Vec<Box<dyn Fmu>> = vec![
+        Box::new(Instance::<Plant>::new(Interface::CoSimulation)),
+        Box::new(Instance::<FtcController>::new(Interface::CoSimulation)),
+    ];
+    debug_assert_eq!(
+        [components[0].identifier, components[1].identifier],
+        [Plant::IDENTIFIER, FtcController::IDENTIFIER]
+    );
     let index = |c: &Component| components.iter().position(|x| x.name == c.name).expect("a component of the system");
     // (from, output vr, to, input vr, depends on no input)
     let wires: Vec<(usize, u32, usize, u32, bool)> = system::connections()
         .iter()
         .map(|c| {
             let from = find(c.from.variables, c.variable.name, Causality::Output);
-            (index(&c.from), from, index(&c.to), find(c.to.variables, c.variable.name, Causality::Input), c.variable.depends_on.is_empty())
+            (
+                index(&c.from),
+                from,
+                index(&c.to),
+                find(c.to.variables, c.variable.name, Causality::Input),
+                c.variable.depends_on.is_empty(),
+            )
         })
         .collect();
-    let wire_names: Vec<(usize, &str)> = system::connections().iter().map(|c| (index(&c.to), c.variable.name)).collect();
+    let wire_names: Vec<(usize, &str)> =
+        system::connections().iter().map(|c| (index(&c.to), c.variable.name)).collect();
     let mut tables: Vec<InputTable> = components.iter().map(InputTable::new).collect();
     let transfer = |slaves: &mut Vec<Box<dyn Fmu>>, values: &[f64], only_states: bool| -> Result<(), String> {
         for ((_, _, to, input, state), v) in wires.iter().zip(values) {
@@ -173,7 +200,18 @@ pub fn jacobi_closed_loop(duration: f64, h: f64) -> Result<Vec<InputTable>, Stri
         slave.setup_experiment(system::START_TIME).map_err(|f| fmi("fmi2SetupExperiment", f))?;
         slave.enter_initialization_mode().map_err(|f| fmi("fmi2EnterInitializationMode", f))?;
     }
-    let initial: Vec<f64> = wires.iter().map(|(from, output, _, _, state)| if *state { get(slaves[*from].as_mut(), &[*output]).map(|v| v[0]) } else { Ok(0.0) }).collect::<Result<_, String>>()?;
+    let initial: Vec<f64> = wires
+        .iter()
+        .map(
+            |(from, output, _, _, state)| {
+                if *state {
+                    get(slaves[*from].as_mut(), &[*output]).map(|v| v[0])
+                } else {
+                    Ok(0.0)
+                }
+            },
+        )
+        .collect::<Result<_, String>>()?;
     transfer(&mut slaves, &initial, true)?;
     for slave in slaves.iter_mut() {
         slave.exit_initialization_mode().map_err(|f| fmi("fmi2ExitInitializationMode", f))?;
@@ -183,7 +221,12 @@ pub fn jacobi_closed_loop(duration: f64, h: f64) -> Result<Vec<InputTable>, Stri
     for k in 0..=steps {
         let t = point(system::START_TIME, k, h);
         for (i, table) in tables.iter_mut().enumerate() {
-            let wired: Vec<(&str, f64)> = wire_names.iter().zip(&values).filter(|((to, _), _)| *to == i).map(|((_, name), v)| (*name, *v)).collect();
+            let wired: Vec<(&str, f64)> = wire_names
+                .iter()
+                .zip(&values)
+                .filter(|((to, _), _)| *to == i)
+                .map(|((_, name), v)| (*name, *v))
+                .collect();
             table.push(&components[i], t, &wired);
         }
         if k == steps {
@@ -224,7 +267,8 @@ pub fn reference<M: Model>(inputs: &InputTable, start: f64, stop: f64, h: f64) -
     slave.exit_initialization_mode().map_err(|f| fmi("fmi2ExitInitializationMode", f))?;
     let steps = ((stop - start) / h - 1e-9).ceil() as usize;
     let every = (REFERENCE_INTERVAL / h).round() as usize;
-    let mut out = Reference { names: recorded.iter().map(|(_, v)| v.name).collect(), time: Vec::new(), rows: Vec::new() };
+    let mut out =
+        Reference { names: recorded.iter().map(|(_, v)| v.name).collect(), time: Vec::new(), rows: Vec::new() };
     for k in 0..=steps {
         // fmpy's recorder reads the outputs after every step (and at the start).
         let row = get(&mut slave, &vrs)?;
@@ -244,7 +288,13 @@ pub fn reference<M: Model>(inputs: &InputTable, start: f64, stop: f64, h: f64) -
 
 /// `<Model>_ref.opt`.
 pub fn options() -> String {
-    format!("StartTime,{:?}\nStopTime,{:?}\nStepSize,{:?}\nRelTol,{:?}\n", system::START_TIME, system::START_TIME + DURATION, system::STEP_SIZE, REL_TOL)
+    format!(
+        "StartTime,{:?}\nStopTime,{:?}\nStepSize,{:?}\nRelTol,{:?}\n",
+        system::START_TIME,
+        system::START_TIME + DURATION,
+        system::STEP_SIZE,
+        REL_TOL
+    )
 }
 
 /// `ReadMe.md`: what the FMU is, how the files were made, how to reproduce them.
@@ -287,11 +337,17 @@ pub fn readme<M: Model>(inputs: &InputTable, reference: &Reference) -> String {
 }
 
 /// Writes one FMU's artifacts into `<compat>/<model_dir>` (the FMU copied from `fmu_dir`).
-fn write_model<M: Model>(fmu_dir: &Path, compat: &Path, component: &Component, inputs: &InputTable) -> io::Result<PathBuf> {
+fn write_model<M: Model>(
+    fmu_dir: &Path,
+    compat: &Path,
+    component: &Component,
+    inputs: &InputTable,
+) -> io::Result<PathBuf> {
     debug_assert_eq!(component.identifier, M::IDENTIFIER);
     let dir = compat.join(model_dir(component));
     std::fs::create_dir_all(&dir)?;
-    let reference = reference::<M>(inputs, system::START_TIME, system::START_TIME + DURATION, system::STEP_SIZE).map_err(io::Error::other)?;
+    let reference = reference::<M>(inputs, system::START_TIME, system::START_TIME + DURATION, system::STEP_SIZE)
+        .map_err(io::Error::other)?;
     let id = M::IDENTIFIER;
     std::fs::copy(fmu_dir.join(component.fmu_file()), dir.join(component.fmu_file()))?;
     std::fs::write(dir.join(format!("{id}_in.csv")), inputs.csv())?;
@@ -306,7 +362,10 @@ pub fn write_compat(fmu_dir: &Path) -> io::Result<Vec<PathBuf>> {
     let compat = fmu_dir.join("compat");
     let tables = jacobi_closed_loop(DURATION, system::STEP_SIZE).map_err(io::Error::other)?;
     let [plant, controller] = system::components();
-    Ok(vec![write_model::<Plant>(fmu_dir, &compat, &plant, &tables[0])?, write_model::<FtcController>(fmu_dir, &compat, &controller, &tables[1])?])
+    Ok(vec![
+        write_model::<Plant>(fmu_dir, &compat, &plant, &tables[0])?,
+        write_model::<FtcController>(fmu_dir, &compat, &controller, &tables[1])?,
+    ])
 }
 
 #[cfg(test)]
@@ -314,7 +373,12 @@ mod tests {
     use super::*;
 
     fn table() -> InputTable {
-        InputTable { names: vec!["a"], vrs: vec![0], time: vec![0.0, 1.0, 2.0], rows: vec![vec![0.0], vec![10.0], vec![30.0]] }
+        InputTable {
+            names: vec!["a"],
+            vrs: vec![0],
+            time: vec![0.0, 1.0, 2.0],
+            rows: vec![vec![0.0], vec![10.0], vec![30.0]],
+        }
     }
 
     #[test]
@@ -337,7 +401,10 @@ mod tests {
     #[test]
     fn at_most_ten_reference_variables() {
         let names: Vec<&str> = reference_variables(FtcController::VARIABLES).iter().map(|(_, v)| v.name).collect();
-        assert_eq!(names, ["T", "n", "mu", "sigma_hat_T", "sigma_hat_n", "sigma_hat_mu", "V_hat", "gamma_hat", "chi_hat", "m"]);
+        assert_eq!(
+            names,
+            ["T", "n", "mu", "sigma_hat_T", "sigma_hat_n", "sigma_hat_mu", "V_hat", "gamma_hat", "chi_hat", "m"]
+        );
         assert_eq!(reference_variables(Plant::VARIABLES).len(), 3);
         assert_eq!(options(), "StartTime,0.0\nStopTime,12.0\nStepSize,0.001\nRelTol,0.0001\n");
     }
@@ -350,13 +417,20 @@ mod tests {
         assert_eq!(tables[1].names, ["V", "gamma", "chi", "r_V", "r_gamma", "r_chi"]);
         assert_eq!(tables[1].time.len(), 2001);
         assert_eq!(tables[1].rows[0], [300.0, 0.0, 0.0, 300.0, 0.0, 0.0]);
-        assert!(tables[0].rows.iter().all(|r| r[3..] == [1.0, 1.0, 1.0, 0.0, 0.0, 0.0]), "unconnected inputs at their start values");
+        assert!(
+            tables[0].rows.iter().all(|r| r[3..] == [1.0, 1.0, 1.0, 0.0, 0.0, 0.0]),
+            "unconnected inputs at their start values"
+        );
         let plant = reference::<Plant>(&tables[0], 0.0, 2.0, 0.001).unwrap();
         let controller = reference::<FtcController>(&tables[1], 0.0, 2.0, 0.001).unwrap();
         for (i, t) in plant.time.iter().enumerate() {
             let k = (t / 0.001).round() as usize;
             assert_eq!(plant.rows[i], tables[1].rows[k][..3], "the plant's x at {t} s is what the controller measured");
-            assert_eq!(controller.rows[i][..3], tables[0].rows[k][..3], "the controller's u at {t} s is what the plant received");
+            assert_eq!(
+                controller.rows[i][..3],
+                tables[0].rows[k][..3],
+                "the controller's u at {t} s is what the plant received"
+            );
         }
         let sigma_hat_n = controller.rows.last().unwrap()[4];
         assert!((sigma_hat_n - 1.0).abs() < 1e-3, "no fault on n before 20 s: {sigma_hat_n}");

@@ -17,8 +17,26 @@ use crate::variables::{Unit, Variable};
 
 /// Inputs and states the control `u` depends on directly: all of them.
 const ALL: &[&str] = &[
-    "V", "gamma", "chi", "r_V", "r_gamma", "r_chi", "x_hat_V", "x_hat_gamma", "x_hat_chi", "sigma_hat_T", "sigma_hat_n", "sigma_hat_mu", "m",
-    "u_n_T", "u_n_n", "u_n_mu", "V_m", "gamma_m", "gamma_m_dot", "chi_m",
+    "V",
+    "gamma",
+    "chi",
+    "r_V",
+    "r_gamma",
+    "r_chi",
+    "x_hat_V",
+    "x_hat_gamma",
+    "x_hat_chi",
+    "sigma_hat_T",
+    "sigma_hat_n",
+    "sigma_hat_mu",
+    "m",
+    "u_n_T",
+    "u_n_n",
+    "u_n_mu",
+    "V_m",
+    "gamma_m",
+    "gamma_m_dot",
+    "chi_m",
 ];
 
 const fn gain(name: &'static str, start: f64, unit: Option<Unit>, description: &'static str) -> Variable {
@@ -180,7 +198,8 @@ impl FtcController {
 
 impl Model for FtcController {
     const IDENTIFIER: &'static str = "FtcController";
-    const DESCRIPTION: &'static str = "Robust fault-tolerant controller of Zhou & Xu (2015): adaptive sliding-mode auxiliary system \
+    const DESCRIPTION: &'static str =
+        "Robust fault-tolerant controller of Zhou & Xu (2015): adaptive sliding-mode auxiliary system \
         (eq. 8-11) and reconfigurable dynamic-inversion controller (eq. 17-21) for the non-affine UAV";
     const DOCUMENTATION: &'static str = "<p>Estimates the state x^ and the loss-of-effectiveness factors sigma^ with the auxiliary \
         system of eq. (8)-(11) and computes the control u of eq. (21) from the measured x and the reference models. u depends \
@@ -202,7 +221,8 @@ impl Model for FtcController {
         if let Some(reason) = ftc::uav::Uav::new(airframe_params(values, RHO)).singular_state(&x0) {
             return Err(format!("the measured initial state V, gamma, chi = {x0:?} is singular: {reason}"));
         }
-        let mut unit = ControllerUnit::new(airframe_params(values, RHO), kind, &gains(values), x0, values[STEP_VR], references);
+        let mut unit =
+            ControllerUnit::new(airframe_params(values, RHO), kind, &gains(values), x0, values[STEP_VR], references);
         unit.time = start_time;
         let mut controller = FtcController { unit, handed_out: None };
         controller.take_inputs(values);
@@ -303,10 +323,30 @@ mod tests {
     fn value_references_name_their_variables() {
         let table = FtcController::VARIABLES;
         let named = [
-            (V, "V"), (R_V, "r_V"), (T, "T"), (SIGMA_HAT_T, "sigma_hat_T"), (V_HAT, "V_hat"), (M, "m"), (V_M, "V_m"),
-            (GAMMA1, "gamma1"), (G, "G"), (A_V, "A_V"), (K_V, "K_V"), (P_V, "P_V"), (A_V_REF, "a_V"), (M_MAX, "m_max"),
-            (SIGMA_MIN_T, "sigma_min_T"), (SIGMA_MAX_T, "sigma_max_T"), (SIGMA_HAT0_T, "sigma_hat0_T"), (RHO, "rho"),
-            (G_GRAVITY, "g"), (FTC, "ftc"), (STEP_VR, "step"), (SCENARIO, "scenario"), (DESIGN, "design"), (GAMMA_M_DOT, "gamma_m_dot"),
+            (V, "V"),
+            (R_V, "r_V"),
+            (T, "T"),
+            (SIGMA_HAT_T, "sigma_hat_T"),
+            (V_HAT, "V_hat"),
+            (M, "m"),
+            (V_M, "V_m"),
+            (GAMMA1, "gamma1"),
+            (G, "G"),
+            (A_V, "A_V"),
+            (K_V, "K_V"),
+            (P_V, "P_V"),
+            (A_V_REF, "a_V"),
+            (M_MAX, "m_max"),
+            (SIGMA_MIN_T, "sigma_min_T"),
+            (SIGMA_MAX_T, "sigma_max_T"),
+            (SIGMA_HAT0_T, "sigma_hat0_T"),
+            (RHO, "rho"),
+            (G_GRAVITY, "g"),
+            (FTC, "ftc"),
+            (STEP_VR, "step"),
+            (SCENARIO, "scenario"),
+            (DESIGN, "design"),
+            (GAMMA_M_DOT, "gamma_m_dot"),
         ];
         for (vr, name) in named {
             assert_eq!(value_reference(table, name), Some(vr as u32), "{name}");
@@ -315,7 +355,22 @@ mod tests {
 
     #[test]
     fn states_follow_the_controller_state_vector() {
-        let expected = [X_HAT_V, X_HAT_GAMMA, X_HAT_CHI, SIGMA_HAT_T, SIGMA_HAT_N, SIGMA_HAT_MU, M, U_N_T, U_N_N, U_N_MU, V_M, GAMMA_M, GAMMA_M_DOT, CHI_M];
+        let expected = [
+            X_HAT_V,
+            X_HAT_GAMMA,
+            X_HAT_CHI,
+            SIGMA_HAT_T,
+            SIGMA_HAT_N,
+            SIGMA_HAT_MU,
+            M,
+            U_N_T,
+            U_N_N,
+            U_N_MU,
+            V_M,
+            GAMMA_M,
+            GAMMA_M_DOT,
+            CHI_M,
+        ];
         assert_eq!(states(FtcController::VARIABLES), expected);
         assert_eq!(expected.len(), CONTROLLER_STATES);
     }

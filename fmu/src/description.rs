@@ -45,7 +45,9 @@ fn units_of(table: &[Variable]) -> Vec<Unit> {
 
 /// The FMI 2.0 element `<Real .../>`, `<Integer .../>` or `<Boolean .../>` of a variable.
 fn type_element(table: &[Variable], var: &Variable) -> String {
-    let derivative = var.derivative_of.map_or(String::new(), |of| format!(" derivative=\"{}\"", index2(table, references(table, &[of])[0])));
+    let derivative = var
+        .derivative_of
+        .map_or(String::new(), |of| format!(" derivative=\"{}\"", index2(table, references(table, &[of])[0])));
     format!("<{:?}{}{derivative}/>", var.ty, value_attributes(var))
 }
 
@@ -88,7 +90,8 @@ fn structure(table: &[Variable]) -> Structure {
     let outputs: Vec<usize> = (0..table.len()).filter(|&vr| table[vr].causality == Causality::Output).collect();
     let derivatives: Vec<usize> = derivatives(table).collect();
     let states = states(table);
-    let initial_unknowns = (0..table.len()).filter(|vr| outputs.contains(vr) || derivatives.contains(vr) || states.contains(vr)).collect();
+    let initial_unknowns =
+        (0..table.len()).filter(|vr| outputs.contains(vr) || derivatives.contains(vr) || states.contains(vr)).collect();
     Structure { outputs, derivatives, initial_unknowns }
 }
 
@@ -97,7 +100,9 @@ fn units_and_categories(xml: &mut String, table: &[Variable]) {
     writeln!(xml, "  <UnitDefinitions>").unwrap();
     for unit in units_of(table) {
         let base: String = unit.base().iter().map(|(name, exp)| format!(" {name}=\"{exp}\"")).collect();
-        let display = unit.display().map_or(String::new(), |(name, factor)| format!("<DisplayUnit name=\"{name}\" factor=\"{factor:?}\"/>"));
+        let display = unit
+            .display()
+            .map_or(String::new(), |(name, factor)| format!("<DisplayUnit name=\"{name}\" factor=\"{factor:?}\"/>"));
         writeln!(xml, "    <Unit name=\"{}\"><BaseUnit{base}/>{display}</Unit>", unit.name()).unwrap();
     }
     writeln!(xml, "  </UnitDefinitions>").unwrap();
@@ -178,13 +183,19 @@ pub fn model_description_fmi2<M: Model>() -> String {
     writeln!(xml, "  </ModelVariables>").unwrap();
     let structure = structure(table);
     writeln!(xml, "  <ModelStructure>").unwrap();
-    for (element, unknowns, with_dependencies) in
-        [("Outputs", &structure.outputs, true), ("Derivatives", &structure.derivatives, true), ("InitialUnknowns", &structure.initial_unknowns, false)]
-    {
+    for (element, unknowns, with_dependencies) in [
+        ("Outputs", &structure.outputs, true),
+        ("Derivatives", &structure.derivatives, true),
+        ("InitialUnknowns", &structure.initial_unknowns, false),
+    ] {
         writeln!(xml, "    <{element}>").unwrap();
         for &vr in unknowns {
             // Initial unknowns depend on parameters and inputs: no `dependencies` means all of them.
-            let deps = if with_dependencies { format!(" dependencies=\"{}\"", dependencies(table, &table[vr], |vr| index2(table, vr))) } else { String::new() };
+            let deps = if with_dependencies {
+                format!(" dependencies=\"{}\"", dependencies(table, &table[vr], |vr| index2(table, vr)))
+            } else {
+                String::new()
+            };
             writeln!(xml, "      <Unknown index=\"{}\"{deps}/>", index2(table, vr)).unwrap();
         }
         writeln!(xml, "    </{element}>").unwrap();
@@ -236,7 +247,8 @@ pub fn model_description_fmi3<M: Model>() -> String {
     writeln!(xml, "  <ModelVariables>").unwrap();
     for (vr, var) in table.iter().enumerate() {
         let initial = var.initial().map_or(String::new(), |i| format!(" initial=\"{i}\""));
-        let derivative = var.derivative_of.map_or(String::new(), |of| format!(" derivative=\"{}\"", references(table, &[of])[0]));
+        let derivative =
+            var.derivative_of.map_or(String::new(), |of| format!(" derivative=\"{}\"", references(table, &[of])[0]));
         writeln!(
             xml,
             "    <{ty} name=\"{}\" valueReference=\"{vr}\" description=\"{}\" causality=\"{}\" variability=\"{}\"{initial}{}{derivative}/>",
@@ -253,10 +265,20 @@ pub fn model_description_fmi3<M: Model>() -> String {
     let structure = structure(table);
     writeln!(xml, "  <ModelStructure>").unwrap();
     for &vr in &structure.outputs {
-        writeln!(xml, "    <Output valueReference=\"{vr}\" dependencies=\"{}\"/>", dependencies(table, &table[vr], |vr| vr)).unwrap();
+        writeln!(
+            xml,
+            "    <Output valueReference=\"{vr}\" dependencies=\"{}\"/>",
+            dependencies(table, &table[vr], |vr| vr)
+        )
+        .unwrap();
     }
     for &vr in &structure.derivatives {
-        writeln!(xml, "    <ContinuousStateDerivative valueReference=\"{vr}\" dependencies=\"{}\"/>", dependencies(table, &table[vr], |vr| vr)).unwrap();
+        writeln!(
+            xml,
+            "    <ContinuousStateDerivative valueReference=\"{vr}\" dependencies=\"{}\"/>",
+            dependencies(table, &table[vr], |vr| vr)
+        )
+        .unwrap();
     }
     for &vr in &structure.initial_unknowns {
         writeln!(xml, "    <InitialUnknown valueReference=\"{vr}\"/>").unwrap();
@@ -319,7 +341,9 @@ mod tests {
         assert_eq!(xml.matches("<ScalarVariable ").count(), FtcController::VARIABLES.len() - 1, "all but time");
         assert!(xml.contains("<ScalarVariable name=\"ftc\" valueReference=\"51\""));
         assert!(xml.contains("<Boolean start=\"true\"/>"));
-        assert!(xml.contains("<Unit name=\"rad\"><BaseUnit rad=\"1\"/><DisplayUnit name=\"deg\" factor=\"57.29577951308232\"/></Unit>"));
+        assert!(xml.contains(
+            "<Unit name=\"rad\"><BaseUnit rad=\"1\"/><DisplayUnit name=\"deg\" factor=\"57.29577951308232\"/></Unit>"
+        ));
         let plant = model_description_fmi2::<Plant>();
         assert!(plant.contains("<Unknown index=\"10\" dependencies=\"\"/>"), "V depends on no input");
     }
@@ -332,7 +356,10 @@ mod tests {
         assert!(plant.contains("<Real unit=\"m/s2\" derivative=\"10\"/>"));
         assert!(plant.contains("<Unknown index=\"27\" dependencies=\"10 11 1 2 4 5 7\"/>"));
         let fmi3 = model_description_fmi3::<Plant>();
-        assert!(fmi3.contains("<ContinuousStateDerivative valueReference=\"26\" dependencies=\"9 10 0 1 3 4 6\"/>"), "{fmi3}");
+        assert!(
+            fmi3.contains("<ContinuousStateDerivative valueReference=\"26\" dependencies=\"9 10 0 1 3 4 6\"/>"),
+            "{fmi3}"
+        );
         assert!(fmi3.contains("<Float64 name=\"der(V)\" valueReference=\"26\""));
         assert!(fmi3.contains("derivative=\"9\"/>"));
         assert!(fmi3.contains("<Int32 name=\"scenario\" valueReference=\"25\""));

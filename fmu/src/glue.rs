@@ -34,10 +34,19 @@ impl Logger {
             // pointer is a valid NUL-terminated string for the duration of the call;
             // the FMI 2.0 message is a printf format, hence "%s" and the text as argument.
             Logger::Fmi2 { logger: Some(logger), environment, name } => unsafe {
-                logger(*environment, name.as_ptr(), fmi2::Status::from(status), category.as_ptr(), c"%s".as_ptr(), text.as_ptr())
+                logger(
+                    *environment,
+                    name.as_ptr(),
+                    fmi2::Status::from(status),
+                    category.as_ptr(),
+                    c"%s".as_ptr(),
+                    text.as_ptr(),
+                )
             },
             // SAFETY: as above; the FMI 3.0 message is plain text.
-            Logger::Fmi3 { logger: Some(logger), environment } => unsafe { logger(*environment, status as fmi3::Status, category.as_ptr(), text.as_ptr()) },
+            Logger::Fmi3 { logger: Some(logger), environment } => unsafe {
+                logger(*environment, status as fmi3::Status, category.as_ptr(), text.as_ptr())
+            },
             _ => {}
         }
     }
@@ -127,7 +136,11 @@ pub fn call(c: *mut c_void, function: &'static str, allowed: u32, body: impl FnO
         }
         Ok(Err(failure)) => handle.fail(function, failure),
         Err(payload) => {
-            let failure = Failure { status: Status::Fatal, message: format!("internal error: {}", panic_message(&*payload)), enters_error_state: true };
+            let failure = Failure {
+                status: Status::Fatal,
+                message: format!("internal error: {}", panic_message(&*payload)),
+                enters_error_state: true,
+            };
             handle.fail(function, failure)
         }
     }

@@ -218,7 +218,9 @@ impl<M: Model> Instance<M> {
             terminated: false,
             last_step: Status::Ok,
             derivative_vrs: derivatives(M::VARIABLES).collect(),
-            output_vrs: (0..M::VARIABLES.len()).filter(|&vr| M::VARIABLES[vr].is_calculated() && M::VARIABLES[vr].derivative_of.is_none()).collect(),
+            output_vrs: (0..M::VARIABLES.len())
+                .filter(|&vr| M::VARIABLES[vr].is_calculated() && M::VARIABLES[vr].derivative_of.is_none())
+                .collect(),
         }
     }
 
@@ -273,7 +275,10 @@ impl<M: Model> Instance<M> {
         let dx = &mut buffer[..self.derivative_vrs.len()];
         model.derivatives(&self.values, dx).map_err(|d| Failure::model(d.to_string()))?;
         if let Some(i) = dx.iter().position(|v| !v.is_finite()) {
-            return Err(Failure::model(format!("{} is not a finite number", M::VARIABLES[self.derivative_vrs[i]].name)));
+            return Err(Failure::model(format!(
+                "{} is not a finite number",
+                M::VARIABLES[self.derivative_vrs[i]].name
+            )));
         }
         for (&vr, &v) in self.derivative_vrs.iter().zip(dx.iter()) {
             self.values[vr] = v;
@@ -292,12 +297,19 @@ impl<M: Model> Instance<M> {
         }
         match var.causality {
             Causality::Output => Err(Failure::usage(format!("{} is an output and cannot be set", var.name))),
-            Causality::Local => Err(Failure::usage(format!("{} is calculated by the model and cannot be set", var.name))),
-            Causality::Independent => Err(Failure::usage(format!("{} is the independent variable: set it with the time of a step or setTime", var.name))),
-            Causality::Parameter if !matches!(self.state, State::Instantiated | State::InitializationMode) => Err(Failure::usage(format!(
-                "{} is a fixed parameter and cannot be set after initialization (reset first)",
+            Causality::Local => {
+                Err(Failure::usage(format!("{} is calculated by the model and cannot be set", var.name)))
+            }
+            Causality::Independent => Err(Failure::usage(format!(
+                "{} is the independent variable: set it with the time of a step or setTime",
                 var.name
             ))),
+            Causality::Parameter if !matches!(self.state, State::Instantiated | State::InitializationMode) => {
+                Err(Failure::usage(format!(
+                    "{} is a fixed parameter and cannot be set after initialization (reset first)",
+                    var.name
+                )))
+            }
             _ => Ok(()),
         }
     }
@@ -327,7 +339,15 @@ impl<M: Model> Instance<M> {
             | u32::from(self.outputs_current) << 2
             | u32::from(self.derivatives_current) << 3
             | u32::from(self.outputs_known) << 4;
-        let words = [FORMAT_VERSION, M::LAYOUT_VERSION, self.interface as u32, self.values.len() as u32, self.state as u32, flags, self.last_step as u32];
+        let words = [
+            FORMAT_VERSION,
+            M::LAYOUT_VERSION,
+            self.interface as u32,
+            self.values.len() as u32,
+            self.state as u32,
+            flags,
+            self.last_step as u32,
+        ];
         for word in words {
             out.extend_from_slice(&word.to_le_bytes());
         }
@@ -347,28 +367,44 @@ impl<M: Model> Instance<M> {
         let token = instantiation_token::<M>();
         if &bytes[8..8 + TOKEN_LEN] != token.as_bytes() {
             let given = String::from_utf8_lossy(&bytes[8..8 + TOKEN_LEN]);
-            return Err(format!("the serialized state belongs to instantiation token {given}, not {} {token}", M::IDENTIFIER));
+            return Err(format!(
+                "the serialized state belongs to instantiation token {given}, not {} {token}",
+                M::IDENTIFIER
+            ));
         }
         if bytes.len() != size {
             return Err(format!("a serialized {} state has {size} bytes, got {}", M::IDENTIFIER, bytes.len()));
         }
-        let word = |i: usize| u32::from_le_bytes(bytes[8 + TOKEN_LEN + 4 * i..12 + TOKEN_LEN + 4 * i].try_into().expect("4 bytes"));
+        let word = |i: usize| {
+            u32::from_le_bytes(bytes[8 + TOKEN_LEN + 4 * i..12 + TOKEN_LEN + 4 * i].try_into().expect("4 bytes"))
+        };
         let real = |offset: usize| f64::from_le_bytes(bytes[offset..offset + 8].try_into().expect("8 bytes"));
         if word(0) != FORMAT_VERSION {
             return Err(format!("serialized state format {} is not the supported {FORMAT_VERSION}", word(0)));
         }
         if word(1) != M::LAYOUT_VERSION {
-            return Err(format!("serialized {} state layout {} is not the supported {}", M::IDENTIFIER, word(1), M::LAYOUT_VERSION));
+            return Err(format!(
+                "serialized {} state layout {} is not the supported {}",
+                M::IDENTIFIER,
+                word(1),
+                M::LAYOUT_VERSION
+            ));
         }
         if word(2) != self.interface as u32 {
             return Err(format!("the serialized state was taken from another interface than {:?}", self.interface));
         }
         if word(3) as usize != M::VARIABLES.len() {
-            return Err(format!("serialized state has {} variables, {} has {}", word(3), M::IDENTIFIER, M::VARIABLES.len()));
+            return Err(format!(
+                "serialized state has {} variables, {} has {}",
+                word(3),
+                M::IDENTIFIER,
+                M::VARIABLES.len()
+            ));
         }
         let state = State::from_code(word(4)).ok_or("serialized state has an unknown instance state")?;
         let flags = word(5);
-        let last_step = [Status::Ok, Status::Discard].into_iter().find(|s| *s as u32 == word(6)).ok_or("unknown step status")?;
+        let last_step =
+            [Status::Ok, Status::Discard].into_iter().find(|s| *s as u32 == word(6)).ok_or("unknown step status")?;
         let start_time = real(HEADER - 8);
         let reals: Vec<f64> = (0..M::VARIABLES.len() + M::STATE_LEN).map(|i| real(HEADER + 8 * i)).collect();
         let (values, model_state) = reals.split_at(M::VARIABLES.len());
@@ -398,10 +434,13 @@ impl<M: Model> Instance<M> {
     }
 
     fn saved<'a>(&self, snapshot: &'a dyn Any) -> Outcome<&'a Instance<M>> {
-        snapshot
-            .downcast_ref::<Instance<M>>()
-            .filter(|saved| saved.interface == self.interface)
-            .ok_or_else(|| Failure::usage(format!("the FMU state was not taken from a {} {:?} instance", M::IDENTIFIER, self.interface)))
+        snapshot.downcast_ref::<Instance<M>>().filter(|saved| saved.interface == self.interface).ok_or_else(|| {
+            Failure::usage(format!(
+                "the FMU state was not taken from a {} {:?} instance",
+                M::IDENTIFIER,
+                self.interface
+            ))
+        })
     }
 }
 
@@ -583,7 +622,12 @@ impl<M: Model> Fmu for Instance<M> {
 
     fn set_continuous_states(&mut self, x: &[f64]) -> Outcome {
         if x.len() != self.number_of_states() {
-            return Err(Failure::usage(format!("{} has {} continuous states, got {}", M::IDENTIFIER, self.number_of_states(), x.len())));
+            return Err(Failure::usage(format!(
+                "{} has {} continuous states, got {}",
+                M::IDENTIFIER,
+                self.number_of_states(),
+                x.len()
+            )));
         }
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
             return Err(Failure::usage(format!("continuous state {i} = {} is not a finite number", x[i])));
@@ -595,7 +639,12 @@ impl<M: Model> Fmu for Instance<M> {
 
     fn continuous_states(&mut self, x: &mut [f64]) -> Outcome {
         if x.len() != self.number_of_states() {
-            return Err(Failure::usage(format!("{} has {} continuous states, got an array of {}", M::IDENTIFIER, self.number_of_states(), x.len())));
+            return Err(Failure::usage(format!(
+                "{} has {} continuous states, got an array of {}",
+                M::IDENTIFIER,
+                self.number_of_states(),
+                x.len()
+            )));
         }
         match &self.model {
             Some(model) => model.continuous_states(x),
@@ -606,7 +655,12 @@ impl<M: Model> Fmu for Instance<M> {
 
     fn derivatives(&mut self, dx: &mut [f64]) -> Outcome {
         if dx.len() != self.number_of_states() {
-            return Err(Failure::usage(format!("{} has {} continuous states, got an array of {}", M::IDENTIFIER, self.number_of_states(), dx.len())));
+            return Err(Failure::usage(format!(
+                "{} has {} continuous states, got an array of {}",
+                M::IDENTIFIER,
+                self.number_of_states(),
+                dx.len()
+            )));
         }
         self.update_derivatives()?;
         for (out, &vr) in dx.iter_mut().zip(&self.derivative_vrs) {
@@ -617,7 +671,12 @@ impl<M: Model> Fmu for Instance<M> {
 
     fn nominals(&self, nominals: &mut [f64]) -> Outcome {
         if nominals.len() != self.number_of_states() {
-            return Err(Failure::usage(format!("{} has {} continuous states, got an array of {}", M::IDENTIFIER, self.number_of_states(), nominals.len())));
+            return Err(Failure::usage(format!(
+                "{} has {} continuous states, got an array of {}",
+                M::IDENTIFIER,
+                self.number_of_states(),
+                nominals.len()
+            )));
         }
         nominals.fill(1.0);
         Ok(())

@@ -24,13 +24,16 @@ fn run() -> Result<Vec<PathBuf>, String> {
         .filter_map(|p| Some((p.metadata().and_then(|m| m.modified()).ok()?, p)))
         .max()
         .map(|(_, p)| p)
-        .ok_or_else(|| format!("{file} not found next to {}: build with `cargo build --release -p ftc-fmu`", exe.display()))?;
+        .ok_or_else(|| {
+            format!("{file} not found next to {}: build with `cargo build --release -p ftc-fmu`", exe.display())
+        })?;
     let target = profile_dir.parent().ok_or("the profile directory has no parent")?;
     let out = target.join("fmu");
     std::fs::create_dir_all(&out).map_err(|e| format!("creating {}: {e}", out.display()))?;
     let archives = write_all(&library, &out).map_err(|e| format!("writing an FMU into {}: {e}", out.display()))?;
     let mut written: Vec<PathBuf> = archives.into_iter().map(|a| a.path).collect();
-    written.extend(closed_loop_files(&out).map_err(|e| format!("writing the closed loop into {}: {e}", out.display()))?);
+    written
+        .extend(closed_loop_files(&out).map_err(|e| format!("writing the closed loop into {}: {e}", out.display()))?);
     Ok(written)
 }
 

@@ -65,7 +65,14 @@ pub trait Model: Clone + Sized + 'static {
 pub fn instantiation_token<M: Model>() -> String {
     let text = format!("{} {} {:?}", M::IDENTIFIER, env!("CARGO_PKG_VERSION"), M::VARIABLES);
     let (a, b) = (fnv1a(&text, 0xcbf2_9ce4_8422_2325), fnv1a(&text, 0x8422_2325_cbf2_9ce4));
-    format!("{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}", a >> 32, (a >> 16) & 0xffff, a & 0xffff, b >> 48, b & 0xffff_ffff_ffff)
+    format!(
+        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+        a >> 32,
+        (a >> 16) & 0xffff,
+        a & 0xffff,
+        b >> 48,
+        b & 0xffff_ffff_ffff
+    )
 }
 
 /// A 64-bit FNV-1a hash of `text`, started from `seed`.
@@ -94,7 +101,18 @@ pub const AIRFRAME_LEN: usize = 6;
 /// The Table 1 constants of eq. (26) both models use, as parameters, in the order
 /// [`airframe_params`] reads them: rho, W, S, CD0, k, g.
 pub const AIRFRAME: [Variable; AIRFRAME_LEN] = {
-    let d = UavParams { rho: 1.2251, w: 14515.0, s: 37.16, cd0: 0.02, k: 0.1, g: 9.81, t_max: 113_868.0, n_max: 7.0, mu_max: ftc::uav::MU_MAX, saturate: false };
+    let d = UavParams {
+        rho: 1.2251,
+        w: 14515.0,
+        s: 37.16,
+        cd0: 0.02,
+        k: 0.1,
+        g: 9.81,
+        t_max: 113_868.0,
+        n_max: 7.0,
+        mu_max: ftc::uav::MU_MAX,
+        saturate: false,
+    };
     [
         Variable::parameter("rho", d.rho, Some(Unit::KilogramPerCubicMetre), "Air density rho (Table 1)"),
         Variable::parameter(

@@ -47,7 +47,14 @@ pub fn system_structure(design: &Design) -> Result<String, String> {
         writeln!(w, "    <Simulator name=\"{}\" source=\"{}\">", component.name, component.fmu_file()).unwrap();
         writeln!(w, "      <InitialValues>").unwrap();
         for (var, v) in &parameters {
-            writeln!(w, "        <InitialValue variable=\"{}\"><{:?} value=\"{}\"/></InitialValue>", escape(var.name), var.ty, value(var, *v)).unwrap();
+            writeln!(
+                w,
+                "        <InitialValue variable=\"{}\"><{:?} value=\"{}\"/></InitialValue>",
+                escape(var.name),
+                var.ty,
+                value(var, *v)
+            )
+            .unwrap();
         }
         writeln!(w, "      </InitialValues>").unwrap();
         writeln!(w, "    </Simulator>").unwrap();
@@ -100,7 +107,8 @@ mod tests {
         assert_eq!(m_max.first_element_child().unwrap().attribute("value"), Some("0.3"));
         let connections: Vec<_> = doc.descendants().filter(|n| n.has_tag_name((OSP, "VariableConnection"))).collect();
         assert_eq!(connections.len(), 6);
-        let first: Vec<_> = connections[0].children().filter(|n| n.is_element()).map(|n| n.attribute("simulator").unwrap()).collect();
+        let first: Vec<_> =
+            connections[0].children().filter(|n| n.is_element()).map(|n| n.attribute("simulator").unwrap()).collect();
         assert_eq!(first, ["plant", "controller"]);
         assert!(bounded.contains("<BaseStepSize>0.001</BaseStepSize>"));
     }

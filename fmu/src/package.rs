@@ -25,7 +25,11 @@ impl FmiVersion {
     /// The platform folder of the binary this build produces (FMI 2.0: `linux64`,
     /// FMI 3.0: `x86_64-linux`).
     pub fn platform(self) -> &'static str {
-        match (self, cfg!(all(target_os = "linux", target_arch = "x86_64")), cfg!(all(target_os = "linux", target_arch = "aarch64"))) {
+        match (
+            self,
+            cfg!(all(target_os = "linux", target_arch = "x86_64")),
+            cfg!(all(target_os = "linux", target_arch = "aarch64")),
+        ) {
             (FmiVersion::Fmi2, true, _) => "linux64",
             (FmiVersion::Fmi3, true, _) => "x86_64-linux",
             (FmiVersion::Fmi3, _, true) => "aarch64-linux",

@@ -170,10 +170,21 @@ mod tests {
     #[test]
     fn value_references_name_their_variables() {
         let table = Plant::VARIABLES;
-        for (vr, name) in [(T, "T"), (SIGMA_T, "sigma_T"), (W_V, "w_V"), (V, "V"), (RHO, "rho"), (G, "g"), (T_MAX, "T_max"), (N_MAX, "n_max")] {
+        for (vr, name) in [
+            (T, "T"),
+            (SIGMA_T, "sigma_T"),
+            (W_V, "w_V"),
+            (V, "V"),
+            (RHO, "rho"),
+            (G, "g"),
+            (T_MAX, "T_max"),
+            (N_MAX, "n_max"),
+        ] {
             assert_eq!(value_reference(table, name), Some(vr as u32), "{name}");
         }
-        for (vr, name) in [(SATURATE, "saturate"), (V0, "V0"), (STEP_VR, "step"), (SCENARIO, "scenario"), (DER_CHI_VR, "der(chi)")] {
+        for (vr, name) in
+            [(SATURATE, "saturate"), (V0, "V0"), (STEP_VR, "step"), (SCENARIO, "scenario"), (DER_CHI_VR, "der(chi)")]
+        {
             assert_eq!(value_reference(table, name), Some(vr as u32), "{name}");
         }
         assert_eq!(states(table), [V, GAMMA, CHI]);
@@ -196,6 +207,10 @@ mod tests {
             events.push(t);
             plant.set_time(t);
         }
-        assert_eq!(events, [10.0, 20.0, 30.0, 50.0], "sigma_T ramps at 10, 30, 50 s; sigma_n and sigma_mu jump at 20 s");
+        assert_eq!(
+            events,
+            [10.0, 20.0, 30.0, 50.0],
+            "sigma_T ramps at 10, 30, 50 s; sigma_n and sigma_mu jump at 20 s"
+        );
     }
 }

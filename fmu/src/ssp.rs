@@ -84,15 +84,33 @@ pub fn system_structure() -> String {
     .unwrap();
     writeln!(w, "    <ssd:Elements>").unwrap();
     for component in system::components() {
-        writeln!(w, "      <ssd:Component name=\"{}\" type=\"{FMU_TYPE}\" source=\"{}\">", component.name, resource(&component)).unwrap();
+        writeln!(
+            w,
+            "      <ssd:Component name=\"{}\" type=\"{FMU_TYPE}\" source=\"{}\">",
+            component.name,
+            resource(&component)
+        )
+        .unwrap();
         writeln!(w, "        <ssd:Connectors>").unwrap();
         for var in connectors(&component) {
-            writeln!(w, "          <ssd:Connector name=\"{}\" kind=\"{}\">{}</ssd:Connector>", escape(var.name), causality(var), type_element(var)).unwrap();
+            writeln!(
+                w,
+                "          <ssd:Connector name=\"{}\" kind=\"{}\">{}</ssd:Connector>",
+                escape(var.name),
+                causality(var),
+                type_element(var)
+            )
+            .unwrap();
         }
         writeln!(w, "        </ssd:Connectors>").unwrap();
         if component == Design::component() {
             writeln!(w, "        <ssd:ParameterBindings>").unwrap();
-            writeln!(w, "          <ssd:ParameterBinding type=\"{SSV_TYPE}\" source=\"{}\"/>", ssv_resource(&DESIGNS[0])).unwrap();
+            writeln!(
+                w,
+                "          <ssd:ParameterBinding type=\"{SSV_TYPE}\" source=\"{}\"/>",
+                ssv_resource(&DESIGNS[0])
+            )
+            .unwrap();
             writeln!(w, "        </ssd:ParameterBindings>").unwrap();
         }
         writeln!(w, "      </ssd:Component>").unwrap();
@@ -116,7 +134,13 @@ pub fn system_structure() -> String {
         writeln!(w, "    <ssc:Unit name=\"{}\"><ssc:BaseUnit{base}/></ssc:Unit>", unit.name()).unwrap();
     }
     writeln!(w, "  </ssd:Units>").unwrap();
-    writeln!(w, "  <ssd:DefaultExperiment startTime=\"{:?}\" stopTime=\"{:?}\">", system::START_TIME, system::STOP_TIME).unwrap();
+    writeln!(
+        w,
+        "  <ssd:DefaultExperiment startTime=\"{:?}\" stopTime=\"{:?}\">",
+        system::START_TIME,
+        system::STOP_TIME
+    )
+    .unwrap();
     writeln!(
         w,
         "    <ssd:Annotations><ssc:Annotation type=\"com.opensimulationplatform\"><osp:Algorithm><osp:FixedStepAlgorithm baseStepSize=\"{:?}\"/>\
@@ -149,7 +173,14 @@ pub fn parameter_set(design: &Design) -> Result<String, String> {
     .unwrap();
     writeln!(w, "  <ssv:Parameters>").unwrap();
     for (var, v) in design.parameters()? {
-        writeln!(w, "    <ssv:Parameter name=\"{}\"><ssv:{:?} value=\"{}\"/></ssv:Parameter>", escape(var.name), var.ty, value(var, v)).unwrap();
+        writeln!(
+            w,
+            "    <ssv:Parameter name=\"{}\"><ssv:{:?} value=\"{}\"/></ssv:Parameter>",
+            escape(var.name),
+            var.ty,
+            value(var, v)
+        )
+        .unwrap();
     }
     writeln!(w, "  </ssv:Parameters>").unwrap();
     writeln!(w, "</ssv:ParameterSet>").unwrap();
@@ -194,11 +225,14 @@ mod tests {
         let ssd = system_structure();
         assert_eq!(ssd.matches("<ssd:Connection ").count(), 6);
         assert!(ssd.contains("<ssd:Connection startElement=\"controller\" startConnector=\"mu\" endElement=\"plant\" endConnector=\"mu\"/>"));
-        assert!(ssd.contains("<ssd:ParameterBinding type=\"application/x-ssp-parameter-set\" source=\"resources/paper.ssv\"/>"));
+        assert!(ssd.contains(
+            "<ssd:ParameterBinding type=\"application/x-ssp-parameter-set\" source=\"resources/paper.ssv\"/>"
+        ));
         assert!(ssd.contains("<ssd:Connector name=\"chi\" kind=\"output\"><ssc:Real unit=\"rad\"/></ssd:Connector>"));
         assert!(ssd.contains("<ssc:Unit name=\"N\"><ssc:BaseUnit kg=\"1\" m=\"1\" s=\"-2\"/></ssc:Unit>"));
         assert!(ssd.contains("<osp:FixedStepAlgorithm baseStepSize=\"0.001\"/>"));
-        let doc = roxmltree::Document::parse(&ssd).expect("well-formed (tests/fmu validates it against the SSP 1.0 XSDs)");
+        let doc =
+            roxmltree::Document::parse(&ssd).expect("well-formed (tests/fmu validates it against the SSP 1.0 XSDs)");
         let connectors = doc.descendants().filter(|n| n.has_tag_name((SSD, "Connector"))).count();
         assert_eq!(connectors, 6 + 3 + 13);
     }

@@ -114,10 +114,10 @@ impl Design {
     pub fn parameters(&self) -> Result<Vec<(&'static Variable, f64)>, String> {
         let table = Self::component().variables;
         for (name, value) in self.settings {
-            let var = table
-                .iter()
-                .find(|v| v.name == *name && v.causality == Causality::Parameter)
-                .ok_or_else(|| format!("design `{}`: `{name}` is no parameter of {}", self.name, Self::component().identifier))?;
+            let var =
+                table.iter().find(|v| v.name == *name && v.causality == Causality::Parameter).ok_or_else(|| {
+                    format!("design `{}`: `{name}` is no parameter of {}", self.name, Self::component().identifier)
+                })?;
             if let Some(reason) = var.reject(*value) {
                 return Err(format!("design `{}`: {reason}", self.name));
             }
@@ -136,10 +136,18 @@ mod tests {
 
     #[test]
     fn six_connections_close_the_loop() {
-        let wires: Vec<String> = connections().iter().map(|c| format!("{}.{}>{}", c.from.name, c.variable.name, c.to.name)).collect();
+        let wires: Vec<String> =
+            connections().iter().map(|c| format!("{}.{}>{}", c.from.name, c.variable.name, c.to.name)).collect();
         assert_eq!(
             wires,
-            ["plant.V>controller", "plant.gamma>controller", "plant.chi>controller", "controller.T>plant", "controller.n>plant", "controller.mu>plant"]
+            [
+                "plant.V>controller",
+                "plant.gamma>controller",
+                "plant.chi>controller",
+                "controller.T>plant",
+                "controller.n>plant",
+                "controller.mu>plant"
+            ]
         );
         let plant = components()[0];
         let sigma_t = plant.variable("sigma_T", Causality::Input).unwrap();
@@ -152,11 +160,17 @@ mod tests {
         assert_eq!(bounded.iter().find(|(v, _)| v.name == "m_max").unwrap().1, 0.3);
         let paper = DESIGNS[0].parameters().unwrap();
         assert!(paper.iter().all(|(v, value)| *value == v.start));
-        assert_eq!(paper.len(), FtcController::VARIABLES.iter().filter(|v| v.causality == Causality::Parameter).count());
+        assert_eq!(
+            paper.len(),
+            FtcController::VARIABLES.iter().filter(|v| v.causality == Causality::Parameter).count()
+        );
         let robust = DESIGNS[2].parameters().unwrap();
         assert_eq!(robust.iter().find(|(v, _)| v.name == "design").unwrap().1, 1.0);
         let unknown = Design { name: "other", description: "", settings: &[("no_such_gain", 1.0)] };
-        assert_eq!(unknown.parameters().unwrap_err(), "design `other`: `no_such_gain` is no parameter of FtcController");
+        assert_eq!(
+            unknown.parameters().unwrap_err(),
+            "design `other`: `no_such_gain` is no parameter of FtcController"
+        );
         let negative = Design { name: "x", description: "", settings: &[("m_max", -1.0)] };
         assert!(negative.parameters().unwrap_err().contains("m_max = -1 is outside"));
     }

@@ -162,13 +162,25 @@ impl Variable {
     }
 
     /// A Real parameter that must lie in `[min, max]`.
-    pub const fn bounded(name: &'static str, start: f64, min: f64, max: f64, unit: Option<Unit>, description: &'static str) -> Self {
+    pub const fn bounded(
+        name: &'static str,
+        start: f64,
+        min: f64,
+        max: f64,
+        unit: Option<Unit>,
+        description: &'static str,
+    ) -> Self {
         Variable { min: Some(min), max: Some(max), ..Self::parameter(name, start, unit, description) }
     }
 
     /// An Integer parameter in `[min, max]`.
     pub const fn integer(name: &'static str, start: i32, min: i32, max: i32, description: &'static str) -> Self {
-        Variable { ty: Type::Integer, min: Some(min as f64), max: Some(max as f64), ..Self::parameter(name, start as f64, None, description) }
+        Variable {
+            ty: Type::Integer,
+            min: Some(min as f64),
+            max: Some(max as f64),
+            ..Self::parameter(name, start as f64, None, description)
+        }
     }
 
     /// A Boolean parameter.
@@ -182,7 +194,12 @@ impl Variable {
     }
 
     /// A continuous Real output depending directly on the inputs named in `depends_on`.
-    pub const fn output(name: &'static str, unit: Option<Unit>, depends_on: &'static [&'static str], description: &'static str) -> Self {
+    pub const fn output(
+        name: &'static str,
+        unit: Option<Unit>,
+        depends_on: &'static [&'static str],
+        description: &'static str,
+    ) -> Self {
         Variable { causality: Causality::Output, depends_on, ..Self::parameter(name, 0.0, unit, description) }
     }
 
@@ -199,12 +216,20 @@ impl Variable {
         depends_on: &'static [&'static str],
         description: &'static str,
     ) -> Self {
-        Variable { causality: Causality::Local, depends_on, derivative_of: Some(of), ..Self::parameter(name, 0.0, unit, description) }
+        Variable {
+            causality: Causality::Local,
+            depends_on,
+            derivative_of: Some(of),
+            ..Self::parameter(name, 0.0, unit, description)
+        }
     }
 
     /// The independent variable `time`.
     pub const fn time() -> Self {
-        Variable { causality: Causality::Independent, ..Self::parameter("time", 0.0, Some(Unit::Second), "Simulation time") }
+        Variable {
+            causality: Causality::Independent,
+            ..Self::parameter("time", 0.0, Some(Unit::Second), "Simulation time")
+        }
     }
 
     /// Computed by the model (outputs, states, derivatives), never set by the importer.

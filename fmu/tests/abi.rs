@@ -10,9 +10,11 @@ use ftc::gains::Gains;
 use ftc::preset::{paper_disturbance, paper_faults, paper_reference};
 use ftc::uav::UavParams;
 use ftc::ControllerKind;
-use ftc_fmu::model::instantiation_token as guid;
 use ftc_fmu::fmi2::export::*;
-use ftc_fmu::fmi2::{CallbackFunctions, CallbackLogger, Component, FmuState, Status, CO_SIMULATION, LAST_SUCCESSFUL_TIME, TERMINATED};
+use ftc_fmu::fmi2::{
+    CallbackFunctions, CallbackLogger, Component, FmuState, Status, CO_SIMULATION, LAST_SUCCESSFUL_TIME, TERMINATED,
+};
+use ftc_fmu::model::instantiation_token as guid;
 use ftc_fmu::variables::value_reference;
 use ftc_fmu::{FtcController, Model, Plant};
 use nalgebra::Vector3;
@@ -21,8 +23,21 @@ use nalgebra::Vector3;
 type Message = (String, Status, String, String, String);
 
 /// Takes the `"%s"` format's single argument; the library never passes more.
-unsafe extern "C" fn record(env: *mut c_void, name: *const c_char, status: Status, category: *const c_char, format: *const c_char, message: *const c_char) {
-    let text = |p: *const c_char| if p.is_null() { String::new() } else { unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned() };
+unsafe extern "C" fn record(
+    env: *mut c_void,
+    name: *const c_char,
+    status: Status,
+    category: *const c_char,
+    format: *const c_char,
+    message: *const c_char,
+) {
+    let text = |p: *const c_char| {
+        if p.is_null() {
+            String::new()
+        } else {
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        }
+    };
     let log = unsafe { &mut *env.cast::<Vec<Message>>() };
     log.push((text(name), status, text(category), text(format), text(message)));
 }
@@ -42,8 +57,13 @@ impl Importer {
         // six pointer-sized arguments reaches `record` exactly as declared.
         let logger: CallbackLogger = unsafe { std::mem::transmute(record as unsafe extern "C" fn(_, _, _, _, _, _)) };
         let environment: *mut Vec<Message> = &mut *log;
-        let callbacks =
-            Box::new(CallbackFunctions { logger: Some(logger), allocate_memory: None, free_memory: None, step_finished: None, component_environment: environment.cast() });
+        let callbacks = Box::new(CallbackFunctions {
+            logger: Some(logger),
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: environment.cast(),
+        });
         Importer { log, callbacks }
     }
 
@@ -150,23 +170,37 @@ fn instantiation_checks_its_arguments_and_passes_name_and_environment_back() {
     let name = c"plant";
     let plant_guid = CString::new(guid::<Plant>()).unwrap();
     unsafe {
-        assert!(fmi2Instantiate(name.as_ptr(), CO_SIMULATION, plant_guid.as_ptr(), ptr::null(), ptr::null(), 0, 0).is_null());
-        assert!(fmi2Instantiate(ptr::null(), CO_SIMULATION, plant_guid.as_ptr(), ptr::null(), &*imp.callbacks, 0, 0).is_null());
+        assert!(fmi2Instantiate(name.as_ptr(), CO_SIMULATION, plant_guid.as_ptr(), ptr::null(), ptr::null(), 0, 0)
+            .is_null());
+        assert!(fmi2Instantiate(ptr::null(), CO_SIMULATION, plant_guid.as_ptr(), ptr::null(), &*imp.callbacks, 0, 0)
+            .is_null());
         assert_eq!(imp.last().4, "fmi2Instantiate: instanceName must be a non-empty string");
         assert!(fmi2Instantiate(name.as_ptr(), 2, plant_guid.as_ptr(), ptr::null(), &*imp.callbacks, 0, 0).is_null());
-        assert_eq!(imp.last().4, "fmi2Instantiate: plant: fmuType 2 is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)");
-        assert!(fmi2Instantiate(name.as_ptr(), CO_SIMULATION, c"{nope}".as_ptr(), ptr::null(), &*imp.callbacks, 0, 0).is_null());
+        assert_eq!(
+            imp.last().4,
+            "fmi2Instantiate: plant: fmuType 2 is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"
+        );
+        assert!(fmi2Instantiate(name.as_ptr(), CO_SIMULATION, c"{nope}".as_ptr(), ptr::null(), &*imp.callbacks, 0, 0)
+            .is_null());
         let (n, status, category, format, message) = imp.last();
-        assert_eq!((n.as_str(), *status, category.as_str(), format.as_str()), ("plant", Status::Error, "logStatusError", "%s"));
+        assert_eq!(
+            (n.as_str(), *status, category.as_str(), format.as_str()),
+            ("plant", Status::Error, "logStatusError", "%s")
+        );
         assert!(message.starts_with("fmi2Instantiate: plant: unknown instantiation token {nope}"), "{message}");
-        assert!(fmi2Instantiate(name.as_ptr(), CO_SIMULATION, ptr::null(), ptr::null(), &*imp.callbacks, 0, 0).is_null());
+        assert!(
+            fmi2Instantiate(name.as_ptr(), CO_SIMULATION, ptr::null(), ptr::null(), &*imp.callbacks, 0, 0).is_null()
+        );
     }
     // fmuResourceLocation may be NULL; the GUID picks the model.
     let c = imp.instantiate::<FtcController>("controller %s");
     assert!(!c.is_null());
     assert_eq!(unsafe { fmi2DoStep(c, 0.0, 0.001, 1) }, Status::Error);
     let (n, status, _, format, message) = imp.last();
-    assert_eq!((n.as_str(), *status, format.as_str(), message.as_str()), ("controller %s", Status::Error, "%s", "fmi2DoStep: illegal call in state Instantiated"));
+    assert_eq!(
+        (n.as_str(), *status, format.as_str(), message.as_str()),
+        ("controller %s", Status::Error, "%s", "fmi2DoStep: illegal call in state Instantiated")
+    );
     unsafe { fmi2FreeInstance(c) };
 }
 
@@ -212,7 +246,10 @@ fn unsupported_capabilities_are_errors_with_a_reason() {
     let c = imp.initialized::<FtcController>("controller");
     let mut value = [0.0];
     unsafe {
-        assert_eq!(fmi2GetDirectionalDerivative(c, ptr::null(), 0, ptr::null(), 0, ptr::null(), ptr::null_mut()), Status::Error);
+        assert_eq!(
+            fmi2GetDirectionalDerivative(c, ptr::null(), 0, ptr::null(), 0, ptr::null(), ptr::null_mut()),
+            Status::Error
+        );
         assert!(imp.last().4.contains("providesDirectionalDerivative is false"));
         assert_eq!(fmi2SetRealInputDerivatives(c, ptr::null(), 0, ptr::null(), ptr::null()), Status::Error);
         assert!(imp.last().4.contains("canInterpolateInputs is false"));
@@ -237,7 +274,14 @@ fn closed_loop_through_the_abi_equals_the_core_units() {
     let params = UavParams::default();
     let profiles = PlantProfiles { faults: paper_faults().to_array(), disturbance: paper_disturbance().to_array() };
     let mut plant = PlantUnit::new(params, x0, 0.001, Some(profiles));
-    let mut ctrl = ControllerUnit::new(params, ControllerKind::Ftc, &Gains::default(), x0, 0.001, Some(paper_reference().to_array()));
+    let mut ctrl = ControllerUnit::new(
+        params,
+        ControllerKind::Ftc,
+        &Gains::default(),
+        x0,
+        0.001,
+        Some(paper_reference().to_array()),
+    );
     let h = 0.002; // two RK4 sub-steps per communication step
     for k in 0..2_000 {
         let t = k as f64 * h;
@@ -289,7 +333,10 @@ fn fmu_states_are_reused_in_place_exactly_sized_and_checked() {
         assert_eq!(size, 8 + 38 + 28 + 8 + 8 * (Plant::VARIABLES.len() + Plant::STATE_LEN));
         let mut bytes = vec![0 as c_char; size];
         assert_eq!(fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size - 1), Status::Error);
-        assert_eq!(imp.last().4, format!("fmi2SerializeFMUstate: size = {}, but the serialized FMU state has {size} bytes", size - 1));
+        assert_eq!(
+            imp.last().4,
+            format!("fmi2SerializeFMUstate: size = {}, but the serialized FMU state has {size} bytes", size - 1)
+        );
         assert_eq!(fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), size), Status::Ok);
         let mut copy: FmuState = ptr::null_mut();
         bytes[46] = 99; // format version
@@ -306,7 +353,13 @@ fn fmu_states_are_reused_in_place_exactly_sized_and_checked() {
         let mut foreign_bytes = bytes.clone();
         foreign_bytes[8..46].copy_from_slice(&token.as_bytes().iter().map(|&b| b as c_char).collect::<Vec<_>>());
         assert_eq!(fmi2DeSerializeFMUstate(c, foreign_bytes.as_ptr(), size, &mut copy), Status::Error);
-        assert_eq!(imp.last().4, format!("fmi2DeSerializeFMUstate: the serialized state belongs to instantiation token {token}, not UavPlant {}", guid::<Plant>()));
+        assert_eq!(
+            imp.last().4,
+            format!(
+                "fmi2DeSerializeFMUstate: the serialized state belongs to instantiation token {token}, not UavPlant {}",
+                guid::<Plant>()
+            )
+        );
         assert_eq!(fmi2DeSerializeFMUstate(c, bytes.as_ptr(), size, &mut copy), Status::Ok);
         assert_eq!(fmi2DoStep(c, 0.1, 0.1, 1), Status::Ok);
         assert_eq!(fmi2SetFMUstate(c, copy), Status::Ok);
@@ -368,7 +421,11 @@ fn a_singular_control_law_is_an_error_and_the_instance_stays_readable() {
         assert_eq!(imp.last().4, "fmi2GetReal: diverged at t = 0 s: airspeed V reached zero");
         assert_eq!(fmi2DoStep(c, 0.0, 0.001, 1), Status::Error);
         assert_eq!(imp.last().4, "fmi2DoStep: illegal call in state Error");
-        assert_eq!(fmi2GetReal(c, vrs.as_ptr(), 2, out.as_mut_ptr()), Status::Ok, "values stay readable in the error state");
+        assert_eq!(
+            fmi2GetReal(c, vrs.as_ptr(), 2, out.as_mut_ptr()),
+            Status::Ok,
+            "values stay readable in the error state"
+        );
         assert_eq!(out[1], 0.15);
         assert_eq!(fmi2Reset(c), Status::Ok);
         initialize(c);

@@ -91,7 +91,13 @@ fn fmi3_model_exchange_equals_fmi2_bit_for_bit() {
 }
 
 fn instantiate(kind: i32, token: &str) -> ftc_fmu::fmi2::Component {
-    let callbacks = CallbackFunctions { logger: None, allocate_memory: None, free_memory: None, step_finished: None, component_environment: ptr::null_mut() };
+    let callbacks = CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: ptr::null_mut(),
+    };
     let token = CString::new(token).unwrap();
     unsafe { fmi2Instantiate(c"me".as_ptr(), kind, token.as_ptr(), ptr::null(), &callbacks, 0, 0) }
 }

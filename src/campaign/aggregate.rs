@@ -105,7 +105,11 @@ impl Tally {
 
     /// The aggregates, given the value at (1-based) `rank` among the sorted values of a
     /// channel over the completed cases (`None` when there is none), and the worst cases.
-    pub fn aggregates(&self, mut ranked: impl FnMut(usize, usize) -> Option<f64>, worst_cases: Vec<usize>) -> Aggregates {
+    pub fn aggregates(
+        &self,
+        mut ranked: impl FnMut(usize, usize) -> Option<f64>,
+        worst_cases: Vec<usize>,
+    ) -> Aggregates {
         let n = self.completed;
         let mut statistic = |channel: usize| -> Option<Statistic> {
             if n == 0 {

@@ -15,13 +15,15 @@ mod shard;
 mod spec;
 mod table;
 
-pub use aggregate::{badness, channels, p95_rank, Aggregates, CompensatedSum, PerStateStatistic, Statistic, Tally, CHANNELS, WORST_CASES};
+pub use aggregate::{
+    badness, channels, p95_rank, Aggregates, CompensatedSum, PerStateStatistic, Statistic, Tally, CHANNELS, WORST_CASES,
+};
 pub use csv::write_csv;
-pub use plan::{Case, CampaignPlan, PlanLimits};
+pub use plan::{CampaignPlan, Case, PlanLimits};
 pub use run::{run, run_case, CaseOutcome, CaseStatus};
 pub use shard::Shard;
-pub use table::{case_table, Column};
 pub use spec::{CampaignSpec, Distribution, Normal, Paths, StateBounds, Success, Variation};
+pub use table::{case_table, Column};
 
 /// Most cases one campaign may have on one machine ([`PlanLimits::default`]).
 pub const MAX_CASES: usize = 10_000;

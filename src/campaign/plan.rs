@@ -69,16 +69,23 @@ impl CampaignPlan {
                 return Err(ValidationError::new(&format!("{field}/path"), "needs at least one JSON Pointer"));
             }
             if let Some(bad) = v.path.as_slice().iter().find(|p| !p.starts_with('/') || document.pointer(p).is_none()) {
-                return Err(ValidationError::new(&format!("{field}/path"), format!("`{bad}` does not point into the scenario")));
+                return Err(ValidationError::new(
+                    &format!("{field}/path"),
+                    format!("`{bad}` does not point into the scenario"),
+                ));
             }
             variations.push((v.path.clone(), v.distribution(&field)?));
         }
         let random = variations.iter().any(|(_, d)| !matches!(d, Distribution::Grid(_)));
         let samples = match (random, spec.samples) {
             (true, Some(n)) if n >= 1 => n,
-            (true, _) => return Err(ValidationError::new("/samples", "a uniform or normal variation needs samples >= 1")),
+            (true, _) => {
+                return Err(ValidationError::new("/samples", "a uniform or normal variation needs samples >= 1"))
+            }
             (false, None | Some(1)) => 1,
-            (false, Some(_)) => return Err(ValidationError::new("/samples", "samples applies to uniform or normal variations only")),
+            (false, Some(_)) => {
+                return Err(ValidationError::new("/samples", "samples applies to uniform or normal variations only"))
+            }
         };
         let grid = variations.iter().try_fold(1usize, |n, (_, d)| match d {
             Distribution::Grid(values) => n.checked_mul(values.len()),
@@ -93,10 +100,22 @@ impl CampaignPlan {
         if steps > limits.total_steps {
             return Err(ValidationError::new(
                 "/samples",
-                format!("{total} cases of {:.0} steps exceed the budget of {:e} steps per campaign", steps / total as f64, limits.total_steps),
+                format!(
+                    "{total} cases of {:.0} steps exceed the budget of {:e} steps per campaign",
+                    steps / total as f64,
+                    limits.total_steps
+                ),
             ));
         }
-        Ok(Self { base, variations, samples, seed: spec.seed, grid: grid.unwrap_or(1), success: spec.success, scenario })
+        Ok(Self {
+            base,
+            variations,
+            samples,
+            seed: spec.seed,
+            grid: grid.unwrap_or(1),
+            success: spec.success,
+            scenario,
+        })
     }
 
     /// Number of cases.
@@ -134,7 +153,9 @@ impl CampaignPlan {
             .map(|(_, distribution)| match distribution {
                 Distribution::Grid(_) => grid_values.pop().expect("one value per grid variation"),
                 Distribution::Uniform(lo, hi) => Value::from(if lo == hi { *lo } else { rng.random_range(*lo..*hi) }),
-                Distribution::Normal(n) => Value::from(rand_distr::Normal::new(n.mean, n.sd).expect("checked sd").sample(&mut rng)),
+                Distribution::Normal(n) => {
+                    Value::from(rand_distr::Normal::new(n.mean, n.sd).expect("checked sd").sample(&mut rng))
+                }
             })
             .collect();
         let mut document = Value::Object(self.base.clone());
@@ -143,7 +164,8 @@ impl CampaignPlan {
                 *document.pointer_mut(path).expect("checked path") = value.clone();
             }
         }
-        let parameters = self.variations.iter().zip(values).map(|((paths, _), v)| (paths.name().to_owned(), v)).collect();
+        let parameters =
+            self.variations.iter().zip(values).map(|((paths, _), v)| (paths.name().to_owned(), v)).collect();
         let Value::Object(document) = document else { unreachable!("the base is an object") };
         Case { index, parameters, scenario: Scenario::from_complete(document) }
     }
@@ -195,15 +217,32 @@ mod tests {
         let err = |json: &str| plan(json).unwrap_err().field;
         assert_eq!(err(r#"{"variations": [{"path": "", "values": [1]}]}"#), "/variations/0/path");
         assert_eq!(err(r#"{"variations": [{"path": [], "values": [1]}]}"#), "/variations/0/path");
-        assert_eq!(err(r#"{"variations": [{"path": ["/gains/zeta", "/gains/x"], "values": [1]}]}"#), "/variations/0/path");
+        assert_eq!(
+            err(r#"{"variations": [{"path": ["/gains/zeta", "/gains/x"], "values": [1]}]}"#),
+            "/variations/0/path"
+        );
         assert_eq!(err(r#"{"variations": [{"path": "/gains/nope", "values": [1]}]}"#), "/variations/0/path");
         assert_eq!(err(r#"{"variations": [{"path": "/gains/zeta", "values": []}]}"#), "/variations/0/values");
-        assert_eq!(err(r#"{"variations": [{"path": "/gains/zeta", "uniform": [3, 1]}], "samples": 2}"#), "/variations/0/uniform");
-        assert_eq!(err(r#"{"variations": [{"path": "/gains/zeta", "values": [1], "uniform": [0, 1]}]}"#), "/variations/0");
+        assert_eq!(
+            err(r#"{"variations": [{"path": "/gains/zeta", "uniform": [3, 1]}], "samples": 2}"#),
+            "/variations/0/uniform"
+        );
+        assert_eq!(
+            err(r#"{"variations": [{"path": "/gains/zeta", "values": [1], "uniform": [0, 1]}]}"#),
+            "/variations/0"
+        );
         assert_eq!(err(r#"{"variations": [{"path": "/gains/zeta", "uniform": [1, 3]}]}"#), "/samples");
         assert_eq!(err(r#"{"scenario": {"step": -1}}"#), "/scenario/step");
-        assert_eq!(err(r#"{"variations": [{"path": "/gains/zeta", "uniform": [1, 3]}], "samples": 20000}"#), "/variations");
-        assert_eq!(err(r#"{"variations": [{"path": "/gains/zeta", "uniform": [1, 3]}], "samples": 5000, "scenario": {"step": 0.0001}}"#), "/samples");
+        assert_eq!(
+            err(r#"{"variations": [{"path": "/gains/zeta", "uniform": [1, 3]}], "samples": 20000}"#),
+            "/variations"
+        );
+        assert_eq!(
+            err(
+                r#"{"variations": [{"path": "/gains/zeta", "uniform": [1, 3]}], "samples": 5000, "scenario": {"step": 0.0001}}"#
+            ),
+            "/samples"
+        );
         assert_eq!(err(r#"{"success": {"max_rms_error": {"chi": -1}}}"#), "/success/max_rms_error/chi");
     }
 

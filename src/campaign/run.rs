@@ -147,7 +147,9 @@ mod tests {
 
     #[test]
     fn cancel_stops_new_cases() {
-        let p = plan(r#"{"scenario": {"duration": 1}, "variations": [{"path": "/gains/zeta", "uniform": [40, 60]}], "samples": 50}"#);
+        let p = plan(
+            r#"{"scenario": {"duration": 1}, "variations": [{"path": "/gains/zeta", "uniform": [40, 60]}], "samples": 50}"#,
+        );
         let cancel = AtomicBool::new(false);
         let indices: Vec<usize> = (0..50).collect();
         let out = run(&p, &indices, Some(1), &cancel, |o| {

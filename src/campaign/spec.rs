@@ -103,13 +103,19 @@ impl Variation {
             }
             (None, Some([lo, hi]), None) => {
                 if !(finite(lo) && finite(hi) && lo <= hi) {
-                    return Err(ValidationError::new(&format!("{field}/uniform"), "must be [lo, hi] with finite lo <= hi"));
+                    return Err(ValidationError::new(
+                        &format!("{field}/uniform"),
+                        "must be [lo, hi] with finite lo <= hi",
+                    ));
                 }
                 Ok(Distribution::Uniform(lo, hi))
             }
             (None, None, Some(n)) => {
                 if !(finite(n.mean) && finite(n.sd) && n.sd >= 0.0) {
-                    return Err(ValidationError::new(&format!("{field}/normal"), "needs a finite mean and a finite sd >= 0"));
+                    return Err(ValidationError::new(
+                        &format!("{field}/normal"),
+                        "needs a finite mean and a finite sd >= 0",
+                    ));
                 }
                 Ok(Distribution::Normal(n))
             }

@@ -60,7 +60,8 @@ pub fn run(args: &CampaignArgs) -> Result<ExitCode, String> {
     let shard = args.shard.unwrap_or(Shard::ALL);
     let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(shard.len(plan.len()) as u64) };
     bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} cases, {per_sec}, eta {eta} {msg}").expect("a valid template"),
+        ProgressStyle::with_template("{bar:40} {pos}/{len} cases, {per_sec}, eta {eta} {msg}")
+            .expect("a valid template"),
     );
     let indices: Vec<usize> = shard.indices(plan.len()).collect();
     let cases = campaign::run(&plan, &indices, args.threads, &AtomicBool::new(false), |_| bar.inc(1));

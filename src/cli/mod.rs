@@ -12,7 +12,11 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
-#[command(name = "ftc", version, about = "Robust fault-tolerant control (Zhou & Xu 2015): simulate the paper's UAV scenario and variations")]
+#[command(
+    name = "ftc",
+    version,
+    about = "Robust fault-tolerant control (Zhou & Xu 2015): simulate the paper's UAV scenario and variations"
+)]
 pub struct Cli {
     #[command(subcommand)]
     command: Command,

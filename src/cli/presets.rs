@@ -19,4 +19,3 @@ pub fn run(name: Option<&str>) -> Result<ExitCode, String> {
     }
     Ok(ExitCode::SUCCESS)
 }
-

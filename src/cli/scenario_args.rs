@@ -88,13 +88,34 @@ impl ScenarioArgs {
             set("preset", p.as_str().into());
         }
         if let Some(c) = self.controller {
-            set("controller", match c { ControllerArg::Ftc => "ftc", ControllerArg::Baseline => "baseline" }.into());
+            set(
+                "controller",
+                match c {
+                    ControllerArg::Ftc => "ftc",
+                    ControllerArg::Baseline => "baseline",
+                }
+                .into(),
+            );
         }
         if let Some(m) = self.mode {
-            set("mode", match m { ModeArg::Continuous => "continuous", ModeArg::Sampled => "sampled" }.into());
+            set(
+                "mode",
+                match m {
+                    ModeArg::Continuous => "continuous",
+                    ModeArg::Sampled => "sampled",
+                }
+                .into(),
+            );
         }
         if let Some(solver) = self.solver {
-            set("solver", match solver { SolverArg::Rk4 => "rk4", SolverArg::Dopri5 => "dopri5" }.into());
+            set(
+                "solver",
+                match solver {
+                    SolverArg::Rk4 => "rk4",
+                    SolverArg::Dopri5 => "dopri5",
+                }
+                .into(),
+            );
         }
         let numbers = [
             ("duration", self.duration),

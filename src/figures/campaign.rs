@@ -38,7 +38,8 @@ impl FromStr for CaseMetric {
 
     fn from_str(s: &str) -> Result<Self, String> {
         let unknown = || {
-            let all: Vec<String> = KINDS.iter().flat_map(|k| CHANNELS.iter().map(move |(c, ..)| format!("{k}.{c}"))).collect();
+            let all: Vec<String> =
+                KINDS.iter().flat_map(|k| CHANNELS.iter().map(move |(c, ..)| format!("{k}.{c}"))).collect();
             format!("unknown metric `{s}`; known: {}", all.join(", "))
         };
         let (kind, channel) = s.split_once('.').ok_or_else(unknown)?;
@@ -75,13 +76,20 @@ pub fn campaign(cases: &[CaseOutcome], parameter: &str, metric: CaseMetric) -> R
             continue;
         };
         let point = (x, metric.of(m));
-        if case.success { success.push(point) } else { failure.push(point) }
+        if case.success {
+            success.push(point)
+        } else {
+            failure.push(point)
+        }
     }
     let shown = success.len() + failure.len();
     if shown == 0 {
         return Err(FigureError::new(format!("no finished case has a numeric value of `{parameter}`")));
     }
-    let (lo, hi) = success.iter().chain(&failure).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.0), hi.max(p.0)));
+    let (lo, hi) = success
+        .iter()
+        .chain(&failure)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.0), hi.max(p.0)));
     let margin = 0.05 * (hi - lo).max(1e-9 * hi.abs()).max(1e-12);
     let mut title = format!("Campaign: {} of {shown} cases succeed", success.len());
     if shown < cases.len() {

@@ -155,7 +155,11 @@ impl Page {
 
     fn draw_header(&self, area: &DrawingArea<SVGBackend, Shift>) -> Result<(), FigureError> {
         let centre = Pos::new(HPos::Center, VPos::Center);
-        area.draw(&Text::new(self.title.as_str(), (WIDTH as i32 / 2, 18), TextStyle::from((FONT, 22).into_font().style(FontStyle::Bold)).pos(centre)))?;
+        area.draw(&Text::new(
+            self.title.as_str(),
+            (WIDTH as i32 / 2, 18),
+            TextStyle::from((FONT, 22).into_font().style(FontStyle::Bold)).pos(centre),
+        ))?;
         let legend = self.legend();
         let widths: Vec<i32> = legend.iter().map(|s| 58 + 7 * s.label.chars().count() as i32).collect();
         let mut x = (WIDTH as i32 - widths.iter().sum::<i32>()) / 2;
@@ -175,7 +179,12 @@ impl Page {
         Ok(())
     }
 
-    fn draw_panel(&self, panel: &Panel, area: &DrawingArea<SVGBackend, Shift>, x_label: &str) -> Result<(), FigureError> {
+    fn draw_panel(
+        &self,
+        panel: &Panel,
+        area: &DrawingArea<SVGBackend, Shift>,
+        x_label: &str,
+    ) -> Result<(), FigureError> {
         let y_range = panel.y_range();
         let (x_decimals, decimals) = (tick_decimals(&self.x_range, 13), tick_decimals(&y_range, 6));
         let mut chart = ChartBuilder::on(area)
@@ -278,7 +287,8 @@ mod tests {
 
     #[test]
     fn flat_and_empty_panels_get_a_usable_range() {
-        let flat = Panel::new("V (m/s)", 2.0).with(Style { label: "a", color: BLACK, stroke: Stroke::Solid(1) }, vec![(0.0, 300.0), (1.0, 300.0)]);
+        let flat = Panel::new("V (m/s)", 2.0)
+            .with(Style { label: "a", color: BLACK, stroke: Stroke::Solid(1) }, vec![(0.0, 300.0), (1.0, 300.0)]);
         assert_eq!(flat.y_range(), 299.0..301.0);
         assert_eq!(Panel::new("y", 0.0).y_range(), 0.0..1.0);
     }

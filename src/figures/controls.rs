@@ -11,7 +11,9 @@ pub fn controls(result: &SimResult, scenario: &Scenario) -> Result<String, Figur
     let x_range = time_range(scenario);
     let plant = &scenario.plant;
     let panels = vec![
-        Panel::new("T (kN)", 1.0).with_level(LIMIT, plant.t_max * 1e-3, &x_range).with(COMMAND, signal(result, "T", 1e-3)),
+        Panel::new("T (kN)", 1.0)
+            .with_level(LIMIT, plant.t_max * 1e-3, &x_range)
+            .with(COMMAND, signal(result, "T", 1e-3)),
         Panel::new("n (-)", 0.5)
             .with_level(LIMIT, plant.n_max, &x_range)
             .with_level(LIMIT, -plant.n_max, &x_range)

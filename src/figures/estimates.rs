@@ -11,7 +11,8 @@ use crate::{Scenario, SimResult};
 pub fn estimates(result: &SimResult, scenario: &Scenario) -> Result<String, FigureError> {
     let x_range = time_range(scenario);
     let gains = &scenario.gains;
-    let actuators = [("T", "σT of the thrust T (-)"), ("n", "σn of the load factor n (-)"), ("mu", "σμ of the bank angle μ (-)")];
+    let actuators =
+        [("T", "σT of the thrust T (-)"), ("n", "σn of the load factor n (-)"), ("mu", "σμ of the bank angle μ (-)")];
     let panels = actuators
         .iter()
         .enumerate()

@@ -16,17 +16,20 @@ pub const STATE: Style = Style { label: "plant state", color: RGBColor(31, 119, 
 /// The FTC run in the comparison figure.
 pub const FTC: Style = Style { label: "FTC", ..STATE };
 /// The baseline run in the comparison figure.
-pub const BASELINE: Style = Style { label: "baseline (no FTC)", color: RGBColor(255, 127, 14), stroke: Stroke::Solid(2) };
+pub const BASELINE: Style =
+    Style { label: "baseline (no FTC)", color: RGBColor(255, 127, 14), stroke: Stroke::Solid(2) };
 /// The reference model output x_m.
 pub const MODEL: Style = Style { label: "reference model", color: RGBColor(0, 0, 0), stroke: Stroke::Solid(1) };
 /// The reference input r.
-pub const INPUT: Style = Style { label: "reference input r", color: RGBColor(140, 140, 140), stroke: Stroke::Dashed(1) };
+pub const INPUT: Style =
+    Style { label: "reference input r", color: RGBColor(140, 140, 140), stroke: Stroke::Dashed(1) };
 /// The true LOE factor sigma.
 pub const TRUE_SIGMA: Style = Style { label: "true σ", color: RGBColor(0, 0, 0), stroke: Stroke::Solid(3) };
 /// The estimate sigma^ of the auxiliary system.
 pub const ESTIMATE: Style = Style { label: "estimate σ^", color: RGBColor(44, 160, 44), stroke: Stroke::Solid(2) };
 /// The projection bounds sigma_min, sigma_max of the estimate.
-pub const BOUND: Style = Style { label: "projection bounds", color: RGBColor(140, 140, 140), stroke: Stroke::Dashed(1) };
+pub const BOUND: Style =
+    Style { label: "projection bounds", color: RGBColor(140, 140, 140), stroke: Stroke::Dashed(1) };
 /// A commanded actuator input.
 pub const COMMAND: Style = Style { label: "command", ..STATE };
 /// An actuator limit (T_max, ±n_max).
@@ -67,7 +70,11 @@ pub const CHANNELS: [Channel; 3] = [
 pub fn channel_panels<'a>(lines: impl Fn(&Channel) -> Vec<(Style, &'a SimResult, &'static str)>) -> Vec<Panel> {
     CHANNELS
         .iter()
-        .map(|c| lines(c).into_iter().fold(Panel::new(c.axis, c.min_span), |panel, (style, run, name)| panel.with(style, signal(run, name, c.scale))))
+        .map(|c| {
+            lines(c).into_iter().fold(Panel::new(c.axis, c.min_span), |panel, (style, run, name)| {
+                panel.with(style, signal(run, name, c.scale))
+            })
+        })
         .collect()
 }
 
@@ -99,7 +106,8 @@ pub fn run_markers(result: &SimResult) -> Vec<Marker> {
         }
     }
     onsets.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut markers: Vec<Marker> = onsets.into_iter().map(|(x, names)| Marker { x, note: names.join(" "), style: FAULT }).collect();
+    let mut markers: Vec<Marker> =
+        onsets.into_iter().map(|(x, names)| Marker { x, note: names.join(" "), style: FAULT }).collect();
     markers.extend(result.diverged_at.map(|x| Marker { x, note: "diverged".into(), style: DIVERGED }));
     markers
 }
@@ -107,7 +115,12 @@ pub fn run_markers(result: &SimResult) -> Vec<Marker> {
 /// The page of a scenario's runs: the panels over the scenario's time, each with the
 /// runs' markers (see [`run_markers`]); the title names what is shown, the
 /// controllers, the preset and the time at which any run diverged.
-pub fn run_page(what: &str, scenario: &Scenario, runs: &[(ControllerKind, &SimResult)], panels: Vec<Panel>) -> Result<String, FigureError> {
+pub fn run_page(
+    what: &str,
+    scenario: &Scenario,
+    runs: &[(ControllerKind, &SimResult)],
+    panels: Vec<Panel>,
+) -> Result<String, FigureError> {
     let mut markers: Vec<Marker> = Vec::new();
     for marker in runs.iter().flat_map(|(_, result)| run_markers(result)) {
         if !markers.contains(&marker) {

@@ -32,7 +32,13 @@ pub struct Live {
 
 impl Live {
     pub fn new(plan: Arc<CampaignPlan>, summary: CampaignSummary) -> Self {
-        Self { plan, cancel: AtomicBool::new(false), claimed: AtomicBool::new(false), progress: watch::Sender::new(summary), gate: Mutex::new(()) }
+        Self {
+            plan,
+            cancel: AtomicBool::new(false),
+            claimed: AtomicBool::new(false),
+            progress: watch::Sender::new(summary),
+            gate: Mutex::new(()),
+        }
     }
 
     fn gate(&self) -> MutexGuard<'_, ()> {

@@ -62,11 +62,17 @@ impl Campaigns {
         let store = Arc::new(sqlite::SqliteStore::open(&config.data_dir)?);
         let shared = Arc::new(Shared::new(store.clone()));
         let (executor, default_cases): (Arc<dyn Executor>, usize) = match fleet {
-            Some(fleet) => (Arc::new(fleet::FleetExecutor::new(shared.clone(), fleet, config.nats_batch as usize)), FLEET_MAX_CASES),
+            Some(fleet) => (
+                Arc::new(fleet::FleetExecutor::new(shared.clone(), fleet, config.nats_batch as usize)),
+                FLEET_MAX_CASES,
+            ),
             None => (Arc::new(runner::LocalExecutor::spawn(shared.clone(), config.workers)?), ftc::campaign::MAX_CASES),
         };
         let cases = config.max_campaign_cases.unwrap_or(default_cases);
-        let plan = PlanLimits { cases: cases.max(default_cases), total_steps: cases.max(default_cases) as f64 * STEPS_PER_CASE };
+        let plan = PlanLimits {
+            cases: cases.max(default_cases),
+            total_steps: cases.max(default_cases) as f64 * STEPS_PER_CASE,
+        };
         let limits = Limits { cases, campaigns: config.max_campaigns, work: config.max_work, plan };
         let active = store::CampaignStore::active(store.as_ref()).map_err(std::io::Error::other)?;
         executor.adopt(active);
@@ -74,9 +80,14 @@ impl Campaigns {
     }
 
     /// Runs `operation` on a blocking thread, off the async runtime.
-    pub async fn call<T: Send + 'static>(&self, operation: impl FnOnce(&Self) -> Result<T, ApiError> + Send + 'static) -> Result<T, ApiError> {
+    pub async fn call<T: Send + 'static>(
+        &self,
+        operation: impl FnOnce(&Self) -> Result<T, ApiError> + Send + 'static,
+    ) -> Result<T, ApiError> {
         let campaigns = self.clone();
-        tokio::task::spawn_blocking(move || operation(&campaigns)).await.map_err(|e| ApiError::Internal(format!("campaign operation failed: {e}")))?
+        tokio::task::spawn_blocking(move || operation(&campaigns))
+            .await
+            .map_err(|e| ApiError::Internal(format!("campaign operation failed: {e}")))?
     }
 
     fn plan(&self, spec: &CampaignSpec) -> Result<CampaignPlan, ApiError> {
@@ -108,7 +119,12 @@ impl Campaigns {
         self.check(&spec, &plan)?;
         let id = uuid::Uuid::new_v4().simple().to_string();
         self.shared.store.insert(&id, &spec, plan.len(), self.limits.campaigns)?;
-        let summary = CampaignSummary { id, status: CampaignStatus::Queued, progress: Progress { done: 0, total: plan.len() }, message: None };
+        let summary = CampaignSummary {
+            id,
+            status: CampaignStatus::Queued,
+            progress: Progress { done: 0, total: plan.len() },
+            message: None,
+        };
         let indices = (0..plan.len()).collect();
         self.enqueue(plan, indices, summary)
     }
@@ -117,10 +133,15 @@ impl Campaigns {
     pub fn resume(&self, id: &str) -> Result<CampaignSummary, ApiError> {
         let Record { spec, summary, .. } = self.shared.store.get(id)?;
         if !summary.status.is_final() || self.shared.running(id).is_some() {
-            return Err(ApiError::Conflict(format!("campaign `{id}` is {}; only a stopped campaign can be resumed", summary.status.name())));
+            return Err(ApiError::Conflict(format!(
+                "campaign `{id}` is {}; only a stopped campaign can be resumed",
+                summary.status.name()
+            )));
         }
         if summary.progress.done == summary.progress.total {
-            return Err(ApiError::Conflict(format!("every case of campaign `{id}` has finished; there is nothing to resume")));
+            return Err(ApiError::Conflict(format!(
+                "every case of campaign `{id}` has finished; there is nothing to resume"
+            )));
         }
         let plan = self.plan(&spec)?;
         let finished = self.shared.store.finished(id)?;
@@ -130,7 +151,12 @@ impl Campaigns {
     }
 
     /// Publishes the campaign of `summary` as live and hands its `indices` to the executor.
-    fn enqueue(&self, plan: CampaignPlan, indices: Vec<usize>, summary: CampaignSummary) -> Result<CampaignSummary, ApiError> {
+    fn enqueue(
+        &self,
+        plan: CampaignPlan,
+        indices: Vec<usize>,
+        summary: CampaignSummary,
+    ) -> Result<CampaignSummary, ApiError> {
         let id = summary.id.clone();
         let live = Arc::new(Live::new(Arc::new(plan), summary.clone()));
         {

@@ -26,7 +26,8 @@ pub enum CampaignStatus {
 }
 
 impl CampaignStatus {
-    const ALL: [Self; 6] = [Self::Queued, Self::Running, Self::Completed, Self::Cancelled, Self::Failed, Self::Interrupted];
+    const ALL: [Self; 6] =
+        [Self::Queued, Self::Running, Self::Completed, Self::Cancelled, Self::Failed, Self::Interrupted];
 
     /// Whether the campaign has stopped (nothing runs or waits for it).
     pub fn is_final(self) -> bool {

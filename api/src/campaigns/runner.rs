@@ -121,7 +121,10 @@ impl Runner {
         let run = catch_unwind(AssertUnwindSafe(|| {
             campaign::run(&live.plan, indices, Some(self.threads), &live.cancel, |case| {
                 if let Err(e) = shared.land(id, live, std::slice::from_ref(case)) {
-                    failure.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert_with(|| format!("storing case {}: {e}", case.index));
+                    failure
+                        .lock()
+                        .unwrap_or_else(|p| p.into_inner())
+                        .get_or_insert_with(|| format!("storing case {}: {e}", case.index));
                     live.cancel.store(true, Ordering::SeqCst);
                 }
             })

@@ -17,7 +17,9 @@ use std::sync::{Mutex, MutexGuard};
 
 use rusqlite::{params, params_from_iter, Connection, OptionalExtension};
 
-use ftc::campaign::{badness, channels, Aggregates, CampaignSpec, CaseOutcome, CaseStatus, Tally, CHANNELS, WORST_CASES};
+use ftc::campaign::{
+    badness, channels, Aggregates, CampaignSpec, CaseOutcome, CaseStatus, Tally, CHANNELS, WORST_CASES,
+};
 
 use super::model::{CampaignStatus, CampaignSummary, Progress};
 use super::store::{CampaignStore, Record, StoreError};
@@ -99,7 +101,8 @@ fn encode(value: &impl serde::Serialize) -> rusqlite::Result<Vec<u8>> {
 /// The value of the CBOR in `column`.
 fn decode<T: serde::de::DeserializeOwned>(row: &rusqlite::Row<'_>, column: usize) -> rusqlite::Result<T> {
     let bytes: Vec<u8> = row.get(column)?;
-    ciborium::from_reader(bytes.as_slice()).map_err(|e| rusqlite::Error::FromSqlConversionFailure(column, rusqlite::types::Type::Blob, Box::new(e)))
+    ciborium::from_reader(bytes.as_slice())
+        .map_err(|e| rusqlite::Error::FromSqlConversionFailure(column, rusqlite::types::Type::Blob, Box::new(e)))
 }
 
 /// The tally in `column` (none before the first case).
@@ -121,7 +124,13 @@ fn insert_case(tx: &rusqlite::Transaction<'_>, id: &str, case: &CaseOutcome) -> 
         (6..6 + CHANNELS).map(|i| format!("?{i}")).collect::<Vec<_>>().join(", ")
     );
     let mut insert = tx.prepare_cached(&sql)?;
-    let mut args: Vec<Box<dyn rusqlite::ToSql>> = vec![Box::new(id.to_owned()), Box::new(int(case.index)), Box::new(encode(case)?), Box::new(success), Box::new(bad)];
+    let mut args: Vec<Box<dyn rusqlite::ToSql>> = vec![
+        Box::new(id.to_owned()),
+        Box::new(int(case.index)),
+        Box::new(encode(case)?),
+        Box::new(success),
+        Box::new(bad),
+    ];
     args.extend(values.into_iter().map(|v| Box::new(v) as Box<dyn rusqlite::ToSql>));
     Ok(insert.execute(params_from_iter(args))? == 1)
 }
@@ -146,7 +155,8 @@ impl SqliteStore {
             }
             Ok(db)
         });
-        let db = db.map_err(|e| std::io::Error::other(format!("opening the campaign store in {}: {e}", dir.display())))?;
+        let db =
+            db.map_err(|e| std::io::Error::other(format!("opening the campaign store in {}: {e}", dir.display())))?;
         Ok(Self { db: Mutex::new(db) })
     }
 
@@ -204,13 +214,20 @@ impl CampaignStore for SqliteStore {
         if stored >= max {
             return Err(StoreError::Full { max });
         }
-        tx.execute("INSERT INTO campaigns (id, spec, total, status) VALUES (?1, ?2, ?3, 'queued')", params![id, spec, int(total)])?;
+        tx.execute(
+            "INSERT INTO campaigns (id, spec, total, status) VALUES (?1, ?2, ?3, 'queued')",
+            params![id, spec, int(total)],
+        )?;
         tx.commit()?;
         Ok(())
     }
 
     fn set_status(&self, id: &str, status: CampaignStatus, message: Option<&str>) -> Result<(), StoreError> {
-        self.update(id, "UPDATE campaigns SET status = ?2, message = ?3 WHERE id = ?1", params![id, status.name(), message])
+        self.update(
+            id,
+            "UPDATE campaigns SET status = ?2, message = ?3 WHERE id = ?1",
+            params![id, status.name(), message],
+        )
     }
 
     fn set_dispatched(&self, id: &str, dispatched: bool) -> Result<(), StoreError> {
@@ -260,7 +277,8 @@ impl CampaignStore for SqliteStore {
 
     fn cases(&self, id: &str, offset: usize, limit: usize) -> Result<Vec<CaseOutcome>, StoreError> {
         let db = self.db();
-        let mut query = db.prepare_cached("SELECT outcome FROM cases WHERE campaign = ?1 ORDER BY idx LIMIT ?2 OFFSET ?3")?;
+        let mut query =
+            db.prepare_cached("SELECT outcome FROM cases WHERE campaign = ?1 ORDER BY idx LIMIT ?2 OFFSET ?3")?;
         let rows = query.query_map(params![id, int(limit), int(offset)], |row| decode(row, 0))?;
         Ok(rows.collect::<Result<_, _>>()?)
     }
@@ -271,8 +289,10 @@ impl CampaignStore for SqliteStore {
             .query_row("SELECT tally FROM campaigns WHERE id = ?1", [id], |row| tally(row, 0))
             .optional()?
             .ok_or_else(|| StoreError::NotFound(id.to_owned()))?;
-        let mut worst = db.prepare_cached("SELECT idx FROM cases WHERE campaign = ?1 ORDER BY success, badness DESC, idx LIMIT ?2")?;
-        let worst_cases = worst.query_map(params![id, int(WORST_CASES)], |row| count(row, 0))?.collect::<Result<_, _>>()?;
+        let mut worst = db
+            .prepare_cached("SELECT idx FROM cases WHERE campaign = ?1 ORDER BY success, badness DESC, idx LIMIT ?2")?;
+        let worst_cases =
+            worst.query_map(params![id, int(WORST_CASES)], |row| count(row, 0))?.collect::<Result<_, _>>()?;
         let mut failure = None;
         let aggregates = tally.aggregates(
             |channel, rank| {
@@ -309,7 +329,10 @@ mod tests {
     use super::*;
 
     fn spec() -> CampaignSpec {
-        serde_json::from_str(r#"{"scenario": {"duration": 1}, "variations": [{"path": "/gains/zeta", "values": [50, -1, 40, 60]}]}"#).unwrap()
+        serde_json::from_str(
+            r#"{"scenario": {"duration": 1}, "variations": [{"path": "/gains/zeta", "values": [50, -1, 40, 60]}]}"#,
+        )
+        .unwrap()
     }
 
     #[test]
@@ -327,7 +350,9 @@ mod tests {
             store.set_status("b", CampaignStatus::Completed, None).unwrap();
             store.set_dispatched("a", true).unwrap();
             assert_eq!(store.add_cases("a", std::slice::from_ref(&case)).unwrap(), 1);
-            assert!(matches!(store.set_status("z", CampaignStatus::Running, None), Err(StoreError::NotFound(id)) if id == "z"));
+            assert!(
+                matches!(store.set_status("z", CampaignStatus::Running, None), Err(StoreError::NotFound(id)) if id == "z")
+            );
         }
         let store = SqliteStore::open(dir.path()).unwrap();
         let a = store.get("a").unwrap();
@@ -371,9 +396,17 @@ mod tests {
         {
             let db = Connection::open(dir.path().join(FILE)).unwrap();
             db.execute_batch(SCHEMA).unwrap();
-            db.execute("INSERT INTO campaigns (id, spec, total, status) VALUES ('a', ?1, 4, 'interrupted')", [encode(&spec).unwrap()]).unwrap();
+            db.execute(
+                "INSERT INTO campaigns (id, spec, total, status) VALUES ('a', ?1, 4, 'interrupted')",
+                [encode(&spec).unwrap()],
+            )
+            .unwrap();
             for case in &cases {
-                db.execute("INSERT INTO cases (campaign, idx, outcome) VALUES ('a', ?1, ?2)", params![int(case.index), encode(case).unwrap()]).unwrap();
+                db.execute(
+                    "INSERT INTO cases (campaign, idx, outcome) VALUES ('a', ?1, ?2)",
+                    params![int(case.index), encode(case).unwrap()],
+                )
+                .unwrap();
             }
         }
         let store = SqliteStore::open(dir.path()).unwrap();

@@ -28,7 +28,9 @@ pub enum StoreError {
     #[error("no campaign `{0}`")]
     NotFound(String),
     /// The store holds `max` campaigns already.
-    #[error("the service stores at most {max} campaigns; delete finished ones (DELETE /v1/campaigns/{{id}}) to make room")]
+    #[error(
+        "the service stores at most {max} campaigns; delete finished ones (DELETE /v1/campaigns/{{id}}) to make room"
+    )]
     Full { max: usize },
     /// The storage itself failed (disk, corrupt file, ...).
     #[error("campaign store: {0}")]

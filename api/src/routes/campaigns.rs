@@ -38,7 +38,10 @@ impl FromRequest<AppState> for CampaignJson {
     async fn from_request(req: Request, state: &AppState) -> Result<Self, Self::Rejection> {
         let value = extract::json_body(req, state).await?;
         serde_path_to_error::deserialize(value).map(Self).map_err(|e| {
-            ApiError::InvalidCampaign(ValidationError::new(&ftc::scenario::pointer(e.path()), e.into_inner().to_string()))
+            ApiError::InvalidCampaign(ValidationError::new(
+                &ftc::scenario::pointer(e.path()),
+                e.into_inner().to_string(),
+            ))
         })
     }
 }
@@ -87,7 +90,10 @@ pub async fn create(State(state): State<AppState>, CampaignJson(spec): CampaignJ
         (status = 422, description = "`offset` or `limit` is malformed or out of range", body = Problem, content_type = "application/problem+json"),
     )
 )]
-pub async fn list(State(state): State<AppState>, Params(paging): Params<Paging>) -> Result<Json<CampaignList>, ApiError> {
+pub async fn list(
+    State(state): State<AppState>,
+    Params(paging): Params<Paging>,
+) -> Result<Json<CampaignList>, ApiError> {
     let (offset, limit) = paging.resolve()?;
     state.campaigns.call(move |c| c.list(offset, limit)).await.map(Json)
 }
@@ -112,16 +118,24 @@ pub async fn list(State(state): State<AppState>, Params(paging): Params<Paging>)
         NotFoundProblem,
     )
 )]
-pub async fn get(State(state): State<AppState>, Path(id): Path<String>, format: ResultFormat, Params(paging): Params<Paging>) -> Result<Response, ApiError> {
+pub async fn get(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    format: ResultFormat,
+    Params(paging): Params<Paging>,
+) -> Result<Response, ApiError> {
     let (offset, limit) = paging.resolve()?;
     match format {
-        ResultFormat::Json => state.campaigns.call(move |c| c.detail(&id, offset, limit)).await.map(|detail| Json(detail).into_response()),
+        ResultFormat::Json => {
+            state.campaigns.call(move |c| c.detail(&id, offset, limit)).await.map(|detail| Json(detail).into_response())
+        }
         ResultFormat::Csv => {
             let csv = state
                 .campaigns
                 .call(move |c| {
                     let mut out = Vec::new();
-                    campaign::write_csv(&c.cases(&id)?.1, &mut out).map_err(|e| ApiError::Internal(format!("writing CSV: {e}")))?;
+                    campaign::write_csv(&c.cases(&id)?.1, &mut out)
+                        .map_err(|e| ApiError::Internal(format!("writing CSV: {e}")))?;
                     Ok(out)
                 })
                 .await?;
@@ -150,12 +164,19 @@ pub struct CampaignEvent;
 
 impl PartialSchema for CampaignEvent {
     fn schema() -> RefOr<Schema> {
-        let event = ObjectBuilder::new()
+        let event = ObjectBuilder::new().schema_type(Type::String).enum_values(Some(EVENTS)).description(Some(
+            "`progress` while the campaign is queued or running, `end` with its final status (the last event)",
+        ));
+        let data = ObjectBuilder::new()
             .schema_type(Type::String)
-            .enum_values(Some(EVENTS))
-            .description(Some("`progress` while the campaign is queued or running, `end` with its final status (the last event)"));
-        let data = ObjectBuilder::new().schema_type(Type::String).description(Some("The campaign's summary (`CampaignSummary`) as JSON"));
-        ObjectBuilder::new().property("event", event).required("event").property("data", data).required("data").build().into()
+            .description(Some("The campaign's summary (`CampaignSummary`) as JSON"));
+        ObjectBuilder::new()
+            .property("event", event)
+            .required("event")
+            .property("data", data)
+            .required("data")
+            .build()
+            .into()
     }
 }
 
@@ -188,7 +209,10 @@ fn progress_events(updates: watch::Receiver<CampaignSummary>) -> impl Stream<Ite
         NotFoundProblem,
     )
 )]
-pub async fn events(State(state): State<AppState>, Path(id): Path<String>) -> Result<Sse<impl Stream<Item = Result<Event, Infallible>>>, ApiError> {
+pub async fn events(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Sse<impl Stream<Item = Result<Event, Infallible>>>, ApiError> {
     let updates = state.campaigns.call(move |c| c.watch(&id)).await?;
     Ok(Sse::new(progress_events(updates)).keep_alive(KeepAlive::default()))
 }
@@ -263,8 +287,13 @@ pub struct CampaignPlotParams {
         NotFoundProblem,
     )
 )]
-pub async fn plot(State(state): State<AppState>, Path(id): Path<String>, Params(params): Params<CampaignPlotParams>) -> Result<Response, ApiError> {
-    let metric = params.metric.as_deref().map_or(Ok(CaseMetric::default()), str::parse).map_err(ApiError::InvalidParameter)?;
+pub async fn plot(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    Params(params): Params<CampaignPlotParams>,
+) -> Result<Response, ApiError> {
+    let metric =
+        params.metric.as_deref().map_or(Ok(CaseMetric::default()), str::parse).map_err(ApiError::InvalidParameter)?;
     let document = state
         .campaigns
         .call(move |c| {
@@ -272,7 +301,11 @@ pub async fn plot(State(state): State<AppState>, Path(id): Path<String>, Params(
             let parameter = params
                 .parameter
                 .or_else(|| record.spec.variations.first().map(|v| v.path.name().to_owned()))
-                .ok_or_else(|| ApiError::InvalidParameter("the campaign varies nothing; there is no parameter to plot against".to_owned()))?;
+                .ok_or_else(|| {
+                    ApiError::InvalidParameter(
+                        "the campaign varies nothing; there is no parameter to plot against".to_owned(),
+                    )
+                })?;
             figures::campaign(&cases, &parameter, metric).map_err(|e| ApiError::Figure(e.to_string()))
         })
         .await?;

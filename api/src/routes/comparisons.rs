@@ -74,7 +74,10 @@ impl Comparison {
     request_body(content = ScenarioDocument, content_type = "application/json"),
     responses((status = 200, description = "Both runs and the ratios of their errors", body = Comparison), ScenarioProblems)
 )]
-pub async fn compare(State(state): State<AppState>, ScenarioJson(scenario): ScenarioJson) -> Result<Response, ApiError> {
+pub async fn compare(
+    State(state): State<AppState>,
+    ScenarioJson(scenario): ScenarioJson,
+) -> Result<Response, ApiError> {
     budget::check(&scenario, 2, state.config.max_work)?;
     encode::streamed(&state.pool, encode::JSON, move |out| encode::write_json(&Comparison::run(&scenario), out)).await
 }

@@ -63,7 +63,11 @@ pub struct FmuQuery {
         NotFoundProblem,
     )
 )]
-pub async fn download(State(state): State<AppState>, Path(name): Path<String>, Params(query): Params<FmuQuery>) -> Result<impl IntoResponse, ApiError> {
+pub async fn download(
+    State(state): State<AppState>,
+    Path(name): Path<String>,
+    Params(query): Params<FmuQuery>,
+) -> Result<impl IntoResponse, ApiError> {
     let Some((_, file, media_type)) = ARCHIVES.iter().find(|(n, ..)| *n == name) else {
         let known: Vec<&str> = ARCHIVES.iter().map(|(n, ..)| *n).collect();
         return Err(ApiError::NotFound(format!("unknown FMU `{name}`; known: {}", known.join(", "))));
@@ -71,13 +75,18 @@ pub async fn download(State(state): State<AppState>, Path(name): Path<String>, P
     let (dir, version) = match query.fmi_version.unwrap_or_default() {
         FmiVersion::Fmi2 => (state.config.fmu_dir.clone(), "2.0"),
         FmiVersion::Fmi3 if name == SSP => {
-            return Err(ApiError::NotFound(format!("`{SSP}` is an SSP of the FMI 2.0 units; it has no FMI 3.0 variant")));
+            return Err(ApiError::NotFound(format!(
+                "`{SSP}` is an SSP of the FMI 2.0 units; it has no FMI 3.0 variant"
+            )));
         }
         FmiVersion::Fmi3 => (state.config.fmu_dir.join("fmi3"), "3.0"),
     };
     let path = dir.join(file);
     let bytes = tokio::fs::read(&path).await.map_err(|e| {
-        ApiError::NotFound(format!("the FMI {version} {} is not available ({e}); build it with `cargo run --release -p ftc-fmu`", path.display()))
+        ApiError::NotFound(format!(
+            "the FMI {version} {} is not available ({e}); build it with `cargo run --release -p ftc-fmu`",
+            path.display()
+        ))
     })?;
     let disposition = format!("attachment; filename=\"{file}\"");
     Ok(([(header::CONTENT_TYPE, (*media_type).to_owned()), (header::CONTENT_DISPOSITION, disposition)], bytes))

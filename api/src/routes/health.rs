@@ -33,5 +33,12 @@ pub struct Health {
 pub async fn health(State(state): State<AppState>) -> Json<Health> {
     let campaigns = state.campaigns.health();
     let status = if campaigns.connected { "ok" } else { "degraded" };
-    Json(Health { status, version: env!("CARGO_PKG_VERSION"), workers: state.pool.workers(), queue: state.pool.queue(), in_flight: state.pool.in_flight(), campaigns })
+    Json(Health {
+        status,
+        version: env!("CARGO_PKG_VERSION"),
+        workers: state.pool.workers(),
+        queue: state.pool.queue(),
+        in_flight: state.pool.in_flight(),
+        campaigns,
+    })
 }

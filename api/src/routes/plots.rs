@@ -50,10 +50,15 @@ pub struct PlotParams {
         ScenarioProblems,
     )
 )]
-pub async fn plot(State(state): State<AppState>, Params(params): Params<PlotParams>, ScenarioJson(scenario): ScenarioJson) -> Result<Response, ApiError> {
+pub async fn plot(
+    State(state): State<AppState>,
+    Params(params): Params<PlotParams>,
+    ScenarioJson(scenario): ScenarioJson,
+) -> Result<Response, ApiError> {
     let figure = params.figure;
     let runs = if figure == Figure::Comparison { 2 } else { 1 };
     budget::check(&scenario, runs, state.config.max_work)?;
-    let document = state.pool.run(move || figure.render(&scenario)).await?.map_err(|e| ApiError::Figure(e.to_string()))?;
+    let document =
+        state.pool.run(move || figure.render(&scenario)).await?.map_err(|e| ApiError::Figure(e.to_string()))?;
     Ok(svg(document))
 }

@@ -38,7 +38,11 @@ use crate::state::AppState;
         ScenarioProblems,
     )
 )]
-pub async fn simulate(State(state): State<AppState>, format: ResultFormat, ScenarioJson(scenario): ScenarioJson) -> Result<Response, ApiError> {
+pub async fn simulate(
+    State(state): State<AppState>,
+    format: ResultFormat,
+    ScenarioJson(scenario): ScenarioJson,
+) -> Result<Response, ApiError> {
     budget::check(&scenario, 1, state.config.max_work)?;
     encode::streamed(&state.pool, format.content_type(), move |out| encode::simulate(&scenario, format, out)).await
 }

@@ -45,7 +45,17 @@ impl Nats {
         let ports = self.store.path().join("ports");
         std::fs::create_dir_all(&ports).unwrap();
         let mut child = Command::new("nats-server")
-            .args(["-js", "-a", "127.0.0.1", "-p", &port, "-sd", dir.to_str().unwrap(), "-l", self.log.to_str().unwrap()])
+            .args([
+                "-js",
+                "-a",
+                "127.0.0.1",
+                "-p",
+                &port,
+                "-sd",
+                dir.to_str().unwrap(),
+                "-l",
+                self.log.to_str().unwrap(),
+            ])
             .args(["--ports_file_dir", ports.to_str().unwrap()])
             .args(&self.args)
             .stdout(Stdio::null())
@@ -55,7 +65,8 @@ impl Nats {
         let file = ports.join(format!("nats-server_{}.ports", child.id()));
         let deadline = Instant::now() + Duration::from_secs(10);
         let url = loop {
-            let listed: Option<serde_json::Value> = std::fs::read_to_string(&file).ok().and_then(|text| serde_json::from_str(&text).ok());
+            let listed: Option<serde_json::Value> =
+                std::fs::read_to_string(&file).ok().and_then(|text| serde_json::from_str(&text).ok());
             if let Some(url) = listed.as_ref().and_then(|ports| ports["nats"][0].as_str()) {
                 break url.to_owned();
             }
@@ -140,7 +151,9 @@ impl Worker {
         if let Err(e) = seen.recv_timeout(Duration::from_secs(20)) {
             let status = match e {
                 std::sync::mpsc::RecvTimeoutError::Disconnected => child.wait().map(|s| s.to_string()),
-                std::sync::mpsc::RecvTimeoutError::Timeout => child.kill().and_then(|_| child.wait()).map(|s| format!("not ready after 20 s ({s})")),
+                std::sync::mpsc::RecvTimeoutError::Timeout => {
+                    child.kill().and_then(|_| child.wait()).map(|s| format!("not ready after 20 s ({s})"))
+                }
             };
             std::thread::sleep(Duration::from_millis(100)); // the rest of standard error
             panic!("the worker on {url} did not get ready: {status:?}; it said:\n{}", said.lock().unwrap());
@@ -173,14 +186,28 @@ impl Service {
     /// Starts `ftc-api --nats url` with the store in `dir`, and waits until it listens.
     pub fn start(url: &str, dir: &std::path::Path) -> Self {
         let mut child = ftc_api()
-            .args(["--addr", "127.0.0.1:0", "--data-dir", dir.to_str().unwrap(), "--nats", url, "--nats-ack-wait", "2", "--nats-batch", "8"])
+            .args([
+                "--addr",
+                "127.0.0.1:0",
+                "--data-dir",
+                dir.to_str().unwrap(),
+                "--nats",
+                url,
+                "--nats-ack-wait",
+                "2",
+                "--nats-batch",
+                "8",
+            ])
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
             .spawn()
             .expect("starting ftc-api");
         let mut line = String::new();
         BufReader::new(child.stdout.take().unwrap()).read_line(&mut line).expect("the service's first line");
-        let base = line.trim().strip_prefix("listening on ").unwrap_or_else(|| panic!("the service did not listen: {line:?} ({:?})", child.try_wait()));
+        let base = line
+            .trim()
+            .strip_prefix("listening on ")
+            .unwrap_or_else(|| panic!("the service did not listen: {line:?} ({:?})", child.try_wait()));
         Self { server: super::Server::at(base.to_owned()), child }
     }
 

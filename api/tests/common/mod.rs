@@ -28,7 +28,8 @@ impl Server {
     /// the default data dir the campaigns go to a fresh temporary directory, so that tests
     /// running in parallel never share a store; an explicit data dir is used as given.
     pub async fn start(mut config: Config) -> Self {
-        let data = (config.data_dir == Config::default().data_dir).then(|| tempfile::tempdir().expect("a temporary directory"));
+        let data = (config.data_dir == Config::default().data_dir)
+            .then(|| tempfile::tempdir().expect("a temporary directory"));
         if let Some(dir) = &data {
             config.data_dir = dir.path().to_owned();
         }
@@ -143,7 +144,10 @@ pub fn kind(slug: &str) -> String {
 pub fn svg_texts(svg: &str) -> Vec<String> {
     let doc = roxmltree::Document::parse(svg).expect("well-formed SVG");
     assert_eq!(doc.root_element().tag_name().name(), "svg");
-    doc.descendants().filter(|n| n.has_tag_name("text")).map(|n| n.text().unwrap_or_default().trim().to_owned()).collect()
+    doc.descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| n.text().unwrap_or_default().trim().to_owned())
+        .collect()
 }
 
 /// POSTs a campaign, checks the 202 and its Location, and returns the campaign's id.

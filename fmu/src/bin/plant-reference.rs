@@ -32,7 +32,8 @@ fn number(doc: &Value, key: &str) -> Result<f64, String> {
 fn run(doc: &Value) -> Result<Value, String> {
     let h = number(doc, "comm_step")?;
     let duration = number(doc, "duration")?;
-    let initial: [f64; 3] = serde_json::from_value(field(doc, "initial")?.clone()).map_err(|e| format!("initial: {e}"))?;
+    let initial: [f64; 3] =
+        serde_json::from_value(field(doc, "initial")?.clone()).map_err(|e| format!("initial: {e}"))?;
     let inputs = field(doc, "inputs")?;
     let signal = |name: &str| -> Result<Signal, String> {
         let points = serde_json::from_value(field(inputs, name)?.clone()).map_err(|e| format!("inputs/{name}: {e}"))?;

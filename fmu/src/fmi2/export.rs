@@ -17,20 +17,26 @@ use crate::variables::Type;
 /// Sets of states in which a function may be called (bit masks of [`crate::instance::State`]).
 pub mod mask {
     use crate::instance::State::*;
-    const INITIALIZED: u32 = InitializationMode as u32 | EventMode as u32 | ContinuousTimeMode as u32 | StepMode as u32 | StepFailed as u32;
+    const INITIALIZED: u32 =
+        InitializationMode as u32 | EventMode as u32 | ContinuousTimeMode as u32 | StepMode as u32 | StepFailed as u32;
     pub const SETUP: u32 = Instantiated as u32;
     pub const EXIT_INIT: u32 = InitializationMode as u32;
     pub const TERMINATE: u32 = EventMode as u32 | ContinuousTimeMode as u32 | StepMode as u32 | StepFailed as u32;
     pub const ANY_LIVE: u32 = Instantiated as u32 | INITIALIZED | Terminated as u32 | Error as u32;
     pub const GET: u32 = INITIALIZED | Terminated as u32 | Error as u32;
-    pub const SET_REAL: u32 = Instantiated as u32 | InitializationMode as u32 | EventMode as u32 | ContinuousTimeMode as u32 | StepMode as u32;
+    pub const SET_REAL: u32 = Instantiated as u32
+        | InitializationMode as u32
+        | EventMode as u32
+        | ContinuousTimeMode as u32
+        | StepMode as u32;
     pub const SET_DISCRETE: u32 = Instantiated as u32 | InitializationMode as u32 | EventMode as u32 | StepMode as u32;
     pub const DO_STEP: u32 = StepMode as u32;
     pub const STATUS: u32 = StepMode as u32 | StepFailed as u32 | Terminated as u32;
     pub const EVENT_MODE: u32 = EventMode as u32;
     pub const CONTINUOUS_TIME: u32 = ContinuousTimeMode as u32;
     pub const ENTER_EVENT_MODE: u32 = EventMode as u32 | ContinuousTimeMode as u32;
-    pub const STATES: u32 = InitializationMode as u32 | EventMode as u32 | ContinuousTimeMode as u32 | Terminated as u32 | Error as u32;
+    pub const STATES: u32 =
+        InitializationMode as u32 | EventMode as u32 | ContinuousTimeMode as u32 | Terminated as u32 | Error as u32;
     pub const DERIVATIVES: u32 = EventMode as u32 | ContinuousTimeMode as u32 | Terminated as u32 | Error as u32;
     pub const NOMINALS: u32 = Instantiated as u32 | DERIVATIVES;
 }
@@ -70,14 +76,20 @@ pub unsafe extern "C" fn fmi2Instantiate(
         name: CString::new(name.clone()).expect("came from a C string"),
     };
     if name.is_empty() {
-        logger.log(crate::instance::Status::Error, "logStatusError", "fmi2Instantiate: instanceName must be a non-empty string");
+        logger.log(
+            crate::instance::Status::Error,
+            "logStatusError",
+            "fmi2Instantiate: instanceName must be a non-empty string",
+        );
         return ptr::null_mut();
     }
     let interface = match fmu_type {
         MODEL_EXCHANGE => Interface::ModelExchange,
         CO_SIMULATION => Interface::CoSimulation,
         other => {
-            let message = format!("fmi2Instantiate: {name}: fmuType {other} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)");
+            let message = format!(
+                "fmi2Instantiate: {name}: fmuType {other} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"
+            );
             logger.log(crate::instance::Status::Error, "logStatusError", &message);
             return ptr::null_mut();
         }
@@ -93,12 +105,26 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: Component) {
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetDebugLogging(c: Component, logging_on: Boolean, n: usize, categories: *const FmiString) -> Status {
-    call(c, "fmi2SetDebugLogging", mask::ANY_LIVE, |h| h.set_debug_logging(logging_on != FALSE, unsafe { array(categories, n, "categories") }?))
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: Component,
+    logging_on: Boolean,
+    n: usize,
+    categories: *const FmiString,
+) -> Status {
+    call(c, "fmi2SetDebugLogging", mask::ANY_LIVE, |h| {
+        h.set_debug_logging(logging_on != FALSE, unsafe { array(categories, n, "categories") }?)
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetupExperiment(c: Component, _tolerance_defined: Boolean, _tolerance: Real, start_time: Real, _stop_time_defined: Boolean, _stop_time: Real) -> Status {
+pub unsafe extern "C" fn fmi2SetupExperiment(
+    c: Component,
+    _tolerance_defined: Boolean,
+    _tolerance: Real,
+    start_time: Real,
+    _stop_time_defined: Boolean,
+    _stop_time: Real,
+) -> Status {
     call(c, "fmi2SetupExperiment", mask::SETUP, |h| h.fmu.setup_experiment(start_time))
 }
 
@@ -125,7 +151,15 @@ pub unsafe extern "C" fn fmi2Reset(c: Component) -> Status {
     })
 }
 
-unsafe fn get<T>(c: Component, function: &'static str, ty: Type, vr: *const ValueReference, n: usize, value: *mut T, convert: fn(f64) -> T) -> Status {
+unsafe fn get<T>(
+    c: Component,
+    function: &'static str,
+    ty: Type,
+    vr: *const ValueReference,
+    n: usize,
+    value: *mut T,
+    convert: fn(f64) -> T,
+) -> Status {
     call(c, function, mask::GET, |h| {
         let vrs = unsafe { array(vr, n, "vr[]") }?;
         let out = unsafe { array_mut(value, n, "value[]") }?;
@@ -133,7 +167,16 @@ unsafe fn get<T>(c: Component, function: &'static str, ty: Type, vr: *const Valu
     })
 }
 
-unsafe fn set<T: Copy>(c: Component, function: &'static str, allowed: u32, ty: Type, vr: *const ValueReference, n: usize, value: *const T, convert: fn(T) -> f64) -> Status {
+unsafe fn set<T: Copy>(
+    c: Component,
+    function: &'static str,
+    allowed: u32,
+    ty: Type,
+    vr: *const ValueReference,
+    n: usize,
+    value: *const T,
+    convert: fn(T) -> f64,
+) -> Status {
     call(c, function, allowed, |h| {
         let vrs = unsafe { array(vr, n, "vr[]") }?;
         let given = unsafe { array(value, n, "value[]") }?;
@@ -147,17 +190,32 @@ pub unsafe extern "C" fn fmi2GetReal(c: Component, vr: *const ValueReference, n:
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(c: Component, vr: *const ValueReference, n: usize, value: *mut Integer) -> Status {
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: Component,
+    vr: *const ValueReference,
+    n: usize,
+    value: *mut Integer,
+) -> Status {
     unsafe { get(c, "fmi2GetInteger", Type::Integer, vr, n, value, |v| v as Integer) }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(c: Component, vr: *const ValueReference, n: usize, value: *mut Boolean) -> Status {
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: Component,
+    vr: *const ValueReference,
+    n: usize,
+    value: *mut Boolean,
+) -> Status {
     unsafe { get(c, "fmi2GetBoolean", Type::Boolean, vr, n, value, |v| Boolean::from(v != 0.0)) }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(c: Component, vr: *const ValueReference, n: usize, _value: *mut FmiString) -> Status {
+pub unsafe extern "C" fn fmi2GetString(
+    c: Component,
+    vr: *const ValueReference,
+    n: usize,
+    _value: *mut FmiString,
+) -> Status {
     call(c, "fmi2GetString", mask::GET, |_| no_strings(unsafe { array(vr, n, "vr[]") }?))
 }
 
@@ -167,17 +225,34 @@ pub unsafe extern "C" fn fmi2SetReal(c: Component, vr: *const ValueReference, n:
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetInteger(c: Component, vr: *const ValueReference, n: usize, value: *const Integer) -> Status {
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: Component,
+    vr: *const ValueReference,
+    n: usize,
+    value: *const Integer,
+) -> Status {
     unsafe { set(c, "fmi2SetInteger", mask::SET_DISCRETE, Type::Integer, vr, n, value, f64::from) }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(c: Component, vr: *const ValueReference, n: usize, value: *const Boolean) -> Status {
-    unsafe { set(c, "fmi2SetBoolean", mask::SET_DISCRETE, Type::Boolean, vr, n, value, |v| f64::from(u8::from(v != FALSE))) }
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: Component,
+    vr: *const ValueReference,
+    n: usize,
+    value: *const Boolean,
+) -> Status {
+    unsafe {
+        set(c, "fmi2SetBoolean", mask::SET_DISCRETE, Type::Boolean, vr, n, value, |v| f64::from(u8::from(v != FALSE)))
+    }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(c: Component, vr: *const ValueReference, n: usize, _value: *const FmiString) -> Status {
+pub unsafe extern "C" fn fmi2SetString(
+    c: Component,
+    vr: *const ValueReference,
+    n: usize,
+    _value: *const FmiString,
+) -> Status {
     call(c, "fmi2SetString", mask::SET_DISCRETE, |_| no_strings(unsafe { array(vr, n, "vr[]") }?))
 }
 
@@ -222,7 +297,12 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(c: Component, state: FmuState, by
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: Component, bytes: *const Byte, size: usize, state: *mut FmuState) -> Status {
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: Component,
+    bytes: *const Byte,
+    size: usize,
+    state: *mut FmuState,
+) -> Status {
     call(c, "fmi2DeSerializeFMUstate", mask::ANY_LIVE, |h| {
         let input = unsafe { array(bytes.cast::<u8>(), size, "serializedState[]") }?;
         if state.is_null() {
@@ -276,9 +356,15 @@ pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Component) -> Status {
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2CompletedIntegratorStep(c: Component, _no_set_fmu_state_prior: Boolean, enter_event_mode: *mut Boolean, terminate: *mut Boolean) -> Status {
+pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+    c: Component,
+    _no_set_fmu_state_prior: Boolean,
+    enter_event_mode: *mut Boolean,
+    terminate: *mut Boolean,
+) -> Status {
     call(c, "fmi2CompletedIntegratorStep", mask::CONTINUOUS_TIME, |h| {
-        let (enter, terminate) = (unsafe { out(enter_event_mode, "enterEventMode") }?, unsafe { out(terminate, "terminateSimulation") }?);
+        let (enter, terminate) =
+            (unsafe { out(enter_event_mode, "enterEventMode") }?, unsafe { out(terminate, "terminateSimulation") }?);
         *enter = Boolean::from(h.fmu.completed_integrator_step()?);
         *terminate = FALSE;
         Ok(())
@@ -292,12 +378,16 @@ pub unsafe extern "C" fn fmi2SetTime(c: Component, time: Real) -> Status {
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetContinuousStates(c: Component, x: *const Real, nx: usize) -> Status {
-    call(c, "fmi2SetContinuousStates", mask::CONTINUOUS_TIME, |h| h.fmu.set_continuous_states(unsafe { array(x, nx, "x[]") }?))
+    call(c, "fmi2SetContinuousStates", mask::CONTINUOUS_TIME, |h| {
+        h.fmu.set_continuous_states(unsafe { array(x, nx, "x[]") }?)
+    })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDerivatives(c: Component, dx: *mut Real, nx: usize) -> Status {
-    call(c, "fmi2GetDerivatives", mask::DERIVATIVES, |h| h.fmu.derivatives(unsafe { array_mut(dx, nx, "derivatives[]") }?))
+    call(c, "fmi2GetDerivatives", mask::DERIVATIVES, |h| {
+        h.fmu.derivatives(unsafe { array_mut(dx, nx, "derivatives[]") }?)
+    })
 }
 
 #[no_mangle]
@@ -315,18 +405,32 @@ pub unsafe extern "C" fn fmi2GetContinuousStates(c: Component, x: *mut Real, nx:
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(c: Component, x_nominal: *mut Real, nx: usize) -> Status {
-    call(c, "fmi2GetNominalsOfContinuousStates", mask::NOMINALS, |h| h.fmu.nominals(unsafe { array_mut(x_nominal, nx, "x_nominal[]") }?))
+    call(c, "fmi2GetNominalsOfContinuousStates", mask::NOMINALS, |h| {
+        h.fmu.nominals(unsafe { array_mut(x_nominal, nx, "x_nominal[]") }?)
+    })
 }
 
 // ---- Co-Simulation ----
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: Component, _vr: *const ValueReference, _n: usize, _order: *const Integer, _value: *const Real) -> Status {
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+    c: Component,
+    _vr: *const ValueReference,
+    _n: usize,
+    _order: *const Integer,
+    _value: *const Real,
+) -> Status {
     call(c, "fmi2SetRealInputDerivatives", mask::SET_DISCRETE, |_| unsupported("canInterpolateInputs is false"))
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: Component, _vr: *const ValueReference, _n: usize, _order: *const Integer, _value: *mut Real) -> Status {
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+    c: Component,
+    _vr: *const ValueReference,
+    _n: usize,
+    _order: *const Integer,
+    _value: *mut Real,
+) -> Status {
     call(c, "fmi2GetRealOutputDerivatives", mask::GET, |_| unsupported("maxOutputDerivativeOrder is 0"))
 }
 
@@ -346,7 +450,14 @@ fn not_available(kind: c_int) -> Outcome {
 }
 
 /// A status getter that answers the one kind `answered`, read from the instance.
-unsafe fn status_query<T>(c: Component, function: &'static str, kind: c_int, answered: c_int, value: *mut T, read: fn(&Handle) -> T) -> Status {
+unsafe fn status_query<T>(
+    c: Component,
+    function: &'static str,
+    kind: c_int,
+    answered: c_int,
+    value: *mut T,
+    read: fn(&Handle) -> T,
+) -> Status {
     call(c, function, mask::STATUS, |h| {
         if kind != answered {
             return not_available(kind);
@@ -373,7 +484,16 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Component, kind: c_int, _value:
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Component, kind: c_int, value: *mut Boolean) -> Status {
-    unsafe { status_query(c, "fmi2GetBooleanStatus", kind, TERMINATED, value, |h| if h.fmu.terminated() { TRUE } else { FALSE }) }
+    unsafe {
+        status_query(
+            c,
+            "fmi2GetBooleanStatus",
+            kind,
+            TERMINATED,
+            value,
+            |h| if h.fmu.terminated() { TRUE } else { FALSE },
+        )
+    }
 }
 
 #[no_mangle]
@@ -390,8 +510,15 @@ mod tests {
     #[test]
     fn a_panic_becomes_fatal_and_the_instance_stays_fatal() {
         let guid = CString::new(instantiation_token::<Plant>()).unwrap();
-        let callbacks = CallbackFunctions { logger: None, allocate_memory: None, free_memory: None, step_finished: None, component_environment: ptr::null_mut() };
-        let c = unsafe { fmi2Instantiate(c"plant".as_ptr(), CO_SIMULATION, guid.as_ptr(), ptr::null(), &callbacks, 0, 0) };
+        let callbacks = CallbackFunctions {
+            logger: None,
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: ptr::null_mut(),
+        };
+        let c =
+            unsafe { fmi2Instantiate(c"plant".as_ptr(), CO_SIMULATION, guid.as_ptr(), ptr::null(), &callbacks, 0, 0) };
         assert!(!c.is_null());
         let status = call(c, "fmi2Test", mask::ANY_LIVE, |_| panic!("boom"));
         assert_eq!(status, Status::Fatal);

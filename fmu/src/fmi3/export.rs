@@ -20,16 +20,22 @@ pub mod mask {
     const RUNNING: u32 = EventMode as u32 | ContinuousTimeMode as u32 | StepMode as u32 | StepFailed as u32;
     pub const INSTANTIATED: u32 = Instantiated as u32;
     pub const EXIT_INIT: u32 = InitializationMode as u32;
-    pub const ANY_LIVE: u32 = Instantiated as u32 | InitializationMode as u32 | RUNNING | Terminated as u32 | Error as u32;
+    pub const ANY_LIVE: u32 =
+        Instantiated as u32 | InitializationMode as u32 | RUNNING | Terminated as u32 | Error as u32;
     pub const TERMINATE: u32 = RUNNING;
     pub const GET: u32 = InitializationMode as u32 | RUNNING | Terminated as u32 | Error as u32;
-    pub const SET_FLOAT: u32 = Instantiated as u32 | InitializationMode as u32 | EventMode as u32 | ContinuousTimeMode as u32 | StepMode as u32;
+    pub const SET_FLOAT: u32 = Instantiated as u32
+        | InitializationMode as u32
+        | EventMode as u32
+        | ContinuousTimeMode as u32
+        | StepMode as u32;
     pub const SET_DISCRETE: u32 = Instantiated as u32 | InitializationMode as u32 | EventMode as u32 | StepMode as u32;
     pub const ENTER_EVENT_MODE: u32 = ContinuousTimeMode as u32 | StepMode as u32;
     pub const EVENT_MODE: u32 = EventMode as u32;
     pub const CONTINUOUS_TIME: u32 = ContinuousTimeMode as u32;
     pub const SET_TIME: u32 = EventMode as u32 | ContinuousTimeMode as u32;
-    pub const STATES: u32 = InitializationMode as u32 | EventMode as u32 | ContinuousTimeMode as u32 | Terminated as u32 | Error as u32;
+    pub const STATES: u32 =
+        InitializationMode as u32 | EventMode as u32 | ContinuousTimeMode as u32 | Terminated as u32 | Error as u32;
     pub const DERIVATIVES: u32 = EventMode as u32 | ContinuousTimeMode as u32 | Terminated as u32 | Error as u32;
     pub const NOMINALS: u32 = Instantiated as u32 | DERIVATIVES;
     pub const DO_STEP: u32 = StepMode as u32;
@@ -48,15 +54,34 @@ pub extern "C" fn fmi3GetVersion() -> *const c_char {
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SetDebugLogging(c: Instance, logging_on: Boolean, n: usize, categories: *const FmiString) -> Status {
-    call(c, "fmi3SetDebugLogging", mask::ANY_LIVE, |h| h.set_debug_logging(logging_on, unsafe { array(categories, n, "categories") }?))
+pub unsafe extern "C" fn fmi3SetDebugLogging(
+    c: Instance,
+    logging_on: Boolean,
+    n: usize,
+    categories: *const FmiString,
+) -> Status {
+    call(c, "fmi3SetDebugLogging", mask::ANY_LIVE, |h| {
+        h.set_debug_logging(logging_on, unsafe { array(categories, n, "categories") }?)
+    })
 }
 
-unsafe fn instantiate(interface: Interface, function: &str, name: FmiString, token: FmiString, logging_on: Boolean, env: InstanceEnvironment, log: Option<LogMessageCallback>) -> Instance {
+unsafe fn instantiate(
+    interface: Interface,
+    function: &str,
+    name: FmiString,
+    token: FmiString,
+    logging_on: Boolean,
+    env: InstanceEnvironment,
+    log: Option<LogMessageCallback>,
+) -> Instance {
     let logger = Logger::Fmi3 { logger: log, environment: env };
     // SAFETY: FMI strings are NUL-terminated or NULL.
     let Some(name) = (unsafe { string(name) }).filter(|n| !n.is_empty()) else {
-        logger.log(crate::instance::Status::Error, "logStatusError", &format!("{function}: instanceName must be a non-empty string"));
+        logger.log(
+            crate::instance::Status::Error,
+            "logStatusError",
+            &format!("{function}: instanceName must be a non-empty string"),
+        );
         return ptr::null_mut();
     };
     // SAFETY: as above.
@@ -74,7 +99,17 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     env: InstanceEnvironment,
     log: Option<LogMessageCallback>,
 ) -> Instance {
-    unsafe { instantiate(Interface::ModelExchange, "fmi3InstantiateModelExchange", instance_name, instantiation_token, logging_on, env, log) }
+    unsafe {
+        instantiate(
+            Interface::ModelExchange,
+            "fmi3InstantiateModelExchange",
+            instance_name,
+            instantiation_token,
+            logging_on,
+            env,
+            log,
+        )
+    }
 }
 
 #[no_mangle]
@@ -92,7 +127,17 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     log: Option<LogMessageCallback>,
     _intermediate_update: IntermediateUpdateCallback,
 ) -> Instance {
-    unsafe { instantiate(Interface::CoSimulation, "fmi3InstantiateCoSimulation", instance_name, instantiation_token, logging_on, env, log) }
+    unsafe {
+        instantiate(
+            Interface::CoSimulation,
+            "fmi3InstantiateCoSimulation",
+            instance_name,
+            instantiation_token,
+            logging_on,
+            env,
+            log,
+        )
+    }
 }
 
 #[no_mangle]
@@ -119,7 +164,14 @@ pub unsafe extern "C" fn fmi3FreeInstance(c: Instance) {
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3EnterInitializationMode(c: Instance, _tolerance_defined: Boolean, _tolerance: Float64, start_time: Float64, _stop_time_defined: Boolean, _stop_time: Float64) -> Status {
+pub unsafe extern "C" fn fmi3EnterInitializationMode(
+    c: Instance,
+    _tolerance_defined: Boolean,
+    _tolerance: Float64,
+    start_time: Float64,
+    _stop_time_defined: Boolean,
+    _stop_time: Float64,
+) -> Status {
     call(c, "fmi3EnterInitializationMode", mask::INSTANTIATED, |h| {
         h.fmu.setup_experiment(start_time)?;
         h.fmu.enter_initialization_mode()
@@ -154,11 +206,22 @@ fn scalars(n_vr: usize, n_values: usize) -> Outcome {
     if n_vr == n_values {
         Ok(())
     } else {
-        Err(Failure::usage(format!("nValues = {n_values}, but the {n_vr} variables are scalars (nValues must be {n_vr})")))
+        Err(Failure::usage(format!(
+            "nValues = {n_values}, but the {n_vr} variables are scalars (nValues must be {n_vr})"
+        )))
     }
 }
 
-unsafe fn get<T>(c: Instance, function: &'static str, ty: Type, vr: *const ValueReference, n_vr: usize, value: *mut T, n_values: usize, convert: fn(f64) -> T) -> Status {
+unsafe fn get<T>(
+    c: Instance,
+    function: &'static str,
+    ty: Type,
+    vr: *const ValueReference,
+    n_vr: usize,
+    value: *mut T,
+    n_values: usize,
+    convert: fn(f64) -> T,
+) -> Status {
     call(c, function, mask::GET, |h| {
         scalars(n_vr, n_values)?;
         let vrs = unsafe { array(vr, n_vr, "valueReferences[]") }?;
@@ -167,7 +230,17 @@ unsafe fn get<T>(c: Instance, function: &'static str, ty: Type, vr: *const Value
     })
 }
 
-unsafe fn set<T: Copy>(c: Instance, function: &'static str, allowed: u32, ty: Type, vr: *const ValueReference, n_vr: usize, value: *const T, n_values: usize, convert: fn(T) -> f64) -> Status {
+unsafe fn set<T: Copy>(
+    c: Instance,
+    function: &'static str,
+    allowed: u32,
+    ty: Type,
+    vr: *const ValueReference,
+    n_vr: usize,
+    value: *const T,
+    n_values: usize,
+    convert: fn(T) -> f64,
+) -> Status {
     call(c, function, allowed, |h| {
         scalars(n_vr, n_values)?;
         let vrs = unsafe { array(vr, n_vr, "valueReferences[]") }?;
@@ -177,40 +250,82 @@ unsafe fn set<T: Copy>(c: Instance, function: &'static str, allowed: u32, ty: Ty
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3GetFloat64(c: Instance, vr: *const ValueReference, n_vr: usize, values: *mut Float64, n_values: usize) -> Status {
+pub unsafe extern "C" fn fmi3GetFloat64(
+    c: Instance,
+    vr: *const ValueReference,
+    n_vr: usize,
+    values: *mut Float64,
+    n_values: usize,
+) -> Status {
     unsafe { get(c, "fmi3GetFloat64", Type::Real, vr, n_vr, values, n_values, |v| v) }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3GetInt32(c: Instance, vr: *const ValueReference, n_vr: usize, values: *mut Int32, n_values: usize) -> Status {
+pub unsafe extern "C" fn fmi3GetInt32(
+    c: Instance,
+    vr: *const ValueReference,
+    n_vr: usize,
+    values: *mut Int32,
+    n_values: usize,
+) -> Status {
     unsafe { get(c, "fmi3GetInt32", Type::Integer, vr, n_vr, values, n_values, |v| v as Int32) }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3GetBoolean(c: Instance, vr: *const ValueReference, n_vr: usize, values: *mut Boolean, n_values: usize) -> Status {
+pub unsafe extern "C" fn fmi3GetBoolean(
+    c: Instance,
+    vr: *const ValueReference,
+    n_vr: usize,
+    values: *mut Boolean,
+    n_values: usize,
+) -> Status {
     unsafe { get(c, "fmi3GetBoolean", Type::Boolean, vr, n_vr, values, n_values, |v| v != 0.0) }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SetFloat64(c: Instance, vr: *const ValueReference, n_vr: usize, values: *const Float64, n_values: usize) -> Status {
+pub unsafe extern "C" fn fmi3SetFloat64(
+    c: Instance,
+    vr: *const ValueReference,
+    n_vr: usize,
+    values: *const Float64,
+    n_values: usize,
+) -> Status {
     unsafe { set(c, "fmi3SetFloat64", mask::SET_FLOAT, Type::Real, vr, n_vr, values, n_values, |v| v) }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SetInt32(c: Instance, vr: *const ValueReference, n_vr: usize, values: *const Int32, n_values: usize) -> Status {
+pub unsafe extern "C" fn fmi3SetInt32(
+    c: Instance,
+    vr: *const ValueReference,
+    n_vr: usize,
+    values: *const Int32,
+    n_values: usize,
+) -> Status {
     unsafe { set(c, "fmi3SetInt32", mask::SET_DISCRETE, Type::Integer, vr, n_vr, values, n_values, f64::from) }
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SetBoolean(c: Instance, vr: *const ValueReference, n_vr: usize, values: *const Boolean, n_values: usize) -> Status {
-    unsafe { set(c, "fmi3SetBoolean", mask::SET_DISCRETE, Type::Boolean, vr, n_vr, values, n_values, |v| f64::from(u8::from(v))) }
+pub unsafe extern "C" fn fmi3SetBoolean(
+    c: Instance,
+    vr: *const ValueReference,
+    n_vr: usize,
+    values: *const Boolean,
+    n_values: usize,
+) -> Status {
+    unsafe {
+        set(c, "fmi3SetBoolean", mask::SET_DISCRETE, Type::Boolean, vr, n_vr, values, n_values, |v| {
+            f64::from(u8::from(v))
+        })
+    }
 }
 
 /// The models have no variable of the type `ty`: any value reference is refused.
 fn none_of_type(vr: *const ValueReference, n_vr: usize, ty: &str) -> Outcome {
     match unsafe { array(vr, n_vr, "valueReferences[]") }?.first() {
         None => Ok(()),
-        Some(vr) => Err(Failure::usage(format!("value reference {vr} is no {ty} variable: the model has Float64, Int32 and Boolean variables only"))),
+        Some(vr) => Err(Failure::usage(format!(
+            "value reference {vr} is no {ty} variable: the model has Float64, Int32 and Boolean variables only"
+        ))),
     }
 }
 
@@ -242,28 +357,58 @@ no_variables_of_type! {
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3GetBinary(c: Instance, vr: *const ValueReference, n_vr: usize, _sizes: *mut usize, _values: *mut *const Byte, _n_values: usize) -> Status {
+pub unsafe extern "C" fn fmi3GetBinary(
+    c: Instance,
+    vr: *const ValueReference,
+    n_vr: usize,
+    _sizes: *mut usize,
+    _values: *mut *const Byte,
+    _n_values: usize,
+) -> Status {
     call(c, "fmi3GetBinary", mask::GET, |_| none_of_type(vr, n_vr, "Binary"))
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SetBinary(c: Instance, vr: *const ValueReference, n_vr: usize, _sizes: *const usize, _values: *const *const Byte, _n_values: usize) -> Status {
+pub unsafe extern "C" fn fmi3SetBinary(
+    c: Instance,
+    vr: *const ValueReference,
+    n_vr: usize,
+    _sizes: *const usize,
+    _values: *const *const Byte,
+    _n_values: usize,
+) -> Status {
     call(c, "fmi3SetBinary", mask::SET_DISCRETE, |_| none_of_type(vr, n_vr, "Binary"))
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3GetClock(c: Instance, vr: *const ValueReference, n_vr: usize, _values: *mut Boolean) -> Status {
+pub unsafe extern "C" fn fmi3GetClock(
+    c: Instance,
+    vr: *const ValueReference,
+    n_vr: usize,
+    _values: *mut Boolean,
+) -> Status {
     call(c, "fmi3GetClock", mask::GET, |_| none_of_type(vr, n_vr, "Clock"))
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SetClock(c: Instance, vr: *const ValueReference, n_vr: usize, _values: *const Boolean) -> Status {
+pub unsafe extern "C" fn fmi3SetClock(
+    c: Instance,
+    vr: *const ValueReference,
+    n_vr: usize,
+    _values: *const Boolean,
+) -> Status {
     call(c, "fmi3SetClock", mask::SET_DISCRETE, |_| none_of_type(vr, n_vr, "Clock"))
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(c: Instance, _vr: ValueReference, _n: *mut usize) -> Status {
-    call(c, "fmi3GetNumberOfVariableDependencies", mask::ANY_LIVE, |_| unsupported("the dependencies are in the ModelStructure of modelDescription.xml"))
+pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
+    c: Instance,
+    _vr: ValueReference,
+    _n: *mut usize,
+) -> Status {
+    call(c, "fmi3GetNumberOfVariableDependencies", mask::ANY_LIVE, |_| {
+        unsupported("the dependencies are in the ModelStructure of modelDescription.xml")
+    })
 }
 
 #[no_mangle]
@@ -276,7 +421,9 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
     _kinds: *mut c_int,
     _n: usize,
 ) -> Status {
-    call(c, "fmi3GetVariableDependencies", mask::ANY_LIVE, |_| unsupported("the dependencies are in the ModelStructure of modelDescription.xml"))
+    call(c, "fmi3GetVariableDependencies", mask::ANY_LIVE, |_| {
+        unsupported("the dependencies are in the ModelStructure of modelDescription.xml")
+    })
 }
 
 #[no_mangle]
@@ -312,7 +459,12 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(c: Instance, state: FmuState, byt
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3DeserializeFMUState(c: Instance, bytes: *const Byte, size: usize, state: *mut FmuState) -> Status {
+pub unsafe extern "C" fn fmi3DeserializeFMUState(
+    c: Instance,
+    bytes: *const Byte,
+    size: usize,
+    state: *mut FmuState,
+) -> Status {
     call(c, "fmi3DeserializeFMUState", mask::ANY_LIVE, |h| {
         let input = unsafe { array(bytes, size, "serializedState[]") }?;
         if state.is_null() {
@@ -403,7 +555,11 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     call(c, "fmi3UpdateDiscreteStates", mask::EVENT_MODE, |h| {
         let update = h.fmu.update_discrete_states()?;
         // NULL is allowed for every output argument the importer does not need.
-        let write = |ptr: *mut Boolean, v: bool| if let Some(p) = unsafe { ptr.as_mut() } { *p = v };
+        let write = |ptr: *mut Boolean, v: bool| {
+            if let Some(p) = unsafe { ptr.as_mut() } {
+                *p = v
+            }
+        };
         write(discrete_states_need_update, false);
         write(terminate_simulation, false);
         write(nominals_changed, false);
@@ -422,9 +578,15 @@ pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(c: Instance) -> Status {
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3CompletedIntegratorStep(c: Instance, _no_set_fmu_state_prior: Boolean, enter_event_mode: *mut Boolean, terminate: *mut Boolean) -> Status {
+pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
+    c: Instance,
+    _no_set_fmu_state_prior: Boolean,
+    enter_event_mode: *mut Boolean,
+    terminate: *mut Boolean,
+) -> Status {
     call(c, "fmi3CompletedIntegratorStep", mask::CONTINUOUS_TIME, |h| {
-        let (enter, terminate) = (unsafe { out(enter_event_mode, "enterEventMode") }?, unsafe { out(terminate, "terminateSimulation") }?);
+        let (enter, terminate) =
+            (unsafe { out(enter_event_mode, "enterEventMode") }?, unsafe { out(terminate, "terminateSimulation") }?);
         *enter = h.fmu.completed_integrator_step()?;
         *terminate = false;
         Ok(())
@@ -438,12 +600,16 @@ pub unsafe extern "C" fn fmi3SetTime(c: Instance, time: Float64) -> Status {
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SetContinuousStates(c: Instance, x: *const Float64, nx: usize) -> Status {
-    call(c, "fmi3SetContinuousStates", mask::CONTINUOUS_TIME, |h| h.fmu.set_continuous_states(unsafe { array(x, nx, "continuousStates[]") }?))
+    call(c, "fmi3SetContinuousStates", mask::CONTINUOUS_TIME, |h| {
+        h.fmu.set_continuous_states(unsafe { array(x, nx, "continuousStates[]") }?)
+    })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(c: Instance, dx: *mut Float64, nx: usize) -> Status {
-    call(c, "fmi3GetContinuousStateDerivatives", mask::DERIVATIVES, |h| h.fmu.derivatives(unsafe { array_mut(dx, nx, "derivatives[]") }?))
+    call(c, "fmi3GetContinuousStateDerivatives", mask::DERIVATIVES, |h| {
+        h.fmu.derivatives(unsafe { array_mut(dx, nx, "derivatives[]") }?)
+    })
 }
 
 #[no_mangle]
@@ -456,12 +622,16 @@ pub unsafe extern "C" fn fmi3GetEventIndicators(c: Instance, _indicators: *mut F
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetContinuousStates(c: Instance, x: *mut Float64, nx: usize) -> Status {
-    call(c, "fmi3GetContinuousStates", mask::STATES, |h| h.fmu.continuous_states(unsafe { array_mut(x, nx, "continuousStates[]") }?))
+    call(c, "fmi3GetContinuousStates", mask::STATES, |h| {
+        h.fmu.continuous_states(unsafe { array_mut(x, nx, "continuousStates[]") }?)
+    })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(c: Instance, nominals: *mut Float64, nx: usize) -> Status {
-    call(c, "fmi3GetNominalsOfContinuousStates", mask::NOMINALS, |h| h.fmu.nominals(unsafe { array_mut(nominals, nx, "nominals[]") }?))
+    call(c, "fmi3GetNominalsOfContinuousStates", mask::NOMINALS, |h| {
+        h.fmu.nominals(unsafe { array_mut(nominals, nx, "nominals[]") }?)
+    })
 }
 
 #[no_mangle]
@@ -482,11 +652,20 @@ pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(c: Instance, n: *mut us
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterStepMode(c: Instance) -> Status {
-    call(c, "fmi3EnterStepMode", mask::ENTER_STEP_MODE, |_| unsupported("hasEventMode is false: Co-Simulation enters Step Mode at fmi3ExitInitializationMode"))
+    call(c, "fmi3EnterStepMode", mask::ENTER_STEP_MODE, |_| {
+        unsupported("hasEventMode is false: Co-Simulation enters Step Mode at fmi3ExitInitializationMode")
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3GetOutputDerivatives(c: Instance, _vr: *const ValueReference, _n_vr: usize, _orders: *const Int32, _values: *mut Float64, _n_values: usize) -> Status {
+pub unsafe extern "C" fn fmi3GetOutputDerivatives(
+    c: Instance,
+    _vr: *const ValueReference,
+    _n_vr: usize,
+    _orders: *const Int32,
+    _values: *mut Float64,
+    _n_values: usize,
+) -> Status {
     call(c, "fmi3GetOutputDerivatives", mask::OUTPUT_DERIVATIVES, |_| unsupported("maxOutputDerivativeOrder is 0"))
 }
 

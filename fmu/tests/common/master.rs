@@ -50,15 +50,26 @@ impl Fmi2 {
         check2(unsafe { e2::fmi2NewDiscreteStates(self.c, &mut info) }, "fmi2NewDiscreteStates");
         assert_eq!(info.new_discrete_states_needed, 0);
         check2(unsafe { e2::fmi2EnterContinuousTimeMode(self.c) }, "fmi2EnterContinuousTimeMode");
-        (info.values_of_continuous_states_changed != 0, (info.next_event_time_defined != 0).then_some(info.next_event_time))
+        (
+            info.values_of_continuous_states_changed != 0,
+            (info.next_event_time_defined != 0).then_some(info.next_event_time),
+        )
     }
 }
 
 impl MeApi for Fmi2 {
     fn instantiate<M: Model>(name: &str) -> Self {
-        let callbacks = Box::new(CallbackFunctions { logger: None, allocate_memory: None, free_memory: None, step_finished: None, component_environment: ptr::null_mut() });
+        let callbacks = Box::new(CallbackFunctions {
+            logger: None,
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: ptr::null_mut(),
+        });
         let (name, token) = (CString::new(name).unwrap(), CString::new(instantiation_token::<M>()).unwrap());
-        let c = unsafe { e2::fmi2Instantiate(name.as_ptr(), MODEL_EXCHANGE, token.as_ptr(), ptr::null(), &*callbacks, 0, 0) };
+        let c = unsafe {
+            e2::fmi2Instantiate(name.as_ptr(), MODEL_EXCHANGE, token.as_ptr(), ptr::null(), &*callbacks, 0, 0)
+        };
         assert!(!c.is_null());
         Fmi2 { c, _callbacks: callbacks }
     }
@@ -97,7 +108,10 @@ impl MeApi for Fmi2 {
 
     fn completed_step(&mut self) -> bool {
         let (mut enter, mut terminate) = (0, 0);
-        check2(unsafe { e2::fmi2CompletedIntegratorStep(self.c, 1, &mut enter, &mut terminate) }, "fmi2CompletedIntegratorStep");
+        check2(
+            unsafe { e2::fmi2CompletedIntegratorStep(self.c, 1, &mut enter, &mut terminate) },
+            "fmi2CompletedIntegratorStep",
+        );
         assert_eq!(terminate, 0);
         enter != 0
     }
@@ -133,9 +147,20 @@ unsafe extern "C" fn print3(_env: *mut c_void, status: i32, category: *const c_c
 
 impl Fmi3 {
     fn update(&mut self) -> (bool, Option<f64>) {
-        let (mut needed, mut terminate, mut nominals, mut changed, mut defined, mut next) = (false, false, false, false, false, 0.0);
+        let (mut needed, mut terminate, mut nominals, mut changed, mut defined, mut next) =
+            (false, false, false, false, false, 0.0);
         check3(
-            unsafe { e3::fmi3UpdateDiscreteStates(self.c, &mut needed, &mut terminate, &mut nominals, &mut changed, &mut defined, &mut next) },
+            unsafe {
+                e3::fmi3UpdateDiscreteStates(
+                    self.c,
+                    &mut needed,
+                    &mut terminate,
+                    &mut nominals,
+                    &mut changed,
+                    &mut defined,
+                    &mut next,
+                )
+            },
             "fmi3UpdateDiscreteStates",
         );
         assert!(!needed && !terminate);
@@ -147,7 +172,17 @@ impl Fmi3 {
 impl MeApi for Fmi3 {
     fn instantiate<M: Model>(name: &str) -> Self {
         let (name, token) = (CString::new(name).unwrap(), CString::new(instantiation_token::<M>()).unwrap());
-        let c = unsafe { e3::fmi3InstantiateModelExchange(name.as_ptr(), token.as_ptr(), ptr::null(), false, false, ptr::null_mut(), Some(print3)) };
+        let c = unsafe {
+            e3::fmi3InstantiateModelExchange(
+                name.as_ptr(),
+                token.as_ptr(),
+                ptr::null(),
+                false,
+                false,
+                ptr::null_mut(),
+                Some(print3),
+            )
+        };
         assert!(!c.is_null());
         Fmi3 { c }
     }
@@ -172,20 +207,32 @@ impl MeApi for Fmi3 {
     }
 
     fn derivatives(&mut self, dx: &mut [f64]) {
-        check3(unsafe { e3::fmi3GetContinuousStateDerivatives(self.c, dx.as_mut_ptr(), dx.len()) }, "fmi3GetContinuousStateDerivatives");
+        check3(
+            unsafe { e3::fmi3GetContinuousStateDerivatives(self.c, dx.as_mut_ptr(), dx.len()) },
+            "fmi3GetContinuousStateDerivatives",
+        );
     }
 
     fn get(&mut self, vrs: &[u32], out: &mut [f64]) {
-        check3(unsafe { e3::fmi3GetFloat64(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) }, "fmi3GetFloat64");
+        check3(
+            unsafe { e3::fmi3GetFloat64(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) },
+            "fmi3GetFloat64",
+        );
     }
 
     fn set(&mut self, vrs: &[u32], values: &[f64]) {
-        check3(unsafe { e3::fmi3SetFloat64(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len()) }, "fmi3SetFloat64");
+        check3(
+            unsafe { e3::fmi3SetFloat64(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len()) },
+            "fmi3SetFloat64",
+        );
     }
 
     fn completed_step(&mut self) -> bool {
         let (mut enter, mut terminate) = (false, false);
-        check3(unsafe { e3::fmi3CompletedIntegratorStep(self.c, true, &mut enter, &mut terminate) }, "fmi3CompletedIntegratorStep");
+        check3(
+            unsafe { e3::fmi3CompletedIntegratorStep(self.c, true, &mut enter, &mut terminate) },
+            "fmi3CompletedIntegratorStep",
+        );
         assert!(!terminate);
         enter
     }
@@ -255,7 +302,15 @@ impl<A: MeApi> Loop<A> {
             plant_u: vrs::<Plant, 3>(["T", "n", "mu"]),
             ctrl_x: vrs::<FtcController, 3>(["V", "gamma", "chi"]),
             ctrl_u: vrs::<FtcController, 3>(["T", "n", "mu"]),
-            ctrl_estimates: vrs::<FtcController, 7>(["sigma_hat_T", "sigma_hat_n", "sigma_hat_mu", "m", "V_m", "gamma_m", "chi_m"]),
+            ctrl_estimates: vrs::<FtcController, 7>([
+                "sigma_hat_T",
+                "sigma_hat_n",
+                "sigma_hat_mu",
+                "m",
+                "V_m",
+                "gamma_m",
+                "chi_m",
+            ]),
             evaluations: 0,
         }
     }

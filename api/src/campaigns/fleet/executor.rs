@@ -16,7 +16,10 @@ use tokio::task::JoinHandle;
 
 use ftc::campaign::{CampaignPlan, CaseOutcome, CaseStatus};
 
-use super::{campaign_of, cancel_subject, failure_subject, from_cbor, max_deliveries_advisory, to_cbor, work_subject, Batch, Failure, Fleet, UNLIMITED};
+use super::{
+    campaign_of, cancel_subject, failure_subject, from_cbor, max_deliveries_advisory, to_cbor, work_subject, Batch,
+    Failure, Fleet, UNLIMITED,
+};
 use crate::campaigns::executor::{Executor, ExecutorHealth, Job, Live, Shared};
 use crate::campaigns::model::CampaignStatus;
 use crate::campaigns::store::{Record, StoreError};
@@ -49,7 +52,13 @@ struct Inner {
 impl FleetExecutor {
     /// The executor on `fleet`; it starts ingesting in [`Executor::adopt`]. Call within the runtime.
     pub fn new(shared: Arc<Shared>, fleet: Fleet, batch: usize) -> Self {
-        let inner = Arc::new(Inner { shared, fleet, batch: batch.max(1), runtime: tokio::runtime::Handle::current(), stop: watch::Sender::new(false) });
+        let inner = Arc::new(Inner {
+            shared,
+            fleet,
+            batch: batch.max(1),
+            runtime: tokio::runtime::Handle::current(),
+            stop: watch::Sender::new(false),
+        });
         Self { inner, tasks: Mutex::new(Vec::new()) }
     }
 
@@ -128,7 +137,10 @@ impl Executor for FleetExecutor {
     }
 
     fn health(&self) -> ExecutorHealth {
-        ExecutorHealth { executor: "nats", connected: self.inner.fleet.connection.client.connection_state() == State::Connected }
+        ExecutorHealth {
+            executor: "nats",
+            connected: self.inner.fleet.connection.client.connection_state() == State::Connected,
+        }
     }
 }
 
@@ -146,7 +158,12 @@ impl Inner {
 
     /// Runs `operation` until it succeeds, every [`RETRY`] while the server is unreachable;
     /// `None` when `give_up` holds first.
-    async fn retry<T, E: std::fmt::Display, F: Future<Output = Result<T, E>>>(&self, what: &str, give_up: impl Fn() -> bool, operation: impl Fn() -> F) -> Option<T> {
+    async fn retry<T, E: std::fmt::Display, F: Future<Output = Result<T, E>>>(
+        &self,
+        what: &str,
+        give_up: impl Fn() -> bool,
+        operation: impl Fn() -> F,
+    ) -> Option<T> {
         let mut warned = false;
         loop {
             match operation().await {
@@ -165,9 +182,14 @@ impl Inner {
     }
 
     /// Runs a store operation off the runtime.
-    async fn blocking<T: Send + 'static>(self: &Arc<Self>, operation: impl FnOnce(&Shared) -> Result<T, StoreError> + Send + 'static) -> Result<T, StoreError> {
+    async fn blocking<T: Send + 'static>(
+        self: &Arc<Self>,
+        operation: impl FnOnce(&Shared) -> Result<T, StoreError> + Send + 'static,
+    ) -> Result<T, StoreError> {
         let inner = self.clone();
-        tokio::task::spawn_blocking(move || operation(&inner.shared)).await.unwrap_or_else(|e| Err(StoreError::Backend(e.to_string())))
+        tokio::task::spawn_blocking(move || operation(&inner.shared))
+            .await
+            .unwrap_or_else(|e| Err(StoreError::Backend(e.to_string())))
     }
 
     /// Marks the campaign running, publishes its document and its `indices` in batches
@@ -195,15 +217,25 @@ impl Inner {
             return;
         }
         let subject = work_subject(&id);
-        if purge && self.retry("purging old batches", cancelled, || self.fleet.work.purge().filter(&subject).into_future()).await.is_none() {
+        if purge
+            && self
+                .retry("purging old batches", cancelled, || self.fleet.work.purge().filter(&subject).into_future())
+                .await
+                .is_none()
+        {
             return;
         }
         let js = &self.fleet.connection.jetstream;
         let dispatch = uuid::Uuid::new_v4().simple().to_string();
         for chunk in indices.chunks(self.batch) {
             // The message id lets the server drop a batch that a retry publishes twice.
-            let message = || PublishMessage::build().payload(to_cbor(&Batch { indices: chunk.to_vec() })).message_id(format!("{dispatch}.{}", chunk[0]));
-            let publish = || async { js.send_publish(subject.clone(), message()).await?.await.map_err(async_nats::Error::from) };
+            let message = || {
+                PublishMessage::build()
+                    .payload(to_cbor(&Batch { indices: chunk.to_vec() }))
+                    .message_id(format!("{dispatch}.{}", chunk[0]))
+            };
+            let publish =
+                || async { js.send_publish(subject.clone(), message()).await?.await.map_err(async_nats::Error::from) };
             if self.retry("publishing a batch", cancelled, publish).await.is_none() {
                 return;
             }
@@ -224,7 +256,10 @@ impl Inner {
         let never = || false;
         self.retry("announcing the cancel", never, || client.publish(cancel_subject(&id), bytes::Bytes::new())).await;
         let subject = work_subject(&id);
-        self.retry("purging the batches of a cancelled campaign", never, || self.fleet.work.purge().filter(&subject).into_future()).await;
+        self.retry("purging the batches of a cancelled campaign", never, || {
+            self.fleet.work.purge().filter(&subject).into_future()
+        })
+        .await;
         self.retry("removing the document of a stopped campaign", never, || self.fleet.documents.delete(&id)).await;
     }
 
@@ -246,7 +281,9 @@ impl Inner {
             let (id, live) = (id.clone(), live.clone());
             self.blocking(move |shared| shared.land(&id, &live, &cases)).await?
         };
-        if done == live.progress.borrow().progress.total && self.shared.running(&id).is_some_and(|l| Arc::ptr_eq(&l, &live)) {
+        if done == live.progress.borrow().progress.total
+            && self.shared.running(&id).is_some_and(|l| Arc::ptr_eq(&l, &live))
+        {
             self.complete(&id, &live);
         }
         Ok(())
@@ -258,7 +295,13 @@ impl Inner {
     async fn ingest(self: Arc<Self>) {
         let mut stop = self.stop.subscribe();
         while !self.stopped() {
-            let stream = self.fleet.ingest.stream().max_messages_per_batch(INGEST_CHUNK).heartbeat(Duration::from_secs(2)).expires(Duration::from_secs(10));
+            let stream = self
+                .fleet
+                .ingest
+                .stream()
+                .max_messages_per_batch(INGEST_CHUNK)
+                .heartbeat(Duration::from_secs(2))
+                .expires(Duration::from_secs(10));
             let messages = match stream.messages().await {
                 Ok(messages) => messages,
                 Err(e) => {
@@ -316,10 +359,20 @@ impl Inner {
     /// with the reason its last worker reported, and removes the batch from the work queue.
     async fn watch_failures(self: Arc<Self>) {
         let client = &self.fleet.connection.client;
-        let Some(mut advisories) = self.retry("subscribing to the max-deliveries advisories", || false, || client.subscribe(max_deliveries_advisory())).await else {
+        let Some(mut advisories) = self
+            .retry(
+                "subscribing to the max-deliveries advisories",
+                || false,
+                || client.subscribe(max_deliveries_advisory()),
+            )
+            .await
+        else {
             return;
         };
-        let Some(mut reports) = self.retry("subscribing to the workers' failure reports", || false, || client.subscribe(failure_subject("*"))).await else {
+        let Some(mut reports) = self
+            .retry("subscribing to the workers' failure reports", || false, || client.subscribe(failure_subject("*")))
+            .await
+        else {
             return;
         };
         // The last reason reported for each batch still being delivered again, by sequence.
@@ -356,9 +409,16 @@ impl Inner {
 
     /// Marks the cases of the batch at `stream_seq` `failed`, with the last `reason` a
     /// worker reported for it (none when its workers crashed or ran out of time).
-    async fn fail_batch(self: &Arc<Self>, MaxDeliveries { stream_seq, deliveries }: MaxDeliveries, reason: Option<String>) {
+    async fn fail_batch(
+        self: &Arc<Self>,
+        MaxDeliveries { stream_seq, deliveries }: MaxDeliveries,
+        reason: Option<String>,
+    ) {
         let work = &self.fleet.work;
-        let Some(message) = self.retry("reading a failed batch", || false, || work.get_raw_message(stream_seq)).await else { return };
+        let Some(message) = self.retry("reading a failed batch", || false, || work.get_raw_message(stream_seq)).await
+        else {
+            return;
+        };
         let batch = from_cbor::<Batch>(&message.payload);
         if let (Some(id), Ok(batch)) = (campaign_of(&message.subject), batch) {
             if let Some(live) = self.shared.running(id) {
@@ -368,7 +428,12 @@ impl Inner {
                 };
                 tracing::warn!(campaign = id, cases = ?batch.indices, "{why}; marking the cases failed");
                 let total = live.plan.len();
-                let failed = batch.indices.iter().filter(|&&i| i < total).map(|&i| CaseOutcome::unrun(&live.plan, i, CaseStatus::Failed, why.clone())).collect();
+                let failed = batch
+                    .indices
+                    .iter()
+                    .filter(|&&i| i < total)
+                    .map(|&i| CaseOutcome::unrun(&live.plan, i, CaseStatus::Failed, why.clone()))
+                    .collect();
                 if let Err(e) = self.land(id.to_owned(), live, failed).await {
                     tracing::error!(campaign = id, error = %e, "storing failed cases");
                 }

@@ -68,7 +68,8 @@ pub fn max_deliveries_advisory() -> String {
 }
 
 /// The plan limits of a fleet's campaign: the service checked its own limits already.
-pub const UNLIMITED: ftc::campaign::PlanLimits = ftc::campaign::PlanLimits { cases: usize::MAX, total_steps: f64::INFINITY };
+pub const UNLIMITED: ftc::campaign::PlanLimits =
+    ftc::campaign::PlanLimits { cases: usize::MAX, total_steps: f64::INFINITY };
 
 /// A worker's report of a batch it could not run (a case panicked, the campaign document
 /// could not be read, a result could not be stored).
@@ -151,7 +152,9 @@ impl Credentials {
             (Some(_), Some(_), _) => Err("set either FTC_NATS_TOKEN or FTC_NATS_USER, not both".to_owned()),
             (Some(token), None, None) => Ok(Self::Token(token)),
             (None, Some(user), Some(password)) => Ok(Self::UserPassword(user, password)),
-            (None, Some(_), None) => Err("FTC_NATS_USER needs FTC_NATS_PASSWORD (or FTC_NATS_PASSWORD_FILE)".to_owned()),
+            (None, Some(_), None) => {
+                Err("FTC_NATS_USER needs FTC_NATS_PASSWORD (or FTC_NATS_PASSWORD_FILE)".to_owned())
+            }
             (_, None, Some(_)) => Err("FTC_NATS_PASSWORD needs FTC_NATS_USER".to_owned()),
             (None, None, None) => Ok(Self::None),
         }
@@ -244,7 +247,11 @@ impl Connection {
     /// Creates (or checks) everything the fleet needs, with the redelivery settings `delivery`.
     pub async fn set_up(self, delivery: Delivery) -> std::io::Result<Fleet> {
         let documents = self.documents(true).await?;
-        let work = self.jetstream.get_or_create_stream(work_queue(WORK, "ftc.work.*")).await.map_err(|e| setup_error(WORK, e))?;
+        let work = self
+            .jetstream
+            .get_or_create_stream(work_queue(WORK, "ftc.work.*"))
+            .await
+            .map_err(|e| setup_error(WORK, e))?;
         let workers = consumer::pull::Config {
             durable_name: Some(WORKERS.to_owned()),
             ack_policy: consumer::AckPolicy::Explicit,
@@ -254,7 +261,9 @@ impl Connection {
             ..Default::default()
         };
         match work.get_consumer::<consumer::pull::Config>(WORKERS).await {
-            Ok(existing) if existing.cached_info().config.ack_wait == delivery.ack_wait && existing.cached_info().config.max_deliver == delivery.max_deliver => {}
+            Ok(existing)
+                if existing.cached_info().config.ack_wait == delivery.ack_wait
+                    && existing.cached_info().config.max_deliver == delivery.max_deliver => {}
             Ok(_) => {
                 // Other redelivery settings: the batches stay in the stream for the new consumer.
                 work.delete_consumer(WORKERS).await.map_err(|e| setup_error(WORKERS, e))?;
@@ -264,7 +273,11 @@ impl Connection {
                 work.create_consumer(workers).await.map_err(|e| setup_error(WORKERS, e))?;
             }
         }
-        let results = self.jetstream.get_or_create_stream(work_queue(RESULTS, "ftc.results.*")).await.map_err(|e| setup_error(RESULTS, e))?;
+        let results = self
+            .jetstream
+            .get_or_create_stream(work_queue(RESULTS, "ftc.results.*"))
+            .await
+            .map_err(|e| setup_error(RESULTS, e))?;
         let ingest = consumer::pull::Config {
             durable_name: Some(INGEST.to_owned()),
             ack_policy: consumer::AckPolicy::Explicit,

@@ -18,7 +18,10 @@ use futures_util::StreamExt;
 
 use ftc::campaign::{run_case, CampaignPlan, CampaignSpec};
 
-use super::{campaign_of, cancel_subject, connect, failure_subject, from_cbor, result_subject, to_cbor, Batch, Connection, Failure, UNLIMITED, WORK, WORKERS};
+use super::{
+    campaign_of, cancel_subject, connect, failure_subject, from_cbor, result_subject, to_cbor, Batch, Connection,
+    Failure, UNLIMITED, WORK, WORKERS,
+};
 use crate::campaigns::runner::panic_message;
 
 /// The settings of `ftc-api worker`.
@@ -68,7 +71,14 @@ pub async fn run_worker(args: WorkerArgs, shutdown: impl Future<Output = ()> + S
     let connection = connect(&args.nats, "ftc-api worker").await?;
     let (documents, consumer) = wait_for_the_service(&connection).await?;
     let ack_wait = consumer.cached_info().config.ack_wait;
-    let worker = Arc::new(Worker { connection, documents, consumer, ack_wait, plans: Mutex::default(), cancels: Mutex::default() });
+    let worker = Arc::new(Worker {
+        connection,
+        documents,
+        consumer,
+        ack_wait,
+        plans: Mutex::default(),
+        cancels: Mutex::default(),
+    });
     tracing::info!(nats = worker.connection.url, threads, ack_wait = ?ack_wait, "worker pulling batches");
     println!("worker ready");
     let stopping = Arc::new(AtomicBool::new(false));
@@ -162,9 +172,14 @@ impl Worker {
         if let Some(plan) = self.plans.lock().unwrap_or_else(|p| p.into_inner()).get(id) {
             return Ok(Some(plan.clone()));
         }
-        let Some(document) = self.documents.get(id).await.map_err(|e| format!("reading the campaign document: {e}"))? else { return Ok(None) };
+        let Some(document) = self.documents.get(id).await.map_err(|e| format!("reading the campaign document: {e}"))?
+        else {
+            return Ok(None);
+        };
         let spec: CampaignSpec = from_cbor(&document).map_err(|e| format!("decoding the campaign document: {e}"))?;
-        let plan = Arc::new(CampaignPlan::within(&spec, UNLIMITED).map_err(|e| format!("the campaign document is invalid: {e}"))?);
+        let plan = Arc::new(
+            CampaignPlan::within(&spec, UNLIMITED).map_err(|e| format!("the campaign document is invalid: {e}"))?,
+        );
         self.plans.lock().unwrap_or_else(|p| p.into_inner()).insert(id.to_owned(), plan.clone());
         Ok(Some(plan))
     }
@@ -172,7 +187,13 @@ impl Worker {
     /// Runs the batch of `message`, publishing each case's result as it finishes.
     async fn handle(self: &Arc<Self>, message: Message) -> Ran {
         let Some(id) = campaign_of(&message.subject).map(str::to_owned) else {
-            return Ran { message, id: String::new(), outcome: Outcome::Dropped, stored: Vec::new(), client: self.connection.client.clone() };
+            return Ran {
+                message,
+                id: String::new(),
+                outcome: Outcome::Dropped,
+                stored: Vec::new(),
+                client: self.connection.client.clone(),
+            };
         };
         let (outcome, stored) = tokio::select! {
             ran = self.run_batch(&id, &message) => ran,
@@ -211,7 +232,8 @@ impl Worker {
                     if cancel.load(Ordering::SeqCst) {
                         return Ok(false);
                     }
-                    let case = catch_unwind(AssertUnwindSafe(|| run_case(&plan, index))).map_err(|p| format!("case {index}: {}", panic_message(p.as_ref())))?;
+                    let case = catch_unwind(AssertUnwindSafe(|| run_case(&plan, index)))
+                        .map_err(|p| format!("case {index}: {}", panic_message(p.as_ref())))?;
                     if results.send(case).is_err() {
                         return Ok(false);
                     }
@@ -263,7 +285,8 @@ impl Ran {
             Outcome::Done => message.double_ack().await,
             Outcome::Dropped => message.ack_with(AckKind::Term).await,
             Outcome::Failed(why) => {
-                let (delivered, stream_seq) = message.info().map_or((0, None), |i| (i.delivered, Some(i.stream_sequence)));
+                let (delivered, stream_seq) =
+                    message.info().map_or((0, None), |i| (i.delivered, Some(i.stream_sequence)));
                 tracing::error!(campaign = id, delivered, "{why}; the batch will be delivered again");
                 if let Some(stream_seq) = stream_seq {
                     client.publish(failure_subject(&id), to_cbor(&Failure { stream_seq, why })).await.ok();
