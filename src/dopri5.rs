@@ -15,6 +15,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::Divergence;
+use crate::math::powf;
 use crate::rk4::OdeState;
 
 /// A state whose components the error norm can weigh one by one.
@@ -194,7 +195,7 @@ impl<Y: Components> Dopri5<Y> {
             Ok(dy1) => norm(&(dy1 + self.dy * -1.0)) / h0,
             Err(_) => return h0,
         };
-        let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
+        let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { powf(0.01 / d1.max(d2), 0.2) };
         (100.0 * h0).min(h1).min(self.h_max)
     }
 
@@ -250,9 +251,9 @@ impl<Y: Components> Dopri5<Y> {
                     continue;
                 }
             };
-            let fac11 = err.powf(EXPONENT);
+            let fac11 = powf(err, EXPONENT);
             if err <= 1.0 {
-                let fac = (fac11 / self.previous_error.powf(BETA) / SAFETY).clamp(1.0 / MAX_GROWTH, MAX_SHRINK);
+                let fac = (fac11 / powf(self.previous_error, BETA) / SAFETY).clamp(1.0 / MAX_GROWTH, MAX_SHRINK);
                 let mut h_new = h / fac;
                 if self.rejected_last {
                     h_new = h_new.min(h);

@@ -11,13 +11,16 @@
 //! - [`signal`], [`scenario`], [`preset`]: scenario descriptions;
 //! - [`cosim`]: the plant and the controller as co-simulation units;
 //! - [`engine`]: the closed loop in continuous and sampled semantics;
+//! - [`math`]: the transcendental functions the model calls, the same bits on every target;
 //! - [`rk4`], [`dopri5`]: its integrators (fixed step; error-controlled with dense output);
 //! - [`campaign`]: seeded fault campaigns over many variations of a scenario;
 //! - [`noise`]: seeded measurement noise and bias;
 //! - [`metrics`], [`result`]: what a run returns; [`arrow`]: results as Arrow IPC streams.
 //! - [`figures`]: SVG figures of results (tracking, estimates, controls, comparison).
 
+#[cfg(feature = "arrow")]
 pub mod arrow;
+#[cfg(feature = "campaign")]
 pub mod campaign;
 pub mod controller;
 pub mod cosim;
@@ -25,8 +28,10 @@ pub mod design;
 pub mod dopri5;
 pub mod engine;
 pub mod error;
+#[cfg(feature = "figures")]
 pub mod figures;
 pub mod gains;
+pub mod math;
 pub mod metrics;
 pub mod noise;
 pub mod observer;

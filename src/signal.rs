@@ -43,7 +43,7 @@ impl Signal {
         match self {
             Signal::Constant(v) => *v,
             Signal::Points(points) => piecewise_linear(points, t),
-            Signal::Sine(s) => s.offset + s.amplitude * (s.omega * t + s.phase).sin(),
+            Signal::Sine(s) => s.offset + s.amplitude * crate::math::sin(s.omega * t + s.phase),
             Signal::Sum(parts) => parts.iter().map(|p| p.at(t)).sum(),
         }
     }

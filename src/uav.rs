@@ -6,6 +6,7 @@ use nalgebra::{Matrix3, Vector3};
 use num_dual::DualNum;
 use serde::{Deserialize, Serialize};
 
+use crate::math;
 use crate::plant::NonAffinePlant;
 
 /// Default bank-angle command limit (rad): 160 deg. Table 1 gives none. The LOE model
@@ -111,8 +112,8 @@ impl Uav {
     /// (SPEC section 4): `n = cos(gamma)`, `mu = 0`, `T` from `V' = 0`.
     pub fn trim(&self, x: &Vector3<f64>) -> Vector3<f64> {
         let (v, gamma) = (x[0], x[1]);
-        let n = gamma.cos();
-        let thrust = -(self.c11 * v * v + self.c12 * n * n / (v * v) + self.c13 * gamma.sin()) / self.c14;
+        let n = math::cos(gamma);
+        let thrust = -(self.c11 * v * v + self.c12 * n * n / (v * v) + self.c13 * math::sin(gamma)) / self.c14;
         Vector3::new(thrust, n, 0.0)
     }
 
@@ -165,7 +166,7 @@ impl Uav {
         if cached.v == x[0] && cached.gamma == x[1] {
             return cached;
         }
-        let (sin_gamma, cos_gamma) = x[1].sin_cos();
+        let (sin_gamma, cos_gamma) = math::sin_cos(x[1]);
         let inv_v = x[0].recip();
         let terms = StateTerms { v: x[0], gamma: x[1], sin_gamma, cos_gamma, inv_v, inv_vcg: inv_v / cos_gamma };
         self.state_terms.set(terms);
@@ -174,7 +175,7 @@ impl Uav {
 
     fn partials(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> Partials {
         let StateTerms { sin_gamma, cos_gamma, inv_v, inv_vcg, .. } = self.state_terms(x);
-        let (sin_mu, cos_mu) = (sigma[2] * u[2]).sin_cos();
+        let (sin_mu, cos_mu) = math::sin_cos(sigma[2] * u[2]);
         let load = sigma[1] * u[1];
         let inv_v2 = inv_v * inv_v;
         let f = Vector3::new(
@@ -247,6 +248,11 @@ impl NonAffinePlant for Uav {
             (cos_gamma * self.c21 + load * cos_mu * self.c22) * inv_v,
             load * sin_mu * self.c31 * inv_v / cos_gamma,
         )
+    }
+
+    /// Eq. (26) in plain floating point, over [`crate::math`] (the same bits on every target).
+    fn f(&self, x: &Vector3<f64>, u: &Vector3<f64>, sigma: &Vector3<f64>) -> Vector3<f64> {
+        self.partials(x, u, sigma).f
     }
 
     /// Hand-derived `(f, df/du)` of eq. (26): the benchmark in `benches/scenario.rs`

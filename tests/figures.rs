@@ -123,8 +123,11 @@ impl Linear {
         let (first, last) = (points[0], points[points.len() - 1]);
         let b = (last.1 - first.1) / (last.0 - first.0);
         let line = Linear(first.1 - b * first.0, b);
+        // Within 1 of the fitted axis, or within the pixel the labels are rounded to where
+        // one pixel spans more than 1 (a value axis over thousands).
+        let tolerance = 1.0f64.max(b.abs());
         for (x, y) in points {
-            assert!((line.at(*x) - y).abs() <= 1.0 + 1e-6 * y.abs(), "tick {x} -> {y} off the axis");
+            assert!((line.at(*x) - y).abs() <= tolerance + 1e-6 * y.abs(), "tick {x} -> {y} off the axis");
         }
         line
     }

@@ -1,6 +1,6 @@
 //! Cost of the FMUs through their C API against the in-process sampled engine.
 //!
-//! `cargo bench -p ftc-fmu` (figures in docs/fmus.md):
+//! `cargo bench -p ftc-fmu-runtime` (figures in docs/fmus.md):
 //! - one controller `fmi2DoStep` and one `fmi3DoStep` of 1 ms inside the paper's
 //!   closed loop (the two C APIs on the same instance core);
 //! - one Gauss-Seidel communication step (exchange and both `fmi2DoStep`) of 1 ms;

@@ -7,7 +7,7 @@
 //! evaluations per run, so (C API - direct) / 240,000 is the FMI overhead per
 //! derivative evaluation and direct / 240,000 the model's own evaluation.
 //!
-//! `cargo bench -p ftc-fmu --bench model_exchange -- --warm-up-time 1 --measurement-time 3`
+//! `cargo bench -p ftc-fmu-runtime --bench model_exchange -- --warm-up-time 1 --measurement-time 3`
 
 #[path = "../tests/common/master.rs"]
 mod master;

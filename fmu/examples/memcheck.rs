@@ -5,7 +5,7 @@
 //! bad arguments, NULL pointers, FMU states got, serialized, restored and freed,
 //! resets, a discarded step. tests/fmu/test_memcheck.py runs it under valgrind.
 //!
-//! `cargo run --release -p ftc-fmu --example memcheck -- target/fmu`
+//! `cargo run --release -p ftc-fmu-runtime --example memcheck -- target/fmu`
 //! `valgrind --leak-check=full target/release/examples/memcheck target/fmu`
 
 use std::ffi::{c_char, c_void, CStr, CString};

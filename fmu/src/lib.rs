@@ -10,26 +10,18 @@
 //! continuous for Model Exchange). Layers, each importing only those below it:
 //! [`variables`] (the tables), [`model`] (the version-neutral model interface),
 //! [`instance`] (state machine, values, snapshots), [`glue`] (what both C APIs
-//! share), [`fmi2::export`] and [`fmi3::export`] (one C API per FMI version),
-//! [`description`] (both `modelDescription.xml` from the tables) and [`package`]
-//! (the `.fmu` archives).
-//! The closed loop as one file: [`system`] (components, connections, designs),
-//! [`ssp`] (`ClosedLoop.ssp`), [`osp`] (`osp/OspSystemStructure.xml`); [`compat`]
-//! writes the cross-check artifacts (`compat/`).
+//! share), [`fmi2::export`] and [`fmi3::export`] (one C API per FMI version).
+//! This crate is the FMUs' binary and nothing else: the model descriptions, the
+//! archives and the closed-loop files are written by the packager (`fmu/packager`,
+//! package `ftc-fmu`) from the tables here.
 
-pub mod compat;
 pub mod controller;
-pub mod description;
 pub mod fmi2;
 pub mod fmi3;
 pub mod glue;
 pub mod instance;
 pub mod model;
-pub mod osp;
-pub mod package;
 pub mod plant;
-pub mod ssp;
-pub mod system;
 pub mod variables;
 
 pub use controller::FtcController;

@@ -68,7 +68,7 @@ def plant_reference():
     """The core library's PlantUnit driven open loop (fmu/src/bin/plant-reference.rs)."""
     exe = RELEASE / "plant-reference"
     if not exe.is_file():
-        _cargo("build", "--release", "-p", "ftc-fmu", "--bin", "plant-reference")
+        _cargo("build", "--release", "-p", "ftc-fmu-runtime", "--bin", "plant-reference")
 
     def run(document):
         out = subprocess.run([str(exe)], input=json.dumps(document), check=True, capture_output=True, text=True)

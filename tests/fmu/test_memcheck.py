@@ -18,7 +18,7 @@ RELEASE = ROOT / "target" / "release"
 def driver():
     exe = RELEASE / "examples" / "memcheck"
     if not exe.is_file():
-        subprocess.run(["cargo", "build", "--release", "-p", "ftc-fmu", "--example", "memcheck"], cwd=ROOT, check=True)
+        subprocess.run(["cargo", "build", "--release", "-p", "ftc-fmu-runtime", "--example", "memcheck"], cwd=ROOT, check=True)
     return exe
 
 

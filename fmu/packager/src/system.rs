@@ -4,9 +4,9 @@
 //! of one unit feeds the input of the same name of the other) and the controller
 //! designs as parameter sets.
 
-use crate::model::Model;
-use crate::variables::{Causality, Variable};
-use crate::{FtcController, Plant};
+use ftc_fmu::model::Model;
+use ftc_fmu::variables::{Causality, Variable};
+use ftc_fmu::{FtcController, Plant};
 
 /// The system's name (`ClosedLoop.ssp`, the SSD's system).
 pub const NAME: &str = "ClosedLoop";

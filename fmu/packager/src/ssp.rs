@@ -19,7 +19,7 @@ use zip::{CompressionMethod, ZipWriter};
 
 use crate::description::{causality, escape, value};
 use crate::system::{self, Component, Design, DESIGNS};
-use crate::variables::{Causality, Type, Unit, Variable};
+use ftc_fmu::variables::{Causality, Type, Unit, Variable};
 
 const VERSION: &str = env!("CARGO_PKG_VERSION");
 /// The MIME types SSP 1.0 names for FMU components and parameter sets.

@@ -22,12 +22,12 @@ use std::fmt::Write as _;
 use std::io;
 use std::path::{Path, PathBuf};
 
-use crate::instance::{Failure, Fmu, Instance, Interface};
-use crate::model::Model;
-use crate::package::FmiVersion;
+use crate::package::Platform;
 use crate::system::{self, Component};
-use crate::variables::{Causality, Type, Variable};
-use crate::{FtcController, Plant};
+use ftc_fmu::instance::{Failure, Fmu, Instance, Interface};
+use ftc_fmu::model::Model;
+use ftc_fmu::variables::{Causality, Type, Variable};
+use ftc_fmu::{FtcController, Plant};
 
 const VERSION: &str = env!("CARGO_PKG_VERSION");
 /// The cross-check rules' limit on the variables of a reference result.
@@ -40,9 +40,14 @@ pub const REFERENCE_INTERVAL: f64 = 0.01;
 /// magnitude over the run (`_ref.opt`).
 pub const REL_TOL: f64 = 1e-4;
 
+/// The FMI 2.0 platform folder of this machine, where the results computed here belong.
+fn host_folder() -> &'static str {
+    Platform::host().and_then(|p| p.fmi2).unwrap_or("unsupported")
+}
+
 /// The folder of one FMU's artifacts below `compat/`.
 pub fn model_dir(component: &Component) -> PathBuf {
-    ["2.0", "cs", FmiVersion::Fmi2.platform(), "ftc-fmu", VERSION, component.identifier].iter().collect()
+    ["2.0", "cs", host_folder(), "ftc-fmu", VERSION, component.identifier].iter().collect()
 }
 
 /// The outputs recorded in `_ref.csv`.
