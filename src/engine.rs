@@ -102,7 +102,7 @@ impl<'a> Recorder<'a> {
 }
 
 /// Time of base step `k` of `steps`, the last one ending exactly at `duration`.
-fn grid_time(k: usize, steps: usize, base: f64, duration: f64) -> f64 {
+pub(crate) fn grid_time(k: usize, steps: usize, base: f64, duration: f64) -> f64 {
     if k == steps {
         duration
     } else {

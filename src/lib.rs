@@ -13,11 +13,13 @@
 //! - [`engine`]: the closed loop in continuous and sampled semantics;
 //! - [`rk4`], [`dopri5`]: its integrators (fixed step; error-controlled with dense output);
 //! - [`campaign`]: seeded fault campaigns over many variations of a scenario;
+//! - [`benchmark`]: the benchmark suite, its scorecard and reports;
 //! - [`noise`]: seeded measurement noise and bias;
 //! - [`metrics`], [`result`]: what a run returns; [`arrow`]: results as Arrow IPC streams.
 //! - [`figures`]: SVG figures of results (tracking, estimates, controls, comparison).
 
 pub mod arrow;
+pub mod benchmark;
 pub mod campaign;
 pub mod controller;
 pub mod cosim;

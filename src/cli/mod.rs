@@ -1,5 +1,6 @@
 //! The command line of `ftc`: one module per subcommand.
 
+mod benchmark;
 mod campaign;
 mod input;
 mod plot;
@@ -33,6 +34,12 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Run a fault campaign: many variations of a scenario, in parallel, with aggregates.
     Campaign(campaign::CampaignArgs),
+    /// Fly the benchmark suite (benchmarks/suite-v1.json) and write its scorecard:
+    /// DIR/report.json, DIR/report.md and DIR/report.html.
+    ///
+    /// With --inputs, write what an FMU harness needs to fly the suite instead; with
+    /// --flights, score what it flew (examples/score.py does both).
+    Benchmark(benchmark::BenchmarkArgs),
     /// Run a scenario and draw one figure of it as SVG.
     ///
     /// tracking: V, gamma, chi with their reference model outputs; estimates: sigma^
@@ -55,6 +62,7 @@ impl Cli {
             Command::Presets { name } => presets::run(name.as_deref()),
             Command::Campaign(args) => campaign::run(args),
             Command::Plot(args) => plot::run(args),
+            Command::Benchmark(args) => benchmark::run(args),
         };
         outcome.unwrap_or_else(|message| {
             eprintln!("ftc: {message}");

@@ -4,12 +4,14 @@
 //! - [`estimates`]: the LOE estimates sigma^ against the true sigma;
 //! - [`controls`]: the commanded T, n, mu with their limits;
 //! - [`comparison`]: FTC and baseline overlaid on the tracking panels;
-//! - [`campaign`]: a campaign's metric against a varied parameter, successes and failures apart.
+//! - [`campaign`]: a campaign's metric against a varied parameter, successes and failures apart;
+//! - [`benchmark`]: a benchmark report's success rate, heading error and recovery per case and design.
 //!
 //! Each renders a [`chart::Page`] of [`chart::WIDTH`] x [`chart::HEIGHT`] px; lines are
 //! decimated to at most [`chart::MAX_POINTS`] points.
 //! [`Figure::render`] runs a scenario and draws one figure of it.
 
+mod benchmark;
 mod campaign;
 pub mod chart;
 mod comparison;
@@ -24,6 +26,7 @@ use std::str::FromStr;
 use plotters::drawing::DrawingAreaErrorKind;
 use serde::{Deserialize, Serialize};
 
+pub use benchmark::benchmark;
 pub use campaign::{campaign, CaseMetric};
 pub use comparison::comparison;
 pub use controls::controls;

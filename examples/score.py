@@ -1,0 +1,212 @@
+#!/usr/bin/env python3
+"""Score any controller FMU on the benchmark suite (benchmarks/suite-v1.json).
+
+    cargo build --release --bin ftc && cargo run --release -p ftc-fmu   # the ftc binary and target/fmu/*.fmu
+    tests/.venv/bin/python examples/score.py CONTROLLER.fmu [--parameter NAME=VALUE ...] [--reduced] [--case NAME ...] -o DIR
+
+writes DIR/report.json, DIR/report.md and DIR/report.html, the report `ftc benchmark`
+writes for our designs. The controller (FMI 2.0 or 3.0, Co-Simulation) needs inputs
+`V gamma chi` and outputs `T n mu`; it gets `r_V r_gamma r_chi` when it has them (else it
+must carry the mission's reference itself), and its `sigma_hat_T sigma_hat_n sigma_hat_mu`
+are scored when present. A parameter `scenario` (ours: 1 = the paper's built-in
+references) is set to 0 unless given.
+
+How: `ftc benchmark --inputs` writes each flight's inputs on its communication grid
+(the true LOE factors, the disturbance, the mission's reference and the measurement
+noise). This master flies the project's `UavPlant` FMU (of the controller's FMI version,
+`scenario = 0`, `saturate` as the case says) with the controller as `ftc benchmark` flies
+the two units (Gauss-Seidel: at t_k set sigma_k and w_k into the plant, x_k plus the
+noise and r_k into the controller, u_k into the plant, then step the controller and the
+plant over the step with their inputs held; both start from the true initial state),
+writes each flight as an Arrow stream, and `ftc benchmark --flights` scores them with the
+core's scorecard. For our FtcController the report equals the core's to rounding.
+"""
+
+import argparse
+import json
+import os
+import pathlib
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+import pyarrow as pa
+from fmpy.fmi1 import FMICallException
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from ftc_cosim import FMU_DIR, ROOT, Unit  # noqa: E402
+
+MEASURED = ["V", "gamma", "chi"]
+REFERENCES = ["r_V", "r_gamma", "r_chi"]
+COMMANDS = ["T", "n", "mu"]
+ESTIMATES = ["sigma_hat_T", "sigma_hat_n", "sigma_hat_mu"]
+PLANT_INPUTS = ["sigma_T", "sigma_n", "sigma_mu", "w_V", "w_gamma", "w_chi"]
+
+
+def ftc_binary():
+    """The `ftc` command: $FTC_BIN, else target/release/ftc."""
+    path = pathlib.Path(os.environ.get("FTC_BIN", ROOT / "target" / "release" / "ftc"))
+    if not path.exists():
+        sys.exit(f"score.py: {path} not found; build it with `cargo build --release --bin ftc` or set FTC_BIN")
+    return str(path)
+
+
+def typed(unit, name, text):
+    """The value of parameter `name` of `unit` from its text, by the variable's type."""
+    if name not in unit.variables:
+        raise SystemExit(f"score.py: the controller has no variable `{name}`")
+    kind = unit.variables[name].type
+    if kind in ("Real", "Float64"):
+        return float(text)
+    if kind in ("Integer", "Int32"):
+        return int(text)
+    if kind == "Boolean":
+        if text.lower() not in ("true", "false", "1", "0"):
+            raise SystemExit(f"score.py: `{name}` is Boolean: give true or false, not `{text}`")
+        return text.lower() in ("true", "1")
+    raise SystemExit(f"score.py: `{name}` is of type {kind}, which --parameter does not set")
+
+
+def read_inputs(path):
+    with pa.OSFile(str(path), "rb") as f:
+        table = pa.ipc.open_stream(f).read_all()
+    return {name: table.column(name).to_numpy() for name in table.column_names}
+
+
+def fly(flight, inputs, controller_path, plant_path, parameters):
+    """Flies one flight; returns the recorded columns and where a step failed (or None)."""
+    plant = Unit(plant_path, "plant")
+    controller = Unit(controller_path, "controller")
+    try:
+        missing = [n for n in MEASURED + COMMANDS if n not in controller.variables]
+        if missing:
+            raise SystemExit(f"score.py: {controller_path} lacks the variables {missing}")
+        initial = flight["initial"]
+        plant.set(scenario=0, saturate=flight["saturate"], step=flight["step"],
+                  V0=initial["V"], gamma0=initial["gamma"], chi0=initial["chi"])
+        given = dict(parameters)
+        if "scenario" in controller.variables and "scenario" not in given:
+            given["scenario"] = 0
+        controller.set(**{name: typed(controller, name, str(value)) for name, value in given.items()})
+        has_r = all(n in controller.variables for n in REFERENCES)
+        has_estimates = all(n in controller.variables for n in ESTIMATES)
+        for unit in (plant, controller):
+            unit.start(0.0)
+        controller.set_real(controller.vrs(MEASURED), plant.get(MEASURED))
+        if has_r:
+            controller.set_real(controller.vrs(REFERENCES), [inputs[n][0] for n in ("r_V", "r_gamma", "r_chi")])
+        plant.fmu.exitInitializationMode()
+        controller.fmu.exitInitializationMode()
+
+        time = inputs["time"]
+        rows = len(time)
+        exogenous = np.column_stack([inputs[n] for n in PLANT_INPUTS])
+        noise = np.column_stack([inputs[n] for n in ("noise_V", "noise_gamma", "noise_chi")])
+        reference = np.column_stack([inputs[n] for n in ("r_V", "r_gamma", "r_chi")])
+        outputs = COMMANDS + (ESTIMATES if has_estimates else [])
+        columns = {name: np.full(rows, np.nan) for name in ["time"] + MEASURED + outputs + PLANT_INPUTS[:3]}
+        vr = {
+            "plant_in": plant.vrs(PLANT_INPUTS), "plant_x": plant.vrs(MEASURED), "plant_u": plant.vrs(COMMANDS),
+            "measured": controller.vrs(MEASURED), "r": controller.vrs(REFERENCES) if has_r else None,
+            "outputs": controller.vrs(outputs),
+        }
+        done, diverged_at = 0, None
+        for k in range(rows):
+            t = float(time[k])
+            plant.set_real(vr["plant_in"], exogenous[k].tolist())
+            x = plant.get_real(vr["plant_x"])
+            controller.set_real(vr["measured"], [x[i] + noise[k, i] for i in range(3)])
+            if has_r:
+                controller.set_real(vr["r"], reference[k].tolist())
+            try:
+                y = controller.get_real(vr["outputs"])
+            except FMICallException:
+                diverged_at = controller.last_successful_time()
+                break
+            plant.set_real(vr["plant_u"], y[:3])
+            columns["time"][k] = t
+            for name, v in zip(MEASURED, x):
+                columns[name][k] = v
+            for name, v in zip(outputs, y):
+                columns[name][k] = v
+            for i, name in enumerate(PLANT_INPUTS[:3]):
+                columns[name][k] = exogenous[k, i]
+            done = k + 1
+            if k + 1 == rows:
+                break
+            h = float(time[k + 1]) - t
+            try:
+                controller.step(t, h)
+            except FMICallException:
+                diverged_at = controller.last_successful_time()
+                break
+            try:
+                plant.step(t, h)
+            except FMICallException:
+                diverged_at = plant.last_successful_time()
+                break
+        return {name: values[:done] for name, values in columns.items()}, diverged_at
+    finally:
+        plant.free()
+        controller.free()
+
+
+def write_flight(path, columns, diverged_at):
+    metadata = {} if diverged_at is None else {"diverged_at": repr(float(diverged_at))}
+    table = pa.table({name: pa.array(values, type=pa.float64()) for name, values in columns.items()})
+    table = table.replace_schema_metadata(metadata)
+    with pa.OSFile(str(path), "wb") as f, pa.ipc.new_stream(f, table.schema) as writer:
+        writer.write_table(table)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("controller", type=pathlib.Path, help="the controller FMU (FMI 2.0 or 3.0, Co-Simulation)")
+    parser.add_argument("--parameter", action="append", default=[], metavar="NAME=VALUE",
+                        help="set a parameter of the controller (repeatable)")
+    parser.add_argument("--reduced", action="store_true", help="the reduced suite (the first flights of each case)")
+    parser.add_argument("--case", action="append", default=[], metavar="NAME", help="only this case (repeatable)")
+    parser.add_argument("--plant", type=pathlib.Path,
+                        help="the UavPlant FMU (default target/fmu/UavPlant.fmu, or target/fmu/fmi3/ for an FMI 3.0 controller)")
+    parser.add_argument("--name", help="the controller's name in the report (default the FMU's model name)")
+    parser.add_argument("-o", "--output", type=pathlib.Path, required=True, help="the directory to write the report to")
+    args = parser.parse_args(argv)
+
+    parameters = []
+    for item in args.parameter:
+        name, sep, value = item.partition("=")
+        if not sep or not name:
+            parser.error(f"--parameter takes NAME=VALUE, not `{item}`")
+        parameters.append((name, value))
+    probe = Unit(args.controller, "probe")
+    try:
+        name = args.name or probe.description.modelName
+        fmi3 = probe.fmi3
+        for pname, value in parameters:
+            typed(probe, pname, value)
+    finally:
+        probe.free()
+    plant_path = args.plant or (FMU_DIR / "fmi3" / "UavPlant.fmu" if fmi3 else FMU_DIR / "UavPlant.fmu")
+
+    ftc = ftc_binary()
+    selection = (["--reduced"] if args.reduced else []) + [a for c in args.case for a in ("--case", c)]
+    args.output.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix="ftc-score-") as work:
+        work = pathlib.Path(work)
+        subprocess.run([ftc, "benchmark", "--inputs", *selection, "-o", str(work)], check=True)
+        manifest = json.loads((work / "flights.json").read_text())
+        flights_dir = work / "flights"
+        flights_dir.mkdir()
+        for i, flight in enumerate(manifest["flights"]):
+            columns, diverged_at = fly(flight, read_inputs(work / flight["inputs"]), args.controller, plant_path, parameters)
+            write_flight(flights_dir / flight["flight"], columns, diverged_at)
+            status = "completed" if diverged_at is None else f"diverged at {diverged_at:.3f} s"
+            print(f"[{i + 1}/{len(manifest['flights'])}] {flight['case']} #{flight['index']}: {status}", file=sys.stderr)
+        subprocess.run([ftc, "benchmark", "--flights", str(flights_dir), "--name", name, *selection,
+                        "-o", str(args.output)], check=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

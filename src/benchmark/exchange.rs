@@ -1,0 +1,78 @@
+//! What the core and an FMU harness (`examples/score.py`) exchange, as Arrow IPC
+//! streams (`.arrows`, one record batch): the inputs of a flight ([`CaseInputs`], columns
+//! [`INPUT_COLUMNS`]) and the flight the harness recorded ([`FLIGHT_COLUMNS`], the
+//! optional `sigma_hat_*`, and `diverged_at` in the schema's metadata when a step failed).
+
+use std::collections::HashMap;
+use std::io::{Read, Write};
+use std::sync::Arc;
+
+use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch};
+use arrow_ipc::reader::StreamReader;
+use arrow_ipc::writer::StreamWriter;
+use arrow_schema::{DataType, Field, Schema};
+use nalgebra::Vector3;
+
+use super::flight::{CaseInputs, Flight};
+
+/// The columns of a recorded flight, besides the optional `sigma_hat_T sigma_hat_n sigma_hat_mu`.
+pub const FLIGHT_COLUMNS: [&str; 10] = ["time", "V", "gamma", "chi", "T", "n", "mu", "sigma_T", "sigma_n", "sigma_mu"];
+/// The optional estimate columns of a recorded flight.
+pub const ESTIMATE_COLUMNS: [&str; 3] = ["sigma_hat_T", "sigma_hat_n", "sigma_hat_mu"];
+
+/// Writes the inputs of a flight as one record batch.
+pub fn write_inputs(inputs: &CaseInputs, out: impl Write) -> Result<(), String> {
+    let columns = inputs.columns();
+    let schema = Arc::new(Schema::new(
+        columns.iter().map(|(name, _)| Field::new(*name, DataType::Float64, false)).collect::<Vec<_>>(),
+    ));
+    let arrays: Vec<ArrayRef> =
+        columns.into_iter().map(|(_, values)| Arc::new(Float64Array::from(values)) as ArrayRef).collect();
+    let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| e.to_string())?;
+    let mut writer = StreamWriter::try_new(out, &schema).map_err(|e| e.to_string())?;
+    writer.write(&batch).and_then(|_| writer.finish()).map_err(|e| e.to_string())
+}
+
+/// Reads a flight a harness recorded.
+pub fn read_flight(input: impl Read) -> Result<Flight, String> {
+    let reader = StreamReader::try_new(input, None).map_err(|e| e.to_string())?;
+    let schema = reader.schema();
+    let diverged_at = match schema.metadata().get("diverged_at") {
+        None => None,
+        Some(text) => Some(text.parse::<f64>().map_err(|e| format!("diverged_at `{text}`: {e}"))?),
+    };
+    let mut columns: HashMap<String, Vec<f64>> = HashMap::new();
+    for batch in reader {
+        let batch = batch.map_err(|e| e.to_string())?;
+        for (field, array) in batch.schema().fields().iter().zip(batch.columns()) {
+            let values = array
+                .as_any()
+                .downcast_ref::<Float64Array>()
+                .filter(|a| a.null_count() == 0)
+                .ok_or_else(|| format!("column `{}` must be non-null Float64", field.name()))?;
+            columns.entry(field.name().clone()).or_default().extend(values.values().iter());
+        }
+    }
+    let time = column(&mut columns, "time")?;
+    let x = triple(&mut columns, &FLIGHT_COLUMNS[1..4], time.len())?;
+    let u = triple(&mut columns, &FLIGHT_COLUMNS[4..7], time.len())?;
+    let sigma = triple(&mut columns, &FLIGHT_COLUMNS[7..10], time.len())?;
+    let sigma_hat = match columns.contains_key(ESTIMATE_COLUMNS[0]) {
+        true => Some(triple(&mut columns, &ESTIMATE_COLUMNS, time.len())?),
+        false => None,
+    };
+    Ok(Flight { time, x, u, sigma, sigma_hat, diverged_at })
+}
+
+fn column(columns: &mut HashMap<String, Vec<f64>>, name: &str) -> Result<Vec<f64>, String> {
+    columns.remove(name).ok_or_else(|| format!("no column `{name}`"))
+}
+
+/// Three columns as vectors, each of `rows` rows.
+fn triple(columns: &mut HashMap<String, Vec<f64>>, names: &[&str], rows: usize) -> Result<Vec<Vector3<f64>>, String> {
+    let [a, b, c] = [column(columns, names[0])?, column(columns, names[1])?, column(columns, names[2])?];
+    if [&a, &b, &c].iter().any(|v| v.len() != rows) {
+        return Err(format!("the columns {names:?} must have as many rows as `time`"));
+    }
+    Ok((0..rows).map(|i| Vector3::new(a[i], b[i], c[i])).collect())
+}

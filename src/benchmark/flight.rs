@@ -1,0 +1,134 @@
+//! One benchmark case flown as an FMI master flies the two units (SPEC section 7,
+//! Gauss-Seidel): at each communication point t_k the plant's inputs `sigma_k`, `w_k`
+//! and the controller's `r_k` are set from the case's signals and held over the step,
+//! the controller reads `x_k` plus the measurement noise, its command `u_k` goes to the
+//! plant, then both step. Unlike `ftc simulate --mode sampled`, where the units evaluate
+//! their built-in profiles at every RK4 stage, nothing here is evaluated between the
+//! communication points, so any controller FMU wired to the `UavPlant` FMU flies the
+//! very same inputs ([`CaseInputs`], which the harness reads).
+
+use nalgebra::Vector3;
+
+use crate::cosim::{ControllerUnit, PlantUnit};
+use crate::engine::grid_time;
+use crate::noise::MeasurementNoise;
+use crate::scenario::Scenario;
+
+/// The exogenous inputs of a case on its communication grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseInputs {
+    pub time: Vec<f64>,
+    /// True LOE factors `[sigma_T, sigma_n, sigma_mu]` (eq. 2), the plant's `sigma_*` inputs.
+    pub sigma: Vec<Vector3<f64>>,
+    /// Disturbance `[w_V, w_gamma, w_chi]`, the plant's `w_*` inputs.
+    pub w: Vec<Vector3<f64>>,
+    /// The mission's reference `[r_V, r_gamma, r_chi]`, the controller's `r_*` inputs.
+    pub r: Vec<Vector3<f64>>,
+    /// What the controller's measurement adds to `x_k` (noise and bias; zero without).
+    pub noise: Vec<Vector3<f64>>,
+}
+
+/// Names of the [`CaseInputs`] columns, as [`CaseInputs::columns`] gives them.
+pub const INPUT_COLUMNS: [&str; 13] = [
+    "time",
+    "sigma_T",
+    "sigma_n",
+    "sigma_mu",
+    "w_V",
+    "w_gamma",
+    "w_chi",
+    "r_V",
+    "r_gamma",
+    "r_chi",
+    "noise_V",
+    "noise_gamma",
+    "noise_chi",
+];
+
+impl CaseInputs {
+    /// The inputs of scenario `s` at its communication points `k comm_step` (the last at `duration`).
+    pub fn of(s: &Scenario) -> Self {
+        let (steps, _) = s.grid();
+        let time: Vec<f64> = (0..=steps).map(|k| grid_time(k, steps, s.comm_step, s.duration)).collect();
+        let at = |signals: [crate::signal::Signal; 3]| -> Vec<Vector3<f64>> {
+            time.iter().map(|&t| Vector3::new(signals[0].at(t), signals[1].at(t), signals[2].at(t))).collect()
+        };
+        let noise = MeasurementNoise::new(s.noise);
+        Self {
+            sigma: at(s.faults.to_array()),
+            w: at(s.disturbance.to_array()),
+            r: at(s.reference.to_array()),
+            noise: time.iter().map(|&t| noise.at(t)).collect(),
+            time,
+        }
+    }
+
+    /// The inputs as named columns, in the order of [`INPUT_COLUMNS`].
+    pub fn columns(&self) -> Vec<(&'static str, Vec<f64>)> {
+        let mut columns = vec![(INPUT_COLUMNS[0], self.time.clone())];
+        for (i, series) in [&self.sigma, &self.w, &self.r, &self.noise].into_iter().enumerate() {
+            for c in 0..3 {
+                columns.push((INPUT_COLUMNS[1 + 3 * i + c], series.iter().map(|v| v[c]).collect()));
+            }
+        }
+        columns
+    }
+}
+
+/// What a master records of a flight at every communication point it reached.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Flight {
+    pub time: Vec<f64>,
+    /// Plant outputs `[V, gamma, chi]`.
+    pub x: Vec<Vector3<f64>>,
+    /// The controller's command `[T, n, mu]`.
+    pub u: Vec<Vector3<f64>>,
+    /// The true LOE factors set into the plant.
+    pub sigma: Vec<Vector3<f64>>,
+    /// The controller's LOE estimates `sigma_hat_*`, when it has them.
+    pub sigma_hat: Option<Vec<Vector3<f64>>>,
+    /// Where a step failed (the unit's last successful time); none when the flight completed.
+    pub diverged_at: Option<f64>,
+}
+
+/// Flies scenario `s` (its controller and gains, sampled at its `comm_step`) on `inputs`.
+pub fn fly(s: &Scenario, inputs: &CaseInputs) -> Flight {
+    let x0 = Vector3::new(s.initial.v, s.initial.gamma, s.initial.chi);
+    let mut plant = PlantUnit::new(s.plant, x0, s.step, None);
+    let mut ctrl = ControllerUnit::new(s.plant, s.controller, &s.gains, x0, s.step, None);
+    let n = inputs.time.len();
+    let mut flight = Flight { sigma_hat: Some(Vec::with_capacity(n)), ..Flight::default() };
+    for k in 0..n {
+        let t = inputs.time[k];
+        plant.sigma = inputs.sigma[k];
+        plant.w = inputs.w[k];
+        ctrl.x = plant.x + inputs.noise[k];
+        ctrl.r = inputs.r[k];
+        let u = match ctrl.output() {
+            Ok(u) => u,
+            Err(_) => {
+                flight.diverged_at = Some(ctrl.time);
+                break;
+            }
+        };
+        plant.u = u;
+        flight.time.push(t);
+        flight.x.push(plant.x);
+        flight.u.push(u);
+        flight.sigma.push(inputs.sigma[k]);
+        flight.sigma_hat.as_mut().expect("set above").push(ctrl.state.sigma_hat);
+        if k + 1 == n {
+            break;
+        }
+        let h = inputs.time[k + 1] - t;
+        if ctrl.do_step_applying(u, h).is_err() {
+            flight.diverged_at = Some(ctrl.time);
+            break;
+        }
+        if plant.do_step(h).is_err() {
+            flight.diverged_at = Some(plant.time);
+            break;
+        }
+    }
+    flight
+}

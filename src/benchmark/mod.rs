@@ -1,0 +1,24 @@
+//! The benchmark suite: a fixed, versioned set of named fault cases, each a seeded
+//! campaign ([`crate::campaign`]), that any controller is scored on.
+//!
+//! - [`suite`]: the suite document (`benchmarks/suite-v1.json`) and the designs it scores;
+//! - [`flight`]: one case flown as the FMI wiring flies it (every exogenous input sampled
+//!   at the communication points and held), recorded on the communication grid;
+//! - [`scorecard`]: the metrics of a flight and of a case (success rate, tracking, LOE
+//!   estimation eq. 8-11, recovery, saturation, smallest effectiveness flown);
+//! - [`exchange`]: flight inputs and recorded flights as Arrow IPC streams, for FMU harnesses;
+//! - [`report`]: `report.json`, `report.md` and a self-contained `report.html`.
+//!
+//! The core's flights and an FMU harness's flights (`examples/score.py`) go through the
+//! same [`scorecard`], so the two reports of one controller agree to rounding.
+
+pub mod exchange;
+pub mod flight;
+pub mod report;
+pub mod scorecard;
+pub mod suite;
+
+pub use flight::{fly, CaseInputs, Flight};
+pub use report::{flights_of, fly_design, score_design, DesignReport, Report};
+pub use scorecard::{score_flight, CaseScore, EventTimes, FlightScore};
+pub use suite::{BenchDesign, Suite, SuiteCase, SUITE_V1};

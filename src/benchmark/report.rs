@@ -1,0 +1,283 @@
+//! The benchmark report: the scorecard of each design per case, as `report.json`, a
+//! Markdown table and a self-contained HTML page (inline SVG, no network).
+//!
+//! A report holds no timing, so flying the same suite twice writes the same bytes.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::flight::{fly, CaseInputs, Flight};
+use super::scorecard::{score_flight, CaseScore, FlightScore};
+use super::suite::{BenchDesign, Suite, SuiteCase};
+use crate::error::ValidationError;
+use crate::figures::style::DEG;
+use crate::figures::{self, FigureError};
+
+/// The report of one suite run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct Report {
+    /// The suite's version (`ftc-benchmark/1`).
+    pub suite: String,
+    /// The commit of the code that flew it (`git describe --always --dirty` at run time).
+    pub commit: String,
+    /// The cores of the machine.
+    pub cores: usize,
+    /// Whether this is the reduced suite (the first flights of each case only).
+    pub reduced: bool,
+    /// The cases in suite order.
+    pub case_names: Vec<String>,
+    /// The scorecard of each design (or controller FMU), by name.
+    pub designs: BTreeMap<String, DesignReport>,
+}
+
+/// The scorecard of one design: each case, and the headline over all of them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct DesignReport {
+    /// Successful flights over all flights of the suite.
+    pub success_rate: f64,
+    pub flights: usize,
+    /// Cases with every flight successful.
+    pub cases_passed: usize,
+    pub cases: BTreeMap<String, CaseScore>,
+}
+
+impl DesignReport {
+    /// The report of the scored cases `(name, score)`.
+    pub fn of(cases: Vec<(String, CaseScore)>) -> Self {
+        let flights = cases.iter().map(|(_, c)| c.flights).sum::<usize>();
+        let successes = cases.iter().map(|(_, c)| (c.success_rate * c.flights as f64).round() as usize).sum::<usize>();
+        Self {
+            success_rate: if flights == 0 { 0.0 } else { successes as f64 / flights as f64 },
+            flights,
+            cases_passed: cases.iter().filter(|(_, c)| c.success_rate == 1.0).count(),
+            cases: cases.into_iter().collect(),
+        }
+    }
+}
+
+/// One flight to fly or to score: case, campaign index and the flown scenario.
+struct Job<'a> {
+    case: &'a SuiteCase,
+    index: usize,
+    scenario: crate::Scenario,
+}
+
+fn jobs<'a>(
+    suite: &Suite,
+    cases: &[&'a SuiteCase],
+    design: BenchDesign,
+    reduced: bool,
+) -> Result<Vec<Job<'a>>, ValidationError> {
+    let mut jobs = Vec::new();
+    for case in cases {
+        let plan = suite.plan(case, design)?;
+        for index in case.indices(&plan, reduced) {
+            let scenario = plan
+                .case(index)
+                .scenario
+                .map_err(|e| ValidationError::new(&format!("/{}/{index}{}", case.name, e.field), e.message))?;
+            jobs.push(Job { case, index, scenario });
+        }
+    }
+    Ok(jobs)
+}
+
+fn by_case(cases: &[&SuiteCase], jobs: &[Job], scores: Vec<FlightScore>) -> DesignReport {
+    let mut scores = jobs.iter().zip(scores).peekable();
+    let mut scored = Vec::new();
+    for case in cases {
+        let mut flights = Vec::new();
+        while let Some((_, score)) = scores.next_if(|(job, _)| job.case.name == case.name) {
+            flights.push(score);
+        }
+        scored.push((case.name.clone(), CaseScore::of(&flights)));
+    }
+    DesignReport::of(scored)
+}
+
+/// Every flight `(case name, campaign index, scenario)` of `cases` under `design`: what a
+/// harness flies (the scenario's controller and gains are `design`'s, its inputs the case's).
+pub fn flights_of(
+    suite: &Suite,
+    cases: &[&SuiteCase],
+    design: BenchDesign,
+    reduced: bool,
+) -> Result<Vec<(String, usize, crate::Scenario)>, ValidationError> {
+    Ok(jobs(suite, cases, design, reduced)?.into_iter().map(|j| (j.case.name.clone(), j.index, j.scenario)).collect())
+}
+
+/// Flies `cases` of the suite with `design` on `threads` threads (all cores when `None`),
+/// calling `on_flight` after each flight.
+pub fn fly_design(
+    suite: &Suite,
+    cases: &[&SuiteCase],
+    design: BenchDesign,
+    reduced: bool,
+    threads: Option<usize>,
+    on_flight: impl Fn() + Sync,
+) -> Result<DesignReport, ValidationError> {
+    let jobs = jobs(suite, cases, design, reduced)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .thread_name(|i| format!("ftc-benchmark-{i}"))
+        .build()
+        .expect("a thread pool");
+    let scores: Vec<FlightScore> = pool.install(|| {
+        jobs.par_iter()
+            .with_max_len(1)
+            .map(|job| {
+                let flight = fly(&job.scenario, &CaseInputs::of(&job.scenario));
+                let score = score_flight(&job.scenario, &flight, &job.case.campaign.success);
+                on_flight();
+                score
+            })
+            .collect()
+    });
+    Ok(by_case(cases, &jobs, scores))
+}
+
+/// Scores flights a harness flew (`flight(case, index)` gives the recorded flight of
+/// the case's flight `index`, or why there is none), on the inputs of [`flights_of`].
+pub fn score_design(
+    suite: &Suite,
+    cases: &[&SuiteCase],
+    reduced: bool,
+    mut flight: impl FnMut(&str, usize) -> Result<Flight, String>,
+) -> Result<DesignReport, String> {
+    let jobs = jobs(suite, cases, BenchDesign::Paper, reduced).map_err(|e| e.to_string())?;
+    let mut scores = Vec::with_capacity(jobs.len());
+    for job in &jobs {
+        let flown = flight(&job.case.name, job.index)?;
+        scores.push(score_flight(&job.scenario, &flown, &job.case.campaign.success));
+    }
+    Ok(by_case(cases, &jobs, scores))
+}
+
+fn number(v: Option<f64>, scale: f64, digits: usize) -> String {
+    v.map_or("–".to_owned(), |v| format!("{:.*}", digits, v * scale))
+}
+
+/// The headline columns: header, and the cell of a case score.
+type Column = (&'static str, fn(&CaseScore) -> String);
+
+const COLUMNS: [Column; 10] = [
+    ("success", |c| format!("{:.0} % of {}", 100.0 * c.success_rate, c.flights)),
+    ("RMS e_V (m/s)", |c| number(c.rms_error.map(|e| e.v), 1.0, 3)),
+    ("RMS e_γ (deg)", |c| number(c.rms_error.map(|e| e.gamma), DEG, 4)),
+    ("RMS e_χ (deg)", |c| number(c.rms_error.map(|e| e.chi), DEG, 4)),
+    ("peak e_χ (deg)", |c| number(c.max_abs_error.map(|e| e.chi), DEG, 3)),
+    ("σ^ converged, worst (s)", |c| match &c.loe_convergence {
+        None => "–".to_owned(),
+        Some(l) => {
+            let [t, n, mu] = [&l.t, &l.n, &l.mu];
+            let settled = t.settled + n.settled + mu.settled;
+            let events = t.events + n.events + mu.events;
+            let worst = [t.worst, n.worst, mu.worst].into_iter().flatten().reduce(f64::max);
+            format!("{settled}/{events}, {}", number(worst, 1.0, 2))
+        }
+    }),
+    ("final |σ^-σ|", |c| number(c.loe_final_error.as_ref().map(|e| e.t.max(e.n).max(e.mu)), 1.0, 3)),
+    ("recovered, worst (s)", |c| {
+        format!("{}/{}, {}", c.recovery.settled, c.recovery.events, number(c.recovery.worst, 1.0, 2))
+    }),
+    ("at a limit", |c| number(c.saturation.as_ref().map(|s| s.t.max(s.n).max(s.mu)), 100.0, 1) + " %"),
+    ("smallest σ flown", |c| number(c.min_effectiveness.as_ref().map(|s| s.t.min(s.n).min(s.mu)), 1.0, 2)),
+];
+
+impl Report {
+    /// The rows of one design's table: each case in suite order.
+    fn rows(&self, design: &DesignReport) -> Vec<(String, Vec<String>)> {
+        self.case_names
+            .iter()
+            .filter_map(|name| {
+                design.cases.get(name).map(|c| (name.clone(), COLUMNS.iter().map(|(_, f)| f(c)).collect()))
+            })
+            .collect()
+    }
+
+    fn heading(&self) -> String {
+        format!(
+            "suite {}{}, commit {}, {} cores",
+            self.suite,
+            if self.reduced { " (reduced)" } else { "" },
+            self.commit,
+            self.cores
+        )
+    }
+
+    /// The headline tables as Markdown, one per design.
+    pub fn markdown(&self) -> String {
+        let mut md = format!("# Benchmark scorecard\n\n{}\n", self.heading());
+        for (name, design) in &self.designs {
+            let _ = writeln!(
+                md,
+                "\n## {name}\n\n{} of {} flights successful ({:.1} %), {} of {} cases passed.\n",
+                (design.success_rate * design.flights as f64).round(),
+                design.flights,
+                100.0 * design.success_rate,
+                design.cases_passed,
+                design.cases.len()
+            );
+            md.push_str("| case | ");
+            md.push_str(&COLUMNS.map(|(h, _)| h).join(" | "));
+            md.push_str(" |\n|---|");
+            md.push_str(&"---|".repeat(COLUMNS.len()));
+            md.push('\n');
+            for (case, cells) in self.rows(design) {
+                let _ = writeln!(md, "| {case} | {} |", cells.join(" | "));
+            }
+        }
+        md
+    }
+
+    /// A self-contained HTML page: the tables and the scorecard figure (inline SVG).
+    pub fn html(&self, suite: &Suite) -> Result<String, FigureError> {
+        let svg = figures::benchmark(self)?;
+        let mut html = format!(
+            "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>Benchmark scorecard</title>\n\
+             <style>body{{font-family:sans-serif;margin:2em;max-width:1100px}}table{{border-collapse:collapse;margin:1em 0}}\
+             th,td{{border:1px solid #ccc;padding:.25em .5em;text-align:right}}th:first-child,td:first-child{{text-align:left}}\
+             caption{{text-align:left;font-weight:bold}}</style>\n</head>\n<body>\n<h1>Benchmark scorecard</h1>\n<p>{}</p>\n",
+            escape(&self.heading())
+        );
+        let _ = writeln!(html, "<p>{}</p>", escape(&suite.description));
+        for (name, design) in &self.designs {
+            let _ = writeln!(
+                html,
+                "<table>\n<caption>{} — {:.1} % of {} flights, {} of {} cases passed</caption>\n<tr><th>case</th>{}</tr>",
+                escape(name),
+                100.0 * design.success_rate,
+                design.flights,
+                design.cases_passed,
+                design.cases.len(),
+                COLUMNS.iter().map(|(h, _)| format!("<th>{}</th>", escape(h))).collect::<String>()
+            );
+            for (case, cells) in self.rows(design) {
+                let _ = writeln!(
+                    html,
+                    "<tr><td>{}</td>{}</tr>",
+                    escape(&case),
+                    cells.iter().map(|c| format!("<td>{}</td>", escape(c))).collect::<String>()
+                );
+            }
+            html.push_str("</table>\n");
+        }
+        html.push_str("<h2>Cases</h2>\n<ol>\n");
+        for case in suite.cases.iter().filter(|c| self.case_names.contains(&c.name)) {
+            let _ = writeln!(html, "<li><b>{}</b>: {}</li>", escape(&case.name), escape(&case.description));
+        }
+        html.push_str("</ol>\n");
+        html.push_str(svg.trim_start_matches(|c| c != '<'));
+        html.push_str("\n</body>\n</html>\n");
+        Ok(html)
+    }
+}
+
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}

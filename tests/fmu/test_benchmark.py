@@ -1,0 +1,139 @@
+"""The benchmark suite through the FMI interface (examples/score.py): our FtcController
+scores as the core's `ftc benchmark` does, and a controller FMU that is not ours (a
+fixed-gain PI controller built here from tests/fmu/pi_controller/pi_controller.c with gcc
+against fmpy's FMI 2.0 headers) gets a complete, sensible report."""
+
+import json
+import math
+import os
+import pathlib
+import subprocess
+import sys
+import zipfile
+
+import fmpy
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+SCORE = ROOT / "examples" / "score.py"
+PI_SOURCE = pathlib.Path(__file__).resolve().parent / "pi_controller" / "pi_controller.c"
+
+#: The reduced flights of three cases: the paper's scenario (faults on every actuator and a
+#: disturbance), measurement noise, and the 10 ms communication step (where the paper's design diverges).
+CASES = ["--reduced", "--case", "paper", "--case", "noise", "--case", "sampled-10ms"]
+
+
+def score(ftc_cli, fmu, out, *args):
+    env = {**os.environ, "FTC_BIN": str(ftc_cli)}
+    subprocess.run([sys.executable, str(SCORE), str(fmu), *args, "-o", str(out)], check=True, env=env)
+    return json.loads((out / "report.json").read_text())
+
+
+def core(ftc_cli, design, out, *args):
+    subprocess.run([str(ftc_cli), "benchmark", "--design", design, "--quiet", *args, "-o", str(out)], check=True)
+    return json.loads((out / "report.json").read_text())
+
+
+def assert_close(a, b, where=""):
+    """Equal structure; numbers equal to 1e-9 (absolute, or relative for large ones)."""
+    if isinstance(a, dict):
+        assert a.keys() == b.keys(), where
+        for key in a:
+            assert_close(a[key], b[key], f"{where}/{key}")
+    elif isinstance(a, float) or isinstance(b, float):
+        assert a is not None and b is not None, where
+        assert math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-9), f"{where}: {a} != {b}"
+    else:
+        assert a == b, f"{where}: {a} != {b}"
+
+
+@pytest.mark.parametrize(
+    "design, parameters, fmi3",
+    [("paper", ["design=0"], False), ("robust", ["design=1"], False), ("baseline", ["ftc=false"], False), ("robust", ["design=1"], True)],
+    ids=["paper", "robust", "baseline", "robust-fmi3"],
+)
+def test_our_controller_fmu_scores_as_the_core(fmu_dir, ftc_cli, tmp_path, design, parameters, fmi3):
+    fmu = fmu_dir / ("fmi3" if fmi3 else "") / "FtcController.fmu"
+    args = [a for p in parameters for a in ("--parameter", p)]
+    by_fmu = score(ftc_cli, fmu, tmp_path / "fmu", *args, "--name", design, *CASES)
+    by_core = core(ftc_cli, design, tmp_path / "core", *CASES)
+    assert by_fmu["suite"] == by_core["suite"] == "ftc-benchmark/1"
+    assert by_fmu["reduced"] and by_fmu["case_names"] == ["paper", "noise", "sampled-10ms"]
+    assert_close(by_fmu["designs"], by_core["designs"])
+    cases = by_core["designs"][design]["cases"]
+    if design == "paper":
+        assert cases["paper"]["success_rate"] == 1.0
+        assert cases["sampled-10ms"]["completed"] == 0, "the paper's design diverges at 10 ms (SPEC section 6)"
+    if design == "robust":
+        assert all(c["success_rate"] == 1.0 for c in cases.values()), cases
+        assert cases["paper"]["loe_convergence"]["n"]["settled"] == 1
+    if design == "baseline":
+        assert cases["paper"]["success_rate"] == 0.0, "without FTC the faults cost the tracking (Fig. 2)"
+
+
+@pytest.fixture(scope="session")
+def pi_controller_fmu(tmp_path_factory):
+    """The PI controller as an FMI 2.0 Co-Simulation archive for linux64."""
+    work = tmp_path_factory.mktemp("pi")
+    headers = pathlib.Path(fmpy.__file__).parent / "c-code"
+    library = work / "pi_controller.so"
+    subprocess.run(["gcc", "-shared", "-fPIC", "-O2", "-Wall", "-Werror", "-Wno-unused-parameter",
+                    f"-I{headers}", "-o", str(library), str(PI_SOURCE), "-lm"], check=True)
+    variables = [("V", "input", 300), ("gamma", "input", 0), ("chi", "input", 0),
+                 ("r_V", "input", 300), ("r_gamma", "input", 0), ("r_chi", "input", 0),
+                 ("T", "output", None), ("n", "output", None), ("mu", "output", None),
+                 ("kp_V", "parameter", 2000), ("ki_V", "parameter", 200), ("kp_gamma", "parameter", 2),
+                 ("ki_gamma", "parameter", 0.5), ("kp_chi", "parameter", 1), ("ki_chi", "parameter", 0.1),
+                 ("T0", "parameter", 41000)]
+    scalars = []
+    for vr, (name, causality, start) in enumerate(variables):
+        variability = "fixed" if causality == "parameter" else "continuous"
+        real = f'<Real start="{start}"/>' if start is not None else "<Real/>"
+        scalars.append(f'<ScalarVariable name="{name}" valueReference="{vr}" causality="{causality}" variability="{variability}">{real}</ScalarVariable>')
+    outputs = "".join(f'<Unknown index="{i + 1}"/>' for i, v in enumerate(variables) if v[1] == "output")
+    description = f"""<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="PiController" guid="{{5f3a1c2e-pi-controller}}" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="pi_controller" canHandleVariableCommunicationStepSize="true"/>
+  <ModelVariables>{"".join(scalars)}</ModelVariables>
+  <ModelStructure><Outputs>{outputs}</Outputs></ModelStructure>
+</fmiModelDescription>
+"""
+    fmu = work / "PiController.fmu"
+    with zipfile.ZipFile(fmu, "w") as z:
+        z.writestr("modelDescription.xml", description)
+        z.write(library, "binaries/linux64/pi_controller.so")
+    assert fmpy.validation.validate_fmu(str(fmu)) == []
+    return fmu
+
+
+def test_a_controller_fmu_that_is_not_ours_gets_a_complete_report(ftc_cli, pi_controller_fmu, tmp_path):
+    cases = ["nominal", "paper", "abrupt-combined", "severe", "sampled-20ms"]
+    report = score(ftc_cli, pi_controller_fmu, tmp_path, "--reduced", *[a for c in cases for a in ("--case", c)])
+    assert list(report["designs"]) == ["PiController"]
+    assert report["case_names"] == cases and report["cores"] >= 1 and report["commit"]
+    design = report["designs"]["PiController"]
+    assert design["flights"] == len(cases) and set(design["cases"]) == set(cases)
+    for name, case in design["cases"].items():
+        assert case["flights"] == 1 and case["completed"] == 1, (name, case)
+        assert case["loe_convergence"] is None and case["loe_final_error"] is None, "no sigma_hat outputs"
+        rms, peak = case["rms_error"], case["max_abs_error"]
+        for channel in ("V", "gamma", "chi"):
+            assert 0 < rms[channel] <= peak[channel], (name, channel)
+        assert all(0 <= s <= 1 for s in case["saturation"].values())
+    nominal = design["cases"]["nominal"]
+    assert nominal["recovery"]["events"] == 0, "no fault, no recovery to time"
+    assert math.degrees(nominal["rms_error"]["chi"]) < 5, nominal
+    severe = design["cases"]["severe"]
+    assert severe["recovery"]["events"] == 3, "one onset per actuator"
+    text = (tmp_path / "report.md").read_text()
+    assert "## PiController" in text and "| severe |" in text
+    html = (tmp_path / "report.html").read_text()
+    assert "<svg" in html and "http://" not in html.replace('xmlns="http://www.w3.org/2000/svg"', "")
+
+
+def test_score_rejects_an_unknown_parameter(ftc_cli, fmu_dir, tmp_path):
+    env = {**os.environ, "FTC_BIN": str(ftc_cli)}
+    out = subprocess.run([sys.executable, str(SCORE), str(fmu_dir / "FtcController.fmu"), "--parameter", "nope=1",
+                          "--reduced", "-o", str(tmp_path)], env=env, capture_output=True, text=True)
+    assert out.returncode != 0 and "no variable `nope`" in out.stderr
+    assert not (tmp_path / "report.json").exists()
