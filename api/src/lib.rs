@@ -10,12 +10,14 @@
 //! - [`auth`]: the optional API token of the mutating campaign requests;
 //! - [`explorer`]: the scenario explorer page at `/`, embedded in the binary;
 //! - [`params`]: query parameters;
+//! - [`cbor`], [`sync`]: the one CBOR codec (store blobs, fleet messages) and the one lock helper;
 //! - [`config`], [`state`], [`openapi`], [`telemetry`].
 
 pub mod app;
 pub mod auth;
 pub mod budget;
 pub mod campaigns;
+pub mod cbor;
 pub mod config;
 pub mod encode;
 pub mod error;
@@ -26,6 +28,7 @@ pub mod params;
 pub mod pool;
 pub mod routes;
 pub mod state;
+pub mod sync;
 pub mod telemetry;
 
 pub use app::{app, openapi, serve};

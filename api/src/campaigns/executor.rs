@@ -42,7 +42,7 @@ impl Live {
     }
 
     fn gate(&self) -> MutexGuard<'_, ()> {
-        self.gate.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+        crate::sync::lock(&self.gate)
     }
 
     /// Takes the campaign out of the queue; true for the one caller that did.
@@ -78,7 +78,7 @@ impl Shared {
 
     /// The queued and running campaigns.
     pub fn live(&self) -> MutexGuard<'_, HashMap<String, Arc<Live>>> {
-        self.live.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+        crate::sync::lock(&self.live)
     }
 
     /// The live campaign `id`, if it is queued or running.

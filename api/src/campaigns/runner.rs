@@ -4,7 +4,7 @@
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{mpsc, Arc, Mutex};
+use std::sync::{mpsc, Arc, Mutex, PoisonError};
 use std::thread::JoinHandle;
 
 use ftc::campaign;
@@ -12,6 +12,7 @@ use ftc::campaign;
 use super::executor::{Executor, ExecutorHealth, Job, Live, Shared};
 use super::model::CampaignStatus;
 use super::store::Record;
+use crate::sync::lock;
 
 /// What the runner thread is asked to do.
 enum Message {
@@ -52,7 +53,7 @@ impl LocalExecutor {
 
 impl Executor for LocalExecutor {
     fn submit(&self, job: Job) -> Result<(), Job> {
-        let jobs = self.jobs.lock().unwrap_or_else(|p| p.into_inner());
+        let jobs = lock(&self.jobs);
         if self.stopping.load(Ordering::SeqCst) {
             return Err(job);
         }
@@ -76,7 +77,7 @@ impl Executor for LocalExecutor {
 
     /// The running campaign stops after its cases in flight, the queued ones are interrupted.
     fn stop(&self) {
-        let jobs = self.jobs.lock().unwrap_or_else(|p| p.into_inner());
+        let jobs = lock(&self.jobs);
         self.stopping.store(true, Ordering::SeqCst);
         for live in self.shared.live().values() {
             live.cancel.store(true, Ordering::SeqCst);
@@ -85,7 +86,7 @@ impl Executor for LocalExecutor {
     }
 
     fn join(&self) {
-        let thread = self.thread.lock().unwrap_or_else(|p| p.into_inner()).take();
+        let thread = lock(&self.thread).take();
         if thread.is_some_and(|t| t.join().is_err()) {
             tracing::error!("the campaign runner panicked");
         }
@@ -121,17 +122,14 @@ impl Runner {
         let run = catch_unwind(AssertUnwindSafe(|| {
             campaign::run(&live.plan, indices, Some(self.threads), &live.cancel, |case| {
                 if let Err(e) = shared.land(id, live, std::slice::from_ref(case)) {
-                    failure
-                        .lock()
-                        .unwrap_or_else(|p| p.into_inner())
-                        .get_or_insert_with(|| format!("storing case {}: {e}", case.index));
+                    lock(&failure).get_or_insert_with(|| format!("storing case {}: {e}", case.index));
                     live.cancel.store(true, Ordering::SeqCst);
                 }
             })
         }));
         let failure = match run {
             Err(panic) => Some(panic_message(panic.as_ref())),
-            Ok(_) => failure.into_inner().unwrap_or_else(|p| p.into_inner()),
+            Ok(_) => failure.into_inner().unwrap_or_else(PoisonError::into_inner),
         };
         let progress = live.progress.borrow().progress;
         let status = match failure {

@@ -93,15 +93,13 @@ fn count(row: &rusqlite::Row<'_>, column: usize) -> rusqlite::Result<usize> {
 
 /// `value` as CBOR.
 fn encode(value: &impl serde::Serialize) -> rusqlite::Result<Vec<u8>> {
-    let mut bytes = Vec::new();
-    ciborium::into_writer(value, &mut bytes).map_err(|e| rusqlite::Error::ToSqlConversionFailure(Box::new(e)))?;
-    Ok(bytes)
+    crate::cbor::encode(value).map_err(|e| rusqlite::Error::ToSqlConversionFailure(Box::new(e)))
 }
 
 /// The value of the CBOR in `column`.
 fn decode<T: serde::de::DeserializeOwned>(row: &rusqlite::Row<'_>, column: usize) -> rusqlite::Result<T> {
     let bytes: Vec<u8> = row.get(column)?;
-    ciborium::from_reader(bytes.as_slice())
+    crate::cbor::decode(&bytes)
         .map_err(|e| rusqlite::Error::FromSqlConversionFailure(column, rusqlite::types::Type::Blob, Box::new(e)))
 }
 
@@ -180,7 +178,7 @@ impl SqliteStore {
     }
 
     fn db(&self) -> MutexGuard<'_, Connection> {
-        self.db.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+        crate::sync::lock(&self.db)
     }
 
     const RECORD: &str = "SELECT id, spec, total, status, message, tally, dispatched FROM campaigns";

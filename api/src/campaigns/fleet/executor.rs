@@ -23,6 +23,7 @@ use super::{
 use crate::campaigns::executor::{Executor, ExecutorHealth, Job, Live, Shared};
 use crate::campaigns::model::CampaignStatus;
 use crate::campaigns::store::{Record, StoreError};
+use crate::sync::lock;
 
 /// Pause between two tries of an operation on the server while it is unreachable.
 const RETRY: Duration = Duration::from_millis(500);
@@ -64,7 +65,7 @@ impl FleetExecutor {
 
     fn spawn(&self, task: impl Future<Output = ()> + Send + 'static) {
         let handle = self.inner.runtime.spawn(task);
-        let mut tasks = self.tasks.lock().unwrap_or_else(|p| p.into_inner());
+        let mut tasks = lock(&self.tasks);
         tasks.retain(|t| !t.is_finished());
         tasks.push(handle);
     }
@@ -123,7 +124,7 @@ impl Executor for FleetExecutor {
     }
 
     fn join(&self) {
-        let tasks = std::mem::take(&mut *self.tasks.lock().unwrap_or_else(|p| p.into_inner()));
+        let tasks = std::mem::take(&mut *lock(&self.tasks));
         let client = self.inner.fleet.connection.client.clone();
         self.inner.runtime.block_on(async {
             for task in tasks {

@@ -88,14 +88,12 @@ pub struct Batch {
 
 /// `value` as CBOR.
 pub fn to_cbor(value: &impl Serialize) -> bytes::Bytes {
-    let mut bytes = Vec::new();
-    ciborium::into_writer(value, &mut bytes).expect("CBOR encodes into memory");
-    bytes.into()
+    crate::cbor::encode(value).expect("CBOR encodes into memory").into()
 }
 
 /// The value of the CBOR `bytes`.
 pub fn from_cbor<T: serde::de::DeserializeOwned>(bytes: &[u8]) -> Result<T, String> {
-    ciborium::from_reader(bytes).map_err(|e| e.to_string())
+    crate::cbor::decode(bytes).map_err(|e| e.to_string())
 }
 
 /// How the fleet redelivers: the consumer [`WORKERS`]'s settings (set by the service).

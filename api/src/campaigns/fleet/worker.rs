@@ -23,6 +23,7 @@ use super::{
     Failure, UNLIMITED, WORK, WORKERS,
 };
 use crate::campaigns::runner::panic_message;
+use crate::sync::lock;
 
 /// The settings of `ftc-api worker`.
 #[derive(Debug, Clone, clap::Args)]
@@ -127,8 +128,8 @@ impl Worker {
         while let Some(message) = cancels.next().await {
             let Some(id) = campaign_of(&message.subject) else { continue };
             tracing::info!(campaign = id, "campaign cancelled");
-            self.plans.lock().unwrap_or_else(|p| p.into_inner()).remove(id);
-            if let Some(flag) = self.cancels.lock().unwrap_or_else(|p| p.into_inner()).remove(id) {
+            lock(&self.plans).remove(id);
+            if let Some(flag) = lock(&self.cancels).remove(id) {
                 flag.store(true, Ordering::SeqCst);
             }
         }
@@ -169,7 +170,7 @@ impl Worker {
 
     /// The plan of campaign `id`: cached, or from its document; `None` once the campaign is gone.
     async fn plan(&self, id: &str) -> Result<Option<Arc<CampaignPlan>>, String> {
-        if let Some(plan) = self.plans.lock().unwrap_or_else(|p| p.into_inner()).get(id) {
+        if let Some(plan) = lock(&self.plans).get(id) {
             return Ok(Some(plan.clone()));
         }
         let Some(document) = self.documents.get(id).await.map_err(|e| format!("reading the campaign document: {e}"))?
@@ -180,7 +181,7 @@ impl Worker {
         let plan = Arc::new(
             CampaignPlan::within(&spec, UNLIMITED).map_err(|e| format!("the campaign document is invalid: {e}"))?,
         );
-        self.plans.lock().unwrap_or_else(|p| p.into_inner()).insert(id.to_owned(), plan.clone());
+        lock(&self.plans).insert(id.to_owned(), plan.clone());
         Ok(Some(plan))
     }
 
@@ -223,7 +224,7 @@ impl Worker {
             Ok(batch) => batch,
             Err(e) => return (Outcome::Failed(format!("decoding a batch: {e}")), Vec::new()),
         };
-        let cancel = self.cancels.lock().unwrap_or_else(|p| p.into_inner()).entry(id.to_owned()).or_default().clone();
+        let cancel = lock(&self.cancels).entry(id.to_owned()).or_default().clone();
         let (results, mut finished) = tokio::sync::mpsc::unbounded_channel();
         let cases = {
             let (plan, cancel) = (plan.clone(), cancel.clone());
