@@ -8,7 +8,8 @@
 //! - [`controller`]: the reconfigurable controller (eq. 17-21) and the baseline;
 //! - [`design`]: the paper's design and the robust one beside it (gains, limits);
 //! - [`reference`]: the reference models (eq. 5, Section 4);
-//! - [`signal`], [`scenario`], [`preset`]: scenario descriptions;
+//! - [`signal`], [`scenario`]: scenario types and their validation; [`preset`], [`document`]:
+//!   named scenarios and the document layer (a document merged over its preset);
 //! - [`cosim`]: the plant and the controller as co-simulation units;
 //! - [`engine`]: the closed loop in continuous and sampled semantics;
 //! - [`rk4`], [`dopri5`]: its integrators (fixed step; error-controlled with dense output);
@@ -24,6 +25,7 @@ pub mod campaign;
 pub mod controller;
 pub mod cosim;
 pub mod design;
+pub mod document;
 pub mod dopri5;
 pub mod engine;
 pub mod error;

@@ -1,17 +1,15 @@
-//! Scenarios: the JSON shape of SPEC section 8, presets, merging and validation.
+//! Scenarios: the types of the JSON shape of SPEC section 8 and their validation.
 //!
 //! Every field of a scenario document is optional; missing fields come from the
-//! preset it names (default `"paper"`). Sections (`plant`, `initial`, `gains`,
-//! `reference`, `faults`, `disturbance`, `noise`) merge key by key; signals replace whole.
+//! preset it names (default `"paper"`): that document layer (presets, merging, JSON
+//! Pointers) is [`crate::document`].
 
 use serde::{Deserialize, Serialize};
-use serde_json::{Map, Value};
 
 use crate::controller::ControllerKind;
 use crate::error::ValidationError;
 use crate::gains::Gains;
 use crate::noise::Noise;
-use crate::preset;
 use crate::signal::Signal;
 use crate::uav::UavParams;
 
@@ -132,58 +130,7 @@ pub struct Scenario {
     pub noise: Noise,
 }
 
-/// Sections of a scenario that merge key by key over the preset.
-const SECTIONS: [&str; 7] = ["plant", "initial", "gains", "reference", "faults", "disturbance", "noise"];
-
 impl Scenario {
-    /// A named preset (see [`preset::names`]).
-    pub fn preset(name: &str) -> Result<Self, ValidationError> {
-        preset::build(name).ok_or_else(|| {
-            ValidationError::new("/preset", format!("unknown preset `{name}`; known: {}", preset::names().join(", ")))
-        })
-    }
-
-    /// Parses a scenario document (JSON text), merges it over its preset and validates it.
-    pub fn from_json_str(text: &str) -> Result<Self, ValidationError> {
-        let value: Value =
-            serde_json::from_str(text).map_err(|e| ValidationError::new("", format!("malformed JSON: {e}")))?;
-        Self::from_value(value)
-    }
-
-    /// Merges a scenario document over its preset and validates the result.
-    pub fn from_value(value: Value) -> Result<Self, ValidationError> {
-        Self::from_complete(Self::complete(value)?)
-    }
-
-    /// The complete document a scenario document stands for: its preset with the
-    /// document merged over it (not yet type-checked or validated).
-    pub fn complete(value: Value) -> Result<Map<String, Value>, ValidationError> {
-        let Value::Object(doc) = value else {
-            return Err(ValidationError::new("", "a scenario must be a JSON object"));
-        };
-        let name = match doc.get("preset") {
-            None => preset::DEFAULT,
-            Some(Value::String(s)) => s.as_str(),
-            Some(_) => return Err(ValidationError::new("/preset", "must be a string")),
-        };
-        let base = Self::preset(name)?;
-        let Value::Object(mut merged) = serde_json::to_value(&base).expect("a scenario serializes") else {
-            unreachable!("a scenario serializes to an object")
-        };
-        merge(&mut merged, doc)?;
-        Ok(merged)
-    }
-
-    /// Type-checks and validates a complete document (see [`Scenario::complete`]).
-    pub fn from_complete(document: Map<String, Value>) -> Result<Self, ValidationError> {
-        let scenario: Scenario = serde_path_to_error::deserialize(Value::Object(document)).map_err(|e| {
-            let field = pointer(e.path());
-            ValidationError::new(&field, e.into_inner().to_string())
-        })?;
-        scenario.validate()?;
-        Ok(scenario)
-    }
-
     /// The step of the grid the engine samples on: `step`, or `comm_step` when sampled.
     fn base_step(&self) -> f64 {
         match self.mode {
@@ -343,120 +290,5 @@ fn check(field: &str, v: f64, ok: bool, message: &str) -> Result<(), ValidationE
         Err(ValidationError::new(field, format!("{message}; got {v}")))
     } else {
         Ok(())
-    }
-}
-
-/// Overlays `doc` on `base`: top-level keys replace, sections merge one level deeper.
-fn merge(base: &mut Map<String, Value>, doc: Map<String, Value>) -> Result<(), ValidationError> {
-    for (key, value) in doc {
-        let Some(slot) = base.get_mut(&key) else {
-            return Err(unknown_field(&format!("/{key}"), base));
-        };
-        match (SECTIONS.contains(&key.as_str()), slot, value) {
-            (true, Value::Object(section), Value::Object(entries)) => {
-                for (k, v) in entries {
-                    let Some(entry) = section.get_mut(&k) else {
-                        return Err(unknown_field(&format!("/{key}/{k}"), section));
-                    };
-                    *entry = v;
-                }
-            }
-            (_, slot, value) => *slot = value,
-        }
-    }
-    Ok(())
-}
-
-fn unknown_field(field: &str, known: &Map<String, Value>) -> ValidationError {
-    let names: Vec<&str> = known.keys().map(String::as_str).collect();
-    ValidationError::new(field, format!("unknown field; expected one of {}", names.join(", ")))
-}
-
-/// A serde path as a JSON Pointer (RFC 6901).
-pub fn pointer(path: &serde_path_to_error::Path) -> String {
-    use serde_path_to_error::Segment;
-    path.iter()
-        .filter_map(|seg| match seg {
-            Segment::Seq { index } => Some(index.to_string()),
-            Segment::Map { key } | Segment::Enum { variant: key } => Some(key.replace('~', "~0").replace('/', "~1")),
-            Segment::Unknown => None,
-        })
-        .fold(String::new(), |acc, s| acc + "/" + &s)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn err(json: &str) -> ValidationError {
-        Scenario::from_json_str(json).unwrap_err()
-    }
-
-    #[test]
-    fn empty_document_is_the_paper() {
-        let s = Scenario::from_json_str("{}").unwrap();
-        assert_eq!(s, Scenario::preset("paper").unwrap());
-        assert_eq!(s.duration, 60.0);
-        assert_eq!(s.gains.p, [0.3, 1800.0, 2000.0]);
-    }
-
-    #[test]
-    fn sections_merge_key_by_key() {
-        let s = Scenario::from_json_str(r#"{"controller": "baseline", "plant": {"W": 142392.15}, "gains": {"m_max": 0.3}, "faults": {"n": {"constant": 0.5}}}"#).unwrap();
-        assert_eq!(s.controller, ControllerKind::Baseline);
-        assert_eq!(s.plant.w, 142392.15);
-        assert_eq!(s.plant.rho, 1.2251, "other plant fields come from the preset");
-        assert_eq!(s.gains.m_max, Some(0.3));
-        assert_eq!(s.faults.n, Signal::Constant(0.5));
-        assert_eq!(s.faults.t, Scenario::preset("paper").unwrap().faults.t);
-    }
-
-    #[test]
-    fn errors_name_the_field() {
-        assert_eq!(err(r#"{"step": -0.001}"#).field, "/step");
-        assert_eq!(err(r#"{"step": 0}"#).field, "/step");
-        assert_eq!(err(r#"{"mode": "sampled", "comm_step": 0.0015}"#).field, "/comm_step");
-        assert!(
-            Scenario::from_json_str(r#"{"mode": "sampled", "comm_step": 0.0005}"#).is_ok(),
-            "one sub-step of comm_step"
-        );
-        assert!(Scenario::from_json_str(r#"{"mode": "sampled", "comm_step": 0.003}"#).is_ok());
-        assert_eq!(err(r#"{"duration": 1e6}"#).field, "/duration");
-        assert_eq!(err(r#"{"gains": {"sigma_min": [0.0, 0.2, 0.2]}}"#).field, "/gains/sigma_min/0");
-        assert_eq!(err(r#"{"gains": {"sigma_max": [1.2, 0.1, 1.2]}}"#).field, "/gains/sigma_max/1");
-        assert_eq!(err(r#"{"gains": {"P": [0.3, "a", 1]}}"#).field, "/gains/P/1");
-        assert_eq!(err(r#"{"gains": {"P": [0.3, 1]}}"#).field, "/gains/P");
-        assert_eq!(err(r#"{"warp": 9}"#).field, "/warp");
-        assert_eq!(err(r#"{"plant": {"mass": 9}}"#).field, "/plant/mass");
-        assert_eq!(err(r#"{"faults": {"T": {"ramp": 1}}}"#).field, "/faults/T");
-        assert_eq!(err(r#"{"faults": {"T": {"points": [[0, 1], [2, 1], [1, 0]]}}}"#).field, "/faults/T/points/2");
-        assert_eq!(err(r#"{"preset": "moon"}"#).field, "/preset");
-        assert_eq!(err(r#"{"controller": "pid"}"#).field, "/controller");
-        assert_eq!(err(r#"{"initial": {"gamma": 2}}"#).field, "/initial/gamma");
-        assert_eq!(err(r#"{"output_interval": 0.0015}"#).field, "/output_interval");
-        assert_eq!(err(r#"{"duration": 10, "step": 1e-5, "output_interval": 1e-5}"#).field, "/output_interval");
-        assert!(err("[1]").message.contains("object"));
-        assert!(err("{").message.contains("malformed"));
-        assert!(err(r#"{"warp": 9}"#).message.contains("expected one of"));
-    }
-
-    #[test]
-    fn non_finite_numbers_are_rejected() {
-        let mut s = Scenario::preset("paper").unwrap();
-        s.gains.zeta = f64::INFINITY;
-        assert_eq!(s.validate().unwrap_err().field, "/gains/zeta");
-        let mut s = Scenario::preset("paper").unwrap();
-        s.initial.chi = f64::NAN;
-        assert_eq!(s.validate().unwrap_err().field, "/initial/chi");
-    }
-
-    #[test]
-    fn every_preset_is_valid_and_round_trips() {
-        for name in preset::names() {
-            let s = Scenario::preset(name).unwrap();
-            s.validate().unwrap();
-            let text = serde_json::to_string(&s).unwrap();
-            assert_eq!(Scenario::from_json_str(&text).unwrap(), s, "preset {name}");
-        }
     }
 }

@@ -39,7 +39,7 @@ impl FromRequest<AppState> for CampaignJson {
         let value = extract::json_body(req, state).await?;
         serde_path_to_error::deserialize(value).map(Self).map_err(|e| {
             ApiError::InvalidCampaign(ValidationError::new(
-                &ftc::scenario::pointer(e.path()),
+                &ftc::document::pointer(e.path()),
                 e.into_inner().to_string(),
             ))
         })
