@@ -168,3 +168,11 @@ where
     let body = Body::from_stream(stream::once(async { Ok(first) }).chain(rest));
     Ok(([(header::CONTENT_TYPE, content_type)], body).into_response())
 }
+
+/// Media type of the figures.
+pub const SVG: &str = "image/svg+xml";
+
+/// An SVG document as a response.
+pub fn svg(document: String) -> Response {
+    ([(header::CONTENT_TYPE, SVG)], document).into_response()
+}

@@ -1,11 +1,9 @@
 //! What the campaign endpoints answer: status, progress, a campaign's summary, its page of cases.
 
 use serde::{Deserialize, Serialize};
-use utoipa::{IntoParams, ToSchema};
+use utoipa::ToSchema;
 
 use ftc::campaign::{Aggregates, CampaignSpec, CaseOutcome};
-
-use crate::error::ApiError;
 
 /// Where a campaign is in its life.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
@@ -96,32 +94,4 @@ pub struct CampaignList {
     pub offset: usize,
     pub limit: usize,
     pub campaigns: Vec<CampaignSummary>,
-}
-
-/// Cases or campaigns a page holds when `limit` is not given.
-pub const DEFAULT_LIMIT: usize = 100;
-/// Most cases or campaigns one page may hold.
-pub const MAX_LIMIT: usize = 1000;
-
-/// Which part of a list to answer: `limit` items from position `offset`.
-#[derive(Debug, Clone, Copy, Default, Deserialize, IntoParams)]
-#[into_params(parameter_in = Query)]
-pub struct Paging {
-    /// Items to skip (default 0).
-    #[param(minimum = 0)]
-    pub offset: Option<usize>,
-    /// Items to answer at most (default 100, at most 1000).
-    #[param(minimum = 1, maximum = 1000)]
-    pub limit: Option<usize>,
-}
-
-impl Paging {
-    /// `(offset, limit)` with the defaults filled in, or why `limit` is out of range.
-    pub fn resolve(self) -> Result<(usize, usize), ApiError> {
-        let limit = self.limit.unwrap_or(DEFAULT_LIMIT);
-        if !(1..=MAX_LIMIT).contains(&limit) {
-            return Err(ApiError::InvalidParameter(format!("`limit` must be between 1 and {MAX_LIMIT}; got {limit}")));
-        }
-        Ok((self.offset.unwrap_or(0), limit))
-    }
 }

@@ -19,13 +19,12 @@ use ftc::campaign::{self, CampaignSpec};
 use ftc::figures::{self, CaseMetric};
 use ftc::ValidationError;
 
-use crate::campaigns::model::{CampaignDetail, CampaignList, CampaignSummary, Paging};
+use crate::campaigns::model::{CampaignDetail, CampaignList, CampaignSummary};
 use crate::encode;
 use crate::error::{ApiError, Problem};
 use crate::extract::{self, ResultFormat};
 use crate::openapi::{ArrowStream, NotFoundProblem, UnauthorizedProblem};
-use crate::params::Params;
-use crate::routes::plots;
+use crate::params::{Paging, Params};
 use crate::state::AppState;
 
 /// A campaign document from a JSON body. Deserializing names the field on error; the
@@ -309,5 +308,5 @@ pub async fn plot(
             figures::campaign(&cases, &parameter, metric).map_err(|e| ApiError::Figure(e.to_string()))
         })
         .await?;
-    Ok(plots::svg(document))
+    Ok(encode::svg(document))
 }

@@ -1,27 +1,19 @@
 //! `POST /v1/plots`: one SVG figure of a posted scenario.
 
 use axum::extract::State;
-use axum::http::header;
-use axum::response::{IntoResponse, Response};
+use axum::response::Response;
 use serde::Deserialize;
 use utoipa::IntoParams;
 
 use ftc::figures::Figure;
 
 use crate::budget;
+use crate::encode;
 use crate::error::ApiError;
 use crate::extract::ScenarioJson;
 use crate::openapi::{ScenarioDocument, ScenarioProblems};
 use crate::params::Params;
 use crate::state::AppState;
-
-/// Media type of the figures.
-pub const SVG: &str = "image/svg+xml";
-
-/// An SVG document as a response.
-pub fn svg(document: String) -> Response {
-    ([(header::CONTENT_TYPE, SVG)], document).into_response()
-}
 
 /// Which figure to draw.
 #[derive(Debug, Deserialize, IntoParams)]
@@ -60,5 +52,5 @@ pub async fn plot(
     budget::check(&scenario, runs, state.config.max_work)?;
     let document =
         state.pool.run(move || figure.render(&scenario)).await?.map_err(|e| ApiError::Figure(e.to_string()))?;
-    Ok(svg(document))
+    Ok(encode::svg(document))
 }
