@@ -12,6 +12,7 @@ import sys
 import zipfile
 
 import fmpy
+from fmpy.validation import validate_fmu
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -95,14 +96,14 @@ def pi_controller_fmu(tmp_path_factory):
 <fmiModelDescription fmiVersion="2.0" modelName="PiController" guid="{{5f3a1c2e-pi-controller}}" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="pi_controller" canHandleVariableCommunicationStepSize="true"/>
   <ModelVariables>{"".join(scalars)}</ModelVariables>
-  <ModelStructure><Outputs>{outputs}</Outputs></ModelStructure>
+  <ModelStructure><Outputs>{outputs}</Outputs><InitialUnknowns>{outputs}</InitialUnknowns></ModelStructure>
 </fmiModelDescription>
 """
     fmu = work / "PiController.fmu"
     with zipfile.ZipFile(fmu, "w") as z:
         z.writestr("modelDescription.xml", description)
         z.write(library, "binaries/linux64/pi_controller.so")
-    assert fmpy.validation.validate_fmu(str(fmu)) == []
+    assert validate_fmu(str(fmu)) == []
     return fmu
 
 
@@ -114,17 +115,25 @@ def test_a_controller_fmu_that_is_not_ours_gets_a_complete_report(ftc_cli, pi_co
     design = report["designs"]["PiController"]
     assert design["flights"] == len(cases) and set(design["cases"]) == set(cases)
     for name, case in design["cases"].items():
-        assert case["flights"] == 1 and case["completed"] == 1, (name, case)
+        assert case["flights"] == 1 and case["success_rate"] == 0.0, (name, case)
         assert case["loe_convergence"] is None and case["loe_final_error"] is None, "no sigma_hat outputs"
+        assert case["min_effectiveness"] is None, "no successful flight"
+        if name == "severe":
+            # sigma down to 0.2-0.5 on every actuator: gamma reaches 90 deg at 35.3 s.
+            assert case["completed"] == 0 and case["rms_error"] is None and case["recovery"]["events"] == 0
+            continue
+        assert case["completed"] == 1, (name, case)
         rms, peak = case["rms_error"], case["max_abs_error"]
         for channel in ("V", "gamma", "chi"):
             assert 0 < rms[channel] <= peak[channel], (name, channel)
         assert all(0 <= s <= 1 for s in case["saturation"].values())
+    # It tracks r, not the reference model's response x_m: about 2 deg RMS in heading.
     nominal = design["cases"]["nominal"]
     assert nominal["recovery"]["events"] == 0, "no fault, no recovery to time"
-    assert math.degrees(nominal["rms_error"]["chi"]) < 5, nominal
-    severe = design["cases"]["severe"]
-    assert severe["recovery"]["events"] == 3, "one onset per actuator"
+    assert 0.5 < math.degrees(nominal["rms_error"]["chi"]) < 5, nominal
+    assert design["cases"]["abrupt-combined"]["recovery"]["events"] == 3, "one onset per actuator"
+    # Its integrators halve the baseline's 12.9 m/s RMS airspeed error under the paper's faults.
+    assert 1 < design["cases"]["paper"]["rms_error"]["V"] < 10
     text = (tmp_path / "report.md").read_text()
     assert "## PiController" in text and "| severe |" in text
     html = (tmp_path / "report.html").read_text()
