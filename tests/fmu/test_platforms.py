@@ -10,9 +10,10 @@ mingw for Windows, flies the paper's closed loop with the Linux and with the Win
 library (Co-Simulation and Model Exchange, FMI 2.0 and 3.0, 60 s at 1 ms) and the two
 recordings must be equal byte for byte; so must the statuses of a misuse sequence.
 
-The cross-built platforms are skipped when the archives were written by the everyday
-`cargo run --release -p ftc-fmu` (Linux only), unless FTC_REQUIRE_PLATFORMS=1 (set by
-tests/run-all, which builds them): then a missing platform fails."""
+These are checks of the release archives that fmu/build-platforms writes: the module is
+skipped when the archives hold no Windows binary (written by the everyday `cargo run
+--release -p ftc-fmu`, Linux only, whose library keeps the build's paths in panic
+locations), unless FTC_REQUIRE_PLATFORMS=1: then a missing platform fails."""
 
 import os
 import pathlib
@@ -57,6 +58,13 @@ def archive_path(fmu_dir, version, name):
 def entry(version, platform, name):
     fmi2, extension, _ = PLATFORMS[platform]
     return f"binaries/{fmi2 if version == 2 else platform}/{name}.{extension}"
+
+
+@pytest.fixture(scope="module", autouse=True)
+def release_archives(fmu_dir):
+    with zipfile.ZipFile(archive_path(fmu_dir, 3, "FtcController")) as z:
+        if entry(3, "x86_64-windows", "FtcController") not in z.namelist() and not REQUIRED:
+            pytest.skip("not the archives of fmu/build-platforms (no Windows binary)")
 
 
 @pytest.fixture(scope="session")

@@ -38,7 +38,9 @@ def test_archive_layout(fmu_dir, version, path, platform):
     name = pathlib.Path(path).stem
     with zipfile.ZipFile(fmu_dir / path) as z:
         names = z.namelist()
-        assert sorted(names) == sorted(["modelDescription.xml", f"binaries/{platform}/{name}.so", "documentation/index.html"])
+        # The Linux binary always; fmu/build-platforms adds the other platforms' (test_platforms.py).
+        assert f"binaries/{platform}/{name}.so" in names
+        assert sorted(n for n in names if not n.startswith("binaries/")) == ["documentation/index.html", "modelDescription.xml"]
         assert all("\\" not in n for n in names)
         html = z.read("documentation/index.html").decode()
     assert f"<h1>{name}</h1>" in html
