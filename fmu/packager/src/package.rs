@@ -101,30 +101,39 @@ pub fn write_all(binaries: &[Binary], dir: &Path) -> io::Result<Vec<Archive>> {
     Ok(archives)
 }
 
-/// `(folder, contents)` of each binary an archive of `version` holds: one per platform
-/// folder, the builds that share a folder merged into one universal binary.
-fn binary_entries(binaries: &[Binary], version: FmiVersion) -> io::Result<Vec<(&'static str, &'static str, Vec<u8>)>> {
-    let mut entries: Vec<(&'static str, &'static str, Vec<Vec<u8>>)> = Vec::new();
+/// One binary of an archive: `binaries/<folder>/<modelIdentifier>.<extension>`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Entry {
+    pub folder: &'static str,
+    pub extension: &'static str,
+    pub contents: Vec<u8>,
+}
+
+/// The binaries an archive of `version` holds: one per platform folder, the builds that
+/// share a folder merged into one universal binary.
+fn binary_entries(binaries: &[Binary], version: FmiVersion) -> io::Result<Vec<Entry>> {
+    let mut entries: Vec<(Entry, Vec<Vec<u8>>)> = Vec::new();
     for binary in binaries {
         let Some(folder) = binary.platform.folder(version) else { continue };
         let contents = std::fs::read(&binary.path)?;
-        match entries.iter_mut().find(|(f, ..)| *f == folder) {
-            Some((_, _, slices)) => slices.push(contents),
-            None => entries.push((folder, binary.platform.extension, vec![contents])),
+        match entries.iter_mut().find(|(e, _)| e.folder == folder) {
+            Some((_, slices)) => slices.push(contents),
+            None => entries
+                .push((Entry { folder, extension: binary.platform.extension, contents: Vec::new() }, vec![contents])),
         }
     }
     entries
         .into_iter()
-        .map(|(folder, extension, mut slices)| {
+        .map(|(entry, mut slices)| {
             let contents = if slices.len() == 1 { slices.remove(0) } else { crate::universal::merge(&slices)? };
-            Ok((folder, extension, contents))
+            Ok(Entry { contents, ..entry })
         })
         .collect()
 }
 
-/// Writes `<dir>/[fmi3/]<modelIdentifier>.fmu` with `binaries` (`(folder, extension,
-/// contents)` of the runtime's shared library) as its binaries.
-pub fn write_fmu<M: Model>(binaries: &[(&str, &str, Vec<u8>)], dir: &Path, version: FmiVersion) -> io::Result<Archive> {
+/// Writes `<dir>/[fmi3/]<modelIdentifier>.fmu` with `binaries` (the runtime's shared library
+/// for each platform folder).
+pub fn write_fmu<M: Model>(binaries: &[Entry], dir: &Path, version: FmiVersion) -> io::Result<Archive> {
     let dir = dir.join(version.folder());
     std::fs::create_dir_all(&dir)?;
     let path = dir.join(format!("{}.fmu", M::IDENTIFIER));
