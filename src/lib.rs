@@ -12,6 +12,7 @@
 //!   named scenarios and the document layer (a document merged over its preset);
 //! - [`cosim`]: the plant and the controller as co-simulation units;
 //! - [`engine`]: the closed loop in continuous and sampled semantics;
+//! - [`math`]: the transcendental functions the model calls, the same bits on every target;
 //! - [`rk4`], [`dopri5`]: its integrators (fixed step; error-controlled with dense output);
 //! - [`campaign`]: seeded fault campaigns over many variations of a scenario;
 //! - [`benchmark`]: the benchmark suite, its scorecard and reports;
@@ -19,8 +20,11 @@
 //! - [`metrics`], [`result`]: what a run returns; [`arrow`]: results as Arrow IPC streams.
 //! - [`figures`]: SVG figures of results (tracking, estimates, controls, comparison).
 
+#[cfg(feature = "arrow")]
 pub mod arrow;
+#[cfg(feature = "figures")]
 pub mod benchmark;
+#[cfg(feature = "campaign")]
 pub mod campaign;
 pub mod controller;
 pub mod cosim;
@@ -29,8 +33,10 @@ pub mod document;
 pub mod dopri5;
 pub mod engine;
 pub mod error;
+#[cfg(feature = "figures")]
 pub mod figures;
 pub mod gains;
+pub mod math;
 pub mod metrics;
 pub mod noise;
 pub mod observer;
