@@ -9,6 +9,7 @@ use nalgebra::Vector3;
 
 use crate::controller::{Controller, ControllerKind, ControllerState};
 use crate::error::Divergence;
+use crate::fdi::FaultDetector;
 use crate::gains::Gains;
 use crate::plant::NonAffinePlant;
 use crate::rk4;
@@ -173,6 +174,8 @@ pub struct ControllerUnit {
     /// model extrapolated it to by the step's end. A master that reads the output before it
     /// sets the new measurement (Jacobi) gets the law at the extrapolated one.
     pub extrapolated: Option<(Vector3<f64>, Vector3<f64>)>,
+    /// The fault flags, updated at every communication point from sigma^.
+    pub detector: FaultDetector,
 }
 
 impl ControllerUnit {
@@ -190,7 +193,8 @@ impl ControllerUnit {
         let state = controller.initial_state(&x0, &controller.plant().trim(&x0), gains);
         let references = references.map(SignalSet::new);
         let r = references.as_ref().map_or(Vector3::new(x0[0], 0.0, 0.0), |s| s.at(0.0));
-        Self { controller, references, step, time: 0.0, state, x: x0, r, extrapolated: None }
+        let detector = FaultDetector::new(gains.fdi);
+        Self { controller, references, step, time: 0.0, state, x: x0, r, extrapolated: None, detector }
     }
 
     pub fn controller(&self) -> &Controller<Uav> {
@@ -259,6 +263,7 @@ impl ControllerUnit {
         }
         self.time = t0 + h;
         self.extrapolated = (drift != Vector3::zeros()).then(|| (self.x, self.x + drift * h));
+        self.detector.update(self.time, &self.state.sigma_hat.into());
         Ok(())
     }
 }

@@ -6,6 +6,7 @@
 //! - **sampled**: the two units of [`crate::cosim`] under a Gauss-Seidel master with
 //!   communication step `comm_step`, exactly as an FMI master runs the two FMUs.
 
+use std::cell::Cell;
 use std::ops::{Add, Mul};
 
 use nalgebra::Vector3;
@@ -14,6 +15,8 @@ use crate::controller::{Controller, ControllerState, CONTROLLER_STATES};
 use crate::cosim::{ControllerUnit, PlantProfiles, PlantUnit, SignalSet};
 use crate::dopri5::{Components, Dopri5, SolverStats, Tolerances};
 use crate::error::Divergence;
+use crate::faults::{Actuators, SensorBias};
+use crate::fdi::FaultDetector;
 use crate::metrics::MetricsAccumulator;
 use crate::noise::MeasurementNoise;
 use crate::plant::NonAffinePlant;
@@ -33,7 +36,7 @@ pub fn simulate(scenario: &Scenario) -> SimResult {
 /// Runs a validated scenario, handing each output sample to `sink` as it is computed;
 /// stops early with [`Cancelled`] when the sink refuses one.
 pub fn run(scenario: &Scenario, sink: &mut dyn SampleSink) -> Result<RunSummary, Cancelled> {
-    let mut run = Recorder::new(sink);
+    let mut run = Recorder::new(sink, scenario.gains.fdi.threshold);
     let outcome = match (scenario.mode, scenario.solver) {
         (Mode::Continuous, Solver::Rk4) => continuous_rk4(scenario, &mut run),
         (Mode::Continuous, Solver::Dopri5) => continuous_dopri5(scenario, &mut run),
@@ -62,12 +65,13 @@ struct Recorder<'a> {
 }
 
 impl<'a> Recorder<'a> {
-    fn new(sink: &'a mut dyn SampleSink) -> Self {
-        Self { sink, metrics: MetricsAccumulator::default(), stats: SolverStats::default() }
+    fn new(sink: &'a mut dyn SampleSink, fdi_threshold: f64) -> Self {
+        Self { sink, metrics: MetricsAccumulator::new(fdi_threshold), stats: SolverStats::default() }
     }
 
-    /// The metrics at `t`: tracking errors of the true state `x`, the estimates, and
-    /// which of the commands `u` sit at a limit of `plant`.
+    /// The metrics at `t`: tracking errors of the true state `x`, the estimates, which
+    /// of the commands `u` sit at a limit of `plant`, and the fault flags.
+    #[allow(clippy::too_many_arguments)]
     fn metrics(
         &mut self,
         t: f64,
@@ -76,9 +80,11 @@ impl<'a> Recorder<'a> {
         sigma: &Vector3<f64>,
         sigma_hat: &Vector3<f64>,
         at_limit: [bool; 3],
+        fault: [bool; 3],
     ) {
         self.metrics.push(t, &(x - x_m), sigma, sigma_hat);
         self.metrics.push_limits(t, at_limit);
+        self.metrics.push_flags(t, sigma, fault);
     }
 
     fn output(&mut self, sample: &Sample) -> Result<(), Stop> {
@@ -153,6 +159,10 @@ struct Continuous {
     faults: SignalSet,
     disturbance: SignalSet,
     noise: MeasurementNoise,
+    sensor_bias: SensorBias,
+    actuators: Actuators,
+    /// The fault flags, updated at every step end and output sample (in time order).
+    detector: Cell<FaultDetector>,
 }
 
 impl Continuous {
@@ -167,23 +177,34 @@ impl Continuous {
         let faults = SignalSet::new(s.faults.to_array());
         let disturbance = SignalSet::new(s.disturbance.to_array());
         let noise = MeasurementNoise::new(s.noise);
-        (Self { controller, references, faults, disturbance, noise }, ClosedLoop { x: x0, c: c0 })
+        let sensor_bias = SensorBias::new(&s.sensor_faults);
+        let actuators = Actuators::new(&s.actuator_faults);
+        let detector = Cell::new(FaultDetector::new(s.gains.fdi));
+        let lp = Self { controller, references, faults, disturbance, noise, sensor_bias, actuators, detector };
+        (lp, ClosedLoop { x: x0, c: c0 })
+    }
+
+    /// What the controller measures of the true state `x` at `t`: with noise and sensor biases.
+    #[inline]
+    fn measured(&self, t: f64, x: &Vector3<f64>) -> Vector3<f64> {
+        self.noise.measure(t, x) + self.sensor_bias.at(t)
     }
 
     /// One stage: the state derivative, the control and the reference at `(t, y)`.
     #[inline]
     fn stage(&self, t: f64, y: &ClosedLoop) -> Result<(ClosedLoop, Vector3<f64>, Vector3<f64>), &'static str> {
         let r = self.references.at(t);
-        let x_meas = self.noise.measure(t, &y.x);
+        let x_meas = self.measured(t, &y.x);
         let u = self.controller.control(&x_meas, &y.c, &r)?;
-        let x = self.controller.plant().rates(&y.x, &u, &self.faults.at(t), &self.disturbance.at(t))?;
+        let delivered = self.actuators.deliver(t, &u);
+        let x = self.controller.plant().rates(&y.x, &delivered, &self.faults.at(t), &self.disturbance.at(t))?;
         Ok((ClosedLoop { x, c: self.controller.rates(&x_meas, &u, &y.c, &r) }, u, r))
     }
 
     /// The control and the reference at `(t, y)`: the law alone, for samples and metrics.
     fn control(&self, t: f64, y: &ClosedLoop) -> Result<(Vector3<f64>, Vector3<f64>), Divergence> {
         let r = self.references.at(t);
-        let u = self.controller.control(&self.noise.measure(t, &y.x), &y.c, &r).map_err(|e| Divergence::new(t, e))?;
+        let u = self.controller.control(&self.measured(t, &y.x), &y.c, &r).map_err(|e| Divergence::new(t, e))?;
         Ok((u, r))
     }
 
@@ -199,21 +220,43 @@ impl Continuous {
             .iter()
             .filter_map(|set| set.next_breakpoint(t))
             .chain(self.noise.next_draw(t))
+            .chain(self.sensor_bias.next_breakpoint(t))
+            .chain(self.actuators.next_breakpoint(t))
             .reduce(f64::min)
     }
 
-    /// Adds the metrics at `(t, y)` with the control `u` there.
+    /// Freezes the stuck actuators whose time has come, updates the fault flags and adds
+    /// the metrics at `(t, y)` with the control `u` there.
     fn measure(&self, run: &mut Recorder, t: f64, y: &ClosedLoop, u: &Vector3<f64>) {
+        self.actuators.observe(t, u);
         let at_limit = self.controller.plant().at_limit(u);
-        run.metrics(t, &y.x, &ReferenceModel::output(&y.c.reference), &self.faults.at(t), &y.c.sigma_hat, at_limit);
+        let mut detector = self.detector.get();
+        let fault = detector.update(t, &y.c.sigma_hat.into());
+        self.detector.set(detector);
+        let x_m = ReferenceModel::output(&y.c.reference);
+        run.metrics(t, &y.x, &x_m, &self.faults.at(t), &y.c.sigma_hat, at_limit, fault);
     }
 
-    /// The output sample at `(t, y)` with the control `u` and reference `r` there.
+    /// The output sample at `(t, y)` with the control `u` and reference `r` there (after
+    /// [`Self::measure`] at `t`, which updated the flags).
     fn sample(&self, t: f64, y: &ClosedLoop, u: Vector3<f64>, r: Vector3<f64>) -> Sample {
         let x_m = ReferenceModel::output(&y.c.reference);
-        let x_meas = self.noise.measure(t, &y.x);
+        let x_meas = self.measured(t, &y.x);
         let x_hat = self.controller.estimate(&x_meas, &y.c);
-        Sample { t, x: y.x, x_m, r, u, sigma: self.faults.at(t), sigma_hat: y.c.sigma_hat, x_hat, m: y.c.m, x_meas }
+        let fault = self.detector.get().flags();
+        Sample {
+            t,
+            x: y.x,
+            x_m,
+            r,
+            u,
+            sigma: self.faults.at(t),
+            sigma_hat: y.c.sigma_hat,
+            x_hat,
+            m: y.c.m,
+            x_meas,
+            fault,
+        }
     }
 
     /// A state the run may continue from: finite and away from the plant's singularities.
@@ -323,15 +366,19 @@ pub fn units(s: &Scenario) -> (PlantUnit, ControllerUnit) {
 fn sampled(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
     let (mut plant, mut ctrl) = units(s);
     let noise = MeasurementNoise::new(s.noise);
+    let sensor_bias = SensorBias::new(&s.sensor_faults);
+    let actuators = Actuators::new(&s.actuator_faults);
     let (steps, every) = s.grid();
     for k in 0..=steps {
         let t = grid_time(k, steps, s.comm_step, s.duration);
-        ctrl.x = noise.measure(t, &plant.x);
+        ctrl.x = noise.measure(t, &plant.x) + sensor_bias.at(t);
         let u = ctrl.output()?;
-        plant.u = u;
+        actuators.observe(t, &u);
+        plant.u = actuators.deliver(t, &u);
         let sigma = plant.true_sigma(t);
         let x_m = ReferenceModel::output(&ctrl.state.reference);
-        run.metrics(t, &plant.x, &x_m, &sigma, &ctrl.state.sigma_hat, plant.uav().at_limit(&u));
+        let fault = ctrl.detector.flags();
+        run.metrics(t, &plant.x, &x_m, &sigma, &ctrl.state.sigma_hat, plant.uav().at_limit(&u), fault);
         if k % every == 0 || k == steps {
             let cs = &ctrl.state;
             run.output(&Sample {
@@ -345,6 +392,7 @@ fn sampled(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
                 x_hat: ctrl.estimate(),
                 m: cs.m,
                 x_meas: ctrl.x,
+                fault,
             })?;
         }
         if k == steps {

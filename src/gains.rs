@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::fdi::FdiRule;
+
 /// Every gain of eq. (8)-(11), (19)-(21) and Remark 1, with the paper's values as default.
 /// Matrices `A`, `K` and `P` are diagonal and given by their diagonals.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -61,6 +63,9 @@ pub struct Gains {
     /// `u_n` (eq. 19) instead of `u`, so that measurement noise, to which `u` reacts at once,
     /// does not bias sigma^ (not in the paper).
     pub filtered_regressor: bool,
+    /// The fault detection and isolation rule on sigma^ ([`crate::fdi`]); it only flags,
+    /// the loop does not depend on it.
+    pub fdi: FdiRule,
 }
 
 impl Default for Gains {
@@ -84,6 +89,7 @@ impl Default for Gains {
             command_limits: false,
             predict_measurement: false,
             filtered_regressor: false,
+            fdi: FdiRule::default(),
         }
     }
 }

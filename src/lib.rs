@@ -14,6 +14,8 @@
 //! - [`rk4`], [`dopri5`]: its integrators (fixed step; error-controlled with dense output);
 //! - [`campaign`]: seeded fault campaigns over many variations of a scenario;
 //! - [`noise`]: seeded measurement noise and bias;
+//! - [`faults`]: stuck actuators, actuator and sensor biases (beyond eq. 2);
+//! - [`fdi`]: fault detection and isolation flags from the LOE estimates;
 //! - [`metrics`], [`result`]: what a run returns; [`arrow`]: results as Arrow IPC streams.
 //! - [`figures`]: SVG figures of results (tracking, estimates, controls, comparison).
 
@@ -25,6 +27,8 @@ pub mod design;
 pub mod dopri5;
 pub mod engine;
 pub mod error;
+pub mod faults;
+pub mod fdi;
 pub mod figures;
 pub mod gains;
 pub mod metrics;

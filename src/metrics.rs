@@ -68,6 +68,109 @@ pub struct Metrics {
     /// when |e| was back within the band (1 m/s in V, 0.05 deg in gamma, 0.1 deg in chi)
     /// on every channel for good.
     pub recovery: Vec<Recovery>,
+    /// Fault detection and isolation ([`crate::fdi`]): each fault onset, whether and when
+    /// its flag was raised, and the flags raised on healthy actuators.
+    #[serde(default)]
+    pub fdi: Fdi,
+}
+
+/// The score of the fault flags against the true LOE factors: an actuator counts as
+/// faulty while its true loss of effectiveness `1 - sigma` is at or above the rule's
+/// threshold.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct Fdi {
+    /// Flags raised on an actuator while it was healthy.
+    pub false_alarms: FalseAlarms,
+    /// One entry per fault onset (an actuator turning faulty), in time order.
+    pub detections: Vec<Detection>,
+}
+
+/// Flags raised on healthy actuators: how many, and how long they stayed up in total
+/// (until they were lowered, or their actuator turned faulty).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct FalseAlarms {
+    pub count: u32,
+    /// Total time (s).
+    pub time: f64,
+}
+
+/// The detection of one fault onset.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct Detection {
+    /// `"T"`, `"n"` or `"mu"`.
+    pub actuator: String,
+    /// Last time the actuator was healthy before it turned faulty (s).
+    pub fault_at: f64,
+    /// First time its flag was up while it was faulty (s); null if never.
+    #[cfg_attr(feature = "openapi", schema(required = true))]
+    pub detected_at: Option<f64>,
+    /// `detected_at - fault_at` (s).
+    #[cfg_attr(feature = "openapi", schema(required = true))]
+    pub detection_time: Option<f64>,
+    /// Detected, with no healthy actuator's flag up at that time.
+    pub isolated: bool,
+}
+
+/// Names of the actuators in the order `[T, n, mu]`.
+pub const ACTUATORS: [&str; 3] = ["T", "n", "mu"];
+
+/// Scores the flags at every step, holding each step's flags until the next.
+#[derive(Debug, Clone, Default)]
+struct FdiTracker {
+    threshold: f64,
+    /// Time, faulty actuators and flags of the last push.
+    last: Option<(f64, [bool; 3], [bool; 3])>,
+    /// Per actuator: the index of its open detection while faulty.
+    open: [Option<usize>; 3],
+    /// Per actuator: a false alarm is up.
+    alarm: [bool; 3],
+    fdi: Fdi,
+}
+
+impl FdiTracker {
+    fn push(&mut self, t: f64, sigma: &Vector3<f64>, flags: [bool; 3]) {
+        let faulty: [bool; 3] = std::array::from_fn(|i| 1.0 - sigma[i] >= self.threshold);
+        let (last_t, was_faulty, was_raised) = self.last.unwrap_or((t, [false; 3], [false; 3]));
+        for i in 0..3 {
+            if self.alarm[i] {
+                self.fdi.false_alarms.time += t - last_t;
+            }
+            if faulty[i] && !was_faulty[i] {
+                self.open[i] = Some(self.fdi.detections.len());
+                let actuator = ACTUATORS[i].to_owned();
+                let fault_at = if self.last.is_some() { last_t } else { t };
+                self.fdi.detections.push(Detection {
+                    actuator,
+                    fault_at,
+                    detected_at: None,
+                    detection_time: None,
+                    isolated: false,
+                });
+            } else if !faulty[i] {
+                self.open[i] = None;
+            }
+            if faulty[i] || !flags[i] {
+                self.alarm[i] = false;
+            } else if !was_raised[i] {
+                self.alarm[i] = true;
+                self.fdi.false_alarms.count += 1;
+            }
+        }
+        let isolated = (0..3).all(|j| faulty[j] || !flags[j]);
+        for i in 0..3 {
+            if let Some(d) = self.open[i].map(|k| &mut self.fdi.detections[k]) {
+                if flags[i] && d.detected_at.is_none() {
+                    d.detected_at = Some(t);
+                    d.detection_time = Some(t - d.fault_at);
+                    d.isolated = isolated;
+                }
+            }
+        }
+        self.last = Some((t, faulty, flags));
+    }
 }
 
 /// The band |e| must return to for a run to count as recovered after a fault:
@@ -222,9 +325,16 @@ pub struct MetricsAccumulator {
     trackers: [ConvergenceTracker; 3],
     saturation: SaturationAccumulator,
     recovery: RecoveryTracker,
+    fdi: FdiTracker,
 }
 
 impl MetricsAccumulator {
+    /// An accumulator that scores the fault flags against `fdi_threshold`
+    /// ([`crate::fdi::FdiRule::threshold`]).
+    pub fn new(fdi_threshold: f64) -> Self {
+        Self { fdi: FdiTracker { threshold: fdi_threshold, ..FdiTracker::default() }, ..Self::default() }
+    }
+
     pub fn push(&mut self, t: f64, error: &Vector3<f64>, sigma: &Vector3<f64>, sigma_hat: &Vector3<f64>) {
         let abs = error.abs();
         self.max_abs = self.max_abs.sup(&abs);
@@ -247,6 +357,11 @@ impl MetricsAccumulator {
         self.saturation.push(t, at_limit);
     }
 
+    /// The fault flags at time `t` beside the true LOE factors `sigma` (held until the next push).
+    pub fn push_flags(&mut self, t: f64, sigma: &Vector3<f64>, flags: [bool; 3]) {
+        self.fdi.push(t, sigma, flags);
+    }
+
     pub fn finish(self) -> Metrics {
         let span = match (self.start, self.last) {
             (Some(start), Some((end, _))) => end - start,
@@ -267,6 +382,7 @@ impl MetricsAccumulator {
             sigma_convergence: PerActuator { t, n, mu },
             saturation: self.saturation.finish(),
             recovery: self.recovery.finish(),
+            fdi: self.fdi.fdi,
         }
     }
 }
@@ -342,6 +458,41 @@ mod tests {
         }
         let s = acc.finish().saturation;
         assert_eq!((s.t, s.n, s.mu), (0.5, 0.0, 1.0));
+    }
+
+    #[test]
+    fn flags_are_scored_against_the_true_faults() {
+        let mut acc = MetricsAccumulator::new(0.05);
+        for k in 0..=100 {
+            let t = k as f64 * 0.1;
+            // n steps to 0.5 after 2 s, flagged from 2.4 s; T healthy, falsely flagged over
+            // [6, 7); mu healthy at 0.97 (a loss below the threshold), never flagged.
+            let sigma = Vector3::new(1.0, if t <= 2.0 { 1.0 } else { 0.5 }, 0.97);
+            let flags = [(6.0..7.0).contains(&t), t >= 2.4 - 1e-9, false];
+            acc.push_flags(t, &sigma, flags);
+        }
+        let fdi = acc.finish().fdi;
+        assert_eq!(fdi.detections.len(), 1, "{fdi:?}");
+        let d = &fdi.detections[0];
+        assert_eq!(d.actuator, "n");
+        assert!((d.fault_at - 2.0).abs() < 1e-9 && (d.detection_time.unwrap() - 0.4).abs() < 1e-9, "{d:?}");
+        assert!(d.isolated);
+        assert_eq!(fdi.false_alarms.count, 1);
+        assert!((fdi.false_alarms.time - 1.0).abs() < 1e-9, "{:?}", fdi.false_alarms);
+    }
+
+    #[test]
+    fn a_healthy_flag_up_at_detection_is_no_isolation() {
+        let mut acc = MetricsAccumulator::new(0.05);
+        for k in 0..=20 {
+            let t = k as f64 * 0.1;
+            let sigma = Vector3::new(if t < 1.0 { 1.0 } else { 0.6 }, 1.0, 1.0);
+            acc.push_flags(t, &sigma, [t >= 1.5, t >= 1.5, false]);
+        }
+        let fdi = acc.finish().fdi;
+        assert_eq!(fdi.detections.len(), 1);
+        assert!(!fdi.detections[0].isolated && fdi.detections[0].detected_at.is_some());
+        assert_eq!(fdi.false_alarms.count, 1);
     }
 
     #[test]

@@ -4,6 +4,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use crate::controller::ControllerKind;
 use crate::design::Design;
+use crate::faults::{ActuatorFaults, SensorFaults};
 use crate::gains::Gains;
 use crate::noise::Noise;
 use crate::scenario::{FaultSignals, Initial, Mode, Scenario, Solver, StateSignals, DEFAULT_ATOL, DEFAULT_RTOL};
@@ -77,6 +78,8 @@ fn paper() -> Scenario {
         disturbance: paper_disturbance(),
         gains: Gains::default(),
         noise: Noise::default(),
+        actuator_faults: ActuatorFaults::default(),
+        sensor_faults: SensorFaults::default(),
     }
 }
 

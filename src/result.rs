@@ -11,7 +11,7 @@ use crate::dopri5::SolverStats;
 use crate::metrics::Metrics;
 
 /// Every output signal: name, unit, description. The order is the column order.
-pub const SIGNALS: [(&str, &str, &str); 25] = [
+pub const SIGNALS: [(&str, &str, &str); 28] = [
     ("V", "m/s", "airspeed V"),
     ("gamma", "rad", "flight-path angle gamma"),
     ("chi", "rad", "heading angle chi"),
@@ -37,6 +37,9 @@ pub const SIGNALS: [(&str, &str, &str); 25] = [
     ("V_meas", "m/s", "airspeed as the controller measures it (with noise and bias)"),
     ("gamma_meas", "rad", "flight-path angle as the controller measures it"),
     ("chi_meas", "rad", "heading as the controller measures it"),
+    ("fault_T", "1", "fault flag of the thrust (1 = detected, see gains.fdi)"),
+    ("fault_n", "1", "fault flag of the load factor (1 = detected)"),
+    ("fault_mu", "1", "fault flag of the bank angle (1 = detected)"),
 ];
 
 /// One sample of the closed loop.
@@ -53,6 +56,8 @@ pub struct Sample {
     pub m: f64,
     /// The state the controller measured.
     pub x_meas: Vector3<f64>,
+    /// The fault flags `[T, n, mu]` ([`crate::fdi`]).
+    pub fault: [bool; 3],
 }
 
 impl Sample {
@@ -64,6 +69,9 @@ impl Sample {
         }
         v[21] = self.m;
         v[22..25].copy_from_slice(self.x_meas.as_slice());
+        for (slot, flag) in v[25..28].iter_mut().zip(self.fault) {
+            *slot = f64::from(u8::from(flag));
+        }
         v
     }
 }

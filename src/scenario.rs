@@ -9,6 +9,7 @@ use serde_json::{Map, Value};
 
 use crate::controller::ControllerKind;
 use crate::error::ValidationError;
+use crate::faults::{ActuatorFaults, SensorFaults};
 use crate::gains::Gains;
 use crate::noise::Noise;
 use crate::preset;
@@ -130,10 +131,17 @@ pub struct Scenario {
     /// Noise and bias on the measured state (none by default).
     #[serde(default)]
     pub noise: Noise,
+    /// Stuck actuators and actuator biases ([`crate::faults`]; none by default).
+    #[serde(default)]
+    pub actuator_faults: ActuatorFaults,
+    /// Biases on what the controller measures ([`crate::faults`]; none by default).
+    #[serde(default)]
+    pub sensor_faults: SensorFaults,
 }
 
 /// Sections of a scenario that merge key by key over the preset.
-const SECTIONS: [&str; 7] = ["plant", "initial", "gains", "reference", "faults", "disturbance", "noise"];
+const SECTIONS: [&str; 9] =
+    ["plant", "initial", "gains", "reference", "faults", "disturbance", "noise", "actuator_faults", "sensor_faults"];
 
 impl Scenario {
     /// A named preset (see [`preset::names`]).
@@ -302,6 +310,8 @@ impl Scenario {
 
         check("/plant/mu_max", p.mu_max, p.mu_max > 0.0, "must be a finite number > 0 (rad)")?;
         self.noise.validate()?;
+        self.actuator_faults.validate()?;
+        self.sensor_faults.validate()?;
 
         let g = &self.gains;
         positive("/gains/gamma1", g.gamma1)?;
@@ -438,6 +448,10 @@ mod tests {
         assert!(err("[1]").message.contains("object"));
         assert!(err("{").message.contains("malformed"));
         assert!(err(r#"{"warp": 9}"#).message.contains("expected one of"));
+        assert_eq!(err(r#"{"actuator_faults": {"n": {"stuck_at": -1}}}"#).field, "/actuator_faults/n/stuck_at");
+        assert_eq!(err(r#"{"actuator_faults": {"n": {"stuck": 1}}}"#).field, "/actuator_faults/n/stuck");
+        assert_eq!(err(r#"{"sensor_faults": {"chi": {"bias": {"ramp": 1}}}}"#).field, "/sensor_faults/chi/bias");
+        assert_eq!(err(r#"{"sensor_faults": {"beta": {}}}"#).field, "/sensor_faults/beta");
     }
 
     #[test]

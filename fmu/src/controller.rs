@@ -5,6 +5,7 @@
 
 use ftc::controller::{ControllerState, CONTROLLER_STATES};
 use ftc::cosim::ControllerUnit;
+use ftc::fdi::FdiRule;
 use ftc::gains::Gains;
 use ftc::plant::NonAffinePlant;
 use ftc::preset::paper_reference;
@@ -142,17 +143,28 @@ crate::variable_table! { VARIABLES;
     ),
     DER_CHI_M = Variable::derivative("der(chi_m)", "chi_m", Some(Unit::RadianPerSecond), &["chi_m", "r_chi"], "chi_m' = -chi_m + r_chi"),
     TIME = Variable::time(),
+    FAULT_T = Variable::flag("fault_T", "Fault flag of the thrust: 1 - sigma^_T has stayed at or above fdi_threshold for fdi_persistence (cleared below fdi_threshold - fdi_hysteresis)"),
+    FAULT_N = Variable::flag("fault_n", "Fault flag of the load factor (the rule of fault_T on sigma^_n)"),
+    FAULT_MU = Variable::flag("fault_mu", "Fault flag of the bank angle (the rule of fault_T on sigma^_mu)"),
+    FDI_THRESHOLD = Variable::bounded("fdi_threshold", 0.2, 0.0, 1.0, None, "Estimated loss of effectiveness 1 - sigma^ at or above which an actuator is flagged faulty (after fdi_persistence)"),
+    FDI_PERSISTENCE = Variable::bounded("fdi_persistence", 0.25, 0.0, 1e6, Some(Unit::Second), "How long 1 - sigma^ must stay beyond the threshold (or back below it less the hysteresis) before a flag changes"),
+    FDI_HYSTERESIS = Variable::bounded("fdi_hysteresis", 0.08, 0.0, 1.0, None, "A flag is lowered only once 1 - sigma^ stays below fdi_threshold - fdi_hysteresis"),
 }
 
 fn diagonal(values: &[f64], vr: usize) -> [f64; 3] {
     vector3(values, vr).into()
 }
 
-/// The gains of SPEC section 8 from their parameters.
+/// The gains of SPEC section 8 from their parameters; the detection rule's apply to
+/// either design (it only flags).
 fn gains(v: &[f64]) -> Gains {
-    match Design::from_index(v[DESIGN] as i64) {
+    let gains = match Design::from_index(v[DESIGN] as i64) {
         Some(Design::Robust) => Design::Robust.gains(),
         _ => paper_gains(v),
+    };
+    Gains {
+        fdi: FdiRule { threshold: v[FDI_THRESHOLD], persistence: v[FDI_PERSISTENCE], hysteresis: v[FDI_HYSTERESIS] },
+        ..gains
     }
 }
 
@@ -208,11 +220,11 @@ impl Model for FtcController {
         trim), so a master should propagate the plant's initial outputs to them during initialization. With <code>ftc</code> \
         = false it is the baseline dynamic inversion of Section 4.1.</p>";
     const VARIABLES: &'static [Variable] = &VARIABLES;
-    /// time, the 14 controller states, then whether a control was handed out and which.
-    /// time, the 14 controller states, whether a control was handed out and which, then
-    /// whether the last step extrapolated its measurement, the held and the extrapolated one.
-    const STATE_LEN: usize = 1 + CONTROLLER_STATES + 4 + 7;
-    const LAYOUT_VERSION: u32 = 2;
+    /// time, the 14 controller states, whether a control was handed out and which,
+    /// whether the last step extrapolated its measurement, the held and the extrapolated
+    /// one, then the fault detector's memory.
+    const STATE_LEN: usize = 1 + CONTROLLER_STATES + 4 + 7 + 6;
+    const LAYOUT_VERSION: u32 = 3;
 
     fn build(values: &[f64], start_time: f64) -> Result<Self, String> {
         let kind = if values[FTC] != 0.0 { ControllerKind::Ftc } else { ControllerKind::Baseline };
@@ -240,6 +252,9 @@ impl Model for FtcController {
         set_vector3(values, X_HAT_V, &s.x_hat);
         set_vector3(values, U_N_T, &s.u_n);
         values[GAMMA_M_DOT] = s.reference[2];
+        for (vr, flag) in [FAULT_T, FAULT_N, FAULT_MU].into_iter().zip(self.unit.detector.flags()) {
+            values[vr] = f64::from(u8::from(flag));
+        }
         let u = self.unit.output()?;
         self.handed_out = Some(u);
         set_vector3(values, T, &u);
@@ -266,7 +281,8 @@ impl Model for FtcController {
     fn save(&self) -> Vec<f64> {
         let handed_out = self.handed_out.map_or([0.0; 4], |u| [1.0, u[0], u[1], u[2]]);
         let extrapolated = self.unit.extrapolated.map_or([0.0; 7], |(x, e)| [1.0, x[0], x[1], x[2], e[0], e[1], e[2]]);
-        [&[self.unit.time][..], self.unit.state.to_vector().as_slice(), &handed_out, &extrapolated].concat()
+        let detector = self.unit.detector.to_array();
+        [&[self.unit.time][..], self.unit.state.to_vector().as_slice(), &handed_out, &extrapolated, &detector].concat()
     }
 
     fn restore(&mut self, s: &[f64]) {
@@ -276,6 +292,7 @@ impl Model for FtcController {
         self.handed_out = (s[h] == 1.0).then(|| vector3(s, h + 1));
         let e = h + 4;
         self.unit.extrapolated = (s[e] == 1.0).then(|| (vector3(s, e + 1), vector3(s, e + 4)));
+        self.unit.detector.restore(&s[e + 7..]);
     }
 
     fn continuous_states(&self, x: &mut [f64]) {
@@ -311,6 +328,23 @@ impl Model for FtcController {
         let mut state = self.unit.state;
         self.unit.controller().project(&mut state);
         self.unit.state = state;
+    }
+
+    /// The fault flags' timers advance at every accepted step; a flag that is due to
+    /// change asks for an event, where [`Model::update_discrete`] changes it.
+    fn discrete_change_due(&mut self) -> bool {
+        let (t, sigma_hat) = (self.unit.time, self.unit.state.sigma_hat.into());
+        let mut probe = self.unit.detector;
+        if probe.update(t, &sigma_hat) != self.unit.detector.flags() {
+            return true;
+        }
+        self.unit.detector = probe;
+        false
+    }
+
+    fn update_discrete(&mut self) -> bool {
+        let before = self.unit.detector.flags();
+        before != self.unit.detector.update(self.unit.time, &self.unit.state.sigma_hat.into())
     }
 }
 

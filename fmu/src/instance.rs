@@ -587,6 +587,10 @@ impl<M: Model> Fmu for Instance<M> {
         if changed {
             model.project();
         }
+        if model.update_discrete() {
+            self.outputs_current = false;
+        }
+        let model = self.model_mut()?;
         // A breakpoint within round-off of the current time is this event, not the next.
         let now = model.time();
         let mut next = model.next_time_event();
@@ -608,7 +612,9 @@ impl<M: Model> Fmu for Instance<M> {
     }
 
     fn completed_integrator_step(&mut self) -> Outcome<bool> {
-        Ok(self.model_mut()?.out_of_bounds())
+        let model = self.model_mut()?;
+        let due = model.discrete_change_due();
+        Ok(model.out_of_bounds() || due)
     }
 
     fn set_time(&mut self, t: f64) -> Outcome {

@@ -57,6 +57,15 @@ pub trait Model: Clone + Sized + 'static {
     fn out_of_bounds(&self) -> bool;
     /// Clamps the states to their projection bounds.
     fn project(&mut self);
+    /// Model Exchange, after an accepted integrator step: advances the discrete logic
+    /// and tells whether a discrete output is due to change (an event to enter).
+    fn discrete_change_due(&mut self) -> bool {
+        false
+    }
+    /// Model Exchange, in event mode: applies the discrete changes; whether any happened.
+    fn update_discrete(&mut self) -> bool {
+        false
+    }
 }
 
 /// The instantiation token (FMI 2.0: GUID): a hash of everything the importer

@@ -188,6 +188,11 @@ impl Variable {
         Variable { ty: Type::Boolean, ..Self::parameter(name, if start { 1.0 } else { 0.0 }, None, description) }
     }
 
+    /// A discrete Boolean input (start false).
+    pub const fn boolean_input(name: &'static str, description: &'static str) -> Self {
+        Variable { causality: Causality::Input, ..Self::boolean(name, false, description) }
+    }
+
     /// A continuous Real input.
     pub const fn input(name: &'static str, start: f64, unit: Option<Unit>, description: &'static str) -> Self {
         Variable { causality: Causality::Input, ..Self::parameter(name, start, unit, description) }
@@ -201,6 +206,12 @@ impl Variable {
         description: &'static str,
     ) -> Self {
         Variable { causality: Causality::Output, depends_on, ..Self::parameter(name, 0.0, unit, description) }
+    }
+
+    /// A discrete Boolean output: it changes at communication points (Co-Simulation) and
+    /// at events (Model Exchange) only.
+    pub const fn flag(name: &'static str, description: &'static str) -> Self {
+        Variable { ty: Type::Boolean, causality: Causality::Output, ..Self::parameter(name, 0.0, None, description) }
     }
 
     /// A continuous state of Model Exchange that is not an output.

@@ -1,0 +1,222 @@
+//! Faults beyond the loss of effectiveness the design was derived for (eq. 2): an
+//! actuator stuck at its command (lock-in-place), an additive actuator bias, and a bias
+//! on what the controller measures of V, gamma, chi (not in the paper).
+//!
+//! The actuator delivers `(stuck ? u(t_s) : u) + b(t)` in place of the command `u`; the
+//! plant then applies its loss of effectiveness and limits to what is delivered
+//! (eq. 2: `sigma (u_delivered)`). The controller is not told: it keeps the command it
+//! issued. A sensor bias adds to the measurement the controller takes, after the noise
+//! of [`crate::noise`]; the true state (and every metric) is unbiased.
+
+use std::cell::Cell;
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use crate::error::ValidationError;
+use crate::signal::Signal;
+
+/// One actuator's fault besides its LOE factor.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(deny_unknown_fields, default)]
+pub struct ActuatorFault {
+    /// From this time (s) on, the delivered command stays at its value then (null: never).
+    pub stuck_at: Option<f64>,
+    /// Added to the delivered command, in the actuator's unit (N, 1, rad) (null: none).
+    pub bias: Option<Signal>,
+}
+
+/// The scenario's `actuator_faults`: one entry per actuator.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(deny_unknown_fields, default)]
+pub struct ActuatorFaults {
+    #[serde(rename = "T")]
+    pub t: ActuatorFault,
+    pub n: ActuatorFault,
+    pub mu: ActuatorFault,
+}
+
+/// One measured channel's fault besides its noise.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(deny_unknown_fields, default)]
+pub struct SensorFault {
+    /// Added to what the controller measures, in the state's unit (m/s, rad); a
+    /// `points` signal gives a drift (null: none).
+    pub bias: Option<Signal>,
+}
+
+/// The scenario's `sensor_faults`: one entry per measured state.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(deny_unknown_fields, default)]
+pub struct SensorFaults {
+    #[serde(rename = "V")]
+    pub v: SensorFault,
+    pub gamma: SensorFault,
+    pub chi: SensorFault,
+}
+
+impl ActuatorFaults {
+    fn entries(&self) -> [&ActuatorFault; 3] {
+        [&self.t, &self.n, &self.mu]
+    }
+
+    /// Whether any actuator has a stuck time or a bias.
+    pub fn is_active(&self) -> bool {
+        self.entries().iter().any(|f| f.stuck_at.is_some() || f.bias.is_some())
+    }
+
+    /// Checks the stuck times and the bias signals; the error names the field.
+    pub fn validate(&self) -> Result<(), ValidationError> {
+        for (name, f) in ["T", "n", "mu"].iter().zip(self.entries()) {
+            if let Some(t) = f.stuck_at {
+                if !(t.is_finite() && t >= 0.0) {
+                    return Err(ValidationError::new(
+                        &format!("/actuator_faults/{name}/stuck_at"),
+                        format!("must be a finite time >= 0 (s) or null; got {t}"),
+                    ));
+                }
+            }
+            if let Some(b) = &f.bias {
+                b.validate(&format!("/actuator_faults/{name}/bias"))?;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl SensorFaults {
+    fn entries(&self) -> [&SensorFault; 3] {
+        [&self.v, &self.gamma, &self.chi]
+    }
+
+    /// Checks the bias signals; the error names the field.
+    pub fn validate(&self) -> Result<(), ValidationError> {
+        for (name, f) in ["V", "gamma", "chi"].iter().zip(self.entries()) {
+            if let Some(b) = &f.bias {
+                b.validate(&format!("/sensor_faults/{name}/bias"))?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Optional signals per channel, evaluated together (absent ones are 0).
+#[derive(Debug, Clone)]
+struct Biases([Option<Signal>; 3]);
+
+impl Biases {
+    fn at(&self, t: f64) -> Vector3<f64> {
+        Vector3::from_fn(|i, _| self.0[i].as_ref().map_or(0.0, |s| s.at(t)))
+    }
+
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        self.0.iter().flatten().filter_map(|s| s.next_breakpoint(t)).reduce(f64::min)
+    }
+}
+
+/// The actuators between the controller and the plant: what they deliver for a command.
+#[derive(Debug, Clone)]
+pub struct Actuators {
+    stuck_at: [Option<f64>; 3],
+    bias: Biases,
+    /// The commands frozen so far (taken at the first [`Actuators::observe`] at or after
+    /// the stuck time).
+    frozen: Cell<[Option<f64>; 3]>,
+}
+
+impl Actuators {
+    pub fn new(faults: &ActuatorFaults) -> Self {
+        let e = faults.entries();
+        Self { stuck_at: e.map(|f| f.stuck_at), bias: Biases(e.map(|f| f.bias.clone())), frozen: Cell::new([None; 3]) }
+    }
+
+    /// The command `u` issued at time `t` of the run's grid (in time order): freezes
+    /// the channels whose stuck time has come at `u`.
+    pub fn observe(&self, t: f64, u: &Vector3<f64>) {
+        let mut frozen = self.frozen.get();
+        for i in 0..3 {
+            if frozen[i].is_none() && self.stuck_at[i].is_some_and(|ts| t >= ts) {
+                frozen[i] = Some(u[i]);
+            }
+        }
+        self.frozen.set(frozen);
+    }
+
+    /// What the actuators deliver at time `t` for the command `u`.
+    pub fn deliver(&self, t: f64, u: &Vector3<f64>) -> Vector3<f64> {
+        let frozen = self.frozen.get();
+        Vector3::from_fn(|i, _| frozen[i].unwrap_or(u[i])) + self.bias.at(t)
+    }
+
+    /// The first stuck time or bias breakpoint strictly after `t`.
+    pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        self.stuck_at
+            .iter()
+            .flatten()
+            .copied()
+            .filter(|ts| *ts > t)
+            .chain(self.bias.next_breakpoint(t))
+            .reduce(f64::min)
+    }
+}
+
+/// The sensors' biases on the controller's measurement.
+#[derive(Debug, Clone)]
+pub struct SensorBias(Biases);
+
+impl SensorBias {
+    pub fn new(faults: &SensorFaults) -> Self {
+        Self(Biases(faults.entries().map(|f| f.bias.clone())))
+    }
+
+    /// The bias added to the measurement at time `t`.
+    pub fn at(&self, t: f64) -> Vector3<f64> {
+        self.0.at(t)
+    }
+
+    pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        self.0.next_breakpoint(t)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_stuck_actuator_keeps_its_command_and_a_bias_adds() {
+        let faults = ActuatorFaults {
+            n: ActuatorFault { stuck_at: Some(2.0), bias: None },
+            mu: ActuatorFault { stuck_at: None, bias: Some(Signal::Constant(0.1)) },
+            ..ActuatorFaults::default()
+        };
+        let a = Actuators::new(&faults);
+        let u = |k: f64| Vector3::new(1000.0 * k, 1.0 + k, 0.5 * k);
+        for k in 0..5 {
+            let t = k as f64;
+            a.observe(t, &u(t));
+            let d = a.deliver(t, &u(t));
+            assert_eq!(d[0], u(t)[0]);
+            assert_eq!(d[1], if t >= 2.0 { 3.0 } else { u(t)[1] }, "at {t}");
+            assert!((d[2] - (u(t)[2] + 0.1)).abs() < 1e-15);
+        }
+        assert_eq!(a.next_breakpoint(0.0), Some(2.0));
+        assert_eq!(a.next_breakpoint(2.0), None);
+    }
+
+    #[test]
+    fn invalid_fields_are_named() {
+        let mut f = ActuatorFaults::default();
+        f.mu.stuck_at = Some(-1.0);
+        assert_eq!(f.validate().unwrap_err().field, "/actuator_faults/mu/stuck_at");
+        let s = SensorFaults {
+            chi: SensorFault { bias: Some(Signal::Points(vec![[1.0, 0.0], [0.5, 1.0]])) },
+            ..SensorFaults::default()
+        };
+        assert_eq!(s.validate().unwrap_err().field, "/sensor_faults/chi/bias/points/1");
+    }
+}
