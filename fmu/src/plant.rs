@@ -11,9 +11,9 @@ use crate::model::{airframe_params, paper_scenario, set_vector3, vector3, Model,
 use crate::variables::{Unit, Variable};
 
 /// Inputs the derivative of V depends on (eq. 26): the state and every input of its row.
-const DER_V: &[&str] = &["V", "gamma", "T", "n", "sigma_T", "sigma_n", "w_V", "bias_T", "bias_n"];
-const DER_GAMMA: &[&str] = &["V", "gamma", "n", "mu", "sigma_n", "sigma_mu", "w_gamma", "bias_n", "bias_mu"];
-const DER_CHI: &[&str] = &["V", "gamma", "n", "mu", "sigma_n", "sigma_mu", "w_chi", "bias_n", "bias_mu"];
+const DER_V: &[&str] = &["V", "gamma", "T", "n", "sigma_T", "sigma_n", "w_V"];
+const DER_GAMMA: &[&str] = &["V", "gamma", "n", "mu", "sigma_n", "sigma_mu", "w_gamma"];
+const DER_CHI: &[&str] = &["V", "gamma", "n", "mu", "sigma_n", "sigma_mu", "w_chi"];
 
 crate::variable_table! { VARIABLES;
     T = Variable::input("T", 40_982.5, Some(Unit::Newton), "Commanded thrust T (input u1 of eq. 26); start: trim at 300 m/s"),
@@ -57,18 +57,6 @@ crate::variable_table! { VARIABLES;
     DER_GAMMA_VR = Variable::derivative("der(gamma)", "gamma", Some(Unit::RadianPerSecond), DER_GAMMA, "Flight-path angle rate gamma' (eq. 26)"),
     DER_CHI_VR = Variable::derivative("der(chi)", "chi", Some(Unit::RadianPerSecond), DER_CHI, "Heading rate chi' (eq. 26)"),
     TIME = Variable::time(),
-    BIAS_T = Variable::input("bias_T", 0.0, Some(Unit::Newton), "Actuator bias added to the delivered thrust (actuator_faults.T.bias; not in the paper)"),
-    BIAS_N = Variable::input("bias_n", 0.0, None, "Actuator bias added to the delivered load factor (actuator_faults.n.bias)"),
-    BIAS_MU = Variable::input("bias_mu", 0.0, Some(Unit::Radian), "Actuator bias added to the delivered bank angle (actuator_faults.mu.bias)"),
-    STUCK_T = Variable::boolean_input("stuck_T", "Lock-in-place: from the communication point (or event) at which it turns true, the thrust actuator delivers the command it had then (actuator_faults.T.stuck_at)"),
-    STUCK_N = Variable::boolean_input("stuck_n", "Lock-in-place of the load factor (actuator_faults.n.stuck_at)"),
-    STUCK_MU = Variable::boolean_input("stuck_mu", "Lock-in-place of the bank angle (actuator_faults.mu.stuck_at)"),
-    BIAS_V = Variable::input("bias_V", 0.0, Some(Unit::MetrePerSecond), "Sensor bias added to V_meas (sensor_faults.V.bias)"),
-    BIAS_GAMMA = Variable::input("bias_gamma", 0.0, Some(Unit::Radian), "Sensor bias added to gamma_meas (sensor_faults.gamma.bias)"),
-    BIAS_CHI = Variable::input("bias_chi", 0.0, Some(Unit::Radian), "Sensor bias added to chi_meas (sensor_faults.chi.bias)"),
-    V_MEAS = Variable::output("V_meas", Some(Unit::MetrePerSecond), &["V", "bias_V"], "Measured airspeed V + bias_V: wire it to the controller's V to fly a sensor fault"),
-    GAMMA_MEAS = Variable::output("gamma_meas", Some(Unit::Radian), &["gamma", "bias_gamma"], "Measured flight-path angle gamma + bias_gamma"),
-    CHI_MEAS = Variable::output("chi_meas", Some(Unit::Radian), &["chi", "bias_chi"], "Measured heading chi + bias_chi"),
 }
 
 /// The `UavPlant` FMU: inputs `u`, `sigma`, `w`; outputs `x = [V, gamma, chi]`; no
@@ -76,19 +64,11 @@ crate::variable_table! { VARIABLES;
 #[derive(Debug, Clone)]
 pub struct Plant {
     unit: PlantUnit,
-    /// The commands of the stuck actuators, frozen when their `stuck_*` input turned true.
-    held: [Option<f64>; 3],
 }
 
 impl Plant {
-    /// The delivered command `(stuck ? held : u) + bias` into the unit, and the other inputs.
     fn take_inputs(&mut self, values: &[f64]) {
-        let u = vector3(values, T);
-        for (i, held) in self.held.iter_mut().enumerate() {
-            *held = (values[STUCK_T + i] != 0.0).then(|| held.unwrap_or(u[i]));
-        }
-        let locked = Vector3::from_fn(|i, _| self.held[i].unwrap_or(u[i]));
-        self.unit.u = locked + vector3(values, BIAS_T);
+        self.unit.u = vector3(values, T);
         self.unit.sigma = vector3(values, SIGMA_T);
         self.unit.w = vector3(values, W_V);
     }
@@ -106,9 +86,9 @@ impl Model for Plant {
         returns fmi2Discard, <code>fmi2GetBooleanStatus(fmi2Terminated)</code> is true and \
         <code>fmi2GetRealStatus(fmi2LastSuccessfulTime)</code> gives the last good sub-step.</p>";
     const VARIABLES: &'static [Variable] = &VARIABLES;
-    /// time, x, u, sigma, w, then per actuator whether it is stuck and at what.
-    const STATE_LEN: usize = 13 + 6;
-    const LAYOUT_VERSION: u32 = 2;
+    /// time, x, u, sigma, w.
+    const STATE_LEN: usize = 13;
+    const LAYOUT_VERSION: u32 = 1;
 
     fn build(values: &[f64], start_time: f64) -> Result<Self, String> {
         let params = UavParams {
@@ -121,14 +101,13 @@ impl Model for Plant {
             .then(|| PlantProfiles { faults: paper_faults().to_array(), disturbance: paper_disturbance().to_array() });
         let mut unit = PlantUnit::new(params, vector3(values, V0), values[STEP_VR], profiles);
         unit.time = start_time;
-        let mut plant = Plant { unit, held: [None; 3] };
+        let mut plant = Plant { unit };
         plant.take_inputs(values);
         Ok(plant)
     }
 
     fn outputs(&mut self, values: &mut [f64]) -> Result<(), Divergence> {
         set_vector3(values, V, &self.unit.x);
-        set_vector3(values, V_MEAS, &(self.unit.x + vector3(values, BIAS_V)));
         Ok(())
     }
 
@@ -147,16 +126,13 @@ impl Model for Plant {
 
     fn save(&self) -> Vec<f64> {
         let u = &self.unit;
-        let held = self.held.map(|h| h.map_or([0.0, 0.0], |v| [1.0, v]));
-        [&[u.time][..], u.x.as_slice(), u.u.as_slice(), u.sigma.as_slice(), u.w.as_slice(), held.as_flattened()]
-            .concat()
+        [&[u.time][..], u.x.as_slice(), u.u.as_slice(), u.sigma.as_slice(), u.w.as_slice()].concat()
     }
 
     fn restore(&mut self, s: &[f64]) {
         let v = |i: usize| Vector3::new(s[i], s[i + 1], s[i + 2]);
         let u = &mut self.unit;
         (u.time, u.x, u.u, u.sigma, u.w) = (s[0], v(1), v(4), v(7), v(10));
-        self.held = std::array::from_fn(|i| (s[13 + 2 * i] == 1.0).then_some(s[14 + 2 * i]));
     }
 
     fn continuous_states(&self, x: &mut [f64]) {

@@ -188,11 +188,6 @@ impl Variable {
         Variable { ty: Type::Boolean, ..Self::parameter(name, if start { 1.0 } else { 0.0 }, None, description) }
     }
 
-    /// A discrete Boolean input (start false).
-    pub const fn boolean_input(name: &'static str, description: &'static str) -> Self {
-        Variable { causality: Causality::Input, ..Self::boolean(name, false, description) }
-    }
-
     /// A continuous Real input.
     pub const fn input(name: &'static str, start: f64, unit: Option<Unit>, description: &'static str) -> Self {
         Variable { causality: Causality::Input, ..Self::parameter(name, start, unit, description) }
