@@ -19,13 +19,12 @@ use ftc::campaign::{self, CampaignSpec};
 use ftc::figures::{self, CaseMetric};
 use ftc::ValidationError;
 
-use crate::campaigns::model::{CampaignDetail, CampaignList, CampaignSummary, Paging};
+use crate::campaigns::model::{CampaignDetail, CampaignList, CampaignSummary};
 use crate::encode;
 use crate::error::{ApiError, Problem};
 use crate::extract::{self, ResultFormat};
 use crate::openapi::{ArrowStream, NotFoundProblem, UnauthorizedProblem};
-use crate::params::Params;
-use crate::routes::plots;
+use crate::params::{Paging, Params};
 use crate::state::AppState;
 
 /// A campaign document from a JSON body. Deserializing names the field on error; the
@@ -39,7 +38,7 @@ impl FromRequest<AppState> for CampaignJson {
         let value = extract::json_body(req, state).await?;
         serde_path_to_error::deserialize(value).map(Self).map_err(|e| {
             ApiError::InvalidCampaign(ValidationError::new(
-                &ftc::scenario::pointer(e.path()),
+                &ftc::document::pointer(e.path()),
                 e.into_inner().to_string(),
             ))
         })
@@ -309,5 +308,5 @@ pub async fn plot(
             figures::campaign(&cases, &parameter, metric).map_err(|e| ApiError::Figure(e.to_string()))
         })
         .await?;
-    Ok(plots::svg(document))
+    Ok(encode::svg(document))
 }
