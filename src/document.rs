@@ -12,7 +12,8 @@ use crate::preset;
 use crate::scenario::Scenario;
 
 /// Sections of a scenario that merge key by key over the preset.
-const SECTIONS: [&str; 7] = ["plant", "initial", "gains", "reference", "faults", "disturbance", "noise"];
+const SECTIONS: [&str; 9] =
+    ["plant", "initial", "gains", "reference", "faults", "disturbance", "noise", "actuator_faults", "sensor_faults"];
 
 impl Scenario {
     /// A named preset (see [`preset::names`]).
@@ -158,6 +159,10 @@ mod tests {
         assert!(err("[1]").message.contains("object"));
         assert!(err("{").message.contains("malformed"));
         assert!(err(r#"{"warp": 9}"#).message.contains("expected one of"));
+        assert_eq!(err(r#"{"actuator_faults": {"n": {"stuck_at": -1}}}"#).field, "/actuator_faults/n/stuck_at");
+        assert_eq!(err(r#"{"actuator_faults": {"n": {"stuck": 1}}}"#).field, "/actuator_faults/n/stuck");
+        assert_eq!(err(r#"{"sensor_faults": {"chi": {"bias": {"ramp": 1}}}}"#).field, "/sensor_faults/chi/bias");
+        assert_eq!(err(r#"{"sensor_faults": {"beta": {}}}"#).field, "/sensor_faults/beta");
     }
 
     #[test]

@@ -17,6 +17,8 @@
 //! - [`campaign`]: seeded fault campaigns over many variations of a scenario;
 //! - [`benchmark`]: the benchmark suite, its scorecard and reports;
 //! - [`noise`]: seeded measurement noise and bias;
+//! - [`faults`]: stuck actuators, actuator and sensor biases (beyond eq. 2);
+//! - [`fdi`]: fault detection and isolation flags from the LOE estimates;
 //! - [`metrics`], [`result`]: what a run returns; [`arrow`]: results as Arrow IPC streams.
 //! - [`figures`]: SVG figures of results (tracking, estimates, controls, comparison).
 
@@ -33,6 +35,8 @@ pub mod document;
 pub mod dopri5;
 pub mod engine;
 pub mod error;
+pub mod faults;
+pub mod fdi;
 #[cfg(feature = "figures")]
 pub mod figures;
 pub mod gains;

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::controller::ControllerKind;
 use crate::error::ValidationError;
+use crate::faults::{ActuatorFaults, SensorFaults};
 use crate::gains::Gains;
 use crate::noise::Noise;
 use crate::signal::Signal;
@@ -128,6 +129,12 @@ pub struct Scenario {
     /// Noise and bias on the measured state (none by default).
     #[serde(default)]
     pub noise: Noise,
+    /// Stuck actuators and actuator biases ([`crate::faults`]; none by default).
+    #[serde(default)]
+    pub actuator_faults: ActuatorFaults,
+    /// Biases on what the controller measures ([`crate::faults`]; none by default).
+    #[serde(default)]
+    pub sensor_faults: SensorFaults,
 }
 
 impl Scenario {
@@ -249,6 +256,8 @@ impl Scenario {
 
         check("/plant/mu_max", p.mu_max, p.mu_max > 0.0, "must be a finite number > 0 (rad)")?;
         self.noise.validate()?;
+        self.actuator_faults.validate()?;
+        self.sensor_faults.validate()?;
 
         let g = &self.gains;
         positive("/gains/gamma1", g.gamma1)?;

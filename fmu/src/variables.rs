@@ -203,6 +203,12 @@ impl Variable {
         Variable { causality: Causality::Output, depends_on, ..Self::parameter(name, 0.0, unit, description) }
     }
 
+    /// A discrete Boolean output: it changes at communication points (Co-Simulation) and
+    /// at events (Model Exchange) only.
+    pub const fn flag(name: &'static str, description: &'static str) -> Self {
+        Variable { ty: Type::Boolean, causality: Causality::Output, ..Self::parameter(name, 0.0, None, description) }
+    }
+
     /// A continuous state of Model Exchange that is not an output.
     pub const fn state(name: &'static str, unit: Option<Unit>, description: &'static str) -> Self {
         Variable { causality: Causality::Local, ..Self::parameter(name, 0.0, unit, description) }
