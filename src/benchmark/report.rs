@@ -41,6 +41,7 @@ pub struct DesignReport {
     /// Successful flights over all flights of the suite.
     pub success_rate: f64,
     pub flights: usize,
+    pub successes: usize,
     /// Cases with every flight successful.
     pub cases_passed: usize,
     pub cases: BTreeMap<String, CaseScore>,
@@ -50,10 +51,11 @@ impl DesignReport {
     /// The report of the scored cases `(name, score)`.
     pub fn of(cases: Vec<(String, CaseScore)>) -> Self {
         let flights = cases.iter().map(|(_, c)| c.flights).sum::<usize>();
-        let successes = cases.iter().map(|(_, c)| (c.success_rate * c.flights as f64).round() as usize).sum::<usize>();
+        let successes = cases.iter().map(|(_, c)| c.successes).sum::<usize>();
         Self {
             success_rate: if flights == 0 { 0.0 } else { successes as f64 / flights as f64 },
             flights,
+            successes,
             cases_passed: cases.iter().filter(|(_, c)| c.success_rate == 1.0).count(),
             cases: cases.into_iter().collect(),
         }
@@ -217,7 +219,7 @@ impl Report {
             let _ = writeln!(
                 md,
                 "\n## {name}\n\n{} of {} flights successful ({:.1} %), {} of {} cases passed.\n",
-                (design.success_rate * design.flights as f64).round(),
+                design.successes,
                 design.flights,
                 100.0 * design.success_rate,
                 design.cases_passed,

@@ -115,6 +115,7 @@ pub struct CaseScore {
     /// Flights that completed within the case's criterion, over all flights.
     pub success_rate: f64,
     pub flights: usize,
+    pub successes: usize,
     pub completed: usize,
     /// Mean over the completed flights of the RMS of `e = x - x_m` (SI, rad).
     pub rms_error: Option<PerState>,
@@ -164,6 +165,7 @@ impl CaseScore {
         Self {
             success_rate: if flights.is_empty() { 0.0 } else { successes as f64 / flights.len() as f64 },
             flights: flights.len(),
+            successes,
             completed: n,
             rms_error: mean(&mut completed.iter().map(|f| vector(&f.metrics.rms_error))).map(per_state),
             max_abs_error: worst(&mut completed.iter().map(|f| vector(&f.metrics.max_abs_error))).map(per_state),

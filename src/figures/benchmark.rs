@@ -19,9 +19,12 @@ fn style(name: &str) -> Style {
     Style { label, color, stroke: Stroke::Markers(5) }
 }
 
+/// A panel of the figure: y axis label, smallest span, the value of a case.
+type Metric = (&'static str, f64, fn(&CaseScore) -> Option<f64>);
+
 /// The figure of `report`: x is the case's number in the suite (from 1).
 pub fn benchmark(report: &Report) -> Result<String, FigureError> {
-    let metrics: [(&str, f64, fn(&CaseScore) -> Option<f64>); 3] = [
+    let metrics: [Metric; 3] = [
         ("success rate (%)", 10.0, |c| Some(100.0 * c.success_rate)),
         ("RMS e_χ (deg)", 0.01, |c| c.rms_error.map(|e| e.chi * DEG)),
         ("worst recovery (s)", 1.0, |c| c.recovery.worst),
