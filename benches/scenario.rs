@@ -2,7 +2,8 @@
 //!
 //! `library/*` runs [`ftc::simulate`] (`robust_*`: the robust design), recording all 25 output signals at every step
 //! unless the name says otherwise (`output_10ms`: every 10th step, metrics still every step);
-//! `dopri5/*` runs the error-controlled integrator at its default tolerance;
+//! `dopri5/*` runs the error-controlled integrator at its default tolerance, `ros4/*` the
+//! Rosenbrock method (`src/rosenbrock.rs`) likewise;
 //! `hand_written/*` is the yardstick of the core issue: a plain RK4 loop over the
 //! same closed loop with hand-derived Jacobians, fixed-size arrays, no recording.
 
@@ -179,6 +180,14 @@ fn paper(c: &mut Criterion) {
         (
             "dopri5/abrupt_metrics_only",
             r#"{"solver": "dopri5", "output_interval": 60, "gains": {"m_max": 0.3}, "faults": {"T": {"points": [[0, 1], [10, 1], [10, 0.5]]}}}"#,
+        ),
+        // ros4 (Rosenbrock, the loop's Jacobian) at the default tolerance, as dopri5 above.
+        ("ros4/output_10ms", r#"{"solver": "ros4", "output_interval": 0.01}"#),
+        ("ros4/metrics_only", r#"{"solver": "ros4", "output_interval": 60}"#),
+        ("ros4/baseline_output_10ms", r#"{"solver": "ros4", "controller": "baseline", "output_interval": 0.01}"#),
+        (
+            "ros4/abrupt_output_10ms",
+            r#"{"solver": "ros4", "output_interval": 0.01, "gains": {"m_max": 0.3}, "faults": {"T": {"points": [[0, 1], [10, 1], [10, 0.5]]}}}"#,
         ),
         ("library/baseline_1ms_output_10ms", r#"{"controller": "baseline", "output_interval": 0.01}"#),
         (

@@ -126,23 +126,27 @@ impl PlantUnit {
         self.uav.rates(x, &self.u, &self.true_sigma(t), &self.disturbance(t))
     }
 
-    /// Integrates over `[time, time + h]` with RK4 sub-steps of at most `step`.
-    /// On divergence the state and time stay at the last good sub-step.
-    pub fn do_step(&mut self, h: f64) -> Result<(), Divergence> {
+    /// Integrates over `[time, time + h]` with RK4 sub-steps of at most `step` that end
+    /// exactly on every breakpoint of the built-in profiles ([`rk4::for_each_substep`]);
+    /// returns the number of sub-steps. On divergence the state and time stay at the last
+    /// good sub-step.
+    pub fn do_step(&mut self, h: f64) -> Result<usize, Divergence> {
         check_inputs(&[&self.u, &self.sigma, &self.w], self.time)?;
-        let (n, hs) = rk4::substeps(h, self.step);
         let t0 = self.time;
-        for i in 0..n {
-            let t = t0 + i as f64 * hs;
-            let next = rk4::step(|t, x| self.rates(t, x), t, &self.x, hs).map_err(|r| Divergence::new(t, r))?;
-            if let Some(reason) = self.uav.singular_state(&next) {
-                return Err(Divergence::new(t + hs, reason));
+        let max_step = self.step;
+        let n = rk4::for_each_substep(self, t0, h, max_step, Self::next_breakpoint, |unit, t, t_first, hs, t_end| {
+            let k1 = unit.rates(t_first, &unit.x).map_err(|r| Divergence::new(t, r))?;
+            let next =
+                rk4::step_from(|t, x| unit.rates(t, x), t, &unit.x, &k1, hs).map_err(|r| Divergence::new(t, r))?;
+            if let Some(reason) = unit.uav.singular_state(&next) {
+                return Err(Divergence::new(t_end, reason));
             }
-            self.x = next;
-            self.time = t0 + (i + 1) as f64 * hs;
-        }
+            unit.x = next;
+            unit.time = t_end;
+            Ok(())
+        })?;
         self.time = t0 + h;
-        Ok(())
+        Ok(n)
     }
 }
 
@@ -228,7 +232,8 @@ impl ControllerUnit {
         self.controller.estimate(&self.x, &self.state)
     }
 
-    /// Integrates over `[time, time + h]` with the measurement and the output held.
+    /// Integrates over `[time, time + h]` with the measurement and the output held, in RK4
+    /// sub-steps of at most `step` that end exactly on every breakpoint of the built-in references.
     pub fn do_step(&mut self, h: f64) -> Result<(), Divergence> {
         let u = self.output()?;
         self.do_step_applying(u, h)
@@ -238,25 +243,26 @@ impl ControllerUnit {
     /// the plant receives, when a master handed it out before the last measurement
     /// arrived (a Jacobi-type master reads outputs before it sets the new inputs).
     pub fn do_step_applying(&mut self, u: Vector3<f64>, h: f64) -> Result<(), Divergence> {
-        let (n, hs) = rk4::substeps(h, self.step);
         let t0 = self.time;
         let drift = self.controller.measurement_rate(&self.x, &u, &self.state);
-        for i in 0..n {
-            let t = t0 + i as f64 * hs;
+        let max_step = self.step;
+        rk4::for_each_substep(self, t0, h, max_step, Self::next_breakpoint, |unit, t, t_first, hs, t_end| {
             // x~ = x^ - (x_k + drift (t - t0)) with f at the held x_k: shifting x^ instead of
             // the measurement keeps the plant terms of x_k (cached) over the whole step.
             let rates = |t: f64, s: &ControllerState| {
                 let shifted = ControllerState { x_hat: s.x_hat - drift * (t - t0), ..*s };
-                Ok::<_, Divergence>(self.controller.rates(&self.x, &u, &shifted, &self.reference(t)))
+                Ok::<_, Divergence>(unit.controller.rates(&unit.x, &u, &shifted, &unit.reference(t)))
             };
-            let mut state = rk4::step(rates, t, &self.state, hs)?;
+            let k1 = rates(t_first, &unit.state)?;
+            let mut state = rk4::step_from(rates, t, &unit.state, &k1, hs)?;
             if !state.is_finite() {
-                return Err(Divergence::new(t + hs, "controller state is not finite"));
+                return Err(Divergence::new(t_end, "controller state is not finite"));
             }
-            self.controller.project(&mut state);
-            self.state = state;
-            self.time = t0 + (i + 1) as f64 * hs;
-        }
+            unit.controller.project(&mut state);
+            unit.state = state;
+            unit.time = t_end;
+            Ok(())
+        })?;
         self.time = t0 + h;
         self.extrapolated = (drift != Vector3::zeros()).then(|| (self.x, self.x + drift * h));
         Ok(())

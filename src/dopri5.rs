@@ -41,13 +41,22 @@ pub struct SolverStats {
     pub rejected: u64,
     /// Most rejections in a row before a step was accepted.
     pub max_consecutive_rejections: u64,
-    /// Evaluations of the closed-loop right-hand side (sampled mode: RK4 stages of each
-    /// unit's own right-hand side, four per sub-step of `step` within a communication step).
+    /// Evaluations of the closed-loop right-hand side, those of the Rosenbrock methods'
+    /// difference Jacobians included (sampled mode: RK4 stages of the plant unit's own
+    /// right-hand side, four per sub-step of at most `step`, sub-steps ending on the
+    /// breakpoints of its profiles).
     pub rhs_evaluations: u64,
     /// Smallest accepted step (s); a step cut short to land on a breakpoint or on the end counts.
     pub min_step: f64,
     /// Largest accepted step (s).
     pub max_step: f64,
+    /// Jacobians `df/dy` evaluated (Rosenbrock methods; each also counts its evaluations
+    /// of `f` in `rhs_evaluations`).
+    #[serde(default)]
+    pub jacobian_evaluations: u64,
+    /// LU factorizations of the iteration matrix (Rosenbrock methods: one per step tried).
+    #[serde(default)]
+    pub factorizations: u64,
 }
 
 impl SolverStats {

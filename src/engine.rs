@@ -2,17 +2,18 @@
 //!
 //! - **continuous**: plant and controller as one ODE (17 states), the control law
 //!   evaluated at every stage; classic RK4 with a fixed `step`, or dopri5
-//!   ([`crate::dopri5`]) under error control, stopping at the signals' breakpoints;
+//!   ([`crate::dopri5`]) or a Rosenbrock method ([`crate::rosenbrock`]) under error
+//!   control, stopping at the signals' breakpoints;
 //! - **sampled**: the two units of [`crate::cosim`] under a Gauss-Seidel master with
 //!   communication step `comm_step`, exactly as an FMI master runs the two FMUs.
 
 use std::ops::{Add, Mul};
 
-use nalgebra::Vector3;
+use nalgebra::{SVector, Vector3};
 
 use crate::controller::{Controller, ControllerState, CONTROLLER_STATES};
 use crate::cosim::{ControllerUnit, PlantProfiles, PlantUnit, SignalSet};
-use crate::dopri5::{Components, Dopri5, SolverStats, Tolerances};
+use crate::dopri5::{self, Components, Dopri5, SolverStats, Tolerances};
 use crate::error::Divergence;
 use crate::metrics::MetricsAccumulator;
 use crate::noise::MeasurementNoise;
@@ -20,6 +21,7 @@ use crate::plant::NonAffinePlant;
 use crate::reference::ReferenceModel;
 use crate::result::{Cancelled, Recording, RunSummary, Sample, SampleSink, SimResult, Status};
 use crate::rk4;
+use crate::rosenbrock::{self, Rosenbrock, StateVector};
 use crate::scenario::{Mode, Scenario, Solver, MAX_STEPS};
 use crate::uav::Uav;
 
@@ -36,7 +38,10 @@ pub fn run(scenario: &Scenario, sink: &mut dyn SampleSink) -> Result<RunSummary,
     let mut run = Recorder::new(sink);
     let outcome = match (scenario.mode, scenario.solver) {
         (Mode::Continuous, Solver::Rk4) => continuous_rk4(scenario, &mut run),
-        (Mode::Continuous, Solver::Dopri5) => continuous_dopri5(scenario, &mut run),
+        (Mode::Continuous, Solver::Dopri5) => continuous_adaptive::<Dopri5<ClosedLoop>>(scenario, &mut run),
+        (Mode::Continuous, Solver::Ros4 | Solver::Rodas3) => {
+            continuous_adaptive::<Rosenbrock<ClosedLoop, CLOSED_LOOP_STATES>>(scenario, &mut run)
+        }
         (Mode::Sampled, _) => sampled(scenario, &mut run),
     };
     run.finish(outcome)
@@ -133,14 +138,31 @@ impl Mul<f64> for ClosedLoop {
     }
 }
 
+/// Plant and controller states of the continuous loop.
+const CLOSED_LOOP_STATES: usize = 3 + CONTROLLER_STATES;
+
 impl Components for ClosedLoop {
-    type Array = [f64; 3 + CONTROLLER_STATES];
+    type Array = [f64; CLOSED_LOOP_STATES];
     #[inline]
     fn components(&self) -> Self::Array {
-        let mut out = [0.0; 3 + CONTROLLER_STATES];
+        let mut out = [0.0; CLOSED_LOOP_STATES];
         out[..3].copy_from_slice(self.x.as_slice());
         out[3..].copy_from_slice(self.c.to_vector().as_slice());
         out
+    }
+}
+
+impl StateVector<CLOSED_LOOP_STATES> for ClosedLoop {
+    #[inline]
+    fn to_vector(&self) -> SVector<f64, CLOSED_LOOP_STATES> {
+        SVector::from(self.components())
+    }
+    #[inline]
+    fn from_vector(v: &SVector<f64, CLOSED_LOOP_STATES>) -> Self {
+        Self {
+            x: v.fixed_rows::<3>(0).into(),
+            c: ControllerState::from_vector(&v.fixed_rows::<CONTROLLER_STATES>(3).into()),
+        }
     }
 }
 
@@ -254,14 +276,83 @@ fn continuous_rk4(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
     Ok(())
 }
 
-/// Continuous mode with dopri5: error-controlled steps that end exactly at every
-/// breakpoint of the signals, output samples from the dense output, metrics at every
-/// step end and every sample.
-fn continuous_dopri5(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
+/// The closed loop's right-hand side as the steppers call it.
+trait Rhs: FnMut(f64, &ClosedLoop) -> Result<ClosedLoop, &'static str> {}
+impl<F: FnMut(f64, &ClosedLoop) -> Result<ClosedLoop, &'static str>> Rhs for F {}
+
+/// An error-controlled stepper with dense output, driven one accepted step at a time.
+/// `F` is the closed loop's right-hand side.
+trait Adaptive: Sized {
+    type Step;
+    fn start<F: Rhs>(s: &Scenario, f: &mut F, y0: ClosedLoop, tol: Tolerances) -> Result<Self, Divergence>;
+    fn time(&self) -> f64;
+    fn step<F: Rhs>(&mut self, f: &mut F, t_stop: f64) -> Result<Self::Step, Divergence>;
+    fn restart<F: Rhs>(&mut self, f: &mut F, t: f64, t_eval: f64, y: ClosedLoop) -> Result<(), Divergence>;
+    fn stats(&self) -> SolverStats;
+    /// The step's end, the state there and the state at `t` within the step.
+    fn end(step: &Self::Step) -> (f64, ClosedLoop);
+    fn at(step: &Self::Step, t: f64) -> ClosedLoop;
+}
+
+impl Adaptive for Dopri5<ClosedLoop> {
+    type Step = dopri5::Step<ClosedLoop>;
+    fn start<F: Rhs>(s: &Scenario, f: &mut F, y0: ClosedLoop, tol: Tolerances) -> Result<Self, Divergence> {
+        Dopri5::new(f, 0.0, y0, tol, s.duration, MAX_STEPS)
+    }
+    fn time(&self) -> f64 {
+        Dopri5::time(self)
+    }
+    fn step<F: Rhs>(&mut self, f: &mut F, t_stop: f64) -> Result<Self::Step, Divergence> {
+        Dopri5::step(self, f, t_stop)
+    }
+    fn restart<F: Rhs>(&mut self, f: &mut F, t: f64, t_eval: f64, y: ClosedLoop) -> Result<(), Divergence> {
+        Dopri5::restart(self, f, t, t_eval, y)
+    }
+    fn stats(&self) -> SolverStats {
+        self.stats
+    }
+    fn end(step: &Self::Step) -> (f64, ClosedLoop) {
+        (step.t1, step.y1)
+    }
+    fn at(step: &Self::Step, t: f64) -> ClosedLoop {
+        step.at(t)
+    }
+}
+
+impl Adaptive for Rosenbrock<ClosedLoop, CLOSED_LOOP_STATES> {
+    type Step = rosenbrock::Step<ClosedLoop>;
+    fn start<F: Rhs>(s: &Scenario, f: &mut F, y0: ClosedLoop, tol: Tolerances) -> Result<Self, Divergence> {
+        let method = if s.solver == Solver::Rodas3 { rosenbrock::RODAS3 } else { rosenbrock::ROS4 };
+        Rosenbrock::new(method, f, 0.0, y0, tol, s.duration, MAX_STEPS)
+    }
+    fn time(&self) -> f64 {
+        Rosenbrock::time(self)
+    }
+    fn step<F: Rhs>(&mut self, f: &mut F, t_stop: f64) -> Result<Self::Step, Divergence> {
+        Rosenbrock::step(self, f, t_stop)
+    }
+    fn restart<F: Rhs>(&mut self, f: &mut F, t: f64, t_eval: f64, y: ClosedLoop) -> Result<(), Divergence> {
+        Rosenbrock::restart(self, f, t, t_eval, y)
+    }
+    fn stats(&self) -> SolverStats {
+        self.stats
+    }
+    fn end(step: &Self::Step) -> (f64, ClosedLoop) {
+        (step.t1, step.y1)
+    }
+    fn at(step: &Self::Step, t: f64) -> ClosedLoop {
+        step.at(t)
+    }
+}
+
+/// Continuous mode with an adaptive solver (dopri5, ros4, rodas3): error-controlled steps
+/// that end exactly at every breakpoint of the signals, output samples from the dense
+/// output, metrics at every step end and every sample.
+fn continuous_adaptive<S: Adaptive>(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
     let (lp, y0) = Continuous::new(s);
     let mut rhs = |t: f64, y: &ClosedLoop| lp.rhs(t, y);
     let tol = Tolerances { rtol: s.rtol, atol: s.atol };
-    let mut solver = Dopri5::new(&mut rhs, 0.0, y0, tol, s.duration, MAX_STEPS)?;
+    let mut solver = S::start(s, &mut rhs, y0, tol)?;
     let outputs = ((s.duration / s.output_interval) - 1e-9).ceil().max(1.0) as usize;
     let output_time = |j: usize| if j == outputs { s.duration } else { j as f64 * s.output_interval };
     let output = |t: f64, y: &ClosedLoop, run: &mut Recorder| -> Result<(), Stop> {
@@ -269,41 +360,41 @@ fn continuous_dopri5(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
         lp.measure(run, t, y, &u);
         run.output(&lp.sample(t, y, u, r))
     };
-    let mut drive = |solver: &mut Dopri5<ClosedLoop>, run: &mut Recorder| -> Result<(), Stop> {
+    let mut drive = |solver: &mut S, run: &mut Recorder| -> Result<(), Stop> {
         output(0.0, &y0, run)?;
         let mut j = 1;
         while solver.time() < s.duration {
             let t = solver.time();
             let stop = lp.next_breakpoint(t).map_or(s.duration, |b| b.min(s.duration));
             let step = solver.step(&mut rhs, stop)?;
-            let mut y1 = step.y1;
-            lp.check(step.t1, &y1)?;
+            let (t1, mut y1) = S::end(&step);
+            lp.check(t1, &y1)?;
             let mut sampled_end = false;
-            while j <= outputs && output_time(j) <= step.t1 {
+            while j <= outputs && output_time(j) <= t1 {
                 let t_out = output_time(j);
-                let mut y = step.at(t_out);
+                let mut y = S::at(&step, t_out);
                 lp.controller.project(&mut y.c);
                 output(t_out, &y, run)?;
-                sampled_end = t_out == step.t1;
+                sampled_end = t_out == t1;
                 j += 1;
             }
             if !sampled_end {
-                let (u, _) = lp.control(step.t1, &y1)?;
-                lp.measure(run, step.t1, &y1, &u);
+                let (u, _) = lp.control(t1, &y1)?;
+                lp.measure(run, t1, &y1, &u);
             }
             let before = y1.c;
             lp.controller.project(&mut y1.c);
-            let at_breakpoint = step.t1 == stop && stop < s.duration;
+            let at_breakpoint = t1 == stop && stop < s.duration;
             if at_breakpoint || y1.c != before {
                 // Restart from the projected state, with the signals' values just after a jump.
-                let t_eval = if at_breakpoint { step.t1.next_up() } else { step.t1 };
-                solver.restart(&mut rhs, step.t1, t_eval, y1)?;
+                let t_eval = if at_breakpoint { t1.next_up() } else { t1 };
+                solver.restart(&mut rhs, t1, t_eval, y1)?;
             }
         }
         Ok(())
     };
     let outcome = drive(&mut solver, run);
-    run.stats = solver.stats;
+    run.stats = solver.stats();
     outcome
 }
 
@@ -352,8 +443,8 @@ fn sampled(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
         }
         let h = grid_time(k + 1, steps, s.comm_step, s.duration) - t;
         ctrl.do_step_applying(u, h)?;
-        plant.do_step(h)?;
-        run.fixed_step(h, 4 * crate::rk4::substeps(h, s.step).0 as u64);
+        let substeps = plant.do_step(h)?;
+        run.fixed_step(h, 4 * substeps as u64);
     }
     Ok(())
 }

@@ -11,7 +11,8 @@
 //! - [`signal`], [`scenario`], [`preset`]: scenario descriptions;
 //! - [`cosim`]: the plant and the controller as co-simulation units;
 //! - [`engine`]: the closed loop in continuous and sampled semantics;
-//! - [`rk4`], [`dopri5`]: its integrators (fixed step; error-controlled with dense output);
+//! - [`rk4`], [`dopri5`], [`rosenbrock`]: its integrators (fixed step; error-controlled with
+//!   dense output; linearly implicit for the stiff loop);
 //! - [`campaign`]: seeded fault campaigns over many variations of a scenario;
 //! - [`noise`]: seeded measurement noise and bias;
 //! - [`metrics`], [`result`]: what a run returns; [`arrow`]: results as Arrow IPC streams.
@@ -35,6 +36,7 @@ pub mod preset;
 pub mod reference;
 pub mod result;
 pub mod rk4;
+pub mod rosenbrock;
 pub mod scenario;
 pub mod signal;
 pub mod uav;

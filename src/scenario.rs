@@ -43,11 +43,23 @@ pub enum Solver {
     /// Dormand-Prince 5(4) with error control by `rtol` and `atol`, dense output at the
     /// output samples and exact stops at the signals' breakpoints (continuous mode only).
     Dopri5,
+    /// ROS4, a linearly implicit (Rosenbrock) method of order 4(3) with the closed loop's
+    /// Jacobian: steps limited by accuracy, not by the stiff input filter; otherwise as dopri5.
+    Ros4,
+    /// RODAS3, a stiffly accurate Rosenbrock method of order 3(2); otherwise as ros4.
+    Rodas3,
 }
 
-/// Default relative tolerance of dopri5.
+impl Solver {
+    /// Whether the solver controls its error by `rtol`/`atol` with dense output.
+    pub fn is_adaptive(self) -> bool {
+        self != Self::Rk4
+    }
+}
+
+/// Default relative tolerance of the adaptive solvers.
 pub const DEFAULT_RTOL: f64 = 1e-6;
-/// Default absolute tolerance of dopri5.
+/// Default absolute tolerance of the adaptive solvers.
 pub const DEFAULT_ATOL: f64 = 1e-8;
 
 /// Initial plant state.
@@ -109,13 +121,13 @@ pub struct Scenario {
     pub mode: Mode,
     /// Simulated time (s).
     pub duration: f64,
-    /// RK4 step (s); in sampled mode the largest internal sub-step of each unit; unused by dopri5.
+    /// RK4 step (s); in sampled mode the largest internal sub-step of each unit; unused by the adaptive solvers.
     pub step: f64,
     /// Integrator of the continuous mode.
     pub solver: Solver,
-    /// Relative error tolerance of dopri5 (per step, per state component).
+    /// Relative error tolerance of the adaptive solvers (per step, per state component).
     pub rtol: f64,
-    /// Absolute error tolerance of dopri5 (state units).
+    /// Absolute error tolerance of the adaptive solvers (state units).
     pub atol: f64,
     /// Communication step of the sampled mode (s): at most `step` (one sub-step) or a whole multiple of it.
     pub comm_step: f64,
@@ -192,10 +204,10 @@ impl Scenario {
         }
     }
 
-    /// Whether the output samples lie on the fixed step grid (everything but dopri5,
-    /// whose dense output samples at any `output_interval`).
+    /// Whether the output samples lie on the fixed step grid (everything but the adaptive
+    /// solvers, whose dense output samples at any `output_interval`).
     fn uses_fixed_grid(&self) -> bool {
-        self.solver == Solver::Rk4 || self.mode == Mode::Sampled
+        !self.solver.is_adaptive() || self.mode == Mode::Sampled
     }
 
     /// Number of base steps (the last may be shorter) and samples between outputs.
@@ -225,11 +237,11 @@ impl Scenario {
         positive("/step", self.step)?;
         positive("/comm_step", self.comm_step)?;
         positive("/output_interval", self.output_interval)?;
-        if self.solver == Solver::Dopri5 {
+        if self.solver.is_adaptive() {
             if self.mode == Mode::Sampled {
                 return Err(ValidationError::new(
                     "/solver",
-                    "dopri5 integrates the continuous mode only; the sampled mode's units step with RK4",
+                    "the adaptive solvers integrate the continuous mode only; the sampled mode's units step with RK4",
                 ));
             }
             check("/rtol", self.rtol, self.rtol >= 1e-13 && self.rtol <= 0.1, "must lie within [1e-13, 0.1]")?;

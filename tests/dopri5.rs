@@ -1,5 +1,6 @@
-//! dopri5 against RK4 at 0.1 ms on the paper's closed loop: metrics, convergence with
-//! the tolerance, exact stops at the signals' breakpoints, step statistics.
+//! The adaptive solvers (dopri5; the Rosenbrock methods ros4 and rodas3) against RK4 at
+//! 0.1 ms on the paper's closed loop: metrics, convergence with the tolerance, exact stops
+//! at the signals' breakpoints, step statistics.
 
 use ftc::{simulate, Scenario, SimResult, Status};
 
@@ -21,9 +22,18 @@ fn max_diff(a: &SimResult, b: &SimResult, name: &str) -> f64 {
 /// dopri5 at the default tolerance reproduces RK4 at 0.1 ms: RMS errors within 1 %,
 /// final sigma^ within 1e-3, at a fraction of the steps.
 fn agrees_with_rk4(scenario: &str) -> SimResult {
+    let r = solver_agrees_with_rk4("dopri5", scenario);
+    let stats = r.solver_stats;
+    assert!(stats.accepted > 100 && stats.accepted < 6_000, "{stats:?}");
+    assert!(stats.max_step < 0.2, "{stats:?}");
+    r
+}
+
+/// `solver` at the default tolerance reproduces RK4 at 0.1 ms (as [`agrees_with_rk4`]).
+fn solver_agrees_with_rk4(solver: &str, scenario: &str) -> SimResult {
     let sep = if scenario.is_empty() { "" } else { ", " };
     let reference = run(&format!(r#"{{{scenario}{sep}"step": 0.0001, "output_interval": 0.01}}"#));
-    let r = run(&format!(r#"{{{scenario}{sep}"solver": "dopri5", "output_interval": 0.01}}"#));
+    let r = run(&format!(r#"{{{scenario}{sep}"solver": "{solver}", "output_interval": 0.01}}"#));
     assert_eq!(r.status, Status::Completed, "{:?}", r.message);
     let (a, b) = (&r.metrics, &reference.metrics);
     for (name, x, y) in [
@@ -31,16 +41,15 @@ fn agrees_with_rk4(scenario: &str) -> SimResult {
         ("gamma", a.rms_error.gamma, b.rms_error.gamma),
         ("chi", a.rms_error.chi, b.rms_error.chi),
     ] {
-        assert!((x / y - 1.0).abs() < 0.01, "{scenario}: RMS e_{name} {x} vs RK4 {y}");
+        assert!((x / y - 1.0).abs() < 0.01, "{solver} {scenario}: RMS e_{name} {x} vs RK4 {y}");
     }
     let (s, t) = (&a.sigma_hat_final, &b.sigma_hat_final);
     for (x, y) in [(s.t, t.t), (s.n, t.n), (s.mu, t.mu)] {
-        assert!((x - y).abs() < 1e-3, "{scenario}: sigma^ {x} vs RK4 {y}");
+        assert!((x - y).abs() < 1e-3, "{solver} {scenario}: sigma^ {x} vs RK4 {y}");
     }
     let stats = r.solver_stats;
-    assert!(stats.accepted > 100 && stats.accepted < 6_000, "{stats:?}");
-    assert!(stats.min_step > 0.0 && stats.min_step <= stats.max_step && stats.max_step < 0.2, "{stats:?}");
-    assert!(stats.max_consecutive_rejections <= 3, "{scenario}: {stats:?}");
+    assert!(stats.min_step > 0.0 && stats.min_step <= stats.max_step, "{stats:?}");
+    assert!(stats.max_consecutive_rejections <= 3, "{solver} {scenario}: {stats:?}");
     r
 }
 
@@ -68,6 +77,45 @@ fn baseline_agrees_with_rk4() {
 #[test]
 fn abrupt_faults_agree_with_rk4() {
     agrees_with_rk4(ABRUPT);
+}
+
+/// The Rosenbrock methods: the same accuracy, one Jacobian per accepted step and one
+/// factorization per step tried.
+fn rosenbrock_agrees_with_rk4(solver: &str, scenario: &str) -> SimResult {
+    let r = solver_agrees_with_rk4(solver, scenario);
+    let s = r.solver_stats;
+    assert_eq!(s.jacobian_evaluations, s.accepted, "{solver}: {s:?}");
+    assert_eq!(s.factorizations, s.accepted + s.rejected, "{solver}: {s:?}");
+    r
+}
+
+#[test]
+fn ros4_paper_baseline_and_abrupt_faults_agree_with_rk4() {
+    let r = rosenbrock_agrees_with_rk4("ros4", "");
+    assert_eq!(r.metrics.sigma_convergence.n[0].fault_at, 20.0);
+    rosenbrock_agrees_with_rk4("ros4", r#""controller": "baseline""#);
+    rosenbrock_agrees_with_rk4("ros4", ABRUPT);
+}
+
+#[test]
+fn rodas3_paper_agrees_with_rk4() {
+    rosenbrock_agrees_with_rk4("rodas3", "");
+}
+
+#[test]
+fn ros4_steps_are_not_capped_by_the_input_filter() {
+    // zeta = 1000: dopri5's steps are held near its stability limit (3.3 / zeta on the real
+    // axis; the controller hovers about it, largest 4.0 ms); ros4's are not, and it takes a
+    // third of the steps at the same accuracy.
+    let doc = |solver: &str| format!(r#"{{"gains": {{"zeta": 1000}}, "solver": "{solver}", "output_interval": 0.01}}"#);
+    let (dopri5, ros4) = (run(&doc("dopri5")), run(&doc("ros4")));
+    assert!(dopri5.solver_stats.max_step < 4.5 / 1000.0, "{:?}", dopri5.solver_stats);
+    assert!(ros4.solver_stats.max_step > 0.02, "{:?}", ros4.solver_stats);
+    assert!(3 * ros4.solver_stats.accepted < dopri5.solver_stats.accepted, "{:?}", ros4.solver_stats);
+    let (a, b) = (&ros4.metrics.rms_error, &dopri5.metrics.rms_error);
+    for (x, y) in [(a.v, b.v), (a.gamma, b.gamma), (a.chi, b.chi)] {
+        assert!((x / y - 1.0).abs() < 0.01, "RMS {x} vs dopri5 {y}");
+    }
 }
 
 #[test]
@@ -124,6 +172,8 @@ fn solver_fields_are_validated() {
     assert_eq!(field(r#"{"solver": "dopri5", "rtol": 1}"#), "/rtol");
     assert_eq!(field(r#"{"solver": "dopri5", "atol": -1e-9}"#), "/atol");
     assert_eq!(field(r#"{"solver": "rk45"}"#), "/solver");
+    assert_eq!(field(r#"{"solver": "ros4", "mode": "sampled"}"#), "/solver");
+    assert_eq!(field(r#"{"solver": "rodas3", "rtol": 0}"#), "/rtol");
 }
 
 #[test]

@@ -123,8 +123,9 @@ impl Linear {
         let (first, last) = (points[0], points[points.len() - 1]);
         let b = (last.1 - first.1) / (last.0 - first.0);
         let line = Linear(first.1 - b * first.0, b);
+        // Within a pixel: labels sit on whole pixels, so one pixel is worth |b| on the axis.
         for (x, y) in points {
-            assert!((line.at(*x) - y).abs() <= 1.0 + 1e-6 * y.abs(), "tick {x} -> {y} off the axis");
+            assert!((line.at(*x) - y).abs() <= (1.0 + 1e-6 * y.abs()).max(b.abs()), "tick {x} -> {y} off the axis");
         }
         line
     }

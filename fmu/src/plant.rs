@@ -113,7 +113,7 @@ impl Model for Plant {
 
     fn do_step(&mut self, values: &[f64], h: f64) -> Result<(), Divergence> {
         self.take_inputs(values);
-        self.unit.do_step(h)
+        self.unit.do_step(h).map(drop)
     }
 
     fn time(&self) -> f64 {

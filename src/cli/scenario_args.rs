@@ -19,6 +19,8 @@ enum ControllerArg {
 enum SolverArg {
     Rk4,
     Dopri5,
+    Ros4,
+    Rodas3,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -52,10 +54,10 @@ pub struct ScenarioArgs {
     /// Integrator of the continuous mode: fixed-step RK4 or error-controlled Dormand-Prince 5(4).
     #[arg(long, value_enum)]
     solver: Option<SolverArg>,
-    /// Relative error tolerance of dopri5.
+    /// Relative error tolerance of the adaptive solvers (dopri5, ros4, rodas3).
     #[arg(long)]
     rtol: Option<f64>,
-    /// Absolute error tolerance of dopri5.
+    /// Absolute error tolerance of the adaptive solvers.
     #[arg(long)]
     atol: Option<f64>,
     /// Communication step of the sampled mode (s): at most the step, or a whole multiple of it.
@@ -113,6 +115,8 @@ impl ScenarioArgs {
                 match solver {
                     SolverArg::Rk4 => "rk4",
                     SolverArg::Dopri5 => "dopri5",
+                    SolverArg::Ros4 => "ros4",
+                    SolverArg::Rodas3 => "rodas3",
                 }
                 .into(),
             );
