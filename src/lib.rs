@@ -13,7 +13,8 @@
 //! - [`cosim`]: the plant and the controller as co-simulation units;
 //! - [`engine`]: the closed loop in continuous and sampled semantics;
 //! - [`math`]: the transcendental functions the model calls, the same bits on every target;
-//! - [`rk4`], [`dopri5`]: its integrators (fixed step; error-controlled with dense output);
+//! - [`rk4`], [`dopri5`], [`rosenbrock`]: its integrators (fixed step; error-controlled with
+//!   dense output; linearly implicit for the stiff loop);
 //! - [`campaign`]: seeded fault campaigns over many variations of a scenario;
 //! - [`benchmark`]: the benchmark suite, its scorecard and reports;
 //! - [`noise`]: seeded measurement noise and bias;
@@ -49,6 +50,7 @@ pub mod preset;
 pub mod reference;
 pub mod result;
 pub mod rk4;
+pub mod rosenbrock;
 pub mod scenario;
 pub mod signal;
 pub mod uav;
