@@ -160,9 +160,9 @@ impl FdiTracker {
             }
         }
         let isolated = (0..3).all(|j| faulty[j] || !flags[j]);
-        for i in 0..3 {
+        for (i, &flag) in flags.iter().enumerate() {
             if let Some(d) = self.open[i].map(|k| &mut self.fdi.detections[k]) {
-                if flags[i] && d.detected_at.is_none() {
+                if flag && d.detected_at.is_none() {
                     d.detected_at = Some(t);
                     d.detection_time = Some(t - d.fault_at);
                     d.isolated = isolated;
