@@ -13,10 +13,13 @@
 //! - [`cosim`]: the plant and the controller as co-simulation units;
 //! - [`engine`]: the closed loop in continuous and sampled semantics;
 //! - [`math`]: the transcendental functions the model calls, the same bits on every target;
-//! - [`rk4`], [`dopri5`]: its integrators (fixed step; error-controlled with dense output);
+//! - [`rk4`], [`dopri5`], [`rosenbrock`]: its integrators (fixed step; error-controlled with
+//!   dense output; linearly implicit for the stiff loop);
 //! - [`campaign`]: seeded fault campaigns over many variations of a scenario;
 //! - [`benchmark`]: the benchmark suite, its scorecard and reports;
 //! - [`noise`]: seeded measurement noise and bias;
+//! - [`faults`]: stuck actuators, actuator and sensor biases (beyond eq. 2);
+//! - [`fdi`]: fault detection and isolation flags from the LOE estimates;
 //! - [`metrics`], [`result`]: what a run returns; [`arrow`]: results as Arrow IPC streams.
 //! - [`figures`]: SVG figures of results (tracking, estimates, controls, comparison).
 
@@ -33,6 +36,8 @@ pub mod document;
 pub mod dopri5;
 pub mod engine;
 pub mod error;
+pub mod faults;
+pub mod fdi;
 #[cfg(feature = "figures")]
 pub mod figures;
 pub mod gains;
@@ -45,6 +50,7 @@ pub mod preset;
 pub mod reference;
 pub mod result;
 pub mod rk4;
+pub mod rosenbrock;
 pub mod scenario;
 pub mod signal;
 pub mod uav;
