@@ -4,7 +4,7 @@
 //! libm), whose last bits differ; the pure-Rust `libm` crate computes the same bits on
 //! every target, so a closed loop flown by the Windows or macOS FMUs equals the Linux one
 //! bit for bit. The plant (eq. 26), the trim (SPEC section 4), the sine signals and the
-//! step-size control of the error-controlled integrator call these; `sqrt` and the
+//! step-size control of the error-controlled and the stiff integrators call these; `sqrt` and the
 //! arithmetic are correctly rounded by IEEE 754 everywhere and need no wrapper.
 
 /// `sin(x)`.

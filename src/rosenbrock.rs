@@ -250,7 +250,7 @@ impl<Y: StateVector<N>, const N: usize> Rosenbrock<Y, N> {
                     continue;
                 }
             };
-            let fac = (SAFETY / err.powf(1.0 / self.method.elo)).clamp(1.0 / MAX_SHRINK, MAX_GROWTH);
+            let fac = (SAFETY / crate::math::powf(err, 1.0 / self.method.elo)).clamp(1.0 / MAX_SHRINK, MAX_GROWTH);
             if err <= 1.0 {
                 let mut h_new = h * fac;
                 if self.rejected_last {
