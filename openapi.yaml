@@ -644,6 +644,44 @@ paths:
                 $ref: '#/components/schemas/Problem'
 components:
   schemas:
+    ActuatorFault:
+      type: object
+      description: One actuator's fault besides its LOE factor.
+      properties:
+        stuck_at:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: 'From this time (s) on, the delivered command stays at its value then (null: never).'
+          default: null
+        bias:
+          oneOf:
+          - $ref: '#/components/schemas/Signal'
+            description: 'Added to the delivered command, in the actuator''s unit (N, 1, rad) (null: none).'
+          - type: 'null'
+          default: null
+      additionalProperties: false
+    ActuatorFaults:
+      type: object
+      description: 'The scenario''s `actuator_faults`: one entry per actuator.'
+      properties:
+        T:
+          $ref: '#/components/schemas/ActuatorFault'
+          default:
+            bias: null
+            stuck_at: null
+        n:
+          $ref: '#/components/schemas/ActuatorFault'
+          default:
+            bias: null
+            stuck_at: null
+        mu:
+          $ref: '#/components/schemas/ActuatorFault'
+          default:
+            bias: null
+            stuck_at: null
+      additionalProperties: false
     Aggregates:
       type: object
       description: The campaign's aggregates over its finished cases.
@@ -910,6 +948,38 @@ components:
       enum:
       - ftc
       - baseline
+    Detection:
+      type: object
+      description: The detection of one fault onset.
+      required:
+      - actuator
+      - fault_at
+      - detected_at
+      - detection_time
+      - isolated
+      properties:
+        actuator:
+          type: string
+          description: '`"T"`, `"n"` or `"mu"`.'
+        fault_at:
+          type: number
+          format: double
+          description: Last time the actuator was healthy before it turned faulty (s).
+        detected_at:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: First time its flag was up while it was faulty (s); null if never.
+        detection_time:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: '`detected_at - fault_at` (s).'
+        isolated:
+          type: boolean
+          description: Detected, with no healthy actuator's flag up at that time.
     ErrorRatios:
       type: object
       description: '`baseline / ftc` per state; null where the FTC error is zero.'
@@ -943,6 +1013,23 @@ components:
         connected:
           type: boolean
           description: 'False while the fleet''s server is unreachable: campaigns wait, single runs still work.'
+    FalseAlarms:
+      type: object
+      description: |-
+        Flags raised on healthy actuators: how many, and how long they stayed up in total
+        (until they were lowered, or their actuator turned faulty).
+      required:
+      - count
+      - time
+      properties:
+        count:
+          type: integer
+          format: int32
+          minimum: 0
+        time:
+          type: number
+          format: double
+          description: Total time (s).
     FaultSignals:
       type: object
       description: 'One LOE factor signal per actuator (eq. 2): thrust, load factor, bank angle.'
@@ -968,6 +1055,48 @@ components:
           $ref: '#/components/schemas/Signal'
         mu:
           $ref: '#/components/schemas/Signal'
+      additionalProperties: false
+    Fdi:
+      type: object
+      description: |-
+        The score of the fault flags against the true LOE factors: an actuator counts as
+        faulty while its true loss of effectiveness `1 - sigma` is at or above the rule's
+        threshold.
+      required:
+      - false_alarms
+      - detections
+      properties:
+        false_alarms:
+          $ref: '#/components/schemas/FalseAlarms'
+          description: Flags raised on an actuator while it was healthy.
+        detections:
+          type: array
+          items:
+            $ref: '#/components/schemas/Detection'
+          description: One entry per fault onset (an actuator turning faulty), in time order.
+    FdiRule:
+      type: object
+      description: The detection rule's parameters (`gains.fdi`).
+      properties:
+        threshold:
+          type: number
+          format: double
+          description: |-
+            Estimated loss of effectiveness `1 - sigma^` at or above which an actuator counts
+            as faulty, once it has held for `persistence`.
+          default: 0.2
+        persistence:
+          type: number
+          format: double
+          description: |-
+            How long (s) the estimate must stay beyond the threshold (or back within it, less
+            the hysteresis) before the flag changes.
+          default: 0.25
+        hysteresis:
+          type: number
+          format: double
+          description: The flag is lowered only when `1 - sigma^` stays below `threshold - hysteresis`.
+          default: 0.08
       additionalProperties: false
     FmiVersion:
       type: string
@@ -1118,6 +1247,15 @@ components:
             `u_n` (eq. 19) instead of `u`, so that measurement noise, to which `u` reacts at once,
             does not bias sigma^ (not in the paper).
           default: false
+        fdi:
+          $ref: '#/components/schemas/FdiRule'
+          description: |-
+            The fault detection and isolation rule on sigma^ ([`crate::fdi`]); it only flags,
+            the loop does not depend on it.
+          default:
+            hysteresis: 0.08
+            persistence: 0.25
+            threshold: 0.2
       additionalProperties: false
     Health:
       type: object
@@ -1231,6 +1369,11 @@ components:
             Recovery of the tracking after each fault onset (any sigma starting to change):
             when |e| was back within the band (1 m/s in V, 0.05 deg in gamma, 0.1 deg in chi)
             on every channel for good.
+        fdi:
+          $ref: '#/components/schemas/Fdi'
+          description: |-
+            Fault detection and isolation ([`crate::fdi`]): each fault onset, whether and when
+            its flag was raised, and the flags raised on healthy actuators.
     Mode:
       type: string
       description: The closed-loop semantics (SPEC section 7).
@@ -1589,6 +1732,12 @@ components:
         noise:
           $ref: '#/components/schemas/Noise'
           description: Noise and bias on the measured state (none by default).
+        actuator_faults:
+          $ref: '#/components/schemas/ActuatorFaults'
+          description: Stuck actuators and actuator biases ([`crate::faults`]; none by default).
+        sensor_faults:
+          $ref: '#/components/schemas/SensorFaults'
+          description: Biases on what the controller measures ([`crate::faults`]; none by default).
       additionalProperties: false
     ScenarioDocument:
       type: object
@@ -1650,6 +1799,12 @@ components:
         noise:
           $ref: '#/components/schemas/Noise'
           description: Noise and bias on the measured state (none by default).
+        actuator_faults:
+          $ref: '#/components/schemas/ActuatorFaults'
+          description: Stuck actuators and actuator biases ([`crate::faults`]; none by default).
+        sensor_faults:
+          $ref: '#/components/schemas/SensorFaults'
+          description: Biases on what the controller measures ([`crate::faults`]; none by default).
       additionalProperties: false
       examples:
       - {}
@@ -1672,6 +1827,36 @@ components:
         gains:
           m_max: 0.3
         output_interval: 0.1
+    SensorFault:
+      type: object
+      description: One measured channel's fault besides its noise.
+      properties:
+        bias:
+          oneOf:
+          - $ref: '#/components/schemas/Signal'
+            description: |-
+              Added to what the controller measures, in the state's unit (m/s, rad); a
+              `points` signal gives a drift (null: none).
+          - type: 'null'
+          default: null
+      additionalProperties: false
+    SensorFaults:
+      type: object
+      description: 'The scenario''s `sensor_faults`: one entry per measured state.'
+      properties:
+        V:
+          $ref: '#/components/schemas/SensorFault'
+          default:
+            bias: null
+        gamma:
+          $ref: '#/components/schemas/SensorFault'
+          default:
+            bias: null
+        chi:
+          $ref: '#/components/schemas/SensorFault'
+          default:
+            bias: null
+      additionalProperties: false
     Signal:
       oneOf:
       - type: object
@@ -1941,6 +2126,9 @@ components:
       - V_meas
       - gamma_meas
       - chi_meas
+      - fault_T
+      - fault_n
+      - fault_mu
       properties:
         V:
           type: array
@@ -2092,6 +2280,24 @@ components:
             type: number
             format: double
           description: heading as the controller measures it (rad)
+        fault_T:
+          type: array
+          items:
+            type: number
+            format: double
+          description: fault flag of the thrust (1 = detected, see gains.fdi) (1)
+        fault_n:
+          type: array
+          items:
+            type: number
+            format: double
+          description: fault flag of the load factor (1 = detected) (1)
+        fault_mu:
+          type: array
+          items:
+            type: number
+            format: double
+          description: fault flag of the bank angle (1 = detected) (1)
       additionalProperties: false
     UavParams:
       type: object
@@ -2185,6 +2391,9 @@ components:
       - V_meas
       - gamma_meas
       - chi_meas
+      - fault_T
+      - fault_n
+      - fault_mu
       properties:
         time:
           type: string
@@ -2290,6 +2499,18 @@ components:
           type: string
           enum:
           - rad
+        fault_T:
+          type: string
+          enum:
+          - '1'
+        fault_n:
+          type: string
+          enum:
+          - '1'
+        fault_mu:
+          type: string
+          enum:
+          - '1'
       additionalProperties: false
     Variation:
       type: object
