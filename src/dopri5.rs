@@ -15,6 +15,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::Divergence;
+use crate::math::powf;
 use crate::rk4::OdeState;
 
 /// A state whose components the error norm can weigh one by one.
@@ -41,13 +42,22 @@ pub struct SolverStats {
     pub rejected: u64,
     /// Most rejections in a row before a step was accepted.
     pub max_consecutive_rejections: u64,
-    /// Evaluations of the closed-loop right-hand side (sampled mode: RK4 stages of each
-    /// unit's own right-hand side, four per sub-step of `step` within a communication step).
+    /// Evaluations of the closed-loop right-hand side, those of the Rosenbrock methods'
+    /// difference Jacobians included (sampled mode: RK4 stages of the plant unit's own
+    /// right-hand side, four per sub-step of at most `step`, sub-steps ending on the
+    /// breakpoints of its profiles).
     pub rhs_evaluations: u64,
     /// Smallest accepted step (s); a step cut short to land on a breakpoint or on the end counts.
     pub min_step: f64,
     /// Largest accepted step (s).
     pub max_step: f64,
+    /// Jacobians `df/dy` evaluated (Rosenbrock methods; each also counts its evaluations
+    /// of `f` in `rhs_evaluations`).
+    #[serde(default)]
+    pub jacobian_evaluations: u64,
+    /// LU factorizations of the iteration matrix (Rosenbrock methods: one per step tried).
+    #[serde(default)]
+    pub factorizations: u64,
 }
 
 impl SolverStats {
@@ -194,7 +204,7 @@ impl<Y: Components> Dopri5<Y> {
             Ok(dy1) => norm(&(dy1 + self.dy * -1.0)) / h0,
             Err(_) => return h0,
         };
-        let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
+        let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { powf(0.01 / d1.max(d2), 0.2) };
         (100.0 * h0).min(h1).min(self.h_max)
     }
 
@@ -250,9 +260,9 @@ impl<Y: Components> Dopri5<Y> {
                     continue;
                 }
             };
-            let fac11 = err.powf(EXPONENT);
+            let fac11 = powf(err, EXPONENT);
             if err <= 1.0 {
-                let fac = (fac11 / self.previous_error.powf(BETA) / SAFETY).clamp(1.0 / MAX_GROWTH, MAX_SHRINK);
+                let fac = (fac11 / powf(self.previous_error, BETA) / SAFETY).clamp(1.0 / MAX_GROWTH, MAX_SHRINK);
                 let mut h_new = h / fac;
                 if self.rejected_last {
                     h_new = h_new.min(h);

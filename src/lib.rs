@@ -12,7 +12,9 @@
 //!   named scenarios and the document layer (a document merged over its preset);
 //! - [`cosim`]: the plant and the controller as co-simulation units;
 //! - [`engine`]: the closed loop in continuous and sampled semantics;
-//! - [`rk4`], [`dopri5`]: its integrators (fixed step; error-controlled with dense output);
+//! - [`math`]: the transcendental functions the model calls, the same bits on every target;
+//! - [`rk4`], [`dopri5`], [`rosenbrock`]: its integrators (fixed step; error-controlled with
+//!   dense output; linearly implicit for the stiff loop);
 //! - [`campaign`]: seeded fault campaigns over many variations of a scenario;
 //! - [`benchmark`]: the benchmark suite, its scorecard and reports;
 //! - [`noise`]: seeded measurement noise and bias;
@@ -21,8 +23,11 @@
 //! - [`metrics`], [`result`]: what a run returns; [`arrow`]: results as Arrow IPC streams.
 //! - [`figures`]: SVG figures of results (tracking, estimates, controls, comparison).
 
+#[cfg(feature = "arrow")]
 pub mod arrow;
+#[cfg(feature = "figures")]
 pub mod benchmark;
+#[cfg(feature = "campaign")]
 pub mod campaign;
 pub mod controller;
 pub mod cosim;
@@ -33,8 +38,10 @@ pub mod engine;
 pub mod error;
 pub mod faults;
 pub mod fdi;
+#[cfg(feature = "figures")]
 pub mod figures;
 pub mod gains;
+pub mod math;
 pub mod metrics;
 pub mod noise;
 pub mod observer;
@@ -43,6 +50,7 @@ pub mod preset;
 pub mod reference;
 pub mod result;
 pub mod rk4;
+pub mod rosenbrock;
 pub mod scenario;
 pub mod signal;
 pub mod uav;
