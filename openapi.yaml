@@ -1554,18 +1554,18 @@ components:
         step:
           type: number
           format: double
-          description: RK4 step (s); in sampled mode the largest internal sub-step of each unit; unused by dopri5.
+          description: RK4 step (s); in sampled mode the largest internal sub-step of each unit; unused by the adaptive solvers.
         solver:
           $ref: '#/components/schemas/Solver'
           description: Integrator of the continuous mode.
         rtol:
           type: number
           format: double
-          description: Relative error tolerance of dopri5 (per step, per state component).
+          description: Relative error tolerance of the adaptive solvers (per step, per state component).
         atol:
           type: number
           format: double
-          description: Absolute error tolerance of dopri5 (state units).
+          description: Absolute error tolerance of the adaptive solvers (state units).
         comm_step:
           type: number
           format: double
@@ -1615,18 +1615,18 @@ components:
         step:
           type: number
           format: double
-          description: RK4 step (s); in sampled mode the largest internal sub-step of each unit; unused by dopri5.
+          description: RK4 step (s); in sampled mode the largest internal sub-step of each unit; unused by the adaptive solvers.
         solver:
           $ref: '#/components/schemas/Solver'
           description: Integrator of the continuous mode.
         rtol:
           type: number
           format: double
-          description: Relative error tolerance of dopri5 (per step, per state component).
+          description: Relative error tolerance of the adaptive solvers (per step, per state component).
         atol:
           type: number
           format: double
-          description: Absolute error tolerance of dopri5 (state units).
+          description: Absolute error tolerance of the adaptive solvers (state units).
         comm_step:
           type: number
           format: double
@@ -1787,6 +1787,8 @@ components:
       enum:
       - rk4
       - dopri5
+      - ros4
+      - rodas3
     SolverStats:
       type: object
       description: Step statistics of a run (`solver_stats` in the result).
@@ -1817,8 +1819,10 @@ components:
           type: integer
           format: int64
           description: |-
-            Evaluations of the closed-loop right-hand side (sampled mode: RK4 stages of each
-            unit's own right-hand side, four per sub-step of `step` within a communication step).
+            Evaluations of the closed-loop right-hand side, those of the Rosenbrock methods'
+            difference Jacobians included (sampled mode: RK4 stages of the plant unit's own
+            right-hand side, four per sub-step of at most `step`, sub-steps ending on the
+            breakpoints of its profiles).
           minimum: 0
         min_step:
           type: number
@@ -1828,6 +1832,18 @@ components:
           type: number
           format: double
           description: Largest accepted step (s).
+        jacobian_evaluations:
+          type: integer
+          format: int64
+          description: |-
+            Jacobians `df/dy` evaluated (Rosenbrock methods; each also counts its evaluations
+            of `f` in `rhs_evaluations`).
+          minimum: 0
+        factorizations:
+          type: integer
+          format: int64
+          description: 'LU factorizations of the iteration matrix (Rosenbrock methods: one per step tried).'
+          minimum: 0
     StateBounds:
       type: object
       description: Optional bounds per state channel (SI units, rad for angles).
