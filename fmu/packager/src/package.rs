@@ -145,7 +145,7 @@ pub fn write_fmu<M: Model>(binaries: &[Entry], dir: &Path, version: FmiVersion) 
     };
     zip.start_file("modelDescription.xml", options).map_err(io::Error::other)?;
     zip.write_all(description.as_bytes())?;
-    for (folder, extension, contents) in binaries {
+    for Entry { folder, extension, contents } in binaries {
         zip.start_file(format!("binaries/{folder}/{}.{extension}", M::IDENTIFIER), options)
             .map_err(io::Error::other)?;
         zip.write_all(contents)?;
