@@ -1128,13 +1128,16 @@ components:
       - workers
       - queue
       - in_flight
+      - response_memory
       - campaigns
+      - store
       properties:
         status:
           type: string
           description: |-
             `ok`, or `degraded` while the campaigns' worker fleet is unreachable (campaigns
-            wait and resume when it is back; single runs still work).
+            wait and resume when it is back; single runs still work) or while the store holds
+            damaged campaigns (`store`).
           example: ok
         version:
           type: string
@@ -1150,11 +1153,18 @@ components:
           minimum: 0
         in_flight:
           type: integer
-          description: Simulations running or waiting right now.
+          description: Simulations running or waiting right now (not those paused while their client does not read).
+          minimum: 0
+        response_memory:
+          type: integer
+          description: Bytes of response memory the responses in flight reserve now (at most `--response-memory`).
           minimum: 0
         campaigns:
           $ref: '#/components/schemas/ExecutorHealth'
           description: What runs the campaigns, and whether it is reachable.
+        store:
+          $ref: '#/components/schemas/StoreHealth'
+          description: 'The campaign store: checked when the service started (it does not start on a damaged file).'
     Initial:
       type: object
       description: Initial plant state.
@@ -1897,6 +1907,22 @@ components:
       enum:
       - completed
       - diverged
+    StoreHealth:
+      type: object
+      description: The state of the campaign store.
+      required:
+      - status
+      - damaged
+      properties:
+        status:
+          type: string
+          description: '`ok`, or `damaged` while some campaigns cannot be read back (delete them).'
+          example: ok
+        damaged:
+          type: array
+          items:
+            type: string
+          description: The campaigns found damaged since the start (each can be deleted with `DELETE /v1/campaigns/{id}`).
     Success:
       type: object
       description: A case succeeds when it completes (not diverged) and meets every bound given.

@@ -11,15 +11,15 @@ use tokio::net::TcpListener;
 use tower::ServiceBuilder;
 use tower_http::request_id::{MakeRequestUuid, PropagateRequestIdLayer, SetRequestIdLayer};
 use tower_http::timeout::TimeoutLayer;
-use tower_http::trace::{DefaultOnResponse, TraceLayer};
+use tower_http::trace::{DefaultOnFailure, DefaultOnResponse, TraceLayer};
 use tracing::Level;
 use utoipa::OpenApi as _;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_swagger_ui::SwaggerUi;
 
-use crate::campaigns::fleet::Fleet;
 use crate::config::Config;
-use crate::error::{problem_for_bare_errors, ApiError};
+use crate::connection::{Peer, TimedListener};
+use crate::error::{problem_for_bare_errors, request_limits, ApiError};
 use crate::explorer;
 use crate::openapi::ApiDoc;
 use crate::routes;
@@ -52,6 +52,7 @@ pub fn app(state: AppState) -> Router {
         .merge(explorer::router())
         .fallback(|| async { ApiError::NotFound("no such route; the API is described at /openapi.json and /docs".to_owned()) })
         .layer(DefaultBodyLimit::max(body_limit))
+        .layer(axum::middleware::from_fn_with_state(state.clone(), crate::clients::limit))
         .layer(axum::middleware::from_fn_with_state(state.clone(), crate::auth::require_token))
         .with_state(state)
         .layer(
@@ -63,10 +64,13 @@ pub fn app(state: AppState) -> Router {
                             let id = request.headers().get(REQUEST_ID).and_then(|v| v.to_str().ok()).unwrap_or_default();
                             tracing::info_span!("request", request_id = id, method = %request.method(), uri = %request.uri())
                         })
-                        .on_response(DefaultOnResponse::new().level(Level::INFO)),
+                        .on_response(DefaultOnResponse::new().level(Level::INFO))
+                        // 503 is the service protecting itself, not a fault; a 500 logs its cause at ERROR.
+                        .on_failure(DefaultOnFailure::new().level(Level::WARN)),
                 )
                 .layer(PropagateRequestIdLayer::new(REQUEST_ID))
                 .layer(map_response(problem_for_bare_errors))
+                .layer(axum::middleware::from_fn(request_limits))
                 .layer(TimeoutLayer::with_status_code(StatusCode::REQUEST_TIMEOUT, request_timeout)),
         )
 }
@@ -82,29 +86,30 @@ pub async fn serve(
     config: Config,
     shutdown: impl Future<Output = ()> + Send + 'static,
 ) -> std::io::Result<()> {
-    let fleet = fleet(&config).await?;
-    serve_with(listener, config, fleet, shutdown).await
+    serve_state(listener, ready(config).await?, shutdown).await
 }
 
-/// The worker fleet of `config.nats`, connected and set up; `None` without `--nats`.
-pub async fn fleet(config: &Config) -> std::io::Result<Option<Fleet>> {
-    match &config.nats {
-        Some(url) => Ok(Some(crate::campaigns::fleet::connect(url, "ftc-api").await?.set_up(config.delivery()).await?)),
-        None => Ok(None),
-    }
+/// The state of a service ready to answer: the campaign store opened and checked, and the
+/// worker fleet of `config.nats` connected and set up. Fails when either is not, so a
+/// caller binds and announces its address only once this has returned.
+pub async fn ready(config: Config) -> std::io::Result<AppState> {
+    let fleet = match &config.nats {
+        Some(url) => Some(crate::campaigns::fleet::connect(url, "ftc-api").await?.set_up(config.delivery()).await?),
+        None => None,
+    };
+    tokio::task::spawn_blocking(move || AppState::new(config, fleet)).await.map_err(std::io::Error::other)?
 }
 
-/// [`serve`] with the fleet connected already ([`fleet`]).
-pub async fn serve_with(
+/// [`serve`] with the state made ready already ([`ready`]).
+pub async fn serve_state(
     listener: TcpListener,
-    config: Config,
-    fleet: Option<Fleet>,
+    state: AppState,
     shutdown: impl Future<Output = ()> + Send + 'static,
 ) -> std::io::Result<()> {
-    let state = AppState::new(config, fleet)?;
     let campaigns = state.campaigns.clone();
     let stop = campaigns.clone();
-    let served = axum::serve(listener, app(state))
+    let listener = TimedListener::new(listener, state.config.write_timeout(), state.config.idle_timeout());
+    let served = axum::serve(listener, app(state).into_make_service_with_connect_info::<Peer>())
         .with_graceful_shutdown(async move {
             shutdown.await;
             stop.stop();

@@ -1,7 +1,10 @@
 //! The compute budget of one request: integration steps times state size.
 
+use serde_json::Value;
+
+use ftc::campaign::{CampaignSpec, Distribution};
 use ftc::controller::CONTROLLER_STATES;
-use ftc::{rk4, Mode, Scenario};
+use ftc::{rk4, Mode, Scenario, ValidationError};
 
 use crate::error::ApiError;
 
@@ -27,6 +30,57 @@ pub fn check(scenario: &Scenario, runs: u64, limit: u64) -> Result<(), ApiError>
     Ok(())
 }
 
+/// The scenario fields [`work`] depends on.
+const WORK_FIELDS: [&str; 6] = ["/duration", "/step", "/comm_step", "/mode", "/solver", "/output_interval"];
+
+/// The most state-steps one case of `spec` integrates: its base scenario with every
+/// combination of the values its variations give the fields of [`WORK_FIELDS`] (each grid
+/// value, both bounds of a uniform draw), and the variations that set that case's fields.
+/// A combination that makes the scenario invalid is skipped (its cases run as `invalid`).
+/// A normal draw of such a field has no bound: an error naming the variation.
+pub fn worst_case(spec: &CampaignSpec) -> Result<(u64, Vec<usize>), ValidationError> {
+    let base = Scenario::complete(spec.scenario.clone())?;
+    let mut choices: Vec<(usize, Vec<Value>)> = Vec::new();
+    for (i, variation) in spec.variations.iter().enumerate() {
+        if !variation.path.as_slice().iter().any(|p| WORK_FIELDS.contains(&p.as_str())) {
+            continue;
+        }
+        let field = format!("/variations/{i}");
+        let values =
+            match variation.distribution(&field)? {
+                Distribution::Grid(values) => values,
+                Distribution::Uniform(lo, hi) => vec![Value::from(lo), Value::from(hi)],
+                Distribution::Normal(_) => return Err(ValidationError::new(
+                    &format!("{field}/normal"),
+                    "a normal draw of a field the compute budget depends on has no bound; use `uniform` or `values`",
+                )),
+            };
+        choices.push((i, values));
+    }
+    let mut worst = (0, Vec::new());
+    let combinations = choices.iter().map(|(_, values)| values.len()).product::<usize>();
+    for mut k in 0..combinations {
+        let mut document = Value::Object(base.clone());
+        for (i, values) in &choices {
+            let value = &values[k % values.len()];
+            k /= values.len();
+            for path in spec.variations[*i].path.as_slice() {
+                if let Some(slot) = document.pointer_mut(path) {
+                    *slot = value.clone();
+                }
+            }
+        }
+        let Value::Object(document) = document else { unreachable!("the base is an object") };
+        if let Ok(scenario) = Scenario::from_complete(document) {
+            let work = work(&scenario);
+            if work > worst.0 {
+                worst = (work, choices.iter().map(|(i, _)| *i).collect());
+            }
+        }
+    }
+    Ok(worst)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -42,5 +96,19 @@ mod tests {
             check(&paper, 2, 60_000 * 17),
             Err(ApiError::BudgetExceeded { work: 2_040_000, limit: 1_020_000 })
         ));
+    }
+
+    #[test]
+    fn the_worst_case_of_a_campaign_takes_the_varied_steps_and_bounds() {
+        let spec = |json: &str| serde_json::from_str::<CampaignSpec>(json).unwrap();
+        let plain =
+            spec(r#"{"scenario": {"duration": 10}, "variations": [{"path": "/gains/zeta", "values": [30, 50]}]}"#);
+        assert_eq!(worst_case(&plain).unwrap(), (10_000 * 17, vec![]), "no variation of the budget's fields");
+        let finer = spec(
+            r#"{"scenario": {"duration": 10}, "variations": [{"path": ["/step", "/comm_step"], "values": [0.001, 0.0001]}, {"path": "/duration", "uniform": [5, 20]}]}"#,
+        );
+        assert_eq!(worst_case(&finer).unwrap(), (200_000 * 17, vec![0, 1]), "the finest step over the longest draw");
+        let normal = spec(r#"{"variations": [{"path": "/duration", "normal": {"mean": 5, "sd": 1}}], "samples": 2}"#);
+        assert_eq!(worst_case(&normal).unwrap_err().field, "/variations/0/normal");
     }
 }

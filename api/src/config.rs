@@ -19,6 +19,22 @@ pub struct Config {
     /// Per-request time limit for the computation (s), waiting in the queue included.
     #[arg(long, env = "FTC_TIMEOUT", default_value_t = 60.0, value_parser = positive_seconds)]
     pub timeout: f64,
+    /// Time a response may wait for its client to read before the connection is closed
+    /// and the run behind it stopped (s).
+    #[arg(long, env = "FTC_WRITE_TIMEOUT", default_value_t = 10.0, value_parser = positive_seconds)]
+    pub write_timeout: f64,
+    /// Time a connection may stay open with nothing read or written (s); at least the
+    /// per-request time limit plus a few seconds.
+    #[arg(long, env = "FTC_IDLE_TIMEOUT", default_value_t = 75.0, value_parser = positive_seconds)]
+    pub idle_timeout: f64,
+    /// Memory the responses in flight may hold together (bytes): each reserves its result's
+    /// size from admission to its last byte; beyond that requests get 503 with Retry-After.
+    #[arg(long, env = "FTC_RESPONSE_MEMORY", default_value_t = 192 << 20)]
+    pub response_memory: usize,
+    /// Computations (simulations, comparisons, plots) one client may have in flight at once,
+    /// a client being its token, else its address; beyond that requests get 429. 0: no limit.
+    #[arg(long, env = "FTC_CLIENT_LIMIT", default_value_t = 4)]
+    pub client_limit: usize,
     /// Largest accepted request body (bytes).
     #[arg(long, env = "FTC_BODY_LIMIT", default_value_t = 1 << 20)]
     pub body_limit: usize,
@@ -57,6 +73,9 @@ pub struct Config {
     /// With an API token, require it on every `/v1` request but `GET /v1/health`, reads included.
     #[arg(long, env = "FTC_API_TOKEN_READS")]
     pub api_token_reads: bool,
+    /// With an API token, require it on the computations too (simulations, comparisons, plots).
+    #[arg(long, env = "FTC_API_TOKEN_COMPUTE")]
+    pub api_token_compute: bool,
 }
 
 /// A secret setting: kept out of `Debug` output (and so out of the logs).
@@ -95,6 +114,16 @@ impl Config {
     /// The per-request time limit.
     pub fn timeout(&self) -> Duration {
         Duration::from_secs_f64(self.timeout)
+    }
+
+    /// How long a response may wait for its client to read.
+    pub fn write_timeout(&self) -> Duration {
+        Duration::from_secs_f64(self.write_timeout)
+    }
+
+    /// How long a connection may stay open with nothing moving.
+    pub fn idle_timeout(&self) -> Duration {
+        Duration::from_secs_f64(self.idle_timeout)
     }
 
     /// How the fleet redelivers batches.

@@ -1,5 +1,12 @@
 //! Response bodies streamed as they are encoded: straight from the result into the chunks
 //! sent, so the transport of the first bytes overlaps the encoding of the rest.
+//!
+//! Backpressure: at most [`CHANNEL`] chunks wait between the encoder and the socket. When
+//! the client does not read, the encoder (and the run feeding it) waits for it with its
+//! worker given back ([`Slot::pause`]); the connection's write timeout
+//! ([`crate::connection`]) then closes the connection, which ends the run. Each response
+//! holds its estimated memory of the service's response memory ([`Pool::reserve`]) until
+//! its last byte is sent or the connection closes.
 
 use std::io::{self, Write};
 
@@ -9,14 +16,15 @@ use axum::response::{IntoResponse, Response};
 use bytes::Bytes;
 use futures_util::stream::{self, StreamExt};
 use serde::Serialize;
-use tokio::sync::mpsc::{unbounded_channel, UnboundedSender};
+use tokio::sync::mpsc::error::TrySendError;
+use tokio::sync::mpsc::{channel, Sender};
 
 use ftc::result::{Cancelled, Recording, SampleSink, SIGNALS};
 use ftc::{Scenario, SimResult};
 
 use crate::error::ApiError;
 use crate::extract::ResultFormat;
-use crate::pool::Pool;
+use crate::pool::{Pool, Slot};
 
 /// Media type of JSON bodies.
 pub const JSON: &str = "application/json";
@@ -28,17 +36,35 @@ pub mod arrow;
 /// Bytes per streamed chunk.
 const CHUNK: usize = 1024 * 1024;
 
+/// Chunks that may wait for the socket: the run pauses, not buffers, beyond that.
+const CHANNEL: usize = 1;
+
+/// Bytes a response holds besides its result: the chunk being filled, those waiting and
+/// the one the connection is writing.
+pub const CHUNK_MEMORY: usize = (CHANNEL + 2) * CHUNK;
+
+/// Bytes the result of `scenario` holds in memory as JSON or CSV (every sample of every
+/// signal), or as Arrow (one batch), plus the chunks: what a response reserves.
+pub fn memory(scenario: &Scenario, format: ResultFormat) -> usize {
+    let samples = match format {
+        ResultFormat::Arrow => scenario.sample_capacity().min(ftc::arrow::BATCH_ROWS),
+        ResultFormat::Json | ResultFormat::Csv => scenario.sample_capacity(),
+    };
+    samples.saturating_mul((SIGNALS.len() + 1) * size_of::<f64>()).saturating_add(CHUNK_MEMORY)
+}
+
 type Chunk = Result<Bytes, ApiError>;
 
 /// An [`io::Write`] that hands what is written to the response body in chunks of [`CHUNK`] bytes.
-pub struct ChunkWriter {
+pub struct ChunkWriter<'a> {
     buffer: Vec<u8>,
-    chunks: UnboundedSender<Chunk>,
+    chunks: Sender<Chunk>,
+    slot: &'a mut Slot,
 }
 
-impl ChunkWriter {
-    fn new(chunks: UnboundedSender<Chunk>) -> Self {
-        Self { buffer: Vec::with_capacity(CHUNK), chunks }
+impl<'a> ChunkWriter<'a> {
+    fn new(chunks: Sender<Chunk>, slot: &'a mut Slot) -> Self {
+        Self { buffer: Vec::with_capacity(CHUNK), chunks, slot }
     }
 
     /// A handle that tells whether the client has gone (the response body was dropped).
@@ -46,13 +72,24 @@ impl ChunkWriter {
         Client(self.chunks.clone())
     }
 
+    /// Hands the buffer to the body; while the client does not take it, waits with the worker given back.
     fn send(&mut self) -> io::Result<()> {
         let chunk = std::mem::replace(&mut self.buffer, Vec::with_capacity(CHUNK));
-        self.chunks.send(Ok(chunk.into())).map_err(|_| io::Error::new(io::ErrorKind::BrokenPipe, "the client has gone"))
+        let gone = |_| io::Error::new(io::ErrorKind::BrokenPipe, "the client has gone");
+        match self.chunks.try_send(Ok(chunk.into())) {
+            Ok(()) => Ok(()),
+            Err(TrySendError::Closed(_)) => Err(gone(())),
+            Err(TrySendError::Full(chunk)) => {
+                self.slot.pause();
+                self.chunks.blocking_send(chunk).map_err(|_| gone(()))?;
+                self.slot.resume();
+                Ok(())
+            }
+        }
     }
 }
 
-impl Write for ChunkWriter {
+impl Write for ChunkWriter<'_> {
     fn write(&mut self, bytes: &[u8]) -> io::Result<usize> {
         self.buffer.extend_from_slice(bytes);
         if self.buffer.len() >= CHUNK {
@@ -71,7 +108,7 @@ impl Write for ChunkWriter {
 }
 
 /// Whether the client of a streamed response is still there.
-pub struct Client(UnboundedSender<Chunk>);
+pub struct Client(Sender<Chunk>);
 
 impl Client {
     pub fn gone(&self) -> bool {
@@ -138,33 +175,38 @@ impl ResultFormat {
     }
 }
 
-/// Runs `job` on the pool and answers with what it writes, streamed.
+/// Runs `job` on the pool and answers with what it writes, streamed; the response holds
+/// `memory` bytes of the response memory until its last byte (503 when they are not free).
 ///
 /// Pool errors that come before the first bytes (overload, timeout, a panic) become the
 /// problem response; after the first bytes the status is sent, so a later failure aborts the body.
-pub async fn streamed<F>(pool: &Pool, content_type: &'static str, job: F) -> Result<Response, ApiError>
+pub async fn streamed<F>(pool: &Pool, content_type: &'static str, memory: usize, job: F) -> Result<Response, ApiError>
 where
     F: FnOnce(&mut ChunkWriter) -> io::Result<()> + Send + 'static,
 {
-    let (chunks, mut received) = unbounded_channel::<Chunk>();
+    let reservation = pool.reserve(memory)?;
+    let (chunks, mut received) = channel::<Chunk>(CHANNEL);
     let failures = chunks.clone();
     let pool = pool.clone();
     tokio::spawn(async move {
-        let run = pool.run(move || {
-            let mut out = ChunkWriter::new(chunks);
+        let run = pool.run_in_slot(move |slot| {
+            let mut out = ChunkWriter::new(chunks, slot);
             job(&mut out).and_then(|()| out.flush())
         });
         match run.await {
             Ok(Ok(())) => {}
             Ok(Err(e)) => tracing::debug!(error = %e, "response body abandoned"),
             Err(e) => {
-                failures.send(Err(e)).ok();
+                failures.send(Err(e)).await.ok();
             }
         }
     });
     let first =
         received.recv().await.ok_or_else(|| ApiError::Internal("the worker ended without output".to_owned()))??;
-    let rest = stream::poll_fn(move |cx| received.poll_recv(cx));
+    let rest = stream::poll_fn(move |cx| {
+        let _held_until_the_last_byte = &reservation;
+        received.poll_recv(cx)
+    });
     let body = Body::from_stream(stream::once(async { Ok(first) }).chain(rest));
     Ok(([(header::CONTENT_TYPE, content_type)], body).into_response())
 }

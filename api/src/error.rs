@@ -80,15 +80,21 @@ pub enum ApiError {
     /// A named thing (preset, FMU, route) does not exist.
     #[error("{0}")]
     NotFound(String),
-    /// Every worker is busy and the queue is full.
+    /// Every worker is busy and the queue is full, or the response memory is taken.
     #[error("overloaded")]
     Overloaded { retry_after: u64 },
+    /// The client has its limit of computations in flight already.
+    #[error("too many requests")]
+    TooManyRequests { limit: u64, retry_after: u64 },
     /// The computation did not finish within the per-request timeout.
     #[error("timed out")]
     Timeout { seconds: f64 },
     /// A plain HTTP error raised by the framework or a middleware (405, 408, ...).
     #[error("{0}")]
     Http(StatusCode),
+    /// A stored campaign cannot be read back (the store's file was damaged).
+    #[error("{0}")]
+    Damaged(String),
     /// A bug: a worker panicked or an encoder failed.
     #[error("internal error: {0}")]
     Internal(String),
@@ -100,6 +106,7 @@ impl From<crate::campaigns::store::StoreError> for ApiError {
         match e {
             StoreError::NotFound(_) => Self::NotFound(e.to_string()),
             StoreError::Full { max } => Self::Limit { field: None, detail: e.to_string(), limit: max as u64 },
+            StoreError::Damaged { .. } => Self::Damaged(e.to_string()),
             StoreError::Backend(_) => Self::Internal(e.to_string()),
         }
     }
@@ -123,8 +130,9 @@ impl ApiError {
             Self::NotAcceptable => StatusCode::NOT_ACCEPTABLE,
             Self::NotFound(_) => StatusCode::NOT_FOUND,
             Self::Overloaded { .. } | Self::Timeout { .. } => StatusCode::SERVICE_UNAVAILABLE,
+            Self::TooManyRequests { .. } => StatusCode::TOO_MANY_REQUESTS,
             Self::Http(status) => *status,
-            Self::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
+            Self::Internal(_) | Self::Damaged(_) => StatusCode::INTERNAL_SERVER_ERROR,
         }
     }
 
@@ -132,7 +140,7 @@ impl ApiError {
     pub fn problem(&self) -> Problem {
         let status = self.status();
         let (slug, title, detail, field, limit) = match self {
-            Self::MalformedJson { field, message } => ("malformed-json", "Malformed JSON", message.clone(), Some(field.clone()), None),
+            Self::MalformedJson { field, message } => ("malformed-json", "Malformed JSON", user_terms(message), Some(field.clone()), None),
             Self::NonFinite { field } => (
                 "non-finite-number",
                 "Non-finite number",
@@ -140,9 +148,9 @@ impl ApiError {
                 Some(field.clone()),
                 None,
             ),
-            Self::InvalidScenario(e) => ("invalid-scenario", "Invalid scenario", e.message.clone(), Some(e.field.clone()), None),
-            Self::InvalidCampaign(e) => ("invalid-campaign", "Invalid campaign", e.message.clone(), Some(e.field.clone()), None),
-            Self::InvalidParameter(detail) => ("invalid-parameter", "Invalid query parameter", detail.clone(), None, None),
+            Self::InvalidScenario(e) => ("invalid-scenario", "Invalid scenario", user_terms(&e.message), Some(e.field.clone()), None),
+            Self::InvalidCampaign(e) => ("invalid-campaign", "Invalid campaign", user_terms(&e.message), Some(e.field.clone()), None),
+            Self::InvalidParameter(detail) => ("invalid-parameter", "Invalid query parameter", user_terms(detail), None, None),
             Self::Limit { field, detail, limit } => ("limit", "Limit exceeded", detail.clone(), field.clone(), Some(*limit)),
             Self::Figure(detail) => ("figure", "Figure unavailable", detail.clone(), None, None),
             Self::Conflict(detail) => ("conflict", "Conflict", detail.clone(), None, None),
@@ -174,13 +182,20 @@ impl ApiError {
                 None,
                 None,
             ),
-            Self::NotFound(detail) => ("not-found", "Not found", detail.clone(), None, None),
+            Self::NotFound(detail) => ("not-found", "Not found", user_terms(detail), None, None),
             Self::Overloaded { retry_after } => (
                 "overloaded",
                 "Overloaded",
                 format!("every worker is busy and the queue is full; retry in {retry_after} s"),
                 None,
                 None,
+            ),
+            Self::TooManyRequests { limit, retry_after } => (
+                "too-many-requests",
+                "Too many requests",
+                format!("this client has {limit} computations in flight, the most it may have at once; retry in {retry_after} s, once one has finished"),
+                None,
+                Some(*limit),
             ),
             Self::Timeout { seconds } => (
                 "timeout",
@@ -200,7 +215,15 @@ impl ApiError {
                     limit: None,
                 };
             }
-            Self::Internal(message) => ("internal", "Internal error", message.clone(), None, None),
+            Self::Damaged(detail) => ("damaged-campaign", "Damaged campaign", detail.clone(), None, None),
+            // The text of an internal error stays in the log (with the request id), out of the answer.
+            Self::Internal(_) => (
+                "internal",
+                "Internal error",
+                "the service failed to answer this request; the failure is logged under the `x-request-id` of this response".to_owned(),
+                None,
+                None,
+            ),
         };
         Problem {
             kind: format!("urn:ftc:problem:{slug}"),
@@ -215,15 +238,17 @@ impl ApiError {
 
 impl IntoResponse for ApiError {
     fn into_response(self) -> Response {
-        if let Self::Internal(message) = &self {
-            tracing::error!(%message, "internal error");
+        match &self {
+            Self::Internal(message) => tracing::error!(%message, "internal error"),
+            Self::Damaged(message) => tracing::error!(%message, "damaged campaign"),
+            _ => {}
         }
         let problem = self.problem();
         let body = serde_json::to_vec(&problem).expect("a problem serializes");
         let mut response =
             (self.status(), [(header::CONTENT_TYPE, HeaderValue::from_static(PROBLEM_JSON))], body).into_response();
         match self {
-            Self::Overloaded { retry_after } => {
+            Self::Overloaded { retry_after } | Self::TooManyRequests { retry_after, .. } => {
                 response.headers_mut().insert(header::RETRY_AFTER, HeaderValue::from(retry_after));
             }
             Self::Unauthorized(_) => {
@@ -235,12 +260,13 @@ impl IntoResponse for ApiError {
     }
 }
 
-/// Middleware: gives the bodiless error responses of the framework and of tower-http
-/// (405, 408, 413, ...) a problem+json body, so every error has the same shape.
+/// Middleware: gives the error responses of the framework and of tower-http that are
+/// bodiless or plain text (405, 408, 413, a malformed path, ...) a problem+json body, so
+/// every error has the same shape.
 pub async fn problem_for_bare_errors(response: Response) -> Response {
     let status = response.status();
-    if (status.is_client_error() || status.is_server_error()) && !response.headers().contains_key(header::CONTENT_TYPE)
-    {
+    let problem = response.headers().get(header::CONTENT_TYPE).is_some_and(|v| v.as_bytes() == PROBLEM_JSON.as_bytes());
+    if (status.is_client_error() || status.is_server_error()) && !problem {
         let (parts, _) = response.into_parts();
         let mut problem = ApiError::Http(status).into_response();
         for (name, value) in &parts.headers {
@@ -251,4 +277,143 @@ pub async fn problem_for_bare_errors(response: Response) -> Response {
         return problem;
     }
     response
+}
+
+/// Longest request target the service reads (bytes); longer: 414.
+pub const MAX_URI: usize = 8 * 1024;
+/// Most bytes of request headers the service reads (names and values); more: 431.
+pub const MAX_HEADERS: usize = 16 * 1024;
+
+/// Middleware: answers 414 and 431 problem+json to a request target or headers beyond the
+/// service's limits, before any handler (the HTTP parser's own, larger limits answer bare).
+pub async fn request_limits(request: axum::extract::Request, next: axum::middleware::Next) -> Response {
+    let uri = request.uri().to_string().len();
+    let headers: usize = request.headers().iter().map(|(name, value)| name.as_str().len() + value.len()).sum();
+    let refuse = |status: StatusCode, detail: String, limit: usize| {
+        let mut problem = ApiError::Http(status).problem();
+        problem.detail = detail;
+        problem.limit = Some(limit as u64);
+        let body = serde_json::to_vec(&problem).expect("a problem serializes");
+        (status, [(header::CONTENT_TYPE, HeaderValue::from_static(PROBLEM_JSON))], body).into_response()
+    };
+    if uri > MAX_URI {
+        return refuse(
+            StatusCode::URI_TOO_LONG,
+            format!("the request target has {uri} bytes, more than the limit of {MAX_URI}"),
+            MAX_URI,
+        );
+    }
+    if headers > MAX_HEADERS {
+        return refuse(
+            StatusCode::REQUEST_HEADER_FIELDS_TOO_LARGE,
+            format!("the request headers have {headers} bytes, more than the limit of {MAX_HEADERS}"),
+            MAX_HEADERS,
+        );
+    }
+    next.run(request).await
+}
+
+/// Longest piece of the client's input a message repeats.
+pub const ECHO: usize = 64;
+
+/// `text` for a message: at most [`ECHO`] characters, the cut marked.
+pub fn echo(text: &str) -> String {
+    match text.char_indices().nth(ECHO) {
+        Some((end, _)) => format!("{}… ({} characters)", &text[..end], text.chars().count()),
+        None => text.to_owned(),
+    }
+}
+
+/// What the deserializers call the types of this API, in the client's terms.
+const TYPE_NAMES: [(&str, &str); 14] = [
+    ("usize", "a whole number >= 0"),
+    ("u64", "a whole number >= 0"),
+    ("u32", "a whole number >= 0"),
+    ("u16", "a whole number >= 0"),
+    ("u8", "a whole number >= 0"),
+    ("isize", "a whole number"),
+    ("i64", "a whole number"),
+    ("i32", "a whole number"),
+    ("i16", "a whole number"),
+    ("i8", "a whole number"),
+    ("f64", "a number"),
+    ("f32", "a number"),
+    ("bool", "true or false"),
+    ("char", "a character"),
+];
+
+/// A message of a validator or deserializer in the client's terms: no Rust type names
+/// (`expected usize`, `expected struct Gains`), no framework prefix, long numbers in
+/// exponent form (`1e-300`, not 300 digits) and at most a few hundred characters.
+pub fn user_terms(message: &str) -> String {
+    const LONGEST: usize = 400;
+    let message = message.strip_prefix("Failed to deserialize query string: ").unwrap_or(message);
+    let mut words: Vec<String> = Vec::new();
+    let mut tokens = message.split(' ').peekable();
+    while let Some(token) = tokens.next() {
+        let (core, tail) = token.split_at(token.trim_end_matches([',', ';', ':', ')', '`']).len());
+        let previous = words.last().map(String::as_str);
+        if previous == Some("expected") {
+            if let Some((_, name)) = TYPE_NAMES.iter().find(|(rust, _)| *rust == core) {
+                words.push(format!("{name}{tail}"));
+                continue;
+            }
+            if matches!(core, "struct" | "enum") && tokens.peek().is_some() {
+                let named = tokens.next().unwrap_or_default();
+                let tail = &named[named.trim_end_matches([',', ';', ':', ')', '`']).len()..];
+                words.push(format!(
+                    "{}{tail}",
+                    if core == "enum" { "one of the names listed in the API" } else { "an object" }
+                ));
+                continue;
+            }
+        }
+        words.push(shorten_number(core) + tail);
+    }
+    let text = words.join(" ").replace("invalid digit found in string", "not a whole number >= 0");
+    match text.char_indices().nth(LONGEST) {
+        Some((end, _)) => format!("{}…", &text[..end]),
+        None => text,
+    }
+}
+
+/// A decimal longer than 24 characters (`0.000…1`) in exponent form; anything else unchanged.
+fn shorten_number(token: &str) -> String {
+    let digits = token.trim_start_matches('`');
+    match digits.parse::<f64>() {
+        Ok(value) if digits.len() > 24 && value.is_finite() => {
+            format!("{}{value:e}", &token[..token.len() - digits.len()])
+        }
+        _ => token.to_owned(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_are_in_the_clients_terms() {
+        assert_eq!(
+            user_terms("invalid type: floating point `1e30`, expected usize"),
+            "invalid type: floating point `1e30`, expected a whole number >= 0"
+        );
+        assert_eq!(
+            user_terms("invalid value: integer `-1`, expected u64"),
+            "invalid value: integer `-1`, expected a whole number >= 0"
+        );
+        assert_eq!(
+            user_terms("invalid type: string \"x\", expected struct Gains"),
+            "invalid type: string \"x\", expected an object"
+        );
+        assert_eq!(
+            user_terms("Failed to deserialize query string: offset: invalid digit found in string"),
+            "offset: not a whole number >= 0"
+        );
+        let tiny = format!("must lie within [1e-13, 0.1]; got {}", 1e-300);
+        assert_eq!(user_terms(&tiny), "must lie within [1e-13, 0.1]; got 1e-300");
+        assert_eq!(user_terms(&"x".repeat(5000)).chars().count(), 401);
+        assert_eq!(echo(&"n".repeat(10_000)), format!("{}… (10000 characters)", "n".repeat(ECHO)));
+        assert_eq!(echo("UavPlant"), "UavPlant");
+    }
 }

@@ -30,6 +30,11 @@ pub async fn json_body(req: Request, state: &AppState) -> Result<Value, ApiError
         return Err(ApiError::UnsupportedMediaType);
     }
     let limit = state.config.body_limit as u64;
+    // A body announced larger than the limit is refused before a byte of it is read.
+    let announced = req.headers().get(header::CONTENT_LENGTH).and_then(|v| v.to_str().ok()?.parse::<u64>().ok());
+    if announced.is_some_and(|length| length > limit) {
+        return Err(ApiError::BodyTooLarge { limit });
+    }
     let body = Bytes::from_request(req, state).await.map_err(|rejection| match rejection.status() {
         StatusCode::PAYLOAD_TOO_LARGE => ApiError::BodyTooLarge { limit },
         status => ApiError::Http(status),

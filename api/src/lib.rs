@@ -7,7 +7,8 @@
 //! - [`error`]: the one error type, rendered as `application/problem+json`;
 //! - [`budget`], [`pool`]: the compute budget and the worker pool behind the concurrency limit;
 //! - [`campaigns`]: fault campaigns as durable jobs (store, local or NATS fleet executor, progress);
-//! - [`auth`]: the optional API token of the mutating campaign requests;
+//! - [`auth`]: the optional API token of the mutating campaign requests (and of the computations);
+//! - [`clients`], [`connection`]: the per-client limit, the write timeout of the connections;
 //! - [`explorer`]: the scenario explorer page at `/`, embedded in the binary;
 //! - [`params`]: query parameters;
 //! - [`config`], [`state`], [`openapi`], [`telemetry`].
@@ -16,7 +17,9 @@ pub mod app;
 pub mod auth;
 pub mod budget;
 pub mod campaigns;
+pub mod clients;
 pub mod config;
+pub mod connection;
 pub mod encode;
 pub mod error;
 pub mod explorer;

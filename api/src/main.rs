@@ -58,13 +58,14 @@ async fn run() -> std::io::Result<()> {
         None => {}
     }
     telemetry::init(cli.log_format);
-    // With --nats, connect before listening: an unreachable server or wrong credentials end here.
-    let fleet = ftc_api::app::fleet(&cli.config).await?;
+    // Ready before listening: the store opened and checked, with --nats the fleet connected;
+    // a damaged store, an unreachable server or wrong credentials end here, before `listening on`.
+    let state = ftc_api::app::ready(cli.config.clone()).await?;
     let listener = tokio::net::TcpListener::bind(cli.config.addr).await?;
     let addr = listener.local_addr()?;
     // The first line of standard output names the address, for scripts that start the server on port 0.
     println!("listening on http://{addr}");
     std::io::stdout().flush()?;
     tracing::info!(%addr, workers = cli.config.workers, queue = cli.config.queue, nats = cli.config.nats, "serving; API docs at /docs");
-    ftc_api::app::serve_with(listener, cli.config, fleet, telemetry::shutdown_signal()).await
+    ftc_api::app::serve_state(listener, state, telemetry::shutdown_signal()).await
 }

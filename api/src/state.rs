@@ -4,6 +4,7 @@ use std::sync::Arc;
 
 use crate::campaigns::fleet::Fleet;
 use crate::campaigns::Campaigns;
+use crate::clients::Clients;
 use crate::config::Config;
 use crate::pool::Pool;
 
@@ -13,14 +14,16 @@ pub struct AppState {
     pub config: Arc<Config>,
     pub pool: Pool,
     pub campaigns: Campaigns,
+    /// The computations in flight per client.
+    pub clients: Clients,
 }
 
 impl AppState {
     /// The state of a service with `config`; opens the campaign store and starts its
     /// executor (the worker fleet behind `fleet` when given).
     pub fn new(config: Config, fleet: Option<Fleet>) -> std::io::Result<Self> {
-        let pool = Pool::new(config.workers, config.queue, config.timeout());
+        let pool = Pool::new(config.workers, config.queue, config.timeout(), config.response_memory);
         let campaigns = Campaigns::open(&config, fleet)?;
-        Ok(Self { config: Arc::new(config), pool, campaigns })
+        Ok(Self { config: Arc::new(config), pool, campaigns, clients: Clients::default() })
     }
 }

@@ -262,6 +262,21 @@ async fn invalid_campaigns_and_limits_answer_422_naming_the_field() {
     assert_eq!(rejected(&server, drawn, "limit").await["field"], "/samples");
     let long = rejected(&server, r#"{"scenario": {"duration": 10}}"#, "limit").await;
     assert_eq!((long["field"].as_str(), long["limit"].as_u64()), (Some("/scenario/duration"), Some(100_000)));
+    // The budget holds for every case, not only the base: a grid value, a bound of a draw.
+    let finer = r#"{"scenario": {"duration": 1}, "variations": [{"path": ["/step", "/comm_step"], "values": [0.001, 0.0001]}]}"#;
+    let finer = rejected(&server, finer, "limit").await;
+    assert_eq!((finer["field"].as_str(), finer["limit"].as_u64()), (Some("/variations/0"), Some(100_000)), "{finer}");
+    assert!(finer["detail"].as_str().unwrap().contains("170000 state-steps"), "{finer}");
+    let longer =
+        r#"{"scenario": {"duration": 1}, "variations": [{"path": "/duration", "uniform": [1, 10]}], "samples": 2}"#;
+    assert_eq!(rejected(&server, longer, "limit").await["field"], "/variations/0");
+    let unbounded = r#"{"scenario": {"duration": 1}, "variations": [{"path": "/duration", "normal": {"mean": 1, "sd": 0.1}}], "samples": 2}"#;
+    assert_eq!(rejected(&server, unbounded, "invalid-campaign").await["field"], "/variations/0/normal");
+    // A variation of the preset would change nothing: the preset is applied before it.
+    let preset = r#"{"scenario": {}, "variations": [{"path": "/preset", "values": ["robust", "../x"]}], "seed": 1}"#;
+    let preset = rejected(&server, preset, "invalid-campaign").await;
+    assert_eq!(preset["field"], "/variations/0/path", "{preset}");
+    assert!(preset["detail"].as_str().unwrap().contains("`/preset` is applied before the variations"), "{preset}");
     problem(server.post("/v1/campaigns", "{\"scenario\": ").await, StatusCode::BAD_REQUEST, &kind("malformed-json"))
         .await;
 

@@ -196,3 +196,77 @@ async fn fmus_are_served_when_built_and_explained_when_not() {
     assert_eq!(&response.bytes().await.unwrap()[..], b"PK\x03\x04 a stand-in SSP");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn errors_speak_the_clients_terms_and_repeat_little_of_the_input() {
+    let server = Server::default().await;
+    let rust_names = ["usize", "u64", "struct", "Failed to deserialize"];
+    let terms = |body: &serde_json::Value| {
+        let detail = body["detail"].as_str().unwrap().to_owned();
+        assert!(!rust_names.iter().any(|name| detail.contains(name)), "Rust terms in {body}");
+        detail
+    };
+    let campaign = |doc: &'static str| server.post("/v1/campaigns", doc);
+    let body =
+        problem(campaign(r#"{"samples": 1e30}"#).await, StatusCode::UNPROCESSABLE_ENTITY, &kind("invalid-campaign"))
+            .await;
+    assert!(terms(&body).contains("a whole number >= 0") && body["field"] == "/samples", "{body}");
+    let body =
+        problem(campaign(r#"{"seed": -1}"#).await, StatusCode::UNPROCESSABLE_ENTITY, &kind("invalid-campaign")).await;
+    assert!(terms(&body).contains("a whole number >= 0") && body["field"] == "/seed", "{body}");
+    let body = problem(
+        server.post("/v1/simulations", r#"{"gains": "strong"}"#).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        &kind("invalid-scenario"),
+    )
+    .await;
+    assert!(terms(&body).contains("expected an object"), "{body}");
+    let body = problem(
+        server.get("/v1/campaigns?offset=-1").await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        &kind("invalid-parameter"),
+    )
+    .await;
+    assert!(terms(&body).contains("offset"), "{body}");
+    // A tiny number is repeated in exponent form, not as 300 digits.
+    let body = problem(
+        server.post("/v1/simulations", r#"{"solver": "dopri5", "rtol": 1e-300}"#).await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        &kind("invalid-scenario"),
+    )
+    .await;
+    assert!(terms(&body).ends_with("got 1e-300"), "{body}");
+    // A 5 KB name is repeated cut short.
+    let long = "N".repeat(5_000);
+    let body = problem(server.get(&format!("/v1/fmus/{long}")).await, StatusCode::NOT_FOUND, &kind("not-found")).await;
+    assert!(body["detail"].as_str().unwrap().len() < 300, "{body}");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn long_targets_and_large_headers_are_problems_too() {
+    let server = Server::default().await;
+    let target = format!("/v1/presets?{}", "x".repeat(9000));
+    let body = problem(server.get(&target).await, StatusCode::URI_TOO_LONG, "about:blank").await;
+    assert_eq!(body["limit"], 8192, "{body}");
+    let large = server.client.get(server.url("/v1/presets")).header("x-padding", "p".repeat(20_000)).send().await;
+    let body = problem(large.unwrap(), StatusCode::REQUEST_HEADER_FIELDS_TOO_LARGE, "about:blank").await;
+    assert_eq!(body["limit"], 16384, "{body}");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_body_announced_over_the_limit_is_refused_before_it_is_sent() {
+    use tokio::io::{AsyncReadExt, AsyncWriteExt};
+    let server = Server::default().await;
+    let mut stream = tokio::net::TcpStream::connect(server.base.strip_prefix("http://").unwrap()).await.unwrap();
+    let head = "POST /v1/simulations HTTP/1.1\r\nhost: ftc\r\ncontent-type: application/json\r\ncontent-length: 100000000\r\n\r\n";
+    stream.write_all(head.as_bytes()).await.unwrap();
+    let mut answer = vec![0; 4096];
+    // No byte of the body is sent: the answer must come anyway, and soon (the request timeout is 65 s).
+    let n = tokio::time::timeout(std::time::Duration::from_secs(5), stream.read(&mut answer))
+        .await
+        .expect("an answer before the body")
+        .unwrap();
+    let answer = String::from_utf8_lossy(&answer[..n]);
+    assert!(answer.starts_with("HTTP/1.1 413"), "{answer}");
+    assert!(answer.contains("application/problem+json") && answer.contains(&kind("body-too-large")), "{answer}");
+}

@@ -393,3 +393,24 @@ fn an_unreachable_server_or_wrong_credentials_end_the_service_and_the_worker_at_
     child.wait().ok();
     assert!(line.starts_with("listening on http://127.0.0.1:"), "{line:?}");
 }
+
+#[test]
+fn with_the_nats_server_gone_sigterm_stops_the_worker_and_the_service_within_the_ack_wait() {
+    let mut nats = Nats::start();
+    let dir = tempfile::tempdir().unwrap();
+    let service = Service::start(&nats.url(), dir.path()); // ack wait 2 s
+    let worker = Worker::start(&nats.url(), 2);
+    let runtime = tokio::runtime::Runtime::new().unwrap();
+    runtime.block_on(async {
+        let id = create(&service.server, &many(400, 20)).await;
+        wait_for(&service.server, &id, |body| done(body) >= 16).await;
+    });
+    nats.kill();
+    std::thread::sleep(Duration::from_millis(500));
+    // The ack wait, and a second for the process to start its shutdown and exit.
+    let limit = Duration::from_secs(3);
+    let (status, took) = worker.terminate(Duration::from_secs(30));
+    assert!(status.success() && took < limit, "the worker ended {status} {took:?} after SIGTERM");
+    let (status, took) = service.terminate(Duration::from_secs(30));
+    assert!(status.success() && took < limit, "the service ended {status} {took:?} after SIGTERM");
+}

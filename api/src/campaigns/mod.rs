@@ -94,21 +94,37 @@ impl Campaigns {
         CampaignPlan::within(spec, self.limits.plan).map_err(ApiError::InvalidCampaign)
     }
 
-    /// Checks the service's limits on a valid campaign.
+    /// Checks a valid campaign against what its cases really run (no variation of `preset`,
+    /// applied before the variations) and the service's limits (cases, the compute budget of
+    /// the costliest case: [`budget::worst_case`]).
     fn check(&self, spec: &CampaignSpec, plan: &CampaignPlan) -> Result<(), ApiError> {
+        if let Some(i) = spec
+            .variations
+            .iter()
+            .position(|v| v.path.as_slice().iter().any(|p| p == "/preset" || p.starts_with("/preset/")))
+        {
+            return Err(ApiError::InvalidCampaign(ftc::ValidationError::new(
+                &format!("/variations/{i}/path"),
+                "`/preset` is applied before the variations, so varying it would change nothing; set `preset` in the scenario and run one campaign per preset",
+            )));
+        }
         let Limits { cases, work, .. } = self.limits;
         if plan.len() > cases {
             let field = if spec.samples.is_some() { "/samples" } else { "/variations" };
             let detail = format!("the campaign has {} cases, more than the limit of {cases} per campaign", plan.len());
             return Err(ApiError::Limit { field: Some(field.to_owned()), detail, limit: cases as u64 });
         }
-        let per_case = budget::work(plan.base_scenario());
+        let (per_case, varied) = budget::worst_case(spec).map_err(ApiError::InvalidCampaign)?;
         if per_case > work {
+            let (field, which) = match varied.first() {
+                Some(i) => (format!("/variations/{i}"), "its variations give a case that needs"),
+                None => ("/scenario/duration".to_owned(), "each case needs"),
+            };
             let detail = format!(
-                "each case needs {per_case} state-steps (integration steps x {} states), more than the limit of {work} per run; shorten duration or enlarge step",
+                "{which} {per_case} state-steps (integration steps x {} states), more than the limit of {work} per run; shorten duration or enlarge step",
                 budget::STATES
             );
-            return Err(ApiError::Limit { field: Some("/scenario/duration".to_owned()), detail, limit: work });
+            return Err(ApiError::Limit { field: Some(field), detail, limit: work });
         }
         Ok(())
     }
@@ -191,8 +207,8 @@ impl Campaigns {
 
     /// The stored campaigns `offset..offset + limit`, oldest first.
     pub fn list(&self, offset: usize, limit: usize) -> Result<CampaignList, ApiError> {
-        let (records, total) = self.shared.store.list(offset, limit)?;
-        Ok(CampaignList { total, offset, limit, campaigns: records.into_iter().map(|r| r.summary).collect() })
+        let (campaigns, total) = self.shared.store.list(offset, limit)?;
+        Ok(CampaignList { total, offset, limit, campaigns })
     }
 
     /// The summary of campaign `id` as it changes; its last value has a final status.
@@ -207,7 +223,6 @@ impl Campaigns {
     /// running finish, no new one starts), or removes a stopped one with its cases (`None`).
     pub fn cancel(&self, id: &str) -> Result<Option<CampaignSummary>, ApiError> {
         let Some(live) = self.shared.running(id) else {
-            self.shared.store.get(id)?;
             self.shared.store.delete(id)?;
             return Ok(None);
         };
@@ -224,6 +239,11 @@ impl Campaigns {
     /// Whether the executor can run campaigns now.
     pub fn health(&self) -> ExecutorHealth {
         self.executor.health()
+    }
+
+    /// The campaigns found damaged in the store.
+    pub fn damaged(&self) -> Vec<String> {
+        self.shared.store.damaged()
     }
 
     /// Starts the shutdown (see the executor's `stop`). Does not block.

@@ -10,8 +10,13 @@
 //!
 //! One connection behind a mutex; WAL journaling with `synchronous = NORMAL` makes a
 //! finished case durable once its insert returns, whatever happens to the process afterwards.
+//!
+//! Integrity: opening runs SQLite's `quick_check` and refuses a damaged file, naming it and
+//! the way out (docs/campaigns.md, "A damaged store"): the service stops rather than
+//! discarding durable results on its own. A 0-byte file is a new store (logged). A
+//! campaign whose document or cases no longer decode is reported as damaged and can be deleted.
 
-use std::collections::HashSet;
+use std::collections::{BTreeSet, HashSet};
 use std::path::Path;
 use std::sync::{Mutex, MutexGuard};
 
@@ -70,6 +75,8 @@ fn upgrade() -> String {
 #[derive(Debug)]
 pub struct SqliteStore {
     db: Mutex<Connection>,
+    /// The campaigns found damaged (see [`CampaignStore::damaged`]).
+    damaged: Mutex<BTreeSet<String>>,
 }
 
 fn backend(e: impl std::fmt::Display) -> StoreError {
@@ -136,14 +143,35 @@ fn insert_case(tx: &rusqlite::Transaction<'_>, id: &str, case: &CaseOutcome) -> 
 }
 
 impl SqliteStore {
-    /// Opens (or creates) the store in `dir`, upgrading a store of the first schema.
+    /// Opens (or creates) the store in `dir`, upgrading a store of the first schema; fails
+    /// on a damaged file, naming it and what to do.
     pub fn open(dir: &Path) -> std::io::Result<Self> {
         std::fs::create_dir_all(dir)?;
-        let db = Connection::open(dir.join(FILE)).and_then(|mut db| {
+        let file = dir.join(FILE);
+        if std::fs::metadata(&file).is_ok_and(|m| m.len() == 0) {
+            tracing::warn!(file = %file.display(), "the campaign store is an empty file; starting a new store in it");
+        }
+        let damaged = |reason: String| {
+            std::io::Error::other(format!(
+                "the campaign store {} is damaged ({reason}); stop the service, move the file aside \
+                 (with its -wal and -shm files) and start again with an empty store, or recover what it holds: \
+                 sqlite3 {0} .recover | sqlite3 recovered.sqlite",
+                file.display()
+            ))
+        };
+        let db = Connection::open(&file).and_then(|mut db| {
             db.busy_timeout(std::time::Duration::from_secs(5))?;
             db.pragma_update(None, "journal_mode", "WAL")?;
             db.pragma_update(None, "synchronous", "NORMAL")?;
             db.pragma_update(None, "foreign_keys", "ON")?;
+            let check: Vec<String> =
+                db.prepare("PRAGMA quick_check")?.query_map([], |row| row.get(0))?.collect::<Result<_, _>>()?;
+            if check != ["ok"] {
+                return Err(rusqlite::Error::SqliteFailure(
+                    rusqlite::ffi::Error::new(rusqlite::ffi::SQLITE_CORRUPT),
+                    Some(check.into_iter().take(3).collect::<Vec<_>>().join("; ")),
+                ));
+            }
             let version: i64 = db.pragma_query_value(None, "user_version", |row| row.get(0))?;
             if version < VERSION {
                 let tx = db.transaction()?;
@@ -155,9 +183,11 @@ impl SqliteStore {
             }
             Ok(db)
         });
-        let db =
-            db.map_err(|e| std::io::Error::other(format!("opening the campaign store in {}: {e}", dir.display())))?;
-        Ok(Self { db: Mutex::new(db) })
+        let db = db.map_err(|e| match e.sqlite_error_code() {
+            Some(rusqlite::ErrorCode::DatabaseCorrupt | rusqlite::ErrorCode::NotADatabase) => damaged(e.to_string()),
+            _ => std::io::Error::other(format!("opening the campaign store {}: {e}", file.display())),
+        })?;
+        Ok(Self { db: Mutex::new(db), damaged: Mutex::default() })
     }
 
     /// Fills the aggregate columns of the cases a store of schema 0 holds, once.
@@ -181,6 +211,25 @@ impl SqliteStore {
 
     fn db(&self) -> MutexGuard<'_, Connection> {
         self.db.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    fn damaged_ids(&self) -> MutexGuard<'_, BTreeSet<String>> {
+        self.damaged.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    /// `e`, or that campaign `id` is damaged when what failed is decoding its stored values.
+    fn reading(&self, id: &str, e: rusqlite::Error) -> StoreError {
+        match e {
+            rusqlite::Error::FromSqlConversionFailure(_, _, reason) => {
+                self.damaged_ids().insert(id.to_owned());
+                StoreError::Damaged { id: id.to_owned(), reason: reason.to_string() }
+            }
+            rusqlite::Error::InvalidColumnType(..) => {
+                self.damaged_ids().insert(id.to_owned());
+                StoreError::Damaged { id: id.to_owned(), reason: e.to_string() }
+            }
+            e => e.into(),
+        }
     }
 
     const RECORD: &str = "SELECT id, spec, total, status, message, tally, dispatched FROM campaigns";
@@ -256,16 +305,25 @@ impl CampaignStore for SqliteStore {
     }
 
     fn get(&self, id: &str) -> Result<Record, StoreError> {
-        let record = self.db().query_row(&format!("{} WHERE id = ?1", Self::RECORD), [id], Self::record).optional()?;
-        record.ok_or_else(|| StoreError::NotFound(id.to_owned()))
+        let record = self.db().query_row(&format!("{} WHERE id = ?1", Self::RECORD), [id], Self::record).optional();
+        record.map_err(|e| self.reading(id, e))?.ok_or_else(|| StoreError::NotFound(id.to_owned()))
     }
 
-    fn list(&self, offset: usize, limit: usize) -> Result<(Vec<Record>, usize), StoreError> {
+    fn list(&self, offset: usize, limit: usize) -> Result<(Vec<CampaignSummary>, usize), StoreError> {
         let db = self.db();
         let total = db.query_row("SELECT COUNT(*) FROM campaigns", [], |row| count(row, 0))?;
-        let mut query = db.prepare(&format!("{} ORDER BY seq LIMIT ?1 OFFSET ?2", Self::RECORD))?;
-        let records = query.query_map(params![int(limit), int(offset)], Self::record)?.collect::<Result<_, _>>()?;
-        Ok((records, total))
+        let mut query =
+            db.prepare("SELECT id, total, status, message, tally FROM campaigns ORDER BY seq LIMIT ?1 OFFSET ?2")?;
+        let rows = query.query_map(params![int(limit), int(offset)], |row| {
+            let id: String = row.get(0)?;
+            let status: String = row.get(2)?;
+            // A tally that does not decode leaves the campaign listed, as failed with no progress.
+            let (done, readable) = tally(row, 4).map_or((0, false), |t| (t.finished, true));
+            let status = CampaignStatus::from_name(&status).filter(|_| readable).unwrap_or(CampaignStatus::Failed);
+            let message = if readable { row.get(3)? } else { Some("damaged in the store; delete it".to_owned()) };
+            Ok(CampaignSummary { id, status, progress: Progress { done, total: count(row, 1)? }, message })
+        })?;
+        Ok((rows.collect::<Result<_, _>>()?, total))
     }
 
     fn active(&self) -> Result<Vec<Record>, StoreError> {
@@ -280,14 +338,15 @@ impl CampaignStore for SqliteStore {
         let mut query =
             db.prepare_cached("SELECT outcome FROM cases WHERE campaign = ?1 ORDER BY idx LIMIT ?2 OFFSET ?3")?;
         let rows = query.query_map(params![id, int(limit), int(offset)], |row| decode(row, 0))?;
-        Ok(rows.collect::<Result<_, _>>()?)
+        rows.collect::<Result<_, _>>().map_err(|e| self.reading(id, e))
     }
 
     fn aggregates(&self, id: &str) -> Result<Aggregates, StoreError> {
         let db = self.db();
         let tally = db
             .query_row("SELECT tally FROM campaigns WHERE id = ?1", [id], |row| tally(row, 0))
-            .optional()?
+            .optional()
+            .map_err(|e| self.reading(id, e))?
             .ok_or_else(|| StoreError::NotFound(id.to_owned()))?;
         let mut worst = db
             .prepare_cached("SELECT idx FROM cases WHERE campaign = ?1 ORDER BY success, badness DESC, idx LIMIT ?2")?;
@@ -319,8 +378,15 @@ impl CampaignStore for SqliteStore {
     }
 
     fn delete(&self, id: &str) -> Result<(), StoreError> {
-        self.db().execute("DELETE FROM campaigns WHERE id = ?1", [id])?;
+        if self.db().execute("DELETE FROM campaigns WHERE id = ?1", [id])? == 0 {
+            return Err(StoreError::NotFound(id.to_owned()));
+        }
+        self.damaged_ids().remove(id);
         Ok(())
+    }
+
+    fn damaged(&self) -> Vec<String> {
+        self.damaged_ids().iter().cloned().collect()
     }
 }
 
@@ -363,7 +429,7 @@ mod tests {
         assert_eq!(store.finished("a").unwrap(), HashSet::from([1]));
         assert_eq!(store.active().unwrap().iter().map(|r| r.summary.id.as_str()).collect::<Vec<_>>(), ["a"]);
         let (page, total) = store.list(1, 10).unwrap();
-        assert_eq!((page.len(), page[0].summary.id.as_str(), total), (1, "b", 2));
+        assert_eq!((page.len(), page[0].id.as_str(), total), (1, "b", 2));
         store.delete("a").unwrap();
         assert!(matches!(store.get("a"), Err(StoreError::NotFound(_))));
         assert!(store.cases("a", 0, 10).unwrap().is_empty(), "the cases go with their campaign");

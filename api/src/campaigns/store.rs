@@ -32,6 +32,9 @@ pub enum StoreError {
         "the service stores at most {max} campaigns; delete finished ones (DELETE /v1/campaigns/{{id}}) to make room"
     )]
     Full { max: usize },
+    /// The document or a case of campaign `id` cannot be read back; the campaign can still be deleted.
+    #[error("campaign `{id}` is damaged in the store ({reason}); DELETE /v1/campaigns/{id} removes it")]
+    Damaged { id: String, reason: String },
     /// The storage itself failed (disk, corrupt file, ...).
     #[error("campaign store: {0}")]
     Backend(String),
@@ -56,8 +59,9 @@ pub trait CampaignStore: Send + Sync + std::fmt::Debug {
     /// Campaign `id`.
     fn get(&self, id: &str) -> Result<Record, StoreError>;
 
-    /// Up to `limit` campaigns from position `offset`, oldest first, and how many are stored.
-    fn list(&self, offset: usize, limit: usize) -> Result<(Vec<Record>, usize), StoreError>;
+    /// The summaries of up to `limit` campaigns from position `offset`, oldest first, and how
+    /// many are stored (a damaged campaign is listed too).
+    fn list(&self, offset: usize, limit: usize) -> Result<(Vec<CampaignSummary>, usize), StoreError>;
 
     /// The campaigns that are queued or running.
     fn active(&self) -> Result<Vec<Record>, StoreError>;
@@ -71,6 +75,9 @@ pub trait CampaignStore: Send + Sync + std::fmt::Debug {
     /// The indices of the finished cases of campaign `id`.
     fn finished(&self, id: &str) -> Result<HashSet<usize>, StoreError>;
 
-    /// Removes campaign `id` and its cases.
+    /// Removes campaign `id` and its cases (damaged or not).
     fn delete(&self, id: &str) -> Result<(), StoreError>;
+
+    /// The campaigns found damaged since the store was opened (and not deleted).
+    fn damaged(&self) -> Vec<String>;
 }

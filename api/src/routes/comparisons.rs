@@ -11,7 +11,7 @@ use ftc::{ControllerKind, Scenario, SimResult};
 use crate::budget;
 use crate::encode;
 use crate::error::ApiError;
-use crate::extract::ScenarioJson;
+use crate::extract::{ResultFormat, ScenarioJson};
 use crate::openapi::{ScenarioDocument, ScenarioProblems};
 use crate::state::AppState;
 
@@ -79,5 +79,7 @@ pub async fn compare(
     ScenarioJson(scenario): ScenarioJson,
 ) -> Result<Response, ApiError> {
     budget::check(&scenario, 2, state.config.max_work)?;
-    encode::streamed(&state.pool, encode::JSON, move |out| encode::write_json(&Comparison::run(&scenario), out)).await
+    let memory = 2 * encode::memory(&scenario, ResultFormat::Json);
+    encode::streamed(&state.pool, encode::JSON, memory, move |out| encode::write_json(&Comparison::run(&scenario), out))
+        .await
 }

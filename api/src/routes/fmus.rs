@@ -70,7 +70,11 @@ pub async fn download(
 ) -> Result<impl IntoResponse, ApiError> {
     let Some((_, file, media_type)) = ARCHIVES.iter().find(|(n, ..)| *n == name) else {
         let known: Vec<&str> = ARCHIVES.iter().map(|(n, ..)| *n).collect();
-        return Err(ApiError::NotFound(format!("unknown FMU `{name}`; known: {}", known.join(", "))));
+        return Err(ApiError::NotFound(format!(
+            "unknown FMU `{}`; known: {}",
+            crate::error::echo(&name),
+            known.join(", ")
+        )));
     };
     let (dir, version) = match query.fmi_version.unwrap_or_default() {
         FmiVersion::Fmi2 => (state.config.fmu_dir.clone(), "2.0"),

@@ -44,5 +44,7 @@ pub async fn simulate(
     ScenarioJson(scenario): ScenarioJson,
 ) -> Result<Response, ApiError> {
     budget::check(&scenario, 1, state.config.max_work)?;
-    encode::streamed(&state.pool, format.content_type(), move |out| encode::simulate(&scenario, format, out)).await
+    let memory = encode::memory(&scenario, format);
+    encode::streamed(&state.pool, format.content_type(), memory, move |out| encode::simulate(&scenario, format, out))
+        .await
 }

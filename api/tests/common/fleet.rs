@@ -166,6 +166,29 @@ impl Worker {
         self.child.kill().ok();
         self.child.wait().ok();
     }
+
+    /// SIGTERM, and how it ended and when (see [`terminate`]).
+    pub fn terminate(mut self, limit: Duration) -> (std::process::ExitStatus, Duration) {
+        terminate(&mut self.child, limit)
+    }
+}
+
+/// Sends SIGTERM to `child` and waits until it exits: its status and how long it took;
+/// panics when it runs on past `limit`.
+pub fn terminate(child: &mut Child, limit: Duration) -> (std::process::ExitStatus, Duration) {
+    let sent = Instant::now();
+    assert!(Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap().success());
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            return (status, sent.elapsed());
+        }
+        if sent.elapsed() > limit {
+            child.kill().ok();
+            child.wait().ok();
+            panic!("still running {limit:?} after SIGTERM");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
 }
 
 impl Drop for Worker {
@@ -215,6 +238,11 @@ impl Service {
     pub fn kill(mut self) {
         self.child.kill().ok();
         self.child.wait().ok();
+    }
+
+    /// SIGTERM, and how it ended and when (see [`terminate`]).
+    pub fn terminate(mut self, limit: Duration) -> (std::process::ExitStatus, Duration) {
+        terminate(&mut self.child, limit)
     }
 }
 

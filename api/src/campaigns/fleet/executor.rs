@@ -125,12 +125,19 @@ impl Executor for FleetExecutor {
     fn join(&self) {
         let tasks = std::mem::take(&mut *self.tasks.lock().unwrap_or_else(|p| p.into_inner()));
         let client = self.inner.fleet.connection.client.clone();
+        // Within one ack wait whatever the server does: what is not ingested by then stays on
+        // the server (the results stream keeps it) for the next start.
+        let limit = self.inner.fleet.ingest.cached_info().config.ack_wait;
         self.inner.runtime.block_on(async {
-            for task in tasks {
-                let _ = task.await;
+            let deadline = tokio::time::Instant::now() + limit;
+            let aborts: Vec<_> = tasks.iter().map(JoinHandle::abort_handle).collect();
+            if tokio::time::timeout_at(deadline, futures_util::future::join_all(tasks)).await.is_err() {
+                tracing::warn!(?limit, "the fleet's tasks did not end within the ack wait; stopping them");
+                aborts.iter().for_each(tokio::task::AbortHandle::abort);
             }
             // Close the connection: no pull request of this service may take results any more.
-            if tokio::time::timeout(Duration::from_secs(2), client.drain()).await.is_err() {
+            let closing = deadline.max(tokio::time::Instant::now() + Duration::from_millis(200));
+            if tokio::time::timeout_at(closing, client.drain()).await.is_err() {
                 tracing::warn!("closing the NATS connection timed out");
             }
         });

@@ -68,8 +68,15 @@ enum Outcome {
 /// the credentials.
 pub async fn run_worker(args: WorkerArgs, shutdown: impl Future<Output = ()> + Send) -> std::io::Result<()> {
     let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).max(1);
+    let mut shutdown = std::pin::pin!(shutdown);
     let connection = connect(&args.nats, "ftc-api worker").await?;
-    let (documents, consumer) = wait_for_the_service(&connection).await?;
+    let (documents, consumer) = tokio::select! {
+        found = wait_for_the_service(&connection) => found?,
+        () = &mut shutdown => {
+            tracing::info!("stopped before the service's work queue was there");
+            return Ok(());
+        }
+    };
     let ack_wait = consumer.cached_info().config.ack_wait;
     let worker = Arc::new(Worker {
         connection,
@@ -87,11 +94,20 @@ pub async fn run_worker(args: WorkerArgs, shutdown: impl Future<Output = ()> + S
     shutdown.await;
     tracing::info!("stopping after the batches running");
     stopping.store(true, Ordering::SeqCst);
-    for task in loops {
-        let _ = task.await;
+    // Within one ack wait whatever the server does (it may be gone): a batch not
+    // acknowledged by then is delivered again by the server, to another worker.
+    let aborts: Vec<_> = loops.iter().map(tokio::task::JoinHandle::abort_handle).collect();
+    if tokio::time::timeout(ack_wait, futures_util::future::join_all(loops)).await.is_err() {
+        tracing::warn!(
+            ?ack_wait,
+            "the batches running did not end within the ack wait; the server delivers them again"
+        );
+        aborts.iter().for_each(tokio::task::AbortHandle::abort);
     }
     cancels.abort();
-    worker.connection.client.flush().await.ok();
+    if tokio::time::timeout(RETRY, worker.connection.client.flush()).await.is_err() {
+        tracing::warn!("the NATS server did not take the last messages; their batches are delivered again");
+    }
     Ok(())
 }
 
