@@ -247,7 +247,9 @@ def test_reset_then_rerun_is_identical(fmu_dir):
 
 # Header: magic, instantiation token, 7 words, start time; then every variable and the model state.
 HEADER = 8 + 38 + 4 * 7 + 8
-SERIALIZED_SIZE = {"UavPlant": HEADER + 8 * (30 + 13), "FtcController": HEADER + 8 * (77 + 26)}
+# The controller's values: 77, and the fault flags and the fdi_* parameters (6); its model state: 26,
+# and the flags' persistence timers and raised states (6; snapshot layout 3).
+SERIALIZED_SIZE = {"UavPlant": HEADER + 8 * (30 + 13), "FtcController": HEADER + 8 * (77 + 6 + 26 + 6)}
 
 
 def test_fmu_state_round_trip_reproduces_the_trajectory(fmu_dir):

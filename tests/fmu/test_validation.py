@@ -92,8 +92,12 @@ def test_controller_interface(controller_fmu):
     v = variables(controller_fmu)
     assert [n for n in v if v[n].causality == "input"] == ["V", "gamma", "chi", "r_V", "r_gamma", "r_chi"]
     assert [n for n in v if v[n].causality == "output"] == [
-        "T", "n", "mu", "sigma_hat_T", "sigma_hat_n", "sigma_hat_mu", "V_hat", "gamma_hat", "chi_hat", "m", "V_m", "gamma_m", "chi_m"
+        "T", "n", "mu", "sigma_hat_T", "sigma_hat_n", "sigma_hat_mu", "V_hat", "gamma_hat", "chi_hat", "m", "V_m", "gamma_m", "chi_m",
+        "fault_T", "fault_n", "fault_mu",
     ]
+    # The fault flags (SPEC section 10): discrete Boolean outputs.
+    for a in ("T", "n", "mu"):
+        assert (v[f"fault_{a}"].type, v[f"fault_{a}"].variability) == ("Boolean", "discrete"), a
     gains = ["gamma1", "G", "delta0", "delta1", "zeta", "a_V", "m0", "m_max"]
     gains += [f"{m}_{a}" for m in ("A", "K", "P") for a in ("V", "gamma", "chi")]
     gains += [f"{b}_{a}" for b in ("sigma_min", "sigma_max", "sigma_hat0") for a in ("T", "n", "mu")]
