@@ -7,40 +7,14 @@
 //! (the service runs in it), and when the last hostile connection was closed. Targets: both
 //! answered within 100 ms, RSS under 300 MB, every connection closed within the timeouts.
 
-use std::net::SocketAddr;
 use std::time::{Duration, Instant};
 
 use ftc_api::Config;
-use tokio::io::{AsyncReadExt, AsyncWriteExt};
-use tokio::net::{TcpSocket, TcpStream};
+use tokio::io::AsyncReadExt;
 
-const KINDS: [(&str, &str); 4] = [
-    ("/v1/simulations", "application/json"),
-    ("/v1/simulations", "text/csv"),
-    ("/v1/simulations", "application/vnd.apache.arrow.stream"),
-    ("/v1/comparisons", "application/json"),
-];
-
-fn rss_mb() -> f64 {
-    let status = std::fs::read_to_string("/proc/self/status").unwrap();
-    let kb: f64 = status
-        .lines()
-        .find_map(|l| l.strip_prefix("VmRSS:"))
-        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
-        .unwrap();
-    kb / 1024.0
-}
-
-async fn never_read(server: SocketAddr, from: u8, path: &str, accept: &str) -> TcpStream {
-    let socket = TcpSocket::new_v4().unwrap();
-    socket.bind(SocketAddr::from(([127, 0, 0, from], 0))).unwrap();
-    let mut stream = socket.connect(server).await.unwrap();
-    let request = format!(
-        "POST {path} HTTP/1.1\r\nhost: ftc\r\ncontent-type: application/json\r\naccept: {accept}\r\ncontent-length: 2\r\n\r\n{{}}"
-    );
-    stream.write_all(request.as_bytes()).await.unwrap();
-    stream
-}
+#[path = "../tests/common/hostile.rs"]
+mod clients;
+use clients::{rss_mb, send_and_never_read, KINDS};
 
 fn summary(name: &str, mut ms: Vec<f64>) {
     ms.sort_by(f64::total_cmp);
@@ -65,7 +39,7 @@ fn main() {
         let mut sockets = Vec::new();
         for i in 0..400 {
             let (path, accept) = KINDS[i % KINDS.len()];
-            sockets.push(never_read(server, 2 + (i / KINDS.len()) as u8, path, accept).await);
+            sockets.push(send_and_never_read(server, 2 + (i / KINDS.len()) as u8, path, accept).await);
         }
         let (mut health, mut small, mut peak) = (Vec::new(), Vec::new(), rss_mb());
         while started.elapsed() < Duration::from_secs_f64(write_timeout - 1.0) {

@@ -62,7 +62,9 @@ pub fn app(state: AppState) -> Router {
                     TraceLayer::new_for_http()
                         .make_span_with(|request: &Request<_>| {
                             let id = request.headers().get(REQUEST_ID).and_then(|v| v.to_str().ok()).unwrap_or_default();
-                            tracing::info_span!("request", request_id = id, method = %request.method(), uri = %request.uri())
+                            // At ERROR level so that no filter drops it: every warning and error
+                            // of a request is logged with its request id, whatever `RUST_LOG` says.
+                            tracing::error_span!("request", request_id = id, method = %request.method(), uri = %request.uri())
                         })
                         .on_response(DefaultOnResponse::new().level(Level::INFO))
                         // 503 is the service protecting itself, not a fault; a 500 logs its cause at ERROR.

@@ -1,10 +1,8 @@
 //! The compute budget of one request: integration steps times state size.
 
-use serde_json::Value;
-
-use ftc::campaign::{CampaignSpec, Distribution};
+use ftc::campaign::{self, CampaignSpec};
 use ftc::controller::CONTROLLER_STATES;
-use ftc::{rk4, Mode, Scenario, ValidationError};
+use ftc::{Scenario, ValidationError};
 
 use crate::error::ApiError;
 
@@ -13,12 +11,7 @@ pub const STATES: u64 = 3 + CONTROLLER_STATES as u64;
 
 /// State-steps the run of `scenario` integrates (RK4 steps, sub-steps included, times [`STATES`]).
 pub fn work(scenario: &Scenario) -> u64 {
-    let (steps, _) = scenario.grid();
-    let substeps = match scenario.mode {
-        Mode::Continuous => 1,
-        Mode::Sampled => rk4::substeps(scenario.comm_step, scenario.step).0,
-    };
-    (steps as u64).saturating_mul(substeps as u64).saturating_mul(STATES)
+    campaign::steps(scenario).saturating_mul(STATES)
 }
 
 /// Checks that `runs` of `scenario` fit in `limit` state-steps.
@@ -30,55 +23,11 @@ pub fn check(scenario: &Scenario, runs: u64, limit: u64) -> Result<(), ApiError>
     Ok(())
 }
 
-/// The scenario fields [`work`] depends on.
-const WORK_FIELDS: [&str; 6] = ["/duration", "/step", "/comm_step", "/mode", "/solver", "/output_interval"];
-
-/// The most state-steps one case of `spec` integrates: its base scenario with every
-/// combination of the values its variations give the fields of [`WORK_FIELDS`] (each grid
-/// value, both bounds of a uniform draw), and the variations that set that case's fields.
-/// A combination that makes the scenario invalid is skipped (its cases run as `invalid`).
-/// A normal draw of such a field has no bound: an error naming the variation.
+/// The most state-steps one case of `spec` integrates, and the variations that set it
+/// ([`campaign::costliest_case`]).
 pub fn worst_case(spec: &CampaignSpec) -> Result<(u64, Vec<usize>), ValidationError> {
-    let base = Scenario::complete(spec.scenario.clone())?;
-    let mut choices: Vec<(usize, Vec<Value>)> = Vec::new();
-    for (i, variation) in spec.variations.iter().enumerate() {
-        if !variation.path.as_slice().iter().any(|p| WORK_FIELDS.contains(&p.as_str())) {
-            continue;
-        }
-        let field = format!("/variations/{i}");
-        let values =
-            match variation.distribution(&field)? {
-                Distribution::Grid(values) => values,
-                Distribution::Uniform(lo, hi) => vec![Value::from(lo), Value::from(hi)],
-                Distribution::Normal(_) => return Err(ValidationError::new(
-                    &format!("{field}/normal"),
-                    "a normal draw of a field the compute budget depends on has no bound; use `uniform` or `values`",
-                )),
-            };
-        choices.push((i, values));
-    }
-    let mut worst = (0, Vec::new());
-    let combinations = choices.iter().map(|(_, values)| values.len()).product::<usize>();
-    for mut k in 0..combinations {
-        let mut document = Value::Object(base.clone());
-        for (i, values) in &choices {
-            let value = &values[k % values.len()];
-            k /= values.len();
-            for path in spec.variations[*i].path.as_slice() {
-                if let Some(slot) = document.pointer_mut(path) {
-                    *slot = value.clone();
-                }
-            }
-        }
-        let Value::Object(document) = document else { unreachable!("the base is an object") };
-        if let Ok(scenario) = Scenario::from_complete(document) {
-            let work = work(&scenario);
-            if work > worst.0 {
-                worst = (work, choices.iter().map(|(i, _)| *i).collect());
-            }
-        }
-    }
-    Ok(worst)
+    let (steps, varied) = campaign::costliest_case(spec)?;
+    Ok((steps.saturating_mul(STATES), varied))
 }
 
 #[cfg(test)]

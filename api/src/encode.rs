@@ -24,7 +24,7 @@ use ftc::{Scenario, SimResult};
 
 use crate::error::ApiError;
 use crate::extract::ResultFormat;
-use crate::pool::{Pool, Slot};
+use crate::pool::{Pool, Reservation, Slot};
 
 /// Media type of JSON bodies.
 pub const JSON: &str = "application/json";
@@ -217,4 +217,16 @@ pub const SVG: &str = "image/svg+xml";
 /// An SVG document as a response.
 pub fn svg(document: String) -> Response {
     ([(header::CONTENT_TYPE, SVG)], document).into_response()
+}
+
+/// `response` with its body holding `reservation` until the last byte has been sent (or the
+/// connection has closed).
+pub fn holding(response: Response, reservation: Reservation) -> Response {
+    response.map(|body| {
+        let released_at_the_end = stream::poll_fn(move |_| {
+            let _held_until_the_last_byte = &reservation;
+            std::task::Poll::Ready(None)
+        });
+        Body::from_stream(body.into_data_stream().chain(released_at_the_end))
+    })
 }

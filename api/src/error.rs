@@ -239,8 +239,8 @@ impl ApiError {
 impl IntoResponse for ApiError {
     fn into_response(self) -> Response {
         match &self {
-            Self::Internal(message) => tracing::error!(%message, "internal error"),
-            Self::Damaged(message) => tracing::error!(%message, "damaged campaign"),
+            Self::Internal(cause) => tracing::error!(%cause, "internal error"),
+            Self::Damaged(cause) => tracing::error!(%cause, "damaged campaign"),
             _ => {}
         }
         let problem = self.problem();

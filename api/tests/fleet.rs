@@ -350,31 +350,32 @@ fn an_unreachable_server_or_wrong_credentials_end_the_service_and_the_worker_at_
         command.args(["--addr", "127.0.0.1:0", "--data-dir", data, "--nats", url]);
         command
     };
-    let (status, stderr) = exits_within(service(&closed), Duration::from_secs(15));
+    let (status, stdout, stderr) = exits_within(service(&closed), Duration::from_secs(15));
     assert!(
         !status.success() && stderr.contains("cannot connect to NATS at") && stderr.contains(&closed),
         "{status}: {stderr}"
     );
+    assert!(!stdout.contains("listening on"), "announced a service without its fleet: {stdout}");
     let mut worker = ftc_api();
     worker.args(["worker", "--nats", &closed]);
-    let (status, stderr) = exits_within(worker, Duration::from_secs(15));
+    let (status, _, stderr) = exits_within(worker, Duration::from_secs(15));
     assert!(!status.success() && stderr.contains("cannot connect to NATS"), "{status}: {stderr}");
 
     let nats = Nats::start_with(&["--user", "ftc", "--pass", "right"]);
     let mut wrong = service(&nats.url());
     wrong.env("FTC_NATS_USER", "ftc").env("FTC_NATS_PASSWORD", "wrong");
-    let (status, stderr) = exits_within(wrong, Duration::from_secs(15));
+    let (status, _, stderr) = exits_within(wrong, Duration::from_secs(15));
     assert!(!status.success() && stderr.to_lowercase().contains("authorization"), "{status}: {stderr}");
     assert!(!stderr.contains("wrong"), "the password is not printed: {stderr}");
     let mut anonymous = ftc_api();
     anonymous.args(["worker", "--nats", &nats.url()]);
-    let (status, stderr) = exits_within(anonymous, Duration::from_secs(15));
+    let (status, _, stderr) = exits_within(anonymous, Duration::from_secs(15));
     assert!(!status.success() && stderr.to_lowercase().contains("authorization"), "{status}: {stderr}");
     std::thread::sleep(Duration::from_millis(300));
     let refused = nats.log().matches("authentication error").count();
     assert_eq!(refused, 2, "one refused connection per process, no retries:\n{}", nats.log());
 
-    let (status, stderr) = exits_within(service("nats://ftc:right@127.0.0.1:4222"), Duration::from_secs(15));
+    let (status, _, stderr) = exits_within(service("nats://ftc:right@127.0.0.1:4222"), Duration::from_secs(15));
     assert!(!status.success() && stderr.contains("never on the command line"), "{stderr}");
 
     // The right password, from a file (as a mounted secret): the service comes up.
@@ -392,6 +393,30 @@ fn an_unreachable_server_or_wrong_credentials_end_the_service_and_the_worker_at_
     child.kill().ok();
     child.wait().ok();
     assert!(line.starts_with("listening on http://127.0.0.1:"), "{line:?}");
+}
+
+/// Ready means ready: a server that accepts the connection and never answers, and a server
+/// without JetStream, both end the service with the reason before it binds or says it listens.
+#[test]
+fn a_silent_server_or_one_without_jetstream_ends_the_service_before_it_says_it_listens() {
+    let silent = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let url = format!("nats://{}", silent.local_addr().unwrap());
+    let held = std::thread::spawn(move || silent.accept().map(|(socket, _)| socket));
+    let dir = tempfile::tempdir().unwrap();
+    let service = |url: &str| {
+        let mut command = ftc_api();
+        command.args(["--addr", "127.0.0.1:0", "--data-dir", dir.path().to_str().unwrap(), "--nats", url]);
+        command
+    };
+    let (status, stdout, stderr) = exits_within(service(&url), Duration::from_secs(20));
+    assert!(!status.success() && stderr.contains("cannot connect to NATS at") && stderr.contains(&url), "{stderr}");
+    assert!(!stdout.contains("listening on"), "announced a service on a silent server: {stdout}");
+    assert!(held.join().unwrap().is_ok(), "the service did reach the silent server");
+
+    let bare = Nats::start_with(&["--jetstream=false"]);
+    let (status, stdout, stderr) = exits_within(service(&bare.url()), Duration::from_secs(20));
+    assert!(!status.success() && stderr.contains("JetStream"), "{status}: {stderr}");
+    assert!(!stdout.contains("listening on"), "announced a service without JetStream: {stdout}");
 }
 
 #[test]

@@ -5,44 +5,12 @@ mod common;
 use std::net::SocketAddr;
 use std::time::{Duration, Instant};
 
+use common::hostile::{rss_mb, send_and_never_read, KINDS};
 use common::{kind, problem, Config, Server};
 use ftc_api::config::Secret;
 use reqwest::StatusCode;
 use serde_json::Value;
-use tokio::io::{AsyncReadExt, AsyncWriteExt};
-use tokio::net::{TcpSocket, TcpStream};
-
-/// What the hostile clients ask for: path and `Accept`, each a full-resolution paper run
-/// (60,001 samples: about 21 MB of JSON, 25 MB of CSV, 12 MB of Arrow, 42 MB for a comparison).
-const KINDS: [(&str, &str); 4] = [
-    ("/v1/simulations", "application/json"),
-    ("/v1/simulations", "text/csv"),
-    ("/v1/simulations", "application/vnd.apache.arrow.stream"),
-    ("/v1/comparisons", "application/json"),
-];
-
-/// Resident memory of this process (the service runs in it), MB.
-fn rss_mb() -> f64 {
-    let status = std::fs::read_to_string("/proc/self/status").unwrap();
-    let kb: f64 = status
-        .lines()
-        .find_map(|l| l.strip_prefix("VmRSS:"))
-        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
-        .expect("VmRSS in /proc/self/status");
-    kb / 1024.0
-}
-
-/// Connects from loopback address `127.0.0.<from>` and sends `POST path` with `{}`, reading nothing.
-async fn send_and_never_read(server: SocketAddr, from: u8, path: &str, accept: &str) -> TcpStream {
-    let socket = TcpSocket::new_v4().unwrap();
-    socket.bind(SocketAddr::from(([127, 0, 0, from], 0))).unwrap();
-    let mut stream = socket.connect(server).await.unwrap();
-    let request = format!(
-        "POST {path} HTTP/1.1\r\nhost: ftc\r\ncontent-type: application/json\r\naccept: {accept}\r\ncontent-length: 2\r\n\r\n{{}}"
-    );
-    stream.write_all(request.as_bytes()).await.unwrap();
-    stream
-}
+use tokio::io::AsyncReadExt;
 
 fn address(server: &Server) -> SocketAddr {
     server.base.strip_prefix("http://").unwrap().parse().unwrap()
@@ -114,6 +82,39 @@ async fn clients_that_do_not_read_hold_bounded_memory_and_are_closed_at_the_writ
     let comparison = server.post("/v1/comparisons", "{}").await;
     assert_eq!(comparison.status(), StatusCode::OK);
     comparison.bytes().await.unwrap();
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_figure_holds_response_memory_for_the_results_it_draws() {
+    let server = Server::start(Config { response_memory: 24 << 20, write_timeout: 3.0, ..Config::default() }).await;
+    // A full-resolution run (60,003 samples of 29 values and the chunks: 17 MB) holds its
+    // share of the 24 MiB while its client does not read.
+    let unread = send_and_never_read(address(&server), 2, "/v1/simulations", "application/json").await;
+    let mut health: Value = server.get("/v1/health").await.json().await.unwrap();
+    while health["response_memory"] == 0 {
+        tokio::time::sleep(Duration::from_millis(20)).await;
+        health = server.get("/v1/health").await.json().await.unwrap();
+    }
+    let figure = |interval: f64| {
+        let body = format!(r#"{{"output_interval": {interval}}}"#);
+        let server = &server;
+        async move { server.post("/v1/plots?figure=tracking", &body).await }
+    };
+    let full = figure(0.001).await;
+    let body = problem(full, StatusCode::SERVICE_UNAVAILABLE, &kind("overloaded")).await;
+    assert!(body["detail"].as_str().unwrap().contains("retry"), "{body}");
+    // Drawn from 601 samples the figure needs little, and is drawn meanwhile.
+    let coarse = figure(0.1).await;
+    assert_eq!(coarse.status(), StatusCode::OK);
+    assert!(coarse.text().await.unwrap().starts_with("<svg"));
+    // Once the unread response is closed at the write timeout, the full figure is drawn.
+    drop(unread);
+    tokio::time::sleep(Duration::from_secs(4)).await;
+    let full = figure(0.001).await;
+    assert_eq!(full.status(), StatusCode::OK);
+    assert!(full.text().await.unwrap().ends_with("</svg>\n"));
+    let health: Value = server.get("/v1/health").await.json().await.unwrap();
+    assert_eq!(health["response_memory"], 0, "given back after the last byte: {health}");
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

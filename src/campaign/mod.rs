@@ -8,6 +8,7 @@
 //! reproducible from the campaign and its index alone.
 
 mod aggregate;
+mod budget;
 mod csv;
 mod plan;
 mod run;
@@ -18,6 +19,7 @@ mod table;
 pub use aggregate::{
     badness, channels, p95_rank, Aggregates, CompensatedSum, PerStateStatistic, Statistic, Tally, CHANNELS, WORST_CASES,
 };
+pub use budget::{costliest_case, steps};
 pub use csv::write_csv;
 pub use plan::{CampaignPlan, Case, PlanLimits};
 pub use run::{run, run_case, CaseOutcome, CaseStatus};

@@ -6,7 +6,7 @@ use rand_distr::Distribution as _;
 use serde_json::{Map, Value};
 
 use super::spec::{CampaignSpec, Distribution, Paths, Success};
-use super::{MAX_CASES, MAX_TOTAL_STEPS};
+use super::{costliest_case, MAX_CASES, MAX_TOTAL_STEPS};
 use crate::error::ValidationError;
 use crate::scenario::Scenario;
 
@@ -96,13 +96,18 @@ impl CampaignPlan {
             .and_then(|g| g.checked_mul(samples))
             .filter(|t| *t <= max)
             .ok_or_else(|| ValidationError::new("/variations", format!("the campaign has more than {max} cases")))?;
-        let steps = total as f64 * scenario.duration / scenario.step;
+        let (per_case, varied) = costliest_case(spec)?;
+        let steps = total as f64 * per_case as f64;
         if steps > limits.total_steps {
+            let field = match (varied.first(), spec.samples) {
+                (_, Some(_)) => "/samples".to_owned(),
+                (Some(i), None) => format!("/variations/{i}"),
+                (None, None) => "/variations".to_owned(),
+            };
             return Err(ValidationError::new(
-                "/samples",
+                &field,
                 format!(
-                    "{total} cases of {:.0} steps exceed the budget of {:e} steps per campaign",
-                    steps / total as f64,
+                    "{total} cases of up to {per_case} steps exceed the budget of {:e} steps per campaign",
                     limits.total_steps
                 ),
             ));
@@ -210,6 +215,20 @@ mod tests {
         }
         let distinct: std::collections::HashSet<String> = draws(&a).iter().map(|p| p[0].1.to_string()).collect();
         assert_eq!(distinct.len(), 20);
+    }
+
+    #[test]
+    fn the_total_steps_count_the_costliest_case_not_the_base() {
+        let limits = PlanLimits { cases: 100, total_steps: 1e6 };
+        let within = |json: &str| CampaignPlan::within(&serde_json::from_str(json).unwrap(), limits);
+        let base = r#"{"scenario": {"duration": 10}, "variations": [{"path": "/gains/zeta", "values": [30, 50]}]}"#;
+        assert!(within(base).is_ok(), "2 cases of 10,000 steps");
+        let finer = r#"{"scenario": {"duration": 10}, "variations": [{"path": ["/step", "/comm_step"], "values": [0.001, 1e-5]}]}"#;
+        let err = within(finer).unwrap_err();
+        assert_eq!(err.field, "/variations/0", "a variation to 1e-5 s makes a case of 1e6 steps");
+        assert!(err.message.contains("2 cases of up to 1000000 steps"), "{}", err.message);
+        let drawn = r#"{"scenario": {"duration": 10, "output_interval": 1}, "variations": [{"path": "/duration", "uniform": [5, 600]}], "samples": 2}"#;
+        assert_eq!(within(drawn).unwrap_err().field, "/samples", "the upper bound of a draw counts");
     }
 
     #[test]

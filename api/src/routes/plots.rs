@@ -10,7 +10,7 @@ use ftc::figures::Figure;
 use crate::budget;
 use crate::encode;
 use crate::error::ApiError;
-use crate::extract::ScenarioJson;
+use crate::extract::{ResultFormat, ScenarioJson};
 use crate::openapi::{ScenarioDocument, ScenarioProblems};
 use crate::params::Params;
 use crate::state::AppState;
@@ -50,7 +50,9 @@ pub async fn plot(
     let figure = params.figure;
     let runs = if figure == Figure::Comparison { 2 } else { 1 };
     budget::check(&scenario, runs, state.config.max_work)?;
+    // The runs' results are in memory while the figure is drawn: the response memory holds them.
+    let reservation = state.pool.reserve(runs as usize * encode::memory(&scenario, ResultFormat::Json))?;
     let document =
         state.pool.run(move || figure.render(&scenario)).await?.map_err(|e| ApiError::Figure(e.to_string()))?;
-    Ok(encode::svg(document))
+    Ok(encode::holding(encode::svg(document), reservation))
 }

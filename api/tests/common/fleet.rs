@@ -253,15 +253,17 @@ impl Drop for Service {
     }
 }
 
-/// Runs `command` until it exits (at most `limit`), returning its status and standard error.
-pub fn exits_within(mut command: Command, limit: Duration) -> (std::process::ExitStatus, String) {
-    let mut child = command.stdout(Stdio::null()).stderr(Stdio::piped()).spawn().expect("starting ftc-api");
+/// Runs `command` until it exits (at most `limit`), returning its status, standard output
+/// and standard error.
+pub fn exits_within(mut command: Command, limit: Duration) -> (std::process::ExitStatus, String, String) {
+    let mut child = command.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().expect("starting ftc-api");
     let deadline = Instant::now() + limit;
     loop {
         if let Some(status) = child.try_wait().unwrap() {
-            let mut stderr = String::new();
+            let (mut stdout, mut stderr) = (String::new(), String::new());
+            std::io::Read::read_to_string(&mut child.stdout.take().unwrap(), &mut stdout).unwrap();
             std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut stderr).unwrap();
-            return (status, stderr);
+            return (status, stdout, stderr);
         }
         if Instant::now() > deadline {
             child.kill().ok();

@@ -3,6 +3,7 @@
 #![allow(dead_code)] // each test binary uses a part of this module
 
 pub mod fleet;
+pub mod hostile;
 
 use std::time::{Duration, Instant};
 

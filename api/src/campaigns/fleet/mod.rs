@@ -216,7 +216,9 @@ pub struct Fleet {
 }
 
 fn setup_error(what: &str, e: impl std::fmt::Display) -> std::io::Error {
-    std::io::Error::other(format!("setting up {what} on the NATS server: {e}"))
+    std::io::Error::other(format!(
+        "setting up {what} on the NATS server: {e} (the fleet needs JetStream: start nats-server with -js)"
+    ))
 }
 
 impl Connection {
