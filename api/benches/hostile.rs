@@ -42,11 +42,17 @@ fn main() {
             sockets.push(send_and_never_read(server, 2 + (i / KINDS.len()) as u8, path, accept).await);
         }
         let (mut health, mut small, mut peak) = (Vec::new(), Vec::new(), rss_mb());
+        // Small simulations turned away (503) while the hostile runs hold every worker and
+        // queue place, and when the first one was served.
+        let (mut refused, mut first_served) = (0, None);
+        // Once the hostile runs have computed and wait for their clients without a worker.
+        let (mut paused, mut small_paused) = (false, Vec::new());
         while started.elapsed() < Duration::from_secs_f64(write_timeout - 1.0) {
             let t = Instant::now();
             let answer = client.get(format!("{base}/v1/health")).send().await.unwrap();
-            answer.bytes().await.unwrap();
+            let state: serde_json::Value = answer.json().await.unwrap();
             health.push(t.elapsed().as_secs_f64() * 1e3);
+            paused |= state["in_flight"] == 0;
             let t = Instant::now();
             let answer = client
                 .post(format!("{base}/v1/simulations"))
@@ -55,14 +61,29 @@ fn main() {
                 .send()
                 .await
                 .unwrap();
-            assert!(answer.status().is_success());
+            let status = answer.status();
             answer.bytes().await.unwrap();
-            small.push(t.elapsed().as_secs_f64() * 1e3);
+            match status.as_u16() {
+                200 => {
+                    let ms = t.elapsed().as_secs_f64() * 1e3;
+                    if paused {
+                        small_paused.push(ms);
+                    }
+                    small.push(ms);
+                    first_served.get_or_insert(started.elapsed());
+                }
+                503 => refused += 1,
+                other => panic!("a small simulation answered {other}"),
+            }
             peak = peak.max(rss_mb());
             tokio::time::sleep(Duration::from_millis(100)).await;
         }
         summary("GET /v1/health", health);
-        summary("small POST /v1/simulations", small);
+        assert!(!small.is_empty(), "no small simulation served while the hostile clients held on");
+        summary("small POST /v1/simulations (200)", small);
+        summary("  of which after the hostile runs paused", small_paused);
+        let first = first_served.map_or("never".to_owned(), |t| format!("{:.1} s after the requests", t.as_secs_f64()));
+        println!("small simulations turned away (503) meanwhile: {refused}; the first served {first}");
         println!("RSS: {before:.0} MB before, peak {peak:.0} MB with 400 clients that do not read");
         tokio::time::sleep(Duration::from_secs_f64(write_timeout + 0.5).saturating_sub(started.elapsed())).await;
         let mut last = Duration::ZERO;

@@ -40,6 +40,11 @@ impl Listener for TimedListener {
 
     async fn accept(&mut self) -> (Self::Io, Self::Addr) {
         let (stream, addr) = Listener::accept(&mut self.listener).await;
+        // The head and the first chunk of a small answer go out at once, not after the
+        // client's delayed acknowledgement (about 40 ms on Linux).
+        if let Err(e) = stream.set_nodelay(true) {
+            tracing::debug!(error = %e, "TCP_NODELAY not set");
+        }
         let idle = Box::pin(tokio::time::sleep(self.idle_timeout));
         (
             TimedStream { stream, timeout: self.write_timeout, stalled: None, idle_timeout: self.idle_timeout, idle },
