@@ -1256,6 +1256,13 @@ components:
             hysteresis: 0.08
             persistence: 0.25
             threshold: 0.2
+        governor:
+          type: boolean
+          description: |-
+            Bound the reference models' commands to what the aircraft delivers with the
+            estimated effectiveness and the command limits ([`crate::governor`]; not in the
+            paper): signals `r_gov_*`, metrics `mission_error`.
+          default: false
       additionalProperties: false
     Health:
       type: object
@@ -1384,6 +1391,40 @@ components:
           description: |-
             Fault detection and isolation ([`crate::fdi`]): each fault onset, whether and when
             its flag was raised, and the flags raised on healthy actuators.
+        mission_error:
+          oneOf:
+          - $ref: '#/components/schemas/MissionError'
+            description: |-
+              With `gains.governor`: how far the flight departs from the mission, `x` against the
+              reference models' response to the mission's commands (the tracking metrics above
+              are against the governed reference).
+          - type: 'null'
+    MissionError:
+      type: object
+      description: |-
+        The price of the governed reference: RMS over the run of `x - x_m` with `x_m` the
+        reference models' response to the mission's commands, and what is still missing at the end.
+      required:
+      - V
+      - gamma
+      - chi
+      - final
+      properties:
+        V:
+          type: number
+          format: double
+          description: RMS of `V - V_m` (m/s).
+        gamma:
+          type: number
+          format: double
+          description: RMS of `gamma - gamma_m` (rad).
+        chi:
+          type: number
+          format: double
+          description: RMS of `chi - chi_m` (rad).
+        final:
+          $ref: '#/components/schemas/PerState'
+          description: '`x_m - x` at the end of the run: the final deficit (heading deficit in `chi`).'
     Mode:
       type: string
       description: The closed-loop semantics (SPEC section 7).
@@ -2171,6 +2212,9 @@ components:
       - fault_T
       - fault_n
       - fault_mu
+      - r_gov_V
+      - r_gov_gamma
+      - r_gov_chi
       properties:
         V:
           type: array
@@ -2340,6 +2384,24 @@ components:
             type: number
             format: double
           description: fault flag of the bank angle (1 = detected) (1)
+        r_gov_V:
+          type: array
+          items:
+            type: number
+            format: double
+          description: governed airspeed command the reference model follows (r_V without gains.governor) (m/s)
+        r_gov_gamma:
+          type: array
+          items:
+            type: number
+            format: double
+          description: governed flight-path angle command (r_gamma without gains.governor) (rad)
+        r_gov_chi:
+          type: array
+          items:
+            type: number
+            format: double
+          description: governed heading command (r_chi without gains.governor) (rad)
       additionalProperties: false
     UavParams:
       type: object
@@ -2436,6 +2498,9 @@ components:
       - fault_T
       - fault_n
       - fault_mu
+      - r_gov_V
+      - r_gov_gamma
+      - r_gov_chi
       properties:
         time:
           type: string
@@ -2553,6 +2618,18 @@ components:
           type: string
           enum:
           - '1'
+        r_gov_V:
+          type: string
+          enum:
+          - m/s
+        r_gov_gamma:
+          type: string
+          enum:
+          - rad
+        r_gov_chi:
+          type: string
+          enum:
+          - rad
       additionalProperties: false
     Variation:
       type: object

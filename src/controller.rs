@@ -16,6 +16,7 @@ use nalgebra::{Matrix3, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::gains::Gains;
+use crate::governor::{self, Deliverable, GovernorGains};
 use crate::observer::AuxiliarySystem;
 use crate::plant::NonAffinePlant;
 use crate::reference::{ReferenceModel, ReferenceState};
@@ -134,9 +135,11 @@ pub struct Controller<P> {
     command_limits: bool,
     predict_measurement: bool,
     filtered_regressor: bool,
+    /// With `gains.governor`, the gains the governor plans with.
+    governor: Option<GovernorGains>,
 }
 
-impl<P: NonAffinePlant> Controller<P> {
+impl<P: NonAffinePlant + Deliverable> Controller<P> {
     pub fn new(plant: P, kind: ControllerKind, gains: &Gains) -> Self {
         Self {
             plant,
@@ -148,6 +151,7 @@ impl<P: NonAffinePlant> Controller<P> {
             command_limits: gains.command_limits,
             predict_measurement: gains.predict_measurement,
             filtered_regressor: gains.filtered_regressor,
+            governor: gains.governor.then_some(GovernorGains { k: gains.k.into(), a_v: gains.a_v }),
         }
     }
 
@@ -168,7 +172,17 @@ impl<P: NonAffinePlant> Controller<P> {
         ControllerState { x_hat: *x0, sigma_hat, m: gains.m0, u_n: *u_trim, reference: ReferenceModel::initial(x0) }
     }
 
-    /// The control `u` of eq. (21) (or of the baseline) at measured state `x` and reference `r`.
+    /// The commands the reference models follow at `s` with the measurement `x` for the
+    /// mission's `r`: `r` itself, or the governed `r_gov` with `gains.governor` ([`crate::governor`]).
+    pub fn governed(&self, x: &Vector3<f64>, s: &ControllerState, r: &Vector3<f64>) -> Vector3<f64> {
+        match &self.governor {
+            Some(g) => governor::govern(&self.plant, g, &s.reference, &self.estimate(x, s), &s.sigma_hat, r),
+            None => *r,
+        }
+    }
+
+    /// The control `u` of eq. (21) (or of the baseline) at measured state `x` and the
+    /// mission's reference `r`.
     pub fn control(
         &self,
         x: &Vector3<f64>,
@@ -178,6 +192,7 @@ impl<P: NonAffinePlant> Controller<P> {
         if let Some(reason) = self.plant.singular_state(x) {
             return Err(reason);
         }
+        let r = &self.governed(x, s, r);
         let (f_n, fd) = self.plant.f_and_jacobian_u(x, &s.u_n, &s.sigma_hat);
         let fn_term = f_n - fd * s.u_n;
         let x_m = ReferenceModel::output(&s.reference);
@@ -202,6 +217,7 @@ impl<P: NonAffinePlant> Controller<P> {
     /// With command limits, `u` is taken as the actuators deliver it (limited), so that the
     /// input filter cannot wind up and the auxiliary system learns from what acted.
     pub fn rates(&self, x: &Vector3<f64>, u: &Vector3<f64>, s: &ControllerState, r: &Vector3<f64>) -> ControllerState {
+        let r = &self.governed(x, s, r);
         let delivered;
         let u = if self.command_limits {
             delivered = self.plant.limit(u);

@@ -213,6 +213,11 @@ impl ControllerUnit {
         }
     }
 
+    /// The commands the reference models follow at `t` ([`Controller::governed`]).
+    pub fn governed(&self, t: f64) -> Vector3<f64> {
+        self.controller.governed(&self.x, &self.state, &self.reference(t))
+    }
+
     /// The first breakpoint of the built-in references strictly after `t` (a time
     /// event for Model Exchange), if there are built-in references and they have one.
     pub fn next_breakpoint(&self, t: f64) -> Option<f64> {

@@ -19,6 +19,7 @@ use crate::error::Divergence;
 use crate::faults::{Actuators, SensorBias};
 use crate::fdi::FaultDetector;
 use crate::metrics::MetricsAccumulator;
+use crate::mission::MissionReference;
 use crate::noise::MeasurementNoise;
 use crate::plant::NonAffinePlant;
 use crate::reference::ReferenceModel;
@@ -38,7 +39,7 @@ pub fn simulate(scenario: &Scenario) -> SimResult {
 /// Runs a validated scenario, handing each output sample to `sink` as it is computed;
 /// stops early with [`Cancelled`] when the sink refuses one.
 pub fn run(scenario: &Scenario, sink: &mut dyn SampleSink) -> Result<RunSummary, Cancelled> {
-    let mut run = Recorder::new(sink, scenario.gains.fdi.threshold);
+    let mut run = Recorder::new(sink, scenario);
     let outcome = match (scenario.mode, scenario.solver) {
         (Mode::Continuous, Solver::Rk4) => continuous_rk4(scenario, &mut run),
         (Mode::Continuous, Solver::Dopri5) => continuous_adaptive::<Dopri5<ClosedLoop>>(scenario, &mut run),
@@ -67,11 +68,15 @@ struct Recorder<'a> {
     sink: &'a mut dyn SampleSink,
     metrics: MetricsAccumulator,
     stats: SolverStats,
+    /// With the governor: the mission's reference response, for metrics `mission_error`.
+    mission: Option<MissionReference>,
 }
 
 impl<'a> Recorder<'a> {
-    fn new(sink: &'a mut dyn SampleSink, fdi_threshold: f64) -> Self {
-        Self { sink, metrics: MetricsAccumulator::new(fdi_threshold), stats: SolverStats::default() }
+    fn new(sink: &'a mut dyn SampleSink, s: &Scenario) -> Self {
+        let metrics = MetricsAccumulator::new(s.gains.fdi.threshold);
+        let mission = s.gains.governor.then(|| MissionReference::new(s));
+        Self { sink, metrics, stats: SolverStats::default(), mission }
     }
 
     /// The metrics at `t`: tracking errors of the true state `x`, the estimates, which
@@ -90,6 +95,9 @@ impl<'a> Recorder<'a> {
         self.metrics.push(t, &(x - x_m), sigma, sigma_hat);
         self.metrics.push_limits(t, at_limit);
         self.metrics.push_flags(t, sigma, fault);
+        if let Some(mission) = &mut self.mission {
+            self.metrics.push_mission(t, &(x - mission.at(t)));
+        }
     }
 
     fn output(&mut self, sample: &Sample) -> Result<(), Stop> {
@@ -278,6 +286,7 @@ impl Continuous {
             m: y.c.m,
             x_meas,
             fault,
+            r_gov: self.controller.governed(&x_meas, &y.c, &r),
         }
     }
 
@@ -477,6 +486,7 @@ fn sampled(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
                 x: plant.x,
                 x_m,
                 r: ctrl.reference(t),
+                r_gov: ctrl.governed(t),
                 u,
                 sigma,
                 sigma_hat: cs.sigma_hat,

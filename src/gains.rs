@@ -66,6 +66,10 @@ pub struct Gains {
     /// The fault detection and isolation rule on sigma^ ([`crate::fdi`]); it only flags,
     /// the loop does not depend on it.
     pub fdi: FdiRule,
+    /// Bound the reference models' commands to what the aircraft delivers with the
+    /// estimated effectiveness and the command limits ([`crate::governor`]; not in the
+    /// paper): signals `r_gov_*`, metrics `mission_error`.
+    pub governor: bool,
 }
 
 impl Default for Gains {
@@ -90,6 +94,7 @@ impl Default for Gains {
             predict_measurement: false,
             filtered_regressor: false,
             fdi: FdiRule::default(),
+            governor: false,
         }
     }
 }

@@ -7,7 +7,8 @@
 //! - [`observer`]: the adaptive sliding-mode auxiliary system (eq. 8-11, Remark 1);
 //! - [`controller`]: the reconfigurable controller (eq. 17-21) and the baseline;
 //! - [`design`]: the paper's design and the robust one beside it (gains, limits);
-//! - [`reference`]: the reference models (eq. 5, Section 4);
+//! - [`reference`]: the reference models (eq. 5, Section 4); [`governor`]: the reference governor
+//!   that bounds their commands to what the damaged aircraft delivers;
 //! - [`signal`], [`scenario`]: scenario types and their validation; [`preset`], [`document`]:
 //!   named scenarios and the document layer (a document merged over its preset);
 //! - [`cosim`]: the plant and the controller as co-simulation units;
@@ -20,7 +21,7 @@
 //! - [`noise`]: seeded measurement noise and bias;
 //! - [`faults`]: stuck actuators, actuator and sensor biases (beyond eq. 2);
 //! - [`fdi`]: fault detection and isolation flags from the LOE estimates;
-//! - [`metrics`], [`result`]: what a run returns; [`arrow`]: results as Arrow IPC streams.
+//! - [`metrics`], [`result`]: what a run returns ([`mission`]: the mission's reference response); [`arrow`]: results as Arrow IPC streams.
 //! - [`figures`]: SVG figures of results (tracking, estimates, controls, comparison).
 
 #[cfg(feature = "arrow")]
@@ -41,8 +42,10 @@ pub mod fdi;
 #[cfg(feature = "figures")]
 pub mod figures;
 pub mod gains;
+pub mod governor;
 pub mod math;
 pub mod metrics;
+pub mod mission;
 pub mod noise;
 pub mod observer;
 pub mod plant;

@@ -3,7 +3,7 @@
 //! `f64::sin` and friends call the platform's C library (glibc, the Windows CRT, Apple's
 //! libm), whose last bits differ; the pure-Rust `libm` crate computes the same bits on
 //! every target, so a closed loop flown by the Windows or macOS FMUs equals the Linux one
-//! bit for bit. The plant (eq. 26), the trim (SPEC section 4), the sine signals and the
+//! bit for bit. The plant (eq. 26), the trim (SPEC section 4), the reference governor, the sine signals and the
 //! step-size control of the error-controlled and the stiff integrators call these; `sqrt` and the
 //! arithmetic are correctly rounded by IEEE 754 everywhere and need no wrapper.
 
@@ -23,6 +23,12 @@ pub fn cos(x: f64) -> f64 {
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     libm::sincos(x)
+}
+
+/// `asin(x)`.
+#[inline]
+pub fn asin(x: f64) -> f64 {
+    libm::asin(x)
 }
 
 /// `x^y`.

@@ -72,6 +72,53 @@ pub struct Metrics {
     /// its flag was raised, and the flags raised on healthy actuators.
     #[serde(default)]
     pub fdi: Fdi,
+    /// With `gains.governor`: how far the flight departs from the mission, `x` against the
+    /// reference models' response to the mission's commands (the tracking metrics above
+    /// are against the governed reference).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mission_error: Option<MissionError>,
+}
+
+/// The price of the governed reference: RMS over the run of `x - x_m` with `x_m` the
+/// reference models' response to the mission's commands, and what is still missing at the end.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct MissionError {
+    /// RMS of `V - V_m` (m/s).
+    #[serde(rename = "V")]
+    pub v: f64,
+    /// RMS of `gamma - gamma_m` (rad).
+    pub gamma: f64,
+    /// RMS of `chi - chi_m` (rad).
+    pub chi: f64,
+    /// `x_m - x` at the end of the run: the final deficit (heading deficit in `chi`).
+    #[serde(rename = "final")]
+    pub at_end: PerState,
+}
+
+/// The time-weighted RMS of an error signal (trapezoidal), and its last value.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RmsAccumulator {
+    start: Option<f64>,
+    ise: Vector3<f64>,
+    last: Option<(f64, Vector3<f64>)>,
+}
+
+impl RmsAccumulator {
+    pub fn push(&mut self, t: f64, error: &Vector3<f64>) {
+        self.start.get_or_insert(t);
+        if let Some((last_t, last)) = self.last {
+            self.ise += (last.component_mul(&last) + error.component_mul(error)) * (0.5 * (t - last_t));
+        }
+        self.last = Some((t, *error));
+    }
+
+    /// The price of the mission's reference `x - x_m` pushed at every step.
+    pub fn mission_error(&self) -> MissionError {
+        let (start, (end, last)) = (self.start.unwrap_or(0.0), self.last.unwrap_or((0.0, Vector3::zeros())));
+        let rms = if end > start { (self.ise / (end - start)).map(f64::sqrt) } else { last.abs() };
+        MissionError { v: rms[0], gamma: rms[1], chi: rms[2], at_end: (-last).into() }
+    }
 }
 
 /// The score of the fault flags against the true LOE factors: an actuator counts as
@@ -326,6 +373,7 @@ pub struct MetricsAccumulator {
     saturation: SaturationAccumulator,
     recovery: RecoveryTracker,
     fdi: FdiTracker,
+    mission: Option<RmsAccumulator>,
 }
 
 impl MetricsAccumulator {
@@ -362,6 +410,11 @@ impl MetricsAccumulator {
         self.fdi.push(t, sigma, flags);
     }
 
+    /// The flight against the mission's reference response at `t` (with the governor).
+    pub fn push_mission(&mut self, t: f64, error: &Vector3<f64>) {
+        self.mission.get_or_insert_with(RmsAccumulator::default).push(t, error);
+    }
+
     pub fn finish(self) -> Metrics {
         let span = match (self.start, self.last) {
             (Some(start), Some((end, _))) => end - start,
@@ -383,6 +436,7 @@ impl MetricsAccumulator {
             saturation: self.saturation.finish(),
             recovery: self.recovery.finish(),
             fdi: self.fdi.fdi,
+            mission_error: self.mission.as_ref().map(RmsAccumulator::mission_error),
         }
     }
 }

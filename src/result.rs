@@ -11,7 +11,7 @@ use crate::dopri5::SolverStats;
 use crate::metrics::Metrics;
 
 /// Every output signal: name, unit, description. The order is the column order.
-pub const SIGNALS: [(&str, &str, &str); 28] = [
+pub const SIGNALS: [(&str, &str, &str); 31] = [
     ("V", "m/s", "airspeed V"),
     ("gamma", "rad", "flight-path angle gamma"),
     ("chi", "rad", "heading angle chi"),
@@ -40,6 +40,9 @@ pub const SIGNALS: [(&str, &str, &str); 28] = [
     ("fault_T", "1", "fault flag of the thrust (1 = detected, see gains.fdi)"),
     ("fault_n", "1", "fault flag of the load factor (1 = detected)"),
     ("fault_mu", "1", "fault flag of the bank angle (1 = detected)"),
+    ("r_gov_V", "m/s", "governed airspeed command the reference model follows (r_V without gains.governor)"),
+    ("r_gov_gamma", "rad", "governed flight-path angle command (r_gamma without gains.governor)"),
+    ("r_gov_chi", "rad", "governed heading command (r_chi without gains.governor)"),
 ];
 
 /// One sample of the closed loop.
@@ -58,6 +61,8 @@ pub struct Sample {
     pub x_meas: Vector3<f64>,
     /// The fault flags `[T, n, mu]` ([`crate::fdi`]).
     pub fault: [bool; 3],
+    /// The governed commands `[r_gov_V, r_gov_gamma, r_gov_chi]` ([`crate::governor`]).
+    pub r_gov: Vector3<f64>,
 }
 
 impl Sample {
@@ -72,6 +77,7 @@ impl Sample {
         for (slot, flag) in v[25..28].iter_mut().zip(self.fault) {
             *slot = f64::from(u8::from(flag));
         }
+        v[28..31].copy_from_slice(self.r_gov.as_slice());
         v
     }
 }

@@ -6,6 +6,7 @@ use nalgebra::{Matrix3, Vector3};
 use num_dual::DualNum;
 use serde::{Deserialize, Serialize};
 
+use crate::governor::{Deliverable, Envelope, MARGIN};
 use crate::math;
 use crate::plant::NonAffinePlant;
 
@@ -306,6 +307,69 @@ impl NonAffinePlant for Uav {
         } else {
             None
         }
+    }
+}
+
+impl Uav {
+    /// With [`MARGIN`] of the delivered limits: the largest load factor `sigma_n n_max` and
+    /// the tangent of the steepest bank `sigma_mu mu_max` (infinite from 90 deg).
+    fn delivered_turn(&self, sigma: &Vector3<f64>) -> (f64, f64) {
+        let UavParams { n_max, mu_max, .. } = self.params;
+        let bank = MARGIN * sigma[2] * mu_max;
+        let tan_bank = if bank < std::f64::consts::FRAC_PI_2 {
+            let (s, c) = math::sin_cos(bank.max(0.0));
+            s / c
+        } else {
+            f64::INFINITY
+        };
+        (MARGIN * sigma[1] * n_max, tan_bank)
+    }
+}
+
+/// The envelope of eq. (26) with [`MARGIN`] of the delivered limits `sigma T_max`,
+/// `sigma n_max`, `sigma mu_max` (the LOE scales the commanded input, eq. 3).
+impl Deliverable for Uav {
+    fn envelope(&self, x: &Vector3<f64>, sigma: &Vector3<f64>) -> Envelope {
+        let UavParams { t_max, g, .. } = self.params;
+        let (v, cos_gamma) = (x[0], math::cos(x[1]));
+        // Level turn: the drag at the load factor cos(gamma) (the turn's extra induced drag
+        // is below 0.1 % of the parasite drag at 300 m/s), thrust 0 or the delivered maximum.
+        let v_dot_idle = self.c11 * v * v + self.c12 * cos_gamma * cos_gamma / (v * v) + self.c13 * math::sin(x[1]);
+        let thrust = MARGIN * sigma[0] * t_max;
+        // c11 V^4 + c14 T V^2 + c12 = 0: the faster root is the fastest level flight.
+        let disc = (self.c14 * thrust).powi(2) - 4.0 * self.c11 * self.c12;
+        let v_level = if disc >= 0.0 { ((self.c14 * thrust + disc.sqrt()) / (-2.0 * self.c11)).sqrt() } else { 0.0 };
+        // chi' = g L sin(mu) / (V cos(gamma)) with L cos(mu) = cos(gamma) holding the flight
+        // path: chi' = g tan(mu) / V, mu at most the delivered bank and at most the bank at
+        // which the delivered load factor L still holds the path, tan = sqrt(L^2 - cos^2) / cos.
+        let (load, tan_bank) = self.delivered_turn(sigma);
+        let tan_load = (load * load - cos_gamma * cos_gamma).max(0.0).sqrt() / cos_gamma;
+        Envelope {
+            v_dot: [v_dot_idle, v_dot_idle + self.c14 * thrust],
+            v_level,
+            chi_dot_max: g * tan_load.min(tan_bank) / v,
+        }
+    }
+
+    /// `gamma' = g (L_v - cos(gamma)) / V` with the turn's horizontal load
+    /// `L_h = V chi' cos(gamma) / g`: the vertical load `L_v` at most `sqrt(L^2 - L_h^2)` (the
+    /// delivered load factor) and at least `|L_h| / tan(mu)` (the delivered bank; a negative
+    /// vertical load, a push-over, is not planned with).
+    fn gamma_dot(&self, x: &Vector3<f64>, sigma: &Vector3<f64>, chi_dot: f64) -> [f64; 2] {
+        let g = self.params.g;
+        let (v, cos_gamma) = (x[0], math::cos(x[1]));
+        let (load, tan_bank) = self.delivered_turn(sigma);
+        let horizontal = v * chi_dot * cos_gamma / g;
+        let most = (load * load - horizontal * horizontal).max(0.0).sqrt();
+        // The least vertical load is the bank's (none from 90 deg): no push-over is planned.
+        let least = (horizontal.abs() / tan_bank).min(most);
+        [g * (least - cos_gamma) / v, g * (most - cos_gamma) / v]
+    }
+
+    fn gamma_sustained(&self, v: f64, sigma: &Vector3<f64>) -> f64 {
+        let thrust = MARGIN * sigma[0] * self.params.t_max;
+        let excess = (self.c11 * v * v + self.c12 / (v * v) + self.c14 * thrust) / self.params.g;
+        math::asin(excess.clamp(-1.0, 1.0))
     }
 }
 
