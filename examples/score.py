@@ -8,7 +8,7 @@ writes DIR/report.json, DIR/report.md and DIR/report.html, the report `ftc bench
 writes for our designs. The controller (FMI 2.0 or 3.0, Co-Simulation) needs inputs
 `V gamma chi` and outputs `T n mu`; it gets `r_V r_gamma r_chi` when it has them (else it
 must carry the mission's reference itself), and its `sigma_hat_T sigma_hat_n sigma_hat_mu`
-are scored when present. A parameter `scenario` (ours: 1 = the paper's built-in
+(Real) and fault flags `fault_T fault_n fault_mu` (Boolean) are scored when present. A parameter `scenario` (ours: 1 = the paper's built-in
 references) is set to 0 unless given.
 
 How: `ftc benchmark --inputs` writes each flight's inputs on its communication grid
@@ -41,6 +41,7 @@ MEASURED = ["V", "gamma", "chi"]
 REFERENCES = ["r_V", "r_gamma", "r_chi"]
 COMMANDS = ["T", "n", "mu"]
 ESTIMATES = ["sigma_hat_T", "sigma_hat_n", "sigma_hat_mu"]
+FLAGS = ["fault_T", "fault_n", "fault_mu"]
 PLANT_INPUTS = ["sigma_T", "sigma_n", "sigma_mu", "w_V", "w_gamma", "w_chi"]
 
 
@@ -91,6 +92,7 @@ def fly(flight, inputs, controller_path, plant_path, parameters):
         controller.set(**{name: typed(controller, name, str(value)) for name, value in given.items()})
         has_r = all(n in controller.variables for n in REFERENCES)
         has_estimates = all(n in controller.variables for n in ESTIMATES)
+        has_flags = all(n in controller.variables for n in FLAGS)
         for unit in (plant, controller):
             unit.start(0.0)
         controller.set_real(controller.vrs(MEASURED), plant.get(MEASURED))
@@ -105,11 +107,12 @@ def fly(flight, inputs, controller_path, plant_path, parameters):
         noise = np.column_stack([inputs[n] for n in ("noise_V", "noise_gamma", "noise_chi")])
         reference = np.column_stack([inputs[n] for n in ("r_V", "r_gamma", "r_chi")])
         outputs = COMMANDS + (ESTIMATES if has_estimates else [])
-        columns = {name: np.full(rows, np.nan) for name in ["time"] + MEASURED + outputs + PLANT_INPUTS[:3]}
+        flags = FLAGS if has_flags else []
+        columns = {name: np.full(rows, np.nan) for name in ["time"] + MEASURED + outputs + PLANT_INPUTS[:3] + flags}
         vr = {
             "plant_in": plant.vrs(PLANT_INPUTS), "plant_x": plant.vrs(MEASURED), "plant_u": plant.vrs(COMMANDS),
             "measured": controller.vrs(MEASURED), "r": controller.vrs(REFERENCES) if has_r else None,
-            "outputs": controller.vrs(outputs),
+            "outputs": controller.vrs(outputs), "flags": controller.vrs(flags),
         }
         done, diverged_at = 0, None
         for k in range(rows):
@@ -121,6 +124,7 @@ def fly(flight, inputs, controller_path, plant_path, parameters):
                 controller.set_real(vr["r"], reference[k].tolist())
             try:
                 y = controller.get_real(vr["outputs"])
+                raised = controller.fmu.getBoolean(vr["flags"]) if has_flags else []
             except FMICallException:
                 diverged_at = controller.last_successful_time()
                 break
@@ -130,6 +134,8 @@ def fly(flight, inputs, controller_path, plant_path, parameters):
                 columns[name][k] = v
             for name, v in zip(outputs, y):
                 columns[name][k] = v
+            for name, v in zip(flags, raised):
+                columns[name][k] = 1.0 if v else 0.0
             for i, name in enumerate(PLANT_INPUTS[:3]):
                 columns[name][k] = exogenous[k, i]
             done = k + 1

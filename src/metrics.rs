@@ -94,6 +94,10 @@ pub struct FalseAlarms {
     pub count: u32,
     /// Total time (s).
     pub time: f64,
+    /// Of `count`, the flags raised while another actuator was faulty (a wrong isolation
+    /// rather than an alarm on a healthy aircraft).
+    #[serde(default)]
+    pub wrong_actuator: u32,
 }
 
 /// The detection of one fault onset.
@@ -132,7 +136,8 @@ struct FdiTracker {
 
 impl FdiTracker {
     fn push(&mut self, t: f64, sigma: &Vector3<f64>, flags: [bool; 3]) {
-        let faulty: [bool; 3] = std::array::from_fn(|i| 1.0 - sigma[i] >= self.threshold);
+        // To rounding: sigma = 0.8 is a loss of 0.2 (1 - 0.8 is 0.19999999999999996).
+        let faulty: [bool; 3] = std::array::from_fn(|i| 1.0 - sigma[i] >= self.threshold - 1e-12);
         let (last_t, was_faulty, was_raised) = self.last.unwrap_or((t, [false; 3], [false; 3]));
         for i in 0..3 {
             if self.alarm[i] {
@@ -157,6 +162,9 @@ impl FdiTracker {
             } else if !was_raised[i] {
                 self.alarm[i] = true;
                 self.fdi.false_alarms.count += 1;
+                if faulty.contains(&true) {
+                    self.fdi.false_alarms.wrong_actuator += 1;
+                }
             }
         }
         let isolated = (0..3).all(|j| faulty[j] || !flags[j]);
@@ -478,7 +486,19 @@ mod tests {
         assert!((d.fault_at - 2.0).abs() < 1e-9 && (d.detection_time.unwrap() - 0.4).abs() < 1e-9, "{d:?}");
         assert!(d.isolated);
         assert_eq!(fdi.false_alarms.count, 1);
+        assert_eq!(fdi.false_alarms.wrong_actuator, 1, "T flagged while n was faulty");
         assert!((fdi.false_alarms.time - 1.0).abs() < 1e-9, "{:?}", fdi.false_alarms);
+    }
+
+    #[test]
+    fn a_loss_at_the_threshold_is_a_fault() {
+        let mut acc = MetricsAccumulator::new(0.2);
+        for (t, sigma) in [(0.0, 1.0), (1.0, 0.8), (2.0, 0.8)] {
+            acc.push_flags(t, &Vector3::new(1.0, 1.0, sigma), [false, false, t >= 2.0]);
+        }
+        let fdi = acc.finish().fdi;
+        assert_eq!(fdi.detections.len(), 1, "1 - 0.8 rounds below 0.2: {fdi:?}");
+        assert_eq!((fdi.detections[0].detection_time, fdi.false_alarms.count), (Some(2.0), 0));
     }
 
     #[test]
@@ -492,7 +512,7 @@ mod tests {
         let fdi = acc.finish().fdi;
         assert_eq!(fdi.detections.len(), 1);
         assert!(!fdi.detections[0].isolated && fdi.detections[0].detected_at.is_some());
-        assert_eq!(fdi.false_alarms.count, 1);
+        assert_eq!((fdi.false_alarms.count, fdi.false_alarms.wrong_actuator), (1, 1));
     }
 
     #[test]

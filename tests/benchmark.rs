@@ -32,12 +32,26 @@ fn the_robust_design_recovers_and_estimates_where_the_baseline_does_not() {
     assert!(paper.loe_final_error.as_ref().unwrap().n < 0.02);
     let min = paper.min_effectiveness.as_ref().unwrap();
     assert!((min.t - 0.4).abs() < 1e-3 && min.n == 0.6 && min.mu == 0.8, "{min:?}");
+    // The fault flags find each of the three faults within half a second, on the right actuator.
+    let fdi = paper.fdi.as_ref().unwrap();
+    let [t, n, mu] = [&fdi.detection.t, &fdi.detection.n, &fdi.detection.mu];
+    assert_eq!([(t.events, t.settled), (n.events, n.settled), (mu.events, mu.settled)], [(1, 1); 3], "{fdi:?}");
+    for d in [t, n, mu] {
+        assert!(
+            d.worst.unwrap() > 0.25 && d.worst.unwrap() < 0.6,
+            "flagged after {:?} s (persistence 0.25 s)",
+            d.worst
+        );
+    }
+    assert_eq!((fdi.isolated, fdi.wrong_actuator, fdi.false_alarms, fdi.false_alarm_time), (3, 0, 0, 0.0));
     // Without FTC the paper's faults cost 12.9 m/s RMS in V (SPEC section 6: 12.89 in continuous mode).
     let without = case(&baseline, "paper");
     assert_eq!(without.success_rate, 0.0);
     let v = without.rms_error.unwrap().v;
     assert!((12.8..13.0).contains(&v), "baseline RMS e_V {v}");
     assert_eq!(without.loe_convergence.as_ref().unwrap().n.settled, 0, "the baseline's sigma^ stays 1");
+    let flags = without.fdi.as_ref().unwrap();
+    assert_eq!((flags.detection.n.events, flags.detection.n.settled, flags.isolated), (1, 0, 0), "never raised");
     // Abrupt steps of all three actuators: the robust design recovers from each onset.
     let combined = case(&robust, "abrupt-combined");
     assert_eq!(combined.success_rate, 1.0);

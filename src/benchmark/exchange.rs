@@ -1,7 +1,7 @@
 //! What the core and an FMU harness (`examples/score.py`) exchange, as Arrow IPC
 //! streams (`.arrows`, one record batch): the inputs of a flight ([`CaseInputs`], columns
 //! [`INPUT_COLUMNS`]) and the flight the harness recorded ([`FLIGHT_COLUMNS`], the
-//! optional `sigma_hat_*`, and `diverged_at` in the schema's metadata when a step failed).
+//! optional `sigma_hat_*` and `fault_*` (0 or 1), and `diverged_at` in the schema's metadata when a step failed).
 
 use std::collections::HashMap;
 use std::io::{Read, Write};
@@ -19,6 +19,8 @@ use super::flight::{CaseInputs, Flight};
 pub const FLIGHT_COLUMNS: [&str; 10] = ["time", "V", "gamma", "chi", "T", "n", "mu", "sigma_T", "sigma_n", "sigma_mu"];
 /// The optional estimate columns of a recorded flight.
 pub const ESTIMATE_COLUMNS: [&str; 3] = ["sigma_hat_T", "sigma_hat_n", "sigma_hat_mu"];
+/// The optional fault flag columns of a recorded flight (1 = raised, 0 = not).
+pub const FLAG_COLUMNS: [&str; 3] = ["fault_T", "fault_n", "fault_mu"];
 
 /// Writes the inputs of a flight as one record batch.
 pub fn write_inputs(inputs: &CaseInputs, out: impl Write) -> Result<(), String> {
@@ -61,7 +63,23 @@ pub fn read_flight(input: impl Read) -> Result<Flight, String> {
         true => Some(triple(&mut columns, &ESTIMATE_COLUMNS, time.len())?),
         false => None,
     };
-    Ok(Flight { time, x, u, sigma, sigma_hat, diverged_at })
+    let flags = match columns.contains_key(FLAG_COLUMNS[0]) {
+        true => Some(flags(triple(&mut columns, &FLAG_COLUMNS, time.len())?)?),
+        false => None,
+    };
+    Ok(Flight { time, x, u, sigma, sigma_hat, flags, diverged_at })
+}
+
+/// Flag columns of 0 and 1 as flags.
+fn flags(rows: Vec<Vector3<f64>>) -> Result<Vec<[bool; 3]>, String> {
+    let flag = |v: f64| {
+        if v == 0.0 || v == 1.0 {
+            Ok(v == 1.0)
+        } else {
+            Err(format!("the columns {FLAG_COLUMNS:?} hold 0 or 1, not {v}"))
+        }
+    };
+    rows.into_iter().map(|r| Ok([flag(r[0])?, flag(r[1])?, flag(r[2])?])).collect()
 }
 
 fn column(columns: &mut HashMap<String, Vec<f64>>, name: &str) -> Result<Vec<f64>, String> {

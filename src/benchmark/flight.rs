@@ -87,6 +87,8 @@ pub struct Flight {
     pub sigma: Vec<Vector3<f64>>,
     /// The controller's LOE estimates `sigma_hat_*`, when it has them.
     pub sigma_hat: Option<Vec<Vector3<f64>>>,
+    /// The controller's fault flags `fault_T fault_n fault_mu`, when it reports them.
+    pub flags: Option<Vec<[bool; 3]>>,
     /// Where a step failed (the unit's last successful time); none when the flight completed.
     pub diverged_at: Option<f64>,
 }
@@ -97,7 +99,8 @@ pub fn fly(s: &Scenario, inputs: &CaseInputs) -> Flight {
     let mut plant = PlantUnit::new(s.plant, x0, s.step, None);
     let mut ctrl = ControllerUnit::new(s.plant, s.controller, &s.gains, x0, s.step, None);
     let n = inputs.time.len();
-    let mut flight = Flight { sigma_hat: Some(Vec::with_capacity(n)), ..Flight::default() };
+    let mut flight =
+        Flight { sigma_hat: Some(Vec::with_capacity(n)), flags: Some(Vec::with_capacity(n)), ..Flight::default() };
     for k in 0..n {
         let t = inputs.time[k];
         plant.sigma = inputs.sigma[k];
@@ -117,6 +120,7 @@ pub fn fly(s: &Scenario, inputs: &CaseInputs) -> Flight {
         flight.u.push(u);
         flight.sigma.push(inputs.sigma[k]);
         flight.sigma_hat.as_mut().expect("set above").push(ctrl.state.sigma_hat);
+        flight.flags.as_mut().expect("set above").push(ctrl.detector.flags());
         if k + 1 == n {
             break;
         }

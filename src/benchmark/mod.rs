@@ -5,7 +5,8 @@
 //! - [`flight`]: one case flown as the FMI wiring flies it (every exogenous input sampled
 //!   at the communication points and held), recorded on the communication grid;
 //! - [`scorecard`]: the metrics of a flight and of a case (success rate, tracking, LOE
-//!   estimation eq. 8-11, recovery, saturation, smallest effectiveness flown);
+//!   estimation eq. 8-11, fault detection and isolation, recovery, saturation, smallest
+//!   effectiveness flown);
 //! - [`exchange`]: flight inputs and recorded flights as Arrow IPC streams, for FMU harnesses;
 //! - [`report`]: `report.json`, `report.md` and a self-contained `report.html`.
 //!
@@ -19,6 +20,6 @@ pub mod scorecard;
 pub mod suite;
 
 pub use flight::{fly, CaseInputs, Flight};
-pub use report::{flights_of, fly_design, score_design, DesignReport, Report};
-pub use scorecard::{score_flight, CaseScore, EventTimes, FlightScore};
+pub use report::{commit, count_flights, flights_of, fly_design, score_design, DesignReport, Report};
+pub use scorecard::{score_flight, CaseScore, EventTimes, FdiScore, FlightScore, FAULT_THRESHOLD};
 pub use suite::{BenchDesign, Suite, SuiteCase, SUITE_V1};

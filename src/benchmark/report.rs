@@ -10,11 +10,12 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::flight::{fly, CaseInputs, Flight};
-use super::scorecard::{score_flight, CaseScore, FlightScore};
+use super::scorecard::{score_flight, CaseScore, EventTimes, FdiScore, FlightScore};
 use super::suite::{BenchDesign, Suite, SuiteCase};
 use crate::error::ValidationError;
 use crate::figures::style::DEG;
 use crate::figures::{self, FigureError};
+use crate::metrics::PerActuator;
 
 /// The report of one suite run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -124,23 +125,60 @@ pub fn fly_design(
     on_flight: impl Fn() + Sync,
 ) -> Result<DesignReport, ValidationError> {
     let jobs = jobs(suite, cases, design, reduced)?;
+    let scores = fly_jobs(&jobs, threads, &on_flight, &|| false).expect("never stopped");
+    Ok(by_case(cases, &jobs, scores))
+}
+
+/// The scores of `jobs` flown on `threads` threads, or none when `stopped()` turned true
+/// before every flight had started.
+fn fly_jobs(
+    jobs: &[Job],
+    threads: Option<usize>,
+    on_flight: &(dyn Fn() + Sync),
+    stopped: &(dyn Fn() -> bool + Sync),
+) -> Option<Vec<FlightScore>> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .thread_name(|i| format!("ftc-benchmark-{i}"))
         .build()
         .expect("a thread pool");
-    let scores: Vec<FlightScore> = pool.install(|| {
+    pool.install(|| {
         jobs.par_iter()
             .with_max_len(1)
             .map(|job| {
+                if stopped() {
+                    return None;
+                }
                 let flight = fly(&job.scenario, &CaseInputs::of(&job.scenario));
                 let score = score_flight(&job.scenario, &flight, &job.case.campaign.success);
                 on_flight();
-                score
+                Some(score)
             })
             .collect()
-    });
-    Ok(by_case(cases, &jobs, scores))
+    })
+}
+
+/// How many flights [`Report::fly`] flies.
+pub fn count_flights(
+    suite: &Suite,
+    cases: &[&SuiteCase],
+    designs: &[BenchDesign],
+    reduced: bool,
+) -> Result<usize, ValidationError> {
+    designs.iter().map(|d| jobs(suite, cases, *d, reduced).map(|j| j.len())).sum()
+}
+
+/// The commit of the working directory's repository at run time
+/// (`git describe --always --dirty --abbrev=12`; `unknown` outside one).
+pub fn commit() -> String {
+    std::process::Command::new("git")
+        .args(["describe", "--always", "--dirty", "--abbrev=12"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .and_then(|o| String::from_utf8(o.stdout).ok())
+        .map(|s| s.trim().to_owned())
+        .unwrap_or_else(|| "unknown".to_owned())
 }
 
 /// Scores flights a harness flew (`flight(case, index)` gives the recorded flight of
@@ -167,31 +205,83 @@ fn number(v: Option<f64>, scale: f64, digits: usize) -> String {
 /// The headline columns: header, and the cell of a case score.
 type Column = (&'static str, fn(&CaseScore) -> String);
 
-const COLUMNS: [Column; 10] = [
+const COLUMNS: [Column; 12] = [
     ("success", |c| format!("{:.0} % of {}", 100.0 * c.success_rate, c.flights)),
     ("RMS e_V (m/s)", |c| number(c.rms_error.map(|e| e.v), 1.0, 3)),
     ("RMS e_γ (deg)", |c| number(c.rms_error.map(|e| e.gamma), DEG, 4)),
     ("RMS e_χ (deg)", |c| number(c.rms_error.map(|e| e.chi), DEG, 4)),
     ("peak e_χ (deg)", |c| number(c.max_abs_error.map(|e| e.chi), DEG, 3)),
-    ("σ^ converged, worst (s)", |c| match &c.loe_convergence {
-        None => "–".to_owned(),
-        Some(l) => {
-            let [t, n, mu] = [&l.t, &l.n, &l.mu];
-            let settled = t.settled + n.settled + mu.settled;
-            let events = t.events + n.events + mu.events;
-            let worst = [t.worst, n.worst, mu.worst].into_iter().flatten().reduce(f64::max);
-            format!("{settled}/{events}, {}", number(worst, 1.0, 2))
-        }
-    }),
+    ("σ^ converged, worst (s)", |c| c.loe_convergence.as_ref().map_or("–".to_owned(), events)),
     ("final |σ^-σ|", |c| number(c.loe_final_error.as_ref().map(|e| e.t.max(e.n).max(e.mu)), 1.0, 3)),
     ("recovered, worst (s)", |c| {
         format!("{}/{}, {}", c.recovery.settled, c.recovery.events, number(c.recovery.worst, 1.0, 2))
     }),
     ("at a limit", |c| number(c.saturation.as_ref().map(|s| s.t.max(s.n).max(s.mu)), 100.0, 1) + " %"),
     ("smallest σ flown", |c| number(c.min_effectiveness.as_ref().map(|s| s.t.min(s.n).min(s.mu)), 1.0, 2)),
+    ("faults flagged, worst (s)", |c| fdi_cell(c, |f| events(&f.detection))),
+    ("isolated, wrong, false flags", |c| {
+        fdi_cell(c, |f| {
+            let detected = f.detection.t.settled + f.detection.n.settled + f.detection.mu.settled;
+            format!("{}/{detected}, {}, {}", f.isolated, f.wrong_actuator, f.false_alarms)
+        })
+    }),
 ];
 
+/// A cell of the fault flags' score: "–" without a completed flight, "not reported"
+/// when the controller has no `fault_*` outputs.
+fn fdi_cell(c: &CaseScore, cell: impl Fn(&FdiScore) -> String) -> String {
+    match &c.fdi {
+        Some(f) => cell(f),
+        None if c.completed == 0 => "–".to_owned(),
+        None => "not reported".to_owned(),
+    }
+}
+
+/// Events of the three actuators: settled of all, and the worst time to settle.
+fn events(e: &PerActuator<EventTimes>) -> String {
+    let [t, n, mu] = [&e.t, &e.n, &e.mu];
+    let settled = t.settled + n.settled + mu.settled;
+    let events = t.events + n.events + mu.events;
+    let worst = [t.worst, n.worst, mu.worst].into_iter().flatten().reduce(f64::max);
+    format!("{settled}/{events}, {}", number(worst, 1.0, 2))
+}
+
 impl Report {
+    /// Flies `designs` on `cases` of the suite (on `threads` threads, all cores when
+    /// `None`; `on_flight` after each flight) and reports them, with the [`commit`] and
+    /// the machine's cores; none when `stopped()` turned true before every flight had started.
+    pub fn fly(
+        suite: &Suite,
+        cases: &[&SuiteCase],
+        designs: &[BenchDesign],
+        reduced: bool,
+        threads: Option<usize>,
+        on_flight: &(dyn Fn() + Sync),
+        stopped: &(dyn Fn() -> bool + Sync),
+    ) -> Result<Option<Self>, ValidationError> {
+        let mut reports = BTreeMap::new();
+        for &design in designs {
+            let jobs = jobs(suite, cases, design, reduced)?;
+            let Some(scores) = fly_jobs(&jobs, threads, on_flight, stopped) else {
+                return Ok(None);
+            };
+            reports.insert(design.name().to_owned(), by_case(cases, &jobs, scores));
+        }
+        Ok(Some(Self::of(suite, cases, reduced, reports)))
+    }
+
+    /// The report of `designs` scored on `cases` of the suite.
+    pub fn of(suite: &Suite, cases: &[&SuiteCase], reduced: bool, designs: BTreeMap<String, DesignReport>) -> Self {
+        Self {
+            suite: suite.suite.clone(),
+            commit: commit(),
+            cores: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            reduced,
+            case_names: cases.iter().map(|c| c.name.clone()).collect(),
+            designs,
+        }
+    }
+
     /// The rows of one design's table: each case in suite order.
     fn rows(&self, design: &DesignReport) -> Vec<(String, Vec<String>)> {
         self.case_names

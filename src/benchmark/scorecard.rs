@@ -6,6 +6,10 @@
 //! own reference models are; so every controller, ours or not, is scored against the
 //! same `x_m`. The per-flight metrics are those of [`crate::metrics`] on the
 //! communication grid; a case aggregates its completed flights.
+//!
+//! The fault flags (`fault_T fault_n fault_mu`, [`crate::fdi`]) are scored against the
+//! true LOE factors with one threshold for every controller, [`FAULT_THRESHOLD`]: an
+//! actuator is faulty while `1 - sigma >= 0.2`, whatever rule the controller flags by.
 
 use std::convert::Infallible;
 
@@ -15,11 +19,16 @@ use serde::{Deserialize, Serialize};
 use super::flight::Flight;
 use crate::campaign::Success;
 use crate::gains::Gains;
-use crate::metrics::{Metrics, MetricsAccumulator, PerActuator, PerState};
+use crate::metrics::{Detection, Metrics, MetricsAccumulator, PerActuator, PerState};
 use crate::reference::ReferenceModel;
 use crate::rk4;
 use crate::scenario::Scenario;
 use crate::uav::Uav;
+
+/// The true loss of effectiveness `1 - sigma` at or above which the benchmark counts an
+/// actuator as faulty when it scores fault flags: the default rule's threshold
+/// ([`crate::fdi::FdiRule`]), fixed so that every controller is scored against the same truth.
+pub const FAULT_THRESHOLD: f64 = 0.2;
 
 /// The score of one flight.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,6 +43,8 @@ pub struct FlightScore {
     pub min_sigma: Vector3<f64>,
     /// `|sigma^ - sigma|` at the last point, when the controller estimates sigma.
     pub sigma_error_final: Option<Vector3<f64>>,
+    /// Whether the controller reported fault flags (then scored in `metrics.fdi`).
+    pub flags: bool,
 }
 
 /// Scores `flight` of the case scenario `s` (its reference, initial state, command
@@ -43,7 +54,7 @@ pub fn score_flight(s: &Scenario, flight: &Flight, success: &Success) -> FlightS
     let x0 = Vector3::new(s.initial.v, s.initial.gamma, s.initial.chi);
     let mut reference = ReferenceModel::initial(&x0);
     let uav = Uav::new(s.plant);
-    let mut acc = MetricsAccumulator::default();
+    let mut acc = MetricsAccumulator::new(FAULT_THRESHOLD);
     let ones = Vector3::repeat(1.0);
     let mut min_sigma = Vector3::repeat(f64::INFINITY);
     let n = flight.time.len();
@@ -52,6 +63,9 @@ pub fn score_flight(s: &Scenario, flight: &Flight, success: &Success) -> FlightS
         let sigma_hat = flight.sigma_hat.as_ref().map_or(ones, |s| s[k]);
         acc.push(t, &(flight.x[k] - ReferenceModel::output(&reference)), &flight.sigma[k], &sigma_hat);
         acc.push_limits(t, uav.at_limit(&flight.u[k]));
+        if let Some(flags) = &flight.flags {
+            acc.push_flags(t, &flight.sigma[k], flags[k]);
+        }
         min_sigma = min_sigma.inf(&flight.sigma[k]);
         if k + 1 < n {
             let r = Vector3::new(s.reference.v.at(t), s.reference.gamma.at(t), s.reference.chi.at(t));
@@ -77,6 +91,7 @@ pub fn score_flight(s: &Scenario, flight: &Flight, success: &Success) -> FlightS
         metrics,
         min_sigma,
         sigma_error_final,
+        flags: flight.flags.is_some(),
     }
 }
 
@@ -137,6 +152,49 @@ pub struct CaseScore {
     /// The smallest true LOE factor of each actuator among the successful flights.
     #[cfg_attr(feature = "openapi", schema(value_type = Option<PerActuator<f64>>))]
     pub min_effectiveness: Option<PerActuator<f64>>,
+    /// The fault flags over the completed flights; null when the controller has no
+    /// `fault_*` outputs ("not reported") or no flight completed.
+    pub fdi: Option<FdiScore>,
+}
+
+/// How a controller's fault flags did over a case's completed flights, against the true
+/// faults (`1 - sigma >= FAULT_THRESHOLD`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct FdiScore {
+    /// Per actuator, per fault onset: the time until that actuator's flag was up
+    /// (`settled` counts the onsets detected).
+    #[cfg_attr(feature = "openapi", schema(value_type = PerActuator<EventTimes>))]
+    pub detection: PerActuator<EventTimes>,
+    /// Detections with no healthy actuator flagged at that time, of all detections.
+    pub isolated: usize,
+    /// Flags raised on a healthy actuator while another was faulty (a wrong isolation).
+    pub wrong_actuator: usize,
+    /// Flags raised on a healthy actuator while none was faulty.
+    pub false_alarms: usize,
+    /// Mean over the flights of the time flags were up on healthy actuators (s).
+    pub false_alarm_time: f64,
+}
+
+impl FdiScore {
+    fn of(flights: &[&FlightScore]) -> Option<Self> {
+        if flights.is_empty() || !flights.iter().all(|f| f.flags) {
+            return None;
+        }
+        let detections = || flights.iter().flat_map(|f| f.metrics.fdi.detections.iter());
+        let of = |actuator: &str| {
+            EventTimes::of(detections().filter(|d| d.actuator == actuator).map(|d: &Detection| d.detection_time))
+        };
+        let alarms = || flights.iter().map(|f| f.metrics.fdi.false_alarms);
+        let wrong_actuator = alarms().map(|a| a.wrong_actuator as usize).sum::<usize>();
+        Some(Self {
+            detection: PerActuator { t: of("T"), n: of("n"), mu: of("mu") },
+            isolated: detections().filter(|d| d.isolated).count(),
+            wrong_actuator,
+            false_alarms: alarms().map(|a| a.count as usize).sum::<usize>() - wrong_actuator,
+            false_alarm_time: alarms().map(|a| a.time).sum::<f64>() / flights.len() as f64,
+        })
+    }
 }
 
 fn per_actuator(v: Vector3<f64>) -> PerActuator<f64> {
@@ -193,6 +251,7 @@ impl CaseScore {
                 .map(|f| f.min_sigma)
                 .reduce(|a, b| a.inf(&b))
                 .map(per_actuator),
+            fdi: FdiScore::of(&completed),
         }
     }
 }
@@ -200,6 +259,7 @@ impl CaseScore {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fdi::FdiRule;
 
     #[test]
     fn event_times_count_the_unsettled() {
@@ -207,5 +267,47 @@ mod tests {
         assert_eq!((e.events, e.settled, e.mean, e.worst), (3, 2, Some(3.0), Some(4.0)));
         let none = EventTimes::of([None]);
         assert_eq!((none.settled, none.mean, none.worst), (0, None, None));
+    }
+
+    #[test]
+    fn the_fault_threshold_is_the_default_rule_s() {
+        assert_eq!(FAULT_THRESHOLD, FdiRule::default().threshold);
+    }
+
+    /// A flight of `flags(t)` on `sigma(t)`, on a 0.1 s grid over [0, 10] s.
+    fn flagged(sigma: fn(f64) -> Vector3<f64>, flags: fn(f64) -> [bool; 3]) -> FlightScore {
+        let time: Vec<f64> = (0..=100).map(|k| k as f64 * 0.1).collect();
+        let x = vec![Vector3::new(300.0, 0.0, 0.0); time.len()];
+        let flight = Flight {
+            u: vec![Vector3::new(5000.0, 1.0, 0.0); time.len()],
+            sigma: time.iter().map(|&t| sigma(t)).collect(),
+            flags: Some(time.iter().map(|&t| flags(t)).collect()),
+            sigma_hat: None,
+            diverged_at: None,
+            x,
+            time,
+        };
+        let s = Scenario::from_json_str(r#"{"duration": 10}"#).unwrap();
+        score_flight(&s, &flight, &Success::default())
+    }
+
+    #[test]
+    fn flags_score_detection_isolation_and_false_alarms() {
+        // n loses half its effectiveness after 2 s and is flagged from 2.5 s; T is flagged
+        // over [6, 7) while n is faulty (a wrong isolation); mu's 10 % loss is no fault.
+        let faulty = flagged(
+            |t| Vector3::new(1.0, if t <= 2.0 + 1e-9 { 1.0 } else { 0.5 }, 0.9),
+            |t| [(6.0..7.0 - 1e-9).contains(&t), t >= 2.5 - 1e-9, false],
+        );
+        // A healthy flight with mu flagged over [1, 3): a false alarm.
+        let healthy = flagged(|_| Vector3::repeat(1.0), |t| [false, false, (1.0..3.0 - 1e-9).contains(&t)]);
+        let score = CaseScore::of(&[faulty.clone(), healthy.clone()]).fdi.unwrap();
+        assert_eq!((score.detection.n.events, score.detection.n.settled), (1, 1));
+        assert!((score.detection.n.worst.unwrap() - 0.5).abs() < 1e-9, "{:?}", score.detection.n);
+        assert_eq!((score.detection.t.events, score.detection.mu.events), (0, 0));
+        assert_eq!((score.isolated, score.wrong_actuator, score.false_alarms), (1, 1, 1));
+        assert!((score.false_alarm_time - 1.5).abs() < 1e-9, "(1 + 2) / 2 s: {}", score.false_alarm_time);
+        let unreported = FlightScore { flags: false, ..healthy };
+        assert_eq!(CaseScore::of(&[faulty, unreported]).fdi, None, "one flight without flags: not reported");
     }
 }

@@ -44,6 +44,7 @@ pub struct SuiteCase {
 
 /// A design of this project, as the core flies it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(rename_all = "lowercase")]
 pub enum BenchDesign {
     /// The paper's design (preset `paper`, controller `ftc`).

@@ -3,13 +3,13 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, ExitCode};
+use std::process::ExitCode;
 
 use clap::ValueEnum;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
-use ftc::benchmark::{self, exchange, BenchDesign, CaseInputs, DesignReport, Report, Suite};
+use ftc::benchmark::{self, exchange, BenchDesign, CaseInputs, Report, Suite};
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum Designs {
@@ -54,18 +54,6 @@ pub struct BenchmarkArgs {
     quiet: bool,
 }
 
-/// The commit of the working directory's repository at run time (`unknown` outside one).
-fn commit() -> String {
-    Command::new("git")
-        .args(["describe", "--always", "--dirty", "--abbrev=12"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .and_then(|o| String::from_utf8(o.stdout).ok())
-        .map(|s| s.trim().to_owned())
-        .unwrap_or_else(|| "unknown".to_owned())
-}
-
 fn write(path: &Path, contents: impl AsRef<[u8]>) -> Result<(), String> {
     std::fs::write(path, contents).map_err(|e| format!("writing {}: {e}", path.display()))
 }
@@ -88,14 +76,15 @@ pub fn run(args: &BenchmarkArgs) -> Result<ExitCode, String> {
         return write_inputs(&suite, &cases, args);
     }
     let started = std::time::Instant::now();
-    let designs: BTreeMap<String, DesignReport> = match &args.flights {
+    let report = match &args.flights {
         Some(dir) => {
             let read = |case: &str, index: usize| {
                 let path = dir.join(flight_file(case, index));
                 let file = std::fs::File::open(&path).map_err(|e| format!("reading {}: {e}", path.display()))?;
                 exchange::read_flight(std::io::BufReader::new(file)).map_err(|e| format!("{}: {e}", path.display()))
             };
-            BTreeMap::from([(args.name.clone(), benchmark::score_design(&suite, &cases, args.reduced, read)?)])
+            let scored = benchmark::score_design(&suite, &cases, args.reduced, read)?;
+            Report::of(&suite, &cases, args.reduced, BTreeMap::from([(args.name.clone(), scored)]))
         }
         None => {
             let chosen: Vec<BenchDesign> = match args.design {
@@ -104,34 +93,19 @@ pub fn run(args: &BenchmarkArgs) -> Result<ExitCode, String> {
                 Designs::Robust => vec![BenchDesign::Robust],
                 Designs::Baseline => vec![BenchDesign::Baseline],
             };
-            let total: usize = chosen
-                .iter()
-                .map(|d| benchmark::flights_of(&suite, &cases, *d, args.reduced).map(|f| f.len()))
-                .sum::<Result<usize, _>>()
+            let total = benchmark::count_flights(&suite, &cases, &chosen, args.reduced)
                 .map_err(|e| format!("invalid suite: {e}"))?;
             let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(total as u64) };
             bar.set_style(
-                ProgressStyle::with_template("{bar:40} {pos}/{len} flights, {per_sec}, eta {eta} {msg}")
+                ProgressStyle::with_template("{bar:40} {pos}/{len} flights, {per_sec}, eta {eta}")
                     .expect("a valid template"),
             );
-            let mut designs = BTreeMap::new();
-            for design in chosen {
-                bar.set_message(design.name());
-                let report = benchmark::fly_design(&suite, &cases, design, args.reduced, args.threads, || bar.inc(1))
-                    .map_err(|e| format!("invalid suite: {e}"))?;
-                designs.insert(design.name().to_owned(), report);
-            }
+            let report = Report::fly(&suite, &cases, &chosen, args.reduced, args.threads, &|| bar.inc(1), &|| false)
+                .map_err(|e| format!("invalid suite: {e}"))?
+                .expect("never stopped");
             bar.finish_and_clear();
-            designs
+            report
         }
-    };
-    let report = Report {
-        suite: suite.suite.clone(),
-        commit: commit(),
-        cores: std::thread::available_parallelism().map_or(1, |n| n.get()),
-        reduced: args.reduced,
-        case_names: cases.iter().map(|c| c.name.clone()).collect(),
-        designs,
     };
     let json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
     write(&args.output.join("report.json"), json + "\n")?;

@@ -68,6 +68,10 @@ def test_our_controller_fmu_scores_as_the_core(fmu_dir, ftc_cli, tmp_path, desig
     if design == "robust":
         assert all(c["success_rate"] == 1.0 for c in cases.values()), cases
         assert cases["paper"]["loe_convergence"]["n"]["settled"] == 1
+        # The fault_* outputs are scored: the paper's three faults flagged, each on its actuator.
+        fdi = cases["paper"]["fdi"]
+        assert [fdi["detection"][a]["settled"] for a in ("T", "n", "mu")] == [1, 1, 1], fdi
+        assert (fdi["isolated"], fdi["wrong_actuator"], fdi["false_alarms"]) == (3, 0, 0), fdi
     if design == "baseline":
         assert cases["paper"]["success_rate"] == 0.0, "without FTC the faults cost the tracking (Fig. 2)"
 
@@ -117,6 +121,7 @@ def test_a_controller_fmu_that_is_not_ours_gets_a_complete_report(ftc_cli, pi_co
     for name, case in design["cases"].items():
         assert case["flights"] == 1 and case["success_rate"] == 0.0, (name, case)
         assert case["loe_convergence"] is None and case["loe_final_error"] is None, "no sigma_hat outputs"
+        assert case["fdi"] is None, "no fault_* outputs: not reported"
         assert case["min_effectiveness"] is None, "no successful flight"
         if name == "severe":
             # sigma down to 0.2-0.5 on every actuator: gamma reaches 90 deg at 35.3 s.
@@ -136,6 +141,7 @@ def test_a_controller_fmu_that_is_not_ours_gets_a_complete_report(ftc_cli, pi_co
     assert 1 < design["cases"]["paper"]["rms_error"]["V"] < 10
     text = (tmp_path / "report.md").read_text()
     assert "## PiController" in text and "| severe |" in text
+    assert "| not reported | not reported |" in text
     html = (tmp_path / "report.html").read_text()
     assert "<svg" in html and "http://" not in html.replace('xmlns="http://www.w3.org/2000/svg"', "")
 
