@@ -7,6 +7,99 @@ info:
     identifier: MIT OR Apache-2.0
   version: 0.1.0
 paths:
+  /v1/benchmarks:
+    post:
+      tags:
+      - benchmarks
+      summary: |-
+        Stores a run of the benchmark suite and queues it; runs fly one at a time on the
+        service's workers. `GET /v1/benchmarks/{id}` follows its progress (flights flown) and
+        holds its report once completed: the `report.json` of `ftc benchmark` with the same
+        designs, cases and `reduced`.
+      description: |-
+        An unknown design or case, or one given twice, answers 422 `invalid-benchmark` naming
+        the field; the stored runs are limited like the campaigns (422 `limit`).
+      operationId: createBenchmark
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/BenchmarkRequest'
+        required: true
+      responses:
+        '202':
+          description: Stored and queued
+          headers:
+            Location:
+              schema:
+                type: string
+              description: 'The run: `/v1/benchmarks/{id}`'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/BenchmarkSummary'
+        '400':
+          description: The body is not JSON; `field` is where the parser stopped
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          description: 'The service has an API token and the request did not send it as `Authorization: Bearer TOKEN`'
+          headers:
+            WWW-Authenticate:
+              schema:
+                type: string
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '413':
+          description: The body exceeds the size limit
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '415':
+          description: The body is not sent as `application/json`
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: The request is invalid (`invalid-benchmark`, `field` names it) or the store is full (`limit`)
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - bearer: []
+  /v1/benchmarks/{id}:
+    get:
+      tags:
+      - benchmarks
+      summary: 'A run: its request, status, progress (flights flown) and, once completed, its report.'
+      operationId: getBenchmark
+      parameters:
+      - name: id
+        in: path
+        description: Benchmark run id
+        required: true
+        schema:
+          type: string
+      responses:
+        '200':
+          description: The run
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/BenchmarkDetail'
+        '404':
+          description: No such thing; `detail` says what exists or how to build it
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
   /v1/campaigns:
     get:
       tags:
@@ -743,6 +836,75 @@ components:
       type: string
       description: An Arrow IPC stream (binary)
       contentMediaType: application/vnd.apache.arrow.stream
+    BenchDesign:
+      type: string
+      description: A design of this project, as the core flies it.
+      enum:
+      - paper
+      - robust
+      - baseline
+    BenchmarkDetail:
+      allOf:
+      - $ref: '#/components/schemas/BenchmarkSummary'
+      - type: object
+        required:
+        - request
+        - report
+        properties:
+          request:
+            $ref: '#/components/schemas/BenchmarkRequest'
+          report:
+            oneOf:
+            - $ref: '#/components/schemas/Report'
+              description: The report `ftc benchmark` writes as `report.json` (null until the run completed).
+            - type: 'null'
+      description: A run with its request and, once completed, its report.
+    BenchmarkRequest:
+      type: object
+      description: |-
+        A run of the benchmark suite (`benchmarks/suite-v1.json`): what `ftc benchmark
+        [--design ...] [--reduced] [--case ...]` flies.
+      properties:
+        designs:
+          type: array
+          items:
+            $ref: '#/components/schemas/BenchDesign'
+          description: The designs to fly, each once (default every one, in report order).
+          default:
+          - baseline
+          - paper
+          - robust
+        reduced:
+          type: boolean
+          description: 'The reduced suite: the first flights of each case only.'
+        cases:
+          type: array
+          items:
+            type: string
+          description: The suite's cases to fly, by name (default every case, in suite order).
+      additionalProperties: false
+    BenchmarkSummary:
+      type: object
+      description: 'A run without its report: what `POST` answers.'
+      required:
+      - id
+      - status
+      - progress
+      properties:
+        id:
+          type: string
+          example: 6f1c2b0e4d0a4b7e9b1f3a2c5d6e7f80
+        status:
+          $ref: '#/components/schemas/CampaignStatus'
+          description: '`queued`, `running`, `completed` or `failed` (a run the service stopped in is queued again when it starts).'
+        progress:
+          $ref: '#/components/schemas/Progress'
+          description: Flights flown out of all the run's flights.
+        message:
+          type:
+          - string
+          - 'null'
+          description: Why the run failed, where it did.
     CampaignDetail:
       allOf:
       - $ref: '#/components/schemas/CampaignSummary'
@@ -902,6 +1064,73 @@ components:
           type:
           - string
           - 'null'
+    CaseScore:
+      type: object
+      description: 'The score of a case: its flights aggregated.'
+      required:
+      - success_rate
+      - flights
+      - successes
+      - completed
+      - recovery
+      properties:
+        success_rate:
+          type: number
+          format: double
+          description: Flights that completed within the case's criterion, over all flights.
+        flights:
+          type: integer
+          minimum: 0
+        successes:
+          type: integer
+          minimum: 0
+        completed:
+          type: integer
+          minimum: 0
+        rms_error:
+          oneOf:
+          - $ref: '#/components/schemas/PerState'
+            description: Mean over the completed flights of the RMS of `e = x - x_m` (SI, rad).
+          - type: 'null'
+        max_abs_error:
+          oneOf:
+          - $ref: '#/components/schemas/PerState'
+            description: Largest `|e|` over the completed flights (SI, rad).
+          - type: 'null'
+        loe_convergence:
+          oneOf:
+          - $ref: '#/components/schemas/PerActuator_EventTimes'
+            description: |-
+              Per actuator, time from a change of the true sigma until `|sigma^ - sigma|` stayed
+              below 0.02 (eq. 9 converging); null when the controller reports no estimates.
+          - type: 'null'
+        loe_final_error:
+          oneOf:
+          - $ref: '#/components/schemas/PerActuator_f64'
+            description: Largest `|sigma^ - sigma|` at the end over the completed flights.
+          - type: 'null'
+        recovery:
+          $ref: '#/components/schemas/EventTimes'
+          description: |-
+            Time from each fault onset until `|e|` stayed within the recovery band
+            (1 m/s, 0.05 deg, 0.1 deg), over the completed flights.
+        saturation:
+          oneOf:
+          - $ref: '#/components/schemas/PerActuator_f64'
+            description: Mean fraction of the flight each command sat at a limit, over the completed flights.
+          - type: 'null'
+        min_effectiveness:
+          oneOf:
+          - $ref: '#/components/schemas/PerActuator_f64'
+            description: The smallest true LOE factor of each actuator among the successful flights.
+          - type: 'null'
+        fdi:
+          oneOf:
+          - $ref: '#/components/schemas/FdiScore'
+            description: |-
+              The fault flags over the completed flights; null when the controller has no
+              `fault_*` outputs ("not reported") or no flight completed.
+          - type: 'null'
     CaseStatus:
       type: string
       description: How a case ended.
@@ -948,6 +1177,36 @@ components:
       enum:
       - ftc
       - baseline
+    DesignReport:
+      type: object
+      description: 'The scorecard of one design: each case, and the headline over all of them.'
+      required:
+      - success_rate
+      - flights
+      - successes
+      - cases_passed
+      - cases
+      properties:
+        success_rate:
+          type: number
+          format: double
+          description: Successful flights over all flights of the suite.
+        flights:
+          type: integer
+          minimum: 0
+        successes:
+          type: integer
+          minimum: 0
+        cases_passed:
+          type: integer
+          description: Cases with every flight successful.
+          minimum: 0
+        cases:
+          type: object
+          additionalProperties:
+            $ref: '#/components/schemas/CaseScore'
+          propertyNames:
+            type: string
     Detection:
       type: object
       description: The detection of one fault onset.
@@ -999,6 +1258,33 @@ components:
           - number
           - 'null'
           format: double
+    EventTimes:
+      type: object
+      description: |-
+        How a kind of event (a fault onset) settled over a case's completed flights: how
+        many there were, how many settled, and the mean and largest time they took.
+      required:
+      - events
+      - settled
+      properties:
+        events:
+          type: integer
+          minimum: 0
+        settled:
+          type: integer
+          minimum: 0
+        mean:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Mean time to settle over the events that settled (s); null when none did.
+        worst:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: Largest time to settle over the events that settled (s); null when none did.
     ExecutorHealth:
       type: object
       description: Whether the executor can run campaigns right now.
@@ -1030,6 +1316,13 @@ components:
           type: number
           format: double
           description: Total time (s).
+        wrong_actuator:
+          type: integer
+          format: int32
+          description: |-
+            Of `count`, the flags raised while another actuator was faulty (a wrong isolation
+            rather than an alarm on a healthy aircraft).
+          minimum: 0
     FaultSignals:
       type: object
       description: 'One LOE factor signal per actuator (eq. 2): thrust, load factor, bank angle.'
@@ -1098,6 +1391,39 @@ components:
           description: The flag is lowered only when `1 - sigma^` stays below `threshold - hysteresis`.
           default: 0.08
       additionalProperties: false
+    FdiScore:
+      type: object
+      description: |-
+        How a controller's fault flags did over a case's completed flights, against the true
+        faults (`1 - sigma >= FAULT_THRESHOLD`).
+      required:
+      - detection
+      - isolated
+      - wrong_actuator
+      - false_alarms
+      - false_alarm_time
+      properties:
+        detection:
+          $ref: '#/components/schemas/PerActuator_EventTimes'
+          description: |-
+            Per actuator, per fault onset: the time until that actuator's flag was up
+            (`settled` counts the onsets detected).
+        isolated:
+          type: integer
+          description: Detections with no healthy actuator flagged at that time, of all detections.
+          minimum: 0
+        wrong_actuator:
+          type: integer
+          description: Flags raised on a healthy actuator while another was faulty (a wrong isolation).
+          minimum: 0
+        false_alarms:
+          type: integer
+          description: Flags raised on a healthy actuator while none was faulty.
+          minimum: 0
+        false_alarm_time:
+          type: number
+          format: double
+          description: Mean over the flights of the time flags were up on healthy actuators (s).
     FmiVersion:
       type: string
       description: Which FMI version of an archive to answer.
@@ -1442,6 +1768,95 @@ components:
         items:
           type: string
       description: One JSON Pointer, or several that take the same value.
+    PerActuator_EventTimes:
+      type: object
+      description: One value per actuator.
+      required:
+      - T
+      - n
+      - mu
+      properties:
+        T:
+          type: object
+          description: |-
+            How a kind of event (a fault onset) settled over a case's completed flights: how
+            many there were, how many settled, and the mean and largest time they took.
+          required:
+          - events
+          - settled
+          properties:
+            events:
+              type: integer
+              minimum: 0
+            settled:
+              type: integer
+              minimum: 0
+            mean:
+              type:
+              - number
+              - 'null'
+              format: double
+              description: Mean time to settle over the events that settled (s); null when none did.
+            worst:
+              type:
+              - number
+              - 'null'
+              format: double
+              description: Largest time to settle over the events that settled (s); null when none did.
+        n:
+          type: object
+          description: |-
+            How a kind of event (a fault onset) settled over a case's completed flights: how
+            many there were, how many settled, and the mean and largest time they took.
+          required:
+          - events
+          - settled
+          properties:
+            events:
+              type: integer
+              minimum: 0
+            settled:
+              type: integer
+              minimum: 0
+            mean:
+              type:
+              - number
+              - 'null'
+              format: double
+              description: Mean time to settle over the events that settled (s); null when none did.
+            worst:
+              type:
+              - number
+              - 'null'
+              format: double
+              description: Largest time to settle over the events that settled (s); null when none did.
+        mu:
+          type: object
+          description: |-
+            How a kind of event (a fault onset) settled over a case's completed flights: how
+            many there were, how many settled, and the mean and largest time they took.
+          required:
+          - events
+          - settled
+          properties:
+            events:
+              type: integer
+              minimum: 0
+            settled:
+              type: integer
+              minimum: 0
+            mean:
+              type:
+              - number
+              - 'null'
+              format: double
+              description: Mean time to settle over the events that settled (s); null when none did.
+            worst:
+              type:
+              - number
+              - 'null'
+              format: double
+              description: Largest time to settle over the events that settled (s); null when none did.
     PerActuator_Vec_Convergence:
       type: object
       description: One value per actuator.
@@ -1672,6 +2087,42 @@ components:
           - 'null'
           format: double
           description: '`recovered_at - fault_at` (s).'
+    Report:
+      type: object
+      description: The report of one suite run.
+      required:
+      - suite
+      - commit
+      - cores
+      - reduced
+      - case_names
+      - designs
+      properties:
+        suite:
+          type: string
+          description: The suite's version (`ftc-benchmark/1`).
+        commit:
+          type: string
+          description: The commit of the code that flew it (`git describe --always --dirty` at run time).
+        cores:
+          type: integer
+          description: The cores of the machine.
+          minimum: 0
+        reduced:
+          type: boolean
+          description: Whether this is the reduced suite (the first flights of each case only).
+        case_names:
+          type: array
+          items:
+            type: string
+          description: The cases in suite order.
+        designs:
+          type: object
+          description: The scorecard of each design (or controller FMU), by name.
+          additionalProperties:
+            $ref: '#/components/schemas/DesignReport'
+          propertyNames:
+            type: string
     Scenario:
       type: object
       description: A complete, validated closed-loop scenario.
@@ -2599,5 +3050,7 @@ tags:
   description: The FMUs, FMI 2.0 and FMI 3.0, each with Model Exchange and Co-Simulation
 - name: campaigns
   description: 'Fault campaigns: many seeded variations of a scenario, run as durable jobs'
+- name: benchmarks
+  description: The benchmark suite's scorecard of our designs, run as durable jobs
 - name: figures
   description: SVG figures in the paper's layout

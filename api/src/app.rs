@@ -108,13 +108,17 @@ pub async fn serve_state(
 ) -> std::io::Result<()> {
     let campaigns = state.campaigns.clone();
     let stop = campaigns.clone();
+    let benchmarks = state.benchmarks.clone();
+    let stop_benchmarks = benchmarks.clone();
     let listener = TimedListener::new(listener, state.config.write_timeout(), state.config.idle_timeout());
     let served = axum::serve(listener, app(state).into_make_service_with_connect_info::<Peer>())
         .with_graceful_shutdown(async move {
             shutdown.await;
             stop.stop();
+            stop_benchmarks.stop();
         })
         .await;
     campaigns.join().await;
+    benchmarks.join().await;
     served
 }

@@ -1,5 +1,5 @@
 //! The optional API token (`--api-token` / `FTC_API_TOKEN`): the requests that create,
-//! cancel or resume campaigns must send `Authorization: Bearer TOKEN`; reads stay open
+//! cancel or resume campaigns, or create benchmark runs, must send `Authorization: Bearer TOKEN`; reads stay open
 //! unless `--api-token-reads` (then every `/v1` request but `GET /v1/health`); the
 //! computations (simulations, comparisons, plots) with `--api-token-compute`.
 //! The scheme is case-insensitive (RFC 9110 section 11.1).
@@ -12,7 +12,7 @@ use axum::response::Response;
 use crate::error::ApiError;
 use crate::state::AppState;
 
-/// Which requests need the token besides the campaign mutations.
+/// Which requests need the token besides the campaign and benchmark mutations.
 #[derive(Debug, Clone, Copy, Default)]
 struct Scope {
     reads: bool,
@@ -35,7 +35,7 @@ fn needs_token(method: &Method, path: &str, scope: Scope) -> bool {
     }
     match path.strip_prefix("/v1/") {
         Some("health") => false,
-        Some(rest) if rest == "campaigns" || rest.starts_with("campaigns/") => scope.reads || !read,
+        Some(rest) if matches!(rest.split('/').next(), Some("campaigns" | "benchmarks")) => scope.reads || !read,
         Some(_) => scope.reads,
         None => false,
     }

@@ -50,6 +50,9 @@ pub enum ApiError {
     /// The campaign document was rejected by the core validation (`CampaignPlan::new`).
     #[error("invalid campaign: {0}")]
     InvalidCampaign(ValidationError),
+    /// The benchmark request names an unknown design or case.
+    #[error("invalid benchmark: {0}")]
+    InvalidBenchmark(ValidationError),
     /// A query parameter is missing, malformed or out of range.
     #[error("invalid query parameter: {0}")]
     InvalidParameter(String),
@@ -119,6 +122,7 @@ impl ApiError {
             Self::NonFinite { .. }
             | Self::InvalidScenario(_)
             | Self::InvalidCampaign(_)
+            | Self::InvalidBenchmark(_)
             | Self::InvalidParameter(_)
             | Self::Limit { .. }
             | Self::Figure(_)
@@ -150,6 +154,7 @@ impl ApiError {
             ),
             Self::InvalidScenario(e) => ("invalid-scenario", "Invalid scenario", user_terms(&e.message), Some(e.field.clone()), None),
             Self::InvalidCampaign(e) => ("invalid-campaign", "Invalid campaign", user_terms(&e.message), Some(e.field.clone()), None),
+            Self::InvalidBenchmark(e) => ("invalid-benchmark", "Invalid benchmark", user_terms(&e.message), Some(e.field.clone()), None),
             Self::InvalidParameter(detail) => ("invalid-parameter", "Invalid query parameter", user_terms(detail), None, None),
             Self::Limit { field, detail, limit } => ("limit", "Limit exceeded", detail.clone(), field.clone(), Some(*limit)),
             Self::Figure(detail) => ("figure", "Figure unavailable", detail.clone(), None, None),

@@ -7,6 +7,7 @@
 //! - [`error`]: the one error type, rendered as `application/problem+json`;
 //! - [`budget`], [`pool`]: the compute budget and the worker pool behind the concurrency limit;
 //! - [`campaigns`]: fault campaigns as durable jobs (store, local or NATS fleet executor, progress);
+//! - [`benchmarks`]: runs of the benchmark suite as durable jobs (store, worker, progress);
 //! - [`auth`]: the optional API token of the mutating campaign requests (and of the computations);
 //! - [`clients`], [`connection`]: the per-client limit, the write timeout of the connections;
 //! - [`explorer`]: the scenario explorer page at `/`, embedded in the binary;
@@ -16,6 +17,7 @@
 
 pub mod app;
 pub mod auth;
+pub mod benchmarks;
 pub mod budget;
 pub mod campaigns;
 pub mod cbor;

@@ -33,6 +33,7 @@ use crate::error::{Problem, PROBLEM_JSON};
         (name = "simulations", description = "Closed-loop runs"),
         (name = "fmus", description = "The FMUs, FMI 2.0 and FMI 3.0, each with Model Exchange and Co-Simulation"),
         (name = "campaigns", description = "Fault campaigns: many seeded variations of a scenario, run as durable jobs"),
+        (name = "benchmarks", description = "The benchmark suite's scorecard of our designs, run as durable jobs"),
         (name = "figures", description = "SVG figures in the paper's layout"),
     ),
     components(schemas(Problem, crate::routes::FmiVersion)),

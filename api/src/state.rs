@@ -2,6 +2,7 @@
 
 use std::sync::Arc;
 
+use crate::benchmarks::Benchmarks;
 use crate::campaigns::fleet::Fleet;
 use crate::campaigns::Campaigns;
 use crate::clients::Clients;
@@ -14,6 +15,7 @@ pub struct AppState {
     pub config: Arc<Config>,
     pub pool: Pool,
     pub campaigns: Campaigns,
+    pub benchmarks: Benchmarks,
     /// The computations in flight per client.
     pub clients: Clients,
 }
@@ -24,6 +26,7 @@ impl AppState {
     pub fn new(config: Config, fleet: Option<Fleet>) -> std::io::Result<Self> {
         let pool = Pool::new(config.workers, config.queue, config.timeout(), config.response_memory);
         let campaigns = Campaigns::open(&config, fleet)?;
-        Ok(Self { config: Arc::new(config), pool, campaigns, clients: Clients::default() })
+        let benchmarks = Benchmarks::open(&config)?;
+        Ok(Self { config: Arc::new(config), pool, campaigns, benchmarks, clients: Clients::default() })
     }
 }

@@ -5,6 +5,7 @@ use utoipa_axum::routes;
 
 use crate::state::AppState;
 
+mod benchmarks;
 mod campaigns;
 mod comparisons;
 mod fmus;
@@ -29,4 +30,6 @@ pub fn router() -> OpenApiRouter<AppState> {
         .routes(routes!(campaigns::events))
         .routes(routes!(campaigns::resume))
         .routes(routes!(campaigns::plot))
+        .routes(routes!(benchmarks::create))
+        .routes(routes!(benchmarks::get))
 }
