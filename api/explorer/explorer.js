@@ -654,6 +654,84 @@ async function openCase(spec, outcome) {
   $("run-section").scrollIntoView();
 }
 
+// ---------------------------------------------------------------- benchmark
+
+/** The scorecard's columns: header, and the cell of a case score (`report.designs[d].cases[c]`). */
+const BENCHMARK_COLUMNS = [
+  ["success", (c) => `${format(100 * c.success_rate)} % of ${c.flights}`],
+  ["RMS e_V (m/s)", (c) => metricCell("rms_error.V", c.rms_error?.V ?? null)],
+  ["RMS e_γ (deg)", (c) => metricCell("rms_error.gamma", c.rms_error ? c.rms_error.gamma * DEG : null)],
+  ["RMS e_χ (deg)", (c) => metricCell("rms_error.chi", c.rms_error ? c.rms_error.chi * DEG : null)],
+  ["σ^ converged, worst (s)", (c) => (c.loe_convergence ? eventsText(c.loe_convergence) : "–")],
+  ["faults flagged, worst (s)", (c) => (c.fdi ? eventsText(c.fdi.detection) : c.completed ? "not reported" : "–")],
+  ["recovered, worst (s)", (c) => `${c.recovery.settled}/${c.recovery.events}, ${c.recovery.worst === null ? "–" : format(c.recovery.worst)}`],
+  ["at a limit", (c) => (c.saturation ? `${format(100 * Math.max(c.saturation.T, c.saturation.n, c.saturation.mu))} %` : "–")],
+];
+
+/** Settled events of the three actuators out of all, and the worst time. */
+function eventsText(perActuator) {
+  const events = ["T", "n", "mu"].map((a) => perActuator[a]);
+  const worst = Math.max(...events.map((e) => e.worst ?? -Infinity));
+  const count = (key) => events.reduce((sum, e) => sum + e[key], 0);
+  return `${count("settled")}/${count("events")}, ${worst === -Infinity ? "–" : format(worst)}`;
+}
+
+function benchmarkProgress(run) {
+  const { done, total } = run.progress;
+  const bar = $("benchmark-progress");
+  bar.max = Math.max(total, 1);
+  bar.value = done;
+  $("benchmark-status").textContent = `${run.status}: ${done} / ${total} flights (${total ? Math.floor((100 * done) / total) : 0} %)`;
+}
+
+/** One table per design: a row per case, in suite order. */
+function showBenchmark(report) {
+  const tables = Object.entries(report.designs).map(([name, design]) => {
+    const table = document.createElement("table");
+    table.id = `benchmark-${name}`;
+    table.createCaption().textContent = `${name}: ${format(100 * design.success_rate)} % of ${design.flights} flights successful, ${design.cases_passed} of ${Object.keys(design.cases).length} cases passed`;
+    const head = table.createTHead().insertRow();
+    for (const header of ["case", ...BENCHMARK_COLUMNS.map(([h]) => h)]) {
+      const th = document.createElement("th");
+      th.scope = "col";
+      th.textContent = header;
+      head.append(th);
+    }
+    table.createTBody();
+    fillTable(table, report.case_names.filter((c) => design.cases[c]).map((c) => [c, ...BENCHMARK_COLUMNS.map(([, cell]) => cell(design.cases[c]))]));
+    return table;
+  });
+  const heading = document.createElement("p");
+  heading.textContent = `suite ${report.suite}${report.reduced ? " (reduced)" : ""}, commit ${report.commit}, ${report.cores} cores`;
+  $("benchmark-results").replaceChildren(heading, ...tables);
+  $("benchmark-results").hidden = false;
+}
+
+async function startBenchmark() {
+  clearErrors();
+  const designs = [...document.querySelectorAll('#benchmark-designs input[name="design"]:checked')].map((i) => i.value);
+  const button = $("benchmark-start");
+  button.disabled = true;
+  try {
+    let run = await postJson("/v1/benchmarks", { designs, reduced: $("benchmark-reduced").checked });
+    setStatus(`Benchmark ${run.id} started with ${run.progress.total} flights`);
+    $("benchmark-results").hidden = true;
+    while (run.status === "queued" || run.status === "running") {
+      benchmarkProgress(run);
+      await new Promise((resolve) => setTimeout(resolve, 250));
+      run = await getJson(`/v1/benchmarks/${run.id}`);
+    }
+    benchmarkProgress(run);
+    if (run.report) showBenchmark(run.report);
+    setStatus(`Benchmark ${run.status}${run.message ? `: ${run.message}` : ""}`);
+  } catch (error) {
+    if (error.problem?.field) showFieldError(controlFor($("benchmark-form"), error.problem.field) ?? $("benchmark-designs"), error.message);
+    setStatus(error.message);
+  } finally {
+    button.disabled = false;
+  }
+}
+
 // ---------------------------------------------------------------- start
 
 function bindForm() {
@@ -675,6 +753,7 @@ function bindForm() {
   $("download-scenario").addEventListener("click", downloadScenario);
   $("campaign-form").addEventListener("submit", (event) => { event.preventDefault(); startCampaign(); });
   $("campaign-cancel").addEventListener("click", cancelCampaign);
+  $("benchmark-form").addEventListener("submit", (event) => { event.preventDefault(); startBenchmark(); });
 }
 
 document.addEventListener("DOMContentLoaded", () => {

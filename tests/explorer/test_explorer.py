@@ -285,3 +285,32 @@ def test_a_narrow_window_stacks_without_horizontal_scrolling(page):
     assert results["y"] >= form["y"] + form["height"], "the results come below the form"
     screenshot(page, "11-narrow")
     screenshot(page, "12-narrow-run", "run-section")
+
+
+def test_the_reduced_benchmark_shows_each_design_s_scorecard(page):
+    for design in ("baseline", "paper"):
+        page.find_element(By.CSS_SELECTOR, f'#benchmark-designs input[value="{design}"]').click()
+    act(page, "benchmark-start", "Benchmark ")
+    wait_for(page, lambda d: by_id(d, "benchmark-status").text == "completed: 12 / 12 flights (100 %)")
+    assert "Benchmark completed" in status(page)
+    table = by_id(page, "benchmark-robust")
+    assert table.find_element(By.TAG_NAME, "caption").text == "robust: 91.7 % of 12 flights successful, 11 of 12 cases passed"
+    rows = {r.find_element(By.TAG_NAME, "th").text: [c.text for c in r.find_elements(By.TAG_NAME, "td")] for r in table.find_elements(By.CSS_SELECTOR, "tbody tr")}
+    assert list(rows)[:3] == ["nominal", "paper", "abrupt-T"] and len(rows) == 12
+    # The paper's scenario: every flight successful, its three faults flagged within half a second.
+    assert rows["paper"][0] == "100 % of 1" and rows["paper"][5] == "3/3, 0.499", rows["paper"]
+    assert rows["severe"][0] == "0 % of 1"
+    chi = float(table.find_element(By.CSS_SELECTOR, 'tbody tr:nth-child(2) td[data-metric="rms_error.chi"]').get_attribute("data-value"))
+    assert 0.005 < chi < 0.012, chi
+    assert not page.find_elements(By.ID, "benchmark-baseline")
+    screenshot(page, "09-benchmark", "benchmark-section")
+
+
+def test_a_benchmark_without_a_design_is_refused_beside_the_designs(page):
+    for box in page.find_elements(By.CSS_SELECTOR, '#benchmark-designs input[name="design"]'):
+        box.click()
+    by_id(page, "benchmark-start").click()
+    wait_for(page, lambda d: d.find_elements(By.CSS_SELECTOR, "#benchmark-designs .field-error"))
+    error = page.find_element(By.CSS_SELECTOR, "#benchmark-designs .field-error").text
+    assert "at least one design" in error, error
+    assert by_id(page, "benchmark-status").text == "not started"
