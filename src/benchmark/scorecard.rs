@@ -25,8 +25,8 @@ use crate::rk4;
 use crate::scenario::Scenario;
 use crate::uav::Uav;
 
-/// The true loss of effectiveness `1 - sigma` at or above which the benchmark counts an
-/// actuator as faulty when it scores fault flags: the default rule's threshold
+/// The true loss of effectiveness `1 - sigma` at or above which (to 1e-12) the benchmark
+/// counts an actuator as faulty when it scores fault flags: the default rule's threshold
 /// ([`crate::fdi::FdiRule`]), fixed so that every controller is scored against the same truth.
 pub const FAULT_THRESHOLD: f64 = 0.2;
 
@@ -54,7 +54,9 @@ pub fn score_flight(s: &Scenario, flight: &Flight, success: &Success) -> FlightS
     let x0 = Vector3::new(s.initial.v, s.initial.gamma, s.initial.chi);
     let mut reference = ReferenceModel::initial(&x0);
     let uav = Uav::new(s.plant);
-    let mut acc = MetricsAccumulator::new(FAULT_THRESHOLD);
+    // To rounding, so that the paper's sigma_mu = 0.8 is the loss of 0.2 it is meant to be
+    // (1 - 0.8 is 0.19999999999999996, which `ftc simulate`'s metrics count as healthy).
+    let mut acc = MetricsAccumulator::new(FAULT_THRESHOLD - 1e-12);
     let ones = Vector3::repeat(1.0);
     let mut min_sigma = Vector3::repeat(f64::INFINITY);
     let n = flight.time.len();
@@ -289,6 +291,17 @@ mod tests {
         };
         let s = Scenario::from_json_str(r#"{"duration": 10}"#).unwrap();
         score_flight(&s, &flight, &Success::default())
+    }
+
+    #[test]
+    fn a_loss_of_the_threshold_is_a_fault() {
+        // sigma_mu = 0.8 from 1 s, flagged from 2 s: one detection, no false alarm.
+        let score = flagged(
+            |t| Vector3::new(1.0, 1.0, if t < 1.0 - 1e-9 { 1.0 } else { 0.8 }),
+            |t| [false, false, t >= 2.0 - 1e-9],
+        );
+        let fdi = &score.metrics.fdi;
+        assert_eq!((fdi.detections.len(), fdi.false_alarms.count), (1, 0), "{fdi:?}");
     }
 
     #[test]
