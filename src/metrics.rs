@@ -141,6 +141,10 @@ pub struct FalseAlarms {
     pub count: u32,
     /// Total time (s).
     pub time: f64,
+    /// Of `count`, the flags raised while another actuator was faulty (a wrong isolation
+    /// rather than an alarm on a healthy aircraft).
+    #[serde(default)]
+    pub wrong_actuator: u32,
 }
 
 /// The detection of one fault onset.
@@ -204,6 +208,9 @@ impl FdiTracker {
             } else if !was_raised[i] {
                 self.alarm[i] = true;
                 self.fdi.false_alarms.count += 1;
+                if faulty.contains(&true) {
+                    self.fdi.false_alarms.wrong_actuator += 1;
+                }
             }
         }
         let isolated = (0..3).all(|j| faulty[j] || !flags[j]);
@@ -532,6 +539,7 @@ mod tests {
         assert!((d.fault_at - 2.0).abs() < 1e-9 && (d.detection_time.unwrap() - 0.4).abs() < 1e-9, "{d:?}");
         assert!(d.isolated);
         assert_eq!(fdi.false_alarms.count, 1);
+        assert_eq!(fdi.false_alarms.wrong_actuator, 1, "T flagged while n was faulty");
         assert!((fdi.false_alarms.time - 1.0).abs() < 1e-9, "{:?}", fdi.false_alarms);
     }
 
@@ -546,7 +554,7 @@ mod tests {
         let fdi = acc.finish().fdi;
         assert_eq!(fdi.detections.len(), 1);
         assert!(!fdi.detections[0].isolated && fdi.detections[0].detected_at.is_some());
-        assert_eq!(fdi.false_alarms.count, 1);
+        assert_eq!((fdi.false_alarms.count, fdi.false_alarms.wrong_actuator), (1, 1));
     }
 
     #[test]
