@@ -2,8 +2,12 @@
 
 mod common;
 
+use std::time::Duration;
+
+use common::hostile::send_and_never_read;
 use common::{kind, problem, svg_texts, Config, Server};
 use reqwest::StatusCode;
+use serde_json::Value;
 
 /// A quick scenario with the sigma_n fault inside its 25 s.
 const SCENARIO: &str = r#"{"duration": 25, "output_interval": 0.05}"#;
@@ -60,4 +64,43 @@ async fn a_bad_figure_or_scenario_is_422() {
         &kind("unsupported-media-type"),
     )
     .await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_figure_holds_response_memory_for_the_results_it_draws() {
+    let server = Server::start(Config { response_memory: 24 << 20, write_timeout: 3.0, ..Config::default() }).await;
+    // A full-resolution run (60,003 samples of 29 values and the chunks: 17 MB) holds its
+    // share of the 24 MiB while its client does not read.
+    let unread = send_and_never_read(
+        server.base.strip_prefix("http://").unwrap().parse().unwrap(),
+        2,
+        "/v1/simulations",
+        "application/json",
+    )
+    .await;
+    let mut health: Value = server.get("/v1/health").await.json().await.unwrap();
+    while health["response_memory"] == 0 {
+        tokio::time::sleep(Duration::from_millis(20)).await;
+        health = server.get("/v1/health").await.json().await.unwrap();
+    }
+    let figure = |interval: f64| {
+        let body = format!(r#"{{"output_interval": {interval}}}"#);
+        let server = &server;
+        async move { server.post("/v1/plots?figure=tracking", &body).await }
+    };
+    let full = figure(0.001).await;
+    let body = problem(full, StatusCode::SERVICE_UNAVAILABLE, &kind("overloaded")).await;
+    assert!(body["detail"].as_str().unwrap().contains("retry"), "{body}");
+    // Drawn from 601 samples the figure needs little, and is drawn meanwhile.
+    let coarse = figure(0.1).await;
+    assert_eq!(coarse.status(), StatusCode::OK);
+    assert!(coarse.text().await.unwrap().starts_with("<svg"));
+    // Once the unread response is closed at the write timeout, the full figure is drawn.
+    drop(unread);
+    tokio::time::sleep(Duration::from_secs(4)).await;
+    let full = figure(0.001).await;
+    assert_eq!(full.status(), StatusCode::OK);
+    assert!(full.text().await.unwrap().ends_with("</svg>\n"));
+    let health: Value = server.get("/v1/health").await.json().await.unwrap();
+    assert_eq!(health["response_memory"], 0, "given back after the last byte: {health}");
 }
