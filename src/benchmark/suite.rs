@@ -120,6 +120,22 @@ impl Suite {
                     ));
                 }
             }
+            // The flights model the loss of effectiveness only: a fault of another kind
+            // would be flown without it, so it is refused rather than ignored.
+            for key in ["actuator_faults", "sensor_faults"] {
+                let varied = case.campaign.variations.iter().position(|v| {
+                    v.path.as_slice().iter().any(|p| p == &format!("/{key}") || p.starts_with(&format!("/{key}/")))
+                });
+                let field = match (case.campaign.scenario.get(key), varied) {
+                    (Some(_), _) => format!("{field}/campaign/scenario/{key}"),
+                    (None, Some(v)) => format!("{field}/campaign/variations/{v}/path"),
+                    (None, None) => continue,
+                };
+                return Err(ValidationError::new(
+                    &field,
+                    format!("the benchmark's flights do not model `{key}` (suite {}); a case may vary the loss of effectiveness, noise, steps and gains", suite.suite),
+                ));
+            }
             for design in BenchDesign::ALL {
                 let plan = suite.plan(case, design).map_err(|e| {
                     ValidationError::new(&format!("{field}/campaign{}", e.field), format!("{design}: {}", e.message))
@@ -200,6 +216,15 @@ mod tests {
         let mut doc: Value = serde_json::from_str(SUITE_V1).unwrap();
         doc["cases"][3]["campaign"]["scenario"]["comm_step"] = (-1.0).into();
         assert_eq!(Suite::from_json(&doc.to_string()).unwrap_err().field, "/cases/3/campaign/scenario/comm_step");
+        let mut doc: Value = serde_json::from_str(SUITE_V1).unwrap();
+        doc["cases"][4]["campaign"]["scenario"]["actuator_faults"] = serde_json::json!({"n": {"stuck_at": [20, 2]}});
+        assert_eq!(Suite::from_json(&doc.to_string()).unwrap_err().field, "/cases/4/campaign/scenario/actuator_faults");
+        let mut doc: Value = serde_json::from_str(SUITE_V1).unwrap();
+        doc["cases"][0]["campaign"]["variations"] =
+            serde_json::json!([{"path": "/sensor_faults/chi/bias", "values": [[0, 0.01]]}]);
+        let err = Suite::from_json(&doc.to_string()).unwrap_err();
+        assert_eq!(err.field, "/cases/0/campaign/variations/0/path");
+        assert!(err.message.contains("do not model `sensor_faults`"), "{}", err.message);
         assert!(Suite::v1().select(&["nope".into()]).unwrap_err().contains("unknown case `nope`"));
     }
 }
