@@ -7,34 +7,61 @@
 //! step-size control of the error-controlled and the stiff integrators call these; `sqrt` and the
 //! arithmetic are correctly rounded by IEEE 754 everywhere and need no wrapper.
 
+/// The implementation: `libm`, or with the feature `platform-math` the platform's C library
+/// (to measure what the same bits everywhere cost; the FMUs and the published figures use `libm`).
+#[cfg(not(feature = "platform-math"))]
+use libm as imp;
+#[cfg(feature = "platform-math")]
+use platform as imp;
+
+/// The platform's C library under `libm`'s names.
+#[cfg(feature = "platform-math")]
+mod platform {
+    pub fn sin(x: f64) -> f64 {
+        x.sin()
+    }
+    pub fn cos(x: f64) -> f64 {
+        x.cos()
+    }
+    pub fn sincos(x: f64) -> (f64, f64) {
+        x.sin_cos()
+    }
+    pub fn asin(x: f64) -> f64 {
+        x.asin()
+    }
+    pub fn pow(x: f64, y: f64) -> f64 {
+        x.powf(y)
+    }
+}
+
 /// `sin(x)`.
 #[inline]
 pub fn sin(x: f64) -> f64 {
-    libm::sin(x)
+    imp::sin(x)
 }
 
 /// `cos(x)`.
 #[inline]
 pub fn cos(x: f64) -> f64 {
-    libm::cos(x)
+    imp::cos(x)
 }
 
 /// `(sin(x), cos(x))` in one argument reduction.
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    libm::sincos(x)
+    imp::sincos(x)
 }
 
 /// `asin(x)`.
 #[inline]
 pub fn asin(x: f64) -> f64 {
-    libm::asin(x)
+    imp::asin(x)
 }
 
 /// `x^y`.
 #[inline]
 pub fn powf(x: f64, y: f64) -> f64 {
-    libm::pow(x, y)
+    imp::pow(x, y)
 }
 
 #[cfg(test)]
