@@ -138,7 +138,7 @@ paths:
     post:
       tags:
       - campaigns
-      summary: Stores a campaign and queues it; its cases run on the service's workers, one campaign at a time.
+      summary: Stores a campaign and queues it; its cases run on the service's workers, one campaign after another (with `--nats`, on the worker fleet).
       description: |-
         The document is checked as a whole before anything runs (422 `invalid-campaign` names
         the field); a case that a variation makes invalid is an `invalid` case, not an error.

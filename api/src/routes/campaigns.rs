@@ -51,7 +51,7 @@ fn accepted(summary: CampaignSummary) -> Response {
     (StatusCode::ACCEPTED, [(header::LOCATION, location)], Json(summary)).into_response()
 }
 
-/// Stores a campaign and queues it; its cases run on the service's workers, one campaign at a time.
+/// Stores a campaign and queues it; its cases run on the service's workers, one campaign after another (with `--nats`, on the worker fleet).
 ///
 /// The document is checked as a whole before anything runs (422 `invalid-campaign` names
 /// the field); a case that a variation makes invalid is an `invalid` case, not an error.
