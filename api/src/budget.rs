@@ -1,8 +1,8 @@
 //! The compute budget of one request: integration steps times state size.
 
-use ftc::campaign::{self, CampaignSpec};
+use ftc::campaign::{self, CampaignPlan};
 use ftc::controller::CONTROLLER_STATES;
-use ftc::{Scenario, ValidationError};
+use ftc::Scenario;
 
 use crate::error::ApiError;
 
@@ -23,11 +23,11 @@ pub fn check(scenario: &Scenario, runs: u64, limit: u64) -> Result<(), ApiError>
     Ok(())
 }
 
-/// The most state-steps one case of `spec` integrates, and the variations that set it
-/// ([`campaign::costliest_case`]).
-pub fn worst_case(spec: &CampaignSpec) -> Result<(u64, Vec<usize>), ValidationError> {
-    let (steps, varied) = campaign::costliest_case(spec)?;
-    Ok((steps.saturating_mul(STATES), varied))
+/// The most state-steps one case of `plan` integrates, and the variations that set it
+/// ([`CampaignPlan::costliest_case`]).
+pub fn worst_case(plan: &CampaignPlan) -> (u64, &[usize]) {
+    let (steps, varied) = plan.costliest_case();
+    (steps.saturating_mul(STATES), varied)
 }
 
 #[cfg(test)]
@@ -49,15 +49,15 @@ mod tests {
 
     #[test]
     fn the_worst_case_of_a_campaign_takes_the_varied_steps_and_bounds() {
-        let spec = |json: &str| serde_json::from_str::<CampaignSpec>(json).unwrap();
+        let spec = |json: &str| CampaignPlan::new(&serde_json::from_str(json).unwrap());
         let plain =
             spec(r#"{"scenario": {"duration": 10}, "variations": [{"path": "/gains/zeta", "values": [30, 50]}]}"#);
-        assert_eq!(worst_case(&plain).unwrap(), (10_000 * 17, vec![]), "no variation of the budget's fields");
+        assert_eq!(worst_case(&plain.unwrap()), (10_000 * 17, &[][..]), "no variation of the budget's fields");
         let finer = spec(
-            r#"{"scenario": {"duration": 10}, "variations": [{"path": ["/step", "/comm_step"], "values": [0.001, 0.0001]}, {"path": "/duration", "uniform": [5, 20]}]}"#,
+            r#"{"scenario": {"duration": 10}, "variations": [{"path": ["/step", "/comm_step"], "values": [0.001, 0.0001]}, {"path": "/duration", "uniform": [5, 20]}], "samples": 1}"#,
         );
-        assert_eq!(worst_case(&finer).unwrap(), (200_000 * 17, vec![0, 1]), "the finest step over the longest draw");
+        assert_eq!(worst_case(&finer.unwrap()), (200_000 * 17, &[0, 1][..]), "the finest step over the longest draw");
         let normal = spec(r#"{"variations": [{"path": "/duration", "normal": {"mean": 5, "sd": 1}}], "samples": 2}"#);
-        assert_eq!(worst_case(&normal).unwrap_err().field, "/variations/0/normal");
+        assert_eq!(normal.unwrap_err().field, "/variations/0/normal", "refused when the plan is made");
     }
 }

@@ -21,6 +21,8 @@ pub struct CampaignPlan {
     pub success: Success,
     /// The base scenario, checked (what case `i` varies).
     scenario: Scenario,
+    /// The steps of the costliest case and the variations that set them ([`costliest_case`]).
+    costliest: (u64, Vec<usize>),
 }
 
 /// One case: its index, the values it gives the varied parameters (named by their
@@ -96,7 +98,8 @@ impl CampaignPlan {
             .and_then(|g| g.checked_mul(samples))
             .filter(|t| *t <= max)
             .ok_or_else(|| ValidationError::new("/variations", format!("the campaign has more than {max} cases")))?;
-        let (per_case, varied) = costliest_case(spec)?;
+        let costliest = costliest_case(spec)?;
+        let (per_case, varied) = (costliest.0, &costliest.1);
         let steps = total as f64 * per_case as f64;
         if steps > limits.total_steps {
             let field = match (varied.first(), spec.samples) {
@@ -120,6 +123,7 @@ impl CampaignPlan {
             grid: grid.unwrap_or(1),
             success: spec.success,
             scenario,
+            costliest,
         })
     }
 
@@ -130,6 +134,12 @@ impl CampaignPlan {
 
     pub fn is_empty(&self) -> bool {
         self.len() == 0
+    }
+
+    /// The integration steps of the costliest case, and the variations that set them
+    /// ([`costliest_case`], computed once when the plan is made).
+    pub fn costliest_case(&self) -> (u64, &[usize]) {
+        (self.costliest.0, &self.costliest.1)
     }
 
     /// The base scenario, before any variation.

@@ -114,7 +114,7 @@ impl Campaigns {
             let detail = format!("the campaign has {} cases, more than the limit of {cases} per campaign", plan.len());
             return Err(ApiError::Limit { field: Some(field.to_owned()), detail, limit: cases as u64 });
         }
-        let (per_case, varied) = budget::worst_case(spec).map_err(ApiError::InvalidCampaign)?;
+        let (per_case, varied) = budget::worst_case(plan);
         if per_case > work {
             let (field, which) = match varied.first() {
                 Some(i) => (format!("/variations/{i}"), "its variations give a case that needs"),
