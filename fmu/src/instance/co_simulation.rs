@@ -6,16 +6,16 @@ use super::{require, Failure, Instance, Interface, Outcome, State, Status};
 use crate::model::Model;
 
 impl<M: Model> Instance<M> {
-    /// Discards a step that diverged: the outputs stay the values last read (at
-    /// or before the start of the step; computed from the last good sub-step, and
-    /// refused when not finite, if none were ever read); the instance can only be
-    /// read, rolled back or ended.
+    /// Discards a step that diverged: the model stays at the last good sub-step, the
+    /// last successful time, and the outputs are computed there, so that what the
+    /// master reads afterwards describes that instant (when they are not finite
+    /// there, a get of them fails); the instance can only be read, rolled back or ended.
     pub(super) fn discard(&mut self, divergence: Divergence, t: f64, h: f64) -> Failure {
         self.state = State::StepFailed;
         self.terminated = true;
         self.last_step = Status::Discard;
-        self.outputs_current = self.outputs_known;
-        self.derivatives_current = false;
+        self.invalidate();
+        self.outputs_current = self.refresh().is_ok();
         Failure::discard(format!(
             "{divergence}; the step from {t} s over {h} s was discarded, the last successful time is {} s",
             self.last_successful_time()

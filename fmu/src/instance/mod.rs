@@ -72,8 +72,6 @@ pub struct Instance<M: Model> {
     state: State,
     start_time: f64,
     outputs_current: bool,
-    /// Outputs were computed since initialization ended: the store holds real values.
-    outputs_known: bool,
     derivatives_current: bool,
     terminated: bool,
     last_step: Status,
@@ -92,7 +90,6 @@ impl<M: Model> Instance<M> {
             state: State::Instantiated,
             start_time: 0.0,
             outputs_current: false,
-            outputs_known: false,
             derivatives_current: false,
             terminated: false,
             last_step: Status::Ok,

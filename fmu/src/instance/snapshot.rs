@@ -22,8 +22,7 @@ impl<M: Model> Instance<M> {
         let flags = u32::from(self.model.is_some())
             | u32::from(self.terminated) << 1
             | u32::from(self.outputs_current) << 2
-            | u32::from(self.derivatives_current) << 3
-            | u32::from(self.outputs_known) << 4;
+            | u32::from(self.derivatives_current) << 3;
         let words = [
             FORMAT_VERSION,
             M::LAYOUT_VERSION,
@@ -109,7 +108,6 @@ impl<M: Model> Instance<M> {
             state,
             start_time,
             outputs_current: flags & 4 != 0,
-            outputs_known: flags & 16 != 0,
             derivatives_current: flags & 8 != 0,
             terminated: flags & 2 != 0,
             last_step,

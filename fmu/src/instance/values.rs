@@ -34,9 +34,8 @@ impl<M: Model> Instance<M> {
         if self.outputs_current || self.state == State::Error {
             return Ok(());
         }
-        self.refresh().map_err(Failure::model)?;
+        self.refresh().map_err(|message| self.evaluation_failure(message))?;
         self.outputs_current = true;
-        self.outputs_known = self.model.is_some();
         Ok(())
     }
 
@@ -57,18 +56,30 @@ impl<M: Model> Instance<M> {
         };
         let mut buffer = [0.0; MAX_STATES];
         let dx = &mut buffer[..self.derivative_vrs.len()];
-        model.derivatives(&self.values, dx).map_err(|d| Failure::model(d.to_string()))?;
-        if let Some(i) = dx.iter().position(|v| !v.is_finite()) {
-            return Err(Failure::model(format!(
-                "{} is not a finite number",
-                M::VARIABLES[self.derivative_vrs[i]].name
-            )));
-        }
+        let evaluated = model.derivatives(&self.values, dx).map_err(|d| d.to_string()).and_then(|()| {
+            match dx.iter().position(|v| !v.is_finite()) {
+                Some(i) => Err(format!("{} is not a finite number", M::VARIABLES[self.derivative_vrs[i]].name)),
+                None => Ok(()),
+            }
+        });
+        evaluated.map_err(|message| self.evaluation_failure(message))?;
         for (&vr, &v) in self.derivative_vrs.iter().zip(dx.iter()) {
             self.values[vr] = v;
         }
         self.derivatives_current = true;
         Ok(())
+    }
+
+    /// A model evaluation that is singular or not finite. In Continuous-Time Mode it
+    /// is the importer's trial point (FMI 2.0.4 section 2.1.3, FMI 3.0 section 2.2.3):
+    /// `Discard`, the instance unchanged and usable, so that a variable-step integrator
+    /// retries a smaller step; elsewhere the model cannot go on: `Error`.
+    fn evaluation_failure(&self, message: String) -> Failure {
+        if self.state == State::ContinuousTimeMode {
+            Failure::discard(format!("{message}; the evaluation was discarded, retry with a smaller step"))
+        } else {
+            Failure::model(message)
+        }
     }
 
     pub(super) fn check_settable(&self, var: &Variable, ty: Type) -> Outcome {
