@@ -5,7 +5,7 @@
 //! `catch_unwind`, logging of every failure), checked views of the importer's
 //! arrays and strings, FMU state boxes, and the models this library implements.
 
-use std::any::Any;
+use std::any::{Any, TypeId};
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::{ptr, slice};
@@ -212,20 +212,62 @@ pub unsafe fn array_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Outcome<&'a
     }
 }
 
-/// Runs `body` on `given` converted to `f64`, on the stack for up to 32 values
-/// (a set call runs at every stage of an integrator).
-pub fn converted<T: Copy>(given: &[T], convert: fn(T) -> f64, body: impl FnOnce(&[f64]) -> Outcome) -> Outcome {
+/// Runs `body` on `given` converted to `f64`: in place when `T` is `f64`, else on the
+/// stack for up to 32 values (a set call runs at every stage of an integrator).
+pub fn converted<T: Copy + 'static>(
+    given: &[T],
+    convert: fn(T) -> f64,
+    body: impl FnOnce(&[f64]) -> Outcome,
+) -> Outcome {
+    if let Some(values) = as_f64(given) {
+        return body(values);
+    }
+    with_buffer(given.len(), |values| {
+        for (v, &g) in values.iter_mut().zip(given) {
+            *v = convert(g);
+        }
+        body(values)
+    })
+}
+
+/// Runs `body` on an `f64` array as long as `out` and converts what it wrote into `out`:
+/// in place when `T` is `f64`, else through a buffer as in [`converted`].
+pub fn gathered<T: 'static>(out: &mut [T], convert: fn(f64) -> T, body: impl FnOnce(&mut [f64]) -> Outcome) -> Outcome {
+    if let Some(values) = as_f64_mut(out) {
+        return body(values);
+    }
+    with_buffer(out.len(), |values| {
+        body(values)?;
+        for (o, &v) in out.iter_mut().zip(values.iter()) {
+            *o = convert(v);
+        }
+        Ok(())
+    })
+}
+
+/// `given` itself when its elements are `f64` (the Real and Float64 calls).
+fn as_f64<T: 'static>(given: &[T]) -> Option<&[f64]> {
+    // SAFETY: T is f64, so the slice is one of f64.
+    (TypeId::of::<T>() == TypeId::of::<f64>())
+        .then(|| unsafe { slice::from_raw_parts(given.as_ptr().cast::<f64>(), given.len()) })
+}
+
+fn as_f64_mut<T: 'static>(out: &mut [T]) -> Option<&mut [f64]> {
+    // SAFETY: as in `as_f64`.
+    (TypeId::of::<T>() == TypeId::of::<f64>())
+        .then(|| unsafe { slice::from_raw_parts_mut(out.as_mut_ptr().cast::<f64>(), out.len()) })
+}
+
+/// Runs `body` on `n` zeros, on the stack for up to 32.
+fn with_buffer(n: usize, body: impl FnOnce(&mut [f64]) -> Outcome) -> Outcome {
     let mut buffer = [0.0; 32];
     let mut heap = Vec::new();
-    let values = if given.len() <= buffer.len() {
-        &mut buffer[..given.len()]
+    let values = if n <= buffer.len() {
+        &mut buffer[..n]
     } else {
-        heap.resize(given.len(), 0.0);
+        heap.resize(n, 0.0);
         &mut heap[..]
     };
-    for (v, &g) in values.iter_mut().zip(given) {
-        *v = convert(g);
-    }
     body(values)
 }
 

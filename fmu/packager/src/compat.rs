@@ -147,7 +147,7 @@ fn fmi(what: &str, failure: Failure) -> String {
 
 fn get(slave: &mut dyn Fmu, vrs: &[u32]) -> Result<Vec<f64>, String> {
     let mut out = vec![0.0; vrs.len()];
-    slave.get(Type::Real, vrs, &mut |i, v| out[i] = v).map_err(|f| fmi("fmi2GetReal", f))?;
+    slave.get(Type::Real, vrs, &mut out).map_err(|f| fmi("fmi2GetReal", f))?;
     Ok(out)
 }
 

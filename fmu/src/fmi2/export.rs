@@ -151,7 +151,7 @@ pub unsafe extern "C" fn fmi2Reset(c: Component) -> Status {
     })
 }
 
-unsafe fn get<T>(
+unsafe fn get<T: 'static>(
     c: Component,
     function: &'static str,
     ty: Type,
@@ -163,11 +163,11 @@ unsafe fn get<T>(
     call(c, function, mask::GET, |h| {
         let vrs = unsafe { array(vr, n, "vr[]") }?;
         let out = unsafe { array_mut(value, n, "value[]") }?;
-        h.fmu.get(ty, vrs, &mut |i, v| out[i] = convert(v))
+        glue::gathered(out, convert, |values| h.fmu.get(ty, vrs, values))
     })
 }
 
-unsafe fn set<T: Copy>(
+unsafe fn set<T: Copy + 'static>(
     c: Component,
     function: &'static str,
     allowed: u32,

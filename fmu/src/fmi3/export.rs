@@ -212,7 +212,7 @@ fn scalars(n_vr: usize, n_values: usize) -> Outcome {
     }
 }
 
-unsafe fn get<T>(
+unsafe fn get<T: 'static>(
     c: Instance,
     function: &'static str,
     ty: Type,
@@ -226,11 +226,11 @@ unsafe fn get<T>(
         scalars(n_vr, n_values)?;
         let vrs = unsafe { array(vr, n_vr, "valueReferences[]") }?;
         let out = unsafe { array_mut(value, n_values, "values[]") }?;
-        h.fmu.get(ty, vrs, &mut |i, v| out[i] = convert(v))
+        glue::gathered(out, convert, |values| h.fmu.get(ty, vrs, values))
     })
 }
 
-unsafe fn set<T: Copy>(
+unsafe fn set<T: Copy + 'static>(
     c: Instance,
     function: &'static str,
     allowed: u32,

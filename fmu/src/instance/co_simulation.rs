@@ -6,16 +6,26 @@ use super::{require, Failure, Instance, Interface, Outcome, State, Status};
 use crate::model::Model;
 
 impl<M: Model> Instance<M> {
-    /// Discards a step that diverged: the model stays at the last good sub-step, the
-    /// last successful time, and the outputs are computed there, so that what the
-    /// master reads afterwards describes that instant (when they are not finite
-    /// there, a get of them fails); the instance can only be read, rolled back or ended.
+    /// Discards a step that diverged so that the last successful time and the outputs
+    /// read afterwards describe the same instant: the last good sub-step, where the
+    /// model stopped, with the outputs computed there; when they are not finite there,
+    /// the step's start `t` with the outputs of `t` (if they were current when the step
+    /// began; else a get of them fails). The instance can only be read, rolled back or ended.
     pub(super) fn discard(&mut self, divergence: Divergence, t: f64, h: f64) -> Failure {
         self.state = State::StepFailed;
         self.terminated = true;
         self.last_step = Status::Discard;
+        let at_start = self.outputs_current.then(|| self.values.clone());
         self.invalidate();
-        self.outputs_current = self.refresh().is_ok();
+        self.outputs_current = match (self.refresh(), at_start) {
+            (Ok(()), _) => true,
+            (Err(_), Some(values)) => {
+                self.values = values;
+                self.model.as_mut().expect("a model exists in Step Mode").set_time(t);
+                true
+            }
+            (Err(_), None) => false,
+        };
         Failure::discard(format!(
             "{divergence}; the step from {t} s over {h} s was discarded, the last successful time is {} s",
             self.last_successful_time()

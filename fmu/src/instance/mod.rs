@@ -8,6 +8,7 @@
 //! call is legal in which [`State`] and the C types; they call [`Fmu`], which
 //! [`Instance`] implements for every [`Model`].
 
+mod access;
 mod co_simulation;
 mod model_exchange;
 mod snapshot;
@@ -15,13 +16,14 @@ mod state_machine;
 mod values;
 
 use std::any::Any;
+use std::sync::Arc;
 
 pub use model_exchange::EventUpdate;
 use state_machine::require;
 pub use state_machine::{Failure, Interface, Outcome, State, Status, CALLS, LOG_CATEGORIES};
 
 use crate::model::Model;
-use crate::variables::{derivatives, start_values, Type};
+use crate::variables::{start_values, Type};
 
 /// What the export layers call on an instance, whatever its model.
 pub trait Fmu {
@@ -34,8 +36,8 @@ pub trait Fmu {
     fn exit_initialization_mode(&mut self) -> Outcome;
     fn terminate(&mut self) -> Outcome;
     fn reset(&mut self);
-    /// Reads the variables `vrs` of type `ty` into `out`.
-    fn get(&mut self, ty: Type, vrs: &[u32], out: &mut dyn FnMut(usize, f64)) -> Outcome;
+    /// Reads the variables `vrs` of type `ty` into `out` (as long as `vrs`).
+    fn get(&mut self, ty: Type, vrs: &[u32], out: &mut [f64]) -> Outcome;
     /// Sets the variables `vrs` of type `ty`; all or none are taken.
     fn set(&mut self, ty: Type, vrs: &[u32], values: &[f64]) -> Outcome;
     fn do_step(&mut self, t: f64, h: f64) -> Outcome;
@@ -75,10 +77,8 @@ pub struct Instance<M: Model> {
     derivatives_current: bool,
     terminated: bool,
     last_step: Status,
-    /// Value references of the state derivatives, in state order.
-    derivative_vrs: Vec<usize>,
-    /// Value references of the outputs and the states that are no output.
-    output_vrs: Vec<usize>,
+    /// The checks and copies of every call, precomputed from the variable table.
+    tables: Arc<access::Tables>,
 }
 
 impl<M: Model> Instance<M> {
@@ -93,10 +93,7 @@ impl<M: Model> Instance<M> {
             derivatives_current: false,
             terminated: false,
             last_step: Status::Ok,
-            derivative_vrs: derivatives(M::VARIABLES).collect(),
-            output_vrs: (0..M::VARIABLES.len())
-                .filter(|&vr| M::VARIABLES[vr].is_calculated() && M::VARIABLES[vr].derivative_of.is_none())
-                .collect(),
+            tables: Arc::new(access::Tables::new(M::VARIABLES)),
         }
     }
 
@@ -151,7 +148,7 @@ impl<M: Model> Fmu for Instance<M> {
         Instance::reset(self)
     }
 
-    fn get(&mut self, ty: Type, vrs: &[u32], out: &mut dyn FnMut(usize, f64)) -> Outcome {
+    fn get(&mut self, ty: Type, vrs: &[u32], out: &mut [f64]) -> Outcome {
         Instance::get(self, ty, vrs, out)
     }
 

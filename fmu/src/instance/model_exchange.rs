@@ -1,5 +1,6 @@
 //! Model Exchange: continuous states, derivatives, time and step events.
 
+use super::access::all_finite;
 use super::{require, Failure, Instance, Interface, Outcome, State};
 use crate::model::Model;
 
@@ -15,7 +16,7 @@ pub struct EventUpdate {
 
 impl<M: Model> Instance<M> {
     pub(super) fn number_of_states(&self) -> usize {
-        self.derivative_vrs.len()
+        self.tables.derivative_vrs.len()
     }
 
     pub(super) fn enter_event_mode(&mut self) -> Outcome {
@@ -81,7 +82,8 @@ impl<M: Model> Instance<M> {
                 x.len()
             )));
         }
-        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+        if !all_finite(x) {
+            let i = x.iter().position(|v| !v.is_finite()).expect("a value is not finite");
             return Err(Failure::usage(format!("continuous state {i} = {} is not a finite number", x[i])));
         }
         self.model_mut()?.set_continuous_states(x);
@@ -114,11 +116,15 @@ impl<M: Model> Instance<M> {
                 dx.len()
             )));
         }
-        self.update_derivatives()?;
-        for (out, &vr) in dx.iter_mut().zip(&self.derivative_vrs) {
-            *out = self.values[vr];
+        // Current (or, in the error state, the last the model gave): from the value store;
+        // else evaluated straight into the importer's array.
+        if self.derivatives_current || self.state == State::Error {
+            for (out, &vr) in dx.iter_mut().zip(&self.tables.derivative_vrs) {
+                *out = self.values[vr];
+            }
+            return Ok(());
         }
-        Ok(())
+        self.evaluate_derivatives(dx)
     }
 
     pub(super) fn nominals(&self, nominals: &mut [f64]) -> Outcome {

@@ -111,8 +111,7 @@ impl<M: Model> Instance<M> {
             derivatives_current: flags & 8 != 0,
             terminated: flags & 2 != 0,
             last_step,
-            derivative_vrs: self.derivative_vrs.clone(),
-            output_vrs: self.output_vrs.clone(),
+            tables: self.tables.clone(),
         })
     }
 

@@ -1,6 +1,7 @@
 //! The value store: reading and setting variables by value reference, and
 //! bringing outputs and state derivatives up to date with the inputs.
 
+use super::access::{all_finite, CALCULATED, DERIVATIVE, INDEPENDENT};
 use super::{Failure, Instance, Outcome, State};
 use crate::model::Model;
 use crate::variables::{Causality, Type, Variable};
@@ -24,8 +25,8 @@ impl<M: Model> Instance<M> {
             None => M::build(values, self.start_time)?.outputs(values),
         };
         result.map_err(|d| d.to_string())?;
-        match self.output_vrs.iter().find(|&&vr| !values[vr].is_finite()) {
-            Some(&vr) => Err(format!("{} = {} is not a finite number", M::VARIABLES[vr].name, values[vr])),
+        match self.tables.non_finite_output(values) {
+            Some(vr) => Err(format!("{} = {} is not a finite number", M::VARIABLES[vr].name, values[vr])),
             None => Ok(()),
         }
     }
@@ -44,6 +45,14 @@ impl<M: Model> Instance<M> {
         if self.derivatives_current || self.state == State::Error {
             return Ok(());
         }
+        let mut buffer = [0.0; MAX_STATES];
+        let n = self.tables.derivative_vrs.len();
+        self.evaluate_derivatives(&mut buffer[..n])
+    }
+
+    /// Evaluates the state derivatives into `dx` (in state order) and the value store,
+    /// the outputs brought up to date first; a derivative that is not finite is refused.
+    pub(super) fn evaluate_derivatives(&mut self, dx: &mut [f64]) -> Outcome {
         self.update_outputs()?;
         // Before initialization ends (the derivatives are initial unknowns): a provisional model.
         let mut provisional;
@@ -54,16 +63,17 @@ impl<M: Model> Instance<M> {
                 &mut provisional
             }
         };
-        let mut buffer = [0.0; MAX_STATES];
-        let dx = &mut buffer[..self.derivative_vrs.len()];
-        let evaluated = model.derivatives(&self.values, dx).map_err(|d| d.to_string()).and_then(|()| {
-            match dx.iter().position(|v| !v.is_finite()) {
-                Some(i) => Err(format!("{} is not a finite number", M::VARIABLES[self.derivative_vrs[i]].name)),
-                None => Ok(()),
-            }
-        });
+        let derivative_vrs = &self.tables.derivative_vrs;
+        let evaluated =
+            model.derivatives(&self.values, dx).map_err(|d| d.to_string()).and_then(|()| match all_finite(dx) {
+                true => Ok(()),
+                false => {
+                    let i = dx.iter().position(|v| !v.is_finite()).expect("a derivative is not finite");
+                    Err(format!("{} is not a finite number", M::VARIABLES[derivative_vrs[i]].name))
+                }
+            });
         evaluated.map_err(|message| self.evaluation_failure(message))?;
-        for (&vr, &v) in self.derivative_vrs.iter().zip(dx.iter()) {
+        for (&vr, &v) in self.tables.derivative_vrs.iter().zip(dx.iter()) {
             self.values[vr] = v;
         }
         self.derivatives_current = true;
@@ -105,42 +115,88 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    pub(super) fn get(&mut self, ty: Type, vrs: &[u32], out: &mut dyn FnMut(usize, f64)) -> Outcome {
-        let (mut calculated, mut derivative) = (false, false);
+    /// Reads `vrs` into `out` (as long). The array is checked in one pass over the
+    /// precomputed [`super::access::Access`] table; a refused one gets its message from the variable table.
+    pub(super) fn get(&mut self, ty: Type, vrs: &[u32], out: &mut [f64]) -> Outcome {
+        let mut reads = 0;
         for &vr in vrs {
-            let var = variable(M::VARIABLES, vr)?;
-            if var.ty != ty {
-                return Err(Failure::usage(format!("{} is a {:?} variable, not {ty:?}", var.name, var.ty)));
+            match self.tables.access.get(vr as usize) {
+                Some(access) if access.ty == ty => reads |= access.reads,
+                _ => return Err(Self::refused_get(ty, vrs)),
             }
-            calculated |= var.is_calculated();
-            derivative |= var.derivative_of.is_some();
         }
-        if derivative {
+        if reads & DERIVATIVE != 0 {
             self.update_derivatives()?;
-        } else if calculated {
+        } else if reads & CALCULATED != 0 {
             self.update_outputs()?;
         }
-        for (i, &vr) in vrs.iter().enumerate() {
-            let independent = M::VARIABLES[vr as usize].causality == Causality::Independent;
-            out(i, if independent { self.last_successful_time() } else { self.values[vr as usize] });
+        for (out, &vr) in out.iter_mut().zip(vrs) {
+            *out = self.values[vr as usize];
+        }
+        if reads & INDEPENDENT != 0 {
+            let t = self.last_successful_time();
+            for (out, &vr) in out.iter_mut().zip(vrs) {
+                if self.tables.access[vr as usize].reads & INDEPENDENT != 0 {
+                    *out = t;
+                }
+            }
         }
         Ok(())
     }
 
+    /// Why a get of `vrs` as `ty` is refused: the first unknown or mistyped reference.
+    #[cold]
+    #[inline(never)]
+    fn refused_get(ty: Type, vrs: &[u32]) -> Failure {
+        for &vr in vrs {
+            match variable(M::VARIABLES, vr) {
+                Err(failure) => return failure,
+                Ok(var) if var.ty != ty => {
+                    return Failure::usage(format!("{} is a {:?} variable, not {ty:?}", var.name, var.ty))
+                }
+                Ok(_) => {}
+            }
+        }
+        unreachable!("the access table refused a get the variable table takes")
+    }
+
+    /// Sets `vrs` to `values`, all or none. The checks (type, settability in this state,
+    /// bounds, finiteness) are one pass over the precomputed [`super::access::Access`] table; a refused
+    /// call gets its message from the variable table.
     pub(super) fn set(&mut self, ty: Type, vrs: &[u32], values: &[f64]) -> Outcome {
+        let mut feeds_outputs = false;
         for (&vr, &value) in vrs.iter().zip(values) {
-            let var = variable(M::VARIABLES, vr)?;
-            self.check_settable(var, ty)?;
-            if let Some(reason) = var.reject(value) {
-                return Err(Failure::discard(format!("{reason}; the value was not taken")));
+            match self.tables.access.get(vr as usize) {
+                Some(access) if access.takes(ty, self.state, value) => feeds_outputs |= access.feeds_outputs,
+                _ => return Err(self.refused_set(ty, vrs, values)),
             }
         }
         for (&vr, &value) in vrs.iter().zip(values) {
             self.values[vr as usize] = value;
         }
-        if !vrs.is_empty() {
+        if feeds_outputs {
             self.invalidate();
+        } else if !vrs.is_empty() {
+            self.derivatives_current = false;
         }
         Ok(())
+    }
+
+    /// Why a set is refused: the first value reference that is unknown, of another type,
+    /// not settable now (Error), or whose value is out of bounds or not finite (Discard).
+    #[cold]
+    #[inline(never)]
+    fn refused_set(&self, ty: Type, vrs: &[u32], values: &[f64]) -> Failure {
+        let first = || -> Outcome {
+            for (&vr, &value) in vrs.iter().zip(values) {
+                let var = variable(M::VARIABLES, vr)?;
+                self.check_settable(var, ty)?;
+                if let Some(reason) = var.reject(value) {
+                    return Err(Failure::discard(format!("{reason}; the value was not taken")));
+                }
+            }
+            Ok(())
+        };
+        first().expect_err("the access table refused a set the variable table takes")
     }
 }
