@@ -283,6 +283,27 @@ static void start(Unit *unit, const char *library, const char *name, const char 
     ok(unit->exit_initialization_mode(unit->c), "fmi2ExitInitializationMode");
 }
 
+/* CVODE's counters, which CVodeReInit resets: summed over the restarts. */
+typedef struct {
+    long steps, rhs_for_jacobian, jacobians, newton, error_fails, setups;
+} Counters;
+
+static void add_counters(void *cvode, Counters *total) {
+    long steps, rhs_ls, jac, newton, fails, setups;
+    CVodeGetNumSteps(cvode, &steps);
+    CVodeGetNumLinRhsEvals(cvode, &rhs_ls);
+    CVodeGetNumJacEvals(cvode, &jac);
+    CVodeGetNumNonlinSolvIters(cvode, &newton);
+    CVodeGetNumErrTestFails(cvode, &fails);
+    CVodeGetNumLinSolvSetups(cvode, &setups);
+    total->steps += steps;
+    total->rhs_for_jacobian += rhs_ls;
+    total->jacobians += jac;
+    total->newton += newton;
+    total->error_fails += fails;
+    total->setups += setups;
+}
+
 static const char *usage =
     "plant=LIB plant_guid=G controller=LIB controller_guid=G plant_x=VRS plant_u=VRS ctrl_x=VRS ctrl_u=VRS\n"
     "plant_states=VRS plant_ders=VRS ctrl_states=VRS ctrl_ders=VRS record=VRS csv=PATH\n"
@@ -340,6 +361,7 @@ int main(int argc, char **argv) {
     long k = 0; /* the next sample is at k * interval */
     long samples = (long)ceil(duration / interval - 1e-9);
     double t = 0.0;
+    Counters total = {0};
     sample(&lp, csv, 0.0, yv);
     k = 1;
     while (t < duration) {
@@ -365,6 +387,7 @@ int main(int argc, char **argv) {
         if ((enter_p || enter_c || time_event) && t < duration) {
             lp.events++;
             if (event_update(&lp, 1, &next_event)) states(&lp, yv);
+            add_counters(cvode, &total);
             if (CVodeReInit(cvode, t, y)) die("CVodeReInit");
         }
         /* A sample at the step's end is taken after its events (the right limit at a fault jump). */
@@ -373,19 +396,13 @@ int main(int argc, char **argv) {
     wall = now() - wall;
     fclose(csv);
 
-    long steps, rhs_ls, jac_evals, newton, error_fails, lin_setups;
-    CVodeGetNumSteps(cvode, &steps);
-    CVodeGetNumLinRhsEvals(cvode, &rhs_ls);
-    CVodeGetNumJacEvals(cvode, &jac_evals);
-    CVodeGetNumNonlinSolvIters(cvode, &newton);
-    CVodeGetNumErrTestFails(cvode, &error_fails);
-    CVodeGetNumLinSolvSetups(cvode, &lin_setups);
+    add_counters(cvode, &total);
     printf("{\"jacobian\": \"%s\", \"rtol\": %g, \"atol\": %g, \"rhs_evaluations\": %ld, \"rhs_for_jacobian\": %ld, "
            "\"rhs_for_samples\": %ld, \"jacobian_evaluations\": %ld, \"directional_derivative_calls\": %ld, "
            "\"steps\": %ld, \"newton_iterations\": %ld, \"error_test_failures\": %ld, \"linear_solver_setups\": %ld, "
            "\"discards\": %ld, \"events\": %ld, \"wall_s\": %.6f}\n",
-           jac, rtol, atol, lp.rhs - rhs_ls, rhs_ls, lp.output_rhs, jac_evals, lp.dd_calls, steps, newton,
-           error_fails, lin_setups, lp.discards, lp.events, wall);
+           jac, rtol, atol, lp.rhs - total.rhs_for_jacobian, total.rhs_for_jacobian, lp.output_rhs, total.jacobians,
+           lp.dd_calls, total.steps, total.newton, total.error_fails, total.setups, lp.discards, lp.events, wall);
 
     ok(lp.plant.terminate(lp.plant.c), "plant fmi2Terminate");
     ok(lp.controller.terminate(lp.controller.c), "controller fmi2Terminate");
