@@ -124,7 +124,9 @@ def test_the_closed_loop_under_cvode_equals_the_core(cvode_master, loop, core, r
     # The fault ramps and jumps and the reference corners are time events; sigma_hat's
     # projection and the fault flags are step events.
     assert stats["events"] >= 8, stats
-    assert stats["steps"] > 0 and stats["jacobian_evaluations"] > 0 and stats["rhs_for_jacobian"] > 0, stats
+    # CVODE's difference quotients: 17 right-hand sides (one per state) per Jacobian.
+    assert stats["jacobian_evaluations"] > 0 and stats["rhs_for_jacobian"] == 17 * stats["jacobian_evaluations"], stats
+    assert stats["steps"] > 1000 and stats["rhs_evaluations"] >= stats["steps"], stats
     assert stats["directional_derivative_calls"] == 0 and stats["discards"] == 0, stats
 
 
