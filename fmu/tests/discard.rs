@@ -4,16 +4,17 @@
 //! gets through; after a Co-Simulation Discard, the last successful time and the
 //! outputs read afterwards describe the same instant.
 
+mod common;
+
 use std::cell::RefCell;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr;
 
+use common::silent_callbacks;
 use ftc::cosim::PlantUnit;
 use ftc::uav::UavParams;
 use ftc_fmu::fmi2::export::*;
-use ftc_fmu::fmi2::{
-    CallbackFunctions, Component, EventInfo, Status, CO_SIMULATION, LAST_SUCCESSFUL_TIME, MODEL_EXCHANGE,
-};
+use ftc_fmu::fmi2::{Component, EventInfo, Status, CO_SIMULATION, LAST_SUCCESSFUL_TIME, MODEL_EXCHANGE};
 use ftc_fmu::fmi3::export::*;
 use ftc_fmu::model::instantiation_token;
 use ftc_fmu::plant::{SCENARIO, T, V, V0};
@@ -21,13 +22,7 @@ use ftc_fmu::{FtcController, Model, Plant};
 use nalgebra::Vector3;
 
 fn instantiate2<M: Model>(kind: i32) -> Component {
-    let callbacks = CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: ptr::null_mut(),
-    };
+    let callbacks = silent_callbacks();
     let token = CString::new(instantiation_token::<M>()).unwrap();
     let c = unsafe { fmi2Instantiate(c"unit".as_ptr(), kind, token.as_ptr(), ptr::null(), &callbacks, 0, 0) };
     assert!(!c.is_null());

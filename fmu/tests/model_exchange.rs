@@ -9,9 +9,10 @@ use std::ffi::CString;
 use std::ptr;
 
 use common::master::{run, Fmi2, Fmi3, Recording};
+use common::silent_callbacks;
 use ftc::{simulate, Scenario, SimResult};
 use ftc_fmu::fmi2::export::*;
-use ftc_fmu::fmi2::{CallbackFunctions, EventInfo, Status, CO_SIMULATION, MODEL_EXCHANGE};
+use ftc_fmu::fmi2::{EventInfo, Status, CO_SIMULATION, MODEL_EXCHANGE};
 use ftc_fmu::model::instantiation_token;
 use ftc_fmu::{FtcController, Plant};
 
@@ -91,13 +92,7 @@ fn fmi3_model_exchange_equals_fmi2_bit_for_bit() {
 }
 
 fn instantiate(kind: i32, token: &str) -> ftc_fmu::fmi2::Component {
-    let callbacks = CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: ptr::null_mut(),
-    };
+    let callbacks = silent_callbacks();
     let token = CString::new(token).unwrap();
     unsafe { fmi2Instantiate(c"me".as_ptr(), kind, token.as_ptr(), ptr::null(), &callbacks, 0, 0) }
 }
