@@ -17,8 +17,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::gains::Gains;
 use crate::governor::{self, Deliverable, GovernorGains};
-use crate::observer::AuxiliarySystem;
-use crate::plant::NonAffinePlant;
+use crate::observer::{norm_squared, AuxiliarySystem};
+use crate::plant::{limit, re, LoopScalar, NonAffinePlant};
 use crate::reference::{ReferenceModel, ReferenceState};
 
 /// Which control law closes the loop.
@@ -36,19 +36,20 @@ pub enum ControllerKind {
 /// Number of scalar states the controller integrates.
 pub const CONTROLLER_STATES: usize = 14;
 
-/// The controller's integrated states: auxiliary system, input filter, reference models.
+/// The controller's integrated states: auxiliary system, input filter, reference models
+/// (over `f64`, or dual numbers for the Jacobians of [`crate::cosim::ControllerUnit::jacobian`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ControllerState {
+pub struct ControllerState<D = f64> {
     /// Auxiliary system output x^ (eq. 8).
-    pub x_hat: Vector3<f64>,
+    pub x_hat: Vector3<D>,
     /// LOE estimate sigma^ (eq. 9).
-    pub sigma_hat: Vector3<f64>,
+    pub sigma_hat: Vector3<D>,
     /// Adaptive sliding gain m (eq. 11).
-    pub m: f64,
+    pub m: D,
     /// Filtered input u_n (eq. 19).
-    pub u_n: Vector3<f64>,
+    pub u_n: Vector3<D>,
     /// Reference model state (eq. 5).
-    pub reference: ReferenceState,
+    pub reference: ReferenceState<D>,
 }
 
 impl Add for ControllerState {
@@ -97,6 +98,24 @@ impl ControllerState {
     }
 
     pub fn from_vector(v: &SVector<f64, CONTROLLER_STATES>) -> Self {
+        ControllerState::from_vector_over(v)
+    }
+}
+
+impl<D: LoopScalar> ControllerState<D> {
+    /// [`ControllerState::to_vector`] over any [`LoopScalar`].
+    pub fn to_vector_over(&self) -> SVector<D, CONTROLLER_STATES> {
+        let mut v = SVector::<D, CONTROLLER_STATES>::from_element(D::from(0.0));
+        v.fixed_rows_mut::<3>(0).copy_from(&self.x_hat);
+        v.fixed_rows_mut::<3>(3).copy_from(&self.sigma_hat);
+        v[6] = self.m;
+        v.fixed_rows_mut::<3>(7).copy_from(&self.u_n);
+        v.fixed_rows_mut::<4>(10).copy_from(&self.reference);
+        v
+    }
+
+    /// [`ControllerState::from_vector`] over any [`LoopScalar`].
+    pub fn from_vector_over(v: &SVector<D, CONTROLLER_STATES>) -> Self {
         Self {
             x_hat: v.fixed_rows::<3>(0).into(),
             sigma_hat: v.fixed_rows::<3>(3).into(),
@@ -105,18 +124,31 @@ impl ControllerState {
             reference: v.fixed_rows::<4>(10).into(),
         }
     }
+
+    /// The real parts.
+    pub fn re(&self) -> ControllerState {
+        ControllerState {
+            x_hat: re(&self.x_hat),
+            sigma_hat: re(&self.sigma_hat),
+            m: self.m.re(),
+            u_n: re(&self.u_n),
+            reference: self.reference.map(|v| v.re()),
+        }
+    }
 }
 
 /// `Fd^+ rhs`: with as many inputs as states the generalized inverse of Remark 4 is
 /// the inverse, which must exist; a numerically singular `Fd` is reported.
-fn inverse_solve(fd: &Matrix3<f64>, rhs: &Vector3<f64>) -> Result<Vector3<f64>, &'static str> {
+fn inverse_solve<D: LoopScalar>(fd: &Matrix3<D>, rhs: &Vector3<D>) -> Result<Vector3<D>, &'static str> {
     // The rows of the inverse of [c0 c1 c2] are (c1 x c2, c2 x c0, c0 x c1) / det.
     let (c0, c1, c2) = (fd.column(0), fd.column(1), fd.column(2));
     let rows = [c1.cross(&c2), c2.cross(&c0), c0.cross(&c1)];
     let det = c0.dot(&rows[0]);
     // Hadamard ratio |det| / prod ||c_i||: scale-free, 0 for a singular matrix.
-    let scale_sq = c0.norm_squared() * c1.norm_squared() * c2.norm_squared();
-    if !det.is_finite() || det * det <= 1e-24 * scale_sq {
+    let norm_sq = |c: nalgebra::MatrixView3x1<D>| norm_squared(&c.into_owned()).re();
+    let scale_sq = norm_sq(c0) * norm_sq(c1) * norm_sq(c2);
+    let det_re = det.re();
+    if !det_re.is_finite() || det_re * det_re <= 1e-24 * scale_sq {
         return Err("dF/du is singular: the reconfigurable controller cannot invert the plant");
     }
     Ok(Vector3::new(rows[0].dot(rhs), rows[1].dot(rhs), rows[2].dot(rhs)) / det)
@@ -181,19 +213,33 @@ impl<P: NonAffinePlant + Deliverable> Controller<P> {
         }
     }
 
+    /// [`Self::governed`] over any [`LoopScalar`]. The governor is differentiated as
+    /// passing its commands through (exact wherever the mission is feasible, where it passes
+    /// them bit for bit); where it bounds a command its envelope's partials are left out.
+    fn governed_over<D: LoopScalar>(&self, x: &Vector3<D>, s: &ControllerState<D>, r: &Vector3<D>) -> Vector3<D> {
+        match &self.governor {
+            Some(_) => {
+                let governed = self.governed(&re(x), &s.re(), &re(r));
+                r.zip_map(&governed, |v, g| if v.re() == g { v } else { D::from(g) })
+            }
+            None => *r,
+        }
+    }
+
     /// The control `u` of eq. (21) (or of the baseline) at measured state `x` and the
-    /// mission's reference `r`.
-    pub fn control(
+    /// mission's reference `r`, over `f64` or dual numbers ([`crate::cosim::ControllerUnit::jacobian`]; with command
+    /// limits, a limited channel has the one-sided derivative of [`crate::plant::limit`]).
+    pub fn control<D: LoopScalar>(
         &self,
-        x: &Vector3<f64>,
-        s: &ControllerState,
-        r: &Vector3<f64>,
-    ) -> Result<Vector3<f64>, &'static str> {
-        if let Some(reason) = self.plant.singular_state(x) {
+        x: &Vector3<D>,
+        s: &ControllerState<D>,
+        r: &Vector3<D>,
+    ) -> Result<Vector3<D>, &'static str> {
+        if let Some(reason) = self.plant.singular_state(&re(x)) {
             return Err(reason);
         }
-        let r = &self.governed(x, s, r);
-        let (f_n, fd) = self.plant.f_and_jacobian_u(x, &s.u_n, &s.sigma_hat);
+        let r = &self.governed_over(x, s, r);
+        let (f_n, fd) = D::f_and_jacobian_u(&self.plant, x, &s.u_n, &s.sigma_hat);
         let fn_term = f_n - fd * s.u_n;
         let x_m = ReferenceModel::output(&s.reference);
         let x_m_rate = ReferenceModel::output_rate(&self.reference.rates(&s.reference, r));
@@ -204,23 +250,29 @@ impl<P: NonAffinePlant + Deliverable> Controller<P> {
                 self.observer.a_times(&x_tilde)
                     + fn_term
                     + self.observer.sliding_term(&x_tilde, s.m)
-                    + self.k.component_mul(&e_hat)
+                    + e_hat.zip_map(&self.k, |e, k| e * k)
                     - x_m_rate
             }
-            ControllerKind::Baseline => fn_term + self.k.component_mul(&(x - x_m)) - x_m_rate,
+            ControllerKind::Baseline => fn_term + (x - x_m).zip_map(&self.k, |e, k| e * k) - x_m_rate,
         };
         let u = -inverse_solve(&fd, &bracket)?;
-        Ok(if self.command_limits { self.plant.limit(&u) } else { u })
+        Ok(if self.command_limits { limit(&self.plant, &u) } else { u })
     }
 
     /// Time derivative of the controller state with measured `x`, applied command `u`, reference `r`.
     /// With command limits, `u` is taken as the actuators deliver it (limited), so that the
     /// input filter cannot wind up and the auxiliary system learns from what acted.
-    pub fn rates(&self, x: &Vector3<f64>, u: &Vector3<f64>, s: &ControllerState, r: &Vector3<f64>) -> ControllerState {
-        let r = &self.governed(x, s, r);
+    pub fn rates<D: LoopScalar>(
+        &self,
+        x: &Vector3<D>,
+        u: &Vector3<D>,
+        s: &ControllerState<D>,
+        r: &Vector3<D>,
+    ) -> ControllerState<D> {
+        let r = &self.governed_over(x, s, r);
         let delivered;
         let u = if self.command_limits {
-            delivered = self.plant.limit(u);
+            delivered = limit(&self.plant, u);
             &delivered
         } else {
             u
@@ -231,13 +283,16 @@ impl<P: NonAffinePlant + Deliverable> Controller<P> {
                 let o = self.observer.rates(&self.plant, x, u, u_g1, &s.x_hat, &s.sigma_hat, s.m);
                 (o.x_hat, o.sigma_hat, o.m)
             }
-            ControllerKind::Baseline => (Vector3::zeros(), Vector3::zeros(), 0.0),
+            ControllerKind::Baseline => {
+                let zero = D::from(0.0);
+                (Vector3::from_element(zero), Vector3::from_element(zero), zero)
+            }
         };
         ControllerState {
             x_hat,
             sigma_hat,
             m,
-            u_n: (u - s.u_n) * self.zeta,
+            u_n: (u - s.u_n) * D::from(self.zeta),
             reference: self.reference.rates(&s.reference, r),
         }
     }

@@ -5,13 +5,14 @@
 
 use std::cell::Cell;
 
-use nalgebra::Vector3;
+use nalgebra::{SMatrix, SVector, Vector3};
+use num_dual::DualSVec64;
 
-use crate::controller::{Controller, ControllerKind, ControllerState};
+use crate::controller::{Controller, ControllerKind, ControllerState, CONTROLLER_STATES};
 use crate::error::Divergence;
 use crate::fdi::FaultDetector;
 use crate::gains::Gains;
-use crate::plant::NonAffinePlant;
+use crate::plant::{lift, NonAffinePlant};
 use crate::rk4;
 use crate::signal::Signal;
 use crate::uav::{Uav, UavParams};
@@ -127,6 +128,27 @@ impl PlantUnit {
         self.uav.rates(x, &self.u, &self.true_sigma(t), &self.disturbance(t))
     }
 
+    /// The exact Jacobian of the unit's derivatives `x' = f(x, sigma(t) sat(u)) + w(t)` at
+    /// `t` and its current inputs, with respect to `[x, u, sigma, w]` (columns in this order;
+    /// its output is its state `x`): forward-mode dual numbers over [`Uav::rates`], the code
+    /// the unit integrates. A saturated command (with `saturate`) has the one-sided
+    /// derivative of the branch taken ([`crate::plant::limit`]): zero.
+    pub fn jacobian(&self, t: f64) -> Result<SMatrix<f64, 3, PLANT_KNOWNS>, &'static str> {
+        let knowns = SVector::<f64, PLANT_KNOWNS>::from_iterator(
+            self.x.iter().chain(self.u.iter()).chain(self.sigma.iter()).chain(self.w.iter()).copied(),
+        );
+        let (faults, disturbance) = match &self.profiles {
+            Some((faults, disturbance)) => (faults.at(t), disturbance.at(t)),
+            None => (Vector3::repeat(1.0), Vector3::zeros()),
+        };
+        let rates = |v: SVector<DualSVec64<PLANT_KNOWNS>, PLANT_KNOWNS>| {
+            let part = |i: usize| -> Vector3<_> { v.fixed_rows::<3>(i).into() };
+            let sigma = part(6).component_mul(&lift(&faults));
+            self.uav.rates(&part(0), &part(3), &sigma, &(part(9) + lift(&disturbance)))
+        };
+        num_dual::jacobian(rates, &knowns).map(|(_, jac)| jac)
+    }
+
     /// Integrates over `[time, time + h]` with RK4 sub-steps of at most `step` that end
     /// exactly on every breakpoint of the built-in profiles ([`rk4::for_each_substep`]);
     /// returns the number of sub-steps. On divergence the state and time stay at the last
@@ -158,6 +180,15 @@ fn check_inputs(inputs: &[&Vector3<f64>], t: f64) -> Result<(), Divergence> {
         Err(Divergence::new(t, "an input is not a finite number"))
     }
 }
+
+/// The plant unit's knowns: its state and its inputs `u`, `sigma`, `w`.
+pub const PLANT_KNOWNS: usize = 12;
+
+/// The controller unit's knowns: its states and its inputs `x`, `r`.
+pub const CONTROLLER_KNOWNS: usize = CONTROLLER_STATES + 6;
+
+/// The controller unit's unknowns with a Jacobian: the control `u`, then the state derivatives.
+pub const CONTROLLER_UNKNOWNS: usize = 3 + CONTROLLER_STATES;
 
 /// The FTC unit: auxiliary system, reconfigurable (or baseline) controller, input
 /// filter and reference models. Inputs `x`, `r`; output `u` (direct feedthrough).
@@ -234,6 +265,36 @@ impl ControllerUnit {
             _ => self.x,
         };
         self.controller.control(&x, &self.state, &self.reference(self.time)).map_err(|r| Divergence::new(self.time, r))
+    }
+
+    /// The exact Jacobian of the control `u` (eq. 21, rows 0-2) and of the state derivatives
+    /// (rows 3-16, Model Exchange's: the law's `u` applied) at the unit's time, states and
+    /// inputs, with respect to `[state, x, r]` (columns in this order; with built-in references
+    /// the `r` columns are zero): forward-mode dual numbers over [`Controller::control`] and
+    /// [`Controller::rates`], the code the unit runs, with `Fd` and `g1` by a nested
+    /// differentiation of the plant model. The law is taken at the measurement itself, not at
+    /// an extrapolation of the last step's ([`Self::output`] with measurement prediction: a
+    /// measurement that moves is no longer the held one). The non-smooth points (the
+    /// projection of eq. 9, the bound on `m`, command limits) take the one-sided derivative of
+    /// the branch taken; the sliding term at `x~ = 0` its limit `-P m / delta0`.
+    pub fn jacobian(&self) -> Result<SMatrix<f64, CONTROLLER_UNKNOWNS, CONTROLLER_KNOWNS>, &'static str> {
+        type D = DualSVec64<CONTROLLER_KNOWNS>;
+        let state = self.state.to_vector();
+        let knowns = SVector::<f64, CONTROLLER_KNOWNS>::from_iterator(
+            state.iter().chain(self.x.iter()).chain(self.r.iter()).copied(),
+        );
+        let built_in = self.references.as_ref().map(|s| s.at(self.time));
+        let unknowns = |v: SVector<D, CONTROLLER_KNOWNS>| {
+            let s = ControllerState::from_vector_over(&v.fixed_rows::<CONTROLLER_STATES>(0).into());
+            let x: Vector3<D> = v.fixed_rows::<3>(CONTROLLER_STATES).into();
+            let r = built_in.map_or_else(|| v.fixed_rows::<3>(CONTROLLER_STATES + 3).into(), |r| lift(&r));
+            let u = self.controller.control(&x, &s, &r)?;
+            let rates = self.controller.rates(&x, &u, &s, &r).to_vector_over();
+            Ok::<_, &'static str>(SVector::<D, CONTROLLER_UNKNOWNS>::from_iterator(
+                u.iter().chain(rates.iter()).copied(),
+            ))
+        };
+        num_dual::jacobian(unknowns, &knowns).map(|(_, jac)| jac)
     }
 
     /// The estimate of the plant state (x^, or x for the baseline).

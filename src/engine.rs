@@ -10,7 +10,8 @@
 use std::cell::Cell;
 use std::ops::{Add, Mul};
 
-use nalgebra::{SVector, Vector3};
+use nalgebra::{SMatrix, SVector, Vector3};
+use num_dual::DualSVec64;
 
 use crate::controller::{Controller, ControllerState, CONTROLLER_STATES};
 use crate::cosim::{ControllerUnit, PlantProfiles, PlantUnit, SignalSet};
@@ -21,7 +22,7 @@ use crate::fdi::FaultDetector;
 use crate::metrics::MetricsAccumulator;
 use crate::mission::MissionReference;
 use crate::noise::MeasurementNoise;
-use crate::plant::NonAffinePlant;
+use crate::plant::{lift, LoopScalar, NonAffinePlant};
 use crate::reference::ReferenceModel;
 use crate::result::{Cancelled, Recording, RunSummary, Sample, SampleSink, SimResult, Status};
 use crate::rk4;
@@ -216,19 +217,53 @@ impl Continuous {
 
     /// What the controller measures of the true state `x` at `t`: with noise and sensor biases.
     #[inline]
-    fn measured(&self, t: f64, x: &Vector3<f64>) -> Vector3<f64> {
-        self.noise.measure(t, x) + self.sensor_bias.at(t)
+    fn measured<D: LoopScalar>(&self, t: f64, x: &Vector3<D>) -> Vector3<D> {
+        self.noise.measure(t, x) + lift(&self.sensor_bias.at(t))
+    }
+
+    /// One stage: the state derivatives `(x', c')`, the control and the reference at
+    /// `(t, x, c)`, over `f64` or dual numbers ([`Self::jacobian`]).
+    #[inline]
+    #[allow(clippy::type_complexity)]
+    fn stage_over<D: LoopScalar>(
+        &self,
+        t: f64,
+        x: &Vector3<D>,
+        c: &ControllerState<D>,
+    ) -> Result<(Vector3<D>, ControllerState<D>, Vector3<D>, Vector3<f64>), &'static str> {
+        let r = self.references.at(t);
+        let x_meas = self.measured(t, x);
+        let u = self.controller.control(&x_meas, c, &lift(&r))?;
+        let delivered = self.actuators.deliver(t, &u);
+        let sigma = lift(&self.faults.at(t));
+        let dx = self.controller.plant().rates(x, &delivered, &sigma, &lift(&self.disturbance.at(t)))?;
+        Ok((dx, self.controller.rates(&x_meas, &u, c, &lift(&r)), u, r))
     }
 
     /// One stage: the state derivative, the control and the reference at `(t, y)`.
     #[inline]
     fn stage(&self, t: f64, y: &ClosedLoop) -> Result<(ClosedLoop, Vector3<f64>, Vector3<f64>), &'static str> {
-        let r = self.references.at(t);
-        let x_meas = self.measured(t, &y.x);
-        let u = self.controller.control(&x_meas, &y.c, &r)?;
-        let delivered = self.actuators.deliver(t, &u);
-        let x = self.controller.plant().rates(&y.x, &delivered, &self.faults.at(t), &self.disturbance.at(t))?;
-        Ok((ClosedLoop { x, c: self.controller.rates(&x_meas, &u, &y.c, &r) }, u, r))
+        let (x, c, u, r) = self.stage_over(t, &y.x, &y.c)?;
+        Ok((ClosedLoop { x, c }, u, r))
+    }
+
+    /// The exact Jacobian `df/dy` of the closed loop at `(t, y)`: forward-mode dual numbers
+    /// over [`Self::stage_over`], the code the steppers integrate, so the plant's partials and
+    /// the law's (eq. 21, through `Fd` of eq. 17 by a nested differentiation) are chained
+    /// through the coupling `u`. Non-smooth points take the one-sided derivative of the
+    /// branch taken ([`crate::cosim::ControllerUnit::jacobian`]).
+    fn jacobian(
+        &self,
+        t: f64,
+        y: &ClosedLoop,
+    ) -> Result<SMatrix<f64, CLOSED_LOOP_STATES, CLOSED_LOOP_STATES>, &'static str> {
+        let rhs = |v: SVector<DualSVec64<CLOSED_LOOP_STATES>, CLOSED_LOOP_STATES>| {
+            let x: Vector3<_> = v.fixed_rows::<3>(0).into();
+            let c = ControllerState::from_vector_over(&v.fixed_rows::<CONTROLLER_STATES>(3).into());
+            let (dx, dc, ..) = self.stage_over(t, &x, &c)?;
+            Ok::<_, &'static str>(SVector::from_iterator(dx.iter().chain(dc.to_vector_over().iter()).copied()))
+        };
+        num_dual::jacobian(rhs, &y.to_vector()).map(|(_, jac)| jac)
     }
 
     /// The control and the reference at `(t, y)`: the law alone, for samples and metrics.
@@ -328,37 +363,38 @@ fn continuous_rk4(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
     Ok(())
 }
 
-/// The closed loop's right-hand side as the steppers call it.
-trait Rhs: FnMut(f64, &ClosedLoop) -> Result<ClosedLoop, &'static str> {}
-impl<F: FnMut(f64, &ClosedLoop) -> Result<ClosedLoop, &'static str>> Rhs for F {}
-
-/// An error-controlled stepper with dense output, driven one accepted step at a time.
-/// `F` is the closed loop's right-hand side.
+/// An error-controlled stepper with dense output, driven one accepted step at a time over
+/// the closed loop `lp`.
 trait Adaptive: Sized {
     type Step;
-    fn start<F: Rhs>(s: &Scenario, f: &mut F, y0: ClosedLoop, tol: Tolerances) -> Result<Self, Divergence>;
+    fn start(s: &Scenario, lp: &Continuous, y0: ClosedLoop, tol: Tolerances) -> Result<Self, Divergence>;
     fn time(&self) -> f64;
-    fn step<F: Rhs>(&mut self, f: &mut F, t_stop: f64) -> Result<Self::Step, Divergence>;
-    fn restart<F: Rhs>(&mut self, f: &mut F, t: f64, t_eval: f64, y: ClosedLoop) -> Result<(), Divergence>;
+    fn step(&mut self, lp: &Continuous, t_stop: f64) -> Result<Self::Step, Divergence>;
+    fn restart(&mut self, lp: &Continuous, t: f64, t_eval: f64, y: ClosedLoop) -> Result<(), Divergence>;
     fn stats(&self) -> SolverStats;
     /// The step's end, the state there and the state at `t` within the step.
     fn end(step: &Self::Step) -> (f64, ClosedLoop);
     fn at(step: &Self::Step, t: f64) -> ClosedLoop;
 }
 
+/// The closed loop's right-hand side as the steppers call it.
+fn rhs(lp: &Continuous) -> impl FnMut(f64, &ClosedLoop) -> Result<ClosedLoop, &'static str> + '_ {
+    |t, y| lp.rhs(t, y)
+}
+
 impl Adaptive for Dopri5<ClosedLoop> {
     type Step = dopri5::Step<ClosedLoop>;
-    fn start<F: Rhs>(s: &Scenario, f: &mut F, y0: ClosedLoop, tol: Tolerances) -> Result<Self, Divergence> {
-        Dopri5::new(f, 0.0, y0, tol, s.duration, MAX_STEPS)
+    fn start(s: &Scenario, lp: &Continuous, y0: ClosedLoop, tol: Tolerances) -> Result<Self, Divergence> {
+        Dopri5::new(&mut rhs(lp), 0.0, y0, tol, s.duration, MAX_STEPS)
     }
     fn time(&self) -> f64 {
         Dopri5::time(self)
     }
-    fn step<F: Rhs>(&mut self, f: &mut F, t_stop: f64) -> Result<Self::Step, Divergence> {
-        Dopri5::step(self, f, t_stop)
+    fn step(&mut self, lp: &Continuous, t_stop: f64) -> Result<Self::Step, Divergence> {
+        Dopri5::step(self, &mut rhs(lp), t_stop)
     }
-    fn restart<F: Rhs>(&mut self, f: &mut F, t: f64, t_eval: f64, y: ClosedLoop) -> Result<(), Divergence> {
-        Dopri5::restart(self, f, t, t_eval, y)
+    fn restart(&mut self, lp: &Continuous, t: f64, t_eval: f64, y: ClosedLoop) -> Result<(), Divergence> {
+        Dopri5::restart(self, &mut rhs(lp), t, t_eval, y)
     }
     fn stats(&self) -> SolverStats {
         self.stats
@@ -373,18 +409,18 @@ impl Adaptive for Dopri5<ClosedLoop> {
 
 impl Adaptive for Rosenbrock<ClosedLoop, CLOSED_LOOP_STATES> {
     type Step = rosenbrock::Step<ClosedLoop>;
-    fn start<F: Rhs>(s: &Scenario, f: &mut F, y0: ClosedLoop, tol: Tolerances) -> Result<Self, Divergence> {
+    fn start(s: &Scenario, lp: &Continuous, y0: ClosedLoop, tol: Tolerances) -> Result<Self, Divergence> {
         let method = if s.solver == Solver::Rodas3 { rosenbrock::RODAS3 } else { rosenbrock::ROS4 };
-        Rosenbrock::new(method, f, 0.0, y0, tol, s.duration, MAX_STEPS)
+        Rosenbrock::new(method, &mut rhs(lp), 0.0, y0, tol, s.duration, MAX_STEPS)
     }
     fn time(&self) -> f64 {
         Rosenbrock::time(self)
     }
-    fn step<F: Rhs>(&mut self, f: &mut F, t_stop: f64) -> Result<Self::Step, Divergence> {
-        Rosenbrock::step(self, f, t_stop)
+    fn step(&mut self, lp: &Continuous, t_stop: f64) -> Result<Self::Step, Divergence> {
+        Rosenbrock::step(self, &mut rhs(lp), t_stop)
     }
-    fn restart<F: Rhs>(&mut self, f: &mut F, t: f64, t_eval: f64, y: ClosedLoop) -> Result<(), Divergence> {
-        Rosenbrock::restart(self, f, t, t_eval, y)
+    fn restart(&mut self, lp: &Continuous, t: f64, t_eval: f64, y: ClosedLoop) -> Result<(), Divergence> {
+        Rosenbrock::restart(self, &mut rhs(lp), t, t_eval, y)
     }
     fn stats(&self) -> SolverStats {
         self.stats
@@ -402,9 +438,8 @@ impl Adaptive for Rosenbrock<ClosedLoop, CLOSED_LOOP_STATES> {
 /// output, metrics at every step end and every sample.
 fn continuous_adaptive<S: Adaptive>(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
     let (lp, y0) = Continuous::new(s);
-    let mut rhs = |t: f64, y: &ClosedLoop| lp.rhs(t, y);
     let tol = Tolerances { rtol: s.rtol, atol: s.atol };
-    let mut solver = S::start(s, &mut rhs, y0, tol)?;
+    let mut solver = S::start(s, &lp, y0, tol)?;
     let outputs = ((s.duration / s.output_interval) - 1e-9).ceil().max(1.0) as usize;
     let output_time = |j: usize| if j == outputs { s.duration } else { j as f64 * s.output_interval };
     let output = |t: f64, y: &ClosedLoop, run: &mut Recorder| -> Result<(), Stop> {
@@ -412,13 +447,13 @@ fn continuous_adaptive<S: Adaptive>(s: &Scenario, run: &mut Recorder) -> Result<
         lp.measure(run, t, y, &u);
         run.output(&lp.sample(t, y, u, r))
     };
-    let mut drive = |solver: &mut S, run: &mut Recorder| -> Result<(), Stop> {
+    let drive = |solver: &mut S, run: &mut Recorder| -> Result<(), Stop> {
         output(0.0, &y0, run)?;
         let mut j = 1;
         while solver.time() < s.duration {
             let t = solver.time();
             let stop = lp.next_breakpoint(t).map_or(s.duration, |b| b.min(s.duration));
-            let step = solver.step(&mut rhs, stop)?;
+            let step = solver.step(&lp, stop)?;
             let (t1, mut y1) = S::end(&step);
             lp.check(t1, &y1)?;
             let mut sampled_end = false;
@@ -440,7 +475,7 @@ fn continuous_adaptive<S: Adaptive>(s: &Scenario, run: &mut Recorder) -> Result<
             if at_breakpoint || y1.c != before {
                 // Restart from the projected state, with the signals' values just after a jump.
                 let t_eval = if at_breakpoint { t1.next_up() } else { t1 };
-                solver.restart(&mut rhs, t1, t_eval, y1)?;
+                solver.restart(&lp, t1, t_eval, y1)?;
             }
         }
         Ok(())
@@ -448,6 +483,39 @@ fn continuous_adaptive<S: Adaptive>(s: &Scenario, run: &mut Recorder) -> Result<
     let outcome = drive(&mut solver, run);
     run.stats = solver.stats();
     outcome
+}
+
+/// The continuous closed loop of `s` (17 states: the plant's `[V, gamma, chi]`, then the
+/// controller's in the order of [`ControllerState::to_vector`]), as the adaptive solvers see
+/// it: its initial state, and at `(t, y)` its right-hand side and exact Jacobian `df/dy`.
+pub struct ClosedLoopSystem(Continuous);
+
+/// The continuous loop's number of states.
+pub const CLOSED_LOOP_DIM: usize = CLOSED_LOOP_STATES;
+
+impl ClosedLoopSystem {
+    pub fn new(s: &Scenario) -> (Self, SVector<f64, CLOSED_LOOP_STATES>) {
+        let (lp, y0) = Continuous::new(s);
+        (Self(lp), y0.to_vector())
+    }
+
+    /// `f(t, y)`.
+    pub fn rates(
+        &self,
+        t: f64,
+        y: &SVector<f64, CLOSED_LOOP_STATES>,
+    ) -> Result<SVector<f64, CLOSED_LOOP_STATES>, &'static str> {
+        self.0.rhs(t, &ClosedLoop::from_vector(y)).map(|dy| dy.to_vector())
+    }
+
+    /// `df/dy` at `(t, y)`, exact ([`Continuous::jacobian`]).
+    pub fn jacobian(
+        &self,
+        t: f64,
+        y: &SVector<f64, CLOSED_LOOP_STATES>,
+    ) -> Result<SMatrix<f64, CLOSED_LOOP_STATES, CLOSED_LOOP_STATES>, &'static str> {
+        self.0.jacobian(t, &ClosedLoop::from_vector(y))
+    }
 }
 
 /// The two units of [`crate::cosim`] for a scenario, as the sampled mode wires them:

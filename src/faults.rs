@@ -14,6 +14,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::error::ValidationError;
+use crate::plant::{lift, LoopScalar};
 use crate::signal::Signal;
 
 /// One actuator's fault besides its LOE factor.
@@ -146,10 +147,11 @@ impl Actuators {
         self.frozen.set(frozen);
     }
 
-    /// What the actuators deliver at time `t` for the command `u`.
-    pub fn deliver(&self, t: f64, u: &Vector3<f64>) -> Vector3<f64> {
+    /// What the actuators deliver at time `t` for the command `u` (over dual numbers, a
+    /// stuck channel is a constant).
+    pub fn deliver<D: LoopScalar>(&self, t: f64, u: &Vector3<D>) -> Vector3<D> {
         let frozen = self.frozen.get();
-        Vector3::from_fn(|i, _| frozen[i].unwrap_or(u[i])) + self.bias.at(t)
+        Vector3::from_fn(|i, _| frozen[i].map_or(u[i], D::from)) + lift(&self.bias.at(t))
     }
 
     /// The first stuck time or bias breakpoint strictly after `t`.

@@ -15,6 +15,7 @@ use rand_distr::{Distribution as _, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use crate::error::ValidationError;
+use crate::plant::{lift, LoopScalar};
 
 /// Noise of one measured channel (SI units, rad for angles).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -139,9 +140,9 @@ impl MeasurementNoise {
 
     /// What the controller measures at `t` when the plant is at `x`.
     #[inline]
-    pub fn measure(&self, t: f64, x: &Vector3<f64>) -> Vector3<f64> {
+    pub fn measure<D: LoopScalar>(&self, t: f64, x: &Vector3<D>) -> Vector3<D> {
         if self.active {
-            x + self.at(t)
+            x + lift(&self.at(t))
         } else {
             *x
         }

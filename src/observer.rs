@@ -17,14 +17,32 @@
 use nalgebra::Vector3;
 
 use crate::gains::Gains;
-use crate::plant::NonAffinePlant;
+use crate::plant::{LoopScalar, NonAffinePlant};
 
 /// Time derivatives of the auxiliary system's states.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ObserverRates {
-    pub x_hat: Vector3<f64>,
-    pub sigma_hat: Vector3<f64>,
-    pub m: f64,
+pub struct ObserverRates<D = f64> {
+    pub x_hat: Vector3<D>,
+    pub sigma_hat: Vector3<D>,
+    pub m: D,
+}
+
+/// `||v||^2`, summed as nalgebra's `norm_squared` sums it (the same bits on `f64`).
+#[inline]
+pub fn norm_squared<D: LoopScalar>(v: &Vector3<D>) -> D {
+    v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
+}
+
+/// `||v||`; at `v = 0`, where it has no derivative, zero with none (see
+/// [`AuxiliarySystem::sliding_term`], the only place it matters).
+#[inline]
+pub fn norm<D: LoopScalar>(v: &Vector3<D>) -> D {
+    let sq = norm_squared(v);
+    if sq.re() == 0.0 {
+        D::from(0.0)
+    } else {
+        sq.sqrt()
+    }
 }
 
 /// The adaptive sliding-mode auxiliary system that estimates the LOE factors.
@@ -57,50 +75,57 @@ impl AuxiliarySystem {
     }
 
     /// `A x~` with the diagonal `A`.
-    pub fn a_times(&self, x_tilde: &Vector3<f64>) -> Vector3<f64> {
-        self.a.component_mul(x_tilde)
+    pub fn a_times<D: LoopScalar>(&self, x_tilde: &Vector3<D>) -> Vector3<D> {
+        x_tilde.zip_map(&self.a, |x, a| x * a)
     }
 
     /// The sliding-mode term `nu` of eq. (10) in the smoothed form of Remark 1.
-    pub fn sliding_term(&self, x_tilde: &Vector3<f64>, m: f64) -> Vector3<f64> {
-        let px = self.p.component_mul(x_tilde);
-        let delta = self.delta0 + self.delta1 * x_tilde.norm();
-        -px * (m / (px.norm() + delta))
+    ///
+    /// Its derivative at `x~ = 0` (where the norms have none) is `-P m / delta0`: both norms
+    /// are multiplied by `P x~ = 0` there, so [`norm`] gives them none.
+    pub fn sliding_term<D: LoopScalar>(&self, x_tilde: &Vector3<D>, m: D) -> Vector3<D> {
+        let px = x_tilde.zip_map(&self.p, |x, p| x * p);
+        let delta = norm(x_tilde) * self.delta1 + self.delta0;
+        -px * (m / (norm(&px) + delta))
     }
 
     /// Eq. (8), (9) and (11) at measured state `x`, applied input `u` and estimates, with
     /// the regressor of eq. (9) `H diag(u_g1)` (the paper: `u_g1 = u`, i.e. `g1`).
+    ///
+    /// Over dual numbers, the projection of eq. (9) and the bound on `m` take the branch of
+    /// the real parts: a rate the projection stops is zero with a zero derivative.
     #[allow(clippy::too_many_arguments)]
-    pub fn rates<P: NonAffinePlant>(
+    pub fn rates<D: LoopScalar, P: NonAffinePlant>(
         &self,
         plant: &P,
-        x: &Vector3<f64>,
-        u: &Vector3<f64>,
-        u_g1: &Vector3<f64>,
-        x_hat: &Vector3<f64>,
-        sigma_hat: &Vector3<f64>,
-        m: f64,
-    ) -> ObserverRates {
+        x: &Vector3<D>,
+        u: &Vector3<D>,
+        u_g1: &Vector3<D>,
+        x_hat: &Vector3<D>,
+        sigma_hat: &Vector3<D>,
+        m: D,
+    ) -> ObserverRates<D> {
         let x_tilde = x_hat - x;
         let (f, g1) = if u_g1 == u {
-            plant.f_and_jacobian_sigma(x, u, sigma_hat)
+            D::f_and_jacobian_sigma(plant, x, u, sigma_hat)
         } else {
-            plant.f_and_applied_jacobian_times(x, u, sigma_hat, u_g1)
+            D::f_and_applied_jacobian_times(plant, x, u, sigma_hat, u_g1)
         };
-        let px = self.p.component_mul(&x_tilde);
-        let sigma_rate = g1.tr_mul(&px) * (-2.0 * self.gamma1);
-        let mut m_rate = self.g * x_tilde.norm_squared();
-        if self.m_max.is_some_and(|m_max| m >= m_max) {
-            m_rate = m_rate.min(0.0);
+        let px = x_tilde.zip_map(&self.p, |x, p| x * p);
+        let sigma_rate = g1.tr_mul(&px) * D::from(-2.0 * self.gamma1);
+        let mut m_rate = norm_squared(&x_tilde) * self.g;
+        // `min(0)` (a NaN rate stops too, as `f64::min` has it).
+        if self.m_max.is_some_and(|m_max| m.re() >= m_max) && !(m_rate.re() <= 0.0) {
+            m_rate = D::from(0.0);
         }
         ObserverRates {
             x_hat: self.a_times(&x_tilde) + f + self.sliding_term(&x_tilde, m),
             sigma_hat: Vector3::from_fn(|i, _| {
-                let rate = sigma_rate[i];
-                let at_lower = sigma_hat[i] <= self.sigma_min[i] && rate < 0.0;
-                let at_upper = sigma_hat[i] >= self.sigma_max[i] && rate > 0.0;
+                let (rate, s) = (sigma_rate[i], sigma_hat[i].re());
+                let at_lower = s <= self.sigma_min[i] && rate.re() < 0.0;
+                let at_upper = s >= self.sigma_max[i] && rate.re() > 0.0;
                 if at_lower || at_upper {
-                    0.0
+                    D::from(0.0)
                 } else {
                     rate
                 }

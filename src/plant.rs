@@ -10,6 +10,131 @@
 use nalgebra::{Matrix3, Vector3};
 use num_dual::{DualNum, DualSVec64};
 
+/// The number type the closed loop is written over: `f64` for the runs (the plant's own,
+/// possibly hand-derived `f` and Jacobians, so the runs keep their bits), forward-mode dual
+/// numbers for the exact Jacobians of the units and of the loop ([`crate::cosim::PlantUnit::jacobian`], [`crate::cosim::ControllerUnit::jacobian`]),
+/// where `f` is the plant's generic [`NonAffinePlant::rhs`] and `Fd`, `g1` its derivatives by
+/// a second, nested differentiation.
+pub trait LoopScalar: DualNum<Primitive = f64> + Copy {
+    /// `f(x, u, sigma)` over this number type.
+    fn f<P: NonAffinePlant + ?Sized>(
+        plant: &P,
+        x: &Vector3<Self>,
+        u: &Vector3<Self>,
+        sigma: &Vector3<Self>,
+    ) -> Vector3<Self>;
+    /// `(f, df/du)`: `F` and `Fd` of eq. (17).
+    fn f_and_jacobian_u<P: NonAffinePlant + ?Sized>(
+        plant: &P,
+        x: &Vector3<Self>,
+        u: &Vector3<Self>,
+        sigma: &Vector3<Self>,
+    ) -> (Vector3<Self>, Matrix3<Self>);
+    /// `(f, df/dsigma)`: `f` and `g1` of eq. (6).
+    fn f_and_jacobian_sigma<P: NonAffinePlant + ?Sized>(
+        plant: &P,
+        x: &Vector3<Self>,
+        u: &Vector3<Self>,
+        sigma: &Vector3<Self>,
+    ) -> (Vector3<Self>, Matrix3<Self>);
+    /// `(f, H diag(w))` ([`NonAffinePlant::f_and_applied_jacobian_times`]).
+    fn f_and_applied_jacobian_times<P: NonAffinePlant + ?Sized>(
+        plant: &P,
+        x: &Vector3<Self>,
+        u: &Vector3<Self>,
+        sigma: &Vector3<Self>,
+        w: &Vector3<Self>,
+    ) -> (Vector3<Self>, Matrix3<Self>) {
+        let (f, fd) = Self::f_and_jacobian_u(plant, x, u, sigma);
+        let scale = w.component_div(sigma);
+        (f, Matrix3::from_columns(&[fd.column(0) * scale[0], fd.column(1) * scale[1], fd.column(2) * scale[2]]))
+    }
+}
+
+impl LoopScalar for f64 {
+    fn f<P: NonAffinePlant + ?Sized>(
+        plant: &P,
+        x: &Vector3<f64>,
+        u: &Vector3<f64>,
+        sigma: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        plant.f(x, u, sigma)
+    }
+    fn f_and_jacobian_u<P: NonAffinePlant + ?Sized>(
+        plant: &P,
+        x: &Vector3<f64>,
+        u: &Vector3<f64>,
+        sigma: &Vector3<f64>,
+    ) -> (Vector3<f64>, Matrix3<f64>) {
+        plant.f_and_jacobian_u(x, u, sigma)
+    }
+    fn f_and_jacobian_sigma<P: NonAffinePlant + ?Sized>(
+        plant: &P,
+        x: &Vector3<f64>,
+        u: &Vector3<f64>,
+        sigma: &Vector3<f64>,
+    ) -> (Vector3<f64>, Matrix3<f64>) {
+        plant.f_and_jacobian_sigma(x, u, sigma)
+    }
+    fn f_and_applied_jacobian_times<P: NonAffinePlant + ?Sized>(
+        plant: &P,
+        x: &Vector3<f64>,
+        u: &Vector3<f64>,
+        sigma: &Vector3<f64>,
+        w: &Vector3<f64>,
+    ) -> (Vector3<f64>, Matrix3<f64>) {
+        plant.f_and_applied_jacobian_times(x, u, sigma, w)
+    }
+}
+
+impl<const N: usize> LoopScalar for DualSVec64<N> {
+    fn f<P: NonAffinePlant + ?Sized>(
+        plant: &P,
+        x: &Vector3<Self>,
+        u: &Vector3<Self>,
+        sigma: &Vector3<Self>,
+    ) -> Vector3<Self> {
+        plant.rhs(x, u, sigma)
+    }
+    fn f_and_jacobian_u<P: NonAffinePlant + ?Sized>(
+        plant: &P,
+        x: &Vector3<Self>,
+        u: &Vector3<Self>,
+        sigma: &Vector3<Self>,
+    ) -> (Vector3<Self>, Matrix3<Self>) {
+        ad::f_and_jacobian(plant, x, u, sigma, ad::Wrt::Input)
+    }
+    fn f_and_jacobian_sigma<P: NonAffinePlant + ?Sized>(
+        plant: &P,
+        x: &Vector3<Self>,
+        u: &Vector3<Self>,
+        sigma: &Vector3<Self>,
+    ) -> (Vector3<Self>, Matrix3<Self>) {
+        ad::f_and_jacobian(plant, x, u, sigma, ad::Wrt::Loe)
+    }
+}
+
+/// `u` clamped to the plant's command limits over any [`LoopScalar`]: a clamped channel is
+/// the (constant) limit, any other keeps `u` with its derivatives. At a limit exactly, the
+/// branch taken is the unclamped one (`f64::clamp` returns `u` there): the one-sided
+/// derivative from inside.
+pub fn limit<D: LoopScalar, P: NonAffinePlant + ?Sized>(plant: &P, u: &Vector3<D>) -> Vector3<D> {
+    let limited = plant.limit(&u.map(|v| v.re()));
+    u.zip_map(&limited, |v, l| if v.re() == l { v } else { D::from(l) })
+}
+
+/// The real parts of a vector over any [`LoopScalar`].
+#[inline]
+pub fn re<D: LoopScalar>(v: &Vector3<D>) -> Vector3<f64> {
+    v.map(|d| d.re())
+}
+
+/// A vector of constants (no derivatives) over any [`LoopScalar`].
+#[inline]
+pub fn lift<D: LoopScalar>(v: &Vector3<f64>) -> Vector3<D> {
+    v.map(D::from)
+}
+
 /// A three-state, three-input plant `x' = f(x, u, sigma)` of the paper's class (eq. 4).
 ///
 /// `rhs` is written once over any [`DualNum`] so that the Jacobians below are exact.
@@ -82,15 +207,16 @@ pub mod ad {
         Loe,
     }
 
-    /// `(f, df/du)` or `(f, df/dsigma)` at `(x, u, sigma)` by automatic differentiation.
-    pub fn f_and_jacobian<P: NonAffinePlant + ?Sized>(
+    /// `(f, df/du)` or `(f, df/dsigma)` at `(x, u, sigma)` by automatic differentiation,
+    /// over any number type (itself dual, for the derivatives of the Jacobian).
+    pub fn f_and_jacobian<D: DualNum<Primitive = f64> + Copy, P: NonAffinePlant + ?Sized>(
         plant: &P,
-        x: &Vector3<f64>,
-        u: &Vector3<f64>,
-        sigma: &Vector3<f64>,
+        x: &Vector3<D>,
+        u: &Vector3<D>,
+        sigma: &Vector3<D>,
         wrt: Wrt,
-    ) -> (Vector3<f64>, Matrix3<f64>) {
-        let lift = |v: &Vector3<f64>| v.map(DualSVec64::<3>::from_re);
+    ) -> (Vector3<D>, Matrix3<D>) {
+        let lift = |v: &Vector3<D>| v.map(num_dual::DualVec::<D, nalgebra::U3>::from_re);
         let x = lift(x);
         match wrt {
             Wrt::Input => num_dual::jacobian(|u| plant.rhs(&x, &u, &lift(sigma)), u),

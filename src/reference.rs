@@ -6,8 +6,11 @@
 
 use nalgebra::{Vector3, Vector4};
 
-/// State `[V_m, gamma_m, gamma_m', chi_m]` of the three reference models.
-pub type ReferenceState = Vector4<f64>;
+use crate::plant::LoopScalar;
+
+/// State `[V_m, gamma_m, gamma_m', chi_m]` of the three reference models (over `f64`, or
+/// dual numbers for the Jacobians).
+pub type ReferenceState<D = f64> = Vector4<D>;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReferenceModel {
@@ -25,17 +28,17 @@ impl ReferenceModel {
     }
 
     /// The model output `x_m = [V_m, gamma_m, chi_m]`.
-    pub fn output(s: &ReferenceState) -> Vector3<f64> {
+    pub fn output<D: LoopScalar>(s: &ReferenceState<D>) -> Vector3<D> {
         Vector3::new(s[0], s[1], s[3])
     }
 
     /// The state derivative for the reference `r = [r_V, r_gamma, r_chi]`.
-    pub fn rates(&self, s: &ReferenceState, r: &Vector3<f64>) -> ReferenceState {
-        Vector4::new(-self.a_v * (s[0] - r[0]), s[2], -9.0 * s[1] - 6.0 * s[2] + 9.0 * r[1], -s[3] + r[2])
+    pub fn rates<D: LoopScalar>(&self, s: &ReferenceState<D>, r: &Vector3<D>) -> ReferenceState<D> {
+        Vector4::new((s[0] - r[0]) * -self.a_v, s[2], s[1] * -9.0 - s[2] * 6.0 + r[1] * 9.0, -s[3] + r[2])
     }
 
     /// `x_m' = Am x_m + Bm r`, the feed-forward term of eq. (21), from the state rates.
-    pub fn output_rate(rates: &ReferenceState) -> Vector3<f64> {
+    pub fn output_rate<D: LoopScalar>(rates: &ReferenceState<D>) -> Vector3<D> {
         Vector3::new(rates[0], rates[1], rates[3])
     }
 }

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::governor::{Deliverable, Envelope, MARGIN};
 use crate::math;
-use crate::plant::NonAffinePlant;
+use crate::plant::{limit, re, LoopScalar, NonAffinePlant};
 
 /// Default bank-angle command limit (rad): 160 deg. Table 1 gives none. The LOE model
 /// scales the commanded angle (the aircraft banks sigma_mu mu): the paper's own run
@@ -215,18 +215,20 @@ impl Uav {
         (p.f, h)
     }
 
-    /// Eq. (26) with the disturbance: `x' = f(x, sigma sat(u)) + w`, or why `x` is singular.
-    pub fn rates(
+    /// Eq. (26) with the disturbance: `x' = f(x, sigma sat(u)) + w`, or why `x` is singular;
+    /// over `f64` or dual numbers (a saturated channel: [`crate::plant::limit`]).
+    pub fn rates<D: LoopScalar>(
         &self,
-        x: &Vector3<f64>,
-        u: &Vector3<f64>,
-        sigma: &Vector3<f64>,
-        w: &Vector3<f64>,
-    ) -> Result<Vector3<f64>, &'static str> {
-        if let Some(reason) = self.singular_state(x) {
+        x: &Vector3<D>,
+        u: &Vector3<D>,
+        sigma: &Vector3<D>,
+        w: &Vector3<D>,
+    ) -> Result<Vector3<D>, &'static str> {
+        if let Some(reason) = self.singular_state(&re(x)) {
             return Err(reason);
         }
-        Ok(self.partials(x, &self.actuate(u), sigma).f + w)
+        let applied = if self.params.saturate { limit(self, u) } else { *u };
+        Ok(D::f(self, x, &applied, sigma) + w)
     }
 }
 

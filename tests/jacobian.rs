@@ -1,0 +1,189 @@
+//! The exact Jacobians of the two co-simulation units (forward-mode dual numbers over the
+//! units' own code) against central differences of the same code, at many points along
+//! the paper's trajectory, for the paper's design, the robust one and the baseline.
+
+use ftc::controller::{ControllerState, CONTROLLER_STATES};
+use ftc::cosim::{ControllerUnit, PlantUnit, CONTROLLER_KNOWNS, PLANT_KNOWNS};
+use ftc::engine::{units, ClosedLoopSystem, CLOSED_LOOP_DIM};
+use ftc::rk4;
+use ftc::Scenario;
+use nalgebra::{DMatrix, DVector, SVector, Vector3};
+
+/// Central differences of `f` at `at`, Richardson-extrapolated: for each entry, with the
+/// increments `h_k = 10^-k max(|x_j|, 1)` (`k` = 1..8: below, the differences of the
+/// rounded right-hand side plateau on values of their own), `R_k = (100 D(h_(k+1)) - D(h_k)) / 99` cancels the
+/// `h^2` term of the central difference `D`; the `R_k` that agrees best with its successor
+/// is taken (large increments against rounding, small against the curvature: the sliding term
+/// of eq. 10 bends on the scale of `||P x~||`, which is small). With it, the differences' own
+/// error estimate: how far it is from its successor.
+fn central_differences(f: impl Fn(&DVector<f64>) -> DVector<f64>, at: &DVector<f64>) -> (DMatrix<f64>, DMatrix<f64>) {
+    let rows = f(at).len();
+    let mut jac = DMatrix::zeros(rows, at.len());
+    let mut spread = DMatrix::zeros(rows, at.len());
+    for j in 0..at.len() {
+        let central: Vec<DVector<f64>> = (1..=8)
+            .map(|k| {
+                let h = 10f64.powi(-k) * at[j].abs().max(1.0);
+                let (mut plus, mut minus) = (at.clone(), at.clone());
+                plus[j] += h;
+                minus[j] -= h;
+                (f(&plus) - f(&minus)) / (2.0 * h)
+            })
+            .collect();
+        let extrapolated: Vec<DVector<f64>> = central.windows(2).map(|d| (&d[1] * 100.0 - &d[0]) / 99.0).collect();
+        for i in 0..rows {
+            let pairs = extrapolated.windows(2);
+            let best = pairs.min_by(|a, b| (a[0][i] - a[1][i]).abs().total_cmp(&(b[0][i] - b[1][i]).abs())).unwrap();
+            jac[(i, j)] = best[0][i];
+            spread[(i, j)] = (best[0][i] - best[1][i]).abs();
+        }
+    }
+    (jac, spread)
+}
+
+/// Every entry within `rel` relative of the differences' (beneath a floor of 1e-3 of the
+/// row's largest entry, where the differences' rounding dominates), plus ten times the
+/// differences' own error estimate. Returns the worst ratio.
+fn assert_matches(
+    exact: &DMatrix<f64>,
+    (differences, spread): &(DMatrix<f64>, DMatrix<f64>),
+    rel: f64,
+    what: &str,
+) -> f64 {
+    let mut worst: f64 = 0.0;
+    for i in 0..exact.nrows() {
+        let scale = differences.row(i).amax().max(exact.row(i).amax());
+        for j in 0..exact.ncols() {
+            let (a, b) = (exact[(i, j)], differences[(i, j)]);
+            let tolerance = rel * b.abs().max(1e-3 * scale) + 10.0 * spread[(i, j)];
+            let ratio = (a - b).abs() / tolerance.max(f64::MIN_POSITIVE);
+            worst = worst.max(ratio);
+            assert!(ratio <= 1.0, "{what}: entry ({i}, {j}) exact {a:e}, central differences {b:e}");
+        }
+    }
+    worst
+}
+
+fn plant_knowns(p: &PlantUnit) -> DVector<f64> {
+    DVector::from_iterator(PLANT_KNOWNS, p.x.iter().chain(&p.u).chain(&p.sigma).chain(&p.w).copied())
+}
+
+fn controller_knowns(c: &ControllerUnit) -> DVector<f64> {
+    let s = c.state.to_vector();
+    DVector::from_iterator(CONTROLLER_KNOWNS, s.iter().chain(&c.x).chain(&c.r).copied())
+}
+
+fn v3(v: &DVector<f64>, i: usize) -> Vector3<f64> {
+    Vector3::new(v[i], v[i + 1], v[i + 2])
+}
+
+/// The plant unit's derivatives as a function of its knowns, at `t`.
+fn plant_rates(p: &PlantUnit, t: f64, k: &DVector<f64>) -> DVector<f64> {
+    let mut p = p.clone();
+    (p.u, p.sigma, p.w) = (v3(k, 3), v3(k, 6), v3(k, 9));
+    DVector::from_column_slice(p.rates(t, &v3(k, 0)).unwrap().as_slice())
+}
+
+/// The controller unit's control and derivatives as a function of its knowns.
+fn controller_unknowns(c: &ControllerUnit, k: &DVector<f64>) -> DVector<f64> {
+    let mut c = c.clone();
+    c.state = ControllerState::from_vector(&SVector::from_column_slice(&k.as_slice()[..CONTROLLER_STATES]));
+    (c.x, c.r, c.extrapolated) = (v3(k, CONTROLLER_STATES), v3(k, CONTROLLER_STATES + 3), None);
+    let u = c.output().unwrap();
+    let rates = c.controller().rates(&c.x, &u, &c.state, &c.reference(c.time)).to_vector();
+    DVector::from_iterator(3 + CONTROLLER_STATES, u.iter().chain(&rates).copied())
+}
+
+/// Flies `scenario` in the sampled mode (the units under the Gauss-Seidel master, 1 ms)
+/// and checks both units' Jacobians at every `every` seconds after the start.
+fn check_along(scenario: &str, every: f64) -> usize {
+    let s = Scenario::from_json_str(scenario).unwrap();
+    let (mut plant, mut ctrl) = units(&s);
+    let h = 1e-3;
+    let (mut checked, steps) = (0, (s.duration / h).round() as usize);
+    let every = (every / h).round() as usize;
+    for k in 0..steps {
+        let t = k as f64 * h;
+        ctrl.x = plant.x;
+        let u = ctrl.output().unwrap();
+        plant.u = u;
+        if k > 0 && k % every == 0 {
+            let exact = plant.jacobian(t).unwrap();
+            let exact = DMatrix::from_column_slice(3, PLANT_KNOWNS, exact.as_slice());
+            let fd = central_differences(|k| plant_rates(&plant, t, k), &plant_knowns(&plant));
+            assert_matches(&exact, &fd, 1e-6, &format!("plant at t = {t}"));
+            let exact = ctrl.jacobian().unwrap();
+            let exact = DMatrix::from_column_slice(3 + CONTROLLER_STATES, CONTROLLER_KNOWNS, exact.as_slice());
+            let fd = central_differences(|k| controller_unknowns(&ctrl, k), &controller_knowns(&ctrl));
+            assert_matches(&exact, &fd, 1e-6, &format!("controller at t = {t}"));
+            checked += 1;
+        }
+        ctrl.do_step_applying(u, h).unwrap();
+        plant.do_step(h).unwrap();
+    }
+    checked
+}
+
+#[test]
+fn unit_jacobians_match_central_differences_along_the_paper() {
+    assert_eq!(check_along("{}", 1.5), 39);
+}
+
+#[test]
+fn unit_jacobians_of_the_robust_design_and_the_baseline() {
+    assert!(check_along(r#"{"preset": "robust", "duration": 30}"#, 1.5) >= 19);
+    assert!(check_along(r#"{"controller": "baseline", "duration": 30}"#, 1.5) >= 19);
+}
+
+#[test]
+fn references_enter_only_without_built_in_ones() {
+    let s = Scenario::from_json_str("{}").unwrap();
+    let (_, ctrl) = units(&s);
+    let jac = ctrl.jacobian().unwrap();
+    // The unit from the scenario has built-in references: its r inputs are ignored.
+    assert!(jac.columns(CONTROLLER_STATES + 3, 3).iter().all(|&v| v == 0.0));
+    let held = ControllerUnit::new(s.plant, s.controller, &s.gains, Vector3::new(300.0, 0.0, 0.0), 1e-3, None);
+    let jac = held.jacobian().unwrap();
+    // r_chi drives chi_m' = -chi_m + r_chi (row 3 + 13) with slope 1.
+    assert_eq!(jac[(3 + 13, CONTROLLER_STATES + 5)], 1.0);
+}
+
+/// The closed loop's Jacobian (the units' partials chained through the coupling, the
+/// Rosenbrock solvers' `J`) along the paper's trajectory (RK4 at 1 ms), every 2 s. Relative
+/// 1e-4: along the continuous loop `x~` is of the order of 1e-6, and the sliding term's
+/// `||P x~||` (eq. 10) bends on that scale, so that the central differences themselves
+/// pick a value 6e-5 off there (by hand at t = 32 s, d x^_V'/d gamma: 8.4900e-2,
+/// 8.5833e-2, 8.5842e-2, 8.58373e-2, 8.58371e-2 for h = 1e-4 .. 1e-8; exact 8.58372e-2).
+fn check_closed_loop(scenario: &str) -> usize {
+    let s = Scenario::from_json_str(scenario).unwrap();
+    let (lp, mut y) = ClosedLoopSystem::new(&s);
+    let h = 1e-3;
+    let mut checked = 0;
+    for k in 0..(s.duration / h).round() as usize {
+        let t = k as f64 * h;
+        if k > 0 && k % 2000 == 0 {
+            let exact = lp.jacobian(t, &y).unwrap();
+            let exact = DMatrix::from_column_slice(CLOSED_LOOP_DIM, CLOSED_LOOP_DIM, exact.as_slice());
+            let f = |v: &DVector<f64>| {
+                let v = SVector::<f64, CLOSED_LOOP_DIM>::from_column_slice(v.as_slice());
+                DVector::from_column_slice(lp.rates(t, &v).unwrap().as_slice())
+            };
+            assert_matches(
+                &exact,
+                &central_differences(f, &DVector::from_column_slice(y.as_slice())),
+                1e-4,
+                &format!("loop at t = {t}"),
+            );
+            checked += 1;
+        }
+        let k1 = lp.rates(t, &y).unwrap();
+        y = rk4::step_from(|t, y: &SVector<f64, CLOSED_LOOP_DIM>| lp.rates(t, y), t, &y, &k1, h).unwrap();
+    }
+    checked
+}
+
+#[test]
+fn closed_loop_jacobian_matches_central_differences() {
+    assert_eq!(check_closed_loop("{}"), 29);
+    assert_eq!(check_closed_loop(r#"{"preset": "robust", "duration": 30}"#), 14);
+}
