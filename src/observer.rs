@@ -115,7 +115,7 @@ impl AuxiliarySystem {
         let sigma_rate = g1.tr_mul(&px) * D::from(-2.0 * self.gamma1);
         let mut m_rate = norm_squared(&x_tilde) * self.g;
         // `min(0)` (a NaN rate stops too, as `f64::min` has it).
-        if self.m_max.is_some_and(|m_max| m.re() >= m_max) && !(m_rate.re() <= 0.0) {
+        if self.m_max.is_some_and(|m_max| m.re() >= m_max) && (m_rate.re() > 0.0 || m_rate.re().is_nan()) {
             m_rate = D::from(0.0);
         }
         ObserverRates {
