@@ -116,6 +116,7 @@ struct Api2<
     new_states,
     continuous,
     logging,
+    directional,
 > {
     instantiate: instantiate,
     free: free,
@@ -143,6 +144,7 @@ struct Api2<
     new_states: new_states,
     continuous: continuous,
     logging: logging,
+    directional: directional,
 }
 
 macro_rules! api2 {
@@ -174,6 +176,7 @@ macro_rules! api2 {
             new_states: f!($lib, e2::fmi2NewDiscreteStates(_, _)),
             continuous: f!($lib, e2::fmi2EnterContinuousTimeMode(_)),
             logging: f!($lib, e2::fmi2SetDebugLogging(_, _, _, _)),
+            directional: f!($lib, e2::fmi2GetDirectionalDerivative(_, _, _, _, _, _, _)),
         }
     };
 }
@@ -300,6 +303,19 @@ fn fmi2(plant_lib: &Library, ctrl_lib: &Library) {
             let _ = y;
         });
         println!("FMI 2.0 ME: 60 s, V = {:.3} m/s", y[0]);
+        // Directional derivatives: du/dx of the law, the plant's Jacobian column of T, misuse.
+        let mut dudx = [0.0; 3];
+        ok((ca.directional)(c, cu.as_ptr(), 3, cx.as_ptr(), 1, [1.0].as_ptr(), dudx.as_mut_ptr()));
+        let dx = [value_reference(Plant::VARIABLES, "der(V)").unwrap()];
+        ok((pa.directional)(p, dx.as_ptr(), 1, pu.as_ptr(), 3, [1.0, 0.0, 0.0].as_ptr(), dudx.as_mut_ptr()));
+        assert_eq!(
+            (pa.directional)(p, dx.as_ptr(), 1, ptr::null(), 3, [1.0; 3].as_ptr(), dudx.as_mut_ptr()),
+            Status::Error
+        );
+        assert_eq!(
+            (pa.directional)(p, [9999u32].as_ptr(), 1, pu.as_ptr(), 1, [1.0].as_ptr(), dudx.as_mut_ptr()),
+            Status::Error
+        );
         assert_eq!((pa.do_step)(p, 60.0, H, 1), Status::Error, "no doStep in Model Exchange");
         (pa.free)(p);
         (ca.free)(c);
@@ -357,6 +373,7 @@ struct Api3<
     update,
     continuous,
     logging,
+    directional,
 > {
     cs: cs,
     me: me,
@@ -386,6 +403,7 @@ struct Api3<
     update: update,
     continuous: continuous,
     logging: logging,
+    directional: directional,
 }
 
 macro_rules! api3 {
@@ -419,6 +437,7 @@ macro_rules! api3 {
             update: f!($lib, e3::fmi3UpdateDiscreteStates(_, _, _, _, _, _, _)),
             continuous: f!($lib, e3::fmi3EnterContinuousTimeMode(_)),
             logging: f!($lib, e3::fmi3SetDebugLogging(_, _, _, _)),
+            directional: f!($lib, e3::fmi3GetDirectionalDerivative(_, _, _, _, _, _, _, _, _)),
         }
     };
 }
@@ -602,6 +621,11 @@ fn fmi3(plant_lib: &Library, ctrl_lib: &Library) {
             }
         });
         println!("FMI 3.0 ME: 60 s, V = {:.3} m/s", y[0]);
+        // Directional derivatives: du/dx of the law, misuse of the lengths and pointers.
+        let mut dudx = [0.0; 3];
+        ok((ca.directional)(c, cu.as_ptr(), 3, cx.as_ptr(), 1, [1.0].as_ptr(), 1, dudx.as_mut_ptr(), 3));
+        assert_eq!((ca.directional)(c, cu.as_ptr(), 3, cx.as_ptr(), 1, [1.0].as_ptr(), 2, dudx.as_mut_ptr(), 3), 3);
+        assert_eq!((ca.directional)(c, cu.as_ptr(), 3, cx.as_ptr(), 1, [1.0].as_ptr(), 1, ptr::null_mut(), 3), 3);
         (pa.free)(p);
         (ca.free)(c);
     }

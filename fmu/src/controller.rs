@@ -14,7 +14,7 @@ use ftc::{ControllerKind, Design, Divergence};
 use nalgebra::{SVector, Vector3};
 
 use crate::model::{airframe_params, paper_scenario, set_vector3, vector3, Model, AIRFRAME, STEP};
-use crate::variables::{Unit, Variable};
+use crate::variables::{derivatives, states, Unit, Variable};
 
 /// Inputs and states the control `u` depends on directly: all of them.
 const ALL: &[&str] = &[
@@ -314,6 +314,30 @@ impl Model for FtcController {
         Ok(())
     }
 
+    /// `ControllerUnit::jacobian`: the control `u` (eq. 21) and der(state) with respect to
+    /// the states, the measurement and the references; the estimate `x^` outputs (a state,
+    /// or the measurement for the baseline) have the identity.
+    fn partials(&mut self, values: &[f64], out: &mut dyn FnMut(usize, usize, f64)) -> Result<(), Divergence> {
+        self.take_inputs(values);
+        let jac = self.unit.jacobian().map_err(|r| Divergence::new(self.unit.time, r))?;
+        let states = states(&VARIABLES);
+        let knowns = states.iter().copied().chain([V, GAMMA, CHI, R_V, R_GAMMA, R_CHI]);
+        let unknowns = [T, N, MU].into_iter().chain(derivatives(&VARIABLES));
+        for (i, unknown) in unknowns.enumerate() {
+            for (j, known) in knowns.clone().enumerate() {
+                out(unknown, known, jac[(i, j)]);
+            }
+        }
+        let estimated = match self.unit.controller().kind() {
+            ControllerKind::Ftc => [X_HAT_V, X_HAT_GAMMA, X_HAT_CHI],
+            ControllerKind::Baseline => [V, GAMMA, CHI],
+        };
+        for (output, known) in [V_HAT, GAMMA_HAT, CHI_HAT].into_iter().zip(estimated) {
+            out(output, known, 1.0);
+        }
+        Ok(())
+    }
+
     fn next_time_event(&self) -> Option<f64> {
         self.unit.next_breakpoint(self.unit.time)
     }
@@ -351,7 +375,7 @@ impl Model for FtcController {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::variables::{start_values, states, value_reference};
+    use crate::variables::{start_values, value_reference};
 
     #[test]
     fn value_references_name_their_variables() {

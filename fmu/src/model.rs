@@ -49,6 +49,13 @@ pub trait Model: Clone + Sized + 'static {
     /// Model Exchange: the state derivatives at the model's time, states and the
     /// inputs in `values`; called with the outputs in `values` up to date.
     fn derivatives(&mut self, values: &[f64], dx: &mut [f64]) -> Result<(), Divergence>;
+    /// The exact partial derivatives of the calculated outputs and the state derivatives
+    /// (unknowns) with respect to the continuous states and the inputs (knowns), at the
+    /// model's time and states with the inputs in `values` (outputs up to date in it):
+    /// `out(unknown, known, value)` by value reference for every entry that may be nonzero,
+    /// except an output's own state (an output that is a state has the identity; the
+    /// instance adds it). The unit Jacobians of the core ([`ftc::cosim`]), no differences.
+    fn partials(&mut self, values: &[f64], out: &mut dyn FnMut(usize, usize, f64)) -> Result<(), Divergence>;
     /// Model Exchange: the next time event strictly after the model's time (a
     /// breakpoint of a built-in signal: a fault jump or a ramp's corner).
     fn next_time_event(&self) -> Option<f64>;

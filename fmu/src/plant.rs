@@ -151,6 +151,20 @@ impl Model for Plant {
         Ok(())
     }
 
+    /// `PlantUnit::jacobian`: der(x) with respect to `x`, `u`, `sigma`, `w` (eq. 26).
+    fn partials(&mut self, values: &[f64], out: &mut dyn FnMut(usize, usize, f64)) -> Result<(), Divergence> {
+        self.take_inputs(values);
+        let t = self.unit.time;
+        let jac = self.unit.jacobian(t).map_err(|r| Divergence::new(t, r))?;
+        let knowns = [V, GAMMA, CHI, T, N, MU, SIGMA_T, SIGMA_N, SIGMA_MU, W_V, W_GAMMA, W_CHI];
+        for (i, unknown) in [DER_V_VR, DER_GAMMA_VR, DER_CHI_VR].into_iter().enumerate() {
+            for (j, &known) in knowns.iter().enumerate() {
+                out(unknown, known, jac[(i, j)]);
+            }
+        }
+        Ok(())
+    }
+
     fn next_time_event(&self) -> Option<f64> {
         self.unit.next_breakpoint(self.unit.time)
     }

@@ -246,11 +246,6 @@ fn unsupported_capabilities_are_errors_with_a_reason() {
     let c = imp.initialized::<FtcController>("controller");
     let mut value = [0.0];
     unsafe {
-        assert_eq!(
-            fmi2GetDirectionalDerivative(c, ptr::null(), 0, ptr::null(), 0, ptr::null(), ptr::null_mut()),
-            Status::Error
-        );
-        assert!(imp.last().4.contains("providesDirectionalDerivative is false"));
         assert_eq!(fmi2SetRealInputDerivatives(c, ptr::null(), 0, ptr::null(), ptr::null()), Status::Error);
         assert!(imp.last().4.contains("canInterpolateInputs is false"));
         assert_eq!(fmi2GetRealOutputDerivatives(c, ptr::null(), 0, ptr::null(), ptr::null_mut()), Status::Error);

@@ -152,7 +152,7 @@ pub fn model_description_fmi2<M: Model>() -> String {
         xml,
         "  <ModelExchange modelIdentifier=\"{id}\" completedIntegratorStepNotNeeded=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" \
          canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" \
-         providesDirectionalDerivative=\"false\"/>"
+         providesDirectionalDerivative=\"true\"/>"
     )
     .unwrap();
     writeln!(
@@ -160,7 +160,7 @@ pub fn model_description_fmi2<M: Model>() -> String {
         "  <CoSimulation modelIdentifier=\"{id}\" canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\" \
          maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" \
          canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" \
-         providesDirectionalDerivative=\"false\"/>"
+         providesDirectionalDerivative=\"true\"/>"
     )
     .unwrap();
     units_and_categories(&mut xml, table);
@@ -232,14 +232,14 @@ pub fn model_description_fmi3<M: Model>() -> String {
     writeln!(
         xml,
         "  <ModelExchange modelIdentifier=\"{id}\" needsCompletedIntegratorStep=\"true\" canBeInstantiatedOnlyOncePerProcess=\"false\" \
-         canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"false\" providesAdjointDerivatives=\"false\"/>"
+         canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"true\" providesAdjointDerivatives=\"false\"/>"
     )
     .unwrap();
     writeln!(
         xml,
         "  <CoSimulation modelIdentifier=\"{id}\" canHandleVariableCommunicationStepSize=\"true\" maxOutputDerivativeOrder=\"0\" \
          canBeInstantiatedOnlyOncePerProcess=\"false\" canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" \
-         providesDirectionalDerivatives=\"false\" providesAdjointDerivatives=\"false\" hasEventMode=\"false\" \
+         providesDirectionalDerivatives=\"true\" providesAdjointDerivatives=\"false\" hasEventMode=\"false\" \
          providesIntermediateUpdate=\"false\" canReturnEarlyAfterIntermediateUpdate=\"false\"/>"
     )
     .unwrap();

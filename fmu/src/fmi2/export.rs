@@ -316,14 +316,20 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: Component,
-    _unknown: *const ValueReference,
-    _n_unknown: usize,
-    _known: *const ValueReference,
-    _n_known: usize,
-    _dv_known: *const Real,
-    _dv_unknown: *mut Real,
+    unknown: *const ValueReference,
+    n_unknown: usize,
+    known: *const ValueReference,
+    n_known: usize,
+    dv_known: *const Real,
+    dv_unknown: *mut Real,
 ) -> Status {
-    call(c, "fmi2GetDirectionalDerivative", mask::GET, |_| unsupported("providesDirectionalDerivative is false"))
+    call(c, "fmi2GetDirectionalDerivative", mask::GET, |h| {
+        let unknowns = unsafe { array(unknown, n_unknown, "vUnknown_ref[]") }?;
+        let knowns = unsafe { array(known, n_known, "vKnown_ref[]") }?;
+        let seed = unsafe { array(dv_known, n_known, "dvKnown[]") }?;
+        let sensitivity = unsafe { array_mut(dv_unknown, n_unknown, "dvUnknown[]") }?;
+        h.fmu.directional_derivative(unknowns, knowns, seed, sensitivity)
+    })
 }
 
 // ---- Model Exchange ----

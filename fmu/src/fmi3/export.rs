@@ -478,16 +478,22 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
     c: Instance,
-    _unknowns: *const ValueReference,
-    _n_unknowns: usize,
-    _knowns: *const ValueReference,
-    _n_knowns: usize,
-    _seed: *const Float64,
-    _n_seed: usize,
-    _sensitivity: *mut Float64,
-    _n_sensitivity: usize,
+    unknowns: *const ValueReference,
+    n_unknowns: usize,
+    knowns: *const ValueReference,
+    n_knowns: usize,
+    seed: *const Float64,
+    n_seed: usize,
+    sensitivity: *mut Float64,
+    n_sensitivity: usize,
 ) -> Status {
-    call(c, "fmi3GetDirectionalDerivative", mask::GET, |_| unsupported("providesDirectionalDerivatives is false"))
+    call(c, "fmi3GetDirectionalDerivative", mask::GET, |h| {
+        let unknowns = unsafe { array(unknowns, n_unknowns, "unknowns[]") }?;
+        let knowns = unsafe { array(knowns, n_knowns, "knowns[]") }?;
+        let seed = unsafe { array(seed, n_seed, "seed[]") }?;
+        let sensitivity = unsafe { array_mut(sensitivity, n_sensitivity, "sensitivity[]") }?;
+        h.fmu.directional_derivative(unknowns, knowns, seed, sensitivity)
+    })
 }
 
 #[no_mangle]

@@ -1,7 +1,8 @@
 //! The model- and version-independent part of an FMU instance, one file per job:
 //! [`state_machine`] (statuses, modes, failures, the life cycle), [`values`] (the
 //! value store and the checks of every get and set), [`co_simulation`] (steps),
-//! [`model_exchange`] (states, derivatives, time and step events) and
+//! [`model_exchange`] (states, derivatives, time and step events),
+//! [`directional`] (directional derivatives from the model's exact partials) and
 //! [`snapshot`] (FMU state snapshots and their serialization).
 //!
 //! The export layers ([`crate::fmi2::export`], [`crate::fmi3::export`]) own which
@@ -9,6 +10,7 @@
 //! [`Instance`] implements for every [`Model`].
 
 mod co_simulation;
+mod directional;
 mod model_exchange;
 mod snapshot;
 mod state_machine;
@@ -54,6 +56,14 @@ pub trait Fmu {
     fn continuous_states(&mut self, x: &mut [f64]) -> Outcome;
     fn derivatives(&mut self, dx: &mut [f64]) -> Outcome;
     fn nominals(&self, nominals: &mut [f64]) -> Outcome;
+    /// `sensitivity = J seed`, `J` the partials of `unknowns` with respect to `knowns`.
+    fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Outcome;
     fn snapshot(&self) -> Box<dyn Any>;
     fn restore(&mut self, snapshot: &dyn Any) -> Outcome;
     fn serialized_size(&self) -> usize;
@@ -208,6 +218,16 @@ impl<M: Model> Fmu for Instance<M> {
 
     fn nominals(&self, nominals: &mut [f64]) -> Outcome {
         Instance::nominals(self, nominals)
+    }
+
+    fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Outcome {
+        Instance::directional_derivative(self, unknowns, knowns, seed, sensitivity)
     }
 
     fn snapshot(&self) -> Box<dyn Any> {

@@ -32,6 +32,14 @@ pub trait MeApi {
     fn event(&mut self) -> (bool, Option<f64>);
     /// The first event update after initialization, then continuous time.
     fn first_event(&mut self) -> Option<f64>;
+    /// `GetDirectionalDerivative`: `sensitivity = J seed`; the call's status (0 = OK).
+    fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> i32;
     fn free(&mut self);
 }
 
@@ -125,6 +133,28 @@ impl MeApi for Fmi2 {
         self.update().1
     }
 
+    fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> i32 {
+        assert_eq!((knowns.len(), unknowns.len()), (seed.len(), sensitivity.len()), "FMI 2.0 has no separate lengths");
+        let status = unsafe {
+            e2::fmi2GetDirectionalDerivative(
+                self.c,
+                unknowns.as_ptr(),
+                unknowns.len(),
+                knowns.as_ptr(),
+                knowns.len(),
+                seed.as_ptr(),
+                sensitivity.as_mut_ptr(),
+            )
+        };
+        status as i32
+    }
+
     fn free(&mut self) {
         unsafe { e2::fmi2FreeInstance(self.c) };
         self.c = ptr::null_mut();
@@ -133,6 +163,13 @@ impl MeApi for Fmi2 {
 
 pub struct Fmi3 {
     c: *mut c_void,
+}
+
+impl Fmi3 {
+    /// The instance, for calls the trait does not cover.
+    pub fn raw(&self) -> *mut c_void {
+        self.c
+    }
 }
 
 fn check3(status: i32, what: &str) {
@@ -246,6 +283,29 @@ impl MeApi for Fmi3 {
         self.update().1
     }
 
+    fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> i32 {
+        let status = unsafe {
+            e3::fmi3GetDirectionalDerivative(
+                self.c,
+                unknowns.as_ptr(),
+                unknowns.len(),
+                knowns.as_ptr(),
+                knowns.len(),
+                seed.as_ptr(),
+                seed.len(),
+                sensitivity.as_mut_ptr(),
+                sensitivity.len(),
+            )
+        };
+        status as i32
+    }
+
     fn free(&mut self) {
         unsafe { e3::fmi3FreeInstance(self.c) };
         self.c = ptr::null_mut();
@@ -353,6 +413,17 @@ fn axpy(y: &Y, k: &Y, a: f64) -> Y {
 /// Runs the paper's scenario over `duration` with RK4 steps of `h`, the grid of
 /// `ftc simulate --mode continuous` (the last step ends exactly at `duration`).
 pub fn run<A: MeApi>(h: f64, duration: f64, record: bool) -> Recording {
+    run_observed::<A>(h, duration, record, |_, _| {})
+}
+
+/// [`run`], with `observe` called at every grid point once both units hold its time,
+/// states and exchanged inputs (before the step from it).
+pub fn run_observed<A: MeApi>(
+    h: f64,
+    duration: f64,
+    record: bool,
+    mut observe: impl FnMut(&mut Loop<A>, f64),
+) -> Recording {
     let mut lp = Loop::<A>::new();
     let mut rec = Recording::default();
     let mut next_events = [lp.plant.first_event(), lp.controller.first_event()];
@@ -361,6 +432,7 @@ pub fn run<A: MeApi>(h: f64, duration: f64, record: bool) -> Recording {
     for k in 0..=steps {
         let t = if k == steps { duration } else { k as f64 * h };
         let (k1, x, u) = lp.rhs(t, &y);
+        observe(&mut lp, t);
         if record {
             let mut est = [0.0; 7];
             lp.controller.get(&lp.ctrl_estimates, &mut est);
