@@ -56,7 +56,7 @@ fn check_along(scenario: &str, every: f64) -> usize {
         ctrl.x = plant.x;
         let u = ctrl.output().unwrap();
         plant.u = u;
-        if k > 0 && k % every == 0 {
+        if k > 0 && k.is_multiple_of(every) {
             let exact = plant.jacobian(t).unwrap();
             let exact = DMatrix::from_column_slice(3, PLANT_KNOWNS, exact.as_slice());
             let fd = central_differences(|k| plant_rates(&plant, t, k), &plant_knowns(&plant));
@@ -110,7 +110,7 @@ fn check_closed_loop(scenario: &str) -> usize {
     let mut checked = 0;
     for k in 0..(s.duration / h).round() as usize {
         let t = k as f64 * h;
-        if k > 0 && k % 2000 == 0 {
+        if k > 0 && k.is_multiple_of(2000) {
             let exact = lp.jacobian(t, &y).unwrap();
             let exact = DMatrix::from_column_slice(CLOSED_LOOP_DIM, CLOSED_LOOP_DIM, exact.as_slice());
             let f = |v: &DVector<f64>| {

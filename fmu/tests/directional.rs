@@ -90,7 +90,7 @@ fn along_the_paper<A: MeApi>() -> usize {
     let mut checked = 0;
     run_observed::<A>(1e-3, 60.0, false, |lp, t| {
         let k = (t / 1e-3).round() as usize;
-        if k > 0 && k % 3000 == 0 {
+        if k > 0 && k.is_multiple_of(3000) {
             check_unit::<A, Plant>(&mut lp.plant, &plant, &format!("plant at t = {t}"));
             check_unit::<A, FtcController>(&mut lp.controller, &controller, &format!("controller at t = {t}"));
             checked += 1;
