@@ -52,8 +52,11 @@ pub fn app(state: AppState) -> Router {
         .merge(explorer::router())
         .fallback(|| async { ApiError::NotFound("no such route; the API is described at /openapi.json and /docs".to_owned()) })
         .layer(DefaultBodyLimit::max(body_limit))
-        .layer(axum::middleware::from_fn_with_state(state.clone(), crate::clients::limit))
-        .layer(axum::middleware::from_fn_with_state(state.clone(), crate::auth::require_token))
+        .layer(axum::middleware::from_fn_with_state(
+            (state.clients.clone(), state.config.clone()),
+            crate::clients::limit,
+        ))
+        .layer(axum::middleware::from_fn_with_state(state.config.clone(), crate::auth::require_token))
         .with_state(state)
         .layer(
             ServiceBuilder::new()

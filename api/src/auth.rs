@@ -9,8 +9,10 @@ use axum::http::{header, HeaderMap, Method};
 use axum::middleware::Next;
 use axum::response::Response;
 
+use std::sync::Arc;
+
+use crate::config::Config;
 use crate::error::ApiError;
-use crate::state::AppState;
 
 /// Which requests need the token besides the campaign and benchmark mutations.
 #[derive(Debug, Clone, Copy, Default)]
@@ -49,8 +51,8 @@ fn bearer(headers: &HeaderMap) -> Option<&str> {
 }
 
 /// Whether `headers` carry the service's token (none configured: never).
-pub fn holds_token(state: &AppState, headers: &HeaderMap) -> bool {
-    let token = state.config.api_token.as_ref();
+pub fn holds_token(config: &Config, headers: &HeaderMap) -> bool {
+    let token = config.api_token.as_ref();
     token.is_some_and(|token| bearer(headers).is_some_and(|sent| same(sent.as_bytes(), token.0.as_bytes())))
 }
 
@@ -71,9 +73,13 @@ fn check(headers: &HeaderMap, token: &str) -> Result<(), ApiError> {
 }
 
 /// Middleware: answers 401 problem+json to a request that needs the token and lacks it.
-pub async fn require_token(State(state): State<AppState>, request: Request, next: Next) -> Result<Response, ApiError> {
-    if let Some(token) = &state.config.api_token {
-        let scope = Scope { reads: state.config.api_token_reads, compute: state.config.api_token_compute };
+pub async fn require_token(
+    State(config): State<Arc<Config>>,
+    request: Request,
+    next: Next,
+) -> Result<Response, ApiError> {
+    if let Some(token) = &config.api_token {
+        let scope = Scope { reads: config.api_token_reads, compute: config.api_token_compute };
         if needs_token(request.method(), request.uri().path(), scope) {
             check(request.headers(), &token.0)?;
         }

@@ -12,9 +12,10 @@ use axum::middleware::Next;
 use axum::response::Response;
 use futures_util::StreamExt;
 
+use crate::config::Config;
 use crate::connection::Peer;
 use crate::error::ApiError;
-use crate::state::AppState;
+use crate::sync::lock;
 
 /// Who a client is: the holders of the service's token together, anyone else by address.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
@@ -36,7 +37,7 @@ pub struct Admitted {
 
 impl Clients {
     fn counts(&self) -> MutexGuard<'_, HashMap<Client, usize>> {
-        self.0.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+        lock(&self.0)
     }
 
     /// Counts one more computation of `client`, unless it has `limit` in flight already.
@@ -67,18 +68,22 @@ impl Drop for Admitted {
 }
 
 /// Middleware: counts the computations of each client, until the last byte of the response.
-pub async fn limit(State(state): State<AppState>, request: Request, next: Next) -> Result<Response, ApiError> {
-    let limit = state.config.client_limit;
+pub async fn limit(
+    State((clients, config)): State<(Clients, Arc<Config>)>,
+    request: Request,
+    next: Next,
+) -> Result<Response, ApiError> {
+    let limit = config.client_limit;
     if limit == 0 || !crate::auth::is_compute(request.method(), request.uri().path()) {
         return Ok(next.run(request).await);
     }
-    let client = if crate::auth::holds_token(&state, request.headers()) {
+    let client = if crate::auth::holds_token(&config, request.headers()) {
         Client::Token
     } else {
         let peer = request.extensions().get::<ConnectInfo<Peer>>().map(|ConnectInfo(Peer(ip))| *ip);
         Client::Address(peer.unwrap_or(IpAddr::from([0, 0, 0, 0])))
     };
-    let admitted = state.clients.admit(client, limit)?;
+    let admitted = clients.admit(client, limit)?;
     let response = next.run(request).await;
     Ok(response.map(|body| {
         Body::from_stream(body.into_data_stream().map(move |chunk| {

@@ -67,7 +67,7 @@ pub enum ApiError {
     Conflict(String),
     /// The run would take more state-steps than one request may.
     #[error("compute budget exceeded")]
-    BudgetExceeded { work: u64, limit: u64 },
+    BudgetExceeded(#[from] crate::budget::Exceeded),
     /// The body is larger than the limit.
     #[error("request body too large")]
     BodyTooLarge { limit: u64 },
@@ -160,16 +160,9 @@ impl ApiError {
             Self::Figure(detail) => ("figure", "Figure unavailable", detail.clone(), None, None),
             Self::Conflict(detail) => ("conflict", "Conflict", detail.clone(), None, None),
             Self::Unauthorized(detail) => ("unauthorized", "Unauthorized", detail.clone(), None, None),
-            Self::BudgetExceeded { work, limit } => (
-                "compute-budget",
-                "Compute budget exceeded",
-                format!(
-                    "the run needs {work} state-steps (integration steps x {} states), more than the limit of {limit} per request; shorten duration or enlarge step",
-                    crate::budget::STATES
-                ),
-                Some("/duration".to_owned()),
-                Some(*limit),
-            ),
+            Self::BudgetExceeded(e) => {
+                ("compute-budget", "Compute budget exceeded", e.to_string(), Some(e.field.clone()), Some(e.limit))
+            }
             Self::BodyTooLarge { limit } => {
                 ("body-too-large", "Request body too large", format!("the body exceeds the limit of {limit} bytes"), None, Some(*limit))
             }

@@ -36,7 +36,7 @@ use crate::error::{Problem, PROBLEM_JSON};
         (name = "benchmarks", description = "The benchmark suite's scorecard of our designs, run as durable jobs"),
         (name = "figures", description = "SVG figures in the paper's layout"),
     ),
-    components(schemas(Problem, crate::routes::FmiVersion)),
+    components(schemas(Problem)),
     modifiers(&BearerAuth)
 )]
 pub struct ApiDoc;

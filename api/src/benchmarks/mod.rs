@@ -30,13 +30,13 @@ use store::BenchmarkStore;
 /// [`Self::join`] blocks on the store: call them through [`Self::call`].
 #[derive(Debug, Clone)]
 pub struct Benchmarks {
-    shared: Arc<Shared>,
+    shared: Arc<Runs>,
     queue: mpsc::Sender<String>,
     worker: Arc<Mutex<Option<JoinHandle<()>>>>,
 }
 
 #[derive(Debug)]
-struct Shared {
+struct Runs {
     store: BenchmarkStore,
     suite: Suite,
     /// Flights flown of the run in flight, by id.
@@ -53,7 +53,7 @@ impl Benchmarks {
     pub fn open(config: &Config) -> std::io::Result<Self> {
         let store = BenchmarkStore::open(&config.data_dir)?;
         let active = store.active().map_err(std::io::Error::other)?;
-        let shared = Arc::new(Shared {
+        let shared = Arc::new(Runs {
             store,
             suite: Suite::v1(),
             live: Mutex::default(),
@@ -135,7 +135,7 @@ impl Benchmarks {
     }
 }
 
-impl Shared {
+impl Runs {
     /// Flies run `id` and stores its report, unless the service stops first.
     fn run(&self, id: &str) {
         let request = match self.store.get(id) {

@@ -9,8 +9,9 @@
 
 pub mod executor;
 pub mod fleet;
+mod local_executor;
 pub mod model;
-mod runner;
+pub mod registry;
 pub mod sqlite;
 pub mod store;
 
@@ -24,8 +25,9 @@ use ftc::campaign::{CampaignPlan, CampaignSpec, CaseOutcome, PlanLimits};
 use crate::budget;
 use crate::config::Config;
 use crate::error::ApiError;
-use executor::{Executor, ExecutorHealth, Job, Live, Shared};
+use executor::{Executor, ExecutorHealth, Job};
 use model::{CampaignDetail, CampaignList, CampaignStatus, CampaignSummary, Progress};
+use registry::{LiveCampaign, Registry};
 use store::Record;
 
 /// Most cases one campaign may have with a worker fleet (on one machine:
@@ -49,7 +51,7 @@ struct Limits {
 /// [`Self::join`] blocks on the store: call them through [`Self::call`].
 #[derive(Debug, Clone)]
 pub struct Campaigns {
-    shared: Arc<Shared>,
+    registry: Arc<Registry>,
     executor: Arc<dyn Executor>,
     limits: Limits,
 }
@@ -60,13 +62,16 @@ impl Campaigns {
     /// Takes over the campaigns the store holds as queued or running.
     pub fn open(config: &Config, fleet: Option<fleet::Fleet>) -> std::io::Result<Self> {
         let store = Arc::new(sqlite::SqliteStore::open(&config.data_dir)?);
-        let shared = Arc::new(Shared::new(store.clone()));
+        let registry = Arc::new(Registry::new(store.clone()));
         let (executor, default_cases): (Arc<dyn Executor>, usize) = match fleet {
             Some(fleet) => (
-                Arc::new(fleet::FleetExecutor::new(shared.clone(), fleet, config.nats_batch as usize)),
+                Arc::new(fleet::FleetExecutor::new(registry.clone(), fleet, config.nats_batch as usize)),
                 FLEET_MAX_CASES,
             ),
-            None => (Arc::new(runner::LocalExecutor::spawn(shared.clone(), config.workers)?), ftc::campaign::MAX_CASES),
+            None => (
+                Arc::new(local_executor::LocalExecutor::spawn(registry.clone(), config.workers)?),
+                ftc::campaign::MAX_CASES,
+            ),
         };
         let cases = config.max_campaign_cases.unwrap_or(default_cases);
         let plan = PlanLimits {
@@ -76,7 +81,7 @@ impl Campaigns {
         let limits = Limits { cases, campaigns: config.max_campaigns, work: config.max_work, plan };
         let active = store::CampaignStore::active(store.as_ref()).map_err(std::io::Error::other)?;
         executor.adopt(active);
-        Ok(Self { shared, executor, limits })
+        Ok(Self { registry, executor, limits })
     }
 
     /// Runs `operation` on a blocking thread, off the async runtime.
@@ -96,7 +101,7 @@ impl Campaigns {
 
     /// Checks a valid campaign against what its cases really run (no variation of `preset`,
     /// applied before the variations) and the service's limits (cases, the compute budget of
-    /// the costliest case: [`budget::worst_case`]).
+    /// the costliest case: [`budget::check_cases`]).
     fn check(&self, spec: &CampaignSpec, plan: &CampaignPlan) -> Result<(), ApiError> {
         if let Some(i) = spec
             .variations
@@ -114,18 +119,11 @@ impl Campaigns {
             let detail = format!("the campaign has {} cases, more than the limit of {cases} per campaign", plan.len());
             return Err(ApiError::Limit { field: Some(field.to_owned()), detail, limit: cases as u64 });
         }
-        let (per_case, varied) = budget::worst_case(plan);
-        if per_case > work {
-            let (field, which) = match varied.first() {
-                Some(i) => (format!("/variations/{i}"), "its variations give a case that needs"),
-                None => ("/scenario/duration".to_owned(), "each case needs"),
-            };
-            let detail = format!(
-                "{which} {per_case} state-steps (integration steps x {} states), more than the limit of {work} per run; shorten duration or enlarge step",
-                budget::STATES
-            );
-            return Err(ApiError::Limit { field: Some(field), detail, limit: work });
-        }
+        budget::check_cases(plan, work).map_err(|e| ApiError::Limit {
+            field: Some(e.field.clone()),
+            detail: e.to_string(),
+            limit: e.limit,
+        })?;
         Ok(())
     }
 
@@ -134,7 +132,7 @@ impl Campaigns {
         let plan = self.plan(&spec)?;
         self.check(&spec, &plan)?;
         let id = uuid::Uuid::new_v4().simple().to_string();
-        self.shared.store.insert(&id, &spec, plan.len(), self.limits.campaigns)?;
+        self.registry.store.insert(&id, &spec, plan.len(), self.limits.campaigns)?;
         let summary = CampaignSummary {
             id,
             status: CampaignStatus::Queued,
@@ -147,8 +145,8 @@ impl Campaigns {
 
     /// Queues a stopped campaign again to run its missing cases.
     pub fn resume(&self, id: &str) -> Result<CampaignSummary, ApiError> {
-        let Record { spec, summary, .. } = self.shared.store.get(id)?;
-        if !summary.status.is_final() || self.shared.running(id).is_some() {
+        let Record { spec, summary, .. } = self.registry.store.get(id)?;
+        if !summary.status.is_final() || self.registry.running(id).is_some() {
             return Err(ApiError::Conflict(format!(
                 "campaign `{id}` is {}; only a stopped campaign can be resumed",
                 summary.status.name()
@@ -160,9 +158,9 @@ impl Campaigns {
             )));
         }
         let plan = self.plan(&spec)?;
-        let finished = self.shared.store.finished(id)?;
+        let finished = self.registry.store.finished(id)?;
         let missing = (0..plan.len()).filter(|i| !finished.contains(i)).collect();
-        self.shared.store.set_status(id, CampaignStatus::Queued, None)?;
+        self.registry.store.set_status(id, CampaignStatus::Queued, None)?;
         self.enqueue(plan, missing, CampaignSummary { status: CampaignStatus::Queued, message: None, ..summary })
     }
 
@@ -174,9 +172,9 @@ impl Campaigns {
         summary: CampaignSummary,
     ) -> Result<CampaignSummary, ApiError> {
         let id = summary.id.clone();
-        let live = Arc::new(Live::new(Arc::new(plan), summary.clone()));
+        let live = Arc::new(LiveCampaign::new(Arc::new(plan), summary.clone()));
         {
-            let mut map = self.shared.live();
+            let mut map = self.registry.live();
             if map.contains_key(&id) {
                 return Err(ApiError::Conflict(format!("campaign `{id}` is queued or running already")));
             }
@@ -184,7 +182,7 @@ impl Campaigns {
         }
         if let Err(job) = self.executor.submit(Job { id: id.clone(), indices, live }) {
             job.live.claim();
-            self.shared.finish(&id, &job.live, CampaignStatus::Interrupted, None);
+            self.registry.end(&id, &job.live, CampaignStatus::Interrupted, None);
             return Ok(job.live.progress.borrow().clone());
         }
         Ok(summary)
@@ -192,43 +190,43 @@ impl Campaigns {
 
     /// The campaign `id` with its aggregates and the finished cases `offset..offset + limit`.
     pub fn detail(&self, id: &str, offset: usize, limit: usize) -> Result<CampaignDetail, ApiError> {
-        let Record { spec, summary, .. } = self.shared.store.get(id)?;
-        let aggregates = self.shared.store.aggregates(id)?;
-        let cases = self.shared.store.cases(id, offset, limit)?;
+        let Record { spec, summary, .. } = self.registry.store.get(id)?;
+        let aggregates = self.registry.store.aggregates(id)?;
+        let cases = self.registry.store.cases(id, offset, limit)?;
         Ok(CampaignDetail { summary, spec, aggregates, offset, limit, cases })
     }
 
     /// The campaign `id` and every finished case of it, by index (`progress.done` counts them).
     pub fn cases(&self, id: &str) -> Result<(Record, Vec<CaseOutcome>), ApiError> {
-        let record = self.shared.store.get(id)?;
-        let cases = self.shared.store.cases(id, 0, usize::MAX)?;
+        let record = self.registry.store.get(id)?;
+        let cases = self.registry.store.cases(id, 0, usize::MAX)?;
         Ok((record, cases))
     }
 
     /// The stored campaigns `offset..offset + limit`, oldest first.
     pub fn list(&self, offset: usize, limit: usize) -> Result<CampaignList, ApiError> {
-        let (campaigns, total) = self.shared.store.list(offset, limit)?;
+        let (campaigns, total) = self.registry.store.list(offset, limit)?;
         Ok(CampaignList { total, offset, limit, campaigns })
     }
 
     /// The summary of campaign `id` as it changes; its last value has a final status.
     pub fn watch(&self, id: &str) -> Result<watch::Receiver<CampaignSummary>, ApiError> {
-        if let Some(live) = self.shared.running(id) {
+        if let Some(live) = self.registry.running(id) {
             return Ok(live.progress.subscribe());
         }
-        Ok(watch::channel(self.shared.store.get(id)?.summary).1)
+        Ok(watch::channel(self.registry.store.get(id)?.summary).1)
     }
 
     /// Cancels campaign `id` when it is queued or running (`Some`: its summary; the cases
     /// running finish, no new one starts), or removes a stopped one with its cases (`None`).
     pub fn cancel(&self, id: &str) -> Result<Option<CampaignSummary>, ApiError> {
-        let Some(live) = self.shared.running(id) else {
-            self.shared.store.delete(id)?;
+        let Some(live) = self.registry.running(id) else {
+            self.registry.store.delete(id)?;
             return Ok(None);
         };
         live.cancel.store(true, Ordering::SeqCst);
         if live.claim() {
-            self.shared.finish(id, &live, CampaignStatus::Cancelled, None);
+            self.registry.end(id, &live, CampaignStatus::Cancelled, None);
         } else {
             self.executor.cancel(id, live.clone());
         }
@@ -243,7 +241,7 @@ impl Campaigns {
 
     /// The campaigns found damaged in the store.
     pub fn damaged(&self) -> Vec<String> {
-        self.shared.store.damaged()
+        self.registry.store.damaged()
     }
 
     /// Starts the shutdown (see the executor's `stop`). Does not block.

@@ -212,7 +212,7 @@ impl SqliteStore {
     }
 
     fn damaged_ids(&self) -> MutexGuard<'_, BTreeSet<String>> {
-        self.damaged.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+        crate::sync::lock(&self.damaged)
     }
 
     /// `e`, or that campaign `id` is damaged when what failed is decoding its stored values.

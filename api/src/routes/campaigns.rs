@@ -141,8 +141,13 @@ pub async fn get(
             Ok(([(header::CONTENT_TYPE, encode::CSV)], csv).into_response())
         }
         ResultFormat::Arrow => {
-            let cases = state.campaigns.call(move |c| Ok(c.cases(&id)?.1)).await?;
-            let body = encode::arrow::cases(&cases).map_err(|e| ApiError::Internal(format!("writing Arrow: {e}")))?;
+            let body = state
+                .campaigns
+                .call(move |c| {
+                    encode::arrow::cases(&c.cases(&id)?.1)
+                        .map_err(|e| ApiError::Internal(format!("writing Arrow: {e}")))
+                })
+                .await?;
             Ok(([(header::CONTENT_TYPE, ftc::arrow::MEDIA_TYPE)], body).into_response())
         }
     }

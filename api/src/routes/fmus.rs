@@ -6,7 +6,9 @@ use axum::extract::{Path, State};
 use axum::http::header;
 use axum::response::IntoResponse;
 use serde::Deserialize;
-use utoipa::{IntoParams, ToSchema};
+use utoipa::{IntoParams, OpenApi, ToSchema};
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
 
 use crate::error::ApiError;
 use crate::openapi::NotFoundProblem;
@@ -20,6 +22,16 @@ pub const ARCHIVES: [(&str, &str, &str); 3] = [
     // SSP 1.0: SystemStructure.ssd, both FMI 2.0 FMUs, the .ssv parameter sets.
     ("ClosedLoop", "ClosedLoop.ssp", "application/x-ssp-package"),
 ];
+
+/// The download operation, with the schema its query refers to.
+pub fn router() -> OpenApiRouter<AppState> {
+    OpenApiRouter::with_openapi(Schemas::openapi()).routes(routes!(download))
+}
+
+/// The schemas of this module's operation that no body or response brings in.
+#[derive(OpenApi)]
+#[openapi(components(schemas(FmiVersion)))]
+struct Schemas;
 
 /// The archive that has no FMI 3.0 variant.
 const SSP: &str = "ClosedLoop";

@@ -9,7 +9,6 @@ mod benchmarks;
 mod campaigns;
 mod comparisons;
 mod fmus;
-pub use fmus::FmiVersion;
 mod health;
 mod plots;
 mod presets;
@@ -23,7 +22,7 @@ pub fn router() -> OpenApiRouter<AppState> {
         .routes(routes!(presets::get))
         .routes(routes!(simulations::simulate))
         .routes(routes!(comparisons::compare))
-        .routes(routes!(fmus::download))
+        .merge(fmus::router())
         .routes(routes!(plots::plot))
         .routes(routes!(campaigns::create, campaigns::list))
         .routes(routes!(campaigns::get, campaigns::cancel))

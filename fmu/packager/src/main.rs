@@ -10,7 +10,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use ftc_fmu_packager::compat::write_compat;
+use ftc_fmu_packager::cross_check::write_cross_check;
 use ftc_fmu_packager::osp::write_osp;
 use ftc_fmu_packager::package::{write_all, Binary, Platform};
 use ftc_fmu_packager::ssp::write_ssp;
@@ -72,7 +72,7 @@ fn built_beside(profile_dir: &Path) -> Result<Binary, String> {
 fn closed_loop_files(out: &Path) -> std::io::Result<Vec<PathBuf>> {
     let mut written = vec![write_ssp(out)?];
     written.extend(write_osp(out)?);
-    written.extend(write_compat(out)?);
+    written.extend(write_cross_check(out)?);
     Ok(written)
 }
 

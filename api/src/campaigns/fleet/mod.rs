@@ -15,7 +15,7 @@
 //!   [`max_deliveries_advisory`], on which the service marks the batch's cases `failed`
 //!   with the last reason a worker reported for it.
 
-mod executor;
+mod fleet_executor;
 mod worker;
 
 use std::time::Duration;
@@ -23,7 +23,7 @@ use std::time::Duration;
 use async_nats::jetstream::{self, consumer, kv, stream};
 use serde::{Deserialize, Serialize};
 
-pub use executor::FleetExecutor;
+pub use fleet_executor::FleetExecutor;
 pub use worker::{run_worker, WorkerArgs};
 
 /// The KV bucket of the campaign documents.

@@ -22,7 +22,7 @@ use super::{
     campaign_of, cancel_subject, connect, failure_subject, from_cbor, result_subject, to_cbor, Batch, Connection,
     Failure, UNLIMITED, WORK, WORKERS,
 };
-use crate::campaigns::runner::panic_message;
+use crate::campaigns::local_executor::panic_message;
 use crate::sync::lock;
 
 /// The settings of `ftc-api worker`.
@@ -202,9 +202,9 @@ impl Worker {
     }
 
     /// Runs the batch of `message`, publishing each case's result as it finishes.
-    async fn handle(self: &Arc<Self>, message: Message) -> Ran {
+    async fn handle(self: &Arc<Self>, message: Message) -> FinishedBatch {
         let Some(id) = campaign_of(&message.subject).map(str::to_owned) else {
-            return Ran {
+            return FinishedBatch {
                 message,
                 id: String::new(),
                 outcome: Outcome::Dropped,
@@ -216,7 +216,7 @@ impl Worker {
             ran = self.run_batch(&id, &message) => ran,
             () = self.progress_acks(&message) => unreachable!("progress acks never end"),
         };
-        Ran { message, id, outcome, stored, client: self.connection.client.clone() }
+        FinishedBatch { message, id, outcome, stored, client: self.connection.client.clone() }
     }
 
     /// Tells the server, three times per ack wait, that the batch is still running.
@@ -276,7 +276,7 @@ impl Worker {
 }
 
 /// A batch that ran: how it ended and the server's confirmations of its published results.
-struct Ran {
+struct FinishedBatch {
     message: Message,
     id: String,
     outcome: Outcome,
@@ -285,12 +285,12 @@ struct Ran {
     client: async_nats::Client,
 }
 
-impl Ran {
+impl FinishedBatch {
     /// Acknowledges the batch once the server confirms every result stored (a result it
     /// did not store sends the batch round again), terminates a dropped one, and has a
     /// failed one delivered again after reporting why to the service.
     async fn settle(self) {
-        let Ran { message, id, mut outcome, stored, client } = self;
+        let FinishedBatch { message, id, mut outcome, stored, client } = self;
         for ack in stored {
             if let Err(e) = ack.await {
                 if matches!(outcome, Outcome::Done) {

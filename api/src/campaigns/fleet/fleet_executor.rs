@@ -20,8 +20,9 @@ use super::{
     campaign_of, cancel_subject, failure_subject, from_cbor, max_deliveries_advisory, to_cbor, work_subject, Batch,
     Failure, Fleet, UNLIMITED,
 };
-use crate::campaigns::executor::{Executor, ExecutorHealth, Job, Live, Shared};
+use crate::campaigns::executor::{Executor, ExecutorHealth, Job};
 use crate::campaigns::model::CampaignStatus;
+use crate::campaigns::registry::{LiveCampaign, Registry};
 use crate::campaigns::store::{Record, StoreError};
 use crate::sync::lock;
 
@@ -35,13 +36,13 @@ const MAX_REASONS: usize = 10_000;
 /// The executor of a worker fleet.
 #[derive(Debug)]
 pub struct FleetExecutor {
-    inner: Arc<Inner>,
+    inner: Arc<Coordinator>,
     tasks: Mutex<Vec<JoinHandle<()>>>,
 }
 
 #[derive(Debug)]
-struct Inner {
-    shared: Arc<Shared>,
+struct Coordinator {
+    registry: Arc<Registry>,
     fleet: Fleet,
     /// Cases per batch of the work queue.
     batch: usize,
@@ -52,9 +53,9 @@ struct Inner {
 
 impl FleetExecutor {
     /// The executor on `fleet`; it starts ingesting in [`Executor::adopt`]. Call within the runtime.
-    pub fn new(shared: Arc<Shared>, fleet: Fleet, batch: usize) -> Self {
-        let inner = Arc::new(Inner {
-            shared,
+    pub fn new(registry: Arc<Registry>, fleet: Fleet, batch: usize) -> Self {
+        let inner = Arc::new(Coordinator {
+            registry,
             fleet,
             batch: batch.max(1),
             runtime: tokio::runtime::Handle::current(),
@@ -83,8 +84,8 @@ impl Executor for FleetExecutor {
 
     /// Ends the campaign at once (results still arriving are dropped), then tells the
     /// workers, purges its pending batches and removes its document.
-    fn cancel(&self, id: &str, live: Arc<Live>) {
-        self.inner.shared.finish(id, &live, CampaignStatus::Cancelled, None);
+    fn cancel(&self, id: &str, live: Arc<LiveCampaign>) {
+        self.inner.registry.end(id, &live, CampaignStatus::Cancelled, None);
         self.spawn(self.inner.clone().withdraw(id.to_owned()));
     }
 
@@ -97,19 +98,19 @@ impl Executor for FleetExecutor {
             let plan = match CampaignPlan::within(&spec, UNLIMITED) {
                 Ok(plan) => Arc::new(plan),
                 Err(e) => {
-                    let _ = self.inner.shared.store.set_status(&id, CampaignStatus::Failed, Some(&e.to_string()));
+                    let _ = self.inner.registry.store.set_status(&id, CampaignStatus::Failed, Some(&e.to_string()));
                     continue;
                 }
             };
             let (done, total) = (summary.progress.done, summary.progress.total);
-            let live = Arc::new(Live::new(plan, summary));
+            let live = Arc::new(LiveCampaign::new(plan, summary));
             live.claim();
-            self.inner.shared.live().insert(id.clone(), live.clone());
+            self.inner.registry.live().insert(id.clone(), live.clone());
             if done == total {
                 self.inner.complete(&id, &live);
             } else if !dispatched {
                 tracing::info!(campaign = id, "publishing the cases of a campaign that was not fully dispatched");
-                let finished = self.inner.shared.store.finished(&id).unwrap_or_default();
+                let finished = self.inner.registry.store.finished(&id).unwrap_or_default();
                 let indices = (0..total).filter(|i| !finished.contains(i)).collect();
                 self.spawn(self.inner.clone().dispatch(Job { id, indices, live }, true));
             }
@@ -159,7 +160,7 @@ struct MaxDeliveries {
     deliveries: u64,
 }
 
-impl Inner {
+impl Coordinator {
     fn stopped(&self) -> bool {
         *self.stop.borrow()
     }
@@ -192,10 +193,10 @@ impl Inner {
     /// Runs a store operation off the runtime.
     async fn blocking<T: Send + 'static>(
         self: &Arc<Self>,
-        operation: impl FnOnce(&Shared) -> Result<T, StoreError> + Send + 'static,
+        operation: impl FnOnce(&Registry) -> Result<T, StoreError> + Send + 'static,
     ) -> Result<T, StoreError> {
         let inner = self.clone();
-        tokio::task::spawn_blocking(move || operation(&inner.shared))
+        tokio::task::spawn_blocking(move || operation(&inner.registry))
             .await
             .unwrap_or_else(|e| Err(StoreError::Backend(e.to_string())))
     }
@@ -205,19 +206,24 @@ impl Inner {
     async fn dispatch(self: Arc<Self>, Job { id, indices, live }: Job, purge: bool) {
         let started = {
             let (id, live) = (id.clone(), live.clone());
-            self.blocking(move |shared| {
-                if !shared.start(&id, &live)? {
+            self.blocking(move |registry| {
+                if !registry.mark_running(&id, &live)? {
                     return Ok(None);
                 }
-                shared.store.set_dispatched(&id, false)?;
-                Ok(Some(shared.store.get(&id)?.spec))
+                registry.store.set_dispatched(&id, false)?;
+                Ok(Some(registry.store.get(&id)?.spec))
             })
             .await
         };
         let spec = match started {
             Ok(Some(spec)) => to_cbor(&spec),
             Ok(None) => return, // cancelled before it started
-            Err(e) => return self.shared.finish(&id, &live, CampaignStatus::Failed, Some(e.to_string())),
+            Err(e) => {
+                let message = Some(e.to_string());
+                let ended =
+                    self.blocking(move |registry| Ok(registry.end(&id, &live, CampaignStatus::Failed, message)));
+                return ended.await.unwrap_or_default();
+            }
         };
         let cancelled = || live.is_cancelled();
         let documents = &self.fleet.documents;
@@ -250,7 +256,7 @@ impl Inner {
         }
         let marked = {
             let id = id.clone();
-            self.blocking(move |shared| shared.store.set_dispatched(&id, true)).await
+            self.blocking(move |registry| registry.store.set_dispatched(&id, true)).await
         };
         if let Err(e) = marked {
             tracing::error!(campaign = id, error = %e, "recording the campaign dispatched");
@@ -271,9 +277,10 @@ impl Inner {
         self.retry("removing the document of a stopped campaign", never, || self.fleet.documents.delete(&id)).await;
     }
 
-    /// Ends campaign `id`, whose every case has landed, and removes its document.
-    fn complete(self: &Arc<Self>, id: &str, live: &Arc<Live>) {
-        self.shared.finish(id, live, CampaignStatus::Completed, None);
+    /// Ends campaign `id`, whose every case is stored, and removes its document. Writes the
+    /// store: call it off the runtime.
+    fn complete(self: &Arc<Self>, id: &str, live: &Arc<LiveCampaign>) {
+        self.registry.end(id, live, CampaignStatus::Completed, None);
         let documents = self.fleet.documents.clone();
         let id = id.to_owned();
         self.runtime.spawn(async move {
@@ -283,18 +290,25 @@ impl Inner {
         });
     }
 
-    /// Stores `cases` of the live campaign `id` and completes it when they were its last.
-    async fn land(self: &Arc<Self>, id: String, live: Arc<Live>, cases: Vec<CaseOutcome>) -> Result<(), StoreError> {
-        let done = {
-            let (id, live) = (id.clone(), live.clone());
-            self.blocking(move |shared| shared.land(&id, &live, &cases)).await?
-        };
-        if done == live.progress.borrow().progress.total
-            && self.shared.running(&id).is_some_and(|l| Arc::ptr_eq(&l, &live))
-        {
-            self.complete(&id, &live);
-        }
-        Ok(())
+    /// Stores `cases` of the live campaign `id` and completes it when they were its last
+    /// (both on the blocking pool: the store is written).
+    async fn record_cases(
+        self: &Arc<Self>,
+        id: String,
+        live: Arc<LiveCampaign>,
+        cases: Vec<CaseOutcome>,
+    ) -> Result<(), StoreError> {
+        let coordinator = self.clone();
+        self.blocking(move |registry| {
+            let done = registry.record_cases(&id, &live, &cases)?;
+            if done == live.progress.borrow().progress.total
+                && registry.running(&id).is_some_and(|l| Arc::ptr_eq(&l, &live))
+            {
+                coordinator.complete(&id, &live);
+            }
+            Ok(())
+        })
+        .await
     }
 
     /// Pulls the finished cases, stores those of live campaigns in chunks, then acknowledges
@@ -347,10 +361,10 @@ impl Inner {
         }
         for (id, cases) in by_campaign {
             // Results of a campaign that is not live (cancelled, removed) are dropped.
-            let Some(live) = self.shared.running(id) else { continue };
+            let Some(live) = self.registry.running(id) else { continue };
             let total = live.progress.borrow().progress.total;
             let cases: Vec<CaseOutcome> = cases.into_iter().filter(|c| c.index < total).collect();
-            if let Err(e) = self.land(id.to_owned(), live, cases).await {
+            if let Err(e) = self.record_cases(id.to_owned(), live, cases).await {
                 // Not acknowledged: the server redelivers them after the ack wait.
                 tracing::error!(campaign = id, error = %e, "storing results");
                 return;
@@ -429,7 +443,7 @@ impl Inner {
         };
         let batch = from_cbor::<Batch>(&message.payload);
         if let (Some(id), Ok(batch)) = (campaign_of(&message.subject), batch) {
-            if let Some(live) = self.shared.running(id) {
+            if let Some(live) = self.registry.running(id) {
                 let why = match reason {
                     Some(reason) => format!("its batch was delivered {deliveries} times without being acknowledged; the last worker to run it reported: {reason}"),
                     None => format!("its batch was delivered {deliveries} times without being acknowledged (a worker crashed or ran out of time on it)"),
@@ -442,7 +456,7 @@ impl Inner {
                     .filter(|&&i| i < total)
                     .map(|&i| CaseOutcome::unrun(&live.plan, i, CaseStatus::Failed, why.clone()))
                     .collect();
-                if let Err(e) = self.land(id.to_owned(), live, failed).await {
+                if let Err(e) = self.record_cases(id.to_owned(), live, failed).await {
                     tracing::error!(campaign = id, error = %e, "storing failed cases");
                 }
             }

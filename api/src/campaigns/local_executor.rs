@@ -4,13 +4,14 @@
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{mpsc, Arc, Mutex, PoisonError};
+use std::sync::{mpsc, Arc, Mutex};
 use std::thread::JoinHandle;
 
 use ftc::campaign;
 
-use super::executor::{Executor, ExecutorHealth, Job, Live, Shared};
+use super::executor::{Executor, ExecutorHealth, Job};
 use super::model::CampaignStatus;
+use super::registry::{LiveCampaign, Registry};
 use super::store::Record;
 use crate::sync::lock;
 
@@ -25,7 +26,7 @@ enum Message {
 /// The executor of the service's own threads.
 #[derive(Debug)]
 pub struct LocalExecutor {
-    shared: Arc<Shared>,
+    registry: Arc<Registry>,
     /// Set when the service shuts down: what runs stops, what waits is interrupted.
     stopping: Arc<AtomicBool>,
     /// The runner's queue; locked while queueing and while stopping, so nothing is queued after the stop.
@@ -35,10 +36,10 @@ pub struct LocalExecutor {
 
 impl LocalExecutor {
     /// Starts the runner thread, with `threads` rayon threads per campaign.
-    pub fn spawn(shared: Arc<Shared>, threads: usize) -> std::io::Result<Self> {
+    pub fn spawn(registry: Arc<Registry>, threads: usize) -> std::io::Result<Self> {
         let (jobs, queue) = mpsc::channel();
         let stopping = Arc::new(AtomicBool::new(false));
-        let runner = Runner { shared: shared.clone(), stopping: stopping.clone(), threads: threads.max(1) };
+        let runner = Runner { registry: registry.clone(), stopping: stopping.clone(), threads: threads.max(1) };
         let thread = std::thread::Builder::new().name("ftc-campaigns".to_owned()).spawn(move || {
             for message in queue {
                 match message {
@@ -47,7 +48,7 @@ impl LocalExecutor {
                 }
             }
         })?;
-        Ok(Self { shared, stopping, jobs: Mutex::new(jobs), thread: Mutex::new(Some(thread)) })
+        Ok(Self { registry, stopping, jobs: Mutex::new(jobs), thread: Mutex::new(Some(thread)) })
     }
 }
 
@@ -64,12 +65,12 @@ impl Executor for LocalExecutor {
     }
 
     /// The runner sees the flag before the next case and ends the campaign.
-    fn cancel(&self, _id: &str, _live: Arc<Live>) {}
+    fn cancel(&self, _id: &str, _live: Arc<LiveCampaign>) {}
 
     /// Nothing survives the process: what was queued or running is interrupted.
     fn adopt(&self, records: Vec<Record>) {
         for record in records {
-            if let Err(e) = self.shared.store.set_status(&record.summary.id, CampaignStatus::Interrupted, None) {
+            if let Err(e) = self.registry.store.set_status(&record.summary.id, CampaignStatus::Interrupted, None) {
                 tracing::error!(campaign = record.summary.id, error = %e, "marking the campaign interrupted");
             }
         }
@@ -79,7 +80,7 @@ impl Executor for LocalExecutor {
     fn stop(&self) {
         let jobs = lock(&self.jobs);
         self.stopping.store(true, Ordering::SeqCst);
-        for live in self.shared.live().values() {
+        for live in self.registry.live().values() {
             live.cancel.store(true, Ordering::SeqCst);
         }
         jobs.send(Message::Stop).ok();
@@ -99,29 +100,29 @@ impl Executor for LocalExecutor {
 
 /// The runner thread's part.
 struct Runner {
-    shared: Arc<Shared>,
+    registry: Arc<Registry>,
     stopping: Arc<AtomicBool>,
     threads: usize,
 }
 
 impl Runner {
     fn execute(&self, Job { id, indices, live }: &Job) {
-        let shared = &self.shared;
+        let registry = &self.registry;
         if !live.claim() {
             return; // cancelled while queued
         }
         if self.stopping.load(Ordering::SeqCst) {
-            return shared.finish(id, live, CampaignStatus::Interrupted, None);
+            return registry.end(id, live, CampaignStatus::Interrupted, None);
         }
-        match shared.start(id, live) {
+        match registry.mark_running(id, live) {
             Ok(true) => {}
             Ok(false) => return,
-            Err(e) => return shared.finish(id, live, CampaignStatus::Failed, Some(e.to_string())),
+            Err(e) => return registry.end(id, live, CampaignStatus::Failed, Some(e.to_string())),
         }
         let failure: Mutex<Option<String>> = Mutex::new(None);
         let run = catch_unwind(AssertUnwindSafe(|| {
             campaign::run(&live.plan, indices, Some(self.threads), &live.cancel, |case| {
-                if let Err(e) = shared.land(id, live, std::slice::from_ref(case)) {
+                if let Err(e) = registry.record_cases(id, live, std::slice::from_ref(case)) {
                     lock(&failure).get_or_insert_with(|| format!("storing case {}: {e}", case.index));
                     live.cancel.store(true, Ordering::SeqCst);
                 }
@@ -129,7 +130,7 @@ impl Runner {
         }));
         let failure = match run {
             Err(panic) => Some(panic_message(panic.as_ref())),
-            Ok(_) => failure.into_inner().unwrap_or_else(PoisonError::into_inner),
+            Ok(_) => lock(&failure).take(),
         };
         let progress = live.progress.borrow().progress;
         let status = match failure {
@@ -138,7 +139,7 @@ impl Runner {
             None if self.stopping.load(Ordering::SeqCst) => CampaignStatus::Interrupted,
             None => CampaignStatus::Cancelled,
         };
-        shared.finish(id, live, status, failure);
+        registry.end(id, live, status, failure);
     }
 }
 
