@@ -3,7 +3,7 @@
 //! `library/*` runs [`ftc::simulate`] (`robust_*`: the robust design), recording all 25 output signals at every step
 //! unless the name says otherwise (`output_10ms`: every 10th step, metrics still every step);
 //! `dopri5/*` runs the error-controlled integrator at its default tolerance, `ros4/*` the
-//! Rosenbrock method (`src/rosenbrock.rs`) likewise;
+//! Rosenbrock method (`src/simulation/rosenbrock.rs`) likewise;
 //! `hand_written/*` is the yardstick of the core issue: a plain RK4 loop over the
 //! same closed loop with hand-derived Jacobians, fixed-size arrays, no recording.
 

@@ -2,6 +2,11 @@
 //! "Robust fault-tolerant control for a class of nonlinear nonaffine-in-control
 //! systems", WSEAS Trans. Systems and Control 10.
 //!
+//! Three layers, each importing only those before it: [`model`] (the plant, the auxiliary
+//! system, the controllers), [`documents`] (what a scenario says), [`simulation`] (running
+//! it, and what a run returns); then, behind features, [`arrow`], [`campaign`],
+//! [`benchmark`], [`figures`] and the CLI. The modules:
+//!
 //! - [`plant`]: the non-affine plant class (eq. 1-4) with Jacobians by automatic differentiation;
 //! - [`uav`]: the 3-DOF point-mass aircraft of Section 4 (eq. 25-26);
 //! - [`observer`]: the adaptive sliding-mode auxiliary system (eq. 8-11, Remark 1);
@@ -30,33 +35,17 @@ pub mod arrow;
 pub mod benchmark;
 #[cfg(feature = "campaign")]
 pub mod campaign;
-pub mod controller;
-pub mod cosim;
-pub mod design;
-pub mod document;
-pub mod dopri5;
-pub mod engine;
-pub mod error;
-pub mod faults;
-pub mod fdi;
+pub mod documents;
 #[cfg(feature = "figures")]
 pub mod figures;
-pub mod gains;
-pub mod governor;
-pub mod math;
-pub mod metrics;
-pub mod mission;
-pub mod noise;
-pub mod observer;
-pub mod plant;
-pub mod preset;
-pub mod reference;
-pub mod result;
-pub mod rk4;
-pub mod rosenbrock;
-pub mod scenario;
-pub mod signal;
-pub mod uav;
+pub mod model;
+pub mod simulation;
+
+// Each module by its short path too (`ftc::plant`, `ftc::scenario`): the folders show the
+// layers, the paths stay those other crates use.
+pub use documents::{document, error, faults, noise, preset, scenario, signal};
+pub use model::{controller, design, fdi, gains, governor, math, observer, plant, reference, uav};
+pub use simulation::{cosim, dopri5, engine, metrics, mission, result, rk4, rosenbrock};
 
 pub use controller::ControllerKind;
 pub use design::Design;

@@ -16,7 +16,7 @@ from test_libcosim import CONTROLS as LIBCOSIM_CONTROLS, PLANT_OUTPUTS, Executio
 
 DEG = math.pi / 180
 STEPS = [0.001, 0.002, 0.005, 0.01, 0.02]
-# Table 1 and the core's default plant.mu_max (src/uav.rs).
+# Table 1 and the core's default plant.mu_max (src/model/uav.rs).
 T_MAX, N_MAX, MU_MAX = 113_868.0, 7.0, 160 * DEG
 
 
