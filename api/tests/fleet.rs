@@ -9,7 +9,7 @@ mod common;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use common::fleet::{exits_within, ftc_api, Nats, Service, Worker};
+use common::fleet::{exits_within, ftc_api, listening, Nats, Service, Worker};
 use common::{campaign, create, status_is, wait_for, Config, Server};
 use serde_json::Value;
 
@@ -388,11 +388,10 @@ fn an_unreachable_server_or_wrong_credentials_end_the_service_and_the_worker_at_
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::null());
     let mut child = right.spawn().unwrap();
-    let mut line = String::new();
-    std::io::BufRead::read_line(&mut std::io::BufReader::new(child.stdout.take().unwrap()), &mut line).unwrap();
+    let base = listening(&mut child);
     child.kill().ok();
     child.wait().ok();
-    assert!(line.starts_with("listening on http://127.0.0.1:"), "{line:?}");
+    assert!(base.starts_with("http://127.0.0.1:"), "{base:?}");
 }
 
 /// Ready means ready: a server that accepts the connection and never answers, and a server

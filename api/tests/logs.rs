@@ -4,11 +4,11 @@
 
 mod common;
 
-use std::io::{BufRead, BufReader, Read};
+use std::io::Read;
 use std::process::{Child, Stdio};
 use std::time::Duration;
 
-use common::fleet::{ftc_api, terminate};
+use common::fleet::{ftc_api, listening, terminate};
 use common::{kind, problem, Server};
 use ftc_api::campaigns::sqlite::FILE;
 use reqwest::StatusCode;
@@ -23,10 +23,8 @@ fn start(dir: &std::path::Path, args: &[&str]) -> (Child, Server) {
         .stderr(Stdio::piped())
         .spawn()
         .expect("starting ftc-api");
-    let mut line = String::new();
-    BufReader::new(child.stdout.take().unwrap()).read_line(&mut line).unwrap();
-    let base = line.trim().strip_prefix("listening on ").unwrap_or_else(|| panic!("did not listen: {line:?}"));
-    (child, Server::at(base.to_owned()))
+    let base = listening(&mut child);
+    (child, Server::at(base))
 }
 
 /// Stops `child` with SIGTERM and returns its log lines.

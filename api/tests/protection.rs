@@ -2,9 +2,9 @@
 
 mod common;
 
-use std::io::{BufRead, BufReader};
 use std::process::{Command, Stdio};
 
+use common::fleet::{ftc_api, listening};
 use common::{kind, problem, Config, Server};
 use reqwest::StatusCode;
 use serde_json::Value;
@@ -40,16 +40,14 @@ async fn a_run_past_the_timeout_answers_503() {
 #[test]
 fn sigterm_lets_the_request_in_flight_finish() {
     let data = tempfile::tempdir().expect("a temporary directory");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ftc-api"))
+    let mut child = ftc_api()
         .args(["--addr", "127.0.0.1:0", "--data-dir"])
         .arg(data.path())
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
         .spawn()
         .expect("starting ftc-api");
-    let mut line = String::new();
-    BufReader::new(child.stdout.take().unwrap()).read_line(&mut line).unwrap();
-    let base = line.trim().strip_prefix("listening on ").expect("the address line").to_owned();
+    let base = listening(&mut child);
     assert!(base.starts_with("http://127.0.0.1:"), "{base}");
 
     let runtime = tokio::runtime::Runtime::new().unwrap();

@@ -3,12 +3,12 @@
 
 mod common;
 
-use std::io::{BufRead, BufReader, Read, Seek, SeekFrom, Write};
+use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::Path;
 use std::process::Stdio;
 use std::time::{Duration, Instant};
 
-use common::fleet::ftc_api;
+use common::fleet::{ftc_api, listening};
 use common::{kind, problem, Config, Server};
 use ftc::campaign::CampaignSpec;
 use ftc_api::campaigns::sqlite::{SqliteStore, FILE};
@@ -94,13 +94,12 @@ fn a_zero_byte_file_is_a_new_store_said_in_the_log() {
         .stderr(Stdio::piped())
         .spawn()
         .expect("starting ftc-api");
-    let mut line = String::new();
-    BufReader::new(child.stdout.take().unwrap()).read_line(&mut line).unwrap();
+    let base = listening(&mut child);
     child.kill().ok();
     child.wait().ok();
     let mut stderr = String::new();
     child.stderr.take().unwrap().read_to_string(&mut stderr).unwrap();
-    assert!(line.starts_with("listening on http://127.0.0.1:"), "{line}");
+    assert!(base.starts_with("http://127.0.0.1:"), "{base}");
     assert!(stderr.contains("the campaign store is an empty file; starting a new store"), "{stderr}");
 }
 

@@ -113,6 +113,24 @@ pub fn ftc_api() -> Command {
     command
 }
 
+/// The first line an `ftc-api` started with piped standard output writes: `listening on
+/// URL` once it serves, or whatever it said before it ended.
+pub fn first_line(child: &mut Child) -> String {
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().expect("standard output piped")).read_line(&mut line).expect("reading stdout");
+    line
+}
+
+/// The base URL of the service `child` once it listens (its first line); a panic that
+/// names what it said and how it ended otherwise.
+pub fn listening(child: &mut Child) -> String {
+    let line = first_line(child);
+    match line.trim().strip_prefix("listening on ") {
+        Some(base) => base.to_owned(),
+        None => panic!("the service did not listen: {line:?} ({:?})", child.try_wait()),
+    }
+}
+
 /// A running `ftc-api worker` process.
 pub struct Worker {
     child: Child,
@@ -225,13 +243,8 @@ impl Service {
             .stderr(Stdio::inherit())
             .spawn()
             .expect("starting ftc-api");
-        let mut line = String::new();
-        BufReader::new(child.stdout.take().unwrap()).read_line(&mut line).expect("the service's first line");
-        let base = line
-            .trim()
-            .strip_prefix("listening on ")
-            .unwrap_or_else(|| panic!("the service did not listen: {line:?} ({:?})", child.try_wait()));
-        Self { server: super::Server::at(base.to_owned()), child }
+        let base = listening(&mut child);
+        Self { server: super::Server::at(base), child }
     }
 
     /// `kill -9`.
