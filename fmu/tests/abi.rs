@@ -446,3 +446,73 @@ fn the_communication_point_is_checked_and_round_off_drift_taken_up() {
         fmi2FreeInstance(c);
     }
 }
+
+#[path = "../../tests/support/differences.rs"]
+mod differences;
+
+/// Co-Simulation: the directional derivatives of both units with respect to their inputs
+/// against central differences of the FMU (inputs set, outputs and derivatives read), after
+/// 2 s of the Gauss-Seidel closed loop.
+#[test]
+fn co_simulation_directional_derivatives_match_central_differences() {
+    use ftc_fmu::variables::{derivatives, Causality, Type};
+    use nalgebra::{DMatrix, DVector};
+    let imp = Importer::new();
+    let (p, c) = (imp.initialized::<Plant>("plant"), imp.initialized::<FtcController>("controller"));
+    let names = |m: &[&str], table: &[ftc_fmu::variables::Variable]| -> Vec<u32> {
+        m.iter().map(|n| value_reference(table, n).unwrap()).collect()
+    };
+    let (px, pu) = (names(&["V", "gamma", "chi"], Plant::VARIABLES), names(&["T", "n", "mu"], Plant::VARIABLES));
+    let (cx, cu) =
+        (names(&["V", "gamma", "chi"], FtcController::VARIABLES), names(&["T", "n", "mu"], FtcController::VARIABLES));
+    let (mut x, mut u) = ([0.0; 3], [0.0; 3]);
+    unsafe {
+        for k in 0..2000 {
+            let t = k as f64 * 1e-3;
+            assert_eq!(fmi2GetReal(p, px.as_ptr(), 3, x.as_mut_ptr()), Status::Ok);
+            assert_eq!(fmi2SetReal(c, cx.as_ptr(), 3, x.as_ptr()), Status::Ok);
+            assert_eq!(fmi2GetReal(c, cu.as_ptr(), 3, u.as_mut_ptr()), Status::Ok);
+            assert_eq!(fmi2SetReal(p, pu.as_ptr(), 3, u.as_ptr()), Status::Ok);
+            assert_eq!(fmi2DoStep(c, t, 1e-3, 1), Status::Ok);
+            assert_eq!(fmi2DoStep(p, t, 1e-3, 1), Status::Ok);
+        }
+        for (unit, table) in [(p, Plant::VARIABLES), (c, FtcController::VARIABLES)] {
+            let real = |causality| {
+                (0..table.len() as u32).filter(move |&vr| {
+                    let v = &table[vr as usize];
+                    v.causality == causality && v.ty == Type::Real
+                })
+            };
+            let knowns: Vec<u32> = real(Causality::Input).collect();
+            let unknowns: Vec<u32> = derivatives(table).map(|vr| vr as u32).chain(real(Causality::Output)).collect();
+            let read = |k: &DVector<f64>| {
+                assert_eq!(fmi2SetReal(unit, knowns.as_ptr(), knowns.len(), k.as_ptr()), Status::Ok);
+                let mut out = vec![0.0; unknowns.len()];
+                assert_eq!(fmi2GetReal(unit, unknowns.as_ptr(), unknowns.len(), out.as_mut_ptr()), Status::Ok);
+                DVector::from_vec(out)
+            };
+            let mut base = vec![0.0; knowns.len()];
+            assert_eq!(fmi2GetReal(unit, knowns.as_ptr(), knowns.len(), base.as_mut_ptr()), Status::Ok);
+            let base = DVector::from_vec(base);
+            let mut exact = DMatrix::zeros(unknowns.len(), knowns.len());
+            for j in 0..knowns.len() {
+                let mut column = vec![0.0; unknowns.len()];
+                let status = fmi2GetDirectionalDerivative(
+                    unit,
+                    unknowns.as_ptr(),
+                    unknowns.len(),
+                    knowns[j..].as_ptr(),
+                    1,
+                    [1.0].as_ptr(),
+                    column.as_mut_ptr(),
+                );
+                assert_eq!(status, Status::Ok, "{}", imp.last().4);
+                exact.set_column(j, &DVector::from_vec(column));
+            }
+            let fd = differences::central_differences(read, &base);
+            differences::assert_matches(&exact, &fd, 1e-6, "Co-Simulation");
+        }
+        fmi2FreeInstance(p);
+        fmi2FreeInstance(c);
+    }
+}
