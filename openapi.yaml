@@ -431,6 +431,19 @@ paths:
                 $ref: '#/components/schemas/Problem'
       security:
       - bearer: []
+  /v1/channels:
+    get:
+      tags:
+      - presets
+      summary: 'The plant''s channels: the names every per-state and per-actuator object of the API uses.'
+      operationId: listChannels
+      responses:
+        '200':
+          description: The states and the actuators
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Channels'
   /v1/comparisons:
     post:
       tags:
@@ -813,16 +826,16 @@ components:
           description: '`successes / finished` (0 when nothing finished).'
         rms_error:
           oneOf:
-          - $ref: '#/components/schemas/PerStateStatistic'
+          - $ref: '#/components/schemas/PerState_Statistic'
             description: Over completed cases; null until one completes.
           - type: 'null'
         max_abs_error:
           oneOf:
-          - $ref: '#/components/schemas/PerStateStatistic'
+          - $ref: '#/components/schemas/PerState_Statistic'
           - type: 'null'
         iae:
           oneOf:
-          - $ref: '#/components/schemas/PerStateStatistic'
+          - $ref: '#/components/schemas/PerState_Statistic'
           - type: 'null'
         worst_cases:
           type: array
@@ -1089,12 +1102,12 @@ components:
           minimum: 0
         rms_error:
           oneOf:
-          - $ref: '#/components/schemas/PerState'
+          - $ref: '#/components/schemas/PerState_f64'
             description: Mean over the completed flights of the RMS of `e = x - x_m` (SI, rad).
           - type: 'null'
         max_abs_error:
           oneOf:
-          - $ref: '#/components/schemas/PerState'
+          - $ref: '#/components/schemas/PerState_f64'
             description: Largest `|e|` over the completed flights (SI, rad).
           - type: 'null'
         loe_convergence:
@@ -1139,6 +1152,31 @@ components:
       - diverged
       - invalid
       - failed
+    ChannelInfo:
+      type: object
+      description: One channel of the plant.
+      required:
+      - name
+      - unit
+      - symbol
+      - description
+      properties:
+        name:
+          type: string
+          description: Its name in scenario documents, results (JSON fields, CSV and Arrow columns) and the FMUs.
+          example: gamma
+        unit:
+          type: string
+          description: Its SI unit (`1` when dimensionless; angles in rad).
+          example: rad
+        symbol:
+          type: string
+          description: The paper's symbol.
+          example: γ
+        description:
+          type: string
+          description: What it is, in words.
+          example: Flight-path angle
     ChannelNoise:
       type: object
       description: Noise of one measured channel (SI units, rad for angles).
@@ -1154,6 +1192,23 @@ components:
           description: Constant bias.
           default: 0.0
       additionalProperties: false
+    Channels:
+      type: object
+      description: The plant's states (eq. 25) and actuators (eq. 26), in the order of the paper's vectors.
+      required:
+      - states
+      - actuators
+      properties:
+        states:
+          type: array
+          items:
+            $ref: '#/components/schemas/ChannelInfo'
+          description: V, gamma, chi.
+        actuators:
+          type: array
+          items:
+            $ref: '#/components/schemas/ChannelInfo'
+          description: T, n, mu.
     Comparison:
       type: object
       description: One scenario flown by both controllers.
@@ -1239,25 +1294,6 @@ components:
         isolated:
           type: boolean
           description: Detected, with no healthy actuator's flag up at that time.
-    ErrorRatios:
-      type: object
-      description: '`baseline / ftc` per state; null where the FTC error is zero.'
-      properties:
-        V:
-          type:
-          - number
-          - 'null'
-          format: double
-        gamma:
-          type:
-          - number
-          - 'null'
-          format: double
-        chi:
-          type:
-          - number
-          - 'null'
-          format: double
     EventTimes:
       type: object
       description: |-
@@ -1687,12 +1723,12 @@ components:
       - recovery
       properties:
         rms_error:
-          $ref: '#/components/schemas/PerState'
+          $ref: '#/components/schemas/PerState_f64'
           description: '`sqrt(int e^2 dt / T)` over the run (trapezoidal).'
         max_abs_error:
-          $ref: '#/components/schemas/PerState'
+          $ref: '#/components/schemas/PerState_f64'
         iae:
-          $ref: '#/components/schemas/PerState'
+          $ref: '#/components/schemas/PerState_f64'
           description: Integral of |e| over time (trapezoidal).
         sigma_hat_final:
           $ref: '#/components/schemas/PerActuator_f64'
@@ -1749,7 +1785,7 @@ components:
           format: double
           description: RMS of `chi - chi_m` (rad).
         final:
-          $ref: '#/components/schemas/PerState'
+          $ref: '#/components/schemas/PerState_f64'
           description: '`x_m - x` at the end of the run: the final deficit (heading deficit in `chi`).'
     Mode:
       type: string
@@ -1898,6 +1934,7 @@ components:
               - 'null'
               format: double
               description: Largest time to settle over the events that settled (s); null when none did.
+      additionalProperties: false
     PerActuator_Vec_Convergence:
       type: object
       description: One value per actuator.
@@ -1978,6 +2015,7 @@ components:
                 - 'null'
                 format: double
                 description: '`converged_at - fault_at` (s).'
+      additionalProperties: false
     PerActuator_f64:
       type: object
       description: One value per actuator.
@@ -1995,7 +2033,92 @@ components:
         mu:
           type: number
           format: double
-    PerState:
+      additionalProperties: false
+    PerState_Option_f64:
+      type: object
+      description: One value per state channel (SI units, rad for angles).
+      required:
+      - V
+      - gamma
+      - chi
+      properties:
+        V:
+          oneOf:
+          - type: 'null'
+          - type: number
+            format: double
+        gamma:
+          oneOf:
+          - type: 'null'
+          - type: number
+            format: double
+        chi:
+          oneOf:
+          - type: 'null'
+          - type: number
+            format: double
+      additionalProperties: false
+    PerState_Statistic:
+      type: object
+      description: One value per state channel (SI units, rad for angles).
+      required:
+      - V
+      - gamma
+      - chi
+      properties:
+        V:
+          type: object
+          description: Mean, 95th percentile and worst (largest) value of a metric over completed cases.
+          required:
+          - mean
+          - p95
+          - worst
+          properties:
+            mean:
+              type: number
+              format: double
+            p95:
+              type: number
+              format: double
+            worst:
+              type: number
+              format: double
+        gamma:
+          type: object
+          description: Mean, 95th percentile and worst (largest) value of a metric over completed cases.
+          required:
+          - mean
+          - p95
+          - worst
+          properties:
+            mean:
+              type: number
+              format: double
+            p95:
+              type: number
+              format: double
+            worst:
+              type: number
+              format: double
+        chi:
+          type: object
+          description: Mean, 95th percentile and worst (largest) value of a metric over completed cases.
+          required:
+          - mean
+          - p95
+          - worst
+          properties:
+            mean:
+              type: number
+              format: double
+            p95:
+              type: number
+              format: double
+            worst:
+              type: number
+              format: double
+      additionalProperties: false
+    PerState_f64:
       type: object
       description: One value per state channel (SI units, rad for angles).
       required:
@@ -2012,20 +2135,7 @@ components:
         chi:
           type: number
           format: double
-    PerStateStatistic:
-      type: object
-      description: Statistics of one metric per state channel.
-      required:
-      - V
-      - gamma
-      - chi
-      properties:
-        V:
-          $ref: '#/components/schemas/Statistic'
-        gamma:
-          $ref: '#/components/schemas/Statistic'
-        chi:
-          $ref: '#/components/schemas/Statistic'
+      additionalProperties: false
     PresetInfo:
       type: object
       description: A named scenario.
@@ -2101,9 +2211,11 @@ components:
       - max_abs_error
       properties:
         rms_error:
-          $ref: '#/components/schemas/ErrorRatios'
+          $ref: '#/components/schemas/PerState_Option_f64'
+          description: '`baseline / ftc` per state; null where the FTC error is zero.'
         max_abs_error:
-          $ref: '#/components/schemas/ErrorRatios'
+          $ref: '#/components/schemas/PerState_Option_f64'
+          description: '`baseline / ftc` per state; null where the FTC error is zero.'
     Recovery:
       type: object
       description: How long the tracking took to return to [`RECOVERY_BAND`] after a fault onset.
@@ -2577,23 +2689,6 @@ components:
         chi:
           $ref: '#/components/schemas/Signal'
       additionalProperties: false
-    Statistic:
-      type: object
-      description: Mean, 95th percentile and worst (largest) value of a metric over completed cases.
-      required:
-      - mean
-      - p95
-      - worst
-      properties:
-        mean:
-          type: number
-          format: double
-        p95:
-          type: number
-          format: double
-        worst:
-          type: number
-          format: double
     Status:
       type: string
       description: Whether the run reached its end.

@@ -8,9 +8,10 @@
 //! engine updates the flags).
 
 use ftc::campaign::{CampaignPlan, CampaignSpec};
+use ftc::channels::Actuator;
 use ftc::engine::run;
 use ftc::fdi::{FaultDetector, FdiRule};
-use ftc::metrics::{Fdi, MetricsAccumulator, ACTUATORS};
+use ftc::metrics::{Fdi, MetricsAccumulator};
 use ftc::result::{Cancelled, SampleSink, SIGNALS};
 use ftc::signal::Signal;
 use ftc::{Scenario, Status};
@@ -124,7 +125,10 @@ fn main() {
                 // T1's onsets that the targets name: steps to sigma <= 0.9.
                 for (i, t, depth) in steps(e).into_iter().filter(|s| s.2 <= 0.9) {
                     onsets += 1;
-                    let d = f.detections.iter().find(|d| d.actuator == ACTUATORS[i] && (d.fault_at - t).abs() < 0.01);
+                    let d = f
+                        .detections
+                        .iter()
+                        .find(|d| d.actuator == Actuator::ALL[i].name() && (d.fault_at - t).abs() < 0.01);
                     let time = d.and_then(|d| d.detection_time);
                     if let Some(dt) = time {
                         detected += 1;

@@ -13,6 +13,7 @@ use std::cell::Cell;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use crate::channels::{Actuator, State};
 use crate::error::ValidationError;
 use crate::signal::Signal;
 
@@ -71,7 +72,8 @@ impl ActuatorFaults {
 
     /// Checks the stuck times and the bias signals; the error names the field.
     pub fn validate(&self) -> Result<(), ValidationError> {
-        for (name, f) in ["T", "n", "mu"].iter().zip(self.entries()) {
+        for (actuator, f) in Actuator::ALL.iter().zip(self.entries()) {
+            let name = actuator.name();
             if let Some(t) = f.stuck_at {
                 if !(t.is_finite() && t >= 0.0) {
                     return Err(ValidationError::new(
@@ -95,7 +97,8 @@ impl SensorFaults {
 
     /// Checks the bias signals; the error names the field.
     pub fn validate(&self) -> Result<(), ValidationError> {
-        for (name, f) in ["V", "gamma", "chi"].iter().zip(self.entries()) {
+        for (state, f) in State::ALL.iter().zip(self.entries()) {
+            let name = state.name();
             if let Some(b) = &f.bias {
                 b.validate(&format!("/sensor_faults/{name}/bias"))?;
             }

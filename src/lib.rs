@@ -2,6 +2,7 @@
 //! "Robust fault-tolerant control for a class of nonlinear nonaffine-in-control
 //! systems", WSEAS Trans. Systems and Control 10.
 //!
+//! - [`channels`]: the plant's channels named once (states V, gamma, chi; actuators T, n, mu);
 //! - [`plant`]: the non-affine plant class (eq. 1-4) with Jacobians by automatic differentiation;
 //! - [`uav`]: the 3-DOF point-mass aircraft of Section 4 (eq. 25-26);
 //! - [`observer`]: the adaptive sliding-mode auxiliary system (eq. 8-11, Remark 1);
@@ -30,6 +31,7 @@ pub mod arrow;
 pub mod benchmark;
 #[cfg(feature = "campaign")]
 pub mod campaign;
+pub mod channels;
 pub mod controller;
 pub mod cosim;
 pub mod design;

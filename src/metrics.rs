@@ -6,34 +6,11 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use crate::channels::Actuator;
+pub use crate::channels::{PerActuator, PerState};
+
 /// `|sigma^ - sigma|` below which an LOE estimate counts as converged.
 pub const CONVERGENCE_TOLERANCE: f64 = 0.02;
-
-/// One value per state channel (SI units, rad for angles).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-pub struct PerState {
-    #[serde(rename = "V")]
-    pub v: f64,
-    pub gamma: f64,
-    pub chi: f64,
-}
-
-impl From<Vector3<f64>> for PerState {
-    fn from(v: Vector3<f64>) -> Self {
-        Self { v: v[0], gamma: v[1], chi: v[2] }
-    }
-}
-
-/// One value per actuator.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-pub struct PerActuator<T> {
-    #[serde(rename = "T")]
-    pub t: T,
-    pub n: T,
-    pub mu: T,
-}
 
 /// How long sigma^ took to settle after a change of the true sigma.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -52,10 +29,10 @@ pub struct Convergence {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct Metrics {
     /// `sqrt(int e^2 dt / T)` over the run (trapezoidal).
-    pub rms_error: PerState,
-    pub max_abs_error: PerState,
+    pub rms_error: PerState<f64>,
+    pub max_abs_error: PerState<f64>,
     /// Integral of |e| over time (trapezoidal).
-    pub iae: PerState,
+    pub iae: PerState<f64>,
     pub sigma_hat_final: PerActuator<f64>,
     /// Convergence of sigma^ after each change of the true sigma (tolerance 0.02).
     #[cfg_attr(feature = "openapi", schema(value_type = PerActuator<Vec<Convergence>>))]
@@ -79,6 +56,40 @@ pub struct Metrics {
     pub mission_error: Option<MissionError>,
 }
 
+/// The three tracking metrics of [`Metrics`] over e = x - x_m, each one value per state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum TrackingMetric {
+    /// `rms_error`: `sqrt(int e^2 dt / T)`.
+    Rms,
+    /// `max_abs_error`: max |e|.
+    MaxAbs,
+    /// `iae`: int |e| dt.
+    Iae,
+}
+
+impl TrackingMetric {
+    /// Every tracking metric, in the order of [`Metrics`]' fields.
+    pub const ALL: [Self; 3] = [Self::Rms, Self::MaxAbs, Self::Iae];
+
+    /// The field of [`Metrics`] (and prefix of the campaign CSV's columns).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Rms => "rms_error",
+            Self::MaxAbs => "max_abs_error",
+            Self::Iae => "iae",
+        }
+    }
+
+    /// The metric of `metrics`, per state.
+    pub fn of(self, metrics: &Metrics) -> PerState<f64> {
+        match self {
+            Self::Rms => metrics.rms_error,
+            Self::MaxAbs => metrics.max_abs_error,
+            Self::Iae => metrics.iae,
+        }
+    }
+}
+
 /// The price of the governed reference: RMS over the run of `x - x_m` with `x_m` the
 /// reference models' response to the mission's commands, and what is still missing at the end.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -93,7 +104,7 @@ pub struct MissionError {
     pub chi: f64,
     /// `x_m - x` at the end of the run: the final deficit (heading deficit in `chi`).
     #[serde(rename = "final")]
-    pub at_end: PerState,
+    pub at_end: PerState<f64>,
 }
 
 /// The time-weighted RMS of an error signal (trapezoidal), and its last value.
@@ -165,9 +176,6 @@ pub struct Detection {
     pub isolated: bool,
 }
 
-/// Names of the actuators in the order `[T, n, mu]`.
-pub const ACTUATORS: [&str; 3] = ["T", "n", "mu"];
-
 /// Scores the flags at every step, holding each step's flags until the next.
 #[derive(Debug, Clone, Default)]
 struct FdiTracker {
@@ -191,7 +199,7 @@ impl FdiTracker {
             }
             if faulty[i] && !was_faulty[i] {
                 self.open[i] = Some(self.fdi.detections.len());
-                let actuator = ACTUATORS[i].to_owned();
+                let actuator = Actuator::ALL[i].name().to_owned();
                 let fault_at = if self.last.is_some() { last_t } else { t };
                 self.fdi.detections.push(Detection {
                     actuator,
@@ -269,10 +277,9 @@ impl SaturationAccumulator {
     fn finish(&self) -> PerActuator<f64> {
         let span = match (self.start, self.last) {
             (Some(start), Some((end, _))) if end > start => end - start,
-            _ => return PerActuator { t: 0.0, n: 0.0, mu: 0.0 },
+            _ => return PerActuator::default(),
         };
-        let f = self.at_limit / span;
-        PerActuator { t: f[0], n: f[1], mu: f[2] }
+        (self.at_limit / span).into()
     }
 }
 
@@ -433,13 +440,12 @@ impl MetricsAccumulator {
         } else {
             self.last.map_or(Vector3::zeros(), |(_, abs)| abs)
         };
-        let [t, n, mu] = self.trackers.map(ConvergenceTracker::finish);
         Metrics {
             rms_error: rms.into(),
             max_abs_error: self.max_abs.into(),
             iae: self.iae.into(),
-            sigma_hat_final: PerActuator { t: self.sigma_hat[0], n: self.sigma_hat[1], mu: self.sigma_hat[2] },
-            sigma_convergence: PerActuator { t, n, mu },
+            sigma_hat_final: self.sigma_hat.into(),
+            sigma_convergence: self.trackers.map(ConvergenceTracker::finish).into(),
             saturation: self.saturation.finish(),
             recovery: self.recovery.finish(),
             fdi: self.fdi.fdi,

@@ -14,6 +14,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution as _, StandardNormal};
 use serde::{Deserialize, Serialize};
 
+use crate::channels::State;
 use crate::error::ValidationError;
 
 /// Noise of one measured channel (SI units, rad for angles).
@@ -67,7 +68,8 @@ impl Noise {
 
     /// Checks ranges; the error names the field.
     pub fn validate(&self) -> Result<(), ValidationError> {
-        for (name, c) in ["V", "gamma", "chi"].iter().zip(self.channels()) {
+        for (state, c) in State::ALL.iter().zip(self.channels()) {
+            let name = state.name();
             if !(c.sd.is_finite() && c.sd >= 0.0) {
                 return Err(ValidationError::new(
                     &format!("/noise/{name}/sd"),

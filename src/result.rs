@@ -45,6 +45,44 @@ pub const SIGNALS: [(&str, &str, &str); 31] = [
     ("r_gov_chi", "rad", "governed heading command (r_chi without gains.governor)"),
 ];
 
+/// The position of the signal `name` in [`SIGNALS`] (a compile-time error in a constant
+/// when there is none).
+pub const fn signal_index(name: &str) -> usize {
+    let mut i = 0;
+    while i < SIGNALS.len() {
+        let (a, b) = (SIGNALS[i].0.as_bytes(), name.as_bytes());
+        if a.len() == b.len() {
+            let mut k = 0;
+            while k < a.len() && a[k] == b[k] {
+                k += 1;
+            }
+            if k == a.len() {
+                return i;
+            }
+        }
+        i += 1;
+    }
+    panic!("no such signal")
+}
+
+/// The first of the three columns of each per-state or per-actuator quantity of a
+/// [`Sample`], in [`crate::channels::State`] or [`crate::channels::Actuator`] order.
+pub mod column {
+    use super::signal_index;
+    pub const X: usize = signal_index("V");
+    pub const X_M: usize = signal_index("V_m");
+    pub const R: usize = signal_index("r_V");
+    pub const U: usize = signal_index("T");
+    pub const SIGMA: usize = signal_index("sigma_T");
+    pub const SIGMA_HAT: usize = signal_index("sigma_hat_T");
+    pub const X_HAT: usize = signal_index("V_hat");
+    pub const X_MEAS: usize = signal_index("V_meas");
+    pub const FAULT: usize = signal_index("fault_T");
+    pub const R_GOV: usize = signal_index("r_gov_V");
+    /// The adaptive sliding gain (one column).
+    pub const M: usize = signal_index("m");
+}
+
 /// One sample of the closed loop.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
@@ -68,16 +106,26 @@ pub struct Sample {
 impl Sample {
     /// The values in [`SIGNALS`] order.
     pub fn values(&self) -> [f64; SIGNALS.len()] {
+        use column::*;
         let mut v = [0.0; SIGNALS.len()];
-        for (i, vec) in [self.x, self.x_m, self.r, self.u, self.sigma, self.sigma_hat, self.x_hat].iter().enumerate() {
-            v[3 * i..3 * i + 3].copy_from_slice(vec.as_slice());
+        let vectors = [
+            (X, self.x),
+            (X_M, self.x_m),
+            (R, self.r),
+            (U, self.u),
+            (SIGMA, self.sigma),
+            (SIGMA_HAT, self.sigma_hat),
+            (X_HAT, self.x_hat),
+            (X_MEAS, self.x_meas),
+            (R_GOV, self.r_gov),
+        ];
+        for (first, vec) in vectors {
+            v[first..first + 3].copy_from_slice(vec.as_slice());
         }
-        v[21] = self.m;
-        v[22..25].copy_from_slice(self.x_meas.as_slice());
-        for (slot, flag) in v[25..28].iter_mut().zip(self.fault) {
+        v[M] = self.m;
+        for (slot, flag) in v[FAULT..FAULT + 3].iter_mut().zip(self.fault) {
             *slot = f64::from(u8::from(flag));
         }
-        v[28..31].copy_from_slice(self.r_gov.as_slice());
         v
     }
 }
@@ -178,6 +226,11 @@ impl Trajectories {
     /// The samples of the signal called `name`.
     pub fn get(&self, name: &str) -> Option<&[f64]> {
         SIGNALS.iter().position(|(n, ..)| *n == name).map(|i| self.columns[i].as_slice())
+    }
+
+    /// The samples of the signal at `index` in [`SIGNALS`] (see [`column`]).
+    pub fn column(&self, index: usize) -> &[f64] {
+        &self.columns[index]
     }
 }
 
@@ -336,5 +389,29 @@ impl SimResult {
             out.write_all(line.as_bytes())?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::channels::{Actuator, State};
+
+    #[test]
+    fn each_group_of_columns_holds_its_channels_in_order() {
+        let names = |first: usize| [0, 1, 2].map(|i| SIGNALS[first + i].0.to_owned());
+        let states = |f: &dyn Fn(&str) -> String| State::ALL.map(|s| f(s.name()));
+        let actuators = |f: &dyn Fn(&str) -> String| Actuator::ALL.map(|a| f(a.name()));
+        assert_eq!(names(column::X), states(&|s| s.to_owned()));
+        assert_eq!(names(column::X_M), states(&|s| format!("{s}_m")));
+        assert_eq!(names(column::R), states(&|s| format!("r_{s}")));
+        assert_eq!(names(column::X_HAT), states(&|s| format!("{s}_hat")));
+        assert_eq!(names(column::X_MEAS), states(&|s| format!("{s}_meas")));
+        assert_eq!(names(column::R_GOV), states(&|s| format!("r_gov_{s}")));
+        assert_eq!(names(column::U), actuators(&|a| a.to_owned()));
+        assert_eq!(names(column::SIGMA), actuators(&|a| format!("sigma_{a}")));
+        assert_eq!(names(column::SIGMA_HAT), actuators(&|a| format!("sigma_hat_{a}")));
+        assert_eq!(names(column::FAULT), actuators(&|a| format!("fault_{a}")));
+        assert_eq!(SIGNALS[column::M].0, "m");
     }
 }

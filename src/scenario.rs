@@ -6,6 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::channels::{Actuator, State};
 use crate::controller::ControllerKind;
 use crate::error::ValidationError;
 use crate::faults::{ActuatorFaults, SensorFaults};
@@ -258,12 +259,12 @@ impl Scenario {
         for (section, signals) in
             [("reference", self.reference.to_array()), ("disturbance", self.disturbance.to_array())]
         {
-            for (name, s) in ["V", "gamma", "chi"].iter().zip(&signals) {
-                s.validate(&format!("/{section}/{name}"))?;
+            for (state, s) in State::ALL.iter().zip(&signals) {
+                s.validate(&format!("/{section}/{}", state.name()))?;
             }
         }
-        for (name, s) in ["T", "n", "mu"].iter().zip(&self.faults.to_array()) {
-            s.validate(&format!("/faults/{name}"))?;
+        for (actuator, s) in Actuator::ALL.iter().zip(&self.faults.to_array()) {
+            s.validate(&format!("/faults/{}", actuator.name()))?;
         }
 
         check("/plant/mu_max", p.mu_max, p.mu_max > 0.0, "must be a finite number > 0 (rad)")?;

@@ -27,7 +27,7 @@ fn run(spec: &CampaignSpec) -> Vec<CaseOutcome> {
 }
 
 fn describe(c: &CaseOutcome) -> String {
-    let m = c.metrics.as_ref().map(|m| (m.rms_error.gamma / DEG, m.rms_error.chi / DEG, m.sigma_hat_final.clone()));
+    let m = c.metrics.as_ref().map(|m| (m.rms_error.gamma / DEG, m.rms_error.chi / DEG, m.sigma_hat_final));
     format!("case {} {:?} {:?}: RMS (gamma, chi) deg, sigma^ = {m:?}", c.index, c.status, c.parameters)
 }
 

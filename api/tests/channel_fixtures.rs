@@ -42,3 +42,18 @@ async fn presets_and_a_campaign_listing_keep_their_bytes() {
         .unwrap();
     pinned("campaign.out.csv", &csv);
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_channels_are_served_with_their_names_and_units() {
+    let server = Server::default().await;
+    let channels: serde_json::Value = server.get("/v1/channels").await.json().await.unwrap();
+    let field = |kind: &str, key: &str| -> Vec<String> {
+        channels[kind].as_array().unwrap().iter().map(|c| c[key].as_str().unwrap().to_owned()).collect()
+    };
+    assert_eq!(field("states", "name"), ["V", "gamma", "chi"]);
+    assert_eq!(field("states", "unit"), ["m/s", "rad", "rad"]);
+    assert_eq!(field("states", "symbol"), ["V", "γ", "χ"]);
+    assert_eq!(field("actuators", "name"), ["T", "n", "mu"]);
+    assert_eq!(field("actuators", "unit"), ["N", "1", "rad"]);
+    assert_eq!(field("actuators", "description"), ["Thrust", "Load factor", "Bank angle"]);
+}

@@ -18,6 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use super::flight::Flight;
 use crate::campaign::Success;
+use crate::channels::Actuator;
 use crate::gains::Gains;
 use crate::metrics::{Detection, Metrics, MetricsAccumulator, PerActuator, PerState};
 use crate::reference::ReferenceModel;
@@ -135,9 +136,9 @@ pub struct CaseScore {
     pub successes: usize,
     pub completed: usize,
     /// Mean over the completed flights of the RMS of `e = x - x_m` (SI, rad).
-    pub rms_error: Option<PerState>,
+    pub rms_error: Option<PerState<f64>>,
     /// Largest `|e|` over the completed flights (SI, rad).
-    pub max_abs_error: Option<PerState>,
+    pub max_abs_error: Option<PerState<f64>>,
     /// Per actuator, time from a change of the true sigma until `|sigma^ - sigma|` stayed
     /// below 0.02 (eq. 9 converging); null when the controller reports no estimates.
     #[cfg_attr(feature = "openapi", schema(value_type = Option<PerActuator<EventTimes>>))]
@@ -190,7 +191,7 @@ impl FdiScore {
         let alarms = || flights.iter().map(|f| f.metrics.fdi.false_alarms);
         let wrong_actuator = alarms().map(|a| a.wrong_actuator as usize).sum::<usize>();
         Some(Self {
-            detection: PerActuator { t: of("T"), n: of("n"), mu: of("mu") },
+            detection: PerActuator::from_fn(|a| of(a.name())),
             isolated: detections().filter(|d| d.isolated).count(),
             wrong_actuator,
             false_alarms: alarms().map(|a| a.count as usize).sum::<usize>() - wrong_actuator,
@@ -199,27 +200,21 @@ impl FdiScore {
     }
 }
 
-fn per_actuator(v: Vector3<f64>) -> PerActuator<f64> {
-    PerActuator { t: v[0], n: v[1], mu: v[2] }
-}
-
-fn per_state(v: Vector3<f64>) -> PerState {
-    v.into()
-}
-
 impl CaseScore {
     /// Aggregates the scores of a case's flights (in case index order).
     pub fn of(flights: &[FlightScore]) -> Self {
         let completed: Vec<&FlightScore> = flights.iter().filter(|f| f.completed).collect();
         let n = completed.len();
-        let vector = |p: &PerState| Vector3::new(p.v, p.gamma, p.chi);
+        let vector = |p: &PerState<f64>| Vector3::from(*p);
         let mean = |values: &mut dyn Iterator<Item = Vector3<f64>>| -> Option<Vector3<f64>> {
             (n > 0).then(|| values.fold(Vector3::zeros(), |s, v| s + v) / n as f64)
         };
         let worst = |values: &mut dyn Iterator<Item = Vector3<f64>>| values.reduce(|a, b| a.sup(&b));
         let estimates = completed.iter().all(|f| f.sigma_error_final.is_some());
-        let convergence = |pick: fn(&Metrics) -> &Vec<crate::metrics::Convergence>| {
-            EventTimes::of(completed.iter().flat_map(|f| pick(&f.metrics).iter().map(|c| c.time_to_converge)))
+        let convergence = |a: Actuator| {
+            EventTimes::of(
+                completed.iter().flat_map(|f| f.metrics.sigma_convergence[a].iter().map(|c| c.time_to_converge)),
+            )
         };
         let successes = flights.iter().filter(|f| f.success).count();
         Self {
@@ -227,15 +222,11 @@ impl CaseScore {
             flights: flights.len(),
             successes,
             completed: n,
-            rms_error: mean(&mut completed.iter().map(|f| vector(&f.metrics.rms_error))).map(per_state),
-            max_abs_error: worst(&mut completed.iter().map(|f| vector(&f.metrics.max_abs_error))).map(per_state),
-            loe_convergence: (estimates && n > 0).then(|| PerActuator {
-                t: convergence(|m| &m.sigma_convergence.t),
-                n: convergence(|m| &m.sigma_convergence.n),
-                mu: convergence(|m| &m.sigma_convergence.mu),
-            }),
+            rms_error: mean(&mut completed.iter().map(|f| vector(&f.metrics.rms_error))).map(PerState::from),
+            max_abs_error: worst(&mut completed.iter().map(|f| vector(&f.metrics.max_abs_error))).map(PerState::from),
+            loe_convergence: (estimates && n > 0).then(|| PerActuator::from_fn(convergence)),
             loe_final_error: if estimates {
-                worst(&mut completed.iter().filter_map(|f| f.sigma_error_final)).map(per_actuator)
+                worst(&mut completed.iter().filter_map(|f| f.sigma_error_final)).map(PerActuator::from)
             } else {
                 None
             },
@@ -246,13 +237,13 @@ impl CaseScore {
                 let s = &f.metrics.saturation;
                 Vector3::new(s.t, s.n, s.mu)
             }))
-            .map(per_actuator),
+            .map(PerActuator::from),
             min_effectiveness: flights
                 .iter()
                 .filter(|f| f.success)
                 .map(|f| f.min_sigma)
                 .reduce(|a, b| a.inf(&b))
-                .map(per_actuator),
+                .map(PerActuator::from),
             fdi: FdiScore::of(&completed),
         }
     }

@@ -9,7 +9,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::run::{CaseOutcome, CaseStatus};
-use crate::metrics::Metrics;
+use crate::channels::{PerState, State};
+use crate::metrics::{Metrics, TrackingMetric};
 
 /// Mean, 95th percentile and worst (largest) value of a metric over completed cases.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -25,23 +26,28 @@ pub fn p95_rank(n: usize) -> usize {
     ((0.95 * n as f64).ceil() as usize).clamp(1, n.max(1))
 }
 
-/// Statistics of one metric per state channel.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-pub struct PerStateStatistic {
-    #[serde(rename = "V")]
-    pub v: Statistic,
-    pub gamma: Statistic,
-    pub chi: Statistic,
-}
-
 /// Metric channels a campaign aggregates: RMS, max |e| and IAE, each of V, gamma, chi.
 pub const CHANNELS: usize = 9;
 
-/// The [`CHANNELS`] values of `metrics`, in the order rms (V, gamma, chi), max |e|, IAE.
+/// The [`CHANNELS`] metric channels: each tracking metric of each state, in the order
+/// rms (V, gamma, chi), max |e|, IAE.
+pub fn metric_channels() -> [(TrackingMetric, State); CHANNELS] {
+    std::array::from_fn(|i| (TrackingMetric::ALL[i / State::ALL.len()], State::ALL[i % State::ALL.len()]))
+}
+
+/// The position of a metric channel in [`metric_channels`].
+pub fn channel_index(metric: TrackingMetric, state: State) -> usize {
+    metric as usize * State::ALL.len() + state.index()
+}
+
+/// The name of a metric channel, `rms_error_V`: a column of the campaign's case table.
+pub fn channel_name((metric, state): (TrackingMetric, State)) -> String {
+    format!("{}_{}", metric.name(), state.name())
+}
+
+/// The [`CHANNELS`] values of `metrics`, in the order of [`metric_channels`].
 pub fn channels(metrics: &Metrics) -> [f64; CHANNELS] {
-    let [a, b, c] = [metrics.rms_error, metrics.max_abs_error, metrics.iae];
-    [a.v, a.gamma, a.chi, b.v, b.gamma, b.chi, c.v, c.gamma, c.chi]
+    metric_channels().map(|(metric, state)| metric.of(metrics)[state])
 }
 
 /// How bad a case is, for the worst cases: failures first (`success` false), then by RMS
@@ -118,9 +124,7 @@ impl Tally {
             let (p95, worst) = (ranked(channel, p95_rank(n))?, ranked(channel, n)?);
             Some(Statistic { mean: self.sums[channel].value() / n as f64, p95, worst })
         };
-        let mut per_state = |first: usize| -> Option<PerStateStatistic> {
-            Some(PerStateStatistic { v: statistic(first)?, gamma: statistic(first + 1)?, chi: statistic(first + 2)? })
-        };
+        let mut per_state = |metric| PerState::from_fn(|state| statistic(channel_index(metric, state))).transpose();
         Aggregates {
             finished: self.finished,
             completed: self.completed,
@@ -129,9 +133,9 @@ impl Tally {
             failed: self.failed,
             successes: self.successes,
             success_rate: if self.finished == 0 { 0.0 } else { self.successes as f64 / self.finished as f64 },
-            rms_error: per_state(0),
-            max_abs_error: per_state(3),
-            iae: per_state(6),
+            rms_error: per_state(TrackingMetric::Rms),
+            max_abs_error: per_state(TrackingMetric::MaxAbs),
+            iae: per_state(TrackingMetric::Iae),
             worst_cases,
         }
     }
@@ -151,9 +155,9 @@ pub struct Aggregates {
     /// `successes / finished` (0 when nothing finished).
     pub success_rate: f64,
     /// Over completed cases; null until one completes.
-    pub rms_error: Option<PerStateStatistic>,
-    pub max_abs_error: Option<PerStateStatistic>,
-    pub iae: Option<PerStateStatistic>,
+    pub rms_error: Option<PerState<Statistic>>,
+    pub max_abs_error: Option<PerState<Statistic>>,
+    pub iae: Option<PerState<Statistic>>,
     /// Up to ten case indices, worst first: failures (invalid, diverged, failed, missed
     /// criterion), then by RMS heading error.
     pub worst_cases: Vec<usize>,

@@ -17,7 +17,8 @@ mod spec;
 mod table;
 
 pub use aggregate::{
-    badness, channels, p95_rank, Aggregates, CompensatedSum, PerStateStatistic, Statistic, Tally, CHANNELS, WORST_CASES,
+    badness, channel_name, channels, metric_channels, p95_rank, Aggregates, CompensatedSum, Statistic, Tally, CHANNELS,
+    WORST_CASES,
 };
 pub use budget::{costliest_case, steps};
 pub use csv::write_csv;

@@ -8,9 +8,10 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::plan::CampaignPlan;
+use crate::channels::Actuator;
 use crate::engine::simulate;
 use crate::metrics::Metrics;
-use crate::result::Status;
+use crate::result::{column, Status};
 
 /// How a case ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -60,12 +61,10 @@ pub fn run_case(plan: &CampaignPlan, index: usize) -> CaseOutcome {
     // Cases keep metrics only: record the first and last samples.
     scenario.output_interval = scenario.duration;
     let result = simulate(&scenario);
-    let final_sigma_error = ["T", "n", "mu"]
+    let last = |index: usize| result.signals.column(index).last().copied().unwrap_or(f64::NAN);
+    let final_sigma_error = Actuator::ALL
         .iter()
-        .map(|a| {
-            let last = |name: String| result.signals.get(&name).and_then(|c| c.last().copied()).unwrap_or(f64::NAN);
-            (last(format!("sigma_hat_{a}")) - last(format!("sigma_{a}"))).abs()
-        })
+        .map(|a| (last(column::SIGMA_HAT + a.index()) - last(column::SIGMA + a.index())).abs())
         .fold(0.0, f64::max);
     let status = match result.status {
         Status::Completed => CaseStatus::Completed,

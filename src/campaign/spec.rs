@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+use crate::channels::PerState;
 use crate::error::ValidationError;
 use crate::metrics::Metrics;
 
@@ -138,16 +139,19 @@ pub struct StateBounds {
 }
 
 impl StateBounds {
-    fn holds(&self, value: &crate::metrics::PerState) -> bool {
-        [(self.v, value.v), (self.gamma, value.gamma), (self.chi, value.chi)]
-            .iter()
-            .all(|(bound, v)| bound.is_none_or(|b| *v <= b))
+    /// The bounds per state (its fields are optional on the wire, each left out when absent).
+    fn per_state(&self) -> PerState<Option<f64>> {
+        PerState { v: self.v, gamma: self.gamma, chi: self.chi }
+    }
+
+    fn holds(&self, value: &PerState<f64>) -> bool {
+        self.per_state().zip(*value).iter().all(|(_, (bound, v))| bound.is_none_or(|b| *v <= b))
     }
 
     fn validate(&self, field: &str) -> Result<(), ValidationError> {
-        for (name, bound) in [("V", self.v), ("gamma", self.gamma), ("chi", self.chi)] {
+        for (state, bound) in self.per_state().iter() {
             if bound.is_some_and(|b| !(b.is_finite() && b >= 0.0)) {
-                return Err(ValidationError::new(&format!("{field}/{name}"), "must be a finite number >= 0"));
+                return Err(ValidationError::new(&format!("{field}/{}", state.name()), "must be a finite number >= 0"));
             }
         }
         Ok(())

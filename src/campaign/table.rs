@@ -3,7 +3,9 @@
 
 use serde_json::Value;
 
+use super::aggregate::{channel_name, metric_channels};
 use super::run::{CaseOutcome, CaseStatus};
+use crate::channels::Actuator;
 
 /// One column of the case table, one entry per case.
 #[derive(Debug, Clone, PartialEq)]
@@ -32,18 +34,12 @@ pub fn case_table(cases: &[CaseOutcome]) -> Vec<(String, Column<'_>)> {
     let metric = |name: String, value: &dyn Fn(&crate::metrics::Metrics) -> f64| {
         (name, Column::Number(cases.iter().map(|c| c.metrics.as_ref().map(value)).collect()))
     };
-    for (m, per) in [
-        ("rms_error", (|m| m.rms_error) as fn(&crate::metrics::Metrics) -> crate::metrics::PerState),
-        ("max_abs_error", |m| m.max_abs_error),
-        ("iae", |m| m.iae),
-    ] {
-        table.push(metric(format!("{m}_V"), &|x| per(x).v));
-        table.push(metric(format!("{m}_gamma"), &|x| per(x).gamma));
-        table.push(metric(format!("{m}_chi"), &|x| per(x).chi));
+    for (kind, state) in metric_channels() {
+        table.push(metric(channel_name((kind, state)), &|m| kind.of(m)[state]));
     }
-    table.push(metric("sigma_hat_final_T".into(), &|m| m.sigma_hat_final.t));
-    table.push(metric("sigma_hat_final_n".into(), &|m| m.sigma_hat_final.n));
-    table.push(metric("sigma_hat_final_mu".into(), &|m| m.sigma_hat_final.mu));
+    for a in Actuator::ALL {
+        table.push(metric(format!("sigma_hat_final_{}", a.name()), &|m| m.sigma_hat_final[a]));
+    }
     table.push(("diverged_at".to_owned(), Column::Number(cases.iter().map(|c| c.diverged_at).collect())));
     table
 }

@@ -7,7 +7,8 @@ use super::chart::{Page, Panel, Stroke, Style};
 use super::style::DEG;
 use super::FigureError;
 use crate::campaign::CaseOutcome;
-use crate::metrics::{Metrics, PerState};
+use crate::channels::State;
+use crate::metrics::{Metrics, TrackingMetric};
 use plotters::style::RGBColor;
 
 /// A case that met the campaign's success criterion.
@@ -19,17 +20,14 @@ pub const FAILURE: Style = Style { label: "failure", color: RGBColor(214, 39, 40
 /// channel `V`, `gamma` or `chi`, written `rms_error.chi`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct CaseMetric {
-    kind: usize,
-    channel: usize,
+    kind: TrackingMetric,
+    channel: State,
 }
-
-const KINDS: [&str; 3] = ["rms_error", "max_abs_error", "iae"];
-const CHANNELS: [(&str, &str, f64); 3] = [("V", "m/s", 1.0), ("gamma", "deg", DEG), ("chi", "deg", DEG)];
 
 impl Default for CaseMetric {
     /// RMS heading error, the paper's most telling channel.
     fn default() -> Self {
-        Self { kind: 0, channel: 2 }
+        Self { kind: TrackingMetric::Rms, channel: State::Chi }
     }
 }
 
@@ -38,14 +36,16 @@ impl FromStr for CaseMetric {
 
     fn from_str(s: &str) -> Result<Self, String> {
         let unknown = || {
-            let all: Vec<String> =
-                KINDS.iter().flat_map(|k| CHANNELS.iter().map(move |(c, ..)| format!("{k}.{c}"))).collect();
+            let all: Vec<String> = TrackingMetric::ALL
+                .iter()
+                .flat_map(|k| State::ALL.map(|c| format!("{}.{}", k.name(), c.name())))
+                .collect();
             format!("unknown metric `{s}`; known: {}", all.join(", "))
         };
         let (kind, channel) = s.split_once('.').ok_or_else(unknown)?;
         Ok(Self {
-            kind: KINDS.iter().position(|k| *k == kind).ok_or_else(unknown)?,
-            channel: CHANNELS.iter().position(|(c, ..)| *c == channel).ok_or_else(unknown)?,
+            kind: TrackingMetric::ALL.into_iter().find(|k| k.name() == kind).ok_or_else(unknown)?,
+            channel: State::named(channel).ok_or_else(unknown)?,
         })
     }
 }
@@ -53,15 +53,25 @@ impl FromStr for CaseMetric {
 impl CaseMetric {
     /// The metric's value in display units (deg for angles).
     fn of(&self, m: &Metrics) -> f64 {
-        let per: &PerState = [&m.rms_error, &m.max_abs_error, &m.iae][self.kind];
-        let (_, _, scale) = CHANNELS[self.channel];
-        [per.v, per.gamma, per.chi][self.channel] * scale
+        self.kind.of(m)[self.channel] * self.scale().0
+    }
+
+    /// The display unit of the channel (deg for angles) and the factor from SI to it.
+    fn scale(&self) -> (f64, &'static str) {
+        match self.channel {
+            State::V => (1.0, "m/s"),
+            State::Gamma | State::Chi => (DEG, "deg"),
+        }
     }
 
     fn axis(&self) -> String {
-        let (channel, unit, _) = CHANNELS[self.channel];
-        let unit = if self.kind == 2 { format!("{unit}·s") } else { unit.to_owned() };
-        format!("{} e_{channel} ({unit})", ["RMS", "max |e|", "IAE"][self.kind])
+        let unit = self.scale().1;
+        let (label, unit) = match self.kind {
+            TrackingMetric::Rms => ("RMS", unit.to_owned()),
+            TrackingMetric::MaxAbs => ("max |e|", unit.to_owned()),
+            TrackingMetric::Iae => ("IAE", format!("{unit}·s")),
+        };
+        format!("{label} e_{} ({unit})", self.channel.name())
     }
 }
 

@@ -29,24 +29,15 @@ pub struct Comparison {
 /// Baseline error divided by FTC error, per metric.
 #[derive(Debug, Serialize, ToSchema)]
 pub struct Ratios {
-    pub rms_error: ErrorRatios,
-    pub max_abs_error: ErrorRatios,
+    /// `baseline / ftc` per state; null where the FTC error is zero.
+    pub rms_error: PerState<Option<f64>>,
+    /// `baseline / ftc` per state; null where the FTC error is zero.
+    pub max_abs_error: PerState<Option<f64>>,
 }
 
 /// `baseline / ftc` per state; null where the FTC error is zero.
-#[derive(Debug, Serialize, ToSchema)]
-pub struct ErrorRatios {
-    #[serde(rename = "V")]
-    pub v: Option<f64>,
-    pub gamma: Option<f64>,
-    pub chi: Option<f64>,
-}
-
-impl ErrorRatios {
-    fn new(baseline: &PerState, ftc: &PerState) -> Self {
-        let ratio = |b: f64, f: f64| Some(b / f).filter(|r| r.is_finite());
-        Self { v: ratio(baseline.v, ftc.v), gamma: ratio(baseline.gamma, ftc.gamma), chi: ratio(baseline.chi, ftc.chi) }
-    }
+fn ratios(baseline: PerState<f64>, ftc: PerState<f64>) -> PerState<Option<f64>> {
+    baseline.zip(ftc).map(|(b, f)| Some(b / f).filter(|r| r.is_finite()))
 }
 
 impl Comparison {
@@ -56,8 +47,8 @@ impl Comparison {
         let (ftc, baseline) = (with(ControllerKind::Ftc), with(ControllerKind::Baseline));
         let (f, b) = (&ftc.metrics, &baseline.metrics);
         let ratios = Ratios {
-            rms_error: ErrorRatios::new(&b.rms_error, &f.rms_error),
-            max_abs_error: ErrorRatios::new(&b.max_abs_error, &f.max_abs_error),
+            rms_error: ratios(b.rms_error, f.rms_error),
+            max_abs_error: ratios(b.max_abs_error, f.max_abs_error),
         };
         Self { ftc, baseline, ratios }
     }

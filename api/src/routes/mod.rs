@@ -7,6 +7,7 @@ use crate::state::AppState;
 
 mod benchmarks;
 mod campaigns;
+mod channels;
 mod comparisons;
 mod fmus;
 pub use fmus::FmiVersion;
@@ -21,6 +22,7 @@ pub fn router() -> OpenApiRouter<AppState> {
         .routes(routes!(health::health))
         .routes(routes!(presets::list))
         .routes(routes!(presets::get))
+        .routes(routes!(channels::list))
         .routes(routes!(simulations::simulate))
         .routes(routes!(comparisons::compare))
         .routes(routes!(fmus::download))
