@@ -5,17 +5,10 @@
 
 const DEG = 180 / Math.PI;
 
-const CHANNELS = [
-  { key: "V", label: "V", unit: "m/s", scale: 1 },
-  { key: "gamma", label: "γ", unit: "deg", scale: DEG },
-  { key: "chi", label: "χ", unit: "deg", scale: DEG },
-];
-
-const ACTUATORS = [
-  { key: "T", label: "Thrust T" },
-  { key: "n", label: "Load factor n" },
-  { key: "mu", label: "Bank angle μ" },
-];
+/** The plant's states and actuators, as the service names them (GET /v1/channels, see
+ * `loadChannels`): `key` is the name in documents and results; angles are shown in deg. */
+let CHANNELS = [];
+let ACTUATORS = [];
 
 const RUN_FIGURES = ["tracking", "estimates", "controls"];
 
@@ -32,7 +25,8 @@ const SIMPLE_FIELDS = [
 ];
 
 /** Parameters a campaign can vary: label, unit, default range, and the pointers in `scenario`. */
-const CAMPAIGN_PARAMETERS = [
+let CAMPAIGN_PARAMETERS = [];
+const campaignParameters = () => [
   ...ACTUATORS.map((a) => ({
     id: `${a.key}-magnitude`, label: `σ after the ${a.label} fault`, unit: "1", range: [0.3, 1],
     paths: (s) => (faultShape(s.faults?.[a.key]).editable ? [`/faults/${a.key}/points/2/1`] : null),
@@ -46,6 +40,15 @@ const CAMPAIGN_PARAMETERS = [
   { id: "chi-amplitude", label: "χ reference amplitude", unit: "rad", range: [0.2, 0.8],
     paths: (s) => (s.reference?.chi?.sine ? ["/reference/chi/sine/amplitude"] : null) },
 ];
+
+/** The channel lists from the service, then the campaign parameters built on them. */
+async function loadChannels() {
+  const channels = await getJson("/v1/channels");
+  const shown = (c) => (c.unit === "rad" ? { unit: "deg", scale: DEG } : { unit: c.unit, scale: 1 });
+  CHANNELS = channels.states.map((c) => ({ key: c.name, label: c.symbol, ...shown(c) }));
+  ACTUATORS = channels.actuators.map((c) => ({ key: c.name, label: `${c.description} ${c.symbol}` }));
+  CAMPAIGN_PARAMETERS = campaignParameters();
+}
 
 const state = { scenario: null, gamma: null, jsonDirty: false, campaign: null, events: null, figureUrls: {} };
 
@@ -665,12 +668,12 @@ const BENCHMARK_COLUMNS = [
   ["σ^ converged, worst (s)", (c) => (c.loe_convergence ? eventsText(c.loe_convergence) : "–")],
   ["faults flagged, worst (s)", (c) => (c.fdi ? eventsText(c.fdi.detection) : c.completed ? "not reported" : "–")],
   ["recovered, worst (s)", (c) => `${c.recovery.settled}/${c.recovery.events}, ${c.recovery.worst === null ? "–" : format(c.recovery.worst)}`],
-  ["at a limit", (c) => (c.saturation ? `${format(100 * Math.max(c.saturation.T, c.saturation.n, c.saturation.mu))} %` : "–")],
+  ["at a limit", (c) => (c.saturation ? `${format(100 * Math.max(...ACTUATORS.map((a) => c.saturation[a.key])))} %` : "–")],
 ];
 
 /** Settled events of the three actuators out of all, and the worst time. */
 function eventsText(perActuator) {
-  const events = ["T", "n", "mu"].map((a) => perActuator[a]);
+  const events = ACTUATORS.map((a) => perActuator[a.key]);
   const worst = Math.max(...events.map((e) => e.worst ?? -Infinity));
   const count = (key) => events.reduce((sum, e) => sum + e[key], 0);
   return `${count("settled")}/${count("events")}, ${worst === -Infinity ? "–" : format(worst)}`;
@@ -757,6 +760,10 @@ function bindForm() {
 }
 
 document.addEventListener("DOMContentLoaded", () => {
-  bindForm();
-  loadPresets().catch((error) => setStatus(`The presets could not be loaded: ${error.message}`));
+  loadChannels()
+    .then(() => {
+      bindForm();
+      return loadPresets().catch((error) => setStatus(`The presets could not be loaded: ${error.message}`));
+    })
+    .catch((error) => setStatus(`The plant's channels could not be loaded: ${error.message}`));
 });
