@@ -23,7 +23,8 @@ use std::sync::{Mutex, MutexGuard};
 use rusqlite::{params, params_from_iter, Connection, OptionalExtension};
 
 use ftc::campaign::{
-    badness, channels, Aggregates, CampaignSpec, CaseOutcome, CaseStatus, Tally, CHANNELS, WORST_CASES,
+    badness, channel_name, channels, metric_channels, Aggregates, CampaignSpec, CaseOutcome, CaseStatus, Tally,
+    CHANNELS, WORST_CASES,
 };
 
 use super::model::{CampaignStatus, CampaignSummary, Progress};
@@ -32,8 +33,9 @@ use super::store::{CampaignStore, Record, StoreError};
 /// Name of the database file in the data directory.
 pub const FILE: &str = "campaigns.sqlite";
 
-/// `PRAGMA user_version` of this schema; 0 is the first one (no aggregate columns).
-const VERSION: i64 = 1;
+/// `PRAGMA user_version` of this schema; 0 is the first one (no aggregate columns), 1
+/// named the metric channel columns by position (`m0..m8`).
+const VERSION: i64 = 2;
 
 const SCHEMA: &str = "
     CREATE TABLE IF NOT EXISTS campaigns (
@@ -52,12 +54,28 @@ const SCHEMA: &str = "
     ) WITHOUT ROWID;
 ";
 
-/// The metric channel columns `m0..m8` (null unless the case completed).
+/// The metric channel columns `rms_error_V`, ..., `iae_chi` (null unless the case
+/// completed), in the order of [`channels`].
 fn channel_columns() -> impl Iterator<Item = String> {
-    (0..CHANNELS).map(|c| format!("m{c}"))
+    metric_channels().into_iter().map(channel_name)
 }
 
-/// What schema 1 adds to schema 0, and its indexes.
+/// The index of the metric channel column `m`.
+fn channel_index(m: &str) -> String {
+    format!("CREATE INDEX cases_{m} ON cases (campaign, {m}) WHERE {m} IS NOT NULL;")
+}
+
+/// What schema 2 changes in schema 1: the metric channel columns named.
+fn name_channels() -> String {
+    channel_columns()
+        .enumerate()
+        .map(|(i, m)| {
+            format!("ALTER TABLE cases RENAME COLUMN m{i} TO {m}; DROP INDEX cases_m{i}; {}", channel_index(&m))
+        })
+        .collect()
+}
+
+/// What schema 1 adds to schema 0, and its indexes (with the channel columns of schema 2).
 fn upgrade() -> String {
     let mut sql = String::from(
         "ALTER TABLE campaigns ADD COLUMN tally BLOB;
@@ -66,7 +84,7 @@ fn upgrade() -> String {
          ALTER TABLE cases ADD COLUMN badness REAL;",
     );
     for m in channel_columns() {
-        sql += &format!("ALTER TABLE cases ADD COLUMN {m} REAL; CREATE INDEX cases_{m} ON cases (campaign, {m}) WHERE {m} IS NOT NULL;");
+        sql += &format!("ALTER TABLE cases ADD COLUMN {m} REAL; {}", channel_index(&m));
     }
     sql + "CREATE INDEX cases_badness ON cases (campaign, success, badness DESC, idx);"
 }
@@ -173,9 +191,13 @@ impl SqliteStore {
             let version: i64 = db.pragma_query_value(None, "user_version", |row| row.get(0))?;
             if version < VERSION {
                 let tx = db.transaction()?;
-                tx.execute_batch(SCHEMA)?;
-                tx.execute_batch(&upgrade())?;
-                Self::backfill(&tx)?;
+                if version == 0 {
+                    tx.execute_batch(SCHEMA)?;
+                    tx.execute_batch(&upgrade())?;
+                    Self::backfill(&tx)?;
+                } else {
+                    tx.execute_batch(&name_channels())?;
+                }
                 tx.pragma_update(None, "user_version", VERSION)?;
                 tx.commit()?;
             }
@@ -351,10 +373,16 @@ impl CampaignStore for SqliteStore {
         let worst_cases =
             worst.query_map(params![id, int(WORST_CASES)], |row| count(row, 0))?.collect::<Result<_, _>>()?;
         let mut failure = None;
+        let columns: Vec<String> = channel_columns().collect();
         let aggregates = tally.aggregates(
             |channel, rank| {
-                let sql = format!("SELECT m{channel} FROM cases WHERE campaign = ?1 AND m{channel} IS NOT NULL ORDER BY m{channel} LIMIT 1 OFFSET ?2");
-                let value = db.prepare_cached(&sql).and_then(|mut q| q.query_row(params![id, int(rank - 1)], |row| row.get(0)).optional());
+                let m = &columns[channel];
+                let sql = format!(
+                    "SELECT {m} FROM cases WHERE campaign = ?1 AND {m} IS NOT NULL ORDER BY {m} LIMIT 1 OFFSET ?2"
+                );
+                let value = db
+                    .prepare_cached(&sql)
+                    .and_then(|mut q| q.query_row(params![id, int(rank - 1)], |row| row.get(0)).optional());
                 value.unwrap_or_else(|e| {
                     failure = Some(e);
                     None
@@ -475,6 +503,53 @@ mod tests {
         }
         let store = SqliteStore::open(dir.path()).unwrap();
         assert_eq!(store.get("a").unwrap().summary.progress, Progress { done: 3, total: 4 });
+        assert_eq!(store.aggregates("a").unwrap(), Aggregates::of(&cases));
+        assert_eq!(store.cases("a", 0, 9).unwrap(), cases);
+    }
+
+    #[test]
+    fn a_store_with_the_channel_columns_by_position_gets_them_named() {
+        let dir = tempfile::tempdir().unwrap();
+        let spec = spec();
+        let plan = ftc::campaign::CampaignPlan::new(&spec).unwrap();
+        let cases = ftc::campaign::run(&plan, &[0, 1, 2, 3], Some(1), &Default::default(), |_| {});
+        {
+            let store = SqliteStore::open(dir.path()).unwrap();
+            store.insert("a", &spec, 4, 2).unwrap();
+            assert_eq!(store.add_cases("a", &cases).unwrap(), 4);
+        }
+        {
+            // Back to schema 1: the columns m0..m8 and their indexes.
+            let db = Connection::open(dir.path().join(FILE)).unwrap();
+            for (i, m) in channel_columns().enumerate() {
+                let index = format!("CREATE INDEX cases_m{i} ON cases (campaign, m{i}) WHERE m{i} IS NOT NULL");
+                db.execute_batch(&format!(
+                    "DROP INDEX cases_{m}; ALTER TABLE cases RENAME COLUMN {m} TO m{i}; {index}"
+                ))
+                .unwrap();
+            }
+            db.pragma_update(None, "user_version", 1).unwrap();
+        }
+        let store = SqliteStore::open(dir.path()).unwrap();
+        let columns: Vec<String> = {
+            let db = store.db();
+            let mut query = db.prepare("SELECT name FROM pragma_table_info('cases')").unwrap();
+            query.query_map([], |row| row.get(0)).unwrap().collect::<Result<_, _>>().unwrap()
+        };
+        assert_eq!(
+            columns[5..],
+            [
+                "rms_error_V",
+                "rms_error_gamma",
+                "rms_error_chi",
+                "max_abs_error_V",
+                "max_abs_error_gamma",
+                "max_abs_error_chi",
+                "iae_V",
+                "iae_gamma",
+                "iae_chi"
+            ]
+        );
         assert_eq!(store.aggregates("a").unwrap(), Aggregates::of(&cases));
         assert_eq!(store.cases("a", 0, 9).unwrap(), cases);
     }
