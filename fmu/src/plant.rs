@@ -15,6 +15,17 @@ const DER_V: &[&str] = &["V", "gamma", "T", "n", "sigma_T", "sigma_n", "w_V"];
 const DER_GAMMA: &[&str] = &["V", "gamma", "n", "mu", "sigma_n", "sigma_mu", "w_gamma"];
 const DER_CHI: &[&str] = &["V", "gamma", "n", "mu", "sigma_n", "sigma_mu", "w_chi"];
 
+/// The plant's snapshot ([`Model::save`]): time, then the state x, the held command u,
+/// the LOE factors sigma and the disturbance w, three values each; where each part starts.
+mod snapshot {
+    pub const TIME: usize = 0;
+    pub const X: usize = 1;
+    pub const U: usize = X + 3;
+    pub const SIGMA: usize = U + 3;
+    pub const W: usize = SIGMA + 3;
+    pub const LEN: usize = W + 3;
+}
+
 crate::variable_table! { VARIABLES;
     T = Variable::input("T", 40_982.5, Some(Unit::Newton), "Commanded thrust T (input u1 of eq. 26); start: trim at 300 m/s"),
     N = Variable::input("n", 1.0, None, "Commanded load factor n (input u2 of eq. 26)"),
@@ -86,8 +97,7 @@ impl Model for Plant {
         returns fmi2Discard, <code>fmi2GetBooleanStatus(fmi2Terminated)</code> is true and \
         <code>fmi2GetRealStatus(fmi2LastSuccessfulTime)</code> gives the last good sub-step.</p>";
     const VARIABLES: &'static [Variable] = &VARIABLES;
-    /// time, x, u, sigma, w.
-    const STATE_LEN: usize = 13;
+    const STATE_LEN: usize = snapshot::LEN;
     const LAYOUT_VERSION: u32 = 1;
 
     fn build(values: &[f64], start_time: f64) -> Result<Self, String> {
@@ -130,9 +140,10 @@ impl Model for Plant {
     }
 
     fn restore(&mut self, s: &[f64]) {
+        use snapshot::*;
         let v = |i: usize| Vector3::new(s[i], s[i + 1], s[i + 2]);
         let u = &mut self.unit;
-        (u.time, u.x, u.u, u.sigma, u.w) = (s[0], v(1), v(4), v(7), v(10));
+        (u.time, u.x, u.u, u.sigma, u.w) = (s[TIME], v(X), v(U), v(SIGMA), v(W));
     }
 
     fn continuous_states(&self, x: &mut [f64]) {
