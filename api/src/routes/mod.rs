@@ -10,7 +10,6 @@ mod campaigns;
 mod channels;
 mod comparisons;
 mod fmus;
-pub use fmus::FmiVersion;
 mod health;
 mod plots;
 mod presets;
@@ -25,7 +24,7 @@ pub fn router() -> OpenApiRouter<AppState> {
         .routes(routes!(channels::list))
         .routes(routes!(simulations::simulate))
         .routes(routes!(comparisons::compare))
-        .routes(routes!(fmus::download))
+        .merge(fmus::router())
         .routes(routes!(plots::plot))
         .routes(routes!(campaigns::create, campaigns::list))
         .routes(routes!(campaigns::get, campaigns::cancel))
