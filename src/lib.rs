@@ -7,6 +7,7 @@
 //! it, and what a run returns); then, behind features, [`arrow`], [`campaign`],
 //! [`benchmark`], [`figures`] and the CLI. The modules:
 //!
+//! - [`channels`]: the plant's channels named once (states V, gamma, chi; actuators T, n, mu);
 //! - [`plant`]: the non-affine plant class (eq. 1-4) with Jacobians by automatic differentiation;
 //! - [`uav`]: the 3-DOF point-mass aircraft of Section 4 (eq. 25-26);
 //! - [`observer`]: the adaptive sliding-mode auxiliary system (eq. 8-11, Remark 1);
@@ -44,7 +45,7 @@ pub mod simulation;
 // Each module by its short path too (`ftc::plant`, `ftc::scenario`): the folders show the
 // layers, the paths stay those other crates use.
 pub use documents::{document, error, faults, noise, preset, scenario, signal};
-pub use model::{controller, design, fdi, gains, governor, math, observer, plant, reference, uav};
+pub use model::{channels, controller, design, fdi, gains, governor, math, observer, plant, reference, uav};
 pub use simulation::{cosim, dopri5, engine, metrics, mission, result, rk4, rosenbrock};
 
 pub use controller::ControllerKind;

@@ -2,6 +2,7 @@
 //! controller with its gains and designs, the reference models and what bounds them, and
 //! the fault flags read from the estimates. Imports nothing else of the crate.
 
+pub mod channels;
 pub mod controller;
 pub mod design;
 pub mod fdi;
