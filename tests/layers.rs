@@ -111,7 +111,7 @@ fn paths(text: &str, module: &Module) -> Vec<Module> {
 
 /// The file-level imports of the crate below `dir`: each module to the modules it names
 /// (the longest module prefix of each path), short paths resolved through `aliases`, a
-/// module's own ancestors left out (a parent declares its children).
+/// module's own ancestors left out (they declare it), its children in where it uses them.
 fn imports(dir: &Path, aliases: &BTreeMap<String, Module>) -> BTreeMap<Module, BTreeSet<Module>> {
     let files = modules(dir);
     let codes: BTreeMap<&Module, String> =
@@ -138,9 +138,21 @@ fn imports(dir: &Path, aliases: &BTreeMap<String, Module>) -> BTreeMap<Module, B
                 names.insert(found);
             }
         }
+        // A folder module depends on the children it names by relative paths (`campaigns::create`).
+        let children = files.keys().filter(|m| m.len() == module.len() + 1 && m.starts_with(module));
+        names.extend(children.filter(|child| names_relative(&codes[module], child.last().unwrap())).cloned());
         graph.insert(module.clone(), names);
     }
     graph
+}
+
+/// Whether `code` names something of its child module `child` by a relative path
+/// (`child::item`, not `self::child::item`, which [`paths`] sees).
+fn names_relative(code: &str, child: &str) -> bool {
+    code.match_indices(&format!("{child}::")).any(|(at, _)| {
+        let before = code[..at].chars().next_back();
+        !before.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == ':')
+    })
 }
 
 /// Whether `code` defines an item called `name`.
@@ -265,7 +277,7 @@ fn the_checks_see_a_circle_and_a_layer_broken() {
     let dir = tempfile_dir();
     std::fs::create_dir_all(dir.join("model")).unwrap();
     std::fs::write(dir.join("lib.rs"), "pub mod model;\npub mod a;\npub mod b;\npub use model::{plant};\n").unwrap();
-    std::fs::write(dir.join("model/mod.rs"), "pub mod plant;\n").unwrap();
+    std::fs::write(dir.join("model/mod.rs"), "pub mod plant;\npub use plant::Plant;\n").unwrap();
     // The model reaching up into a module that is not a layer does not count as a layer
     // break, but a loop through a brace import and a `super::` path is a circle.
     std::fs::write(dir.join("model/plant.rs"), "// crate::a in a comment\nuse crate::{a::Thing, b};\n").unwrap();
@@ -277,6 +289,7 @@ fn the_checks_see_a_circle_and_a_layer_broken() {
     assert_eq!(graph[&m("model/plant")], [m("a"), m("b")].into_iter().collect());
     assert_eq!(graph[&m("a")], [m("model/plant")].into_iter().collect(), "the test module and comments are no imports");
     assert_eq!(graph[&m("b")], [m("a")].into_iter().collect());
+    assert!(graph[&m("model")].contains(&m("model/plant")), "a folder module depends on the children it uses");
     assert_eq!(circles(&graph).len(), 1);
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -111,8 +111,8 @@ def test_every_archive_holds_the_same_library_for_every_platform(fmu_dir, binari
         assert held == {entry(version, p, name) for p in PLATFORMS}, "nothing else under binaries/"
 
 
-#: The Windows DLL is 1.38 MB (README, platform table): the target is kept, its miss shown.
-WINDOWS_OVER_ONE_MEGABYTE = pytest.mark.xfail(strict=True, reason="the mingw/GNU ld DLL is 1.38 MB (README: platforms)")
+#: The Windows DLL is 1.69 MB (README, platform table): the target is kept, its miss shown.
+WINDOWS_OVER_ONE_MEGABYTE = pytest.mark.xfail(strict=True, reason="the mingw/GNU ld DLL is 1.69 MB (README: platforms)")
 
 
 @pytest.mark.parametrize("platform", [pytest.param(p, marks=WINDOWS_OVER_ONE_MEGABYTE) if p.endswith("windows") else p for p in PLATFORMS])

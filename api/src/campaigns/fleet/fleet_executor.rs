@@ -220,8 +220,10 @@ impl Coordinator {
             Ok(None) => return, // cancelled before it started
             Err(e) => {
                 let message = Some(e.to_string());
-                let ended =
-                    self.blocking(move |registry| Ok(registry.end(&id, &live, CampaignStatus::Failed, message)));
+                let ended = self.blocking(move |registry| {
+                    registry.end(&id, &live, CampaignStatus::Failed, message);
+                    Ok(())
+                });
                 return ended.await.unwrap_or_default();
             }
         };
