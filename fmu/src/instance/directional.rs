@@ -3,6 +3,7 @@
 //! the unknowns (calculated outputs, state derivatives) with respect to the knowns
 //! (continuous states, inputs), from the model's exact partials ([`Model::partials`]).
 
+use super::values::model_or_provisional;
 use super::{Failure, Instance, Outcome};
 use crate::model::Model;
 use crate::variables::{states, Causality, Type};
@@ -50,14 +51,9 @@ impl<M: Model> Instance<M> {
         }
         self.update_outputs()?;
         // Before initialization ends: a provisional model, as for the derivatives.
-        let mut provisional;
-        let model = match self.model.as_mut() {
-            Some(model) => model,
-            None => {
-                provisional = M::build(&self.values, self.start_time).map_err(Failure::model)?;
-                &mut provisional
-            }
-        };
+        let mut provisional = None;
+        let model = model_or_provisional(&mut self.model, &mut provisional, &self.values, self.start_time)
+            .map_err(Failure::model)?;
         sensitivity.fill(0.0);
         // The identity of an unknown that is itself a known (an output that is a state).
         for (i, u) in unknowns.iter().enumerate() {

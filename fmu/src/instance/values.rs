@@ -9,6 +9,20 @@ use crate::variables::{Causality, Type, Variable};
 /// The most continuous states a model may have.
 const MAX_STATES: usize = 32;
 
+/// The instance's `model`, or before initialization ends one built from the current
+/// `values` into `provisional`, for an evaluation that cannot wait for it.
+pub(super) fn model_or_provisional<'a, M: Model>(
+    model: &'a mut Option<M>,
+    provisional: &'a mut Option<M>,
+    values: &[f64],
+    start_time: f64,
+) -> Result<&'a mut M, String> {
+    match model {
+        Some(model) => Ok(model),
+        None => Ok(provisional.insert(M::build(values, start_time)?)),
+    }
+}
+
 fn variable(table: &[Variable], vr: u32) -> Outcome<&Variable> {
     table.get(vr as usize).ok_or_else(|| Failure::usage(format!("unknown value reference {vr}")))
 }
@@ -19,12 +33,10 @@ impl<M: Model> Instance<M> {
     /// provisionally from the current values). An output that is not a finite
     /// number is a divergence, never a value.
     pub(super) fn refresh(&mut self) -> Result<(), String> {
-        let values = &mut self.values;
-        let result = match &mut self.model {
-            Some(model) => model.outputs(values),
-            None => M::build(values, self.start_time)?.outputs(values),
-        };
-        result.map_err(|d| d.to_string())?;
+        let mut provisional = None;
+        let model = model_or_provisional(&mut self.model, &mut provisional, &self.values, self.start_time)?;
+        model.outputs(&mut self.values).map_err(|d| d.to_string())?;
+        let values = &self.values;
         match self.tables.non_finite_output(values) {
             Some(vr) => Err(format!("{} = {} is not a finite number", M::VARIABLES[vr].name, values[vr])),
             None => Ok(()),
@@ -55,14 +67,9 @@ impl<M: Model> Instance<M> {
     pub(super) fn evaluate_derivatives(&mut self, dx: &mut [f64]) -> Outcome {
         self.update_outputs()?;
         // Before initialization ends (the derivatives are initial unknowns): a provisional model.
-        let mut provisional;
-        let model = match self.model.as_mut() {
-            Some(model) => model,
-            None => {
-                provisional = M::build(&self.values, self.start_time).map_err(Failure::model)?;
-                &mut provisional
-            }
-        };
+        let mut provisional = None;
+        let model = model_or_provisional(&mut self.model, &mut provisional, &self.values, self.start_time)
+            .map_err(Failure::model)?;
         let derivative_vrs = &self.tables.derivative_vrs;
         let evaluated =
             model.derivatives(&self.values, dx).map_err(|d| d.to_string()).and_then(|()| match all_finite(dx) {
