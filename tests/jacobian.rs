@@ -14,7 +14,7 @@ mod differences;
 use differences::{assert_matches, central_differences};
 
 fn plant_knowns(p: &PlantUnit) -> DVector<f64> {
-    DVector::from_iterator(PLANT_KNOWNS, p.x.iter().chain(&p.u).chain(&p.sigma).chain(&p.w).copied())
+    DVector::from_iterator(PLANT_KNOWNS, p.x.iter().chain(&p.u).chain(&p.sigma).chain(&p.w).chain(&p.bias).copied())
 }
 
 fn controller_knowns(c: &ControllerUnit) -> DVector<f64> {
@@ -29,7 +29,7 @@ fn v3(v: &DVector<f64>, i: usize) -> Vector3<f64> {
 /// The plant unit's derivatives as a function of its knowns, at `t`.
 fn plant_rates(p: &PlantUnit, t: f64, k: &DVector<f64>) -> DVector<f64> {
     let mut p = p.clone();
-    (p.u, p.sigma, p.w) = (v3(k, 3), v3(k, 6), v3(k, 9));
+    (p.u, p.sigma, p.w, p.bias) = (v3(k, 3), v3(k, 6), v3(k, 9), v3(k, 12));
     DVector::from_column_slice(p.rates(t, &v3(k, 0)).unwrap().as_slice())
 }
 
@@ -46,6 +46,11 @@ fn controller_unknowns(c: &ControllerUnit, k: &DVector<f64>) -> DVector<f64> {
 /// Flies `scenario` in the sampled mode (the units under the Gauss-Seidel master, 1 ms)
 /// and checks both units' Jacobians at every `every` seconds after the start.
 fn check_along(scenario: &str, every: f64) -> usize {
+    check_biased(scenario, every, Vector3::zeros())
+}
+
+/// [`check_along`] with the plant's actuator bias input held at `bias`.
+fn check_biased(scenario: &str, every: f64, bias: Vector3<f64>) -> usize {
     let s = Scenario::from_json_str(scenario).unwrap();
     let (mut plant, mut ctrl) = units(&s);
     let h = 1e-3;
@@ -55,7 +60,7 @@ fn check_along(scenario: &str, every: f64) -> usize {
         let t = k as f64 * h;
         ctrl.x = plant.x;
         let u = ctrl.output().unwrap();
-        plant.u = u;
+        (plant.u, plant.bias) = (u, bias);
         if k > 0 && k.is_multiple_of(every) {
             let exact = plant.jacobian(t).unwrap();
             let exact = DMatrix::from_column_slice(3, PLANT_KNOWNS, exact.as_slice());
@@ -82,6 +87,23 @@ fn unit_jacobians_match_central_differences_along_the_paper() {
 fn unit_jacobians_of_the_robust_design_and_the_baseline() {
     assert!(check_along(r#"{"preset": "robust", "duration": 30}"#, 1.5) >= 19);
     assert!(check_along(r#"{"controller": "baseline", "duration": 30}"#, 1.5) >= 19);
+}
+
+#[test]
+fn plant_jacobian_with_an_actuator_stuck_and_a_bias() {
+    let s = r#"{"preset": "robust", "duration": 12, "actuator_faults": {"n": {"stuck_at": 4.5}}}"#;
+    let bias = Vector3::new(2000.0, 0.0, 0.01);
+    assert!(check_biased(s, 1.5, bias) >= 7);
+    let (mut plant, _) = units(&Scenario::from_json_str(s).unwrap());
+    plant.bias = bias;
+    for _ in 0..5000 {
+        plant.do_step(1e-3).unwrap();
+    }
+    let jac = plant.jacobian(plant.time).unwrap();
+    // n is locked in place: its command no longer acts, its bias (columns 12-14) still does.
+    assert!(jac.column(4).iter().all(|&v| v == 0.0), "{jac}");
+    assert!(jac.column(13).iter().any(|&v| v != 0.0), "{jac}");
+    assert_eq!(jac.column(3), jac.column(12), "the thrust's command and bias enter alike");
 }
 
 #[test]

@@ -366,7 +366,7 @@ impl Model for FtcController {
         false
     }
 
-    fn update_discrete(&mut self) -> bool {
+    fn update_discrete(&mut self, _values: &[f64]) -> bool {
         let before = self.unit.detector.flags();
         before != self.unit.detector.update(self.unit.time, &self.unit.state.sigma_hat.into())
     }

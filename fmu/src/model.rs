@@ -69,8 +69,9 @@ pub trait Model: Clone + Sized + 'static {
     fn discrete_change_due(&mut self) -> bool {
         false
     }
-    /// Model Exchange, in event mode: applies the discrete changes; whether any happened.
-    fn update_discrete(&mut self) -> bool {
+    /// Model Exchange, in event mode: applies the discrete changes (with the inputs in
+    /// `values`); whether any happened.
+    fn update_discrete(&mut self, _values: &[f64]) -> bool {
         false
     }
 }

@@ -1,7 +1,9 @@
 //! `UavPlant`: the 3-DOF point-mass aircraft of eq. (25)-(26) with the actuator
-//! faults of eq. (2)-(4), a thin wrapper around [`ftc::cosim::PlantUnit`].
+//! faults of eq. (2)-(4) and those beyond them ([`ftc::faults`]: an actuator locked in
+//! place, an actuator bias, a sensor bias), a thin wrapper around [`ftc::cosim::PlantUnit`].
 
 use ftc::cosim::{PlantProfiles, PlantUnit};
+use ftc::faults::Stuck;
 use ftc::preset::{paper_disturbance, paper_faults};
 use ftc::uav::UavParams;
 use ftc::Divergence;
@@ -10,20 +12,29 @@ use nalgebra::Vector3;
 use crate::model::{airframe_params, paper_scenario, set_vector3, vector3, Model, AIRFRAME, STEP};
 use crate::variables::{Unit, Variable};
 
-/// Inputs the derivative of V depends on (eq. 26): the state and every input of its row.
-const DER_V: &[&str] = &["V", "gamma", "T", "n", "sigma_T", "sigma_n", "w_V"];
-const DER_GAMMA: &[&str] = &["V", "gamma", "n", "mu", "sigma_n", "sigma_mu", "w_gamma"];
-const DER_CHI: &[&str] = &["V", "gamma", "n", "mu", "sigma_n", "sigma_mu", "w_chi"];
+/// Inputs the derivative of V depends on (eq. 26): the state and every input of its row
+/// (an actuator's bias acts as its command does).
+const DER_V: &[&str] = &["V", "gamma", "T", "n", "sigma_T", "sigma_n", "w_V", "bias_T", "bias_n"];
+const DER_GAMMA: &[&str] = &["V", "gamma", "n", "mu", "sigma_n", "sigma_mu", "w_gamma", "bias_n", "bias_mu"];
+const DER_CHI: &[&str] = &["V", "gamma", "n", "mu", "sigma_n", "sigma_mu", "w_chi", "bias_n", "bias_mu"];
+
+/// A stuck time: a parameter in seconds, at least 0.
+const fn stuck_at(name: &'static str, description: &'static str) -> Variable {
+    Variable { min: Some(0.0), ..Variable::parameter(name, 0.0, Some(Unit::Second), description) }
+}
 
 /// The plant's snapshot ([`Model::save`]): time, then the state x, the held command u,
-/// the LOE factors sigma and the disturbance w, three values each; where each part starts.
+/// the LOE factors sigma, the disturbance w and the actuator bias b, three values each, then
+/// the commands frozen by a lock-in-place ([`Stuck::to_array`]); where each part starts.
 mod snapshot {
     pub const TIME: usize = 0;
     pub const X: usize = 1;
     pub const U: usize = X + 3;
     pub const SIGMA: usize = U + 3;
     pub const W: usize = SIGMA + 3;
-    pub const LEN: usize = W + 3;
+    pub const BIAS: usize = W + 3;
+    pub const STUCK: usize = BIAS + 3;
+    pub const LEN: usize = STUCK + 6;
 }
 
 crate::variable_table! { VARIABLES;
@@ -68,10 +79,26 @@ crate::variable_table! { VARIABLES;
     DER_GAMMA_VR = Variable::derivative("der(gamma)", "gamma", Some(Unit::RadianPerSecond), DER_GAMMA, "Flight-path angle rate gamma' (eq. 26)"),
     DER_CHI_VR = Variable::derivative("der(chi)", "chi", Some(Unit::RadianPerSecond), DER_CHI, "Heading rate chi' (eq. 26)"),
     TIME = Variable::time(),
+    STUCK_T = Variable::boolean("stuck_T", false, "Lock-in-place of the thrust (scenario actuator_faults.T.stuck_at; not in the paper): from stuck_T_at on, the delivered thrust stays at the command held then"),
+    STUCK_N = Variable::boolean("stuck_n", false, "Lock-in-place of the load factor (actuator_faults.n.stuck_at): from stuck_n_at on, the delivered n stays at the command held then"),
+    STUCK_MU = Variable::boolean("stuck_mu", false, "Lock-in-place of the bank angle (actuator_faults.mu.stuck_at): from stuck_mu_at on, the delivered mu stays at the command held then"),
+    STUCK_T_AT = stuck_at("stuck_T_at", "Time from which the thrust is stuck (with stuck_T = true): frozen at the first communication point at or after it (Model Exchange: at this time event)"),
+    STUCK_N_AT = stuck_at("stuck_n_at", "Time from which the load factor is stuck (with stuck_n = true)"),
+    STUCK_MU_AT = stuck_at("stuck_mu_at", "Time from which the bank angle is stuck (with stuck_mu = true)"),
+    BIAS_T = Variable::input("bias_T", 0.0, Some(Unit::Newton), "Additive thrust bias (actuator_faults.T.bias): the delivered thrust is the (held or stuck) command plus it, before sigma_T acts (eq. 2)"),
+    BIAS_N = Variable::input("bias_n", 0.0, None, "Additive load-factor bias (actuator_faults.n.bias), added to the delivered n"),
+    BIAS_MU = Variable::input("bias_mu", 0.0, Some(Unit::Radian), "Additive bank-angle bias (actuator_faults.mu.bias), added to the delivered mu"),
+    BIAS_V = Variable::input("bias_V", 0.0, Some(Unit::MetrePerSecond), "Airspeed sensor bias (sensor_faults.V.bias): V_meas = V + bias_V"),
+    BIAS_GAMMA = Variable::input("bias_gamma", 0.0, Some(Unit::Radian), "Flight-path angle sensor bias (sensor_faults.gamma.bias): gamma_meas = gamma + bias_gamma"),
+    BIAS_CHI = Variable::input("bias_chi", 0.0, Some(Unit::Radian), "Heading sensor bias (sensor_faults.chi.bias): chi_meas = chi + bias_chi"),
+    V_MEAS = Variable::output("V_meas", Some(Unit::MetrePerSecond), &["V", "bias_V"], "Measured airspeed V + bias_V: what a controller under a sensor fault receives as V"),
+    GAMMA_MEAS = Variable::output("gamma_meas", Some(Unit::Radian), &["gamma", "bias_gamma"], "Measured flight-path angle gamma + bias_gamma"),
+    CHI_MEAS = Variable::output("chi_meas", Some(Unit::Radian), &["chi", "bias_chi"], "Measured heading chi + bias_chi"),
 }
 
-/// The `UavPlant` FMU: inputs `u`, `sigma`, `w`; outputs `x = [V, gamma, chi]`; no
-/// direct feedthrough (the outputs are integrated states).
+/// The `UavPlant` FMU: inputs `u`, `sigma`, `w`, the actuator bias `b` and the sensor
+/// bias; outputs `x = [V, gamma, chi]` (integrated states, no direct feedthrough) and the
+/// measurement `x + sensor bias` (direct feedthrough of the sensor bias).
 #[derive(Debug, Clone)]
 pub struct Plant {
     unit: PlantUnit,
@@ -82,23 +109,32 @@ impl Plant {
         self.unit.u = vector3(values, T);
         self.unit.sigma = vector3(values, SIGMA_T);
         self.unit.w = vector3(values, W_V);
+        self.unit.bias = vector3(values, BIAS_T);
     }
 }
 
 impl Model for Plant {
     const IDENTIFIER: &'static str = "UavPlant";
     const DESCRIPTION: &'static str =
-        "3-DOF point-mass UAV of Zhou & Xu (2015), eq. (25)-(26), with loss-of-effectiveness actuator faults and additive disturbance";
+        "3-DOF point-mass UAV of Zhou & Xu (2015), eq. (25)-(26), with loss-of-effectiveness actuator faults and additive disturbance; \
+        also stuck and biased actuators and biased sensors";
     const DOCUMENTATION: &'static str = "<p>Integrates the point-mass aircraft of eq. (26) with classic RK4 sub-steps of at most \
         <code>step</code>, the inputs held over each communication step. The commanded input u = [T, n, mu] is applied as \
         sigma u (eq. 2). With <code>scenario</code> = 1 the paper's Section 4 fault profile (thrust ramp to 0.4 at 30 s and back \
         at 50 s, sigma_n = 0.6 and sigma_mu = 0.8 after 20 s) multiplies the sigma inputs and w = [0.2 cos 2t, 0.0002 sin t, \
-        0.0002 cos t] adds to the w inputs.</p><p>A state with V &le; 0 or cos(gamma) = 0 is singular: <code>fmi2DoStep</code> \
+        0.0002 cos t] adds to the w inputs.</p><p>Faults beyond the paper's (the scenario's <code>actuator_faults</code> and \
+        <code>sensor_faults</code>): with <code>stuck_T</code> (<code>stuck_n</code>, <code>stuck_mu</code>) true the delivered \
+        command of that actuator stays, from <code>stuck_T_at</code> on, at the command it held then (Co-Simulation: at the first \
+        communication point at or after that time; Model Exchange: at that time event); the inputs <code>bias_T</code>, \
+        <code>bias_n</code>, <code>bias_mu</code> add to the delivered command, so the plant applies sigma (stuck(u) + bias). The \
+        inputs <code>bias_V</code>, <code>bias_gamma</code>, <code>bias_chi</code> add to the outputs <code>V_meas</code>, \
+        <code>gamma_meas</code>, <code>chi_meas</code>: a master that models a sensor fault connects those to the controller's \
+        V, gamma, chi; the true state is unbiased. At their defaults none of this acts.</p><p>A state with V &le; 0 or cos(gamma) = 0 is singular: <code>fmi2DoStep</code> \
         returns fmi2Discard, <code>fmi2GetBooleanStatus(fmi2Terminated)</code> is true and \
         <code>fmi2GetRealStatus(fmi2LastSuccessfulTime)</code> gives the last good sub-step.</p>";
     const VARIABLES: &'static [Variable] = &VARIABLES;
     const STATE_LEN: usize = snapshot::LEN;
-    const LAYOUT_VERSION: u32 = 1;
+    const LAYOUT_VERSION: u32 = 2;
 
     fn build(values: &[f64], start_time: f64) -> Result<Self, String> {
         let params = UavParams {
@@ -109,7 +145,8 @@ impl Model for Plant {
         };
         let profiles = paper_scenario(values, SCENARIO)
             .then(|| PlantProfiles { faults: paper_faults().to_array(), disturbance: paper_disturbance().to_array() });
-        let mut unit = PlantUnit::new(params, vector3(values, V0), values[STEP_VR], profiles);
+        let stuck = Stuck::new([STUCK_T, STUCK_N, STUCK_MU].map(|vr| (values[vr] != 0.0).then_some(values[vr + 3])));
+        let mut unit = PlantUnit::new(params, vector3(values, V0), values[STEP_VR], profiles).with_stuck(stuck);
         unit.time = start_time;
         let mut plant = Plant { unit };
         plant.take_inputs(values);
@@ -118,6 +155,7 @@ impl Model for Plant {
 
     fn outputs(&mut self, values: &mut [f64]) -> Result<(), Divergence> {
         set_vector3(values, V, &self.unit.x);
+        set_vector3(values, V_MEAS, &(self.unit.x + vector3(values, BIAS_V)));
         Ok(())
     }
 
@@ -136,14 +174,17 @@ impl Model for Plant {
 
     fn save(&self) -> Vec<f64> {
         let u = &self.unit;
-        [&[u.time][..], u.x.as_slice(), u.u.as_slice(), u.sigma.as_slice(), u.w.as_slice()].concat()
+        let stuck = u.stuck.to_array();
+        [&[u.time][..], u.x.as_slice(), u.u.as_slice(), u.sigma.as_slice(), u.w.as_slice(), u.bias.as_slice(), &stuck]
+            .concat()
     }
 
     fn restore(&mut self, s: &[f64]) {
         use snapshot::*;
         let v = |i: usize| Vector3::new(s[i], s[i + 1], s[i + 2]);
         let u = &mut self.unit;
-        (u.time, u.x, u.u, u.sigma, u.w) = (s[TIME], v(X), v(U), v(SIGMA), v(W));
+        (u.time, u.x, u.u, u.sigma, u.w, u.bias) = (s[TIME], v(X), v(U), v(SIGMA), v(W), v(BIAS));
+        u.stuck.restore(&s[STUCK..LEN]);
     }
 
     fn continuous_states(&self, x: &mut [f64]) {
@@ -154,7 +195,7 @@ impl Model for Plant {
         self.unit.x = Vector3::from_column_slice(x);
     }
 
-    /// Eq. (26) at the model's time: `x' = f(x, sigma(t) u) + w(t)`.
+    /// Eq. (26) at the model's time: `x' = f(x, sigma(t) (stuck(u) + b)) + w(t)`.
     fn derivatives(&mut self, values: &[f64], dx: &mut [f64]) -> Result<(), Divergence> {
         self.take_inputs(values);
         let rates = self.unit.rates(self.unit.time, &self.unit.x).map_err(|r| Divergence::new(self.unit.time, r))?;
@@ -162,22 +203,30 @@ impl Model for Plant {
         Ok(())
     }
 
-    /// `PlantUnit::jacobian`: der(x) with respect to `x`, `u`, `sigma`, `w` (eq. 26).
+    /// `PlantUnit::jacobian`: der(x) with respect to `x`, `u`, `sigma`, `w`, `b` (eq. 26);
+    /// the measurement outputs `x + sensor bias` have the identity in both.
     fn partials(&mut self, values: &[f64], out: &mut dyn FnMut(usize, usize, f64)) -> Result<(), Divergence> {
         self.take_inputs(values);
         let t = self.unit.time;
         let jac = self.unit.jacobian(t).map_err(|r| Divergence::new(t, r))?;
-        let knowns = [V, GAMMA, CHI, T, N, MU, SIGMA_T, SIGMA_N, SIGMA_MU, W_V, W_GAMMA, W_CHI];
+        let knowns =
+            [V, GAMMA, CHI, T, N, MU, SIGMA_T, SIGMA_N, SIGMA_MU, W_V, W_GAMMA, W_CHI, BIAS_T, BIAS_N, BIAS_MU];
         for (i, unknown) in [DER_V_VR, DER_GAMMA_VR, DER_CHI_VR].into_iter().enumerate() {
             for (j, &known) in knowns.iter().enumerate() {
                 out(unknown, known, jac[(i, j)]);
             }
         }
+        for i in 0..3 {
+            out(V_MEAS + i, V + i, 1.0);
+            out(V_MEAS + i, BIAS_V + i, 1.0);
+        }
         Ok(())
     }
 
+    /// The built-in profiles' breakpoints and the stuck times.
     fn next_time_event(&self) -> Option<f64> {
-        self.unit.next_breakpoint(self.unit.time)
+        let t = self.unit.time;
+        self.unit.next_breakpoint(t).into_iter().chain(self.unit.stuck.next_breakpoint(t)).reduce(f64::min)
     }
 
     fn out_of_bounds(&self) -> bool {
@@ -185,6 +234,13 @@ impl Model for Plant {
     }
 
     fn project(&mut self) {}
+
+    /// At a stuck time: the actuator freezes at the command input it holds then.
+    fn update_discrete(&mut self, values: &[f64]) -> bool {
+        let before = self.unit.stuck.to_array();
+        self.unit.stuck.observe(self.unit.time, &vector3(values, T));
+        before != self.unit.stuck.to_array()
+    }
 }
 
 #[cfg(test)]
@@ -210,6 +266,16 @@ mod tests {
         for (vr, name) in
             [(SATURATE, "saturate"), (V0, "V0"), (STEP_VR, "step"), (SCENARIO, "scenario"), (DER_CHI_VR, "der(chi)")]
         {
+            assert_eq!(value_reference(table, name), Some(vr as u32), "{name}");
+        }
+        for (vr, name) in [
+            (STUCK_T, "stuck_T"),
+            (STUCK_MU_AT, "stuck_mu_at"),
+            (BIAS_T, "bias_T"),
+            (BIAS_V, "bias_V"),
+            (V_MEAS, "V_meas"),
+            (CHI_MEAS, "chi_meas"),
+        ] {
             assert_eq!(value_reference(table, name), Some(vr as u32), "{name}");
         }
         assert_eq!(states(table), [V, GAMMA, CHI]);

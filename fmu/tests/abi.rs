@@ -341,8 +341,8 @@ fn fmu_states_are_reused_in_place_exactly_sized_and_checked() {
         bytes[46] = 2;
         bytes[50] = 7; // the model's layout version
         assert_eq!(fmi2DeSerializeFMUstate(c, bytes.as_ptr(), size, &mut copy), Status::Error);
-        assert_eq!(imp.last().4, "fmi2DeSerializeFMUstate: serialized UavPlant state layout 7 is not the supported 1");
-        bytes[50] = 1;
+        assert_eq!(imp.last().4, "fmi2DeSerializeFMUstate: serialized UavPlant state layout 7 is not the supported 2");
+        bytes[50] = 2;
         // The state is bound to the model's instantiation token.
         let token = guid::<FtcController>();
         let mut foreign_bytes = bytes.clone();

@@ -122,50 +122,96 @@ impl Biases {
     }
 }
 
-/// The actuators between the controller and the plant: what they deliver for a command.
-#[derive(Debug, Clone)]
-pub struct Actuators {
-    stuck_at: [Option<f64>; 3],
-    bias: Biases,
-    /// The commands frozen so far (taken at the first [`Actuators::observe`] at or after
-    /// the stuck time).
+/// Lock-in-place (`stuck_at`): per actuator the time from which its delivered command
+/// stays at its value then, and the commands frozen so far (each taken at the first
+/// [`Stuck::observe`] at or after its time). One piece of code for the continuous loop,
+/// the sampled one and the plant FMU ([`crate::cosim::PlantUnit`]).
+#[derive(Debug, Clone, Default)]
+pub struct Stuck {
+    at: [Option<f64>; 3],
     frozen: Cell<[Option<f64>; 3]>,
 }
 
-impl Actuators {
-    pub fn new(faults: &ActuatorFaults) -> Self {
-        let e = faults.entries();
-        Self { stuck_at: e.map(|f| f.stuck_at), bias: Biases(e.map(|f| f.bias.clone())), frozen: Cell::new([None; 3]) }
+impl Stuck {
+    pub fn new(at: [Option<f64>; 3]) -> Self {
+        Self { at, frozen: Cell::new([None; 3]) }
     }
 
-    /// The command `u` issued at time `t` of the run's grid (in time order): freezes
-    /// the channels whose stuck time has come at `u`.
+    /// The command `u` issued at time `t` (in time order): freezes the channels whose
+    /// stuck time has come at `u`.
     pub fn observe(&self, t: f64, u: &Vector3<f64>) {
         let mut frozen = self.frozen.get();
         for i in 0..3 {
-            if frozen[i].is_none() && self.stuck_at[i].is_some_and(|ts| t >= ts) {
+            if frozen[i].is_none() && self.at[i].is_some_and(|ts| t >= ts) {
                 frozen[i] = Some(u[i]);
             }
         }
         self.frozen.set(frozen);
     }
 
+    /// The command the actuators hold for `u` (over dual numbers, a frozen channel is a constant).
+    pub fn apply<D: LoopScalar>(&self, u: &Vector3<D>) -> Vector3<D> {
+        let frozen = self.frozen.get();
+        Vector3::from_fn(|i, _| frozen[i].map_or(u[i], D::from))
+    }
+
+    /// The first stuck time strictly after `t`.
+    pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        self.at.iter().flatten().copied().filter(|ts| *ts > t).reduce(f64::min)
+    }
+
+    /// The frozen commands, as `[frozen?, value]` per channel (FMU state snapshots).
+    pub fn to_array(&self) -> [f64; 6] {
+        let f = self.frozen.get();
+        let pair = |v: Option<f64>| v.map_or([0.0, 0.0], |v| [1.0, v]);
+        let [a, b, c] = f.map(pair);
+        [a[0], a[1], b[0], b[1], c[0], c[1]]
+    }
+
+    /// Restores what [`Stuck::to_array`] returned.
+    pub fn restore(&self, a: &[f64]) {
+        self.frozen.set(std::array::from_fn(|i| (a[2 * i] == 1.0).then_some(a[2 * i + 1])));
+    }
+}
+
+/// The actuators between the controller and the plant: what they deliver for a command.
+#[derive(Debug, Clone)]
+pub struct Actuators {
+    stuck: Stuck,
+    bias: Biases,
+}
+
+impl Actuators {
+    pub fn new(faults: &ActuatorFaults) -> Self {
+        let e = faults.entries();
+        Self { stuck: Stuck::new(e.map(|f| f.stuck_at)), bias: Biases(e.map(|f| f.bias.clone())) }
+    }
+
+    /// The lock-in-place part alone (the sampled loop's plant unit holds it).
+    pub fn stuck(&self) -> &Stuck {
+        &self.stuck
+    }
+
+    /// The additive biases at time `t`.
+    pub fn bias(&self, t: f64) -> Vector3<f64> {
+        self.bias.at(t)
+    }
+
+    /// The command `u` issued at time `t` of the run's grid (in time order): freezes
+    /// the channels whose stuck time has come at `u`.
+    pub fn observe(&self, t: f64, u: &Vector3<f64>) {
+        self.stuck.observe(t, u);
+    }
+
     /// What the actuators deliver at time `t` for the command `u` (over dual numbers, a
     /// stuck channel is a constant).
     pub fn deliver<D: LoopScalar>(&self, t: f64, u: &Vector3<D>) -> Vector3<D> {
-        let frozen = self.frozen.get();
-        Vector3::from_fn(|i, _| frozen[i].map_or(u[i], D::from)) + lift(&self.bias.at(t))
+        self.stuck.apply(u) + lift(&self.bias.at(t))
     }
 
     /// The first stuck time or bias breakpoint strictly after `t`.
     pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
-        self.stuck_at
-            .iter()
-            .flatten()
-            .copied()
-            .filter(|ts| *ts > t)
-            .chain(self.bias.next_breakpoint(t))
-            .reduce(f64::min)
+        self.stuck.next_breakpoint(t).into_iter().chain(self.bias.next_breakpoint(t)).reduce(f64::min)
     }
 }
 

@@ -10,6 +10,7 @@ use num_dual::DualSVec64;
 
 use crate::controller::{Controller, ControllerKind, ControllerState, CONTROLLER_STATES};
 use crate::error::Divergence;
+use crate::faults::Stuck;
 use crate::fdi::FaultDetector;
 use crate::gains::Gains;
 use crate::plant::{lift, NonAffinePlant};
@@ -61,7 +62,10 @@ pub struct PlantProfiles {
     pub disturbance: Signals3,
 }
 
-/// The 3-DOF UAV (eq. 26) as a unit: inputs `u`, `sigma`, `w`, output `x`.
+/// The 3-DOF UAV (eq. 26) as a unit: inputs `u`, `sigma`, `w` and the actuator bias `b`,
+/// output `x`. The actuators deliver `stuck(u) + b` (a channel locked in place keeps the
+/// command it had at the first communication point at or after its stuck time,
+/// [`crate::faults`]), and the plant applies `sigma` to what is delivered (eq. 2).
 #[derive(Debug, Clone)]
 pub struct PlantUnit {
     uav: Uav,
@@ -78,6 +82,10 @@ pub struct PlantUnit {
     pub sigma: Vector3<f64>,
     /// Disturbance inputs (added to the built-in disturbance profile, if any).
     pub w: Vector3<f64>,
+    /// Additive actuator bias inputs `[b_T, b_n, b_mu]`, added to the delivered command.
+    pub bias: Vector3<f64>,
+    /// Lock-in-place of the actuators (none by default).
+    pub stuck: Stuck,
 }
 
 impl PlantUnit {
@@ -93,7 +101,19 @@ impl PlantUnit {
             x: x0,
             sigma: Vector3::repeat(1.0),
             w: Vector3::zeros(),
+            bias: Vector3::zeros(),
+            stuck: Stuck::default(),
         }
+    }
+
+    /// The unit with the actuators locked in place as `stuck` says.
+    pub fn with_stuck(self, stuck: Stuck) -> Self {
+        Self { stuck, ..self }
+    }
+
+    /// What the actuators deliver for the held command: `stuck(u) + b`.
+    pub fn delivered(&self) -> Vector3<f64> {
+        self.stuck.apply(&self.u) + self.bias
     }
 
     pub fn uav(&self) -> &Uav {
@@ -123,19 +143,21 @@ impl PlantUnit {
         [faults.next_breakpoint(t), disturbance.next_breakpoint(t)].into_iter().flatten().reduce(f64::min)
     }
 
-    /// `x' = f(x, sigma(t) sat(u)) + w(t)` with the input `u` held.
+    /// `x' = f(x, sigma(t) sat(u_d)) + w(t)` with the input `u` held, `u_d` what the
+    /// actuators deliver for it ([`Self::delivered`]).
     pub fn rates(&self, t: f64, x: &Vector3<f64>) -> Result<Vector3<f64>, &'static str> {
-        self.uav.rates(x, &self.u, &self.true_sigma(t), &self.disturbance(t))
+        self.uav.rates(x, &self.delivered(), &self.true_sigma(t), &self.disturbance(t))
     }
 
-    /// The exact Jacobian of the unit's derivatives `x' = f(x, sigma(t) sat(u)) + w(t)` at
-    /// `t` and its current inputs, with respect to `[x, u, sigma, w]` (columns in this order;
-    /// its output is its state `x`): forward-mode dual numbers over [`Uav::rates`], the code
-    /// the unit integrates. A saturated command (with `saturate`) has the one-sided
-    /// derivative of the branch taken ([`crate::plant::limit`]): zero.
+    /// The exact Jacobian of the unit's derivatives `x' = f(x, sigma(t) sat(u_d)) + w(t)` at
+    /// `t` and its current inputs, with respect to `[x, u, sigma, w, b]` (columns in this
+    /// order; its output is its state `x`): forward-mode dual numbers over [`Uav::rates`], the
+    /// code the unit integrates. A saturated command (with `saturate`) has the one-sided
+    /// derivative of the branch taken ([`crate::plant::limit`]): zero; so has a command
+    /// locked in place.
     pub fn jacobian(&self, t: f64) -> Result<SMatrix<f64, 3, PLANT_KNOWNS>, &'static str> {
         let knowns = SVector::<f64, PLANT_KNOWNS>::from_iterator(
-            self.x.iter().chain(self.u.iter()).chain(self.sigma.iter()).chain(self.w.iter()).copied(),
+            self.x.iter().chain(&self.u).chain(&self.sigma).chain(&self.w).chain(&self.bias).copied(),
         );
         let (faults, disturbance) = match &self.profiles {
             Some((faults, disturbance)) => (faults.at(t), disturbance.at(t)),
@@ -144,17 +166,20 @@ impl PlantUnit {
         let rates = |v: SVector<DualSVec64<PLANT_KNOWNS>, PLANT_KNOWNS>| {
             let part = |i: usize| -> Vector3<_> { v.fixed_rows::<3>(i).into() };
             let sigma = part(6).component_mul(&lift(&faults));
-            self.uav.rates(&part(0), &part(3), &sigma, &(part(9) + lift(&disturbance)))
+            let delivered = self.stuck.apply(&part(3)) + part(12);
+            self.uav.rates(&part(0), &delivered, &sigma, &(part(9) + lift(&disturbance)))
         };
         num_dual::jacobian(rates, &knowns).map(|(_, jac)| jac)
     }
 
     /// Integrates over `[time, time + h]` with RK4 sub-steps of at most `step` that end
     /// exactly on every breakpoint of the built-in profiles ([`rk4::for_each_substep`]);
-    /// returns the number of sub-steps. On divergence the state and time stay at the last
-    /// good sub-step.
+    /// returns the number of sub-steps. First the actuators whose stuck time has come
+    /// freeze at the held command. On divergence the state and time stay at the last good
+    /// sub-step.
     pub fn do_step(&mut self, h: f64) -> Result<usize, Divergence> {
-        check_inputs(&[&self.u, &self.sigma, &self.w], self.time)?;
+        check_inputs(&[&self.u, &self.sigma, &self.w, &self.bias], self.time)?;
+        self.stuck.observe(self.time, &self.u);
         let t0 = self.time;
         let max_step = self.step;
         let n = rk4::for_each_substep(self, t0, h, max_step, Self::next_breakpoint, |unit, t, t_first, hs, t_end| {
@@ -181,8 +206,8 @@ fn check_inputs(inputs: &[&Vector3<f64>], t: f64) -> Result<(), Divergence> {
     }
 }
 
-/// The plant unit's knowns: its state and its inputs `u`, `sigma`, `w`.
-pub const PLANT_KNOWNS: usize = 12;
+/// The plant unit's knowns: its state and its inputs `u`, `sigma`, `w`, `b`.
+pub const PLANT_KNOWNS: usize = 15;
 
 /// The controller unit's knowns: its states and its inputs `x`, `r`.
 pub const CONTROLLER_KNOWNS: usize = CONTROLLER_STATES + 6;

@@ -519,18 +519,20 @@ impl ClosedLoopSystem {
 }
 
 /// The two units of [`crate::cosim`] for a scenario, as the sampled mode wires them:
-/// the scenario's faults and disturbance are the plant's built-in profiles, its
-/// references the controller's.
+/// the scenario's faults and disturbance are the plant's built-in profiles and its
+/// actuators' stuck times the plant's lock-in-place, its references the controller's.
 pub fn units(s: &Scenario) -> (PlantUnit, ControllerUnit) {
     let x0 = Vector3::new(s.initial.v, s.initial.gamma, s.initial.chi);
     let profiles = PlantProfiles { faults: s.faults.to_array(), disturbance: s.disturbance.to_array() };
-    let plant = PlantUnit::new(s.plant, x0, s.step, Some(profiles));
+    let stuck = Actuators::new(&s.actuator_faults).stuck().clone();
+    let plant = PlantUnit::new(s.plant, x0, s.step, Some(profiles)).with_stuck(stuck);
     let controller = ControllerUnit::new(s.plant, s.controller, &s.gains, x0, s.step, Some(s.reference.to_array()));
     (plant, controller)
 }
 
 /// Gauss-Seidel co-simulation: at each communication point the controller reads the
-/// plant output, the plant reads the control, then both step with inputs held.
+/// plant output (plus noise and sensor bias), the plant reads the control and the
+/// actuator bias, then both step with inputs held.
 fn sampled(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
     let (mut plant, mut ctrl) = units(s);
     let noise = MeasurementNoise::new(s.noise);
@@ -541,8 +543,7 @@ fn sampled(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
         let t = grid_time(k, steps, s.comm_step, s.duration);
         ctrl.x = noise.measure(t, &plant.x) + sensor_bias.at(t);
         let u = ctrl.output()?;
-        actuators.observe(t, &u);
-        plant.u = actuators.deliver(t, &u);
+        (plant.u, plant.bias) = (u, actuators.bias(t));
         let sigma = plant.true_sigma(t);
         let x_m = ReferenceModel::output(&ctrl.state.reference);
         let fault = ctrl.detector.flags();

@@ -36,7 +36,7 @@ def test_the_folder_follows_the_cross_check_rules(fmu_dir, model):
     assert inputs and all(variables[n].causality == "input" for n in inputs)
     assert all(p.stat().st_size < 1_000_000 for p in folder.iterdir() if p.suffix != ".fmu")
     opts = read_ref_opt_file(str(folder / f"{model}_ref.opt"))
-    assert opts == {"StartTime": 0.0, "StopTime": 12.0, "StepSize": 0.001, "RelTol": 1e-4}
+    assert opts == {"StartTime": 0.0, "StopTime": 11.0, "StepSize": 0.001, "RelTol": 1e-4}
     readme = (folder / "ReadMe.md").read_text()
     assert f"`{model}_in.csv`" in readme and "simulate_fmu" in readme
 
@@ -85,7 +85,7 @@ def test_the_references_are_the_closed_loop(fmu_dir):
 def test_the_references_are_what_libcosims_ordering_computes(fmu_dir):
     """The loop behind the tables is the Jacobi loop libcosim runs (tests/fmu/test_libcosim.py
     checks libcosim against this master step for step)."""
-    rec = fly(h=0.001, duration=12.0, fmu_dir=fmu_dir, master=jacobi)
+    rec = fly(h=0.001, duration=11.0, fmu_dir=fmu_dir, master=jacobi)
     plant = read_csv(str(model_dir(fmu_dir, "UavPlant") / "UavPlant_ref.csv"))
     controller = read_csv(str(model_dir(fmu_dir, "FtcController") / "FtcController_ref.csv"))
     k = np.rint(plant["time"] / 0.001).astype(int)

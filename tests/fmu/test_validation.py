@@ -73,18 +73,29 @@ def test_plant_interface(plant_fmu):
     assert cs.canHandleVariableCommunicationStepSize and cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
     assert (md.defaultExperiment.startTime, md.defaultExperiment.stopTime, md.defaultExperiment.stepSize) == ("0.0", "60.0", "0.001")
     v = variables(plant_fmu)
-    assert [n for n in v if v[n].causality == "input"] == ["T", "n", "mu", "sigma_T", "sigma_n", "sigma_mu", "w_V", "w_gamma", "w_chi"]
-    assert [n for n in v if v[n].causality == "output"] == ["V", "gamma", "chi"]
+    assert [n for n in v if v[n].causality == "input"] == [
+        "T", "n", "mu", "sigma_T", "sigma_n", "sigma_mu", "w_V", "w_gamma", "w_chi", "bias_T", "bias_n", "bias_mu", "bias_V", "bias_gamma", "bias_chi",
+    ]
+    assert [n for n in v if v[n].causality == "output"] == ["V", "gamma", "chi", "V_meas", "gamma_meas", "chi_meas"]
     for name in ["rho", "W", "S", "CD0", "k", "g", "V0", "gamma0", "chi0", "step", "scenario"]:
         assert v[name].causality == "parameter" and v[name].variability == "fixed", name
     assert v["scenario"].type == "Integer" and v["scenario"].start == "1"
     assert [v[s].start for s in ("sigma_T", "sigma_n", "sigma_mu")] == ["1.0"] * 3
     assert [v[s].start for s in ("w_V", "w_gamma", "w_chi")] == ["0.0"] * 3
+    # The faults beyond the LOE (issue 18): off at their defaults.
+    for a in ("T", "n", "mu"):
+        assert (v[f"stuck_{a}"].type, v[f"stuck_{a}"].start, v[f"stuck_{a}"].causality) == ("Boolean", "false", "parameter"), a
+        assert (v[f"stuck_{a}_at"].unit, v[f"stuck_{a}_at"].start, v[f"stuck_{a}_at"].min) == ("s", "0.0", "0.0"), a
+    assert [v[f"bias_{s}"].start for s in ("T", "n", "mu", "V", "gamma", "chi")] == ["0.0"] * 6
+    assert [v[f"bias_{s}"].unit for s in ("T", "mu", "V", "gamma")] == ["N", "rad", "m/s", "rad"]
+    assert all(v[n].description for n in v), "every variable is documented"
     assert (v["V"].unit, v["gamma"].unit, v["gamma"].displayUnit, v["T"].unit) == ("m/s", "rad", "deg", "N")
     deg = next(u for u in md.unitDefinitions if u.name == "rad").displayUnits[0]
     assert deg.name == "deg" and math.isclose(deg.factor, 180 / math.pi, rel_tol=1e-15)
-    # The plant's outputs are states: no direct dependency on any input.
-    assert {u.variable.name: u.dependencies for u in md.outputs} == {"V": [], "gamma": [], "chi": []}
+    # The plant's outputs are states: no direct dependency on any input; the measurements are
+    # the states plus the sensor bias inputs (direct feedthrough).
+    deps = {u.variable.name: [d.name for d in u.dependencies] for u in md.outputs}
+    assert deps == {"V": [], "gamma": [], "chi": [], "V_meas": ["V", "bias_V"], "gamma_meas": ["gamma", "bias_gamma"], "chi_meas": ["chi", "bias_chi"]}
 
 
 def test_controller_interface(controller_fmu):

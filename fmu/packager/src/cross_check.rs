@@ -9,7 +9,7 @@
 //! ([`Instance`]) under a Jacobi master at 1 ms (libcosim's ordering, which is also
 //! how a fixed-step importer replays one unit on a table): every input at every
 //! communication point, for the first [`DURATION`] seconds (the rules' 1 MB per
-//! file allows no more at 1 ms; the thrust fault starts at 10 s). The inputs no
+//! file allows no more at 1 ms with the plant's 15 inputs; the thrust fault starts at 10 s). The inputs no
 //! connection feeds stay at their start values (`scenario` = 1: the paper's
 //! faults, disturbance and references built in). The reference is the unit replayed on its
 //! table the way fmpy's `simulate_fmu` drives it: inputs interpolated linearly at
@@ -33,7 +33,7 @@ const VERSION: &str = env!("CARGO_PKG_VERSION");
 /// The cross-check rules' limit on the variables of a reference result.
 pub const MAX_REFERENCE_VARIABLES: usize = 10;
 /// Length of the experiment (s): the input tables hold every 1 ms step.
-pub const DURATION: f64 = 12.0;
+pub const DURATION: f64 = 11.0;
 /// Spacing of the rows of `_ref.csv` (s).
 pub const REFERENCE_INTERVAL: f64 = 0.01;
 /// Relative tolerance of the comparison, relative to each signal's largest
@@ -410,27 +410,35 @@ mod tests {
             names,
             ["T", "n", "mu", "sigma_hat_T", "sigma_hat_n", "sigma_hat_mu", "V_hat", "gamma_hat", "chi_hat", "m"]
         );
-        assert_eq!(reference_variables(Plant::VARIABLES).len(), 3);
-        assert_eq!(options(), "StartTime,0.0\nStopTime,12.0\nStepSize,0.001\nRelTol,0.0001\n");
+        let names: Vec<&str> = reference_variables(Plant::VARIABLES).iter().map(|(_, v)| v.name).collect();
+        assert_eq!(names, ["V", "gamma", "chi", "V_meas", "gamma_meas", "chi_meas"]);
+        assert_eq!(options(), "StartTime,0.0\nStopTime,11.0\nStepSize,0.001\nRelTol,0.0001\n");
     }
 
     /// Replayed on its table, each unit computes its part of the closed loop exactly.
     #[test]
     fn replays_reproduce_the_closed_loop() {
         let tables = jacobi_closed_loop(2.0, 0.001).unwrap();
-        assert_eq!(tables[0].names, ["T", "n", "mu", "sigma_T", "sigma_n", "sigma_mu", "w_V", "w_gamma", "w_chi"]);
+        let plant_inputs = ["T", "n", "mu", "sigma_T", "sigma_n", "sigma_mu", "w_V", "w_gamma", "w_chi"];
+        let biases = ["bias_T", "bias_n", "bias_mu", "bias_V", "bias_gamma", "bias_chi"];
+        assert_eq!(tables[0].names, [&plant_inputs[..], &biases].concat());
         assert_eq!(tables[1].names, ["V", "gamma", "chi", "r_V", "r_gamma", "r_chi"]);
         assert_eq!(tables[1].time.len(), 2001);
         assert_eq!(tables[1].rows[0], [300.0, 0.0, 0.0, 300.0, 0.0, 0.0]);
         assert!(
-            tables[0].rows.iter().all(|r| r[3..] == [1.0, 1.0, 1.0, 0.0, 0.0, 0.0]),
+            tables[0].rows.iter().all(|r| r[3..] == [1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
             "unconnected inputs at their start values"
         );
         let plant = reference::<Plant>(&tables[0], 0.0, 2.0, 0.001).unwrap();
         let controller = reference::<FtcController>(&tables[1], 0.0, 2.0, 0.001).unwrap();
         for (i, t) in plant.time.iter().enumerate() {
             let k = (t / 0.001).round() as usize;
-            assert_eq!(plant.rows[i], tables[1].rows[k][..3], "the plant's x at {t} s is what the controller measured");
+            assert_eq!(
+                plant.rows[i][..3],
+                tables[1].rows[k][..3],
+                "the plant's x at {t} s is what the controller measured"
+            );
+            assert_eq!(plant.rows[i][..3], plant.rows[i][3..], "no sensor bias: V_meas = V");
             assert_eq!(
                 controller.rows[i][..3],
                 tables[0].rows[k][..3],

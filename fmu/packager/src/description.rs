@@ -351,18 +351,24 @@ mod tests {
     #[test]
     fn derivatives_name_their_states_and_dependencies() {
         let plant = model_description_fmi2::<Plant>();
-        // der(V) (index 27) of V (index 10) depends on V, gamma, T, n, sigma_T, sigma_n, w_V.
+        // der(V) (index 27) of V (index 10) depends on V, gamma, T, n, sigma_T, sigma_n, w_V, bias_T, bias_n.
         assert!(plant.contains("name=\"der(V)\" valueReference=\"26\""), "{plant}");
         assert!(plant.contains("<Real unit=\"m/s2\" derivative=\"10\"/>"));
-        assert!(plant.contains("<Unknown index=\"27\" dependencies=\"10 11 1 2 4 5 7\"/>"));
+        assert!(plant.contains("<Unknown index=\"27\" dependencies=\"10 11 1 2 4 5 7 36 37\"/>"));
+        // V_meas (index 42) = V + bias_V (index 39): direct feedthrough of the sensor bias.
+        assert!(plant.contains("<Unknown index=\"42\" dependencies=\"10 39\"/>"));
         let fmi3 = model_description_fmi3::<Plant>();
         assert!(
-            fmi3.contains("<ContinuousStateDerivative valueReference=\"26\" dependencies=\"9 10 0 1 3 4 6\"/>"),
+            fmi3.contains("<ContinuousStateDerivative valueReference=\"26\" dependencies=\"9 10 0 1 3 4 6 36 37\"/>"),
             "{fmi3}"
         );
         assert!(fmi3.contains("<Float64 name=\"der(V)\" valueReference=\"26\""));
         assert!(fmi3.contains("derivative=\"9\"/>"));
         assert!(fmi3.contains("<Int32 name=\"scenario\" valueReference=\"25\""));
-        assert_eq!(fmi3.matches("<InitialUnknown ").count(), 6, "V, gamma, chi and their derivatives");
+        assert_eq!(
+            fmi3.matches("<InitialUnknown ").count(),
+            9,
+            "V, gamma, chi, their derivatives and their measurements"
+        );
     }
 }

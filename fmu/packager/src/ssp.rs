@@ -215,7 +215,7 @@ mod tests {
     fn connectors_are_outputs_and_fed_inputs() {
         let [plant, controller] = system::components();
         let names = |c: &Component| connectors(c).iter().map(|v| v.name).collect::<Vec<_>>();
-        assert_eq!(names(&plant), ["T", "n", "mu", "V", "gamma", "chi"]);
+        assert_eq!(names(&plant), ["T", "n", "mu", "V", "gamma", "chi", "V_meas", "gamma_meas", "chi_meas"]);
         assert_eq!(&names(&controller)[..4], ["V", "gamma", "chi", "T"]);
         assert_eq!(names(&controller).len(), 3 + 16, "the measurement, the 13 outputs and the 3 fault flags");
     }
@@ -234,7 +234,7 @@ mod tests {
         let doc =
             roxmltree::Document::parse(&ssd).expect("well-formed (tests/fmu validates it against the SSP 1.0 XSDs)");
         let connectors = doc.descendants().filter(|n| n.has_tag_name((SSD, "Connector"))).count();
-        assert_eq!(connectors, 6 + 3 + 16);
+        assert_eq!(connectors, 9 + 3 + 16);
     }
 
     #[test]

@@ -29,13 +29,13 @@ impl<M: Model> Instance<M> {
     /// tells the next time event.
     pub(super) fn update_discrete_states(&mut self) -> Outcome<EventUpdate> {
         require(self.interface, Interface::ModelExchange, "an event update")?;
-        let model = self.model_mut()?;
+        let model = self.model.as_mut().ok_or_else(|| Failure::usage("the model exists after initialization only"))?;
         let changed = model.out_of_bounds();
         if changed {
             model.project();
         }
-        if model.update_discrete() {
-            self.outputs_current = false;
+        if model.update_discrete(&self.values) {
+            self.invalidate();
         }
         let model = self.model_mut()?;
         // A breakpoint within round-off of the current time is this event, not the next.
