@@ -3,7 +3,7 @@
 //! the paper's trajectory, for the paper's design, the robust one and the baseline.
 
 use ftc::controller::{ControllerState, CONTROLLER_STATES};
-use ftc::cosim::{ControllerUnit, PlantUnit, CONTROLLER_KNOWNS, PLANT_KNOWNS};
+use ftc::cosim::{ControllerUnit, PlantUnit, CONTROLLER_KNOWNS, CONTROLLER_UNKNOWNS, PLANT_KNOWNS};
 use ftc::engine::{units, ClosedLoopSystem, CLOSED_LOOP_DIM};
 use ftc::rk4;
 use ftc::Scenario;
@@ -33,14 +33,15 @@ fn plant_rates(p: &PlantUnit, t: f64, k: &DVector<f64>) -> DVector<f64> {
     DVector::from_column_slice(p.rates(t, &v3(k, 0)).unwrap().as_slice())
 }
 
-/// The controller unit's control and derivatives as a function of its knowns.
+/// The controller unit's control, derivatives and governed commands as a function of its knowns.
 fn controller_unknowns(c: &ControllerUnit, k: &DVector<f64>) -> DVector<f64> {
     let mut c = c.clone();
     c.state = ControllerState::from_vector(&SVector::from_column_slice(&k.as_slice()[..CONTROLLER_STATES]));
     (c.x, c.r, c.extrapolated) = (v3(k, CONTROLLER_STATES), v3(k, CONTROLLER_STATES + 3), None);
     let u = c.output().unwrap();
     let rates = c.controller().rates(&c.x, &u, &c.state, &c.reference(c.time)).to_vector();
-    DVector::from_iterator(3 + CONTROLLER_STATES, u.iter().chain(&rates).copied())
+    let governed = c.governed(c.time);
+    DVector::from_iterator(CONTROLLER_UNKNOWNS, u.iter().chain(&rates).chain(&governed).copied())
 }
 
 /// Flies `scenario` in the sampled mode (the units under the Gauss-Seidel master, 1 ms)
@@ -67,7 +68,7 @@ fn check_biased(scenario: &str, every: f64, bias: Vector3<f64>) -> usize {
             let fd = central_differences(|k| plant_rates(&plant, t, k), &plant_knowns(&plant));
             assert_matches(&exact, &fd, 1e-6, &format!("plant at t = {t}"));
             let exact = ctrl.jacobian().unwrap();
-            let exact = DMatrix::from_column_slice(3 + CONTROLLER_STATES, CONTROLLER_KNOWNS, exact.as_slice());
+            let exact = DMatrix::from_column_slice(CONTROLLER_UNKNOWNS, CONTROLLER_KNOWNS, exact.as_slice());
             let fd = central_differences(|k| controller_unknowns(&ctrl, k), &controller_knowns(&ctrl));
             assert_matches(&exact, &fd, 1e-6, &format!("controller at t = {t}"));
             checked += 1;

@@ -149,14 +149,22 @@ crate::variable_table! { VARIABLES;
     FDI_THRESHOLD = Variable::bounded("fdi_threshold", 0.2, 0.0, 1.0, None, "Estimated loss of effectiveness 1 - sigma^ at or above which an actuator is flagged faulty (after fdi_persistence)"),
     FDI_PERSISTENCE = Variable::bounded("fdi_persistence", 0.25, 0.0, 1e6, Some(Unit::Second), "How long 1 - sigma^ must stay beyond the threshold (or back below it less the hysteresis) before a flag changes"),
     FDI_HYSTERESIS = Variable::bounded("fdi_hysteresis", 0.08, 0.0, 1.0, None, "A flag is lowered only once 1 - sigma^ stays below fdi_threshold - fdi_hysteresis"),
+    GOVERNOR = Variable::boolean(
+        "governor",
+        false,
+        "Reference governor (gains.governor; not in the paper; false in both designs): the reference models follow the mission's commands bounded to what the actuators deliver at the estimated effectiveness sigma^ and the limits (turn rate from sigma^_n n_max and sigma^_mu mu_max, climb and acceleration from the thrust margin over drag)",
+    ),
+    R_GOV_V = Variable::output("r_gov_V", Some(Unit::MetrePerSecond), ALL, "Governed airspeed command that V_m follows: r_V itself with governor = false or where the mission is feasible"),
+    R_GOV_GAMMA = Variable::output("r_gov_gamma", Some(Unit::Radian), ALL, "Governed flight-path command that gamma_m follows (r_gamma where feasible)"),
+    R_GOV_CHI = Variable::output("r_gov_chi", Some(Unit::Radian), ALL, "Governed heading command that chi_m follows (r_chi where feasible)"),
 }
 
 fn diagonal(values: &[f64], vr: usize) -> [f64; 3] {
     vector3(values, vr).into()
 }
 
-/// The gains of SPEC section 8 from their parameters; the detection rule's apply to
-/// either design (it only flags).
+/// The gains of SPEC section 8 from their parameters; the detection rule's and the
+/// governor's apply to either design.
 fn gains(v: &[f64]) -> Gains {
     let gains = match Design::from_index(v[DESIGN] as i64) {
         Some(Design::Robust) => Design::Robust.gains(),
@@ -164,6 +172,7 @@ fn gains(v: &[f64]) -> Gains {
     };
     Gains {
         fdi: FdiRule { threshold: v[FDI_THRESHOLD], persistence: v[FDI_PERSISTENCE], hysteresis: v[FDI_HYSTERESIS] },
+        governor: v[GOVERNOR] != 0.0,
         ..gains
     }
 }
@@ -218,7 +227,10 @@ impl Model for FtcController {
         directly on the inputs (direct feedthrough): set V, gamma, chi before reading T, n, mu. The controller is built at \
         <code>fmi2ExitInitializationMode</code> from the current inputs V, gamma, chi (x^(0) = x(0), x_m(0) = x(0), u_n(0) = \
         trim), so a master should propagate the plant's initial outputs to them during initialization. With <code>ftc</code> \
-        = false it is the baseline dynamic inversion of Section 4.1.</p>";
+        = false it is the baseline dynamic inversion of Section 4.1.</p><p>With <code>governor</code> = true (not in the paper) \
+        the reference models follow the governed commands <code>r_gov_V</code>, <code>r_gov_gamma</code>, <code>r_gov_chi</code>: \
+        the mission's bounded to what the damaged aircraft can deliver at the estimated effectiveness; they equal the mission's \
+        wherever it is feasible, and always with governor = false.</p>";
     const VARIABLES: &'static [Variable] = &VARIABLES;
     /// time, the 14 controller states, whether a control was handed out and which,
     /// whether the last step extrapolated its measurement, the held and the extrapolated
@@ -252,6 +264,7 @@ impl Model for FtcController {
         set_vector3(values, X_HAT_V, &s.x_hat);
         set_vector3(values, U_N_T, &s.u_n);
         values[GAMMA_M_DOT] = s.reference[2];
+        set_vector3(values, R_GOV_V, &self.unit.governed(self.unit.time));
         for (vr, flag) in [FAULT_T, FAULT_N, FAULT_MU].into_iter().zip(self.unit.detector.flags()) {
             values[vr] = f64::from(u8::from(flag));
         }
@@ -314,15 +327,15 @@ impl Model for FtcController {
         Ok(())
     }
 
-    /// `ControllerUnit::jacobian`: the control `u` (eq. 21) and der(state) with respect to
-    /// the states, the measurement and the references; the estimate `x^` outputs (a state,
-    /// or the measurement for the baseline) have the identity.
+    /// `ControllerUnit::jacobian`: the control `u` (eq. 21), der(state) and the governed
+    /// commands `r_gov` with respect to the states, the measurement and the references; the
+    /// estimate `x^` outputs (a state, or the measurement for the baseline) have the identity.
     fn partials(&mut self, values: &[f64], out: &mut dyn FnMut(usize, usize, f64)) -> Result<(), Divergence> {
         self.take_inputs(values);
         let jac = self.unit.jacobian().map_err(|r| Divergence::new(self.unit.time, r))?;
         let states = states(&VARIABLES);
         let knowns = states.iter().copied().chain([V, GAMMA, CHI, R_V, R_GAMMA, R_CHI]);
-        let unknowns = [T, N, MU].into_iter().chain(derivatives(&VARIABLES));
+        let unknowns = [T, N, MU].into_iter().chain(derivatives(&VARIABLES)).chain([R_GOV_V, R_GOV_GAMMA, R_GOV_CHI]);
         for (i, unknown) in unknowns.enumerate() {
             for (j, known) in knowns.clone().enumerate() {
                 out(unknown, known, jac[(i, j)]);
@@ -439,6 +452,8 @@ mod tests {
         assert_eq!(gains(&values), Gains::default());
         values[DESIGN] = 1.0;
         assert_eq!(gains(&values), Design::Robust.gains());
+        values[GOVERNOR] = 1.0;
+        assert_eq!(gains(&values), Gains { governor: true, ..Design::Robust.gains() });
     }
 
     #[test]

@@ -216,7 +216,7 @@ impl<P: NonAffinePlant + Deliverable> Controller<P> {
     /// [`Self::governed`] over any [`LoopScalar`]. The governor is differentiated as
     /// passing its commands through (exact wherever the mission is feasible, where it passes
     /// them bit for bit); where it bounds a command its envelope's partials are left out.
-    fn governed_over<D: LoopScalar>(&self, x: &Vector3<D>, s: &ControllerState<D>, r: &Vector3<D>) -> Vector3<D> {
+    pub fn governed_over<D: LoopScalar>(&self, x: &Vector3<D>, s: &ControllerState<D>, r: &Vector3<D>) -> Vector3<D> {
         match &self.governor {
             Some(_) => {
                 let governed = self.governed(&re(x), &s.re(), &re(r));

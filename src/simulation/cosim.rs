@@ -212,8 +212,9 @@ pub const PLANT_KNOWNS: usize = 15;
 /// The controller unit's knowns: its states and its inputs `x`, `r`.
 pub const CONTROLLER_KNOWNS: usize = CONTROLLER_STATES + 6;
 
-/// The controller unit's unknowns with a Jacobian: the control `u`, then the state derivatives.
-pub const CONTROLLER_UNKNOWNS: usize = 3 + CONTROLLER_STATES;
+/// The controller unit's unknowns with a Jacobian: the control `u`, the state derivatives, then
+/// the governed commands `r_gov`.
+pub const CONTROLLER_UNKNOWNS: usize = 3 + CONTROLLER_STATES + 3;
 
 /// The FTC unit: auxiliary system, reconfigurable (or baseline) controller, input
 /// filter and reference models. Inputs `x`, `r`; output `u` (direct feedthrough).
@@ -292,8 +293,9 @@ impl ControllerUnit {
         self.controller.control(&x, &self.state, &self.reference(self.time)).map_err(|r| Divergence::new(self.time, r))
     }
 
-    /// The exact Jacobian of the control `u` (eq. 21, rows 0-2) and of the state derivatives
-    /// (rows 3-16, Model Exchange's: the law's `u` applied) at the unit's time, states and
+    /// The exact Jacobian of the control `u` (eq. 21, rows 0-2), of the state derivatives
+    /// (rows 3-16, Model Exchange's: the law's `u` applied) and of the governed commands
+    /// (rows 17-19, [`Controller::governed_over`]: the mission's passed through) at the unit's time, states and
     /// inputs, with respect to `[state, x, r]` (columns in this order; with built-in references
     /// the `r` columns are zero): forward-mode dual numbers over [`Controller::control`] and
     /// [`Controller::rates`], the code the unit runs, with `Fd` and `g1` by a nested
@@ -315,8 +317,9 @@ impl ControllerUnit {
             let r = built_in.map_or_else(|| v.fixed_rows::<3>(CONTROLLER_STATES + 3).into(), |r| lift(&r));
             let u = self.controller.control(&x, &s, &r)?;
             let rates = self.controller.rates(&x, &u, &s, &r).to_vector_over();
+            let governed = self.controller.governed_over(&x, &s, &r);
             Ok::<_, &'static str>(SVector::<D, CONTROLLER_UNKNOWNS>::from_iterator(
-                u.iter().chain(rates.iter()).copied(),
+                u.iter().chain(rates.iter()).chain(governed.iter()).copied(),
             ))
         };
         num_dual::jacobian(unknowns, &knowns).map(|(_, jac)| jac)

@@ -88,9 +88,12 @@ def core(simulate, tmp_path, scenario):
     return result
 
 
-def fly_fmus(fmu_dir, folder, scenario, built_in):
+def fly_fmus(fmu_dir, folder, scenario, built_in, extra=()):
     """The two FMUs under the Gauss-Seidel master of ftc_cosim, the scenario's new faults
-    set on the plant; the plant's true state and the control at every communication point."""
+    set on the plant (without `built_in`, also its LOE faults on the sigma inputs, held at
+    their value inside each step: exact for steps on the grid, as in the documents here) and
+    `gains.governor` on the controller; the plant's true state, the control, the
+    measurement and the controller's outputs `extra` at every communication point."""
     plant = Unit(fmu_dir / f"{folder}UavPlant.fmu", "plant")
     controller = Unit(fmu_dir / f"{folder}FtcController.fmu", "controller")
     actuators = scenario.get("actuator_faults", {})
@@ -100,22 +103,27 @@ def fly_fmus(fmu_dir, folder, scenario, built_in):
         stuck = actuators.get(axis, {}).get("stuck_at")
         if stuck is not None:
             plant.set(**{f"stuck_{axis}": True, f"stuck_{axis}_at": stuck})
-    controller.set(design=1, scenario=1)
+    controller.set(design=1, scenario=1, governor=scenario.get("gains", {}).get("governor", False))
+    faults = [None if built_in else scenario["faults"][a] for a in ["T", "n", "mu"]]
     initialize(plant, controller)
     vrs = {
         "b": plant.vrs(ACTUATOR_BIAS), "s": plant.vrs(SENSOR_BIAS), "meas": plant.vrs(MEASURED), "x": plant.vrs(PLANT_OUTPUTS),
         "u": plant.vrs(CONTROLS), "c_x": controller.vrs(PLANT_OUTPUTS), "c_u": controller.vrs(CONTROLS),
+        "sigma": plant.vrs(["sigma_T", "sigma_n", "sigma_mu"]), "extra": controller.vrs(list(extra)),
     }
-    points = grid(DURATION, H)
+    points = grid(scenario["duration"], H)
     rows = []
     try:
         for k, t in enumerate(points):
+            if not built_in and k + 1 < len(points):
+                middle = 0.5 * (t + points[k + 1])
+                plant.set_real(vrs["sigma"], [signal_at(f, middle) for f in faults])
             plant.set_real(vrs["b"], [signal_at(actuators.get(a, {}).get("bias"), t) for a in ["T", "n", "mu"]])
             plant.set_real(vrs["s"], [signal_at(sensors.get(a, {}).get("bias"), t) for a in PLANT_OUTPUTS])
             controller.set_real(vrs["c_x"], plant.get_real(vrs["meas"]))
             u = controller.get_real(vrs["c_u"])
             plant.set_real(vrs["u"], u)
-            rows.append(plant.get_real(vrs["x"]) + u + plant.get_real(vrs["meas"]))
+            rows.append(plant.get_real(vrs["x"]) + u + plant.get_real(vrs["meas"]) + controller.get_real(vrs["extra"]))
             if k + 1 == len(points):
                 break
             controller.step(t, points[k + 1] - t)

@@ -247,11 +247,11 @@ def test_reset_then_rerun_is_identical(fmu_dir):
 
 # Header: magic, instantiation token, 7 words, start time; then every variable and the model state.
 HEADER = 8 + 38 + 4 * 7 + 8
-# The controller's values: 77, and the fault flags and the fdi_* parameters (6); its model state: 26,
+# The controller's values: 77, the fault flags and the fdi_* parameters (6), governor and r_gov_* (4); its model state: 26,
 # and the flags' persistence timers and raised states (6; snapshot layout 3). The plant's values: 30,
 # and the stuck_*, bias_* and *_meas variables (15); its model state: 13, the actuator bias (3) and
 # the frozen commands (6; snapshot layout 2).
-SERIALIZED_SIZE = {"UavPlant": HEADER + 8 * (30 + 15 + 13 + 3 + 6), "FtcController": HEADER + 8 * (77 + 6 + 26 + 6)}
+SERIALIZED_SIZE = {"UavPlant": HEADER + 8 * (30 + 15 + 13 + 3 + 6), "FtcController": HEADER + 8 * (77 + 6 + 4 + 26 + 6)}
 
 
 def test_fmu_state_round_trip_reproduces_the_trajectory(fmu_dir):

@@ -104,8 +104,11 @@ def test_controller_interface(controller_fmu):
     assert [n for n in v if v[n].causality == "input"] == ["V", "gamma", "chi", "r_V", "r_gamma", "r_chi"]
     assert [n for n in v if v[n].causality == "output"] == [
         "T", "n", "mu", "sigma_hat_T", "sigma_hat_n", "sigma_hat_mu", "V_hat", "gamma_hat", "chi_hat", "m", "V_m", "gamma_m", "chi_m",
-        "fault_T", "fault_n", "fault_mu",
+        "fault_T", "fault_n", "fault_mu", "r_gov_V", "r_gov_gamma", "r_gov_chi",
     ]
+    # The reference governor (SPEC section 10): off by default, as in both designs.
+    assert (v["governor"].type, v["governor"].start, v["governor"].causality) == ("Boolean", "false", "parameter")
+    assert (v["r_gov_V"].unit, v["r_gov_chi"].unit, v["r_gov_chi"].displayUnit) == ("m/s", "rad", "deg")
     # The fault flags (SPEC section 10): discrete Boolean outputs.
     for a in ("T", "n", "mu"):
         assert (v[f"fault_{a}"].type, v[f"fault_{a}"].variability) == ("Boolean", "discrete"), a

@@ -217,7 +217,11 @@ mod tests {
         let names = |c: &Component| connectors(c).iter().map(|v| v.name).collect::<Vec<_>>();
         assert_eq!(names(&plant), ["T", "n", "mu", "V", "gamma", "chi", "V_meas", "gamma_meas", "chi_meas"]);
         assert_eq!(&names(&controller)[..4], ["V", "gamma", "chi", "T"]);
-        assert_eq!(names(&controller).len(), 3 + 16, "the measurement, the 13 outputs and the 3 fault flags");
+        assert_eq!(
+            names(&controller).len(),
+            3 + 19,
+            "the measurement, the 13 outputs, the 3 fault flags and the 3 governed commands"
+        );
     }
 
     #[test]
@@ -234,7 +238,7 @@ mod tests {
         let doc =
             roxmltree::Document::parse(&ssd).expect("well-formed (tests/fmu validates it against the SSP 1.0 XSDs)");
         let connectors = doc.descendants().filter(|n| n.has_tag_name((SSD, "Connector"))).count();
-        assert_eq!(connectors, 9 + 3 + 16);
+        assert_eq!(connectors, 9 + 3 + 19);
     }
 
     #[test]

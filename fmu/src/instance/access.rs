@@ -154,7 +154,8 @@ mod tests {
             [
                 controller::T..controller::CHI_M + 1,
                 controller::X_HAT_V..controller::DER_X_HAT_V,
-                controller::FAULT_T..controller::FAULT_MU + 1
+                controller::FAULT_T..controller::FAULT_MU + 1,
+                controller::R_GOV_V..controller::R_GOV_CHI + 1
             ]
         );
         assert_eq!(tables.derivative_vrs.len(), 14);
