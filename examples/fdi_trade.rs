@@ -62,7 +62,7 @@ fn main() {
     let cases = arg("--cases", 300);
     let robust = Scenario::preset("robust").expect("preset");
     let healthy = Scenario {
-        faults: ftc::scenario::FaultSignals {
+        faults: ftc::channels::PerActuator {
             t: Signal::Constant(1.0),
             n: Signal::Constant(1.0),
             mu: Signal::Constant(1.0),

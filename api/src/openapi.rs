@@ -12,9 +12,9 @@ use utoipa::openapi::schema::{Object, ObjectBuilder, Schema, Type};
 use utoipa::openapi::{Ref, RefOr};
 use utoipa::{IntoResponses, OpenApi, PartialSchema, ToSchema};
 
-use ftc::gains::Gains;
-use ftc::scenario::{FaultSignals, Initial, StateSignals};
-use ftc::uav::UavParams;
+use ftc::channels::{PerActuator, PerState};
+use ftc::faults::{ActuatorFault, SensorFault};
+use ftc::signal::Signal;
 use ftc::Scenario;
 
 use crate::error::{Problem, PROBLEM_JSON};
@@ -89,20 +89,27 @@ pub struct ScenarioDocument;
 /// A function giving the schema of a type ([`PartialSchema::schema`]).
 type SchemaOf = fn() -> RefOr<Schema>;
 
-/// The sections of a scenario that merge key by key, with the schema of their complete form.
-const SECTIONS: [(&str, SchemaOf); 5] = [
-    ("Initial", Initial::schema),
-    ("StateSignals", StateSignals::schema),
-    ("FaultSignals", FaultSignals::schema),
-    ("Gains", Gains::schema),
-    ("UavParams", UavParams::schema),
-];
+/// A section's component name and the schema of its complete form: a channel container
+/// `P` of `T`, which utoipa names `P_T` where a field uses it.
+fn section<P: ToSchema, T: ToSchema>() -> (String, SchemaOf) {
+    (format!("{}_{}", P::name(), T::name()), P::schema)
+}
 
-/// The sections with required fields, which a document needs in a partial form
-/// (`Gains` and `UavParams` default every field already).
-fn partial_sections() -> impl Iterator<Item = (&'static str, Object)> {
-    SECTIONS.into_iter().filter_map(|(name, schema)| match schema() {
-        RefOr::T(Schema::Object(object)) if !object.required.is_empty() => Some((name, object)),
+/// The sections of a scenario that merge key by key and require every key in their
+/// complete form (`initial`, `reference` and `disturbance`, `faults`, `actuator_faults`,
+/// `sensor_faults`): a document needs their partial forms. `gains`, `plant` and `noise`
+/// default every field already.
+fn partial_sections() -> impl Iterator<Item = (String, Object)> {
+    [
+        section::<PerState<f64>, f64>(),
+        section::<PerState<Signal>, Signal>(),
+        section::<PerActuator<Signal>, Signal>(),
+        section::<PerActuator<ActuatorFault>, ActuatorFault>(),
+        section::<PerState<SensorFault>, SensorFault>(),
+    ]
+    .into_iter()
+    .filter_map(|(name, schema)| match schema() {
+        RefOr::T(Schema::Object(object)) => Some((name, object)),
         _ => None,
     })
 }
@@ -114,7 +121,7 @@ fn partial_name(name: &str) -> String {
 
 /// `object` with no required property, and references to sections pointing at their partial forms.
 fn partial(mut object: Object) -> Object {
-    let partial: Vec<&str> = partial_sections().map(|(name, _)| name).collect();
+    let partial: Vec<String> = partial_sections().map(|(name, _)| name).collect();
     object.required.clear();
     for property in object.properties.values_mut() {
         if let RefOr::Ref(reference) = property {
@@ -144,7 +151,7 @@ impl PartialSchema for ScenarioDocument {
             json!({"duration": 30, "output_interval": 0.1, "faults": {"n": {"points": [[0, 1], [5, 1], [5, 0.5]]}}, "gains": {"m_max": 0.3}}),
         ];
         object.description = Some(
-            "A scenario document: every field is optional; missing fields come from `preset`, the sections (plant, initial, reference, faults, disturbance, gains) merge key by key, signals replace whole. `{}` is the paper's scenario.".to_owned(),
+            "A scenario document: every field is optional; missing fields come from `preset`, the sections (plant, initial, reference, faults, disturbance, gains, noise, actuator_faults, sensor_faults) merge key by key, signals replace whole. `{}` is the paper's scenario.".to_owned(),
         );
         object.into()
     }
@@ -155,7 +162,7 @@ impl ToSchema for ScenarioDocument {
         schemas.push((Scenario::name().into_owned(), Scenario::schema()));
         Scenario::schemas(schemas);
         for (name, object) in partial_sections() {
-            schemas.push((partial_name(name), partial(object).into()));
+            schemas.push((partial_name(&name), partial(object).into()));
         }
     }
 }
@@ -228,6 +235,9 @@ impl IntoResponses for UnauthorizedProblem {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use ftc::gains::Gains;
+    use ftc::noise::Noise;
+    use ftc::uav::UavParams;
 
     #[test]
     fn a_scenario_document_requires_nothing_and_has_every_field() {
@@ -238,7 +248,15 @@ mod tests {
         let mut schemas = Vec::new();
         ScenarioDocument::schemas(&mut schemas);
         let names: Vec<&str> = schemas.iter().map(|(name, _)| name.as_str()).collect();
-        for name in ["InitialDocument", "StateSignalsDocument", "FaultSignalsDocument", "Scenario", "Signal"] {
+        for name in [
+            "PerState_f64Document",
+            "PerState_SignalDocument",
+            "PerActuator_SignalDocument",
+            "PerActuator_ActuatorFaultDocument",
+            "PerState_SensorFaultDocument",
+            "Scenario",
+            "Signal",
+        ] {
             assert!(names.contains(&name), "{name} in {names:?}");
         }
         for (name, schema) in &schemas {
@@ -246,7 +264,11 @@ mod tests {
                 assert!(object.required.is_empty(), "{name} requires {:?}", object.required);
             }
         }
-        let RefOr::T(Schema::Object(gains)) = Gains::schema() else { panic!("an object") };
-        assert!(gains.required.is_empty(), "Gains defaults every field, so it needs no partial form");
+        for (name, schema) in
+            [("Gains", Gains::schema()), ("UavParams", UavParams::schema()), ("Noise", Noise::schema())]
+        {
+            let RefOr::T(Schema::Object(section)) = schema else { panic!("{name} is an object") };
+            assert!(section.required.is_empty(), "{name} defaults every field, so it needs no partial form");
+        }
     }
 }

@@ -1,7 +1,9 @@
 //! What the core and an FMU harness (`examples/score.py`) exchange, as Arrow IPC
 //! streams (`.arrows`, one record batch): the inputs of a flight ([`CaseInputs`], columns
-//! [`INPUT_COLUMNS`]) and the flight the harness recorded ([`FLIGHT_COLUMNS`], the
-//! optional `sigma_hat_*` and `fault_*` (0 or 1), and `diverged_at` in the schema's metadata when a step failed).
+//! [`INPUT_COLUMNS`]) and the flight the harness recorded (`time`, the states, commands
+//! and LOE factors named as a result's columns `V gamma chi T n mu sigma_*`, the optional
+//! `sigma_hat_*` and `fault_*` (0 or 1), and `diverged_at` in the schema's metadata when a
+//! step failed).
 
 use std::collections::HashMap;
 use std::io::{Read, Write};
@@ -14,13 +16,12 @@ use arrow_schema::{DataType, Field, Schema};
 use nalgebra::Vector3;
 
 use super::flight::{CaseInputs, Flight};
+use crate::result::column;
 
-/// The columns of a recorded flight, besides the optional `sigma_hat_T sigma_hat_n sigma_hat_mu`.
-pub const FLIGHT_COLUMNS: [&str; 10] = ["time", "V", "gamma", "chi", "T", "n", "mu", "sigma_T", "sigma_n", "sigma_mu"];
 /// The optional estimate columns of a recorded flight.
-pub const ESTIMATE_COLUMNS: [&str; 3] = ["sigma_hat_T", "sigma_hat_n", "sigma_hat_mu"];
+pub const ESTIMATE_COLUMNS: [&str; 3] = column::names(column::SIGMA_HAT);
 /// The optional fault flag columns of a recorded flight (1 = raised, 0 = not).
-pub const FLAG_COLUMNS: [&str; 3] = ["fault_T", "fault_n", "fault_mu"];
+pub const FLAG_COLUMNS: [&str; 3] = column::names(column::FAULT);
 
 /// Writes the inputs of a flight as one record batch.
 pub fn write_inputs(inputs: &CaseInputs, out: impl Write) -> Result<(), String> {
@@ -55,10 +56,10 @@ pub fn read_flight(input: impl Read) -> Result<Flight, String> {
             columns.entry(field.name().clone()).or_default().extend(values.values().iter());
         }
     }
-    let time = column(&mut columns, "time")?;
-    let x = triple(&mut columns, &FLIGHT_COLUMNS[1..4], time.len())?;
-    let u = triple(&mut columns, &FLIGHT_COLUMNS[4..7], time.len())?;
-    let sigma = triple(&mut columns, &FLIGHT_COLUMNS[7..10], time.len())?;
+    let time = take(&mut columns, "time")?;
+    let x = triple(&mut columns, &column::names(column::X), time.len())?;
+    let u = triple(&mut columns, &column::names(column::U), time.len())?;
+    let sigma = triple(&mut columns, &column::names(column::SIGMA), time.len())?;
     let sigma_hat = match columns.contains_key(ESTIMATE_COLUMNS[0]) {
         true => Some(triple(&mut columns, &ESTIMATE_COLUMNS, time.len())?),
         false => None,
@@ -82,13 +83,13 @@ fn flags(rows: Vec<Vector3<f64>>) -> Result<Vec<[bool; 3]>, String> {
     rows.into_iter().map(|r| Ok([flag(r[0])?, flag(r[1])?, flag(r[2])?])).collect()
 }
 
-fn column(columns: &mut HashMap<String, Vec<f64>>, name: &str) -> Result<Vec<f64>, String> {
+fn take(columns: &mut HashMap<String, Vec<f64>>, name: &str) -> Result<Vec<f64>, String> {
     columns.remove(name).ok_or_else(|| format!("no column `{name}`"))
 }
 
 /// Three columns as vectors, each of `rows` rows.
 fn triple(columns: &mut HashMap<String, Vec<f64>>, names: &[&str], rows: usize) -> Result<Vec<Vector3<f64>>, String> {
-    let [a, b, c] = [column(columns, names[0])?, column(columns, names[1])?, column(columns, names[2])?];
+    let [a, b, c] = [take(columns, names[0])?, take(columns, names[1])?, take(columns, names[2])?];
     if [&a, &b, &c].iter().any(|v| v.len() != rows) {
         return Err(format!("the columns {names:?} must have as many rows as `time`"));
     }

@@ -13,7 +13,7 @@ use std::cell::Cell;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use crate::channels::{Actuator, State};
+use crate::channels::{PerActuator, PerState};
 use crate::error::ValidationError;
 use crate::plant::{lift, LoopScalar};
 use crate::signal::Signal;
@@ -29,17 +29,6 @@ pub struct ActuatorFault {
     pub bias: Option<Signal>,
 }
 
-/// The scenario's `actuator_faults`: one entry per actuator.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-#[serde(deny_unknown_fields, default)]
-pub struct ActuatorFaults {
-    #[serde(rename = "T")]
-    pub t: ActuatorFault,
-    pub n: ActuatorFault,
-    pub mu: ActuatorFault,
-}
-
 /// One measured channel's fault besides its noise.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
@@ -50,30 +39,21 @@ pub struct SensorFault {
     pub bias: Option<Signal>,
 }
 
+/// The scenario's `actuator_faults`: one entry per actuator.
+pub type ActuatorFaults = PerActuator<ActuatorFault>;
+
 /// The scenario's `sensor_faults`: one entry per measured state.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-#[serde(deny_unknown_fields, default)]
-pub struct SensorFaults {
-    #[serde(rename = "V")]
-    pub v: SensorFault,
-    pub gamma: SensorFault,
-    pub chi: SensorFault,
-}
+pub type SensorFaults = PerState<SensorFault>;
 
 impl ActuatorFaults {
-    fn entries(&self) -> [&ActuatorFault; 3] {
-        [&self.t, &self.n, &self.mu]
-    }
-
     /// Whether any actuator has a stuck time or a bias.
     pub fn is_active(&self) -> bool {
-        self.entries().iter().any(|f| f.stuck_at.is_some() || f.bias.is_some())
+        self.iter().any(|(_, f)| f.stuck_at.is_some() || f.bias.is_some())
     }
 
     /// Checks the stuck times and the bias signals; the error names the field.
     pub fn validate(&self) -> Result<(), ValidationError> {
-        for (actuator, f) in Actuator::ALL.iter().zip(self.entries()) {
+        for (actuator, f) in self.iter() {
             let name = actuator.name();
             if let Some(t) = f.stuck_at {
                 if !(t.is_finite() && t >= 0.0) {
@@ -92,13 +72,9 @@ impl ActuatorFaults {
 }
 
 impl SensorFaults {
-    fn entries(&self) -> [&SensorFault; 3] {
-        [&self.v, &self.gamma, &self.chi]
-    }
-
     /// Checks the bias signals; the error names the field.
     pub fn validate(&self) -> Result<(), ValidationError> {
-        for (state, f) in State::ALL.iter().zip(self.entries()) {
+        for (state, f) in self.iter() {
             let name = state.name();
             if let Some(b) = &f.bias {
                 b.validate(&format!("/sensor_faults/{name}/bias"))?;
@@ -183,7 +159,7 @@ pub struct Actuators {
 
 impl Actuators {
     pub fn new(faults: &ActuatorFaults) -> Self {
-        let e = faults.entries();
+        let e = faults.as_ref().into_array();
         Self { stuck: Stuck::new(e.map(|f| f.stuck_at)), bias: Biases(e.map(|f| f.bias.clone())) }
     }
 
@@ -221,7 +197,7 @@ pub struct SensorBias(Biases);
 
 impl SensorBias {
     pub fn new(faults: &SensorFaults) -> Self {
-        Self(Biases(faults.entries().map(|f| f.bias.clone())))
+        Self(Biases(faults.as_ref().into_array().map(|f| f.bias.clone())))
     }
 
     /// The bias added to the measurement at time `t`.

@@ -2,12 +2,13 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
+use crate::channels::{PerActuator, PerState};
 use crate::controller::ControllerKind;
 use crate::design::Design;
 use crate::faults::{ActuatorFaults, SensorFaults};
 use crate::gains::Gains;
 use crate::noise::Noise;
-use crate::scenario::{FaultSignals, Initial, Mode, Scenario, Solver, StateSignals, DEFAULT_ATOL, DEFAULT_RTOL};
+use crate::scenario::{Mode, Scenario, Solver, DEFAULT_ATOL, DEFAULT_RTOL};
 use crate::signal::{Signal, Sine};
 use crate::uav::UavParams;
 
@@ -36,8 +37,8 @@ fn sine(amplitude: f64, omega: f64, phase: f64) -> Signal {
 }
 
 /// `r_gamma`: 0 until 15 s, 0.5 deg/s up to 5 deg at 25 s, held to 35 s, back to 0 at 45 s.
-pub fn paper_reference() -> StateSignals {
-    StateSignals {
+pub fn paper_reference() -> PerState<Signal> {
+    PerState {
         v: Signal::Constant(300.0),
         gamma: Signal::Points(vec![[0.0, 0.0], [15.0, 0.0], [25.0, deg(5.0)], [35.0, deg(5.0)], [45.0, 0.0]]),
         chi: sine(deg(30.0), PI / 18.0, 0.0),
@@ -46,8 +47,8 @@ pub fn paper_reference() -> StateSignals {
 
 /// The LOE factors of Section 4: a thrust ramp to 0.4 at 30 s and back to 1 at 50 s,
 /// `sigma_n` 0.6 and `sigma_mu` 0.8 after 20 s.
-pub fn paper_faults() -> FaultSignals {
-    FaultSignals {
+pub fn paper_faults() -> PerActuator<Signal> {
+    PerActuator {
         t: Signal::Points(vec![[0.0, 1.0], [10.0, 1.0], [30.0, 0.4], [50.0, 1.0]]),
         n: Signal::Points(vec![[0.0, 1.0], [20.0, 1.0], [20.0, 0.6]]),
         mu: Signal::Points(vec![[0.0, 1.0], [20.0, 1.0], [20.0, 0.8]]),
@@ -55,8 +56,8 @@ pub fn paper_faults() -> FaultSignals {
 }
 
 /// `w = [0.2 cos(2t), 0.0002 sin(t), 0.0002 cos(t)]`.
-pub fn paper_disturbance() -> StateSignals {
-    StateSignals { v: sine(0.2, 2.0, FRAC_PI_2), gamma: sine(0.0002, 1.0, 0.0), chi: sine(0.0002, 1.0, FRAC_PI_2) }
+pub fn paper_disturbance() -> PerState<Signal> {
+    PerState { v: sine(0.2, 2.0, FRAC_PI_2), gamma: sine(0.0002, 1.0, 0.0), chi: sine(0.0002, 1.0, FRAC_PI_2) }
 }
 
 fn paper() -> Scenario {
@@ -72,7 +73,7 @@ fn paper() -> Scenario {
         comm_step: 0.001,
         output_interval: 0.001,
         plant: UavParams::default(),
-        initial: Initial { v: 300.0, gamma: 0.0, chi: 0.0 },
+        initial: PerState { v: 300.0, gamma: 0.0, chi: 0.0 },
         reference: paper_reference(),
         faults: paper_faults(),
         disturbance: paper_disturbance(),
@@ -97,8 +98,8 @@ pub fn build(name: &str) -> Option<Scenario> {
             ..base
         },
         "nominal" => Scenario {
-            faults: FaultSignals { t: Signal::Constant(1.0), n: Signal::Constant(1.0), mu: Signal::Constant(1.0) },
-            disturbance: StateSignals {
+            faults: PerActuator { t: Signal::Constant(1.0), n: Signal::Constant(1.0), mu: Signal::Constant(1.0) },
+            disturbance: PerState {
                 v: Signal::Constant(0.0),
                 gamma: Signal::Constant(0.0),
                 chi: Signal::Constant(0.0),

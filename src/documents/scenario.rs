@@ -6,7 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::channels::{Actuator, State};
+use crate::channels::{PerActuator, PerState};
 use crate::controller::ControllerKind;
 use crate::error::ValidationError;
 use crate::faults::{ActuatorFaults, SensorFaults};
@@ -62,54 +62,6 @@ pub const DEFAULT_RTOL: f64 = 1e-6;
 /// Default absolute tolerance of the adaptive solvers.
 pub const DEFAULT_ATOL: f64 = 1e-8;
 
-/// Initial plant state.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-#[serde(deny_unknown_fields)]
-pub struct Initial {
-    /// Airspeed V(0) (m/s).
-    #[serde(rename = "V")]
-    pub v: f64,
-    /// Flight-path angle gamma(0) (rad).
-    pub gamma: f64,
-    /// Heading chi(0) (rad).
-    pub chi: f64,
-}
-
-/// One signal per state channel (references in m/s and rad, disturbances in state units per s).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-#[serde(deny_unknown_fields)]
-pub struct StateSignals {
-    #[serde(rename = "V")]
-    pub v: Signal,
-    pub gamma: Signal,
-    pub chi: Signal,
-}
-
-/// One LOE factor signal per actuator (eq. 2): thrust, load factor, bank angle.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-#[serde(deny_unknown_fields)]
-pub struct FaultSignals {
-    #[serde(rename = "T")]
-    pub t: Signal,
-    pub n: Signal,
-    pub mu: Signal,
-}
-
-impl StateSignals {
-    pub fn to_array(&self) -> [Signal; 3] {
-        [self.v.clone(), self.gamma.clone(), self.chi.clone()]
-    }
-}
-
-impl FaultSignals {
-    pub fn to_array(&self) -> [Signal; 3] {
-        [self.t.clone(), self.n.clone(), self.mu.clone()]
-    }
-}
-
 /// A complete, validated closed-loop scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
@@ -134,10 +86,14 @@ pub struct Scenario {
     /// Spacing of the output samples (s); metrics always use every step (time-weighted).
     pub output_interval: f64,
     pub plant: UavParams,
-    pub initial: Initial,
-    pub reference: StateSignals,
-    pub faults: FaultSignals,
-    pub disturbance: StateSignals,
+    /// Initial plant state x(0) (m/s, rad).
+    pub initial: PerState<f64>,
+    /// The commands `r` the reference models follow (Section 4: m/s and rad).
+    pub reference: PerState<Signal>,
+    /// One LOE factor signal per actuator (eq. 2): thrust, load factor, bank angle.
+    pub faults: PerActuator<Signal>,
+    /// The additive disturbance `w` of eq. (1), per state (state units per s).
+    pub disturbance: PerState<Signal>,
     pub gains: Gains,
     /// Noise and bias on the measured state (none by default).
     #[serde(default)]
@@ -256,14 +212,12 @@ impl Scenario {
         )?;
         check("/initial/chi", self.initial.chi, true, "")?;
 
-        for (section, signals) in
-            [("reference", self.reference.to_array()), ("disturbance", self.disturbance.to_array())]
-        {
-            for (state, s) in State::ALL.iter().zip(&signals) {
+        for (section, signals) in [("reference", &self.reference), ("disturbance", &self.disturbance)] {
+            for (state, s) in signals.iter() {
                 s.validate(&format!("/{section}/{}", state.name()))?;
             }
         }
-        for (actuator, s) in Actuator::ALL.iter().zip(&self.faults.to_array()) {
+        for (actuator, s) in self.faults.iter() {
             s.validate(&format!("/faults/{}", actuator.name()))?;
         }
 

@@ -3,6 +3,8 @@
 use super::chart::Panel;
 use super::style::{run_page, signal, time_range, COMMAND, DEG, LIMIT};
 use super::FigureError;
+use crate::channels::Actuator;
+use crate::result::column;
 use crate::{Scenario, SimResult};
 
 /// Three stacked panels: thrust T (kN) with T_max, load factor n with ±n_max, bank
@@ -13,12 +15,12 @@ pub fn controls(result: &SimResult, scenario: &Scenario) -> Result<String, Figur
     let panels = vec![
         Panel::new("T (kN)", 1.0)
             .with_level(LIMIT, plant.t_max * 1e-3, &x_range)
-            .with(COMMAND, signal(result, "T", 1e-3)),
+            .with(COMMAND, signal(result, column::U + Actuator::T.index(), 1e-3)),
         Panel::new("n (-)", 0.5)
             .with_level(LIMIT, plant.n_max, &x_range)
             .with_level(LIMIT, -plant.n_max, &x_range)
-            .with(COMMAND, signal(result, "n", 1.0)),
-        Panel::new("μ (deg)", 1.0).with(COMMAND, signal(result, "mu", DEG)),
+            .with(COMMAND, signal(result, column::U + Actuator::N.index(), 1.0)),
+        Panel::new("μ (deg)", 1.0).with(COMMAND, signal(result, column::U + Actuator::Mu.index(), DEG)),
     ];
     run_page("Controls", scenario, &[(scenario.controller, result)], panels)
 }

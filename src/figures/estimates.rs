@@ -3,6 +3,8 @@
 use super::chart::Panel;
 use super::style::{run_page, signal, time_range, BOUND, ESTIMATE, TRUE_SIGMA};
 use super::FigureError;
+use crate::channels::PerActuator;
+use crate::result::column;
 use crate::{Scenario, SimResult};
 
 /// Three stacked panels (thrust T, load factor n, bank angle mu): the true LOE factor,
@@ -11,17 +13,19 @@ use crate::{Scenario, SimResult};
 pub fn estimates(result: &SimResult, scenario: &Scenario) -> Result<String, FigureError> {
     let x_range = time_range(scenario);
     let gains = &scenario.gains;
-    let actuators =
-        [("T", "σT of the thrust T (-)"), ("n", "σn of the load factor n (-)"), ("mu", "σμ of the bank angle μ (-)")];
-    let panels = actuators
+    let axes =
+        PerActuator {
+            t: "σT of the thrust T (-)", n: "σn of the load factor n (-)", mu: "σμ of the bank angle μ (-)"
+        };
+    let panels = axes
         .iter()
-        .enumerate()
-        .map(|(i, (name, axis))| {
+        .map(|(actuator, axis)| {
+            let i = actuator.index();
             Panel::new(*axis, 0.2)
                 .with_level(BOUND, gains.sigma_min[i], &x_range)
                 .with_level(BOUND, gains.sigma_max[i], &x_range)
-                .with(TRUE_SIGMA, signal(result, &format!("sigma_{name}"), 1.0))
-                .with(ESTIMATE, signal(result, &format!("sigma_hat_{name}"), 1.0))
+                .with(TRUE_SIGMA, signal(result, column::SIGMA + i, 1.0))
+                .with(ESTIMATE, signal(result, column::SIGMA_HAT + i, 1.0))
         })
         .collect();
     run_page("LOE estimates", scenario, &[(scenario.controller, result)], panels)

@@ -8,7 +8,9 @@ use plotters::style::RGBColor;
 
 use super::chart::{decimate, Marker, Page, Panel, Stroke, Style};
 use super::FigureError;
+use crate::channels::State;
 use crate::metrics::Convergence;
+use crate::result::column;
 use crate::{ControllerKind, Scenario, SimResult};
 
 /// The measured plant state (and, in the comparison, the FTC run).
@@ -42,14 +44,9 @@ pub const DIVERGED: Style = Style { label: "diverged", color: RGBColor(200, 0, 1
 /// The description of the time axis.
 pub const TIME_LABEL: &str = "time t (s)";
 
-/// One tracked state: its signals and how it is displayed.
+/// One tracked state and how it is displayed.
 pub struct Channel {
-    /// The plant state signal.
-    pub state: &'static str,
-    /// The reference model output.
-    pub model: &'static str,
-    /// The reference input.
-    pub input: &'static str,
+    pub state: State,
     /// Axis description with the display unit.
     pub axis: &'static str,
     /// Factor from the signal's SI unit to the display unit.
@@ -60,19 +57,20 @@ pub struct Channel {
 
 /// V (m/s), gamma and chi (deg), in the paper's order.
 pub const CHANNELS: [Channel; 3] = [
-    Channel { state: "V", model: "V_m", input: "r_V", axis: "V (m/s)", scale: 1.0, min_span: 2.0 },
-    Channel { state: "gamma", model: "gamma_m", input: "r_gamma", axis: "γ (deg)", scale: DEG, min_span: 1.0 },
-    Channel { state: "chi", model: "chi_m", input: "r_chi", axis: "χ (deg)", scale: DEG, min_span: 1.0 },
+    Channel { state: State::V, axis: "V (m/s)", scale: 1.0, min_span: 2.0 },
+    Channel { state: State::Gamma, axis: "γ (deg)", scale: DEG, min_span: 1.0 },
+    Channel { state: State::Chi, axis: "χ (deg)", scale: DEG, min_span: 1.0 },
 ];
 
-/// One panel per channel of [`CHANNELS`], each with the lines `lines` names for it:
-/// `(style, run, signal)`, drawn in that order in the channel's display unit.
-pub fn channel_panels<'a>(lines: impl Fn(&Channel) -> Vec<(Style, &'a SimResult, &'static str)>) -> Vec<Panel> {
+/// One panel per channel of [`CHANNELS`], each with the `lines`: `(style, run, group)`,
+/// `group` the first column of a per-state quantity ([`column::X`], [`column::X_M`],
+/// [`column::R`] ...), drawn in that order in the channel's display unit.
+pub fn channel_panels(lines: &[(Style, &SimResult, usize)]) -> Vec<Panel> {
     CHANNELS
         .iter()
         .map(|c| {
-            lines(c).into_iter().fold(Panel::new(c.axis, c.min_span), |panel, (style, run, name)| {
-                panel.with(style, signal(run, name, c.scale))
+            lines.iter().fold(Panel::new(c.axis, c.min_span), |panel, (style, run, group)| {
+                panel.with(*style, signal(run, group + c.state.index(), c.scale))
             })
         })
         .collect()
@@ -86,22 +84,23 @@ pub fn time_range(scenario: &Scenario) -> Range<f64> {
     0.0..scenario.duration
 }
 
-/// The signal `name` of `result` over time, scaled, decimated for drawing.
-pub fn signal(result: &SimResult, name: &str, scale: f64) -> Vec<(f64, f64)> {
-    let values = result.signals.get(name).unwrap_or_else(|| panic!("`{name}` is one of result::SIGNALS"));
-    decimate(&result.time, values, scale)
+/// The signal in `column` of `result` (an index of [`crate::result::SIGNALS`], see
+/// [`column`]) over time, scaled, decimated for drawing.
+pub fn signal(result: &SimResult, column: usize, scale: f64) -> Vec<(f64, f64)> {
+    decimate(&result.time, result.signals.column(column), scale)
 }
 
 /// Vertical markers of a run: one per fault onset (the times its true LOE factors
 /// change after being constant, named by actuator) and one where it diverged.
 pub fn run_markers(result: &SimResult) -> Vec<Marker> {
-    let mut onsets: Vec<(f64, Vec<&str>)> = Vec::new();
+    let mut onsets: Vec<(f64, Vec<String>)> = Vec::new();
     let c = &result.metrics.sigma_convergence;
-    for (name, events) in [("σT", &c.t), ("σn", &c.n), ("σμ", &c.mu)] {
+    for (actuator, events) in c.iter() {
+        let name = format!("σ{}", actuator.symbol());
         for Convergence { fault_at, .. } in events {
             match onsets.iter_mut().find(|(t, _)| (t - fault_at).abs() < 1e-9) {
-                Some((_, names)) => names.push(name),
-                None => onsets.push((*fault_at, vec![name])),
+                Some((_, names)) => names.push(name.clone()),
+                None => onsets.push((*fault_at, vec![name.clone()])),
             }
         }
     }

@@ -130,6 +130,13 @@ macro_rules! channels {
             }
         }
 
+        impl<T: Clone> $per<T> {
+            /// The values in order, cloned.
+            pub fn to_array(&self) -> [T; 3] {
+                [$(self.$field.clone()),*]
+            }
+        }
+
         impl<T> $per<Option<T>> {
             /// Every value, or `None` when one is missing.
             pub fn transpose(self) -> Option<$per<T>> {

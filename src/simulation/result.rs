@@ -81,6 +81,12 @@ pub mod column {
     pub const R_GOV: usize = signal_index("r_gov_V");
     /// The adaptive sliding gain (one column).
     pub const M: usize = signal_index("m");
+
+    /// The names of the three columns of the group that starts at `first` (one of the
+    /// constants above).
+    pub const fn names(first: usize) -> [&'static str; 3] {
+        [super::SIGNALS[first].0, super::SIGNALS[first + 1].0, super::SIGNALS[first + 2].0]
+    }
 }
 
 /// One sample of the closed loop.
