@@ -8,6 +8,40 @@ info:
   version: 0.1.0
 paths:
   /v1/benchmarks:
+    get:
+      tags:
+      - benchmarks
+      summary: The stored benchmark runs, oldest first, one page at a time.
+      operationId: listBenchmarks
+      parameters:
+      - name: offset
+        in: query
+        description: Items to skip (default 0).
+        required: false
+        schema:
+          type: integer
+          minimum: 0
+      - name: limit
+        in: query
+        description: Items to answer at most (default 100, at most 1000).
+        required: false
+        schema:
+          type: integer
+          maximum: 1000
+          minimum: 1
+      responses:
+        '200':
+          description: One page of the stored runs
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/BenchmarkList'
+        '422':
+          description: '`offset` or `limit` is malformed or out of range'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
     post:
       tags:
       - benchmarks
@@ -37,7 +71,7 @@ paths:
           content:
             application/json:
               schema:
-                $ref: '#/components/schemas/BenchmarkSummary'
+                $ref: '#/components/schemas/CampaignSummary'
         '400':
           description: The body is not JSON; `field` is where the parser stopped
           content:
@@ -94,6 +128,77 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/BenchmarkDetail'
+        '404':
+          description: No such thing; `detail` says what exists or how to build it
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+    delete:
+      tags:
+      - benchmarks
+      summary: |-
+        Cancels a queued or running run (202: no new flight starts, the flights in flight
+        finish, the status becomes `cancelled` with the flights flown), or removes a stopped
+        run and its report (204).
+      operationId: cancelBenchmark
+      parameters:
+      - name: id
+        in: path
+        description: Benchmark run id
+        required: true
+        schema:
+          type: string
+      responses:
+        '202':
+          description: Cancelling; the summary at the time of the request
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/CampaignSummary'
+        '204':
+          description: The stopped run and its report are removed
+        '401':
+          description: 'The service has an API token and the request did not send it as `Authorization: Bearer TOKEN`'
+          headers:
+            WWW-Authenticate:
+              schema:
+                type: string
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          description: No such thing; `detail` says what exists or how to build it
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - bearer: []
+  /v1/benchmarks/{id}/events:
+    get:
+      tags:
+      - benchmarks
+      summary: |-
+        The progress of a run as server-sent events: `progress` events carrying the summary
+        (`id`, `status`, `progress` in flights) after each flight, then one `end` event with
+        the final status, and the stream closes. A stopped run answers its `end` event at once.
+      operationId: getBenchmarkEvents
+      parameters:
+      - name: id
+        in: path
+        description: Benchmark run id
+        required: true
+        schema:
+          type: string
+      responses:
+        '200':
+          description: '`event: progress` / `event: end` with a CampaignSummary as `data`'
+          content:
+            text/event-stream:
+              schema:
+                $ref: '#/components/schemas/ProgressEvent'
         '404':
           description: No such thing; `detail` says what exists or how to build it
           content:
@@ -327,7 +432,7 @@ paths:
           content:
             text/event-stream:
               schema:
-                $ref: '#/components/schemas/CampaignEvent'
+                $ref: '#/components/schemas/ProgressEvent'
         '404':
           description: No such thing; `detail` says what exists or how to build it
           content:
@@ -858,7 +963,7 @@ components:
       - baseline
     BenchmarkDetail:
       allOf:
-      - $ref: '#/components/schemas/BenchmarkSummary'
+      - $ref: '#/components/schemas/CampaignSummary'
       - type: object
         required:
         - request
@@ -872,6 +977,29 @@ components:
               description: The report `ftc benchmark` writes as `report.json` (null until the run completed).
             - type: 'null'
       description: A run with its request and, once completed, its report.
+    BenchmarkList:
+      type: object
+      description: One page of the stored benchmark runs, oldest first.
+      required:
+      - total
+      - offset
+      - limit
+      - benchmarks
+      properties:
+        total:
+          type: integer
+          description: Runs stored in all.
+          minimum: 0
+        offset:
+          type: integer
+          minimum: 0
+        limit:
+          type: integer
+          minimum: 0
+        benchmarks:
+          type: array
+          items:
+            $ref: '#/components/schemas/CampaignSummary'
     BenchmarkRequest:
       type: object
       description: |-
@@ -896,28 +1024,6 @@ components:
             type: string
           description: The suite's cases to fly, by name (default every case, in suite order).
       additionalProperties: false
-    BenchmarkSummary:
-      type: object
-      description: 'A run without its report: what `POST` answers.'
-      required:
-      - id
-      - status
-      - progress
-      properties:
-        id:
-          type: string
-          example: 6f1c2b0e4d0a4b7e9b1f3a2c5d6e7f80
-        status:
-          $ref: '#/components/schemas/CampaignStatus'
-          description: '`queued`, `running`, `completed` or `failed` (a run the service stopped in is queued again when it starts).'
-        progress:
-          $ref: '#/components/schemas/Progress'
-          description: Flights flown out of all the run's flights.
-        message:
-          type:
-          - string
-          - 'null'
-          description: Why the run failed, where it did.
     CampaignDetail:
       allOf:
       - $ref: '#/components/schemas/CampaignSummary'
@@ -949,21 +1055,6 @@ components:
               $ref: '#/components/schemas/CaseOutcome'
             description: The finished cases of this page, by index.
       description: A campaign with its document, its aggregates over every finished case and one page of those cases.
-    CampaignEvent:
-      type: object
-      required:
-      - event
-      - data
-      properties:
-        event:
-          type: string
-          description: '`progress` while the campaign is queued or running, `end` with its final status (the last event)'
-          enum:
-          - progress
-          - end
-        data:
-          type: string
-          description: The campaign's summary (`CampaignSummary`) as JSON
     CampaignList:
       type: object
       description: One page of the stored campaigns, oldest first.
@@ -1026,7 +1117,9 @@ components:
       - interrupted
     CampaignSummary:
       type: object
-      description: 'A campaign without its cases: what `POST`, the list and the events answer.'
+      description: |-
+        A campaign without its cases, or a benchmark run without its report: what `POST`, the
+        lists and the events answer (`progress` counts a campaign's cases, a run's flights).
       required:
       - id
       - status
@@ -2192,7 +2285,7 @@ components:
           minimum: 0
     Progress:
       type: object
-      description: Finished cases out of all cases.
+      description: 'Finished cases (of a benchmark run: flights) out of all.'
       required:
       - done
       - total
@@ -2203,6 +2296,21 @@ components:
         total:
           type: integer
           minimum: 0
+    ProgressEvent:
+      type: object
+      required:
+      - event
+      - data
+      properties:
+        event:
+          type: string
+          description: '`progress` while the campaign or benchmark run is queued or running, `end` with its final status (the last event)'
+          enum:
+          - progress
+          - end
+        data:
+          type: string
+          description: The job's summary (`CampaignSummary`) as JSON
     Ratios:
       type: object
       description: Baseline error divided by FTC error, per metric.

@@ -1,5 +1,5 @@
 //! The optional API token (`--api-token` / `FTC_API_TOKEN`): the requests that create,
-//! cancel or resume campaigns, or create benchmark runs, must send `Authorization: Bearer TOKEN`; reads stay open
+//! cancel or resume campaigns, or create or cancel benchmark runs, must send `Authorization: Bearer TOKEN`; reads stay open
 //! unless `--api-token-reads` (then every `/v1` request but `GET /v1/health`); the
 //! computations (simulations, comparisons, plots) with `--api-token-compute`.
 //! The scheme is case-insensitive (RFC 9110 section 11.1).
@@ -98,6 +98,7 @@ mod tests {
         let compute = Scope { reads: false, compute: true };
         assert!(needs_token(&Method::POST, "/v1/campaigns", none));
         assert!(needs_token(&Method::DELETE, "/v1/campaigns/abc", none));
+        assert!(needs_token(&Method::DELETE, "/v1/benchmarks/abc", none));
         assert!(needs_token(&Method::POST, "/v1/campaigns/abc/resume", none));
         assert!(!needs_token(&Method::GET, "/v1/campaigns/abc", none));
         assert!(!needs_token(&Method::POST, "/v1/simulations", none));

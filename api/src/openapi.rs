@@ -173,6 +173,34 @@ fn responses(list: &[(StatusCode, Response)]) -> BTreeMap<String, RefOr<Response
     list.iter().map(|(status, response)| (status.as_u16().to_string(), response.clone().into())).collect()
 }
 
+/// What reading a JSON body can fail with, before its content is checked.
+fn body_problems() -> [(StatusCode, Response); 3] {
+    [
+        (StatusCode::BAD_REQUEST, problem("The body is not JSON; `field` is where the parser stopped")),
+        (StatusCode::PAYLOAD_TOO_LARGE, problem("The body exceeds the size limit")),
+        (StatusCode::UNSUPPORTED_MEDIA_TYPE, problem("The body is not sent as `application/json`")),
+    ]
+}
+
+/// The responses of an operation that reads a JSON body and stores it as a durable job
+/// (a campaign or a benchmark run) when the body is not JSON: 400, 413, 415.
+pub struct BodyProblems;
+
+impl IntoResponses for BodyProblems {
+    fn responses() -> BTreeMap<String, RefOr<Response>> {
+        responses(&body_problems())
+    }
+}
+
+/// The response of a list operation whose `offset` or `limit` is out of range.
+pub struct PagingProblem;
+
+impl IntoResponses for PagingProblem {
+    fn responses() -> BTreeMap<String, RefOr<Response>> {
+        responses(&[(StatusCode::UNPROCESSABLE_ENTITY, problem("`offset` or `limit` is malformed or out of range"))])
+    }
+}
+
 /// What an operation that runs a posted scenario can fail with.
 pub struct ScenarioProblems;
 
@@ -188,16 +216,15 @@ impl IntoResponses for ScenarioProblems {
                 .build()
                 .into(),
         );
-        responses(&[
-            (StatusCode::BAD_REQUEST, problem("The body is not JSON; `field` is where the parser stopped")),
-            (StatusCode::PAYLOAD_TOO_LARGE, problem("The body exceeds the size limit")),
-            (StatusCode::UNSUPPORTED_MEDIA_TYPE, problem("The body is not sent as `application/json`")),
+        let mut list = body_problems().to_vec();
+        list.extend([
             (
                 StatusCode::UNPROCESSABLE_ENTITY,
                 problem("The scenario is invalid (unknown field, out-of-range or non-finite value) or exceeds the compute budget; `field` names it"),
             ),
             (StatusCode::SERVICE_UNAVAILABLE, overloaded),
-        ])
+        ]);
+        responses(&list)
     }
 }
 

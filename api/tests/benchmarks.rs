@@ -10,8 +10,9 @@ use std::time::{Duration, Instant};
 use reqwest::StatusCode;
 use serde_json::{json, Value};
 
-use common::{kind, problem, Config, Server};
-use ftc::benchmark::{BenchDesign, Report, Suite};
+use common::{events, kind, problem, Config, Server};
+use ftc::benchmark::{self, BenchDesign, Report, Suite};
+use ftc_api::config::Secret;
 
 /// The report `ftc benchmark` writes for `designs` on `cases` (every case when empty).
 fn core(designs: &[BenchDesign], cases: &[&str], reduced: bool) -> Value {
@@ -40,6 +41,28 @@ async fn run(server: &Server, id: &str) -> Value {
     let response = server.get(&format!("/v1/benchmarks/{id}")).await;
     assert_eq!(response.status(), StatusCode::OK);
     response.json().await.unwrap()
+}
+
+/// Polls run `id` every 20 ms until `until` holds of it (at most 120 s).
+async fn wait_for(server: &Server, id: &str, until: impl Fn(&Value) -> bool) -> Value {
+    let deadline = Instant::now() + Duration::from_secs(120);
+    loop {
+        let body = run(server, id).await;
+        if until(&body) {
+            return body;
+        }
+        assert!(Instant::now() < deadline, "run {id}: {}", body["status"]);
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+}
+
+async fn delete(server: &Server, id: &str) -> reqwest::Response {
+    server.client.delete(server.url(&format!("/v1/benchmarks/{id}"))).send().await.unwrap()
+}
+
+/// The summary of `body` (a run's detail): what the list and the events carry.
+fn summary(body: &Value) -> Value {
+    json!({"id": body["id"], "status": body["status"], "progress": body["progress"]})
 }
 
 /// Polls run `id` every 20 ms until it completed (at most 120 s); returns every progress seen.
@@ -141,4 +164,109 @@ async fn bad_requests_name_the_field() {
     let full =
         problem(server.post("/v1/benchmarks", "{}").await, StatusCode::UNPROCESSABLE_ENTITY, &kind("limit")).await;
     assert_eq!(full["limit"], 1, "{full}");
+}
+
+#[tokio::test(flavor = "multi_thread")]
+async fn runs_are_listed_followed_and_cancelled_as_campaigns() {
+    let server = Server::default().await;
+    let suite = Suite::v1();
+    let every = suite.select(&[]).unwrap();
+    let full = benchmark::count_flights(&suite, &every, &[BenchDesign::Robust], false).unwrap() as u64;
+    let long = create(&server, json!({"designs": ["robust"]}), full).await;
+    let queued = create(&server, json!({"designs": ["paper"], "reduced": true}), 12).await;
+    let short = create(&server, json!({"designs": ["paper"], "reduced": true, "cases": ["nominal"]}), 1).await;
+    let follow = {
+        let (base, path) = (server.base.clone(), format!("/v1/benchmarks/{long}/events"));
+        tokio::spawn(async move { events(&Server::at(base), &path).await })
+    };
+
+    // Cancelling a queued run ends it at once, with no flight flown.
+    let response = delete(&server, &queued).await;
+    assert_eq!(response.status(), StatusCode::ACCEPTED);
+    assert_eq!(response.json::<Value>().await.unwrap()["status"], "queued", "the summary at the time of the request");
+    let body = run(&server, &queued).await;
+    assert_eq!((&body["status"], &body["progress"]), (&json!("cancelled"), &json!({"done": 0, "total": 12})));
+    let path = format!("/v1/benchmarks/{queued}/events");
+    assert_eq!(events(&server, &path).await, [("end".to_owned(), summary(&body))]);
+
+    // Cancelling the running one: the flights in flight finish, no new one starts.
+    wait_for(&server, &long, |b| b["progress"]["done"].as_u64() >= Some(4)).await;
+    let response = delete(&server, &long).await;
+    assert_eq!(response.status(), StatusCode::ACCEPTED);
+    assert_eq!(response.json::<Value>().await.unwrap()["status"], "running");
+    let cancelled = wait_for(&server, &long, |b| b["status"] == "cancelled").await;
+    let done = cancelled["progress"]["done"].as_u64().unwrap();
+    assert!((4..full).contains(&done), "{done} of {full} flights flown");
+    assert!(cancelled["report"].is_null(), "{cancelled}");
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    assert_eq!(run(&server, &long).await["progress"]["done"], done, "no flight starts after the cancel");
+
+    // The events: progress as the flights land, then the final state, as the run reads.
+    let seen = follow.await.unwrap();
+    let (last, rest) = seen.split_last().unwrap();
+    assert_eq!(*last, ("end".to_owned(), summary(&cancelled)));
+    let flown: Vec<u64> = rest
+        .iter()
+        .map(|(name, data)| {
+            assert_eq!(name, "progress");
+            assert!(data["status"] == "queued" || data["status"] == "running", "{data}");
+            data["progress"]["done"].as_u64().unwrap()
+        })
+        .collect();
+    assert!(flown.windows(2).all(|w| w[0] <= w[1]), "progress only grows: {flown:?}");
+    assert!(flown.iter().filter(|&&d| d > 0).count() >= 2, "progress events as flights land: {flown:?}");
+    assert!(*flown.last().unwrap() <= done);
+
+    // The next run in the queue flies, and completes with the core's report.
+    let (completed, _) = completed(&server, &short).await;
+    assert_eq!(completed["report"], core(&[BenchDesign::Paper], &["nominal"], true));
+    let path = format!("/v1/benchmarks/{short}/events");
+    assert_eq!(events(&server, &path).await, [("end".to_owned(), summary(&completed))]);
+
+    // The list, oldest first, paged as the campaigns'.
+    let list: Value = server.get("/v1/benchmarks").await.json().await.unwrap();
+    let runs = [&cancelled, &run(&server, &queued).await, &completed].map(summary);
+    assert_eq!(list, json!({"total": 3, "offset": 0, "limit": 100, "benchmarks": runs}));
+    let page: Value = server.get("/v1/benchmarks?offset=1&limit=1").await.json().await.unwrap();
+    assert_eq!(page, json!({"total": 3, "offset": 1, "limit": 1, "benchmarks": [runs[1]]}));
+    let bad = problem(
+        server.get("/v1/benchmarks?limit=0").await,
+        StatusCode::UNPROCESSABLE_ENTITY,
+        &kind("invalid-parameter"),
+    )
+    .await;
+    assert!(bad["detail"].as_str().unwrap().contains("`limit`"), "{bad}");
+
+    // A stopped run is removed by DELETE, as a stopped campaign; then it is gone.
+    assert_eq!(delete(&server, &long).await.status(), StatusCode::NO_CONTENT);
+    problem(server.get(&format!("/v1/benchmarks/{long}")).await, StatusCode::NOT_FOUND, &kind("not-found")).await;
+    let path = format!("/v1/benchmarks/{long}/events");
+    problem(server.get(&path).await, StatusCode::NOT_FOUND, &kind("not-found")).await;
+    problem(delete(&server, &long).await, StatusCode::NOT_FOUND, &kind("not-found")).await;
+    assert_eq!(server.get("/v1/benchmarks").await.json::<Value>().await.unwrap()["total"], 2);
+}
+
+#[tokio::test(flavor = "multi_thread")]
+async fn cancelling_needs_the_token_as_creating_does() {
+    let server = Server::start(Config { api_token: Some(Secret("t0ken".to_owned())), ..Config::default() }).await;
+    let request = json!({"designs": ["robust"], "reduced": true, "cases": ["nominal"]}).to_string();
+    let unauthorized = server.post("/v1/benchmarks", &request).await;
+    problem(unauthorized, StatusCode::UNAUTHORIZED, &kind("unauthorized")).await;
+    let created = server
+        .client
+        .post(server.url("/v1/benchmarks"))
+        .bearer_auth("t0ken")
+        .header("content-type", "application/json")
+        .body(request)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(created.status(), StatusCode::ACCEPTED);
+    let id = created.json::<Value>().await.unwrap()["id"].as_str().unwrap().to_owned();
+    problem(delete(&server, &id).await, StatusCode::UNAUTHORIZED, &kind("unauthorized")).await;
+    // Reads stay open: the list and the run.
+    assert_eq!(server.get("/v1/benchmarks").await.json::<Value>().await.unwrap()["benchmarks"][0]["id"], id);
+    let url = server.url(&format!("/v1/benchmarks/{id}"));
+    let response = server.client.delete(&url).bearer_auth("t0ken").send().await.unwrap();
+    assert!([StatusCode::ACCEPTED, StatusCode::NO_CONTENT].contains(&response.status()), "{}", response.status());
 }

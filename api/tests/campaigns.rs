@@ -6,7 +6,7 @@ mod common;
 use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
-use common::{campaign, create, kind, problem, status_is, svg_texts, wait_for, Config, Server};
+use common::{campaign, create, events, kind, problem, status_is, svg_texts, wait_for, Config, Server};
 use reqwest::StatusCode;
 use serde_json::Value;
 
@@ -143,25 +143,11 @@ async fn a_campaign_completes_with_the_cases_and_aggregates_of_the_core() {
     problem(server.get(&format!("/v1/campaigns/{id}")).await, StatusCode::NOT_FOUND, &kind("not-found")).await;
 }
 
-/// The events of a campaign: `(event, data)` in order, read until the server closes the stream.
-async fn events(server: &Server, id: &str) -> Vec<(String, Value)> {
-    let response = server.get(&format!("/v1/campaigns/{id}/events")).await;
-    assert_eq!(response.status(), StatusCode::OK);
-    assert_eq!(response.headers()["content-type"], "text/event-stream");
-    let text = response.text().await.unwrap();
-    text.split("\n\n")
-        .filter_map(|block| {
-            let field = |name: &str| block.lines().find_map(|l| l.strip_prefix(name)).map(str::trim);
-            Some((field("event:")?.to_owned(), serde_json::from_str(field("data:")?).unwrap()))
-        })
-        .collect()
-}
-
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn events_deliver_the_progress_and_end_with_the_final_status() {
     let server = Server::start(Config::default()).await;
     let id = create(&server, &many(60)).await;
-    let seen = events(&server, &id).await;
+    let seen = events(&server, &format!("/v1/campaigns/{id}/events")).await;
     let (last, rest) = seen.split_last().unwrap();
     assert_eq!(last.0, "end");
     assert_eq!((last.1["id"].as_str(), &last.1["status"]), (Some(id.as_str()), &Value::from("completed")));
@@ -177,7 +163,7 @@ async fn events_deliver_the_progress_and_end_with_the_final_status() {
         .collect();
     assert!(done.windows(2).all(|w| w[0] <= w[1]) && *done.last().unwrap() <= 60, "progress only grows: {done:?}");
     // A stopped campaign answers its end at once.
-    assert_eq!(events(&server, &id).await, [("end".to_owned(), last.1.clone())]);
+    assert_eq!(events(&server, &format!("/v1/campaigns/{id}/events")).await, [("end".to_owned(), last.1.clone())]);
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

@@ -6,7 +6,7 @@ use utoipa::ToSchema;
 use ftc::benchmark::{BenchDesign, Report, Suite, SuiteCase};
 use ftc::ValidationError;
 
-use crate::campaigns::model::{CampaignStatus, Progress};
+use crate::campaigns::model::CampaignSummary;
 use crate::error::ApiError;
 
 /// A run of the benchmark suite (`benchmarks/suite-v1.json`): what `ftc benchmark
@@ -52,27 +52,23 @@ impl BenchmarkRequest {
     }
 }
 
-/// A run without its report: what `POST` answers.
-#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
-pub struct BenchmarkSummary {
-    #[schema(example = "6f1c2b0e4d0a4b7e9b1f3a2c5d6e7f80")]
-    pub id: String,
-    /// `queued`, `running`, `completed` or `failed` (a run the service stopped in is queued again when it starts).
-    pub status: CampaignStatus,
-    /// Flights flown out of all the run's flights.
-    pub progress: Progress,
-    /// Why the run failed, where it did.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub message: Option<String>,
-}
-
 /// A run with its request and, once completed, its report.
 #[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct BenchmarkDetail {
     #[serde(flatten)]
-    pub summary: BenchmarkSummary,
+    pub summary: CampaignSummary,
     pub request: BenchmarkRequest,
     /// The report `ftc benchmark` writes as `report.json` (null until the run completed).
     #[schema(required = true)]
     pub report: Option<Report>,
+}
+
+/// One page of the stored benchmark runs, oldest first.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct BenchmarkList {
+    /// Runs stored in all.
+    pub total: usize,
+    pub offset: usize,
+    pub limit: usize,
+    pub benchmarks: Vec<CampaignSummary>,
 }

@@ -1,5 +1,6 @@
 //! The benchmark runs' store: one SQLite file (`benchmarks.sqlite` in the data
-//! directory) with each run's request, status, progress and finished report, the request
+//! directory) with each run's request, status, flights flown when it stopped and finished
+//! report, the request
 //! and the report as CBOR (every double comes back bit for bit). WAL journaling with
 //! `synchronous = NORMAL`, as the campaigns' store.
 
@@ -10,8 +11,9 @@ use rusqlite::{params, Connection, OptionalExtension};
 
 use ftc::benchmark::Report;
 
-use super::model::{BenchmarkDetail, BenchmarkRequest, BenchmarkSummary};
-use crate::campaigns::model::{CampaignStatus, Progress};
+use super::model::{BenchmarkDetail, BenchmarkRequest};
+use crate::campaigns::model::{CampaignStatus, CampaignSummary, Progress};
+use crate::campaigns::sqlite::{count, int};
 use crate::error::ApiError;
 use crate::sync::lock;
 
@@ -26,9 +28,13 @@ const SCHEMA: &str = "
         total   INTEGER NOT NULL,
         status  TEXT NOT NULL,
         message TEXT,
-        report  BLOB
+        report  BLOB,
+        done    INTEGER NOT NULL DEFAULT 0
     );
 ";
+
+/// A store of the first schema has no `done` column (its runs stopped with 0 flights flown).
+const ADD_DONE: &str = "ALTER TABLE benchmarks ADD COLUMN done INTEGER NOT NULL DEFAULT 0";
 
 /// The store; one connection behind a mutex.
 #[derive(Debug)]
@@ -58,6 +64,9 @@ impl BenchmarkStore {
                 db.pragma_update(None, "journal_mode", "WAL")?;
                 db.pragma_update(None, "synchronous", "NORMAL")?;
                 db.execute_batch(SCHEMA)?;
+                if db.prepare("SELECT done FROM benchmarks LIMIT 0").is_err() {
+                    db.execute_batch(ADD_DONE)?;
+                }
                 Ok(db)
             })
             .map_err(|e| std::io::Error::other(format!("opening {}: {e}", path.display())))?;
@@ -76,16 +85,22 @@ impl BenchmarkStore {
         }
         tx.execute(
             "INSERT INTO benchmarks (id, request, total, status) VALUES (?1, ?2, ?3, ?4)",
-            params![id, request, i64::try_from(total).unwrap_or(i64::MAX), CampaignStatus::Queued.name()],
+            params![id, request, int(total), CampaignStatus::Queued.name()],
         )
         .map_err(backend)?;
         tx.commit().map_err(backend)
     }
 
-    /// Sets the status (and the message, cleared when `None`) of run `id`.
-    pub fn set_status(&self, id: &str, status: CampaignStatus, message: Option<&str>) -> Result<(), ApiError> {
-        let sql = "UPDATE benchmarks SET status = ?2, message = ?3 WHERE id = ?1";
-        match lock(&self.db).execute(sql, params![id, status.name(), message]).map_err(backend)? {
+    /// Sets the status, the message (cleared when `None`) and the flights flown of run `id`.
+    pub fn set_status(
+        &self,
+        id: &str,
+        status: CampaignStatus,
+        message: Option<&str>,
+        done: usize,
+    ) -> Result<(), ApiError> {
+        let sql = "UPDATE benchmarks SET status = ?2, message = ?3, done = ?4 WHERE id = ?1";
+        match lock(&self.db).execute(sql, params![id, status.name(), message, int(done)]).map_err(backend)? {
             0 => Err(not_found(id)),
             _ => Ok(()),
         }
@@ -94,42 +109,75 @@ impl BenchmarkStore {
     /// Stores the report of run `id` and marks it completed.
     pub fn complete(&self, id: &str, report: &Report) -> Result<(), ApiError> {
         let report = crate::cbor::encode(report).map_err(backend)?;
-        let sql = "UPDATE benchmarks SET status = ?2, message = NULL, report = ?3 WHERE id = ?1";
+        let sql = "UPDATE benchmarks SET status = ?2, message = NULL, report = ?3, done = total WHERE id = ?1";
         match lock(&self.db).execute(sql, params![id, CampaignStatus::Completed.name(), report]).map_err(backend)? {
             0 => Err(not_found(id)),
             _ => Ok(()),
         }
     }
 
-    /// Run `id` as stored (a completed run's progress is complete, any other's 0).
+    /// Run `id` as stored (the progress of a run in flight is that of its last stop).
     pub fn get(&self, id: &str) -> Result<BenchmarkDetail, ApiError> {
         let row = lock(&self.db)
             .query_row(
-                "SELECT request, total, status, message, report FROM benchmarks WHERE id = ?1",
+                "SELECT request, total, status, message, report, done FROM benchmarks WHERE id = ?1",
                 params![id],
                 |r| {
                     Ok((
                         r.get::<_, Vec<u8>>(0)?,
-                        r.get::<_, i64>(1)?,
+                        count(r, 1)?,
                         r.get::<_, String>(2)?,
                         r.get::<_, Option<String>>(3)?,
                         r.get::<_, Option<Vec<u8>>>(4)?,
+                        count(r, 5)?,
                     ))
                 },
             )
             .optional()
             .map_err(backend)?;
-        let Some((request, total, status, message, report)) = row else {
+        let Some((request, total, status, message, report, done)) = row else {
             return Err(not_found(id));
         };
         let request: BenchmarkRequest = crate::cbor::decode(&request).map_err(|e| damaged(id, e))?;
         let status = CampaignStatus::from_name(&status).ok_or_else(|| damaged(id, format!("status `{status}`")))?;
         let report: Option<Report> =
             report.map(|bytes| crate::cbor::decode(&bytes)).transpose().map_err(|e| damaged(id, e))?;
-        let total = usize::try_from(total).unwrap_or(0);
-        let done = if report.is_some() { total } else { 0 };
-        let summary = BenchmarkSummary { id: id.to_owned(), status, progress: Progress { done, total }, message };
+        let progress = Progress { done, total };
+        let summary = CampaignSummary { id: id.to_owned(), status, progress, message };
         Ok(BenchmarkDetail { summary, request, report })
+    }
+
+    /// The runs `offset..offset + limit`, oldest first, and how many are stored.
+    pub fn list(&self, offset: usize, limit: usize) -> Result<(Vec<CampaignSummary>, usize), ApiError> {
+        let db = lock(&self.db);
+        let total = db.query_row("SELECT COUNT(*) FROM benchmarks", [], |r| count(r, 0)).map_err(backend)?;
+        let mut query = db
+            .prepare("SELECT id, total, status, message, done FROM benchmarks ORDER BY seq LIMIT ?1 OFFSET ?2")
+            .map_err(backend)?;
+        let rows = query
+            .query_map(params![int(limit), int(offset)], |r| {
+                let id: String = r.get(0)?;
+                let status: String = r.get(2)?;
+                let progress = Progress { done: count(r, 4)?, total: count(r, 1)? };
+                Ok((id, status, r.get::<_, Option<String>>(3)?, progress))
+            })
+            .map_err(backend)?;
+        let mut runs = Vec::new();
+        for row in rows {
+            let (id, status, message, progress) = row.map_err(backend)?;
+            let status =
+                CampaignStatus::from_name(&status).ok_or_else(|| damaged(&id, format!("status `{status}`")))?;
+            runs.push(CampaignSummary { id, status, progress, message });
+        }
+        Ok((runs, total))
+    }
+
+    /// Removes run `id` (a stopped one: the caller checks).
+    pub fn delete(&self, id: &str) -> Result<(), ApiError> {
+        match lock(&self.db).execute("DELETE FROM benchmarks WHERE id = ?1", [id]).map_err(backend)? {
+            0 => Err(not_found(id)),
+            _ => Ok(()),
+        }
     }
 
     /// The ids of the runs queued or running, oldest first.

@@ -9,7 +9,7 @@ use ftc::campaign::{Aggregates, CampaignSpec, CaseOutcome};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum CampaignStatus {
-    /// Waiting for the campaign before it to finish.
+    /// Waiting for the campaign (or benchmark run) before it to finish.
     Queued,
     /// Its cases are running.
     Running,
@@ -19,7 +19,7 @@ pub enum CampaignStatus {
     Cancelled,
     /// The runner failed (see `message`); the cases finished until then are kept.
     Failed,
-    /// The service stopped while the campaign was queued or running; `POST .../resume` runs the missing cases.
+    /// The service stopped while the campaign was queued or running; `POST .../resume` runs the missing cases (a benchmark run is queued again instead).
     Interrupted,
 }
 
@@ -50,14 +50,15 @@ impl CampaignStatus {
     }
 }
 
-/// Finished cases out of all cases.
+/// Finished cases (of a benchmark run: flights) out of all.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
 pub struct Progress {
     pub done: usize,
     pub total: usize,
 }
 
-/// A campaign without its cases: what `POST`, the list and the events answer.
+/// A campaign without its cases, or a benchmark run without its report: what `POST`, the
+/// lists and the events answer (`progress` counts a campaign's cases, a run's flights).
 #[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct CampaignSummary {
     #[schema(example = "6f1c2b0e4d0a4b7e9b1f3a2c5d6e7f80")]

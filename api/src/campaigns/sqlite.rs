@@ -108,11 +108,12 @@ impl From<rusqlite::Error> for StoreError {
 }
 
 /// SQLite integers are `i64`; counts and indices are `usize`.
-fn int(n: usize) -> i64 {
+pub(crate) fn int(n: usize) -> i64 {
     i64::try_from(n).unwrap_or(i64::MAX)
 }
 
-fn count(row: &rusqlite::Row<'_>, column: usize) -> rusqlite::Result<usize> {
+/// The count in `column` of `row` (a stored count is never negative).
+pub(crate) fn count(row: &rusqlite::Row<'_>, column: usize) -> rusqlite::Result<usize> {
     Ok(usize::try_from(row.get::<_, i64>(column)?).unwrap_or(0))
 }
 

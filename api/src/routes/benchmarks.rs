@@ -1,17 +1,25 @@
-//! `/v1/benchmarks`: runs of the benchmark suite as durable jobs. Create, and read
-//! (progress, then the report `ftc benchmark` writes).
+//! `/v1/benchmarks`: runs of the benchmark suite as durable jobs. Create, list, read
+//! (progress, then the report `ftc benchmark` writes), follow (server-sent events), and
+//! cancel or remove, as campaigns.
+
+use std::convert::Infallible;
 
 use axum::extract::{FromRequest, Path, Request, State};
 use axum::http::{header, StatusCode};
+use axum::response::sse::{Event, Sse};
 use axum::response::{IntoResponse, Response};
 use axum::Json;
+use futures_util::stream::Stream;
 
 use ftc::ValidationError;
 
-use crate::benchmarks::model::{BenchmarkDetail, BenchmarkRequest, BenchmarkSummary};
+use super::events::{self, ProgressEvent};
+use crate::benchmarks::model::{BenchmarkDetail, BenchmarkList, BenchmarkRequest};
+use crate::campaigns::model::CampaignSummary;
 use crate::error::{ApiError, Problem};
 use crate::extract;
-use crate::openapi::{NotFoundProblem, UnauthorizedProblem};
+use crate::openapi::{BodyProblems, NotFoundProblem, PagingProblem, UnauthorizedProblem};
+use crate::params::{Paging, Params};
 use crate::state::AppState;
 
 /// A benchmark request from a JSON body; deserializing names the field on error.
@@ -46,11 +54,9 @@ impl FromRequest<AppState> for BenchmarkJson {
     tag = "benchmarks",
     request_body(content = BenchmarkRequest, content_type = "application/json"),
     responses(
-        (status = 202, description = "Stored and queued", body = BenchmarkSummary,
+        (status = 202, description = "Stored and queued", body = CampaignSummary,
             headers(("Location" = String, description = "The run: `/v1/benchmarks/{id}`"))),
-        (status = 400, description = "The body is not JSON; `field` is where the parser stopped", body = Problem, content_type = "application/problem+json"),
-        (status = 413, description = "The body exceeds the size limit", body = Problem, content_type = "application/problem+json"),
-        (status = 415, description = "The body is not sent as `application/json`", body = Problem, content_type = "application/problem+json"),
+        BodyProblems,
         (status = 422, description = "The request is invalid (`invalid-benchmark`, `field` names it) or the store is full (`limit`)", body = Problem, content_type = "application/problem+json"),
         UnauthorizedProblem,
     )
@@ -78,4 +84,70 @@ pub async fn create(
 )]
 pub async fn get(State(state): State<AppState>, Path(id): Path<String>) -> Result<Json<BenchmarkDetail>, ApiError> {
     state.benchmarks.call(move |b| b.detail(&id)).await.map(Json)
+}
+
+/// The stored benchmark runs, oldest first, one page at a time.
+#[utoipa::path(
+    get,
+    path = "/benchmarks",
+    operation_id = "listBenchmarks",
+    tag = "benchmarks",
+    params(Paging),
+    responses(
+        (status = 200, description = "One page of the stored runs", body = BenchmarkList),
+        PagingProblem,
+    )
+)]
+pub async fn list(
+    State(state): State<AppState>,
+    Params(paging): Params<Paging>,
+) -> Result<Json<BenchmarkList>, ApiError> {
+    let (offset, limit) = paging.resolve()?;
+    state.benchmarks.call(move |b| b.list(offset, limit)).await.map(Json)
+}
+
+/// The progress of a run as server-sent events: `progress` events carrying the summary
+/// (`id`, `status`, `progress` in flights) after each flight, then one `end` event with
+/// the final status, and the stream closes. A stopped run answers its `end` event at once.
+#[utoipa::path(
+    get,
+    path = "/benchmarks/{id}/events",
+    operation_id = "getBenchmarkEvents",
+    tag = "benchmarks",
+    params(("id" = String, Path, description = "Benchmark run id")),
+    responses(
+        (status = 200, description = "`event: progress` / `event: end` with a CampaignSummary as `data`", content_type = "text/event-stream", body = ProgressEvent),
+        NotFoundProblem,
+    )
+)]
+pub async fn events(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Sse<impl Stream<Item = Result<Event, Infallible>>>, ApiError> {
+    let updates = state.benchmarks.call(move |b| b.watch(&id)).await?;
+    Ok(events::sse(updates))
+}
+
+/// Cancels a queued or running run (202: no new flight starts, the flights in flight
+/// finish, the status becomes `cancelled` with the flights flown), or removes a stopped
+/// run and its report (204).
+#[utoipa::path(
+    delete,
+    path = "/benchmarks/{id}",
+    operation_id = "cancelBenchmark",
+    security(("bearer" = [])),
+    tag = "benchmarks",
+    params(("id" = String, Path, description = "Benchmark run id")),
+    responses(
+        (status = 202, description = "Cancelling; the summary at the time of the request", body = CampaignSummary),
+        (status = 204, description = "The stopped run and its report are removed"),
+        NotFoundProblem,
+        UnauthorizedProblem,
+    )
+)]
+pub async fn cancel(State(state): State<AppState>, Path(id): Path<String>) -> Result<Response, ApiError> {
+    Ok(match state.benchmarks.call(move |b| b.cancel(&id)).await? {
+        Some(summary) => (StatusCode::ACCEPTED, Json(summary)).into_response(),
+        None => StatusCode::NO_CONTENT.into_response(),
+    })
 }

@@ -5,25 +5,23 @@ use std::convert::Infallible;
 
 use axum::extract::{FromRequest, Path, Request, State};
 use axum::http::{header, StatusCode};
-use axum::response::sse::{Event, KeepAlive, Sse};
+use axum::response::sse::{Event, Sse};
 use axum::response::{IntoResponse, Response};
 use axum::Json;
-use futures_util::stream::{self, Stream};
+use futures_util::stream::Stream;
 use serde::Deserialize;
-use tokio::sync::watch;
-use utoipa::openapi::schema::{ObjectBuilder, Schema, Type};
-use utoipa::openapi::RefOr;
-use utoipa::{IntoParams, PartialSchema, ToSchema};
+use utoipa::IntoParams;
 
 use ftc::campaign::{self, CampaignSpec};
 use ftc::figures::{self, CaseMetric};
 use ftc::ValidationError;
 
+use super::events::{self, ProgressEvent};
 use crate::campaigns::model::{CampaignDetail, CampaignList, CampaignSummary};
 use crate::encode;
 use crate::error::{ApiError, Problem};
 use crate::extract::{self, ResultFormat};
-use crate::openapi::{ArrowStream, NotFoundProblem, UnauthorizedProblem};
+use crate::openapi::{ArrowStream, BodyProblems, NotFoundProblem, PagingProblem, UnauthorizedProblem};
 use crate::params::{Paging, Params};
 use crate::state::AppState;
 
@@ -66,9 +64,7 @@ fn accepted(summary: CampaignSummary) -> Response {
     responses(
         (status = 202, description = "Stored and queued", body = CampaignSummary,
             headers(("Location" = String, description = "The campaign: `/v1/campaigns/{id}`"))),
-        (status = 400, description = "The body is not JSON; `field` is where the parser stopped", body = Problem, content_type = "application/problem+json"),
-        (status = 413, description = "The body exceeds the size limit", body = Problem, content_type = "application/problem+json"),
-        (status = 415, description = "The body is not sent as `application/json`", body = Problem, content_type = "application/problem+json"),
+        BodyProblems,
         (status = 422, description = "The campaign is invalid (`invalid-campaign`, `field` names it) or exceeds a limit of the service (`limit`)", body = Problem, content_type = "application/problem+json"),
         UnauthorizedProblem,
     )
@@ -86,7 +82,7 @@ pub async fn create(State(state): State<AppState>, CampaignJson(spec): CampaignJ
     params(Paging),
     responses(
         (status = 200, description = "One page of the stored campaigns", body = CampaignList),
-        (status = 422, description = "`offset` or `limit` is malformed or out of range", body = Problem, content_type = "application/problem+json"),
+        PagingProblem,
     )
 )]
 pub async fn list(
@@ -113,7 +109,7 @@ pub async fn list(
             (ArrowStream = "application/vnd.apache.arrow.stream"),
         )),
         (status = 406, description = "Neither JSON, CSV nor Arrow is acceptable to the client", body = Problem, content_type = "application/problem+json"),
-        (status = 422, description = "`offset` or `limit` is malformed or out of range", body = Problem, content_type = "application/problem+json"),
+        PagingProblem,
         NotFoundProblem,
     )
 )]
@@ -153,52 +149,6 @@ pub async fn get(
     }
 }
 
-/// The event of a summary: `progress` while queued or running, `end` with the final status.
-fn event(summary: &CampaignSummary) -> Event {
-    let name = EVENTS[usize::from(summary.status.is_final())];
-    Event::default().event(name).data(serde_json::to_string(summary).expect("a summary serializes"))
-}
-
-/// The names of the events, non-final first.
-const EVENTS: [&str; 2] = ["progress", "end"];
-
-/// One event of `GET /campaigns/{id}/events` in the OpenAPI document: the fields of a
-/// server-sent event, as OpenAPI 3.2 and schemathesis describe a `text/event-stream` item.
-pub struct CampaignEvent;
-
-impl PartialSchema for CampaignEvent {
-    fn schema() -> RefOr<Schema> {
-        let event = ObjectBuilder::new().schema_type(Type::String).enum_values(Some(EVENTS)).description(Some(
-            "`progress` while the campaign is queued or running, `end` with its final status (the last event)",
-        ));
-        let data = ObjectBuilder::new()
-            .schema_type(Type::String)
-            .description(Some("The campaign's summary (`CampaignSummary`) as JSON"));
-        ObjectBuilder::new()
-            .property("event", event)
-            .required("event")
-            .property("data", data)
-            .required("data")
-            .build()
-            .into()
-    }
-}
-
-impl ToSchema for CampaignEvent {}
-
-/// One event now, one per change after, ending with the first final status.
-fn progress_events(updates: watch::Receiver<CampaignSummary>) -> impl Stream<Item = Result<Event, Infallible>> {
-    stream::unfold((Some(updates), true), |(updates, first)| async move {
-        let mut updates = updates?;
-        if !first {
-            updates.changed().await.ok()?;
-        }
-        let summary = updates.borrow_and_update().clone();
-        let next = (!summary.status.is_final()).then_some(updates);
-        Some((Ok(event(&summary)), (next, false)))
-    })
-}
-
 /// The progress of a campaign as server-sent events: `progress` events carrying the
 /// summary (`id`, `status`, `progress`) as it changes, then one `end` event with the final
 /// status, and the stream closes. A stopped campaign answers its `end` event at once.
@@ -209,7 +159,7 @@ fn progress_events(updates: watch::Receiver<CampaignSummary>) -> impl Stream<Ite
     tag = "campaigns",
     params(("id" = String, Path, description = "Campaign id")),
     responses(
-        (status = 200, description = "`event: progress` / `event: end` with a CampaignSummary as `data`", content_type = "text/event-stream", body = CampaignEvent),
+        (status = 200, description = "`event: progress` / `event: end` with a CampaignSummary as `data`", content_type = "text/event-stream", body = ProgressEvent),
         NotFoundProblem,
     )
 )]
@@ -218,7 +168,7 @@ pub async fn events(
     Path(id): Path<String>,
 ) -> Result<Sse<impl Stream<Item = Result<Event, Infallible>>>, ApiError> {
     let updates = state.campaigns.call(move |c| c.watch(&id)).await?;
-    Ok(Sse::new(progress_events(updates)).keep_alive(KeepAlive::default()))
+    Ok(events::sse(updates))
 }
 
 /// Cancels a queued or running campaign (202: no new case starts, the cases running

@@ -9,6 +9,7 @@ mod benchmarks;
 mod campaigns;
 mod channels;
 mod comparisons;
+mod events;
 mod fmus;
 mod health;
 mod plots;
@@ -31,6 +32,7 @@ pub fn router() -> OpenApiRouter<AppState> {
         .routes(routes!(campaigns::events))
         .routes(routes!(campaigns::resume))
         .routes(routes!(campaigns::plot))
-        .routes(routes!(benchmarks::create))
-        .routes(routes!(benchmarks::get))
+        .routes(routes!(benchmarks::create, benchmarks::list))
+        .routes(routes!(benchmarks::get, benchmarks::cancel))
+        .routes(routes!(benchmarks::events))
 }

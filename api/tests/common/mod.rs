@@ -123,6 +123,21 @@ impl Drop for Server {
 }
 
 /// Asserts an `application/problem+json` answer with `status` and the problem `type`, and returns it.
+/// The server-sent events at `path` (a job's `events`): `(event, data)` in order, read
+/// until the server closes the stream.
+pub async fn events(server: &Server, path: &str) -> Vec<(String, Value)> {
+    let response = server.get(path).await;
+    assert_eq!(response.status(), StatusCode::OK);
+    assert_eq!(response.headers()["content-type"], "text/event-stream");
+    let text = response.text().await.unwrap();
+    text.split("\n\n")
+        .filter_map(|block| {
+            let field = |name: &str| block.lines().find_map(|l| l.strip_prefix(name)).map(str::trim);
+            Some((field("event:")?.to_owned(), serde_json::from_str(field("data:")?).unwrap()))
+        })
+        .collect()
+}
+
 pub async fn problem(response: Response, status: StatusCode, kind: &str) -> Value {
     assert_eq!(response.status(), status, "status of {}", response.url());
     let content_type = response.headers()["content-type"].to_str().unwrap().to_owned();
