@@ -3,12 +3,12 @@
 
 use std::process::Command;
 
-use ftc::benchmark::{fly_design, BenchDesign, CaseScore, DesignReport, Suite};
+use ftc::benchmark::{flights_of, fly, fly_design, BenchDesign, CaseInputs, CaseScore, DesignReport, Suite};
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
 
 fn reduced(design: BenchDesign, cases: &[&str]) -> DesignReport {
-    let suite = Suite::v1();
+    let suite = Suite::published();
     let names: Vec<String> = cases.iter().map(|c| c.to_string()).collect();
     fly_design(&suite, &suite.select(&names).unwrap(), design, true, Some(2), || ()).unwrap()
 }
@@ -65,6 +65,41 @@ fn the_robust_design_recovers_and_estimates_where_the_baseline_does_not() {
 }
 
 #[test]
+fn suite_v2_flies_stuck_actuators_and_biases() {
+    let cases = ["stuck-T", "stuck-n", "stuck-mu", "actuator-bias", "sensor-bias"];
+    let robust = reduced(BenchDesign::Robust, &cases);
+    // The actuator biases are absorbed: the tracking holds, the estimate takes them for a loss.
+    let bias = case(&robust, "actuator-bias");
+    assert_eq!(bias.success_rate, 1.0);
+    assert!(bias.rms_error.unwrap().chi * DEG < 0.05, "{:?}", bias.rms_error);
+    assert!(bias.loe_final_error.unwrap().t > 0.1, "{:?}", bias.loe_final_error);
+    // A stuck bank angle: the heading is lost, the command pinned at its limit.
+    let mu = case(&robust, "stuck-mu");
+    assert_eq!(mu.success_rate, 0.0);
+    assert!(mu.rms_error.unwrap().chi * DEG > 30.0 && mu.saturation.unwrap().mu > 0.5, "{mu:?}");
+    assert!(mu.fdi.as_ref().unwrap().false_alarms >= 1, "flags without a loss of effectiveness count as false");
+    // A sensor bias: the loop tracks what it measures, so the true state is off by the bias
+    // (a step at 20 s: RMS over 60 s = |b| sqrt(40 / 60)).
+    let suite = Suite::published();
+    let flown = flights_of(&suite, &suite.select(&["sensor-bias".into()]).unwrap(), BenchDesign::Robust, true).unwrap();
+    let b = flown[0].2.sensor_faults.v.bias.as_ref().unwrap().at(60.0);
+    let rms = case(&robust, "sensor-bias").rms_error.unwrap().v;
+    assert!(b.abs() > 0.1 && (rms / (b.abs() * (40.0f64 / 60.0).sqrt()) - 1.0).abs() < 0.1, "RMS e_V {rms}, bias {b}");
+
+    // A stuck thrust changes nothing before its time, bit for bit, and the flight after.
+    let flown = flights_of(&suite, &suite.select(&["stuck-T".into()]).unwrap(), BenchDesign::Robust, true).unwrap();
+    let stuck = &flown[0].2;
+    let at = stuck.actuator_faults.t.stuck_at.unwrap();
+    let mut healthy = stuck.clone();
+    healthy.actuator_faults.t.stuck_at = None;
+    let (a, b) = (fly(stuck, &CaseInputs::of(stuck)), fly(&healthy, &CaseInputs::of(&healthy)));
+    let before = a.time.iter().filter(|&&t| t <= at).count();
+    assert!((5.0..40.0).contains(&at) && before > 1000);
+    assert_eq!(a.x[..before], b.x[..before]);
+    assert!((a.x[a.x.len() - 1][0] - b.x[b.x.len() - 1][0]).abs() > 0.1, "V differs once the thrust is stuck");
+}
+
+#[test]
 fn the_paper_design_diverges_at_a_10_ms_communication_step() {
     let paper = reduced(BenchDesign::Paper, &["sampled-10ms"]);
     let coarse = case(&paper, "sampled-10ms");
@@ -74,7 +109,7 @@ fn the_paper_design_diverges_at_a_10_ms_communication_step() {
 
 #[test]
 fn reruns_repeat_bit_for_bit() {
-    let cases = ["noise", "drift"];
+    let cases = ["noise", "drift", "stuck-n", "actuator-bias", "sensor-bias"];
     let a = serde_json::to_string(&reduced(BenchDesign::Robust, &cases)).unwrap();
     let b = serde_json::to_string(&reduced(BenchDesign::Robust, &cases)).unwrap();
     assert_eq!(a, b);
@@ -96,7 +131,7 @@ fn the_command_writes_json_markdown_and_self_contained_html() {
     let json = run(&dir.join("a"));
     assert_eq!(json, run(&dir.join("b")), "the report holds no timing");
     let report: serde_json::Value = serde_json::from_str(&json).unwrap();
-    assert_eq!(report["suite"], "ftc-benchmark/1");
+    assert_eq!(report["suite"], "ftc-benchmark/2");
     assert!(report["cores"].as_u64().unwrap() >= 1 && !report["commit"].as_str().unwrap().is_empty());
     let early = &report["designs"]["robust"]["cases"]["early"];
     assert_eq!(early["success_rate"], 1.0);

@@ -16,7 +16,7 @@ use ftc_api::config::Secret;
 
 /// The report `ftc benchmark` writes for `designs` on `cases` (every case when empty).
 fn core(designs: &[BenchDesign], cases: &[&str], reduced: bool) -> Value {
-    let suite = Suite::v1();
+    let suite = Suite::published();
     let names: Vec<String> = cases.iter().map(|c| c.to_string()).collect();
     let cases = suite.select(&names).unwrap();
     let report = Report::fly(&suite, &cases, designs, reduced, Some(2), &|| (), &|| false).unwrap().unwrap();
@@ -85,18 +85,21 @@ async fn completed(server: &Server, id: &str) -> (Value, Vec<u64>) {
 #[tokio::test(flavor = "multi_thread")]
 async fn a_run_reports_what_ftc_benchmark_reports() {
     let server = Server::default().await;
-    // The reduced suite, every design: 12 cases x 3 designs.
-    let id = create(&server, json!({"reduced": true}), 36).await;
+    // The reduced suite, every design: 17 cases x 3 designs.
+    let id = create(&server, json!({"reduced": true}), 51).await;
     let (body, seen) = completed(&server, &id).await;
-    assert_eq!(body["progress"], json!({"done": 36, "total": 36}));
+    assert_eq!(body["progress"], json!({"done": 51, "total": 51}));
     assert!(seen.windows(2).all(|w| w[0] <= w[1]), "progress only grows: {seen:?}");
     assert_eq!(body["request"], json!({"designs": ["baseline", "paper", "robust"], "reduced": true, "cases": []}));
     let report = &body["report"];
     assert_eq!(*report, core(&BenchDesign::ALL, &[], true));
-    assert_eq!(report["suite"], "ftc-benchmark/1");
-    // Real numbers: the robust design passes 11 of the 12 reduced cases and flags the paper's faults.
+    assert_eq!(report["suite"], "ftc-benchmark/2");
+    // Real numbers: the robust design passes 12 of the 17 reduced cases (not `severe`, the
+    // stuck actuators, the sensor bias) and flags the paper's faults.
     let robust = &report["designs"]["robust"];
-    assert_eq!((robust["flights"].as_u64(), robust["successes"].as_u64()), (Some(12), Some(11)), "{robust}");
+    assert_eq!((robust["flights"].as_u64(), robust["successes"].as_u64()), (Some(17), Some(12)), "{robust}");
+    assert_eq!(robust["cases"]["actuator-bias"]["success_rate"], 1.0);
+    assert_eq!(robust["cases"]["stuck-mu"]["success_rate"], 0.0);
     let paper = &robust["cases"]["paper"];
     assert_eq!(paper["success_rate"], 1.0);
     assert_eq!(paper["fdi"]["isolated"], 3, "{}", paper["fdi"]);
@@ -109,10 +112,10 @@ async fn runs_carry_on_across_a_restart() {
     let config = || Config { data_dir: dir.path().to_owned(), ..Config::default() };
     let server = Server::start(config()).await;
     let robust = json!({"designs": ["robust"], "reduced": true});
-    let first = create(&server, robust.clone(), 12).await;
+    let first = create(&server, robust.clone(), 17).await;
     let abrupt = json!({"designs": ["paper", "robust"], "cases": ["abrupt-mu", "abrupt-T"]});
     let second = create(&server, abrupt, 40).await;
-    // The first run flies a dozen 60 s flights: the second is still waiting for it.
+    // The first run flies 17 flights of 60 s: the second is still waiting for it.
     assert_eq!(run(&server, &second).await["status"], "queued");
     server.shutdown().await;
 
@@ -169,11 +172,11 @@ async fn bad_requests_name_the_field() {
 #[tokio::test(flavor = "multi_thread")]
 async fn runs_are_listed_followed_and_cancelled_as_campaigns() {
     let server = Server::default().await;
-    let suite = Suite::v1();
+    let suite = Suite::published();
     let every = suite.select(&[]).unwrap();
     let full = benchmark::count_flights(&suite, &every, &[BenchDesign::Robust], false).unwrap() as u64;
     let long = create(&server, json!({"designs": ["robust"]}), full).await;
-    let queued = create(&server, json!({"designs": ["paper"], "reduced": true}), 12).await;
+    let queued = create(&server, json!({"designs": ["paper"], "reduced": true}), 17).await;
     let short = create(&server, json!({"designs": ["paper"], "reduced": true, "cases": ["nominal"]}), 1).await;
     let follow = {
         let (base, path) = (server.base.clone(), format!("/v1/benchmarks/{long}/events"));
@@ -185,7 +188,7 @@ async fn runs_are_listed_followed_and_cancelled_as_campaigns() {
     assert_eq!(response.status(), StatusCode::ACCEPTED);
     assert_eq!(response.json::<Value>().await.unwrap()["status"], "queued", "the summary at the time of the request");
     let body = run(&server, &queued).await;
-    assert_eq!((&body["status"], &body["progress"]), (&json!("cancelled"), &json!({"done": 0, "total": 12})));
+    assert_eq!((&body["status"], &body["progress"]), (&json!("cancelled"), &json!({"done": 0, "total": 17})));
     let path = format!("/v1/benchmarks/{queued}/events");
     assert_eq!(events(&server, &path).await, [("end".to_owned(), summary(&body))]);
 

@@ -1,8 +1,10 @@
 //! One benchmark case flown as an FMI master flies the two units (SPEC section 7,
 //! Gauss-Seidel): at each communication point t_k the plant's inputs `sigma_k`, `w_k`
-//! and the controller's `r_k` are set from the case's signals and held over the step,
-//! the controller reads `x_k` plus the measurement noise, its command `u_k` goes to the
-//! plant, then both step. Unlike `ftc simulate --mode sampled`, where the units evaluate
+//! and the actuator biases, and the controller's `r_k`, are set from the case's signals
+//! and held over the step, the controller reads `x_k` plus the sensor biases plus the
+//! measurement noise, its command `u_k` goes to the plant (which delivers it stuck, from
+//! the first communication point at or after an actuator's stuck time, plus the bias:
+//! [`Actuators`]), then both step. Unlike `ftc simulate --mode sampled`, where the units evaluate
 //! their built-in profiles at every RK4 stage, nothing here is evaluated between the
 //! communication points, so any controller FMU wired to the `UavPlant` FMU flies the
 //! very same inputs ([`CaseInputs`], which the harness reads).
@@ -11,6 +13,7 @@ use nalgebra::Vector3;
 
 use crate::cosim::{ControllerUnit, PlantUnit};
 use crate::engine::grid_time;
+use crate::faults::{ActuatorFault, ActuatorFaults, Actuators, SensorBias};
 use crate::noise::MeasurementNoise;
 use crate::scenario::Scenario;
 
@@ -24,12 +27,19 @@ pub struct CaseInputs {
     pub w: Vec<Vector3<f64>>,
     /// The mission's reference `[r_V, r_gamma, r_chi]`, the controller's `r_*` inputs.
     pub r: Vec<Vector3<f64>>,
-    /// What the controller's measurement adds to `x_k` (noise and bias; zero without).
+    /// The measurement noise the controller's measurement adds (zero without).
     pub noise: Vec<Vector3<f64>>,
+    /// Additive actuator biases `[b_T, b_n, b_mu]` (`actuator_faults.*.bias`), the plant's
+    /// `bias_T bias_n bias_mu` inputs (zero without).
+    pub actuator_bias: Vec<Vector3<f64>>,
+    /// Sensor biases `[b_V, b_gamma, b_chi]` (`sensor_faults.*.bias`), the plant's
+    /// `bias_V bias_gamma bias_chi` inputs: its `V_meas gamma_meas chi_meas` are `x_k` plus
+    /// them, what the controller measures before the noise (zero without).
+    pub sensor_bias: Vec<Vector3<f64>>,
 }
 
 /// Names of the [`CaseInputs`] columns, as [`CaseInputs::columns`] gives them.
-pub const INPUT_COLUMNS: [&str; 13] = [
+pub const INPUT_COLUMNS: [&str; 19] = [
     "time",
     "sigma_T",
     "sigma_n",
@@ -43,6 +53,12 @@ pub const INPUT_COLUMNS: [&str; 13] = [
     "noise_V",
     "noise_gamma",
     "noise_chi",
+    "bias_T",
+    "bias_n",
+    "bias_mu",
+    "bias_V",
+    "bias_gamma",
+    "bias_chi",
 ];
 
 impl CaseInputs {
@@ -54,11 +70,15 @@ impl CaseInputs {
             time.iter().map(|&t| Vector3::new(signals[0].at(t), signals[1].at(t), signals[2].at(t))).collect()
         };
         let noise = MeasurementNoise::new(s.noise);
+        let actuator_bias = Actuators::new(&s.actuator_faults);
+        let sensor_bias = SensorBias::new(&s.sensor_faults);
         Self {
             sigma: at(s.faults.to_array()),
             w: at(s.disturbance.to_array()),
             r: at(s.reference.to_array()),
             noise: time.iter().map(|&t| noise.at(t)).collect(),
+            actuator_bias: time.iter().map(|&t| actuator_bias.bias(t)).collect(),
+            sensor_bias: time.iter().map(|&t| sensor_bias.at(t)).collect(),
             time,
         }
     }
@@ -66,7 +86,8 @@ impl CaseInputs {
     /// The inputs as named columns, in the order of [`INPUT_COLUMNS`].
     pub fn columns(&self) -> Vec<(&'static str, Vec<f64>)> {
         let mut columns = vec![(INPUT_COLUMNS[0], self.time.clone())];
-        for (i, series) in [&self.sigma, &self.w, &self.r, &self.noise].into_iter().enumerate() {
+        let series = [&self.sigma, &self.w, &self.r, &self.noise, &self.actuator_bias, &self.sensor_bias];
+        for (i, series) in series.into_iter().enumerate() {
             for c in 0..3 {
                 columns.push((INPUT_COLUMNS[1 + 3 * i + c], series.iter().map(|v| v[c]).collect()));
             }
@@ -93,9 +114,17 @@ pub struct Flight {
     pub diverged_at: Option<f64>,
 }
 
-/// Flies scenario `s` (its controller and gains, sampled at its `comm_step`) on `inputs`.
+/// The stuck times of `faults` alone: a flight takes the biases from its inputs.
+fn stuck_only(faults: &ActuatorFaults) -> ActuatorFaults {
+    let stuck = |f: &ActuatorFault| ActuatorFault { stuck_at: f.stuck_at, bias: None };
+    ActuatorFaults { t: stuck(&faults.t), n: stuck(&faults.n), mu: stuck(&faults.mu) }
+}
+
+/// Flies scenario `s` (its controller and gains, sampled at its `comm_step`; its
+/// actuators' stuck times) on `inputs`.
 pub fn fly(s: &Scenario, inputs: &CaseInputs) -> Flight {
     let x0 = Vector3::new(s.initial.v, s.initial.gamma, s.initial.chi);
+    let actuators = Actuators::new(&stuck_only(&s.actuator_faults));
     let mut plant = PlantUnit::new(s.plant, x0, s.step, None);
     let mut ctrl = ControllerUnit::new(s.plant, s.controller, &s.gains, x0, s.step, None);
     let n = inputs.time.len();
@@ -105,7 +134,7 @@ pub fn fly(s: &Scenario, inputs: &CaseInputs) -> Flight {
         let t = inputs.time[k];
         plant.sigma = inputs.sigma[k];
         plant.w = inputs.w[k];
-        ctrl.x = plant.x + inputs.noise[k];
+        ctrl.x = (plant.x + inputs.sensor_bias[k]) + inputs.noise[k];
         ctrl.r = inputs.r[k];
         let u = match ctrl.output() {
             Ok(u) => u,
@@ -114,7 +143,8 @@ pub fn fly(s: &Scenario, inputs: &CaseInputs) -> Flight {
                 break;
             }
         };
-        plant.u = u;
+        actuators.observe(t, &u);
+        plant.u = actuators.deliver(t, &u) + inputs.actuator_bias[k];
         flight.time.push(t);
         flight.x.push(plant.x);
         flight.u.push(u);

@@ -1,7 +1,7 @@
 //! The benchmark suite: a fixed, versioned set of named fault cases, each a seeded
 //! campaign ([`crate::campaign`]), that any controller is scored on.
 //!
-//! - [`suite`]: the suite document (`benchmarks/suite-v1.json`) and the designs it scores;
+//! - [`suite`]: the suite document (`benchmarks/suite-v2.json`; version 1 kept as `suite-v1.json`) and the designs it scores;
 //! - [`flight`]: one case flown as the FMI wiring flies it (every exogenous input sampled
 //!   at the communication points and held), recorded on the communication grid;
 //! - [`scorecard`]: the metrics of a flight and of a case (success rate, tracking, LOE
@@ -24,4 +24,4 @@ pub mod suite;
 pub use flight::{fly, CaseInputs, Flight};
 pub use report::{commit, count_flights, flights_of, fly_design, score_design, DesignReport, Report};
 pub use scorecard::{score_flight, CaseScore, EventTimes, FdiScore, FlightScore, FAULT_THRESHOLD};
-pub use suite::{BenchDesign, Suite, SuiteCase, SUITE_V1};
+pub use suite::{BenchDesign, Suite, SuiteCase, SUITE};

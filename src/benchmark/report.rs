@@ -17,7 +17,7 @@ use crate::error::ValidationError;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct Report {
-    /// The suite's version (`ftc-benchmark/1`).
+    /// The suite's version (`ftc-benchmark/2`).
     pub suite: String,
     /// The commit of the code that flew it (`git describe --always --dirty` at run time).
     pub commit: String,

@@ -18,14 +18,16 @@ use crate::campaign::{CampaignPlan, CampaignSpec};
 use crate::error::ValidationError;
 use crate::scenario::Mode;
 
-/// The suite of version `ftc-benchmark/1`, as published in `benchmarks/suite-v1.json`.
-pub const SUITE_V1: &str = include_str!("../../benchmarks/suite-v1.json");
+/// The published suite, version `ftc-benchmark/2` (`benchmarks/suite-v2.json`): the cases
+/// of version 1 (`benchmarks/suite-v1.json`) unchanged, then the actuator stuck, actuator
+/// bias and sensor bias cases.
+pub const SUITE: &str = include_str!("../../benchmarks/suite-v2.json");
 
 /// A benchmark suite: its version and its cases, in the order of the reports.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Suite {
-    /// The version every report names, e.g. `ftc-benchmark/1`.
+    /// The version every report names, e.g. `ftc-benchmark/2`.
     pub suite: String,
     pub description: String,
     pub cases: Vec<SuiteCase>,
@@ -95,9 +97,9 @@ impl FromStr for BenchDesign {
 }
 
 impl Suite {
-    /// The published suite ([`SUITE_V1`]).
-    pub fn v1() -> Self {
-        Self::from_json(SUITE_V1).expect("benchmarks/suite-v1.json is a valid suite")
+    /// The published suite ([`SUITE`]).
+    pub fn published() -> Self {
+        Self::from_json(SUITE).expect("benchmarks/suite-v2.json is a valid suite")
     }
 
     /// Parses and checks a suite document: unique case names, scenarios without preset
@@ -119,22 +121,6 @@ impl Suite {
                         "the design under test sets this",
                     ));
                 }
-            }
-            // The flights model the loss of effectiveness only: a fault of another kind
-            // would be flown without it, so it is refused rather than ignored.
-            for key in ["actuator_faults", "sensor_faults"] {
-                let varied = case.campaign.variations.iter().position(|v| {
-                    v.path.as_slice().iter().any(|p| p == &format!("/{key}") || p.starts_with(&format!("/{key}/")))
-                });
-                let field = match (case.campaign.scenario.get(key), varied) {
-                    (Some(_), _) => format!("{field}/campaign/scenario/{key}"),
-                    (None, Some(v)) => format!("{field}/campaign/variations/{v}/path"),
-                    (None, None) => continue,
-                };
-                return Err(ValidationError::new(
-                    &field,
-                    format!("the benchmark's flights do not model `{key}` (suite {}); a case may vary the loss of effectiveness, noise, steps and gains", suite.suite),
-                ));
             }
             for design in BenchDesign::ALL {
                 let plan = suite.plan(case, design).map_err(|e| {
@@ -186,12 +172,25 @@ mod tests {
 
     #[test]
     fn the_published_suite_is_valid_and_public() {
-        let suite = Suite::v1();
-        assert_eq!(suite.suite, "ftc-benchmark/1");
+        let suite = Suite::published();
+        assert_eq!(suite.suite, "ftc-benchmark/2");
         let names: Vec<&str> = suite.cases.iter().map(|c| c.name.as_str()).collect();
-        for name in
-            ["nominal", "paper", "abrupt-T", "abrupt-combined", "drift", "early", "severe", "noise", "sampled-10ms"]
-        {
+        for name in [
+            "nominal",
+            "paper",
+            "abrupt-T",
+            "abrupt-combined",
+            "drift",
+            "early",
+            "severe",
+            "noise",
+            "sampled-10ms",
+            "stuck-T",
+            "stuck-n",
+            "stuck-mu",
+            "actuator-bias",
+            "sensor-bias",
+        ] {
             assert!(names.contains(&name), "{name} in {names:?}");
         }
         let severe = suite.cases.iter().find(|c| c.name == "severe").unwrap();
@@ -202,29 +201,40 @@ mod tests {
         assert!(s.plant.saturate && s.gains.m_max == Some(0.3));
         let level = s.faults.n.at(59.0);
         assert!((0.2..0.5).contains(&level), "{level}");
+        // Version 2 keeps version 1's cases as they were, and adds the other fault kinds.
+        let v1 = Suite::from_json(include_str!("../../benchmarks/suite-v1.json")).unwrap();
+        assert_eq!(v1.suite, "ftc-benchmark/1");
+        assert_eq!(suite.cases[..v1.cases.len()], v1.cases[..]);
+        assert_eq!(suite.cases.len(), v1.cases.len() + 5);
+        let stuck = suite.cases.iter().find(|c| c.name == "stuck-mu").unwrap();
+        let plan = suite.plan(stuck, BenchDesign::Paper).unwrap();
+        let times: Vec<f64> =
+            (0..plan.len()).map(|i| plan.case(i).scenario.unwrap().actuator_faults.mu.stuck_at.unwrap()).collect();
+        assert!(times.len() == 10 && times.iter().all(|t| (5.0..40.0).contains(t)), "{times:?}");
+        let bias = suite.cases.iter().find(|c| c.name == "sensor-bias").unwrap();
+        let s = suite.plan(bias, BenchDesign::Robust).unwrap().case(0).scenario.unwrap();
+        let chi = s.sensor_faults.chi.bias.as_ref().unwrap();
+        let drift = chi.at(40.0);
+        assert!(chi.at(10.0) == 0.0 && drift != 0.0 && drift.abs() <= 0.017453, "{drift}");
+        assert!((chi.at(30.0) - drift / 2.0).abs() < 1e-15, "a drift from 20 s to 40 s");
     }
 
     #[test]
     fn bad_suites_name_the_field() {
-        let mut doc: Value = serde_json::from_str(SUITE_V1).unwrap();
+        let mut doc: Value = serde_json::from_str(SUITE).unwrap();
         doc["cases"][1]["campaign"]["scenario"]["preset"] = "robust".into();
         let err = Suite::from_json(&doc.to_string()).unwrap_err();
         assert_eq!(err.field, "/cases/1/campaign/scenario/preset");
-        let mut doc: Value = serde_json::from_str(SUITE_V1).unwrap();
+        let mut doc: Value = serde_json::from_str(SUITE).unwrap();
         doc["cases"][2]["campaign"]["scenario"]["mode"] = "continuous".into();
         assert_eq!(Suite::from_json(&doc.to_string()).unwrap_err().field, "/cases/2/campaign/scenario/mode");
-        let mut doc: Value = serde_json::from_str(SUITE_V1).unwrap();
+        let mut doc: Value = serde_json::from_str(SUITE).unwrap();
         doc["cases"][3]["campaign"]["scenario"]["comm_step"] = (-1.0).into();
         assert_eq!(Suite::from_json(&doc.to_string()).unwrap_err().field, "/cases/3/campaign/scenario/comm_step");
-        let mut doc: Value = serde_json::from_str(SUITE_V1).unwrap();
-        doc["cases"][4]["campaign"]["scenario"]["actuator_faults"] = serde_json::json!({"n": {"stuck_at": [20, 2]}});
-        assert_eq!(Suite::from_json(&doc.to_string()).unwrap_err().field, "/cases/4/campaign/scenario/actuator_faults");
-        let mut doc: Value = serde_json::from_str(SUITE_V1).unwrap();
-        doc["cases"][0]["campaign"]["variations"] =
-            serde_json::json!([{"path": "/sensor_faults/chi/bias", "values": [[0, 0.01]]}]);
+        let mut doc: Value = serde_json::from_str(SUITE).unwrap();
+        doc["cases"][12]["campaign"]["scenario"]["actuator_faults"] = serde_json::json!({"T": {"stuck_at": -1}});
         let err = Suite::from_json(&doc.to_string()).unwrap_err();
-        assert_eq!(err.field, "/cases/0/campaign/variations/0/path");
-        assert!(err.message.contains("do not model `sensor_faults`"), "{}", err.message);
-        assert!(Suite::v1().select(&["nope".into()]).unwrap_err().contains("unknown case `nope`"));
+        assert_eq!(err.field, "/cases/12/campaign/scenario/actuator_faults/T/stuck_at", "{}", err.message);
+        assert!(Suite::published().select(&["nope".into()]).unwrap_err().contains("unknown case `nope`"));
     }
 }

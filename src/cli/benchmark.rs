@@ -30,7 +30,7 @@ pub struct BenchmarkArgs {
     /// Only this case (repeatable; default every case of the suite).
     #[arg(long = "case", value_name = "NAME")]
     cases: Vec<String>,
-    /// The suite document (default the published benchmarks/suite-v1.json, built in).
+    /// The suite document (default the published benchmarks/suite-v2.json, built in).
     #[arg(long, value_name = "FILE")]
     suite: Option<PathBuf>,
     /// Worker threads (default: one per core).
@@ -64,7 +64,7 @@ fn flight_file(case: &str, index: usize) -> String {
 
 pub fn run(args: &BenchmarkArgs) -> Result<ExitCode, String> {
     let suite = match &args.suite {
-        None => Suite::v1(),
+        None => Suite::published(),
         Some(path) => {
             let text = std::fs::read_to_string(path).map_err(|e| format!("reading {}: {e}", path.display()))?;
             Suite::from_json(&text).map_err(|e| format!("invalid suite {}: {e}", path.display()))?
@@ -124,8 +124,8 @@ pub fn run(args: &BenchmarkArgs) -> Result<ExitCode, String> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Writes `flights.json` (what to fly: case, index, file, timing, plant settings) and
-/// the inputs of every flight.
+/// Writes `flights.json` (what to fly: case, index, file, timing, plant settings, the
+/// actuators' stuck times) and the inputs of every flight.
 fn write_inputs(suite: &Suite, cases: &[&benchmark::SuiteCase], args: &BenchmarkArgs) -> Result<ExitCode, String> {
     let dir = args.output.join("inputs");
     std::fs::create_dir_all(&dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
@@ -137,10 +137,12 @@ fn write_inputs(suite: &Suite, cases: &[&benchmark::SuiteCase], args: &Benchmark
         let path = dir.join(&file);
         let out = std::fs::File::create(&path).map_err(|e| format!("creating {}: {e}", path.display()))?;
         exchange::write_inputs(&CaseInputs::of(scenario), std::io::BufWriter::new(out))?;
+        let faults = &scenario.actuator_faults;
         manifest.push(json!({
             "case": case, "index": index, "inputs": format!("inputs/{file}"), "flight": file,
             "duration": scenario.duration, "comm_step": scenario.comm_step, "step": scenario.step,
             "initial": scenario.initial, "saturate": scenario.plant.saturate,
+            "stuck_at": {"T": faults.t.stuck_at, "n": faults.n.stuck_at, "mu": faults.mu.stuck_at},
         }));
     }
     let doc = json!({"suite": suite.suite, "reduced": args.reduced, "flights": manifest});

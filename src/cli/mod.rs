@@ -34,7 +34,7 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Run a fault campaign: many variations of a scenario, in parallel, with aggregates.
     Campaign(campaign::CampaignArgs),
-    /// Fly the benchmark suite (benchmarks/suite-v1.json) and write its scorecard:
+    /// Fly the benchmark suite (benchmarks/suite-v2.json) and write its scorecard:
     /// DIR/report.json, DIR/report.md and DIR/report.html.
     ///
     /// With --inputs, write what an FMU harness needs to fly the suite instead; with

@@ -154,7 +154,12 @@ impl Actuators {
     /// stuck channel is a constant).
     pub fn deliver<D: LoopScalar>(&self, t: f64, u: &Vector3<D>) -> Vector3<D> {
         let frozen = self.frozen.get();
-        Vector3::from_fn(|i, _| frozen[i].map_or(u[i], D::from)) + lift(&self.bias.at(t))
+        Vector3::from_fn(|i, _| frozen[i].map_or(u[i], D::from)) + lift(&self.bias(t))
+    }
+
+    /// The biases added to the delivered commands at time `t` (zero where none).
+    pub fn bias(&self, t: f64) -> Vector3<f64> {
+        self.bias.at(t)
     }
 
     /// The first stuck time or bias breakpoint strictly after `t`.

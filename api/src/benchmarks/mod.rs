@@ -69,7 +69,7 @@ impl Benchmarks {
         let active = store.active().map_err(std::io::Error::other)?;
         let shared = Arc::new(Runs {
             store,
-            suite: Suite::v1(),
+            suite: Suite::published(),
             live: Mutex::default(),
             stopping: AtomicBool::new(false),
             max: config.max_campaigns,

@@ -9,7 +9,7 @@ use ftc::ValidationError;
 use crate::campaigns::model::CampaignSummary;
 use crate::error::ApiError;
 
-/// A run of the benchmark suite (`benchmarks/suite-v1.json`): what `ftc benchmark
+/// A run of the benchmark suite (`benchmarks/suite-v2.json`): what `ftc benchmark
 /// [--design ...] [--reduced] [--case ...]` flies.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
