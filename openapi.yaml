@@ -1003,7 +1003,7 @@ components:
     BenchmarkRequest:
       type: object
       description: |-
-        A run of the benchmark suite (`benchmarks/suite-v1.json`): what `ftc benchmark
+        A run of the benchmark suite (`benchmarks/suite-v2.json`): what `ftc benchmark
         [--design ...] [--reduced] [--case ...]` flies.
       properties:
         designs:
@@ -2361,7 +2361,7 @@ components:
       properties:
         suite:
           type: string
-          description: The suite's version (`ftc-benchmark/1`).
+          description: The suite's version (`ftc-benchmark/2`).
         commit:
           type: string
           description: The commit of the code that flew it (`git describe --always --dirty` at run time).

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Score any controller FMU on the benchmark suite (benchmarks/suite-v1.json).
+"""Score any controller FMU on the benchmark suite (benchmarks/suite-v2.json).
 
     cargo build --release --bin ftc && cargo run --release -p ftc-fmu   # the ftc binary and target/fmu/*.fmu
     tests/.venv/bin/python examples/score.py CONTROLLER.fmu [--parameter NAME=VALUE ...] [--reduced] [--case NAME ...] -o DIR
@@ -12,14 +12,18 @@ must carry the mission's reference itself), and its `sigma_hat_T sigma_hat_n sig
 references) is set to 0 unless given.
 
 How: `ftc benchmark --inputs` writes each flight's inputs on its communication grid
-(the true LOE factors, the disturbance, the mission's reference and the measurement
-noise). This master flies the project's `UavPlant` FMU (of the controller's FMI version,
-`scenario = 0`, `saturate` as the case says) with the controller as `ftc benchmark` flies
-the two units (Gauss-Seidel: at t_k set sigma_k and w_k into the plant, x_k plus the
-noise and r_k into the controller, u_k into the plant, then step the controller and the
-plant over the step with their inputs held; both start from the true initial state),
-writes each flight as an Arrow stream, and `ftc benchmark --flights` scores them with the
-core's scorecard. For our FtcController the report equals the core's to rounding.
+(the true LOE factors, the disturbance, the mission's reference, the measurement noise,
+the actuator and sensor biases) and the actuators' stuck times. This master flies the
+project's `UavPlant` FMU (of the controller's FMI version, `scenario = 0`, `saturate` and
+`stuck_*`/`stuck_*_at` as the case says) with the controller as `ftc benchmark` flies the
+two units (Gauss-Seidel: at t_k set sigma_k, w_k and the biases `bias_*` into the plant,
+its `V_meas gamma_meas chi_meas` (the state plus the sensor biases) plus the noise and r_k
+into the controller, u_k into the plant, then step the controller and the plant over the
+step with their inputs held; both start from the true initial state), writes each flight
+as an Arrow stream, and `ftc benchmark --flights` scores them with the core's scorecard.
+For our FtcController the report equals the core's to rounding. A plant FMU without the
+fault kinds of suite version 2 (stuck actuators, actuator and sensor biases) flies the
+other cases; a case that needs them is refused, by name.
 """
 
 import argparse
@@ -43,6 +47,29 @@ COMMANDS = ["T", "n", "mu"]
 ESTIMATES = ["sigma_hat_T", "sigma_hat_n", "sigma_hat_mu"]
 FLAGS = ["fault_T", "fault_n", "fault_mu"]
 PLANT_INPUTS = ["sigma_T", "sigma_n", "sigma_mu", "w_V", "w_gamma", "w_chi"]
+ACTUATOR_BIASES = ["bias_T", "bias_n", "bias_mu"]
+SENSOR_BIASES = ["bias_V", "bias_gamma", "bias_chi"]
+MEASURED_BY_PLANT = ["V_meas", "gamma_meas", "chi_meas"]
+
+
+def stuck_parameters(flight):
+    """The plant's `stuck_X`/`stuck_X_at` parameters for the flight's stuck times."""
+    values = {}
+    for actuator, at in flight.get("stuck_at", {}).items():
+        if at is not None:
+            values[f"stuck_{actuator}"] = True
+            values[f"stuck_{actuator}_at"] = at
+    return values
+
+
+def plant_needs(flight, inputs):
+    """The plant FMU variables the flight's fault kinds need (none for a case of suite version 1)."""
+    needs = list(stuck_parameters(flight))
+    if any(np.any(inputs[n] != 0.0) for n in ACTUATOR_BIASES):
+        needs += ACTUATOR_BIASES
+    if any(np.any(inputs[n] != 0.0) for n in SENSOR_BIASES):
+        needs += SENSOR_BIASES + MEASURED_BY_PLANT
+    return needs
 
 
 def ftc_binary():
@@ -85,7 +112,9 @@ def fly(flight, inputs, controller_path, plant_path, parameters):
             raise SystemExit(f"score.py: {controller_path} lacks the variables {missing}")
         initial = flight["initial"]
         plant.set(scenario=0, saturate=flight["saturate"], step=flight["step"],
-                  V0=initial["V"], gamma0=initial["gamma"], chi0=initial["chi"])
+                  V0=initial["V"], gamma0=initial["gamma"], chi0=initial["chi"], **stuck_parameters(flight))
+        # The fault kinds of suite version 2, when the plant has them (else the case needs none: see `plant_needs`).
+        biased = all(n in plant.variables for n in ACTUATOR_BIASES + SENSOR_BIASES + MEASURED_BY_PLANT)
         given = dict(parameters)
         if "scenario" in controller.variables and "scenario" not in given:
             given["scenario"] = 0
@@ -103,14 +132,16 @@ def fly(flight, inputs, controller_path, plant_path, parameters):
 
         time = inputs["time"]
         rows = len(time)
-        exogenous = np.column_stack([inputs[n] for n in PLANT_INPUTS])
+        driven = PLANT_INPUTS + (ACTUATOR_BIASES + SENSOR_BIASES if biased else [])
+        exogenous = np.column_stack([inputs[n] for n in driven])
         noise = np.column_stack([inputs[n] for n in ("noise_V", "noise_gamma", "noise_chi")])
         reference = np.column_stack([inputs[n] for n in ("r_V", "r_gamma", "r_chi")])
         outputs = COMMANDS + (ESTIMATES if has_estimates else [])
         flags = FLAGS if has_flags else []
         columns = {name: np.full(rows, np.nan) for name in ["time"] + MEASURED + outputs + PLANT_INPUTS[:3] + flags}
         vr = {
-            "plant_in": plant.vrs(PLANT_INPUTS), "plant_x": plant.vrs(MEASURED), "plant_u": plant.vrs(COMMANDS),
+            "plant_in": plant.vrs(driven), "plant_x": plant.vrs(MEASURED), "plant_u": plant.vrs(COMMANDS),
+            "plant_meas": plant.vrs(MEASURED_BY_PLANT if biased else MEASURED),
             "measured": controller.vrs(MEASURED), "r": controller.vrs(REFERENCES) if has_r else None,
             "outputs": controller.vrs(outputs), "flags": controller.vrs(flags),
         }
@@ -119,7 +150,8 @@ def fly(flight, inputs, controller_path, plant_path, parameters):
             t = float(time[k])
             plant.set_real(vr["plant_in"], exogenous[k].tolist())
             x = plant.get_real(vr["plant_x"])
-            controller.set_real(vr["measured"], [x[i] + noise[k, i] for i in range(3)])
+            measured = plant.get_real(vr["plant_meas"])
+            controller.set_real(vr["measured"], [measured[i] + noise[k, i] for i in range(3)])
             if has_r:
                 controller.set_real(vr["r"], reference[k].tolist())
             try:
@@ -202,10 +234,24 @@ def main(argv=None):
         work = pathlib.Path(work)
         subprocess.run([ftc, "benchmark", "--inputs", *selection, "-o", str(work)], check=True)
         manifest = json.loads((work / "flights.json").read_text())
+        inputs = [read_inputs(work / flight["inputs"]) for flight in manifest["flights"]]
+        plant = Unit(plant_path, "probe")
+        try:
+            refused = {}
+            for flight, flown in zip(manifest["flights"], inputs):
+                missing = [n for n in plant_needs(flight, flown) if n not in plant.variables]
+                if missing:
+                    refused.setdefault(flight["case"], missing)
+        finally:
+            plant.free()
+        if refused:
+            cases = "; ".join(f"case `{case}` needs {missing}" for case, missing in refused.items())
+            sys.exit(f"score.py: the plant FMU {plant_path} lacks the fault kinds of suite {manifest['suite']}: {cases}. "
+                     "Build a plant FMU that has them (cargo run --release -p ftc-fmu), or leave these cases out with --case")
         flights_dir = work / "flights"
         flights_dir.mkdir()
         for i, flight in enumerate(manifest["flights"]):
-            columns, diverged_at = fly(flight, read_inputs(work / flight["inputs"]), args.controller, plant_path, parameters)
+            columns, diverged_at = fly(flight, inputs[i], args.controller, plant_path, parameters)
             write_flight(flights_dir / flight["flight"], columns, diverged_at)
             status = "completed" if diverged_at is None else f"diverged at {diverged_at:.3f} s"
             print(f"[{i + 1}/{len(manifest['flights'])}] {flight['case']} #{flight['index']}: {status}", file=sys.stderr)

@@ -587,14 +587,20 @@ async function startCampaign() {
   });
 }
 
-/** Follows the campaign's server-sent events until its `end` event. */
-function follow(id) {
-  const events = new EventSource(`/v1/campaigns/${id}/events`);
-  state.events = events;
-  events.addEventListener("progress", (event) => showProgress(JSON.parse(event.data)));
+/** Follows a job's server-sent events (`url`): `onProgress` for each summary, `onEnd` for the final one. */
+function followEvents(url, onProgress, onEnd) {
+  const events = new EventSource(url);
+  events.addEventListener("progress", (event) => onProgress(JSON.parse(event.data)));
   events.addEventListener("end", (event) => {
     events.close();
-    const summary = JSON.parse(event.data);
+    onEnd(JSON.parse(event.data));
+  });
+  return events;
+}
+
+/** Follows the campaign's server-sent events until its `end` event. */
+function follow(id) {
+  state.events = followEvents(`/v1/campaigns/${id}/events`, showProgress, (summary) => {
     showProgress(summary);
     $("campaign-cancel").disabled = true;
     showCampaign(id, summary).catch((error) => setStatus(error.message));
@@ -716,23 +722,49 @@ async function startBenchmark() {
   const button = $("benchmark-start");
   button.disabled = true;
   try {
-    let run = await postJson("/v1/benchmarks", { designs, reduced: $("benchmark-reduced").checked });
+    const run = await postJson("/v1/benchmarks", { designs, reduced: $("benchmark-reduced").checked });
     setStatus(`Benchmark ${run.id} started with ${run.progress.total} flights`);
     $("benchmark-results").hidden = true;
-    while (run.status === "queued" || run.status === "running") {
-      benchmarkProgress(run);
-      await new Promise((resolve) => setTimeout(resolve, 250));
-      run = await getJson(`/v1/benchmarks/${run.id}`);
-    }
     benchmarkProgress(run);
-    if (run.report) showBenchmark(run.report);
-    setStatus(`Benchmark ${run.status}${run.message ? `: ${run.message}` : ""}`);
+    listBenchmarks().catch((error) => setStatus(error.message));
+    followEvents(`/v1/benchmarks/${run.id}/events`, benchmarkProgress, (summary) => {
+      benchmarkProgress(summary);
+      button.disabled = false;
+      const ended = `Benchmark ${summary.status}${summary.message ? `: ${summary.message}` : ""}`;
+      Promise.all([summary.status === "completed" ? openBenchmark(summary.id) : null, listBenchmarks()])
+        .then(() => setStatus(ended))
+        .catch((error) => setStatus(error.message));
+    });
   } catch (error) {
     if (error.problem?.field) showFieldError(controlFor($("benchmark-form"), error.problem.field) ?? $("benchmark-designs"), error.message);
     setStatus(error.message);
-  } finally {
     button.disabled = false;
   }
+}
+
+/** Shows the report of the completed run `id`. */
+async function openBenchmark(id) {
+  const run = await getJson(`/v1/benchmarks/${id}`);
+  showBenchmark(run.report);
+}
+
+/** The past runs, newest first (the last page of the list), each completed one with a button showing its report. */
+async function listBenchmarks() {
+  const first = await getJson("/v1/benchmarks?limit=1");
+  const limit = 20;
+  const list = await getJson(`/v1/benchmarks?offset=${Math.max(first.total - limit, 0)}&limit=${limit}`);
+  const rows = list.benchmarks.reverse().map((run) => {
+    const row = [run.id.slice(0, 8), run.status, `${run.progress.done} / ${run.progress.total}`];
+    if (run.status !== "completed") return [...row, ""];
+    const open = document.createElement("button");
+    open.type = "button";
+    open.textContent = "Show";
+    open.setAttribute("aria-label", `Show the scorecard of run ${run.id}`);
+    open.addEventListener("click", () => openBenchmark(run.id).catch((error) => setStatus(error.message)));
+    return [...row, { element: open, text: "" }];
+  });
+  fillTable($("benchmark-runs"), rows);
+  $("benchmark-runs").hidden = rows.length === 0;
 }
 
 // ---------------------------------------------------------------- start
@@ -763,6 +795,7 @@ document.addEventListener("DOMContentLoaded", () => {
   loadChannels()
     .then(() => {
       bindForm();
+      listBenchmarks().catch((error) => setStatus(`The benchmark runs could not be listed: ${error.message}`));
       return loadPresets().catch((error) => setStatus(`The presets could not be loaded: ${error.message}`));
     })
     .catch((error) => setStatus(`The plant's channels could not be loaded: ${error.message}`));

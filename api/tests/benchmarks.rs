@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 use reqwest::StatusCode;
 use serde_json::{json, Value};
 
-use common::{events, kind, problem, Config, Server};
+use common::{events, kind, problem, progress_done, Config, Server};
 use ftc::benchmark::{self, BenchDesign, Report, Suite};
 use ftc_api::config::Secret;
 
@@ -206,16 +206,8 @@ async fn runs_are_listed_followed_and_cancelled_as_campaigns() {
 
     // The events: progress as the flights land, then the final state, as the run reads.
     let seen = follow.await.unwrap();
-    let (last, rest) = seen.split_last().unwrap();
-    assert_eq!(*last, ("end".to_owned(), summary(&cancelled)));
-    let flown: Vec<u64> = rest
-        .iter()
-        .map(|(name, data)| {
-            assert_eq!(name, "progress");
-            assert!(data["status"] == "queued" || data["status"] == "running", "{data}");
-            data["progress"]["done"].as_u64().unwrap()
-        })
-        .collect();
+    assert_eq!(*seen.last().unwrap(), ("end".to_owned(), summary(&cancelled)));
+    let flown = progress_done(&seen);
     assert!(flown.windows(2).all(|w| w[0] <= w[1]), "progress only grows: {flown:?}");
     assert!(flown.iter().filter(|&&d| d > 0).count() >= 2, "progress events as flights land: {flown:?}");
     assert!(*flown.last().unwrap() <= done);

@@ -6,7 +6,7 @@ mod common;
 use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
-use common::{campaign, create, events, kind, problem, status_is, svg_texts, wait_for, Config, Server};
+use common::{campaign, create, events, kind, problem, progress_done, status_is, svg_texts, wait_for, Config, Server};
 use reqwest::StatusCode;
 use serde_json::Value;
 
@@ -153,14 +153,7 @@ async fn events_deliver_the_progress_and_end_with_the_final_status() {
     assert_eq!((last.1["id"].as_str(), &last.1["status"]), (Some(id.as_str()), &Value::from("completed")));
     assert_eq!(last.1["progress"], serde_json::json!({"done": 60, "total": 60}));
     assert!(!rest.is_empty(), "progress before the end");
-    let done: Vec<u64> = rest
-        .iter()
-        .map(|(name, data)| {
-            assert_eq!(name, "progress");
-            assert!(data["status"] == "queued" || data["status"] == "running", "{data}");
-            data["progress"]["done"].as_u64().unwrap()
-        })
-        .collect();
+    let done = progress_done(&seen);
     assert!(done.windows(2).all(|w| w[0] <= w[1]) && *done.last().unwrap() <= 60, "progress only grows: {done:?}");
     // A stopped campaign answers its end at once.
     assert_eq!(events(&server, &format!("/v1/campaigns/{id}/events")).await, [("end".to_owned(), last.1.clone())]);

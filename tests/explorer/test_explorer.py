@@ -290,13 +290,26 @@ def test_a_narrow_window_stacks_without_horizontal_scrolling(page):
 def test_the_reduced_benchmark_shows_each_design_s_scorecard(page):
     for design in ("baseline", "paper"):
         page.find_element(By.CSS_SELECTOR, f'#benchmark-designs input[value="{design}"]').click()
+    # Every value the progress bar takes, as the run's events move it.
+    page.execute_script(
+        "window.seenProgress = [];"
+        "const bar = document.getElementById('benchmark-progress');"
+        "new MutationObserver(() => window.seenProgress.push([bar.value, bar.max]))"
+        ".observe(document.getElementById('benchmark-status'), {childList: true, characterData: true, subtree: true});"
+    )
     act(page, "benchmark-start", "Benchmark ")
-    wait_for(page, lambda d: by_id(d, "benchmark-status").text == "completed: 12 / 12 flights (100 %)")
-    assert "Benchmark completed" in status(page)
+    wait_for(page, lambda d: by_id(d, "benchmark-status").text == "completed: 17 / 17 flights (100 %)")
+    wait_for(page, lambda d: "Benchmark completed" in status(d))
+    seen = page.execute_script("return window.seenProgress")
+    done = [value for value, total in seen]
+    assert all(total == 17 for _, total in seen) and done == sorted(done) and done[-1] == 17, seen
+    assert len(set(done)) >= 3, f"the bar moves with the flights, not only at the end: {seen}"
+    entries = page.execute_script("return performance.getEntriesByType('resource').map(e => e.name)")
+    assert any(e.endswith("/events") and "/v1/benchmarks/" in e for e in entries), entries
     table = by_id(page, "benchmark-robust")
-    assert table.find_element(By.TAG_NAME, "caption").text == "robust: 91.7 % of 12 flights successful, 11 of 12 cases passed"
+    assert table.find_element(By.TAG_NAME, "caption").text == "robust: 70.6 % of 17 flights successful, 12 of 17 cases passed"
     rows = {r.find_element(By.TAG_NAME, "th").text: [c.text for c in r.find_elements(By.TAG_NAME, "td")] for r in table.find_elements(By.CSS_SELECTOR, "tbody tr")}
-    assert list(rows)[:3] == ["nominal", "paper", "abrupt-T"] and len(rows) == 12
+    assert list(rows)[:3] == ["nominal", "paper", "abrupt-T"] and len(rows) == 17
     # The paper's scenario: every flight successful, its three faults flagged within half a second.
     assert rows["paper"][0] == "100 % of 1" and rows["paper"][5] == "3/3, 0.499", rows["paper"]
     assert rows["severe"][0] == "0 % of 1"
@@ -304,6 +317,17 @@ def test_the_reduced_benchmark_shows_each_design_s_scorecard(page):
     assert 0.005 < chi < 0.012, chi
     assert not page.find_elements(By.ID, "benchmark-baseline")
     screenshot(page, "09-benchmark", "benchmark-section")
+
+    # The run is listed among the past runs; after a reload its scorecard opens from the list.
+    newest = page.find_elements(By.CSS_SELECTOR, "#benchmark-runs tbody tr")[0]
+    assert [c.text for c in newest.find_elements(By.TAG_NAME, "td")][:2] == ["completed", "17 / 17"]
+    page.refresh()
+    wait_for(page, lambda d: d.find_elements(By.CSS_SELECTOR, "#benchmark-runs tbody tr button"))
+    assert by_id(page, "benchmark-results").get_attribute("hidden") is not None
+    page.find_element(By.CSS_SELECTOR, "#benchmark-runs tbody tr:first-child button").click()
+    wait_for(page, lambda d: d.find_elements(By.ID, "benchmark-robust"))
+    caption = by_id(page, "benchmark-robust").find_element(By.TAG_NAME, "caption").text
+    assert caption == "robust: 70.6 % of 17 flights successful, 12 of 17 cases passed", caption
 
 
 def test_a_benchmark_without_a_design_is_refused_beside_the_designs(page):

@@ -58,7 +58,7 @@ def test_our_controller_fmu_scores_as_the_core(fmu_dir, ftc_cli, tmp_path, desig
     args = [a for p in parameters for a in ("--parameter", p)]
     by_fmu = score(ftc_cli, fmu, tmp_path / "fmu", *args, "--name", design, *CASES)
     by_core = core(ftc_cli, design, tmp_path / "core", *CASES)
-    assert by_fmu["suite"] == by_core["suite"] == "ftc-benchmark/1"
+    assert by_fmu["suite"] == by_core["suite"] == "ftc-benchmark/2"
     assert by_fmu["reduced"] and by_fmu["case_names"] == ["paper", "noise", "sampled-10ms"]
     assert_close(by_fmu["designs"], by_core["designs"])
     cases = by_core["designs"][design]["cases"]
@@ -74,6 +74,38 @@ def test_our_controller_fmu_scores_as_the_core(fmu_dir, ftc_cli, tmp_path, desig
         assert (fdi["isolated"], fdi["wrong_actuator"], fdi["false_alarms"]) == (3, 0, 0), fdi
     if design == "baseline":
         assert cases["paper"]["success_rate"] == 0.0, "without FTC the faults cost the tracking (Fig. 2)"
+
+
+#: The reduced flights of suite version 2's fault kinds beyond the loss of effectiveness.
+V2_CASES = ["stuck-T", "stuck-n", "stuck-mu", "actuator-bias", "sensor-bias"]
+#: What the plant FMU needs to fly them (issue 18's names, SPEC section 10).
+V2_PLANT = {"stuck_T", "stuck_n", "stuck_mu", "stuck_T_at", "stuck_n_at", "stuck_mu_at", "bias_T", "bias_n", "bias_mu",
+            "bias_V", "bias_gamma", "bias_chi", "V_meas", "gamma_meas", "chi_meas"}
+
+
+@pytest.mark.parametrize("design, parameters", [("paper", ["design=0"]), ("robust", ["design=1"]), ("baseline", ["ftc=false"])])
+def test_suite_v2_cases_score_as_the_core_or_are_refused_by_name(fmu_dir, ftc_cli, tmp_path, design, parameters):
+    """With a plant FMU that has the fault kinds, our controller scores on them as the core does;
+    with one that lacks them, score.py refuses those cases, naming each and what it lacks."""
+    plant = fmu_dir / "UavPlant.fmu"
+    names = {v.name for v in fmpy.read_model_description(str(plant)).modelVariables}
+    args = [a for p in parameters for a in ("--parameter", p)] + ["--reduced"] + [a for c in V2_CASES for a in ("--case", c)]
+    if not V2_PLANT <= names:
+        env = {**os.environ, "FTC_BIN": str(ftc_cli)}
+        run = subprocess.run([sys.executable, str(SCORE), str(fmu_dir / "FtcController.fmu"), *args, "-o", str(tmp_path)],
+                             env=env, capture_output=True, text=True)
+        assert run.returncode == 1, run.stderr
+        for case in V2_CASES:
+            assert f"case `{case}` needs" in run.stderr, run.stderr
+        assert "'stuck_T', 'stuck_T_at'" in run.stderr and "'V_meas'" in run.stderr, run.stderr
+        assert not (tmp_path / "report.json").exists()
+        return
+    by_fmu = score(ftc_cli, fmu_dir / "FtcController.fmu", tmp_path / "fmu", *args, "--name", design)
+    by_core = core(ftc_cli, design, tmp_path / "core", "--reduced", *[a for c in V2_CASES for a in ("--case", c)])
+    assert by_fmu["case_names"] == V2_CASES
+    assert_close(by_fmu["designs"], by_core["designs"])
+    if design == "robust":
+        assert by_core["designs"]["robust"]["cases"]["actuator-bias"]["success_rate"] == 1.0
 
 
 @pytest.fixture(scope="session")

@@ -5,15 +5,14 @@
 use std::convert::Infallible;
 
 use axum::extract::{FromRequest, Path, Request, State};
-use axum::http::{header, StatusCode};
 use axum::response::sse::{Event, Sse};
-use axum::response::{IntoResponse, Response};
+use axum::response::Response;
 use axum::Json;
 use futures_util::stream::Stream;
 
 use ftc::ValidationError;
 
-use super::events::{self, ProgressEvent};
+use super::jobs::{self, ProgressEvent};
 use crate::benchmarks::model::{BenchmarkDetail, BenchmarkList, BenchmarkRequest};
 use crate::campaigns::model::CampaignSummary;
 use crate::error::{ApiError, Problem};
@@ -65,9 +64,7 @@ pub async fn create(
     State(state): State<AppState>,
     BenchmarkJson(request): BenchmarkJson,
 ) -> Result<Response, ApiError> {
-    let summary = state.benchmarks.call(move |b| b.create(request)).await?;
-    let location = format!("/v1/benchmarks/{}", summary.id);
-    Ok((StatusCode::ACCEPTED, [(header::LOCATION, location)], Json(summary)).into_response())
+    state.benchmarks.call(move |b| b.create(request)).await.map(|summary| jobs::accepted("benchmarks", summary))
 }
 
 /// A run: its request, status, progress (flights flown) and, once completed, its report.
@@ -125,7 +122,7 @@ pub async fn events(
     Path(id): Path<String>,
 ) -> Result<Sse<impl Stream<Item = Result<Event, Infallible>>>, ApiError> {
     let updates = state.benchmarks.call(move |b| b.watch(&id)).await?;
-    Ok(events::sse(updates))
+    Ok(jobs::sse(updates))
 }
 
 /// Cancels a queued or running run (202: no new flight starts, the flights in flight
@@ -146,8 +143,5 @@ pub async fn events(
     )
 )]
 pub async fn cancel(State(state): State<AppState>, Path(id): Path<String>) -> Result<Response, ApiError> {
-    Ok(match state.benchmarks.call(move |b| b.cancel(&id)).await? {
-        Some(summary) => (StatusCode::ACCEPTED, Json(summary)).into_response(),
-        None => StatusCode::NO_CONTENT.into_response(),
-    })
+    state.benchmarks.call(move |b| b.cancel(&id)).await.map(jobs::cancelled)
 }

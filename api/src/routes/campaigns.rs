@@ -4,7 +4,7 @@
 use std::convert::Infallible;
 
 use axum::extract::{FromRequest, Path, Request, State};
-use axum::http::{header, StatusCode};
+use axum::http::header;
 use axum::response::sse::{Event, Sse};
 use axum::response::{IntoResponse, Response};
 use axum::Json;
@@ -16,7 +16,7 @@ use ftc::campaign::{self, CampaignSpec};
 use ftc::figures::{self, CaseMetric};
 use ftc::ValidationError;
 
-use super::events::{self, ProgressEvent};
+use super::jobs::{self, ProgressEvent};
 use crate::campaigns::model::{CampaignDetail, CampaignList, CampaignSummary};
 use crate::encode;
 use crate::error::{ApiError, Problem};
@@ -43,12 +43,6 @@ impl FromRequest<AppState> for CampaignJson {
     }
 }
 
-/// 202 with the campaign's summary and its `Location`.
-fn accepted(summary: CampaignSummary) -> Response {
-    let location = format!("/v1/campaigns/{}", summary.id);
-    (StatusCode::ACCEPTED, [(header::LOCATION, location)], Json(summary)).into_response()
-}
-
 /// Stores a campaign and queues it; its cases run on the service's workers, one campaign after another (with `--nats`, on the worker fleet).
 ///
 /// The document is checked as a whole before anything runs (422 `invalid-campaign` names
@@ -70,7 +64,7 @@ fn accepted(summary: CampaignSummary) -> Response {
     )
 )]
 pub async fn create(State(state): State<AppState>, CampaignJson(spec): CampaignJson) -> Result<Response, ApiError> {
-    state.campaigns.call(move |c| c.create(spec)).await.map(accepted)
+    state.campaigns.call(move |c| c.create(spec)).await.map(|summary| jobs::accepted("campaigns", summary))
 }
 
 /// The stored campaigns, oldest first, one page at a time.
@@ -168,7 +162,7 @@ pub async fn events(
     Path(id): Path<String>,
 ) -> Result<Sse<impl Stream<Item = Result<Event, Infallible>>>, ApiError> {
     let updates = state.campaigns.call(move |c| c.watch(&id)).await?;
-    Ok(events::sse(updates))
+    Ok(jobs::sse(updates))
 }
 
 /// Cancels a queued or running campaign (202: no new case starts, the cases running
@@ -189,10 +183,7 @@ pub async fn events(
     )
 )]
 pub async fn cancel(State(state): State<AppState>, Path(id): Path<String>) -> Result<Response, ApiError> {
-    Ok(match state.campaigns.call(move |c| c.cancel(&id)).await? {
-        Some(summary) => (StatusCode::ACCEPTED, Json(summary)).into_response(),
-        None => StatusCode::NO_CONTENT.into_response(),
-    })
+    state.campaigns.call(move |c| c.cancel(&id)).await.map(jobs::cancelled)
 }
 
 /// Queues a stopped campaign (`interrupted`, `cancelled` or `failed`) again; only its
@@ -213,7 +204,7 @@ pub async fn cancel(State(state): State<AppState>, Path(id): Path<String>) -> Re
     )
 )]
 pub async fn resume(State(state): State<AppState>, Path(id): Path<String>) -> Result<Response, ApiError> {
-    state.campaigns.call(move |c| c.resume(&id)).await.map(accepted)
+    state.campaigns.call(move |c| c.resume(&id)).await.map(|summary| jobs::accepted("campaigns", summary))
 }
 
 /// What the campaign figure shows.

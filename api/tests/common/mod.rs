@@ -138,6 +138,18 @@ pub async fn events(server: &Server, path: &str) -> Vec<(String, Value)> {
         .collect()
 }
 
+/// The `done` of every event but the last, each a `progress` event of a queued or running job.
+pub fn progress_done(events: &[(String, Value)]) -> Vec<u64> {
+    events[..events.len() - 1]
+        .iter()
+        .map(|(name, data)| {
+            assert_eq!(name, "progress");
+            assert!(data["status"] == "queued" || data["status"] == "running", "{data}");
+            data["progress"]["done"].as_u64().unwrap()
+        })
+        .collect()
+}
+
 pub async fn problem(response: Response, status: StatusCode, kind: &str) -> Value {
     assert_eq!(response.status(), status, "status of {}", response.url());
     let content_type = response.headers()["content-type"].to_str().unwrap().to_owned();

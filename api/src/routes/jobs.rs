@@ -1,9 +1,13 @@
-//! The progress of a durable job (a campaign or a benchmark run) as server-sent events:
-//! what `GET /campaigns/{id}/events` and `GET /benchmarks/{id}/events` answer.
+//! What the routes of the durable jobs (campaigns and benchmark runs) answer alike: the
+//! 202 of a stored job, the answer of a cancel, and the progress as server-sent events
+//! (`GET /campaigns/{id}/events`, `GET /benchmarks/{id}/events`).
 
 use std::convert::Infallible;
 
+use axum::http::{header, StatusCode};
 use axum::response::sse::{Event, KeepAlive, Sse};
+use axum::response::{IntoResponse, Response};
+use axum::Json;
 use futures_util::stream::{self, Stream};
 use tokio::sync::watch;
 use utoipa::openapi::schema::{ObjectBuilder, Schema, Type};
@@ -11,6 +15,21 @@ use utoipa::openapi::RefOr;
 use utoipa::{PartialSchema, ToSchema};
 
 use crate::campaigns::model::CampaignSummary;
+
+/// 202 with the job's summary and its `Location`, `/v1/{collection}/{id}`.
+pub fn accepted(collection: &str, summary: CampaignSummary) -> Response {
+    let location = format!("/v1/{collection}/{}", summary.id);
+    (StatusCode::ACCEPTED, [(header::LOCATION, location)], Json(summary)).into_response()
+}
+
+/// The answer of a `DELETE`: 202 with the summary of the job being cancelled, or 204 when
+/// a stopped job was removed (`None`).
+pub fn cancelled(outcome: Option<CampaignSummary>) -> Response {
+    match outcome {
+        Some(summary) => (StatusCode::ACCEPTED, Json(summary)).into_response(),
+        None => StatusCode::NO_CONTENT.into_response(),
+    }
+}
 
 /// The names of the events, non-final first.
 const EVENTS: [&str; 2] = ["progress", "end"];
