@@ -3,8 +3,8 @@
 //! and the actuator biases, and the controller's `r_k`, are set from the case's signals
 //! and held over the step, the controller reads `x_k` plus the sensor biases plus the
 //! measurement noise, its command `u_k` goes to the plant (which delivers it stuck, from
-//! the first communication point at or after an actuator's stuck time, plus the bias:
-//! [`Actuators`]), then both step. Unlike `ftc simulate --mode sampled`, where the units evaluate
+//! the first communication point at or after an actuator's stuck time, plus the bias, as
+//! [`PlantUnit`] and the plant FMU do), then both step. Unlike `ftc simulate --mode sampled`, where the units evaluate
 //! their built-in profiles at every RK4 stage, nothing here is evaluated between the
 //! communication points, so any controller FMU wired to the `UavPlant` FMU flies the
 //! very same inputs ([`CaseInputs`], which the harness reads).
@@ -13,7 +13,7 @@ use nalgebra::Vector3;
 
 use crate::cosim::{ControllerUnit, PlantUnit};
 use crate::engine::grid_time;
-use crate::faults::{ActuatorFault, ActuatorFaults, Actuators, SensorBias};
+use crate::faults::{Actuators, SensorBias};
 use crate::noise::MeasurementNoise;
 use crate::scenario::Scenario;
 
@@ -114,18 +114,12 @@ pub struct Flight {
     pub diverged_at: Option<f64>,
 }
 
-/// The stuck times of `faults` alone: a flight takes the biases from its inputs.
-fn stuck_only(faults: &ActuatorFaults) -> ActuatorFaults {
-    let stuck = |f: &ActuatorFault| ActuatorFault { stuck_at: f.stuck_at, bias: None };
-    ActuatorFaults { t: stuck(&faults.t), n: stuck(&faults.n), mu: stuck(&faults.mu) }
-}
-
 /// Flies scenario `s` (its controller and gains, sampled at its `comm_step`; its
 /// actuators' stuck times) on `inputs`.
 pub fn fly(s: &Scenario, inputs: &CaseInputs) -> Flight {
     let x0 = Vector3::new(s.initial.v, s.initial.gamma, s.initial.chi);
-    let actuators = Actuators::new(&stuck_only(&s.actuator_faults));
-    let mut plant = PlantUnit::new(s.plant, x0, s.step, None);
+    let stuck = Actuators::new(&s.actuator_faults).stuck().clone();
+    let mut plant = PlantUnit::new(s.plant, x0, s.step, None).with_stuck(stuck);
     let mut ctrl = ControllerUnit::new(s.plant, s.controller, &s.gains, x0, s.step, None);
     let n = inputs.time.len();
     let mut flight =
@@ -143,8 +137,7 @@ pub fn fly(s: &Scenario, inputs: &CaseInputs) -> Flight {
                 break;
             }
         };
-        actuators.observe(t, &u);
-        plant.u = actuators.deliver(t, &u) + inputs.actuator_bias[k];
+        (plant.u, plant.bias) = (u, inputs.actuator_bias[k]);
         flight.time.push(t);
         flight.x.push(plant.x);
         flight.u.push(u);
