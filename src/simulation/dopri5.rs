@@ -5,73 +5,16 @@
 //! exactly at the signals' breakpoints and restart there with the right-hand limit of
 //! the exogenous signals, to project the state after each accepted step (eq. 9's
 //! `Proj`, the bound on `m`) and restart from the projected state, and to step a
-//! `Copy` state struct without allocating. The stepper is driven one accepted step at
-//! a time by the engine, which keeps all of that policy.
+//! `Copy` state struct without allocating. This is the stepper; the driver of
+//! [`crate::adaptive`] controls the step, and the engine keeps the loop's policy.
 //!
 //! Coefficients, error estimate, dense output and the PI controller follow Hairer,
 //! Norsett & Wanner, *Solving Ordinary Differential Equations I*, section II.5 and the
 //! `DOPRI5` code (`safe = 0.9`, step factor in `[0.2, 10]`, `beta = 0.04`).
 
-use serde::{Deserialize, Serialize};
-
-use crate::error::Divergence;
+use crate::adaptive::{Components, Control, Dense, Method, Rhs, SolverStats, Start, Tolerances};
 use crate::math::powf;
 use crate::rk4::OdeState;
-
-/// A state whose components the error norm can weigh one by one.
-pub trait Components: OdeState {
-    type Array: AsRef<[f64]>;
-    fn components(&self) -> Self::Array;
-}
-
-/// Error tolerances: a step is accepted when the RMS over the components of
-/// `err_i / (atol + rtol * max(|y0_i|, |y1_i|))` is at most 1.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Tolerances {
-    pub rtol: f64,
-    pub atol: f64,
-}
-
-/// Step statistics of a run (`solver_stats` in the result).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-pub struct SolverStats {
-    /// Accepted steps (rk4: every step; sampled mode: communication steps).
-    pub accepted: u64,
-    /// Rejected steps (error estimate above tolerance, or a stage the closed loop could not evaluate).
-    pub rejected: u64,
-    /// Most rejections in a row before a step was accepted.
-    pub max_consecutive_rejections: u64,
-    /// Evaluations of the closed-loop right-hand side, those of the Rosenbrock methods'
-    /// difference Jacobians included (sampled mode: RK4 stages of the plant unit's own
-    /// right-hand side, four per sub-step of at most `step`, sub-steps ending on the
-    /// breakpoints of its profiles).
-    pub rhs_evaluations: u64,
-    /// Smallest accepted step (s); a step cut short to land on a breakpoint or on the end counts.
-    pub min_step: f64,
-    /// Largest accepted step (s).
-    pub max_step: f64,
-    /// Jacobians `df/dy` evaluated (Rosenbrock methods; each also counts its evaluations
-    /// of `f` in `rhs_evaluations`).
-    #[serde(default)]
-    pub jacobian_evaluations: u64,
-    /// LU factorizations of the iteration matrix (Rosenbrock methods: one per step tried).
-    #[serde(default)]
-    pub factorizations: u64,
-}
-
-impl SolverStats {
-    /// Counts an accepted step of size `h`.
-    pub(crate) fn record_accepted(&mut self, h: f64) {
-        if self.accepted == 0 {
-            self.min_step = h;
-            self.max_step = h;
-        }
-        self.accepted += 1;
-        self.min_step = self.min_step.min(h);
-        self.max_step = self.max_step.max(h);
-    }
-}
 
 // Butcher tableau of Dormand & Prince (1980).
 const C2: f64 = 1.0 / 5.0;
@@ -113,14 +56,8 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
-// Step-size controller.
-const SAFETY: f64 = 0.9;
-/// Largest growth of the step after an accepted step.
-const MAX_GROWTH: f64 = 10.0;
-/// Largest shrink of the step.
-const MAX_SHRINK: f64 = 5.0;
-const BETA: f64 = 0.04;
-const EXPONENT: f64 = 0.2 - BETA * 0.75;
+/// Hairer's PI controller of DOPRI5 (`safe = 0.9`, step factor in `[0.2, 10]`, `beta = 0.04`).
+const CONTROL: Control = Control::Pi { exponent: 0.2 - 0.04 * 0.75, beta: 0.04, max_growth: 10.0, max_shrink: 5.0 };
 
 /// One accepted step `[t0, t0 + h]` with its continuous extension.
 #[derive(Debug, Clone, Copy)]
@@ -133,9 +70,13 @@ pub struct Step<Y> {
     r: [Y; 5],
 }
 
-impl<Y: OdeState> Step<Y> {
-    /// The state at `t` in `[t0, t1]` (fourth order; exactly `y1` at `t1`).
-    pub fn at(&self, t: f64) -> Y {
+impl<Y: OdeState> Dense<Y> for Step<Y> {
+    fn end(&self) -> (f64, Y) {
+        (self.t1, self.y1)
+    }
+
+    /// Fourth order.
+    fn at(&self, t: f64) -> Y {
         if t >= self.t1 {
             return self.y1;
         }
@@ -146,169 +87,52 @@ impl<Y: OdeState> Step<Y> {
     }
 }
 
-/// The stepper: the state at `t`, its derivative there (first stage of the next step,
-/// the last of the previous one) and the proposed next step.
-#[derive(Debug, Clone)]
-pub struct Dopri5<Y> {
-    t: f64,
-    y: Y,
-    dy: Y,
-    h: f64,
-    h_max: f64,
-    tol: Tolerances,
-    max_steps: u64,
-    previous_error: f64,
-    rejected_last: bool,
-    consecutive_rejections: u64,
-    pub stats: SolverStats,
-}
+/// The Dormand-Prince 5(4) pair: six evaluations of `f` per step (the seventh is the next
+/// step's first, FSAL).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Dopri5;
 
-impl<Y: Components> Dopri5<Y> {
-    /// Starts at `(t, y)` with the initial step of Hairer's `hinit` (two evaluations of `f`).
-    pub fn new<F>(f: &mut F, t: f64, y: Y, tol: Tolerances, h_max: f64, max_steps: u64) -> Result<Self, Divergence>
-    where
-        F: FnMut(f64, &Y) -> Result<Y, &'static str>,
-    {
-        let dy = f(t, &y).map_err(|e| Divergence::new(t, e))?;
-        let stats = SolverStats { rhs_evaluations: 1, ..SolverStats::default() };
-        let mut solver = Self {
-            t,
-            y,
-            dy,
-            h: h_max,
-            h_max,
-            tol,
-            max_steps,
-            previous_error: 1e-4,
-            rejected_last: false,
-            consecutive_rejections: 0,
-            stats,
-        };
-        solver.h = solver.initial_step(f);
-        Ok(solver)
+impl<Y: Components, S: Rhs<Y> + ?Sized> Method<Y, S> for Dopri5 {
+    type Step = Step<Y>;
+
+    fn name(&self) -> &'static str {
+        "dopri5"
+    }
+
+    fn control(&self) -> Control {
+        CONTROL
     }
 
     /// Hairer's starting step: an explicit Euler step of size `0.01 |y| / |y'|`, then the
     /// step at which a fifth-order method would make an error of `tol` given the change of `y'`.
-    fn initial_step<F>(&mut self, f: &mut F) -> f64
-    where
-        F: FnMut(f64, &Y) -> Result<Y, &'static str>,
-    {
-        let scale: Vec<f64> =
-            self.y.components().as_ref().iter().map(|v| self.tol.atol + self.tol.rtol * v.abs()).collect();
+    fn initial_step(&self, sys: &S, at: &Start<Y>, tol: &Tolerances, h_max: f64, stats: &mut SolverStats) -> f64 {
+        let scale: Vec<f64> = at.y.components().as_ref().iter().map(|v| tol.atol + tol.rtol * v.abs()).collect();
         let norm = |v: &Y| rms_scaled(v.components().as_ref(), &scale);
-        let (d0, d1) = (norm(&self.y), norm(&self.dy));
-        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 }.min(self.h_max);
-        self.stats.rhs_evaluations += 1;
-        let d2 = match f(self.t + h0, &(self.y + self.dy * h0)) {
-            Ok(dy1) => norm(&(dy1 + self.dy * -1.0)) / h0,
+        let (d0, d1) = (norm(&at.y), norm(&at.dy));
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 }.min(h_max);
+        stats.rhs_evaluations += 1;
+        let d2 = match sys.rates(at.t + h0, &(at.y + at.dy * h0)) {
+            Ok(dy1) => norm(&(dy1 + at.dy * -1.0)) / h0,
             Err(_) => return h0,
         };
         let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { powf(0.01 / d1.max(d2), 0.2) };
-        (100.0 * h0).min(h1).min(self.h_max)
+        (100.0 * h0).min(h1).min(h_max)
     }
 
-    pub fn time(&self) -> f64 {
-        self.t
-    }
-
-    /// Continues from `(t, y)` after the engine changed the state (a projection) or
-    /// crossed a breakpoint: `f` is evaluated anew at `t_eval` (the right-hand limit
-    /// just after a breakpoint) and the step controller forgets its history.
-    pub fn restart<F>(&mut self, f: &mut F, t: f64, t_eval: f64, y: Y) -> Result<(), Divergence>
-    where
-        F: FnMut(f64, &Y) -> Result<Y, &'static str>,
-    {
-        self.stats.rhs_evaluations += 1;
-        self.dy = f(t_eval, &y).map_err(|e| Divergence::new(t, e))?;
-        self.t = t;
-        self.y = y;
-        self.previous_error = 1e-4;
-        self.rejected_last = false;
-        Ok(())
-    }
-
-    /// Takes one accepted step that ends at `t_stop` at the latest (exactly there when
-    /// it reaches it), rejecting and retrying smaller steps as the error estimate asks.
-    /// A stage `f` cannot evaluate (a singular control law) counts as a rejection; the
-    /// run fails when the step underflows or the step budget is spent.
-    pub fn step<F>(&mut self, f: &mut F, t_stop: f64) -> Result<Step<Y>, Divergence>
-    where
-        F: FnMut(f64, &Y) -> Result<Y, &'static str>,
-    {
-        let (t, y, k1) = (self.t, self.y, self.dy);
-        loop {
-            if self.stats.accepted + self.stats.rejected >= self.max_steps {
-                return Err(Divergence::new(t, format!("dopri5 exceeded the budget of {} steps; tighten nothing, loosen rtol/atol or check the scenario", self.max_steps)));
-            }
-            let proposed = self.h.min(self.h_max);
-            // Land on t_stop instead of leaving a sliver before it.
-            let reaches = t + 1.01 * proposed >= t_stop;
-            let h = if reaches { t_stop - t } else { proposed };
-            if h <= 1e-12 * t.abs().max(1.0) {
-                return Err(Divergence::new(
-                    t,
-                    "dopri5 step size underflow: the closed loop is singular or too stiff here",
-                ));
-            }
-            let trial = self.trial(f, t, &y, &k1, h);
-            self.stats.rhs_evaluations += 6;
-            let (y1, k7, r5, err) = match trial {
-                Ok(out) if out.3.is_finite() => out,
-                _ => {
-                    self.reject(h / MAX_SHRINK);
-                    continue;
-                }
-            };
-            let fac11 = powf(err, EXPONENT);
-            if err <= 1.0 {
-                let fac = (fac11 / powf(self.previous_error, BETA) / SAFETY).clamp(1.0 / MAX_GROWTH, MAX_SHRINK);
-                let mut h_new = h / fac;
-                if self.rejected_last {
-                    h_new = h_new.min(h);
-                }
-                if reaches && h < proposed {
-                    // A step cut short says little about the step the dynamics allow.
-                    h_new = h_new.max(proposed);
-                }
-                self.previous_error = err.max(1e-4);
-                self.rejected_last = false;
-                self.consecutive_rejections = 0;
-                self.stats.record_accepted(h);
-                let t1 = if reaches { t_stop } else { t + h };
-                let ydiff = y1 + y * -1.0;
-                let bspl = k1 * h + ydiff * -1.0;
-                let r = [y, ydiff, bspl, ydiff + k7 * -h + bspl * -1.0, r5];
-                self.t = t1;
-                self.y = y1;
-                self.dy = k7;
-                self.h = h_new;
-                return Ok(Step { t0: t, t1, y1, h, r });
-            }
-            // A second failure in a row means the error does not scale like h^5 here (a
-            // kink the step straddles): shrink by the most at once, as CVODE does.
-            let shrink = if self.consecutive_rejections > 0 { MAX_SHRINK } else { (fac11 / SAFETY).min(MAX_SHRINK) };
-            self.reject(h / shrink);
-        }
-    }
-
-    fn reject(&mut self, h_new: f64) {
-        self.h = h_new;
-        self.rejected_last = true;
-        self.stats.rejected += 1;
-        self.consecutive_rejections += 1;
-        self.stats.max_consecutive_rejections = self.stats.max_consecutive_rejections.max(self.consecutive_rejections);
-    }
-
-    /// The six new stages of a step of size `h`: the fifth-order solution, its derivative
-    /// (FSAL), the fifth dense-output coefficient and the scaled error norm.
-    #[allow(clippy::type_complexity)]
-    fn trial<F>(&self, f: &mut F, t: f64, y: &Y, k1: &Y, h: f64) -> Result<(Y, Y, Y, f64), &'static str>
-    where
-        F: FnMut(f64, &Y) -> Result<Y, &'static str>,
-    {
-        let y = *y;
-        let k1 = *k1;
+    /// The six new stages of a step of size `h`: the fifth-order solution with its dense
+    /// output, its derivative (FSAL) and the scaled error norm.
+    fn trial(
+        &mut self,
+        sys: &S,
+        at: &Start<Y>,
+        h: f64,
+        t1: f64,
+        tol: &Tolerances,
+        stats: &mut SolverStats,
+    ) -> Option<(Step<Y>, Y, f64)> {
+        stats.rhs_evaluations += 6;
+        let (t, y, k1) = (at.t, at.y, at.dy);
+        let f = |t: f64, y: &Y| sys.rates(t, y).ok();
         let k2 = f(t + C2 * h, &(y + k1 * (A21 * h)))?;
         let k3 = f(t + C3 * h, &(y + (k1 * A31 + k2 * A32) * h))?;
         let k4 = f(t + C4 * h, &(y + (k1 * A41 + k2 * A42 + k3 * A43) * h))?;
@@ -318,13 +142,10 @@ impl<Y: Components> Dopri5<Y> {
         let k7 = f(t + h, &y1)?;
         let error = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
         let r5 = (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h;
-        let (a, b, e) = (y.components(), y1.components(), error.components());
-        let (mut sum, n) = (0.0, e.as_ref().len());
-        for i in 0..n {
-            let scale = self.tol.atol + self.tol.rtol * a.as_ref()[i].abs().max(b.as_ref()[i].abs());
-            sum += (e.as_ref()[i] / scale).powi(2);
-        }
-        Ok((y1, k7, r5, (sum / n as f64).sqrt()))
+        let ydiff = y1 + y * -1.0;
+        let bspl = k1 * h + ydiff * -1.0;
+        let r = [y, ydiff, bspl, ydiff + k7 * -h + bspl * -1.0, r5];
+        Some((Step { t0: t, t1, y1, h, r }, k7, tol.error_norm(&y, &y1, &error)))
     }
 }
 
@@ -335,6 +156,7 @@ fn rms_scaled(v: &[f64], scale: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::adaptive::Integrator;
     use nalgebra::Vector2;
 
     impl Components for Vector2<f64> {
@@ -346,16 +168,16 @@ mod tests {
 
     /// The harmonic oscillator y'' = -y from (1, 0) to t = 10 at `rtol`; returns the error and the stats.
     fn oscillator(rtol: f64) -> (f64, SolverStats, f64) {
-        let mut f = |_t: f64, y: &Vector2<f64>| Ok(Vector2::new(y[1], -y[0]));
+        let f = |_t: f64, y: &Vector2<f64>| Ok(Vector2::new(y[1], -y[0]));
         let tol = Tolerances { rtol, atol: rtol };
-        let mut s = Dopri5::new(&mut f, 0.0, Vector2::new(1.0, 0.0), tol, 1.0, 100_000).unwrap();
+        let mut s = Integrator::new(Dopri5, &f, 0.0, Vector2::new(1.0, 0.0), tol, 1.0, 100_000).unwrap();
         let mut dense_error: f64 = 0.0;
         while s.time() < 10.0 {
-            let step = s.step(&mut f, 10.0).unwrap();
+            let step = s.step(&f, 10.0).unwrap();
             let mid = 0.5 * (step.t0 + step.t1);
             dense_error = dense_error.max((step.at(mid)[0] - mid.cos()).abs());
         }
-        let y = s.y;
+        let y = *s.state();
         (((y[0] - 10f64.cos()).powi(2) + (y[1] + 10f64.sin()).powi(2)).sqrt(), s.stats, dense_error)
     }
 
@@ -374,25 +196,25 @@ mod tests {
 
     #[test]
     fn lands_exactly_on_the_stop_time() {
-        let mut f = |_t: f64, y: &Vector2<f64>| Ok(Vector2::new(-y[0], 0.0));
+        let f = |_t: f64, y: &Vector2<f64>| Ok(Vector2::new(-y[0], 0.0));
         let tol = Tolerances { rtol: 1e-6, atol: 1e-9 };
-        let mut s = Dopri5::new(&mut f, 0.0, Vector2::new(1.0, 0.0), tol, 10.0, 1000).unwrap();
+        let mut s = Integrator::new(Dopri5, &f, 0.0, Vector2::new(1.0, 0.0), tol, 10.0, 1000).unwrap();
         let mut last = 0.0;
         while s.time() < 0.3 {
-            last = s.step(&mut f, 0.3).unwrap().t1;
+            last = s.step(&f, 0.3).unwrap().t1;
         }
         assert_eq!(last, 0.3);
-        assert!((s.y[0] - (-0.3f64).exp()).abs() < 1e-7);
+        assert!((s.state()[0] - (-0.3f64).exp()).abs() < 1e-7);
     }
 
     #[test]
     fn a_failing_stage_shrinks_the_step() {
         // f fails beyond y = 2 (as the control law fails near a singular state): the steps shrink.
-        let mut f = |_t: f64, y: &Vector2<f64>| if y[0] > 2.0 { Err("singular") } else { Ok(Vector2::new(1.0, 0.0)) };
+        let f = |_t: f64, y: &Vector2<f64>| if y[0] > 2.0 { Err("singular") } else { Ok(Vector2::new(1.0, 0.0)) };
         let tol = Tolerances { rtol: 1e-6, atol: 1e-6 };
-        let mut s = Dopri5::new(&mut f, 0.0, Vector2::new(0.0, 0.0), tol, 10.0, 10_000).unwrap();
+        let mut s = Integrator::new(Dopri5, &f, 0.0, Vector2::new(0.0, 0.0), tol, 10.0, 10_000).unwrap();
         let err = loop {
-            match s.step(&mut f, 10.0) {
+            match s.step(&f, 10.0) {
                 Ok(_) => continue,
                 Err(e) => break e,
             }

@@ -2,8 +2,8 @@
 //!
 //! - **continuous**: plant and controller as one ODE (17 states), the control law
 //!   evaluated at every stage; classic RK4 with a fixed `step`, or dopri5
-//!   ([`crate::dopri5`]) or a Rosenbrock method ([`crate::rosenbrock`]) under error
-//!   control, stopping at the signals' breakpoints;
+//!   ([`crate::dopri5`]) or a Rosenbrock method ([`crate::rosenbrock`]) under the error
+//!   control of [`crate::adaptive`], stopping at the signals' breakpoints;
 //! - **sampled**: the two units of [`crate::cosim`] under a Gauss-Seidel master with
 //!   communication step `comm_step`, exactly as an FMI master runs the two FMUs.
 
@@ -13,9 +13,10 @@ use std::ops::{Add, Mul};
 use nalgebra::{SMatrix, SVector, Vector3};
 use num_dual::DualSVec64;
 
+use crate::adaptive::{Components, Dense, Integrator, Method, Rhs, SolverStats, Tolerances};
 use crate::controller::{Controller, ControllerState, CONTROLLER_STATES};
 use crate::cosim::{ControllerUnit, PlantProfiles, PlantUnit, SignalSet};
-use crate::dopri5::{self, Components, Dopri5, SolverStats, Tolerances};
+use crate::dopri5::Dopri5;
 use crate::error::Divergence;
 use crate::faults::{Actuators, SensorBias};
 use crate::fdi::FaultDetector;
@@ -26,7 +27,7 @@ use crate::plant::{lift, LoopScalar, NonAffinePlant};
 use crate::reference::ReferenceModel;
 use crate::result::{Cancelled, Recording, RunSummary, Sample, SampleSink, SimResult, Status};
 use crate::rk4;
-use crate::rosenbrock::{self, Rosenbrock, StateVector};
+use crate::rosenbrock::{self, Jacobian, Rosenbrock, StateVector};
 use crate::scenario::{Mode, Scenario, Solver, MAX_STEPS};
 use crate::uav::Uav;
 
@@ -43,9 +44,10 @@ pub fn run(scenario: &Scenario, sink: &mut dyn SampleSink) -> Result<RunSummary,
     let mut run = Recorder::new(sink, scenario);
     let outcome = match (scenario.mode, scenario.solver) {
         (Mode::Continuous, Solver::Rk4) => continuous_rk4(scenario, &mut run),
-        (Mode::Continuous, Solver::Dopri5) => continuous_adaptive::<Dopri5<ClosedLoop>>(scenario, &mut run),
-        (Mode::Continuous, Solver::Ros4 | Solver::Rodas3) => {
-            continuous_adaptive::<Rosenbrock<ClosedLoop, CLOSED_LOOP_STATES>>(scenario, &mut run)
+        (Mode::Continuous, Solver::Dopri5) => continuous_adaptive(scenario, &mut run, Dopri5),
+        (Mode::Continuous, Solver::Ros4) => continuous_adaptive(scenario, &mut run, Rosenbrock::new(rosenbrock::ROS4)),
+        (Mode::Continuous, Solver::Rodas3) => {
+            continuous_adaptive(scenario, &mut run, Rosenbrock::new(rosenbrock::RODAS3))
         }
         (Mode::Sampled, _) => sampled(scenario, &mut run),
     };
@@ -363,83 +365,34 @@ fn continuous_rk4(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
     Ok(())
 }
 
-/// An error-controlled stepper with dense output, driven one accepted step at a time over
-/// the closed loop `lp`.
-trait Adaptive: Sized {
-    type Step;
-    fn start(s: &Scenario, lp: &Continuous, y0: ClosedLoop, tol: Tolerances) -> Result<Self, Divergence>;
-    fn time(&self) -> f64;
-    fn step(&mut self, lp: &Continuous, t_stop: f64) -> Result<Self::Step, Divergence>;
-    fn restart(&mut self, lp: &Continuous, t: f64, t_eval: f64, y: ClosedLoop) -> Result<(), Divergence>;
-    fn stats(&self) -> SolverStats;
-    /// The step's end, the state there and the state at `t` within the step.
-    fn end(step: &Self::Step) -> (f64, ClosedLoop);
-    fn at(step: &Self::Step, t: f64) -> ClosedLoop;
-}
-
-/// The closed loop's right-hand side as the steppers call it.
-fn rhs(lp: &Continuous) -> impl FnMut(f64, &ClosedLoop) -> Result<ClosedLoop, &'static str> + '_ {
-    |t, y| lp.rhs(t, y)
-}
-
-impl Adaptive for Dopri5<ClosedLoop> {
-    type Step = dopri5::Step<ClosedLoop>;
-    fn start(s: &Scenario, lp: &Continuous, y0: ClosedLoop, tol: Tolerances) -> Result<Self, Divergence> {
-        Dopri5::new(&mut rhs(lp), 0.0, y0, tol, s.duration, MAX_STEPS)
-    }
-    fn time(&self) -> f64 {
-        Dopri5::time(self)
-    }
-    fn step(&mut self, lp: &Continuous, t_stop: f64) -> Result<Self::Step, Divergence> {
-        Dopri5::step(self, &mut rhs(lp), t_stop)
-    }
-    fn restart(&mut self, lp: &Continuous, t: f64, t_eval: f64, y: ClosedLoop) -> Result<(), Divergence> {
-        Dopri5::restart(self, &mut rhs(lp), t, t_eval, y)
-    }
-    fn stats(&self) -> SolverStats {
-        self.stats
-    }
-    fn end(step: &Self::Step) -> (f64, ClosedLoop) {
-        (step.t1, step.y1)
-    }
-    fn at(step: &Self::Step, t: f64) -> ClosedLoop {
-        step.at(t)
+impl Rhs<ClosedLoop> for Continuous {
+    #[inline]
+    fn rates(&self, t: f64, y: &ClosedLoop) -> Result<ClosedLoop, &'static str> {
+        self.rhs(t, y)
     }
 }
 
-impl Adaptive for Rosenbrock<ClosedLoop, CLOSED_LOOP_STATES> {
-    type Step = rosenbrock::Step<ClosedLoop>;
-    fn start(s: &Scenario, lp: &Continuous, y0: ClosedLoop, tol: Tolerances) -> Result<Self, Divergence> {
-        let method = if s.solver == Solver::Rodas3 { rosenbrock::RODAS3 } else { rosenbrock::ROS4 };
-        Rosenbrock::new(method, &mut rhs(lp), 0.0, y0, tol, s.duration, MAX_STEPS)
-    }
-    fn time(&self) -> f64 {
-        Rosenbrock::time(self)
-    }
-    fn step(&mut self, lp: &Continuous, t_stop: f64) -> Result<Self::Step, Divergence> {
-        Rosenbrock::step(self, &mut rhs(lp), t_stop)
-    }
-    fn restart(&mut self, lp: &Continuous, t: f64, t_eval: f64, y: ClosedLoop) -> Result<(), Divergence> {
-        Rosenbrock::restart(self, &mut rhs(lp), t, t_eval, y)
-    }
-    fn stats(&self) -> SolverStats {
-        self.stats
-    }
-    fn end(step: &Self::Step) -> (f64, ClosedLoop) {
-        (step.t1, step.y1)
-    }
-    fn at(step: &Self::Step, t: f64) -> ClosedLoop {
-        step.at(t)
+impl Jacobian<ClosedLoop, CLOSED_LOOP_STATES> for Continuous {
+    fn jacobian(
+        &self,
+        t: f64,
+        y: &ClosedLoop,
+    ) -> Result<SMatrix<f64, CLOSED_LOOP_STATES, CLOSED_LOOP_STATES>, &'static str> {
+        Continuous::jacobian(self, t, y)
     }
 }
 
 /// Continuous mode with an adaptive solver (dopri5, ros4, rodas3): error-controlled steps
 /// that end exactly at every breakpoint of the signals, output samples from the dense
 /// output, metrics at every step end and every sample.
-fn continuous_adaptive<S: Adaptive>(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
+fn continuous_adaptive<M: Method<ClosedLoop, Continuous>>(
+    s: &Scenario,
+    run: &mut Recorder,
+    method: M,
+) -> Result<(), Stop> {
     let (lp, y0) = Continuous::new(s);
     let tol = Tolerances { rtol: s.rtol, atol: s.atol };
-    let mut solver = S::start(s, &lp, y0, tol)?;
+    let mut solver = Integrator::new(method, &lp, 0.0, y0, tol, s.duration, MAX_STEPS)?;
     let outputs = ((s.duration / s.output_interval) - 1e-9).ceil().max(1.0) as usize;
     let output_time = |j: usize| if j == outputs { s.duration } else { j as f64 * s.output_interval };
     let output = |t: f64, y: &ClosedLoop, run: &mut Recorder| -> Result<(), Stop> {
@@ -447,19 +400,19 @@ fn continuous_adaptive<S: Adaptive>(s: &Scenario, run: &mut Recorder) -> Result<
         lp.measure(run, t, y, &u);
         run.output(&lp.sample(t, y, u, r))
     };
-    let drive = |solver: &mut S, run: &mut Recorder| -> Result<(), Stop> {
+    let drive = |solver: &mut Integrator<ClosedLoop, M>, run: &mut Recorder| -> Result<(), Stop> {
         output(0.0, &y0, run)?;
         let mut j = 1;
         while solver.time() < s.duration {
             let t = solver.time();
             let stop = lp.next_breakpoint(t).map_or(s.duration, |b| b.min(s.duration));
             let step = solver.step(&lp, stop)?;
-            let (t1, mut y1) = S::end(&step);
+            let (t1, mut y1) = step.end();
             lp.check(t1, &y1)?;
             let mut sampled_end = false;
             while j <= outputs && output_time(j) <= t1 {
                 let t_out = output_time(j);
-                let mut y = S::at(&step, t_out);
+                let mut y = step.at(t_out);
                 lp.controller.project(&mut y.c);
                 output(t_out, &y, run)?;
                 sampled_end = t_out == t1;
@@ -481,7 +434,7 @@ fn continuous_adaptive<S: Adaptive>(s: &Scenario, run: &mut Recorder) -> Result<
         Ok(())
     };
     let outcome = drive(&mut solver, run);
-    run.stats = solver.stats();
+    run.stats = solver.stats;
     outcome
 }
 

@@ -2,6 +2,7 @@
 //! semantics, its integrators, the mission's reference response, and what a run returns
 //! (metrics, result). Imports the model and the documents.
 
+pub mod adaptive;
 pub mod cosim;
 pub mod dopri5;
 pub mod engine;

@@ -7,7 +7,7 @@ use serde::de::Error as _;
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use crate::dopri5::SolverStats;
+use crate::adaptive::SolverStats;
 use crate::metrics::Metrics;
 
 /// Every output signal: name, unit, description. The order is the column order.

@@ -5,26 +5,24 @@
 //!
 //! Each stage solves one linear system with `I / (h gamma) - J`, `J = df/dy` at the step's
 //! start, so the steps are limited by the local error alone (the methods are L-stable).
-//! `J` is taken by forward differences of the closed loop itself (one evaluation per state,
-//! Hairer & Wanner's increments `sqrt(eps max(1e-5, |y_j|))`), `df/dt` likewise; both are
-//! kept while rejected steps retry from the same state, so a rejection costs a factorization
-//! and the stages only. Dense output: the cubic Hermite polynomial of `y0, f0, y1, f1`
-//! (`f1` is the next step's first stage).
+//! `J` is the system's exact Jacobian ([`Jacobian`]: the closed loop's, by dual numbers);
+//! `df/dt` is one forward difference in time (one evaluation of `f`: the loop depends on
+//! time only through its piecewise linear signals, whose corners are breakpoints the steps
+//! stop on). Both are kept while rejected steps retry from the same state, so a rejection
+//! costs a factorization and the stages only. Dense output: the cubic Hermite polynomial of
+//! `y0, f0, y1, f1` (`f1` is the next step's first stage).
 //!
 //! Coefficients in the form of Sandu et al. (1997, *Benchmarking stiff ODE solvers for
 //! atmospheric chemistry II: Rosenbrock solvers*, the KPP integrators): stage `i` solves
 //! `(I/(h gamma) - J) K_i = f(t + alpha_i h, y + sum a_ij K_j) + sum (c_ij / h) K_j + gamma_i h f_t`,
 //! `y1 = y + sum m_i K_i`, error `sum e_i K_i`. The step controller is theirs
-//! (factor `0.9 err^(-1/elo)` in `[0.2, 6]`, no growth right after a rejection).
-//!
-//! Like dopri5, the stepper is driven one accepted step at a time by the engine, which
-//! keeps the breakpoints, the projection and the restarts; the state is a `Copy` struct
-//! and the linear algebra runs on fixed-size matrices, so a step does not allocate.
+//! (factor `0.9 err^(-1/elo)` in `[0.2, 6]`, no growth right after a rejection), in the
+//! driver of [`crate::adaptive`]; the linear algebra runs on fixed-size matrices, so a step
+//! does not allocate.
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::dopri5::{Components, SolverStats, Tolerances};
-use crate::error::Divergence;
+use crate::adaptive::{Components, Control, Dense, Method, Rhs, SolverStats, Start, Tolerances};
 
 /// A state of `N` components that converts to and from a fixed-size vector.
 pub trait StateVector<const N: usize>: Components {
@@ -32,9 +30,14 @@ pub trait StateVector<const N: usize>: Components {
     fn from_vector(v: &SVector<f64, N>) -> Self;
 }
 
+/// A system that gives its exact Jacobian `df/dy` at `(t, y)`.
+pub trait Jacobian<Y, const N: usize>: Rhs<Y> {
+    fn jacobian(&self, t: f64, y: &Y) -> Result<SMatrix<f64, N, N>, &'static str>;
+}
+
 /// A four-stage Rosenbrock method with an embedded error estimate.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Method {
+pub struct Tableau {
     /// The method's name, as the scenario's `"solver"` spells it.
     pub name: &'static str,
     gamma: f64,
@@ -52,7 +55,7 @@ pub struct Method {
 }
 
 /// RODAS3 (Sandu et al. 1997): order 3(2), stiffly accurate and L-stable, three evaluations of `f` per step.
-pub const RODAS3: Method = Method {
+pub const RODAS3: Tableau = Tableau {
     name: "rodas3",
     gamma: 0.5,
     a: [0.0, 2.0, 0.0, 2.0, 0.0, 1.0],
@@ -69,7 +72,7 @@ pub const RODAS3: Method = Method {
 #[allow(clippy::excessive_precision)]
 /// ROS4 (Hairer & Wanner, *Solving ODEs II*, section IV.7, with Shampine's L-stable
 /// coefficients): order 4(3), three evaluations of `f` per step.
-pub const ROS4: Method = Method {
+pub const ROS4: Tableau = Tableau {
     name: "ros4",
     gamma: 0.572_82,
     a: [2.0, 1.867_943_637_803_922, 0.234_444_971_139_915_6, 1.867_943_637_803_922, 0.234_444_971_139_915_6, 0.0],
@@ -89,13 +92,6 @@ pub const ROS4: Method = Method {
     elo: 4.0,
 };
 
-// Step-size controller (Sandu et al.).
-const SAFETY: f64 = 0.9;
-const MAX_GROWTH: f64 = 6.0;
-const MAX_SHRINK: f64 = 5.0;
-/// The step after two rejections in a row: a tenth.
-const REPEATED_SHRINK: f64 = 10.0;
-
 /// One accepted step `[t0, t1]` with its cubic Hermite continuous extension.
 #[derive(Debug, Clone, Copy)]
 pub struct Step<Y> {
@@ -107,9 +103,13 @@ pub struct Step<Y> {
     hf1: Y,
 }
 
-impl<Y: Components> Step<Y> {
-    /// The state at `t` in `[t0, t1]` (third order; exactly `y1` at `t1`).
-    pub fn at(&self, t: f64) -> Y {
+impl<Y: Components> Dense<Y> for Step<Y> {
+    fn end(&self) -> (f64, Y) {
+        (self.t1, self.y1)
+    }
+
+    /// Third order.
+    fn at(&self, t: f64) -> Y {
         if t >= self.t1 {
             return self.y1;
         }
@@ -121,191 +121,65 @@ impl<Y: Components> Step<Y> {
     }
 }
 
-/// The stepper: the state at `t`, `f` there (evaluated at `t_eval`, the right-hand limit
-/// after a breakpoint), and the proposed next step.
+/// The stepper: a tableau, and `J`, `df/dt` at the state steps are tried from.
 #[derive(Debug, Clone)]
-pub struct Rosenbrock<Y, const N: usize> {
-    method: Method,
-    t: f64,
-    t_eval: f64,
-    y: Y,
-    dy: Y,
-    h: f64,
-    h_max: f64,
-    tol: Tolerances,
-    max_steps: u64,
-    rejected_last: bool,
-    consecutive_rejections: u64,
-    pub stats: SolverStats,
+pub struct Rosenbrock<const N: usize> {
+    tableau: Tableau,
+    jac: SMatrix<f64, N, N>,
+    ft: SVector<f64, N>,
 }
 
-impl<Y: StateVector<N>, const N: usize> Rosenbrock<Y, N> {
-    /// Starts at `(t, y)` with a first step of `h0` (the controller grows it sixfold per step).
-    pub fn new<F>(
-        method: Method,
-        f: &mut F,
-        t: f64,
-        y: Y,
-        tol: Tolerances,
-        h_max: f64,
-        max_steps: u64,
-    ) -> Result<Self, Divergence>
-    where
-        F: FnMut(f64, &Y) -> Result<Y, &'static str>,
-    {
-        let dy = f(t, &y).map_err(|e| Divergence::new(t, e))?;
-        let stats = SolverStats { rhs_evaluations: 1, ..SolverStats::default() };
-        let h = (1e-4f64).min(h_max);
-        Ok(Self {
-            method,
-            t,
-            t_eval: t,
-            y,
-            dy,
-            h,
-            h_max,
-            tol,
-            max_steps,
-            rejected_last: false,
-            consecutive_rejections: 0,
-            stats,
-        })
+impl<const N: usize> Rosenbrock<N> {
+    pub fn new(tableau: Tableau) -> Self {
+        Self { tableau, jac: SMatrix::zeros(), ft: SVector::zeros() }
+    }
+}
+
+impl<Y: StateVector<N>, S: Jacobian<Y, N> + ?Sized, const N: usize> Method<Y, S> for Rosenbrock<N> {
+    type Step = Step<Y>;
+
+    fn name(&self) -> &'static str {
+        self.tableau.name
     }
 
-    pub fn time(&self) -> f64 {
-        self.t
+    fn control(&self) -> Control {
+        Control::Elementary { order: self.tableau.elo }
     }
 
-    /// Continues from `(t, y)` after the engine changed the state (a projection) or crossed
-    /// a breakpoint: `f` (and the next Jacobian) is evaluated at `t_eval`.
-    pub fn restart<F>(&mut self, f: &mut F, t: f64, t_eval: f64, y: Y) -> Result<(), Divergence>
-    where
-        F: FnMut(f64, &Y) -> Result<Y, &'static str>,
-    {
-        self.stats.rhs_evaluations += 1;
-        self.dy = f(t_eval, &y).map_err(|e| Divergence::new(t, e))?;
-        self.t = t;
-        self.t_eval = t_eval;
-        self.y = y;
-        self.rejected_last = false;
+    /// A tenth of a millisecond (the controller grows it sixfold per step).
+    fn initial_step(&self, _: &S, _: &Start<Y>, _: &Tolerances, h_max: f64, _: &mut SolverStats) -> f64 {
+        (1e-4f64).min(h_max)
+    }
+
+    /// `df/dy` (exact) and `df/dt` (one forward difference) at `(t_eval, y)`.
+    fn prepare(&mut self, sys: &S, at: &Start<Y>, stats: &mut SolverStats) -> Result<(), &'static str> {
+        self.jac = sys.jacobian(at.t_eval, &at.y)?;
+        let dt = f64::EPSILON.sqrt() * at.t_eval.abs().max(1.0);
+        self.ft = (sys.rates(at.t_eval + dt, &at.y)?.to_vector() - at.dy.to_vector()) / dt;
+        stats.rhs_evaluations += 1;
+        stats.jacobian_evaluations += 1;
         Ok(())
     }
 
-    /// `df/dy` and `df/dt` at `(t_eval, y)` by forward differences.
-    fn jacobian<F>(&mut self, f: &mut F) -> Result<(SMatrix<f64, N, N>, SVector<f64, N>), &'static str>
-    where
-        F: FnMut(f64, &Y) -> Result<Y, &'static str>,
-    {
-        let y = self.y.to_vector();
-        let f0 = self.dy.to_vector();
-        let mut jac = SMatrix::<f64, N, N>::zeros();
-        for j in 0..N {
-            let delta = (f64::EPSILON * y[j].abs().max(1e-5)).sqrt();
-            let mut yj = y;
-            yj[j] += delta;
-            let fj = f(self.t_eval, &Y::from_vector(&yj))?.to_vector();
-            jac.set_column(j, &((fj - f0) / delta));
-        }
-        let dt = f64::EPSILON.sqrt() * self.t_eval.abs().max(1.0);
-        let ft = (f(self.t_eval + dt, &self.y)?.to_vector() - f0) / dt;
-        self.stats.rhs_evaluations += N as u64 + 1;
-        self.stats.jacobian_evaluations += 1;
-        Ok((jac, ft))
-    }
-
-    /// Takes one accepted step that ends at `t_stop` at the latest (exactly there when it
-    /// reaches it), rejecting and retrying smaller steps as the error estimate asks. A stage
-    /// `f` cannot evaluate (or a singular iteration matrix) counts as a rejection; the run
-    /// fails when the step underflows or the step budget is spent.
-    pub fn step<F>(&mut self, f: &mut F, t_stop: f64) -> Result<Step<Y>, Divergence>
-    where
-        F: FnMut(f64, &Y) -> Result<Y, &'static str>,
-    {
-        let t = self.t;
-        let (jac, ft) = self.jacobian(f).map_err(|e| Divergence::new(t, e))?;
-        loop {
-            if self.stats.accepted + self.stats.rejected >= self.max_steps {
-                return Err(Divergence::new(
-                    t,
-                    format!(
-                        "{} exceeded the budget of {} steps; loosen rtol/atol or check the scenario",
-                        self.method.name, self.max_steps
-                    ),
-                ));
-            }
-            let proposed = self.h.min(self.h_max);
-            let reaches = t + 1.01 * proposed >= t_stop;
-            let h = if reaches { t_stop - t } else { proposed };
-            if h <= 1e-12 * t.abs().max(1.0) {
-                return Err(Divergence::new(
-                    t,
-                    format!("{} step size underflow: the closed loop is singular here", self.method.name),
-                ));
-            }
-            let t1 = if reaches { t_stop } else { t + h };
-            let (y1, f1, err) = match self.trial(f, &jac, &ft, h, t1) {
-                Ok(out) if out.2.is_finite() => out,
-                _ => {
-                    self.reject(h / MAX_SHRINK);
-                    continue;
-                }
-            };
-            let fac = (SAFETY / crate::math::powf(err, 1.0 / self.method.elo)).clamp(1.0 / MAX_SHRINK, MAX_GROWTH);
-            if err <= 1.0 {
-                let mut h_new = h * fac;
-                if self.rejected_last {
-                    h_new = h_new.min(h);
-                }
-                if reaches && h < proposed {
-                    h_new = h_new.max(proposed);
-                }
-                self.rejected_last = false;
-                self.consecutive_rejections = 0;
-                self.stats.record_accepted(h);
-                let step = Step { t0: t, t1, y1, y0: self.y, hf0: self.dy * h, hf1: f1 * h };
-                self.t = t1;
-                self.t_eval = t1;
-                self.y = y1;
-                self.dy = f1;
-                self.h = h_new;
-                return Ok(step);
-            }
-            let h_new = if self.consecutive_rejections > 0 { h / REPEATED_SHRINK } else { h * fac };
-            self.reject(h_new);
-        }
-    }
-
-    fn reject(&mut self, h_new: f64) {
-        self.h = h_new;
-        self.rejected_last = true;
-        self.stats.rejected += 1;
-        self.consecutive_rejections += 1;
-        self.stats.max_consecutive_rejections = self.stats.max_consecutive_rejections.max(self.consecutive_rejections);
-    }
-
-    /// The stages of a step of size `h` ending at `t1`: the new state, `f` there and the
-    /// scaled error norm; `Err` when a stage cannot be evaluated or the iteration matrix is
-    /// singular (both retry a smaller step).
-    #[allow(clippy::type_complexity)]
-    fn trial<F>(
+    /// The stages of a step of size `h` ending at `t1`; when a stage cannot be
+    /// evaluated or the iteration matrix is singular (both retry a smaller step): `None`.
+    fn trial(
         &mut self,
-        f: &mut F,
-        jac: &SMatrix<f64, N, N>,
-        ft: &SVector<f64, N>,
+        sys: &S,
+        at: &Start<Y>,
         h: f64,
         t1: f64,
-    ) -> Result<(Y, Y, f64), ()>
-    where
-        F: FnMut(f64, &Y) -> Result<Y, &'static str>,
-    {
-        let m = &self.method;
-        let iteration = SMatrix::<f64, N, N>::identity() / (h * m.gamma) - jac;
-        self.stats.factorizations += 1;
+        tol: &Tolerances,
+        stats: &mut SolverStats,
+    ) -> Option<(Step<Y>, Y, f64)> {
+        let m = &self.tableau;
+        let iteration = SMatrix::<f64, N, N>::identity() / (h * m.gamma) - self.jac;
+        stats.factorizations += 1;
         // Singular only where h gamma is close to 1 / (an eigenvalue of J): a smaller step is regular.
-        let lu = Lu::new(iteration).ok_or(())?;
-        let y = self.y.to_vector();
+        let lu = Lu::new(iteration)?;
+        let y = at.y.to_vector();
         let mut k = [SVector::<f64, N>::zeros(); 4];
-        let mut fi = self.dy.to_vector();
+        let mut fi = at.dy.to_vector();
         for i in 0..4usize {
             let row = i * i.saturating_sub(1) / 2;
             if i > 0 && m.new_f[i] {
@@ -313,10 +187,10 @@ impl<Y: StateVector<N>, const N: usize> Rosenbrock<Y, N> {
                 for (kj, a) in k[..i].iter().zip(&m.a[row..row + i]) {
                     yi += kj * *a;
                 }
-                self.stats.rhs_evaluations += 1;
-                fi = f(self.t_eval + m.alpha[i] * h, &Y::from_vector(&yi)).map_err(drop)?.to_vector();
+                stats.rhs_evaluations += 1;
+                fi = sys.rates(at.t_eval + m.alpha[i] * h, &Y::from_vector(&yi)).ok()?.to_vector();
             }
-            let mut rhs = fi + ft * (m.gammas[i] * h);
+            let mut rhs = fi + self.ft * (m.gammas[i] * h);
             for (kj, c) in k[..i].iter().zip(&m.c[row..row + i]) {
                 rhs += kj * (c / h);
             }
@@ -328,15 +202,10 @@ impl<Y: StateVector<N>, const N: usize> Rosenbrock<Y, N> {
             error += ki * *ei;
         }
         let y1 = Y::from_vector(&y1);
-        self.stats.rhs_evaluations += 1;
-        let f1 = f(t1, &y1).map_err(drop)?;
-        let (a, b) = (self.y.components(), y1.components());
-        let mut sum = 0.0;
-        for i in 0..N {
-            let scale = self.tol.atol + self.tol.rtol * a.as_ref()[i].abs().max(b.as_ref()[i].abs());
-            sum += (error[i] / scale).powi(2);
-        }
-        Ok((y1, f1, (sum / N as f64).sqrt()))
+        stats.rhs_evaluations += 1;
+        let f1 = sys.rates(t1, &y1).ok()?;
+        let err = tol.error_norm(&at.y, &y1, &Y::from_vector(&error));
+        Some((Step { t0: at.t, t1, y1, y0: at.y, hf0: at.dy * h, hf1: f1 * h }, f1, err))
     }
 }
 
@@ -392,7 +261,8 @@ impl<const N: usize> Lu<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Vector2;
+    use crate::adaptive::Integrator;
+    use nalgebra::{Matrix2, Vector2};
 
     impl StateVector<2> for Vector2<f64> {
         fn to_vector(&self) -> Vector2<f64> {
@@ -403,30 +273,50 @@ mod tests {
         }
     }
 
+    /// A test problem: `f` and its Jacobian by hand.
+    struct Problem<F, J>(F, J);
+
+    impl<F: Fn(f64, &Vector2<f64>) -> Vector2<f64>, J> Rhs<Vector2<f64>> for Problem<F, J> {
+        fn rates(&self, t: f64, y: &Vector2<f64>) -> Result<Vector2<f64>, &'static str> {
+            Ok((self.0)(t, y))
+        }
+    }
+
+    impl<F: Fn(f64, &Vector2<f64>) -> Vector2<f64>, J: Fn(&Vector2<f64>) -> Matrix2<f64>> Jacobian<Vector2<f64>, 2>
+        for Problem<F, J>
+    {
+        fn jacobian(&self, _: f64, y: &Vector2<f64>) -> Result<Matrix2<f64>, &'static str> {
+            Ok((self.1)(y))
+        }
+    }
+
     /// A non-autonomous nonlinear problem with a known solution: `y = (sin t, 1/(1+t))`.
     fn exact(t: f64) -> Vector2<f64> {
         Vector2::new(t.sin(), 1.0 / (1.0 + t))
     }
 
-    /// Fixed steps of `h` over [0, 2] (a tolerance no step can violate); the final error.
-    fn fixed_steps(method: Method, h: f64) -> f64 {
+    /// Steps of `h` over [0, 2] (after the first steps' growth from 1e-4, under a tolerance
+    /// no step can violate); the final error.
+    fn fixed_steps(tableau: Tableau, h: f64) -> f64 {
         // y0' = cos t - (y0 - sin t), y1' = -y1^2.
-        let mut f = |t: f64, y: &Vector2<f64>| Ok(Vector2::new(t.cos() - (y[0] - t.sin()), -y[1] * y[1]));
+        let p = Problem(
+            |t: f64, y: &Vector2<f64>| Vector2::new(t.cos() - (y[0] - t.sin()), -y[1] * y[1]),
+            |y: &Vector2<f64>| Matrix2::new(-1.0, 0.0, 0.0, -2.0 * y[1]),
+        );
         let tol = Tolerances { rtol: 1e3, atol: 1e3 };
-        let mut s = Rosenbrock::new(method, &mut f, 0.0, exact(0.0), tol, h, 100_000).unwrap();
-        s.h = h;
+        let mut s = Integrator::new(Rosenbrock::new(tableau), &p, 0.0, exact(0.0), tol, h, 100_000).unwrap();
         while s.time() < 2.0 - 1e-12 {
-            s.step(&mut f, 2.0).unwrap();
+            s.step(&p, 2.0).unwrap();
         }
-        (s.y - exact(2.0)).norm()
+        (s.state() - exact(2.0)).norm()
     }
 
     #[test]
     fn convergence_orders() {
-        for (method, order) in [(ROS4, 4.0), (RODAS3, 3.0)] {
-            let (e1, e2) = (fixed_steps(method, 0.1), fixed_steps(method, 0.05));
+        for (tableau, order) in [(ROS4, 4.0), (RODAS3, 3.0)] {
+            let (e1, e2) = (fixed_steps(tableau, 0.1), fixed_steps(tableau, 0.05));
             let observed = (e1 / e2).log2();
-            assert!((observed - order).abs() < 0.5, "{}: errors {e1} {e2}, order {observed}", method.name);
+            assert!((observed - order).abs() < 0.5, "{}: errors {e1} {e2}, order {observed}", tableau.name);
         }
     }
 
@@ -435,21 +325,26 @@ mod tests {
         // y' = -1e4 (y - cos t): an explicit method needs h < 3e-4; the step follows the
         // slow solution cos t + 1e-4 sin t (to 1e-8).
         let slow = |t: f64| t.cos() + 1e-4 * t.sin();
-        for method in [ROS4, RODAS3] {
-            let mut f = |t: f64, y: &Vector2<f64>| Ok(Vector2::new(-1e4 * (y[0] - t.cos()), 0.0));
+        for tableau in [ROS4, RODAS3] {
+            let p = Problem(
+                |t: f64, y: &Vector2<f64>| Vector2::new(-1e4 * (y[0] - t.cos()), 0.0),
+                |_: &Vector2<f64>| Matrix2::new(-1e4, 0.0, 0.0, 0.0),
+            );
             let tol = Tolerances { rtol: 1e-6, atol: 1e-8 };
-            let mut s = Rosenbrock::new(method, &mut f, 0.0, Vector2::new(1.0, 0.0), tol, 10.0, 100_000).unwrap();
+            let mut s =
+                Integrator::new(Rosenbrock::new(tableau), &p, 0.0, Vector2::new(1.0, 0.0), tol, 10.0, 100_000).unwrap();
             let mut dense: f64 = 0.0;
             while s.time() < 10.0 {
-                let step = s.step(&mut f, 10.0).unwrap();
+                let step = s.step(&p, 10.0).unwrap();
                 let mid = 0.5 * (step.t0 + step.t1);
                 if step.t0 > 0.01 {
                     dense = dense.max((step.at(mid)[0] - slow(mid)).abs());
                 }
             }
-            assert!((s.y[0] - slow(10.0)).abs() < 1e-5, "{}: {}", method.name, s.y[0]);
-            assert!(dense < 1e-4, "{}: dense output error {dense}", method.name);
-            assert!(s.stats.accepted < 2_000, "{}: {:?}", method.name, s.stats);
+            let y = s.state();
+            assert!((y[0] - slow(10.0)).abs() < 1e-5, "{}: {}", tableau.name, y[0]);
+            assert!(dense < 1e-4, "{}: dense output error {dense}", tableau.name);
+            assert!(s.stats.accepted < 2_000, "{}: {:?}", tableau.name, s.stats);
             assert_eq!(s.stats.jacobian_evaluations, s.stats.accepted);
             assert_eq!(s.stats.factorizations, s.stats.accepted + s.stats.rejected);
         }
@@ -466,14 +361,17 @@ mod tests {
 
     #[test]
     fn lands_exactly_on_the_stop_time() {
-        let mut f = |_t: f64, y: &Vector2<f64>| Ok(Vector2::new(-y[0], 0.0));
+        let p = Problem(
+            |_t: f64, y: &Vector2<f64>| Vector2::new(-y[0], 0.0),
+            |_: &Vector2<f64>| Matrix2::new(-1.0, 0.0, 0.0, 0.0),
+        );
         let tol = Tolerances { rtol: 1e-6, atol: 1e-9 };
-        let mut s = Rosenbrock::new(ROS4, &mut f, 0.0, Vector2::new(1.0, 0.0), tol, 10.0, 1000).unwrap();
+        let mut s = Integrator::new(Rosenbrock::new(ROS4), &p, 0.0, Vector2::new(1.0, 0.0), tol, 10.0, 1000).unwrap();
         let mut last = 0.0;
         while s.time() < 0.3 {
-            last = s.step(&mut f, 0.3).unwrap().t1;
+            last = s.step(&p, 0.3).unwrap().t1;
         }
         assert_eq!(last, 0.3);
-        assert!((s.y[0] - (-0.3f64).exp()).abs() < 1e-6);
+        assert!((s.state()[0] - (-0.3f64).exp()).abs() < 1e-6);
     }
 }
