@@ -1,4 +1,4 @@
-//! The adaptive solvers (dopri5; the Rosenbrock methods ros4 and rodas3) against RK4 at
+//! The adaptive solvers (dopri5, dop853; the Rosenbrock methods ros4 and rodas3) against RK4 at
 //! 0.1 ms on the paper's closed loop: metrics, convergence with the tolerance, exact stops
 //! at the signals' breakpoints, step statistics.
 
@@ -95,6 +95,17 @@ fn ros4_paper_baseline_and_abrupt_faults_agree_with_rk4() {
     assert_eq!(r.metrics.sigma_convergence.n[0].fault_at, 20.0);
     rosenbrock_agrees_with_rk4("ros4", r#""controller": "baseline""#);
     rosenbrock_agrees_with_rk4("ros4", ABRUPT);
+}
+
+#[test]
+fn dop853_paper_baseline_and_abrupt_faults_agree_with_rk4() {
+    // Order 8: fewer, longer steps than dopri5's, held near its own stability limit for
+    // the zeta = 50 input filter (about 6 / 50 s).
+    let r = solver_agrees_with_rk4("dop853", "");
+    assert!(r.solver_stats.accepted < 1_000 && r.solver_stats.max_step > 0.1, "{:?}", r.solver_stats);
+    assert_eq!(r.metrics.sigma_convergence.n[0].fault_at, 20.0);
+    solver_agrees_with_rk4("dop853", r#""controller": "baseline""#);
+    solver_agrees_with_rk4("dop853", ABRUPT);
 }
 
 #[test]

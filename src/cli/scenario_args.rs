@@ -19,6 +19,7 @@ enum ControllerArg {
 enum SolverArg {
     Rk4,
     Dopri5,
+    Dop853,
     Ros4,
     Rodas3,
 }
@@ -115,6 +116,7 @@ impl ScenarioArgs {
                 match solver {
                     SolverArg::Rk4 => "rk4",
                     SolverArg::Dopri5 => "dopri5",
+                    SolverArg::Dop853 => "dop853",
                     SolverArg::Ros4 => "ros4",
                     SolverArg::Rodas3 => "rodas3",
                 }

@@ -43,6 +43,9 @@ pub enum Solver {
     /// Dormand-Prince 5(4) with error control by `rtol` and `atol`, dense output at the
     /// output samples and exact stops at the signals' breakpoints (continuous mode only).
     Dopri5,
+    /// Hairer's DOP853, order 8 with a 5th/3rd-order error estimate and a dense output of
+    /// order 7; otherwise as dopri5.
+    Dop853,
     /// ROS4, a linearly implicit (Rosenbrock) method of order 4(3) with the closed loop's
     /// Jacobian: steps limited by accuracy, not by the stiff input filter; otherwise as dopri5.
     Ros4,

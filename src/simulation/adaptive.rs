@@ -117,8 +117,9 @@ pub trait Dense<Y> {
 pub enum Control {
     /// Hairer's PI controller of DOPRI5 / DOP853: the step is divided by
     /// `err^exponent / err_prev^beta / 0.9` in `[1 / max_growth, max_shrink]`; a rejection
-    /// divides by `err^exponent / 0.9` (at most `max_shrink`), a second in a row by `max_shrink`.
-    Pi { exponent: f64, beta: f64, max_growth: f64, max_shrink: f64 },
+    /// divides by `err^exponent / 0.9` (at most `max_shrink`), a second in a row by
+    /// `max_shrink`, or with `observed_order` as [`Control::Elementary`] does.
+    Pi { exponent: f64, beta: f64, max_growth: f64, max_shrink: f64, observed_order: bool },
     /// The elementary controller of Sandu et al.'s Rosenbrock codes: the step is multiplied
     /// by `0.9 err^(-1/order)` in `[1/5, 6]`; a second rejection in a row by
     /// `(0.9 / err)^(1/q)` with the order `q` the two trials' errors show (else a tenth).
@@ -133,7 +134,7 @@ impl Control {
     /// The next step after an accepted step of size `h` with error `err`; updates `previous_error`.
     fn accepted(&self, err: f64, h: f64, previous_error: &mut f64) -> f64 {
         match *self {
-            Self::Pi { exponent, beta, max_growth, max_shrink } => {
+            Self::Pi { exponent, beta, max_growth, max_shrink, .. } => {
                 let fac =
                     (powf(err, exponent) / powf(*previous_error, beta) / SAFETY).clamp(1.0 / max_growth, max_shrink);
                 *previous_error = err.max(1e-4);
@@ -149,28 +150,66 @@ impl Control {
         match *self {
             // A second failure in a row means the error does not scale like a power of h
             // here (a kink the step straddles): shrink by the most at once, as CVODE does.
-            Self::Pi { exponent, max_shrink, .. } => {
-                let shrink = if repeated { max_shrink } else { (powf(err, exponent) / SAFETY).min(max_shrink) };
-                h / shrink
-            }
-            // A second rejection in a row: the error did not fall like h^order. Where it fell
-            // at all, its observed order between the two trials (1 where the step straddles
-            // a kink of the solution, as an estimate reaching its projection's bound, eq. 9)
-            // sizes the next trial; else a tenth.
-            Self::Elementary { order } => match previous {
-                Some((h0, e0)) if repeated && e0 > err && h0 > h => {
-                    let observed = ((e0 / err).ln() / (h0 / h).ln()).clamp(1.0, order);
-                    h * powf(SAFETY / err, 1.0 / observed).clamp(1e-5, 0.5)
+            Self::Pi { exponent, max_shrink, observed_order, .. } => match previous {
+                Some(previous) if observed_order && repeated => {
+                    Self::observed(err, h, previous, 1.0 / exponent, max_shrink)
                 }
-                _ if repeated => h / 10.0,
+                _ => {
+                    let shrink = if repeated { max_shrink } else { (powf(err, exponent) / SAFETY).min(max_shrink) };
+                    h / shrink
+                }
+            },
+            Self::Elementary { order } => match previous {
+                Some(previous) if repeated => Self::observed(err, h, previous, order, 10.0),
                 _ => h * Self::elementary(err, order),
             },
+        }
+    }
+
+    /// A second rejection in a row: the error did not fall like `h^order`. Where it fell at
+    /// all, its observed order between the two trials (1 where the step straddles a kink of
+    /// the solution, as an estimate chattering on its projection's bound, eq. 9) sizes the
+    /// next trial; else the step is divided by `shrink`.
+    fn observed(err: f64, h: f64, (h0, e0): (f64, f64), order: f64, shrink: f64) -> f64 {
+        if e0 > err && h0 > h {
+            let observed = ((e0 / err).ln() / (h0 / h).ln()).clamp(1.0, order);
+            h * powf(SAFETY / err, 1.0 / observed).clamp(1e-5, 0.5)
+        } else {
+            h / shrink
         }
     }
 
     fn elementary(err: f64, order: f64) -> f64 {
         (SAFETY / powf(err, 1.0 / order)).clamp(1.0 / 5.0, 6.0)
     }
+}
+
+/// Hairer's starting step for a method of order `order`: an explicit Euler step of size
+/// `0.01 |y| / |y'|`, then the step at which the method would make an error of `tol` given
+/// the change of `y'` (one evaluation of `f`).
+pub fn initial_step<Y: Components, S: Rhs<Y> + ?Sized>(
+    sys: &S,
+    at: &Start<Y>,
+    tol: &Tolerances,
+    h_max: f64,
+    order: f64,
+    stats: &mut SolverStats,
+) -> f64 {
+    let scale: Vec<f64> = at.y.components().as_ref().iter().map(|v| tol.atol + tol.rtol * v.abs()).collect();
+    let norm = |v: &Y| rms_scaled(v.components().as_ref(), &scale);
+    let (d0, d1) = (norm(&at.y), norm(&at.dy));
+    let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 }.min(h_max);
+    stats.rhs_evaluations += 1;
+    let d2 = match sys.rates(at.t + h0, &(at.y + at.dy * h0)) {
+        Ok(dy1) => norm(&(dy1 + at.dy * -1.0)) / h0,
+        Err(_) => return h0,
+    };
+    let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { powf(0.01 / d1.max(d2), 1.0 / order) };
+    (100.0 * h0).min(h1).min(h_max)
+}
+
+fn rms_scaled(v: &[f64], scale: &[f64]) -> f64 {
+    (v.iter().zip(scale).map(|(v, s)| (v / s).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
 }
 
 /// An adaptive method over the system `S`: what the driver asks of it.
@@ -185,6 +224,11 @@ pub trait Method<Y, S: ?Sized> {
     /// Work done once per state steps are tried from (the Rosenbrock methods' Jacobian),
     /// kept across the rejections that retry from the same state.
     fn prepare(&mut self, _sys: &S, _at: &Start<Y>, _stats: &mut SolverStats) -> Result<(), &'static str> {
+        Ok(())
+    }
+    /// Completes the dense output of an accepted step before [`Dense::at`] is asked inside
+    /// it (DOP853's three extra stages; nothing for the others).
+    fn complete(&self, _sys: &S, _step: &mut Self::Step, _stats: &mut SolverStats) -> Result<(), &'static str> {
         Ok(())
     }
     /// A trial step from `at` of size `h` ending at `t1`: its continuous extension, `f` at
@@ -335,6 +379,15 @@ impl<Y: Copy, M> Integrator<Y, M> {
             self.reject(h_new);
             self.last_rejection = Some((h, err));
         }
+    }
+
+    /// Completes `step`'s dense output ([`Method::complete`]).
+    pub fn complete<S: ?Sized>(&mut self, sys: &S, step: &mut M::Step) -> Result<(), Divergence>
+    where
+        M: Method<Y, S>,
+    {
+        let t = self.at.t;
+        self.method.complete(sys, step, &mut self.stats).map_err(|e| Divergence::new(t, e))
     }
 
     fn reject(&mut self, h_new: f64) {

@@ -12,8 +12,7 @@
 //! Norsett & Wanner, *Solving Ordinary Differential Equations I*, section II.5 and the
 //! `DOPRI5` code (`safe = 0.9`, step factor in `[0.2, 10]`, `beta = 0.04`).
 
-use crate::adaptive::{Components, Control, Dense, Method, Rhs, SolverStats, Start, Tolerances};
-use crate::math::powf;
+use crate::adaptive::{initial_step, Components, Control, Dense, Method, Rhs, SolverStats, Start, Tolerances};
 use crate::rk4::OdeState;
 
 // Butcher tableau of Dormand & Prince (1980).
@@ -57,7 +56,8 @@ const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
 /// Hairer's PI controller of DOPRI5 (`safe = 0.9`, step factor in `[0.2, 10]`, `beta = 0.04`).
-const CONTROL: Control = Control::Pi { exponent: 0.2 - 0.04 * 0.75, beta: 0.04, max_growth: 10.0, max_shrink: 5.0 };
+const CONTROL: Control =
+    Control::Pi { exponent: 0.2 - 0.04 * 0.75, beta: 0.04, max_growth: 10.0, max_shrink: 5.0, observed_order: false };
 
 /// One accepted step `[t0, t0 + h]` with its continuous extension.
 #[derive(Debug, Clone, Copy)]
@@ -103,20 +103,8 @@ impl<Y: Components, S: Rhs<Y> + ?Sized> Method<Y, S> for Dopri5 {
         CONTROL
     }
 
-    /// Hairer's starting step: an explicit Euler step of size `0.01 |y| / |y'|`, then the
-    /// step at which a fifth-order method would make an error of `tol` given the change of `y'`.
     fn initial_step(&self, sys: &S, at: &Start<Y>, tol: &Tolerances, h_max: f64, stats: &mut SolverStats) -> f64 {
-        let scale: Vec<f64> = at.y.components().as_ref().iter().map(|v| tol.atol + tol.rtol * v.abs()).collect();
-        let norm = |v: &Y| rms_scaled(v.components().as_ref(), &scale);
-        let (d0, d1) = (norm(&at.y), norm(&at.dy));
-        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 }.min(h_max);
-        stats.rhs_evaluations += 1;
-        let d2 = match sys.rates(at.t + h0, &(at.y + at.dy * h0)) {
-            Ok(dy1) => norm(&(dy1 + at.dy * -1.0)) / h0,
-            Err(_) => return h0,
-        };
-        let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { powf(0.01 / d1.max(d2), 0.2) };
-        (100.0 * h0).min(h1).min(h_max)
+        initial_step(sys, at, tol, h_max, 5.0, stats)
     }
 
     /// The six new stages of a step of size `h`: the fifth-order solution with its dense
@@ -147,10 +135,6 @@ impl<Y: Components, S: Rhs<Y> + ?Sized> Method<Y, S> for Dopri5 {
         let r = [y, ydiff, bspl, ydiff + k7 * -h + bspl * -1.0, r5];
         Some((Step { t0: t, t1, y1, h, r }, k7, tol.error_norm(&y, &y1, &error)))
     }
-}
-
-fn rms_scaled(v: &[f64], scale: &[f64]) -> f64 {
-    (v.iter().zip(scale).map(|(v, s)| (v / s).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
 }
 
 #[cfg(test)]

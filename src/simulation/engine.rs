@@ -16,6 +16,7 @@ use num_dual::DualSVec64;
 use crate::adaptive::{Components, Dense, Integrator, Method, Rhs, SolverStats, Tolerances};
 use crate::controller::{Controller, ControllerState, CONTROLLER_STATES};
 use crate::cosim::{ControllerUnit, PlantProfiles, PlantUnit, SignalSet};
+use crate::dop853::Dop853;
 use crate::dopri5::Dopri5;
 use crate::error::Divergence;
 use crate::faults::{Actuators, SensorBias};
@@ -45,6 +46,7 @@ pub fn run(scenario: &Scenario, sink: &mut dyn SampleSink) -> Result<RunSummary,
     let outcome = match (scenario.mode, scenario.solver) {
         (Mode::Continuous, Solver::Rk4) => continuous_rk4(scenario, &mut run),
         (Mode::Continuous, Solver::Dopri5) => continuous_adaptive(scenario, &mut run, Dopri5),
+        (Mode::Continuous, Solver::Dop853) => continuous_adaptive(scenario, &mut run, Dop853),
         (Mode::Continuous, Solver::Ros4) => continuous_adaptive(scenario, &mut run, Rosenbrock::new(rosenbrock::ROS4)),
         (Mode::Continuous, Solver::Rodas3) => {
             continuous_adaptive(scenario, &mut run, Rosenbrock::new(rosenbrock::RODAS3))
@@ -382,7 +384,7 @@ impl Jacobian<ClosedLoop, CLOSED_LOOP_STATES> for Continuous {
     }
 }
 
-/// Continuous mode with an adaptive solver (dopri5, ros4, rodas3): error-controlled steps
+/// Continuous mode with an adaptive solver (dopri5, dop853, ros4, rodas3): error-controlled steps
 /// that end exactly at every breakpoint of the signals, output samples from the dense
 /// output, metrics at every step end and every sample.
 fn continuous_adaptive<M: Method<ClosedLoop, Continuous>>(
@@ -406,8 +408,11 @@ fn continuous_adaptive<M: Method<ClosedLoop, Continuous>>(
         while solver.time() < s.duration {
             let t = solver.time();
             let stop = lp.next_breakpoint(t).map_or(s.duration, |b| b.min(s.duration));
-            let step = solver.step(&lp, stop)?;
+            let mut step = solver.step(&lp, stop)?;
             let (t1, mut y1) = step.end();
+            if j <= outputs && output_time(j) < t1 {
+                solver.complete(&lp, &mut step)?;
+            }
             lp.check(t1, &y1)?;
             let mut sampled_end = false;
             while j <= outputs && output_time(j) <= t1 {

@@ -4,6 +4,7 @@
 
 pub mod adaptive;
 pub mod cosim;
+pub mod dop853;
 pub mod dopri5;
 pub mod engine;
 pub mod metrics;
