@@ -2,8 +2,8 @@
 //!
 //! `library/*` runs [`ftc::simulate`] (`robust_*`: the robust design), recording all 25 output signals at every step
 //! unless the name says otherwise (`output_10ms`: every 10th step, metrics still every step);
-//! `dopri5/*` runs the error-controlled integrator at its default tolerance, `ros4/*` the
-//! Rosenbrock method (`src/simulation/rosenbrock.rs`) likewise;
+//! `dopri5/*` runs the error-controlled integrator at its default tolerance, `dop853/*` the
+//! eighth-order pair and `ros4/*` the Rosenbrock method (`src/simulation/rosenbrock.rs`) likewise;
 //! `hand_written/*` is the yardstick of the core issue: a plain RK4 loop over the
 //! same closed loop with hand-derived Jacobians, fixed-size arrays, no recording.
 
@@ -181,7 +181,15 @@ fn paper(c: &mut Criterion) {
             "dopri5/abrupt_metrics_only",
             r#"{"solver": "dopri5", "output_interval": 60, "gains": {"m_max": 0.3}, "faults": {"T": {"points": [[0, 1], [10, 1], [10, 0.5]]}}}"#,
         ),
-        // ros4 (Rosenbrock, the loop's Jacobian) at the default tolerance, as dopri5 above.
+        // dop853 (order 8) at the default tolerance, as dopri5 above.
+        ("dop853/output_10ms", r#"{"solver": "dop853", "output_interval": 0.01}"#),
+        ("dop853/metrics_only", r#"{"solver": "dop853", "output_interval": 60}"#),
+        ("dop853/baseline_metrics_only", r#"{"solver": "dop853", "controller": "baseline", "output_interval": 60}"#),
+        (
+            "dop853/abrupt_metrics_only",
+            r#"{"solver": "dop853", "output_interval": 60, "gains": {"m_max": 0.3}, "faults": {"T": {"points": [[0, 1], [10, 1], [10, 0.5]]}}}"#,
+        ),
+        // ros4 (Rosenbrock, the loop's exact Jacobian) at the default tolerance, as dopri5 above.
         ("ros4/output_10ms", r#"{"solver": "ros4", "output_interval": 0.01}"#),
         ("ros4/metrics_only", r#"{"solver": "ros4", "output_interval": 60}"#),
         ("ros4/baseline_output_10ms", r#"{"solver": "ros4", "controller": "baseline", "output_interval": 0.01}"#),
