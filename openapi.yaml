@@ -2586,6 +2586,7 @@ components:
       enum:
       - rk4
       - dopri5
+      - dop853
       - ros4
       - rodas3
     SolverStats:
@@ -2618,8 +2619,8 @@ components:
           type: integer
           format: int64
           description: |-
-            Evaluations of the closed-loop right-hand side, those of the Rosenbrock methods'
-            difference Jacobians included (sampled mode: RK4 stages of the plant unit's own
+            Evaluations of the closed-loop right-hand side, the Rosenbrock methods' difference
+            in time `df/dt` included (sampled mode: RK4 stages of the plant unit's own
             right-hand side, four per sub-step of at most `step`, sub-steps ending on the
             breakpoints of its profiles).
           minimum: 0
@@ -2634,9 +2635,7 @@ components:
         jacobian_evaluations:
           type: integer
           format: int64
-          description: |-
-            Jacobians `df/dy` evaluated (Rosenbrock methods; each also counts its evaluations
-            of `f` in `rhs_evaluations`).
+          description: 'Exact Jacobians `df/dy` evaluated (Rosenbrock methods: one per accepted step).'
           minimum: 0
         factorizations:
           type: integer

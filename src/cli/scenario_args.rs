@@ -52,10 +52,10 @@ pub struct ScenarioArgs {
     /// RK4 step (s); in sampled mode the largest internal sub-step.
     #[arg(long)]
     step: Option<f64>,
-    /// Integrator of the continuous mode: fixed-step RK4 or error-controlled Dormand-Prince 5(4).
+    /// Integrator of the continuous mode: fixed-step RK4, or error-controlled: Dormand-Prince 5(4), DOP853, Rosenbrock ROS4 / RODAS3.
     #[arg(long, value_enum)]
     solver: Option<SolverArg>,
-    /// Relative error tolerance of the adaptive solvers (dopri5, ros4, rodas3).
+    /// Relative error tolerance of the adaptive solvers (dopri5, dop853, ros4, rodas3).
     #[arg(long)]
     rtol: Option<f64>,
     /// Absolute error tolerance of the adaptive solvers.
