@@ -855,44 +855,6 @@ paths:
                 $ref: '#/components/schemas/Problem'
 components:
   schemas:
-    ActuatorFault:
-      type: object
-      description: One actuator's fault besides its LOE factor.
-      properties:
-        stuck_at:
-          type:
-          - number
-          - 'null'
-          format: double
-          description: 'From this time (s) on, the delivered command stays at its value then (null: never).'
-          default: null
-        bias:
-          oneOf:
-          - $ref: '#/components/schemas/Signal'
-            description: 'Added to the delivered command, in the actuator''s unit (N, 1, rad) (null: none).'
-          - type: 'null'
-          default: null
-      additionalProperties: false
-    ActuatorFaults:
-      type: object
-      description: 'The scenario''s `actuator_faults`: one entry per actuator.'
-      properties:
-        T:
-          $ref: '#/components/schemas/ActuatorFault'
-          default:
-            bias: null
-            stuck_at: null
-        n:
-          $ref: '#/components/schemas/ActuatorFault'
-          default:
-            bias: null
-            stuck_at: null
-        mu:
-          $ref: '#/components/schemas/ActuatorFault'
-          default:
-            bias: null
-            stuck_at: null
-      additionalProperties: false
     Aggregates:
       type: object
       description: The campaign's aggregates over its finished cases.
@@ -1452,32 +1414,6 @@ components:
             Of `count`, the flags raised while another actuator was faulty (a wrong isolation
             rather than an alarm on a healthy aircraft).
           minimum: 0
-    FaultSignals:
-      type: object
-      description: 'One LOE factor signal per actuator (eq. 2): thrust, load factor, bank angle.'
-      required:
-      - T
-      - n
-      - mu
-      properties:
-        T:
-          $ref: '#/components/schemas/Signal'
-        n:
-          $ref: '#/components/schemas/Signal'
-        mu:
-          $ref: '#/components/schemas/Signal'
-      additionalProperties: false
-    FaultSignalsDocument:
-      type: object
-      description: 'One LOE factor signal per actuator (eq. 2): thrust, load factor, bank angle.'
-      properties:
-        T:
-          $ref: '#/components/schemas/Signal'
-        n:
-          $ref: '#/components/schemas/Signal'
-        mu:
-          $ref: '#/components/schemas/Signal'
-      additionalProperties: false
     Fdi:
       type: object
       description: |-
@@ -1765,44 +1701,6 @@ components:
         store:
           $ref: '#/components/schemas/StoreHealth'
           description: 'The campaign store: checked when the service started (it does not start on a damaged file).'
-    Initial:
-      type: object
-      description: Initial plant state.
-      required:
-      - V
-      - gamma
-      - chi
-      properties:
-        V:
-          type: number
-          format: double
-          description: Airspeed V(0) (m/s).
-        gamma:
-          type: number
-          format: double
-          description: Flight-path angle gamma(0) (rad).
-        chi:
-          type: number
-          format: double
-          description: Heading chi(0) (rad).
-      additionalProperties: false
-    InitialDocument:
-      type: object
-      description: Initial plant state.
-      properties:
-        V:
-          type: number
-          format: double
-          description: Airspeed V(0) (m/s).
-        gamma:
-          type: number
-          format: double
-          description: Flight-path angle gamma(0) (rad).
-        chi:
-          type: number
-          format: double
-          description: Heading chi(0) (rad).
-      additionalProperties: false
     Metrics:
       type: object
       description: The metrics of a run, over e = x - x_m.
@@ -1938,6 +1836,32 @@ components:
         items:
           type: string
       description: One JSON Pointer, or several that take the same value.
+    PerActuator:
+      type: object
+      description: One value per actuator.
+      required:
+      - T
+      - n
+      - mu
+      properties:
+        T:
+          $ref: '#/components/schemas/ActuatorFault'
+        n:
+          $ref: '#/components/schemas/ActuatorFault'
+        mu:
+          $ref: '#/components/schemas/ActuatorFault'
+      additionalProperties: false
+    PerActuator_ActuatorFaultDocument:
+      type: object
+      description: One value per actuator.
+      properties:
+        T:
+          $ref: '#/components/schemas/ActuatorFault'
+        n:
+          $ref: '#/components/schemas/ActuatorFault'
+        mu:
+          $ref: '#/components/schemas/ActuatorFault'
+      additionalProperties: false
     PerActuator_EventTimes:
       type: object
       description: One value per actuator.
@@ -2027,6 +1951,167 @@ components:
               - 'null'
               format: double
               description: Largest time to settle over the events that settled (s); null when none did.
+      additionalProperties: false
+    PerActuator_Signal:
+      type: object
+      description: One value per actuator.
+      required:
+      - T
+      - n
+      - mu
+      properties:
+        T:
+          oneOf:
+          - type: object
+            description: The same value at every time.
+            required:
+            - constant
+            properties:
+              constant:
+                type: number
+                format: double
+                description: The same value at every time.
+          - type: object
+            description: |-
+              Piecewise linear through `[t, value]` points, held flat outside them.
+              A repeated `t` is a jump: exactly at `t` the first of its points holds.
+            required:
+            - points
+            properties:
+              points:
+                type: array
+                items:
+                  type: array
+                  items:
+                    type: number
+                    format: double
+                description: |-
+                  Piecewise linear through `[t, value]` points, held flat outside them.
+                  A repeated `t` is a jump: exactly at `t` the first of its points holds.
+          - type: object
+            description: '`offset + amplitude * sin(omega * t + phase)`.'
+            required:
+            - sine
+            properties:
+              sine:
+                $ref: '#/components/schemas/Sine'
+                description: '`offset + amplitude * sin(omega * t + phase)`.'
+          - type: object
+            description: The sum of the listed signals.
+            required:
+            - sum
+            properties:
+              sum:
+                type: array
+                items:
+                  $ref: '#/components/schemas/Signal'
+                description: The sum of the listed signals.
+          description: A scalar function of time, as it appears in scenario JSON.
+        n:
+          oneOf:
+          - type: object
+            description: The same value at every time.
+            required:
+            - constant
+            properties:
+              constant:
+                type: number
+                format: double
+                description: The same value at every time.
+          - type: object
+            description: |-
+              Piecewise linear through `[t, value]` points, held flat outside them.
+              A repeated `t` is a jump: exactly at `t` the first of its points holds.
+            required:
+            - points
+            properties:
+              points:
+                type: array
+                items:
+                  type: array
+                  items:
+                    type: number
+                    format: double
+                description: |-
+                  Piecewise linear through `[t, value]` points, held flat outside them.
+                  A repeated `t` is a jump: exactly at `t` the first of its points holds.
+          - type: object
+            description: '`offset + amplitude * sin(omega * t + phase)`.'
+            required:
+            - sine
+            properties:
+              sine:
+                $ref: '#/components/schemas/Sine'
+                description: '`offset + amplitude * sin(omega * t + phase)`.'
+          - type: object
+            description: The sum of the listed signals.
+            required:
+            - sum
+            properties:
+              sum:
+                type: array
+                items:
+                  $ref: '#/components/schemas/Signal'
+                description: The sum of the listed signals.
+          description: A scalar function of time, as it appears in scenario JSON.
+        mu:
+          oneOf:
+          - type: object
+            description: The same value at every time.
+            required:
+            - constant
+            properties:
+              constant:
+                type: number
+                format: double
+                description: The same value at every time.
+          - type: object
+            description: |-
+              Piecewise linear through `[t, value]` points, held flat outside them.
+              A repeated `t` is a jump: exactly at `t` the first of its points holds.
+            required:
+            - points
+            properties:
+              points:
+                type: array
+                items:
+                  type: array
+                  items:
+                    type: number
+                    format: double
+                description: |-
+                  Piecewise linear through `[t, value]` points, held flat outside them.
+                  A repeated `t` is a jump: exactly at `t` the first of its points holds.
+          - type: object
+            description: '`offset + amplitude * sin(omega * t + phase)`.'
+            required:
+            - sine
+            properties:
+              sine:
+                $ref: '#/components/schemas/Sine'
+                description: '`offset + amplitude * sin(omega * t + phase)`.'
+          - type: object
+            description: The sum of the listed signals.
+            required:
+            - sum
+            properties:
+              sum:
+                type: array
+                items:
+                  $ref: '#/components/schemas/Signal'
+                description: The sum of the listed signals.
+          description: A scalar function of time, as it appears in scenario JSON.
+      additionalProperties: false
+    PerActuator_SignalDocument:
+      type: object
+      description: One value per actuator.
+      properties:
+        T:
+          $ref: '#/components/schemas/Signal'
+        n:
+          $ref: '#/components/schemas/Signal'
+        mu:
+          $ref: '#/components/schemas/Signal'
       additionalProperties: false
     PerActuator_Vec_Convergence:
       type: object
@@ -2127,6 +2212,21 @@ components:
           type: number
           format: double
       additionalProperties: false
+    PerState:
+      type: object
+      description: One value per state channel (SI units, rad for angles).
+      required:
+      - V
+      - gamma
+      - chi
+      properties:
+        V:
+          $ref: '#/components/schemas/SensorFault'
+        gamma:
+          $ref: '#/components/schemas/SensorFault'
+        chi:
+          $ref: '#/components/schemas/SensorFault'
+      additionalProperties: false
     PerState_Option_f64:
       type: object
       description: One value per state channel (SI units, rad for angles).
@@ -2150,6 +2250,178 @@ components:
           - type: 'null'
           - type: number
             format: double
+      additionalProperties: false
+    PerState_SensorFaultDocument:
+      type: object
+      description: One value per state channel (SI units, rad for angles).
+      properties:
+        V:
+          $ref: '#/components/schemas/SensorFault'
+        gamma:
+          $ref: '#/components/schemas/SensorFault'
+        chi:
+          $ref: '#/components/schemas/SensorFault'
+      additionalProperties: false
+    PerState_Signal:
+      type: object
+      description: One value per state channel (SI units, rad for angles).
+      required:
+      - V
+      - gamma
+      - chi
+      properties:
+        V:
+          oneOf:
+          - type: object
+            description: The same value at every time.
+            required:
+            - constant
+            properties:
+              constant:
+                type: number
+                format: double
+                description: The same value at every time.
+          - type: object
+            description: |-
+              Piecewise linear through `[t, value]` points, held flat outside them.
+              A repeated `t` is a jump: exactly at `t` the first of its points holds.
+            required:
+            - points
+            properties:
+              points:
+                type: array
+                items:
+                  type: array
+                  items:
+                    type: number
+                    format: double
+                description: |-
+                  Piecewise linear through `[t, value]` points, held flat outside them.
+                  A repeated `t` is a jump: exactly at `t` the first of its points holds.
+          - type: object
+            description: '`offset + amplitude * sin(omega * t + phase)`.'
+            required:
+            - sine
+            properties:
+              sine:
+                $ref: '#/components/schemas/Sine'
+                description: '`offset + amplitude * sin(omega * t + phase)`.'
+          - type: object
+            description: The sum of the listed signals.
+            required:
+            - sum
+            properties:
+              sum:
+                type: array
+                items:
+                  $ref: '#/components/schemas/Signal'
+                description: The sum of the listed signals.
+          description: A scalar function of time, as it appears in scenario JSON.
+        gamma:
+          oneOf:
+          - type: object
+            description: The same value at every time.
+            required:
+            - constant
+            properties:
+              constant:
+                type: number
+                format: double
+                description: The same value at every time.
+          - type: object
+            description: |-
+              Piecewise linear through `[t, value]` points, held flat outside them.
+              A repeated `t` is a jump: exactly at `t` the first of its points holds.
+            required:
+            - points
+            properties:
+              points:
+                type: array
+                items:
+                  type: array
+                  items:
+                    type: number
+                    format: double
+                description: |-
+                  Piecewise linear through `[t, value]` points, held flat outside them.
+                  A repeated `t` is a jump: exactly at `t` the first of its points holds.
+          - type: object
+            description: '`offset + amplitude * sin(omega * t + phase)`.'
+            required:
+            - sine
+            properties:
+              sine:
+                $ref: '#/components/schemas/Sine'
+                description: '`offset + amplitude * sin(omega * t + phase)`.'
+          - type: object
+            description: The sum of the listed signals.
+            required:
+            - sum
+            properties:
+              sum:
+                type: array
+                items:
+                  $ref: '#/components/schemas/Signal'
+                description: The sum of the listed signals.
+          description: A scalar function of time, as it appears in scenario JSON.
+        chi:
+          oneOf:
+          - type: object
+            description: The same value at every time.
+            required:
+            - constant
+            properties:
+              constant:
+                type: number
+                format: double
+                description: The same value at every time.
+          - type: object
+            description: |-
+              Piecewise linear through `[t, value]` points, held flat outside them.
+              A repeated `t` is a jump: exactly at `t` the first of its points holds.
+            required:
+            - points
+            properties:
+              points:
+                type: array
+                items:
+                  type: array
+                  items:
+                    type: number
+                    format: double
+                description: |-
+                  Piecewise linear through `[t, value]` points, held flat outside them.
+                  A repeated `t` is a jump: exactly at `t` the first of its points holds.
+          - type: object
+            description: '`offset + amplitude * sin(omega * t + phase)`.'
+            required:
+            - sine
+            properties:
+              sine:
+                $ref: '#/components/schemas/Sine'
+                description: '`offset + amplitude * sin(omega * t + phase)`.'
+          - type: object
+            description: The sum of the listed signals.
+            required:
+            - sum
+            properties:
+              sum:
+                type: array
+                items:
+                  $ref: '#/components/schemas/Signal'
+                description: The sum of the listed signals.
+          description: A scalar function of time, as it appears in scenario JSON.
+      additionalProperties: false
+    PerState_SignalDocument:
+      type: object
+      description: One value per state channel (SI units, rad for angles).
+      properties:
+        V:
+          $ref: '#/components/schemas/Signal'
+        gamma:
+          $ref: '#/components/schemas/Signal'
+        chi:
+          $ref: '#/components/schemas/Signal'
       additionalProperties: false
     PerState_Statistic:
       type: object
@@ -2228,6 +2500,17 @@ components:
         chi:
           type: number
           format: double
+      additionalProperties: false
+    PerState_f64Document:
+      type: object
+      description: One value per state channel (SI units, rad for angles).
+      properties:
+        V:
+          $ref: '#/components/schemas/f64'
+        gamma:
+          $ref: '#/components/schemas/f64'
+        chi:
+          $ref: '#/components/schemas/f64'
       additionalProperties: false
     PresetInfo:
       type: object
@@ -2442,28 +2725,32 @@ components:
         plant:
           $ref: '#/components/schemas/UavParams'
         initial:
-          $ref: '#/components/schemas/Initial'
+          $ref: '#/components/schemas/PerState_f64'
+          description: Initial plant state x(0) (m/s, rad).
         reference:
-          $ref: '#/components/schemas/StateSignals'
+          $ref: '#/components/schemas/PerState_Signal'
+          description: 'The commands `r` the reference models follow (Section 4: m/s and rad).'
         faults:
-          $ref: '#/components/schemas/FaultSignals'
+          $ref: '#/components/schemas/PerActuator_Signal'
+          description: 'One LOE factor signal per actuator (eq. 2): thrust, load factor, bank angle.'
         disturbance:
-          $ref: '#/components/schemas/StateSignals'
+          $ref: '#/components/schemas/PerState_Signal'
+          description: The additive disturbance `w` of eq. (1), per state (state units per s).
         gains:
           $ref: '#/components/schemas/Gains'
         noise:
           $ref: '#/components/schemas/Noise'
           description: Noise and bias on the measured state (none by default).
         actuator_faults:
-          $ref: '#/components/schemas/ActuatorFaults'
+          $ref: '#/components/schemas/PerActuator'
           description: Stuck actuators and actuator biases ([`crate::faults`]; none by default).
         sensor_faults:
-          $ref: '#/components/schemas/SensorFaults'
+          $ref: '#/components/schemas/PerState'
           description: Biases on what the controller measures ([`crate::faults`]; none by default).
       additionalProperties: false
     ScenarioDocument:
       type: object
-      description: 'A scenario document: every field is optional; missing fields come from `preset`, the sections (plant, initial, reference, faults, disturbance, gains) merge key by key, signals replace whole. `{}` is the paper''s scenario.'
+      description: 'A scenario document: every field is optional; missing fields come from `preset`, the sections (plant, initial, reference, faults, disturbance, gains, noise, actuator_faults, sensor_faults) merge key by key, signals replace whole. `{}` is the paper''s scenario.'
       properties:
         preset:
           type: string
@@ -2509,23 +2796,23 @@ components:
         plant:
           $ref: '#/components/schemas/UavParams'
         initial:
-          $ref: '#/components/schemas/InitialDocument'
+          $ref: '#/components/schemas/PerState_f64Document'
         reference:
-          $ref: '#/components/schemas/StateSignalsDocument'
+          $ref: '#/components/schemas/PerState_SignalDocument'
         faults:
-          $ref: '#/components/schemas/FaultSignalsDocument'
+          $ref: '#/components/schemas/PerActuator_SignalDocument'
         disturbance:
-          $ref: '#/components/schemas/StateSignalsDocument'
+          $ref: '#/components/schemas/PerState_SignalDocument'
         gains:
           $ref: '#/components/schemas/Gains'
         noise:
           $ref: '#/components/schemas/Noise'
           description: Noise and bias on the measured state (none by default).
         actuator_faults:
-          $ref: '#/components/schemas/ActuatorFaults'
+          $ref: '#/components/schemas/PerActuator'
           description: Stuck actuators and actuator biases ([`crate::faults`]; none by default).
         sensor_faults:
-          $ref: '#/components/schemas/SensorFaults'
+          $ref: '#/components/schemas/PerState'
           description: Biases on what the controller measures ([`crate::faults`]; none by default).
       additionalProperties: false
       examples:
@@ -2549,36 +2836,6 @@ components:
         gains:
           m_max: 0.3
         output_interval: 0.1
-    SensorFault:
-      type: object
-      description: One measured channel's fault besides its noise.
-      properties:
-        bias:
-          oneOf:
-          - $ref: '#/components/schemas/Signal'
-            description: |-
-              Added to what the controller measures, in the state's unit (m/s, rad); a
-              `points` signal gives a drift (null: none).
-          - type: 'null'
-          default: null
-      additionalProperties: false
-    SensorFaults:
-      type: object
-      description: 'The scenario''s `sensor_faults`: one entry per measured state.'
-      properties:
-        V:
-          $ref: '#/components/schemas/SensorFault'
-          default:
-            bias: null
-        gamma:
-          $ref: '#/components/schemas/SensorFault'
-          default:
-            bias: null
-        chi:
-          $ref: '#/components/schemas/SensorFault'
-          default:
-            bias: null
-      additionalProperties: false
     Signal:
       oneOf:
       - type: object
@@ -2769,32 +3026,6 @@ components:
           - number
           - 'null'
           format: double
-      additionalProperties: false
-    StateSignals:
-      type: object
-      description: One signal per state channel (references in m/s and rad, disturbances in state units per s).
-      required:
-      - V
-      - gamma
-      - chi
-      properties:
-        V:
-          $ref: '#/components/schemas/Signal'
-        gamma:
-          $ref: '#/components/schemas/Signal'
-        chi:
-          $ref: '#/components/schemas/Signal'
-      additionalProperties: false
-    StateSignalsDocument:
-      type: object
-      description: One signal per state channel (references in m/s and rad, disturbances in state units per s).
-      properties:
-        V:
-          $ref: '#/components/schemas/Signal'
-        gamma:
-          $ref: '#/components/schemas/Signal'
-        chi:
-          $ref: '#/components/schemas/Signal'
       additionalProperties: false
     Status:
       type: string

@@ -10,7 +10,6 @@ use super::chart::{decimate, Marker, Page, Panel, Stroke, Style};
 use super::FigureError;
 use crate::channels::State;
 use crate::metrics::Convergence;
-use crate::result::column;
 use crate::{ControllerKind, Scenario, SimResult};
 
 /// The measured plant state (and, in the comparison, the FTC run).
@@ -63,8 +62,8 @@ pub const CHANNELS: [Channel; 3] = [
 ];
 
 /// One panel per channel of [`CHANNELS`], each with the `lines`: `(style, run, group)`,
-/// `group` the first column of a per-state quantity ([`column::X`], [`column::X_M`],
-/// [`column::R`] ...), drawn in that order in the channel's display unit.
+/// `group` the first column of a per-state quantity ([`crate::result::column::X`],
+/// `X_M`, `R` ...), drawn in that order in the channel's display unit.
 pub fn channel_panels(lines: &[(Style, &SimResult, usize)]) -> Vec<Panel> {
     CHANNELS
         .iter()
@@ -85,7 +84,7 @@ pub fn time_range(scenario: &Scenario) -> Range<f64> {
 }
 
 /// The signal in `column` of `result` (an index of [`crate::result::SIGNALS`], see
-/// [`column`]) over time, scaled, decimated for drawing.
+/// [`crate::result::column`]) over time, scaled, decimated for drawing.
 pub fn signal(result: &SimResult, column: usize, scale: f64) -> Vec<(f64, f64)> {
     decimate(&result.time, result.signals.column(column), scale)
 }
