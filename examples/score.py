@@ -158,7 +158,9 @@ def fly(flight, inputs, controller_path, plant_path, parameters):
                 y = controller.get_real(vr["outputs"])
                 raised = controller.fmu.getBoolean(vr["flags"]) if has_flags else []
             except FMICallException:
-                diverged_at = controller.last_successful_time()
+                # The controller cannot give finite commands for this measurement (an
+                # Error, after which the instance answers nothing more): the flight ends at t.
+                diverged_at = t
                 break
             plant.set_real(vr["plant_u"], y[:3])
             columns["time"][k] = t

@@ -84,22 +84,13 @@ V2_PLANT = {"stuck_T", "stuck_n", "stuck_mu", "stuck_T_at", "stuck_n_at", "stuck
 
 
 @pytest.mark.parametrize("design, parameters", [("paper", ["design=0"]), ("robust", ["design=1"]), ("baseline", ["ftc=false"])])
-def test_suite_v2_cases_score_as_the_core_or_are_refused_by_name(fmu_dir, ftc_cli, tmp_path, design, parameters):
-    """With a plant FMU that has the fault kinds, our controller scores on them as the core does;
-    with one that lacks them, score.py refuses those cases, naming each and what it lacks."""
+def test_suite_v2_cases_score_as_the_core(fmu_dir, ftc_cli, tmp_path, design, parameters):
+    """The plant FMU flies the fault kinds (issue 18's names), and our controller scores on
+    them as the core does."""
     plant = fmu_dir / "UavPlant.fmu"
     names = {v.name for v in fmpy.read_model_description(str(plant)).modelVariables}
+    assert V2_PLANT <= names, V2_PLANT - names
     args = [a for p in parameters for a in ("--parameter", p)] + ["--reduced"] + [a for c in V2_CASES for a in ("--case", c)]
-    if not V2_PLANT <= names:
-        env = {**os.environ, "FTC_BIN": str(ftc_cli)}
-        run = subprocess.run([sys.executable, str(SCORE), str(fmu_dir / "FtcController.fmu"), *args, "-o", str(tmp_path)],
-                             env=env, capture_output=True, text=True)
-        assert run.returncode == 1, run.stderr
-        for case in V2_CASES:
-            assert f"case `{case}` needs" in run.stderr, run.stderr
-        assert "'stuck_T', 'stuck_T_at'" in run.stderr and "'V_meas'" in run.stderr, run.stderr
-        assert not (tmp_path / "report.json").exists()
-        return
     by_fmu = score(ftc_cli, fmu_dir / "FtcController.fmu", tmp_path / "fmu", *args, "--name", design)
     by_core = core(ftc_cli, design, tmp_path / "core", "--reduced", *[a for c in V2_CASES for a in ("--case", c)])
     assert by_fmu["case_names"] == V2_CASES
