@@ -117,7 +117,7 @@ pub struct Flight {
 /// Flies scenario `s` (its controller and gains, sampled at its `comm_step`; its
 /// actuators' stuck times) on `inputs`.
 pub fn fly(s: &Scenario, inputs: &CaseInputs) -> Flight {
-    let x0 = Vector3::new(s.initial.v, s.initial.gamma, s.initial.chi);
+    let x0 = Vector3::from(s.initial);
     let stuck = Actuators::new(&s.actuator_faults).stuck().clone();
     let mut plant = PlantUnit::new(s.plant, x0, s.step, None).with_stuck(stuck);
     let mut ctrl = ControllerUnit::new(s.plant, s.controller, &s.gains, x0, s.step, None);

@@ -52,7 +52,7 @@ pub struct FlightScore {
 /// limits and `step`) against the case's `success` criterion.
 pub fn score_flight(s: &Scenario, flight: &Flight, success: &Success) -> FlightScore {
     let model = ReferenceModel::new(Gains::default().a_v);
-    let x0 = Vector3::new(s.initial.v, s.initial.gamma, s.initial.chi);
+    let x0 = Vector3::from(s.initial);
     let mut reference = ReferenceModel::initial(&x0);
     let uav = Uav::new(s.plant);
     // To rounding, so that the paper's sigma_mu = 0.8 is the loss of 0.2 it is meant to be

@@ -206,7 +206,7 @@ impl Continuous {
         // The controller's model and the plant share the scenario's constants (and one
         // cache of the state terms of eq. 26).
         let controller = Controller::new(Uav::new(s.plant), s.controller, &s.gains);
-        let x0 = Vector3::new(s.initial.v, s.initial.gamma, s.initial.chi);
+        let x0 = Vector3::from(s.initial);
         let c0 = controller.initial_state(&x0, &controller.plant().trim(&x0), &s.gains);
         let references = SignalSet::new(s.reference.to_array());
         let faults = SignalSet::new(s.faults.to_array());
@@ -480,7 +480,7 @@ impl ClosedLoopSystem {
 /// the scenario's faults and disturbance are the plant's built-in profiles and its
 /// actuators' stuck times the plant's lock-in-place, its references the controller's.
 pub fn units(s: &Scenario) -> (PlantUnit, ControllerUnit) {
-    let x0 = Vector3::new(s.initial.v, s.initial.gamma, s.initial.chi);
+    let x0 = Vector3::from(s.initial);
     let profiles = PlantProfiles { faults: s.faults.to_array(), disturbance: s.disturbance.to_array() };
     let stuck = Actuators::new(&s.actuator_faults).stuck().clone();
     let plant = PlantUnit::new(s.plant, x0, s.step, Some(profiles)).with_stuck(stuck);

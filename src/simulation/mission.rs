@@ -25,7 +25,7 @@ pub struct MissionReference {
 impl MissionReference {
     /// The mission's reference models of `s`, starting at `x(0)` as the controller's do.
     pub fn new(s: &Scenario) -> Self {
-        let x0 = Vector3::new(s.initial.v, s.initial.gamma, s.initial.chi);
+        let x0 = Vector3::from(s.initial);
         Self {
             model: ReferenceModel::new(s.gains.a_v),
             references: SignalSet::new(s.reference.to_array()),
