@@ -2762,6 +2762,7 @@ components:
           - paper-sampled-bounded
           - nominal
           - robust
+          - robust-governed
         controller:
           $ref: '#/components/schemas/ControllerKind'
         mode:

@@ -21,10 +21,18 @@ fn paper() -> &'static (Scenario, SimResult, SimResult) {
     })
 }
 
-/// A drawn figure: its polylines (stroke, points) and texts (x, y, anchor, content).
+/// A drawn figure: its polylines (stroke, points), filled rectangles (fill, x, y, width,
+/// height) and texts (x, y, anchor, content).
 struct Svg {
     lines: Vec<(String, Vec<(f64, f64)>)>,
+    rects: Vec<(String, [f64; 4])>,
     texts: Vec<(f64, f64, String, String)>,
+}
+
+/// The colour of `style` as the SVG writes it.
+fn hex(style: &Style) -> String {
+    let (r, g, b) = (style.color.0, style.color.1, style.color.2);
+    format!("#{r:02X}{g:02X}{b:02X}")
 }
 
 impl Svg {
@@ -35,6 +43,7 @@ impl Svg {
         assert_eq!((root.attribute("width"), root.attribute("height")), (Some("900"), Some("700")));
         let num = |n: &roxmltree::Node, a: &str| n.attribute(a).unwrap().parse::<f64>().unwrap();
         let mut lines = Vec::new();
+        let mut rects = Vec::new();
         let mut texts = Vec::new();
         for node in doc.descendants() {
             match node.tag_name().name() {
@@ -50,6 +59,10 @@ impl Svg {
                         .collect();
                     lines.push((node.attribute("stroke").unwrap().to_owned(), points));
                 }
+                "rect" if node.attribute("fill").is_some_and(|f| f != "none") => rects.push((
+                    node.attribute("fill").unwrap().to_owned(),
+                    ["x", "y", "width", "height"].map(|a| num(&node, a)),
+                )),
                 "text" => texts.push((
                     num(&node, "x"),
                     num(&node, "y"),
@@ -59,14 +72,20 @@ impl Svg {
                 _ => {}
             }
         }
-        Self { lines, texts }
+        Self { lines, rects, texts }
     }
 
     /// The polylines drawn in `style`'s colour.
     fn lines_of(&self, style: &Style) -> Vec<&Vec<(f64, f64)>> {
-        let (r, g, b) = (style.color.0, style.color.1, style.color.2);
-        let stroke = format!("#{r:02X}{g:02X}{b:02X}");
+        let stroke = hex(style);
         self.lines.iter().filter(|(s, _)| *s == stroke).map(|(_, p)| p).collect()
+    }
+
+    /// The bands filled in `style`'s colour (taller than a legend sample) as `(x from, x to, y top)` px.
+    fn bands_of(&self, style: &Style) -> Vec<(f64, f64, f64)> {
+        let fill = hex(style);
+        let bands = self.rects.iter().filter(|(f, r)| *f == fill && r[3] > 30.0);
+        bands.map(|(_, [x, y, w, _])| (*x, x + w, *y)).collect()
     }
 
     /// The long polylines of `style` (data series, not legend samples or dashes), top panel first.
@@ -90,9 +109,8 @@ impl Svg {
         numeric.filter_map(|(x, y, _, text)| Some((text.parse().ok()?, *x, *y))).collect()
     }
 
-    /// The pixel maps of each panel, top first: time -> x and y pixel -> value.
-    fn axes(&self) -> Vec<(Linear, Linear)> {
-        // Each panel has a row of time labels under it, and its value labels above that row.
+    /// The rows of time labels, one under each panel, top first: `(y, [(time, x)])`.
+    fn rows(&self) -> Vec<(f64, Vec<(f64, f64)>)> {
         let mut rows: Vec<(f64, Vec<(f64, f64)>)> = Vec::new();
         for (value, x, y) in self.ticks("middle") {
             match rows.iter_mut().find(|(row, _)| (row - y).abs() < 0.5) {
@@ -101,6 +119,19 @@ impl Svg {
             }
         }
         rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+        rows
+    }
+
+    /// The y pixel of each panel's time labels, top first: a panel's data lie above its
+    /// own and below the previous panel's.
+    fn time_rows(&self) -> Vec<f64> {
+        self.rows().iter().map(|(y, _)| *y).collect()
+    }
+
+    /// The pixel maps of each panel, top first: time -> x and y pixel -> value.
+    fn axes(&self) -> Vec<(Linear, Linear)> {
+        // Each panel has a row of time labels under it, and its value labels above that row.
+        let rows = self.rows();
         let values = self.ticks("end");
         let mut above = f64::MIN;
         rows.iter()
@@ -358,4 +389,71 @@ fn committed_figures_are_the_paper_preset() {
         assert_eq!(svg.title(), title, "{}", path.display());
         assert_eq!(svg.axes().len(), 3);
     }
+}
+
+#[test]
+fn the_flags_are_bands_and_the_governed_reference_a_line() {
+    let scenario = Scenario { output_interval: 0.01, ..Scenario::preset("robust-governed").unwrap() };
+    let result = simulate(&scenario);
+    assert_eq!(result.status, Status::Completed);
+    let svg = Svg::parse(&figures::estimates(&result, &scenario).unwrap());
+    assert_texts(&svg, &["fault flag up"]);
+    let axes = svg.axes();
+    // One band per span of each fault_* at 1, from its rise to its fall, in its actuator's panel.
+    let mut bands = svg.bands_of(&style::FLAG);
+    bands.sort_by(|a, b| (a.2, a.0).partial_cmp(&(b.2, b.0)).unwrap());
+    let mut expected = Vec::new();
+    for (i, name) in ["fault_T", "fault_n", "fault_mu"].into_iter().enumerate() {
+        let flag = result.signals.get(name).unwrap();
+        let rise = result.time.iter().zip(flag).find(|(_, f)| **f == 1.0).map(|(t, _)| *t);
+        let rise = rise.unwrap_or_else(|| panic!("{name} never rises"));
+        assert!(flag[flag.len() - 1] == 1.0 && flag.iter().skip_while(|f| **f == 0.0).all(|f| *f == 1.0), "{name}");
+        expected.push((axes[i].0.at(rise), axes[i].0.at(60.0)));
+    }
+    assert_eq!(bands.len(), 3, "{bands:?}");
+    for ((from, to, _), (want_from, want_to)) in bands.iter().zip(&expected) {
+        assert!(
+            (from - want_from).abs() <= 1.0 && (to - want_to).abs() <= 1.0,
+            "band {from}..{to}, flag {want_from}..{want_to}"
+        );
+    }
+    // The flags rise within 2 s of the steps at 10, 20 and 30 s.
+    for ((from, _, _), (onset, (t, _))) in bands.iter().zip([10.0, 20.0, 30.0].iter().zip(&axes)) {
+        assert!(*from > t.at(*onset) && *from < t.at(onset + 2.0), "flag at {from} px, onset {onset} s");
+    }
+
+    let svg = Svg::parse(&figures::tracking(&result, &scenario).unwrap());
+    assert_texts(&svg, &["governed reference r_gov", "reference input r"]);
+    let (axes, rows) = (svg.axes(), svg.time_rows());
+    // The dashes of the chi panel (above its time labels, below the gamma panel's) lie on
+    // r_gov_chi in deg, to two pixels, and depart from the mission's r_chi by degrees.
+    let (t, chi) = &axes[2];
+    let seconds = |x: f64| (x - t.at(0.0)) / (t.at(60.0) - t.at(0.0)) * 60.0;
+    let (r_gov, r_chi) = (result.signals.get("r_gov_chi").unwrap(), result.signals.get("r_chi").unwrap());
+    let within = |signal: &[f64], x: f64, y: f64| {
+        let near = result
+            .time
+            .iter()
+            .zip(signal)
+            .filter(|(s, _)| (seconds(x) - **s).abs() <= 1.5 * 60.0 / (t.at(60.0) - t.at(0.0)));
+        let (lo, hi) =
+            near.fold((f64::MAX, f64::MIN), |(lo, hi), (_, v)| (lo.min(v.to_degrees()), hi.max(v.to_degrees())));
+        // Two pixels: the drawing rounds to whole pixels, the axis fitted to the labels is within one.
+        let pixel = (chi.at(y) - chi.at(y + 1.0)).abs();
+        chi.at(y) >= lo - 2.0 * pixel && chi.at(y) <= hi + 2.0 * pixel
+    };
+    let points: Vec<(f64, f64)> = svg
+        .lines_of(&style::GOVERNED)
+        .iter()
+        .flat_map(|p| p.iter().copied())
+        .filter(|p| p.1 > rows[1] && p.1 < rows[2])
+        .collect();
+    assert!(points.len() > 100, "{} points of r_gov_chi drawn", points.len());
+    for (x, y) in &points {
+        assert!(within(r_gov, *x, *y), "({x}, {y}) px is off r_gov_chi: {} deg at {} s", chi.at(*y), seconds(*x));
+    }
+    let apart = points.iter().filter(|(x, y)| !within(r_chi, *x, *y)).count();
+    assert!(apart > 50, "{apart} of {} points of r_gov_chi off the mission's r_chi", points.len());
+    let paper = Svg::parse(&figures::tracking(&paper().1, &paper().0).unwrap());
+    assert!(paper.lines_of(&style::GOVERNED).is_empty(), "no governed line without the governor");
 }

@@ -77,3 +77,29 @@ fn t2_severe_faults_flown_within_the_targets_at_a_price() {
     // Case 7 loses 75 % of its thrust at 39 s in a turn that takes all its load factor: 0.785.
     assert!(low_airspeed <= 1, "{low_airspeed} of 10 cases below 0.8 of the trim airspeed");
 }
+
+#[test]
+fn the_robust_governed_preset_flies_its_severe_faults_at_a_price_and_flags_them() {
+    // Preset `robust-governed`: sigma_T, sigma_n, sigma_mu each to 0.4 at 10, 20 and 30 s.
+    let s = Scenario { output_interval: 0.01, ..Scenario::preset("robust-governed").unwrap() };
+    assert!(s.gains.governor && s.plant.saturate);
+    let r = simulate(&s);
+    assert_eq!(r.status, Status::Completed);
+    let (m, e) = (&r.metrics, &r.metrics.rms_error);
+    assert!(e.v <= 1.0 && e.gamma.to_degrees() <= 0.1 && e.chi.to_degrees() <= 0.1, "{e:?}");
+    assert!(m.saturation.t.max(m.saturation.n).max(m.saturation.mu) <= 0.1, "{:?}", m.saturation);
+    let min_v = column(&r, "V").iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(min_v >= 0.8 * s.initial.v, "airspeed down to {min_v}");
+    let price = m.mission_error.expect("with the governor");
+    assert!(price.chi.to_degrees() > 2.0 && price.at_end.chi.abs().to_degrees() > 5.0, "{price:?}");
+    // Each fault flagged on its own actuator within 2 s, and nothing else.
+    assert_eq!(m.fdi.false_alarms.count, 0);
+    let onsets: Vec<(&str, f64)> = m.fdi.detections.iter().map(|d| (d.actuator.as_str(), d.fault_at)).collect();
+    assert_eq!(onsets, [("T", 10.0), ("n", 20.0), ("mu", 30.0)]);
+    assert!(m.fdi.detections.iter().all(|d| d.isolated && d.detection_time.is_some_and(|t| t < 2.0)), "{:?}", m.fdi);
+    // Without the governor the same faults keep the bank at its limit and lose the path.
+    let mut off = s.clone();
+    off.gains.governor = false;
+    let without = simulate(&off).metrics;
+    assert!(without.saturation.mu > 0.3 && without.rms_error.gamma.to_degrees() > 1.0, "{:?}", without.saturation);
+}

@@ -22,6 +22,19 @@ const SIMPLE_FIELDS = [
   { id: "step", pointer: "/step", number: true },
   { id: "comm_step", pointer: "/comm_step", number: true },
   { id: "m_max", pointer: "/gains/m_max", number: true },
+  { id: "governor", pointer: "/gains/governor", boolean: true },
+];
+
+/** The fault kinds beyond the loss of effectiveness (`actuator_faults`, `sensor_faults`):
+ * element id, pointer, label, display scale, and whether the value is a signal (a bias,
+ * edited as a constant) or a time (`stuck_at`). */
+let FAULT_KINDS = [];
+const faultKinds = () => [
+  ...ACTUATORS.flatMap((a) => [
+    { id: `stuck-${a.key}`, pointer: `/actuator_faults/${a.key}/stuck_at`, label: `${a.label} stuck from (s)`, scale: 1, signal: false },
+    { id: `bias-${a.key}`, pointer: `/actuator_faults/${a.key}/bias`, label: `${a.label} bias (${a.unit})`, scale: a.scale, signal: true },
+  ]),
+  ...CHANNELS.map((c) => ({ id: `sensor-bias-${c.key}`, pointer: `/sensor_faults/${c.key}/bias`, label: `${c.label} sensor bias (${c.unit})`, scale: c.scale, signal: true })),
 ];
 
 /** Parameters a campaign can vary: label, unit, default range, and the pointers in `scenario`. */
@@ -46,8 +59,9 @@ async function loadChannels() {
   const channels = await getJson("/v1/channels");
   const shown = (c) => (c.unit === "rad" ? { unit: "deg", scale: DEG } : { unit: c.unit, scale: 1 });
   CHANNELS = channels.states.map((c) => ({ key: c.name, label: c.symbol, ...shown(c) }));
-  ACTUATORS = channels.actuators.map((c) => ({ key: c.name, label: `${c.description} ${c.symbol}` }));
+  ACTUATORS = channels.actuators.map((c) => ({ key: c.name, label: `${c.description} ${c.symbol}`, ...shown(c) }));
   CAMPAIGN_PARAMETERS = campaignParameters();
+  FAULT_KINDS = faultKinds();
 }
 
 const state = { scenario: null, gamma: null, jsonDirty: false, campaign: null, events: null, figureUrls: {} };
@@ -98,7 +112,7 @@ function getPointer(document, pointer) {
 function setPointer(document, pointer, value) {
   const keys = segments(pointer);
   const last = keys.pop();
-  const parent = keys.reduce((node, key) => node[key], document);
+  const parent = keys.reduce((node, key) => (node[key] ??= {}), document);
   parent[last] = value;
 }
 
@@ -194,6 +208,37 @@ function writeFault(key) {
   showFaultState(key, faultShape(state.scenario.faults[key]));
 }
 
+/** The fields of the other fault kinds, each with its hint (for a bias the form cannot show). */
+function faultKindFields() {
+  return FAULT_KINDS.map((kind) => {
+    const div = document.createElement("div");
+    div.className = "field";
+    div.innerHTML = `<label for="${kind.id}">${kind.label}</label>
+      <input id="${kind.id}" type="number" step="any" data-pointer="${kind.pointer}" aria-describedby="${kind.id}-hint">
+      <p class="hint" id="${kind.id}-hint"></p>`;
+    for (const type of ["input", "change"]) div.querySelector("input").addEventListener(type, () => writeFaultKind(kind));
+    return div;
+  });
+}
+
+function showFaultKinds() {
+  for (const kind of FAULT_KINDS) {
+    const value = getPointer(state.scenario, kind.pointer) ?? null;
+    const number = kind.signal ? value?.constant : value;
+    const custom = kind.signal && value !== null && typeof number !== "number";
+    $(kind.id).value = typeof number === "number" ? tidy(number * kind.scale) : "";
+    $(`${kind.id}-hint`).textContent = custom ? "The scenario's bias is a signal the form cannot show (see the JSON); editing replaces it." : "";
+  }
+}
+
+function writeFaultKind(kind) {
+  const value = readNumber($(kind.id));
+  const scaled = value === null ? null : value / kind.scale;
+  setPointer(state.scenario, kind.pointer, kind.signal && scaled !== null ? { constant: scaled } : scaled);
+  scenarioChanged();
+  $(`${kind.id}-hint`).textContent = "";
+}
+
 // ---------------------------------------------------------------- references
 
 /** The gamma reference peak (deg) and how to write a new one, or null when the signal has no such knob. */
@@ -230,9 +275,11 @@ function writeGammaPeak() {
 function showForm() {
   for (const field of SIMPLE_FIELDS) {
     const value = getPointer(state.scenario, field.pointer);
-    $(field.id).value = value === null || value === undefined ? "" : value;
+    if (field.boolean) $(field.id).checked = Boolean(value);
+    else $(field.id).value = value === null || value === undefined ? "" : value;
   }
   ACTUATORS.forEach((a) => showFault(a.key));
+  showFaultKinds();
   showReferences();
   $("m0").textContent = state.scenario.gains?.m0 ?? "?";
   showJson();
@@ -246,7 +293,8 @@ function showJson() {
 
 function writeSimpleField(field) {
   const input = $(field.id);
-  setPointer(state.scenario, field.pointer, field.number ? readNumber(input) : input.value);
+  const value = field.boolean ? input.checked : field.number ? readNumber(input) : input.value;
+  setPointer(state.scenario, field.pointer, value);
   scenarioChanged();
 }
 
@@ -439,6 +487,26 @@ function convergenceText(entries) {
   return entries.map((c) => (c.time_to_converge === null ? `after ${format(c.fault_at)} s: not converged` : `${format(c.time_to_converge)} s after ${format(c.fault_at)} s`)).join("; ");
 }
 
+/** What the flag of `actuator` said (metrics `fdi`): each fault onset's detection time, or not flagged. */
+function flagText(detections) {
+  if (detections.length === 0) return "no fault";
+  return detections.map((d) => {
+    if (d.detection_time === null) return `after ${format(d.fault_at)} s: not flagged`;
+    return `${format(d.detection_time)} s after ${format(d.fault_at)} s${d.isolated ? "" : " (not isolated)"}`;
+  }).join("; ");
+}
+
+/** With the reference governor, what the governed reference cost against the mission's (metrics `mission_error`). */
+function showMissionPrice(m) {
+  const price = $("mission-price");
+  price.hidden = !m.mission_error;
+  if (!m.mission_error) return;
+  const chi = CHANNELS.find((c) => c.key === "chi");
+  price.dataset.rms = m.mission_error.chi * chi.scale;
+  price.dataset.final = m.mission_error.final.chi * chi.scale;
+  price.textContent = `Governed reference: the heading flown misses the mission's by RMS ${format(m.mission_error.chi * chi.scale)} deg, ${format(m.mission_error.final.chi * chi.scale)} deg at the end.`;
+}
+
 function showMetrics(result) {
   const m = result.metrics;
   fillTable($("tracking-metrics"), CHANNELS.map((c) => [
@@ -449,7 +517,12 @@ function showMetrics(result) {
     a.label,
     metricCell(`sigma_hat_final.${a.key}`, m.sigma_hat_final[a.key]),
     { text: convergenceText(m.sigma_convergence[a.key]), metric: `sigma_convergence.${a.key}`, value: m.sigma_convergence[a.key][0]?.time_to_converge ?? "" },
+    (() => {
+      const detections = m.fdi.detections.filter((d) => d.actuator === a.key);
+      return { text: flagText(detections), metric: `fdi.${a.key}`, value: detections[0]?.detection_time ?? "" };
+    })(),
   ]));
+  showMissionPrice(m);
   const outcome = $("run-outcome");
   const diverged = result.status === "diverged";
   outcome.classList.toggle("diverged", diverged);
@@ -771,6 +844,7 @@ async function listBenchmarks() {
 
 function bindForm() {
   $("faults").append(...ACTUATORS.map(faultFieldset));
+  $("fault-kinds").append(...faultKindFields());
   $("variations").append(variationFields(0), variationFields(1));
   showRange(0);
   showRange(1);

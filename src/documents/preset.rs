@@ -16,12 +16,13 @@ use crate::uav::UavParams;
 pub const DEFAULT: &str = "paper";
 
 /// Every preset with a one-line description.
-pub const PRESETS: [(&str, &str); 5] = [
+pub const PRESETS: [(&str, &str); 6] = [
     ("paper", "Section 4 of the paper: faults on all three actuators, continuous mode, RK4 at 1 ms"),
     ("paper-sampled", "the paper's scenario as a Gauss-Seidel co-simulation of the two units at 1 ms"),
     ("paper-sampled-bounded", "co-simulation at 10 ms with the sliding gain bounded (m_max = 0.3)"),
     ("nominal", "the paper's references without faults or disturbance"),
     ("robust", "the paper's scenario flown by the robust design (bounded m, command limits with anti-windup, actuator saturation on)"),
+    ("robust-governed", "past the aircraft's limits: severe faults of T2's range (σT, σn, σμ each to 0.4 at 10, 20 and 30 s) flown by the robust design with the reference governor on; the figures show the fault flags and the governed reference"),
 ];
 
 pub fn names() -> Vec<&'static str> {
@@ -55,6 +56,13 @@ pub fn paper_faults() -> PerActuator<Signal> {
     }
 }
 
+/// Severe faults within T2's range (`examples/campaigns/t2-severe-combined.json`, sigma
+/// in [0.2, 0.5]): `sigma_T`, `sigma_n` and `sigma_mu` each step to 0.4, at 10, 20 and 30 s.
+pub fn severe_faults() -> PerActuator<Signal> {
+    let step = |at: f64| Signal::Points(vec![[0.0, 1.0], [at, 1.0], [at, 0.4]]);
+    PerActuator { t: step(10.0), n: step(20.0), mu: step(30.0) }
+}
+
 /// `w = [0.2 cos(2t), 0.0002 sin(t), 0.0002 cos(t)]`.
 pub fn paper_disturbance() -> PerState<Signal> {
     PerState { v: sine(0.2, 2.0, FRAC_PI_2), gamma: sine(0.0002, 1.0, 0.0), chi: sine(0.0002, 1.0, FRAC_PI_2) }
@@ -84,6 +92,11 @@ fn paper() -> Scenario {
     }
 }
 
+/// `base` flown by the robust design with the actuators saturating.
+fn robust(base: Scenario) -> Scenario {
+    Scenario { plant: UavParams { saturate: true, ..base.plant }, gains: Design::Robust.gains(), ..base }
+}
+
 /// The preset called `name`, if there is one.
 pub fn build(name: &str) -> Option<Scenario> {
     let base = paper();
@@ -106,8 +119,10 @@ pub fn build(name: &str) -> Option<Scenario> {
             },
             ..base
         },
-        "robust" => {
-            Scenario { plant: UavParams { saturate: true, ..base.plant }, gains: Design::Robust.gains(), ..base }
+        "robust" => robust(base),
+        "robust-governed" => {
+            let robust = robust(base);
+            Scenario { faults: severe_faults(), gains: Gains { governor: true, ..robust.gains }, ..robust }
         }
         _ => return None,
     };

@@ -33,6 +33,8 @@ pub enum Stroke {
     Dashed(u32),
     /// A filled circle of this radius (px) at every point, no line.
     Markers(u32),
+    /// A translucent area of this opacity (percent): a [`Band`], or the polygon of a series's points.
+    Fill(u8),
 }
 
 /// The look of a series and its legend entry.
@@ -59,7 +61,16 @@ pub struct Marker {
     pub style: Style,
 }
 
-/// One plot of the page: its y axis, series and markers.
+/// A vertical strip across a panel from `from` to `to` on the x axis (a time a
+/// condition held), drawn under the series.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Band {
+    pub from: f64,
+    pub to: f64,
+    pub style: Style,
+}
+
+/// One plot of the page: its y axis, series, bands and markers.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Panel {
     /// Axis description with its unit, e.g. `"V (m/s)"`.
@@ -67,6 +78,7 @@ pub struct Panel {
     /// Smallest span of the y axis, so that a nearly flat signal is not blown up into noise.
     pub min_span: f64,
     pub series: Vec<Series>,
+    pub bands: Vec<Band>,
     pub markers: Vec<Marker>,
 }
 
@@ -83,7 +95,7 @@ pub struct Page {
 impl Panel {
     /// An empty panel with this y axis description and smallest span.
     pub fn new(y_label: impl Into<String>, min_span: f64) -> Self {
-        Self { y_label: y_label.into(), min_span, series: Vec::new(), markers: Vec::new() }
+        Self { y_label: y_label.into(), min_span, series: Vec::new(), bands: Vec::new(), markers: Vec::new() }
     }
 
     /// Adds a series.
@@ -95,6 +107,12 @@ impl Panel {
     /// Adds a horizontal line at `y` over `x`.
     pub fn with_level(self, style: Style, y: f64, x: &Range<f64>) -> Self {
         self.with(style, vec![(x.start, y), (x.end, y)])
+    }
+
+    /// Adds a band over each `(from, to)` span.
+    pub fn with_bands(mut self, style: Style, spans: impl IntoIterator<Item = (f64, f64)>) -> Self {
+        self.bands.extend(spans.into_iter().map(|(from, to)| Band { from, to, style }));
+        self
     }
 
     /// Adds vertical markers.
@@ -122,11 +140,13 @@ impl Panel {
 
 impl Page {
     /// The legend: one entry per distinct label; the series from the topmost drawn
-    /// down (a panel draws its series in order, so the last is on top), then the markers.
+    /// down (a panel draws its series in order, so the last is on top), then the bands
+    /// and the markers.
     pub fn legend(&self) -> Vec<Style> {
         let mut entries: Vec<Style> = Vec::new();
         let series = self.panels.iter().flat_map(|p| p.series.iter().rev().map(|s| s.style));
-        let styles = series.chain(self.panels.iter().flat_map(|p| p.markers.iter().map(|m| m.style)));
+        let bands = self.panels.iter().flat_map(|p| p.bands.iter().map(|b| b.style));
+        let styles = series.chain(bands).chain(self.panels.iter().flat_map(|p| p.markers.iter().map(|m| m.style)));
         for style in styles {
             if !entries.iter().any(|e| e.label == style.label) {
                 entries.push(style);
@@ -172,6 +192,7 @@ impl Page {
                 Stroke::Solid(_) => area.draw(&PathElement::new(sample, shape))?,
                 Stroke::Dashed(_) => area.draw(&DashedPathElement::new(sample, 6, 4, shape))?,
                 Stroke::Markers(r) => area.draw(&Circle::new((x + 14, y), r, shape.filled()))?,
+                Stroke::Fill(_) => area.draw(&Rectangle::new([(x, y - 7), (x + 28, y + 7)], shape))?,
             }
             area.draw(&Text::new(style.label, (x + 34, y), text.clone()))?;
             x += width;
@@ -208,6 +229,10 @@ impl Page {
             .bold_line_style(RGBColor(215, 215, 215))
             .light_line_style(TRANSPARENT)
             .draw()?;
+        for band in &panel.bands {
+            let corners = [(band.from, y_range.start), (band.to, y_range.end)];
+            chart.draw_series(std::iter::once(Rectangle::new(corners, shape_style(&band.style))))?;
+        }
         for series in &panel.series {
             let points = series.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite());
             let shape = shape_style(&series.style);
@@ -215,6 +240,9 @@ impl Page {
                 Stroke::Solid(_) => chart.draw_series(LineSeries::new(points, shape))?,
                 Stroke::Dashed(_) => chart.draw_series(DashedLineSeries::new(points, 6, 4, shape))?,
                 Stroke::Markers(r) => chart.draw_series(points.map(|p| Circle::new(p, r, shape.filled())))?,
+                Stroke::Fill(_) => {
+                    chart.draw_series(std::iter::once(Polygon::new(points.collect::<Vec<_>>(), shape)))?
+                }
             };
         }
         let note = TextStyle::from((FONT, 13).into_font()).pos(Pos::new(HPos::Left, VPos::Top));
@@ -230,11 +258,11 @@ impl Page {
 }
 
 fn shape_style(style: &Style) -> ShapeStyle {
-    let width = match style.stroke {
-        Stroke::Solid(w) | Stroke::Dashed(w) => w,
-        Stroke::Markers(_) => 1,
-    };
-    style.color.stroke_width(width)
+    match style.stroke {
+        Stroke::Solid(w) | Stroke::Dashed(w) => style.color.stroke_width(w),
+        Stroke::Markers(_) => style.color.stroke_width(1),
+        Stroke::Fill(percent) => style.color.mix(f64::from(percent) / 100.0).filled(),
+    }
 }
 
 /// Enough decimals to tell apart `ticks` labels spread over `range`.

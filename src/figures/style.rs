@@ -31,6 +31,11 @@ pub const ESTIMATE: Style = Style { label: "estimate σ^", color: RGBColor(44, 1
 /// The projection bounds sigma_min, sigma_max of the estimate.
 pub const BOUND: Style =
     Style { label: "projection bounds", color: RGBColor(140, 140, 140), stroke: Stroke::Dashed(1) };
+/// The governed reference command r_gov ([`crate::governor`]), shown when the governor is on.
+pub const GOVERNED: Style =
+    Style { label: "governed reference r_gov", color: RGBColor(227, 119, 194), stroke: Stroke::Dashed(2) };
+/// Where an actuator's fault flag is up ([`crate::fdi`], signals `fault_*`).
+pub const FLAG: Style = Style { label: "fault flag up", color: RGBColor(255, 127, 14), stroke: Stroke::Fill(25) };
 /// A commanded actuator input.
 pub const COMMAND: Style = Style { label: "command", ..STATE };
 /// An actuator limit (T_max, ±n_max).
@@ -87,6 +92,26 @@ pub fn time_range(scenario: &Scenario) -> Range<f64> {
 /// [`crate::result::column`]) over time, scaled, decimated for drawing.
 pub fn signal(result: &SimResult, column: usize, scale: f64) -> Vec<(f64, f64)> {
     decimate(&result.time, result.signals.column(column), scale)
+}
+
+/// The spans of time over which the 0/1 signal in `column` of `result` is up: from the
+/// first sample at 1 to the first back at 0 (or the last sample), at full resolution.
+pub fn up_spans(result: &SimResult, column: usize) -> Vec<(f64, f64)> {
+    let flag = result.signals.column(column);
+    let mut spans = Vec::new();
+    let mut since = None;
+    for (t, up) in result.time.iter().zip(flag).map(|(t, f)| (*t, *f > 0.5)) {
+        match (since, up) {
+            (None, true) => since = Some(t),
+            (Some(from), false) => {
+                spans.push((from, t));
+                since = None;
+            }
+            _ => {}
+        }
+    }
+    spans.extend(since.zip(result.time.last().copied()));
+    spans
 }
 
 /// Vertical markers of a run: one per fault onset (the times its true LOE factors

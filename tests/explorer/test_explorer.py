@@ -3,7 +3,9 @@ service: run, compare, campaigns, downloads, errors beside their field, narrow w
 no request leaving the service's origin. A screenshot of each state goes to artifacts/."""
 
 import json
+import math
 import urllib.error
+import xml.etree.ElementTree as ET
 import urllib.request
 from pathlib import Path
 
@@ -338,3 +340,176 @@ def test_a_benchmark_without_a_design_is_refused_beside_the_designs(page):
     error = page.find_element(By.CSS_SELECTOR, "#benchmark-designs .field-error").text
     assert "at least one design" in error, error
     assert by_id(page, "benchmark-status").text == "not started"
+
+
+def post(server_url, path, document):
+    """POSTs a JSON document to the service; answers the body's bytes."""
+    request = urllib.request.Request(server_url + path, data=json.dumps(document).encode(), headers={"content-type": "application/json"})
+    with urllib.request.urlopen(request) as response:
+        return response.read()
+
+
+def figure_svg(driver, server_url, figure):
+    """The SVG the page shows as `figure-{figure}`: the page's CSP keeps its blob: URL from
+    being read back, so the figure of the scenario it posted (its JSON view) is asked for
+    again, and its size checked against the response the page received for that image."""
+    assert figure_loaded(driver, f"figure-{figure}")
+    scenario = json.loads(by_id(driver, "scenario-json").get_attribute("value"))
+    svg = post(server_url, f"/v1/plots?figure={figure}", scenario)
+    sizes = driver.execute_script(
+        "return performance.getEntriesByType('resource').filter(e => e.name.endsWith('/v1/plots?figure=' + arguments[0])).map(e => e.decodedBodySize)",
+        figure,
+    )
+    assert sizes and sizes[-1] == len(svg), (sizes, len(svg))
+    return svg.decode()
+
+
+class Drawn:
+    """A figure read back as XML: polylines by stroke colour, filled rectangles by fill, and
+    per panel (top first) the pixel maps fitted to its numeric tick labels: time -> x px,
+    y px -> value, and the y px of the panel's row of time labels."""
+
+    def __init__(self, svg):
+        root = ET.fromstring(svg)
+        tag = lambda e: e.tag.rsplit("}", 1)[-1]
+        self.lines, self.rects, texts = [], [], []
+        for e in root.iter():
+            if tag(e) == "polyline":
+                points = [tuple(map(float, p.split(","))) for p in e.get("points").split()]
+                self.lines.append((e.get("stroke"), points))
+            elif tag(e) == "rect" and e.get("fill", "none") != "none":
+                self.rects.append((e.get("fill"), *(float(e.get(a)) for a in ("x", "y", "width", "height"))))
+            elif tag(e) == "text":
+                texts.append((float(e.get("x")), float(e.get("y")), e.get("text-anchor", ""), "".join(e.itertext()).strip()))
+        self.texts = [t[3] for t in texts]
+        numeric = []
+        for x, y, anchor, text in texts:
+            try:
+                numeric.append((x, y, anchor, float(text)))
+            except ValueError:
+                pass
+        rows = {}
+        for x, y, anchor, value in numeric:
+            if anchor == "middle":
+                rows.setdefault(round(y), []).append((value, x))
+        self.rows = sorted(rows)
+        self.panels, above = [], -1e9
+        for row in self.rows:
+            times = sorted(rows[row])
+            values = sorted((y, v) for x, y, anchor, v in numeric if anchor == "end" and above < y < row)
+            self.panels.append((self.fit(times), self.fit(values), above, row))
+            above = row
+
+    @staticmethod
+    def fit(points):
+        (x0, y0), (x1, y1) = points[0], points[-1]
+        b = (y1 - y0) / (x1 - x0)
+        return lambda x: y0 + b * (x - x0)
+
+    def bands(self, fill):
+        """Filled rectangles of this colour taller than a legend sample: (x from, x to, y top)."""
+        return sorted(((x, x + w, y) for f, x, y, w, h in self.rects if f == fill and h > 30), key=lambda b: (b[2], b[0]))
+
+    def points(self, stroke, panel):
+        """Every point of the polylines of this colour inside panel `panel`."""
+        _, _, top, bottom = self.panels[panel]
+        return [p for s, line in self.lines if s == stroke for p in line if top < p[1] < bottom]
+
+
+def spans(time, flag):
+    """The spans over which a 0/1 signal is up: from its first sample at 1 to the next at 0."""
+    out, since = [], None
+    for t, f in zip(time, flag):
+        if since is None and f > 0.5:
+            since = t
+        elif since is not None and f < 0.5:
+            out.append((since, t))
+            since = None
+    return out + ([(since, time[-1])] if since is not None else [])
+
+
+FLAG_FILL, GOVERNED_STROKE = "#FF7F0E", "#E377C2"
+
+
+def test_the_governed_preset_draws_the_flags_and_the_governed_reference(page, server_url):
+    Select(by_id(page, "preset")).select_by_value("robust-governed")
+    wait_for(page, lambda d: status(d) == "Preset robust-governed loaded.")
+    assert by_id(page, "governor").is_selected()
+    assert "reference governor" in by_id(page, "preset-hint").text
+    run_and_wait_for_figures(page)
+    # The same run as the figures, every 10 ms, from the service.
+    scenario = json.loads(by_id(page, "scenario-json").get_attribute("value"))
+    result = json.loads(post(server_url, "/v1/simulations", {**scenario, "output_interval": 0.01}))
+    time, signals = result["time"], result["signals"]
+
+    # Each actuator's panel has one band per span its fault flag is up, to a pixel.
+    estimates = Drawn(figure_svg(page, server_url, "estimates"))
+    assert "fault flag up" in estimates.texts
+    bands = estimates.bands(FLAG_FILL)
+    expected = []
+    for i, (actuator, onset) in enumerate((("T", 10.0), ("n", 20.0), ("mu", 30.0))):
+        up = spans(time, signals[f"fault_{actuator}"])
+        assert len(up) == 1 and onset < up[0][0] < onset + 2.0, (actuator, up)
+        x = estimates.panels[i][0]
+        expected += [(x(a), x(b)) for a, b in up]
+    assert len(bands) == len(expected), (bands, expected)
+    for (left, right, _), (want_left, want_right) in zip(bands, expected):
+        assert abs(left - want_left) <= 1.5 and abs(right - want_right) <= 1.5, (bands, expected)
+    flagged = {a: metric(page, "estimate-metrics", f"fdi.{a}") for a in ("T", "n", "mu")}
+    assert all(0 < dt < 2.0 for dt in flagged.values()), flagged
+
+    # The chi panel's governed reference lies on r_gov_chi (deg), not on the mission's r_chi.
+    tracking = Drawn(figure_svg(page, server_url, "tracking"))
+    assert "governed reference r_gov" in tracking.texts and "reference input r" in tracking.texts
+    x_of, value_of, _, _ = tracking.panels[2]
+    seconds = lambda x: (x - x_of(0.0)) / (x_of(60.0) - x_of(0.0)) * 60.0
+    pixel = 60.0 / (x_of(60.0) - x_of(0.0))
+
+    def on(name, x, y):
+        near = [math.degrees(v) for t, v in zip(time, signals[name]) if abs(t - seconds(x)) <= 1.5 * pixel]
+        # Two pixels: the drawing rounds to whole pixels, the axis fitted to the labels is within one.
+        tolerance = 2 * abs(value_of(y) - value_of(y + 1.0))
+        return min(near) - tolerance <= value_of(y) <= max(near) + tolerance
+
+    points = tracking.points(GOVERNED_STROKE, 2)
+    assert len(points) > 100, len(points)
+    off = [(seconds(x), value_of(y)) for x, y in points if not on("r_gov_chi", x, y)]
+    assert not off, f"{len(off)} points off r_gov_chi, e.g. {off[:5]}"
+    assert sum(not on("r_chi", x, y) for x, y in points) > len(points) / 4, "the governed reference is the mission's"
+    price = by_id(page, "mission-price")
+    assert price.is_displayed() and float(price.get_attribute("data-rms")) > 2.0, price.text
+    screenshot(page, "13-governed", "run-section")
+
+    # The paper's run draws no governed reference, and says no price.
+    Select(by_id(page, "preset")).select_by_value("paper")
+    wait_for(page, lambda d: status(d) == "Preset paper loaded.")
+    assert not by_id(page, "governor").is_selected()
+    run_and_wait_for_figures(page)
+    assert Drawn(figure_svg(page, server_url, "tracking")).points(GOVERNED_STROKE, 2) == []
+    assert not by_id(page, "mission-price").is_displayed()
+
+
+def test_the_other_fault_kinds_are_edited_in_the_scenario(page):
+    Select(by_id(page, "preset")).select_by_value("robust")
+    wait_for(page, lambda d: status(d) == "Preset robust loaded.")
+    set_value(page, "stuck-n", 12.5)
+    set_value(page, "bias-mu", 2)
+    set_value(page, "sensor-bias-V", -1.5)
+    by_id(page, "governor").click()
+    scenario = json.loads(by_id(page, "scenario-json").get_attribute("value"))
+    assert scenario["actuator_faults"]["n"]["stuck_at"] == 12.5
+    assert scenario["actuator_faults"]["mu"]["bias"]["constant"] == pytest.approx(math.radians(2), rel=1e-12)
+    assert scenario["sensor_faults"]["V"]["bias"] == {"constant": -1.5}
+    assert scenario["gains"]["governor"] is True
+    for field in ("stuck-n", "bias-mu"):
+        by_id(page, field).clear()
+        by_id(page, field).send_keys(Keys.TAB)
+    by_id(page, "governor").click()
+    scenario = json.loads(by_id(page, "scenario-json").get_attribute("value"))
+    assert scenario["actuator_faults"]["n"]["stuck_at"] is None and scenario["actuator_faults"]["mu"]["bias"] is None
+    # The sensor bias is felt: the controller tracks the measurement, so the true V sits 1.5 m/s above.
+    run_and_wait_for_figures(page)
+    assert metric(page, "tracking-metrics", "rms_error.V") > 1.0
+    set_value(page, "stuck-n", -1)
+    act(page, "run", "Invalid scenario at /actuator_faults/n/stuck_at")
+    assert by_id(page, "stuck-n").get_attribute("aria-invalid") == "true"
