@@ -14,9 +14,9 @@ use crate::variables::{Unit, Variable};
 
 /// Inputs the derivative of V depends on (eq. 26): the state and every input of its row
 /// (an actuator's bias acts as its command does).
-const DER_V: &[&str] = &["V", "gamma", "T", "n", "sigma_T", "sigma_n", "w_V", "bias_T", "bias_n"];
-const DER_GAMMA: &[&str] = &["V", "gamma", "n", "mu", "sigma_n", "sigma_mu", "w_gamma", "bias_n", "bias_mu"];
-const DER_CHI: &[&str] = &["V", "gamma", "n", "mu", "sigma_n", "sigma_mu", "w_chi", "bias_n", "bias_mu"];
+const DER_V: &[usize] = &[V, GAMMA, T, N, SIGMA_T, SIGMA_N, W_V, BIAS_T, BIAS_N];
+const DER_GAMMA: &[usize] = &[V, GAMMA, N, MU, SIGMA_N, SIGMA_MU, W_GAMMA, BIAS_N, BIAS_MU];
+const DER_CHI: &[usize] = &[V, GAMMA, N, MU, SIGMA_N, SIGMA_MU, W_CHI, BIAS_N, BIAS_MU];
 
 /// A stuck time: a parameter in seconds, at least 0.
 const fn stuck_at(name: &'static str, description: &'static str) -> Variable {
@@ -75,9 +75,9 @@ crate::variable_table! { VARIABLES;
         1,
         "1: the paper's Section 4 faults and disturbance are built in (the sigma inputs multiply sigma(t), the w inputs add to w(t)); 0: from the inputs only",
     ),
-    DER_V_VR = Variable::derivative("der(V)", "V", Some(Unit::MetrePerSecondSquared), DER_V, "Airspeed rate V' (eq. 26)"),
-    DER_GAMMA_VR = Variable::derivative("der(gamma)", "gamma", Some(Unit::RadianPerSecond), DER_GAMMA, "Flight-path angle rate gamma' (eq. 26)"),
-    DER_CHI_VR = Variable::derivative("der(chi)", "chi", Some(Unit::RadianPerSecond), DER_CHI, "Heading rate chi' (eq. 26)"),
+    DER_V_VR = Variable::derivative("der(V)", V, Some(Unit::MetrePerSecondSquared), DER_V, "Airspeed rate V' (eq. 26)"),
+    DER_GAMMA_VR = Variable::derivative("der(gamma)", GAMMA, Some(Unit::RadianPerSecond), DER_GAMMA, "Flight-path angle rate gamma' (eq. 26)"),
+    DER_CHI_VR = Variable::derivative("der(chi)", CHI, Some(Unit::RadianPerSecond), DER_CHI, "Heading rate chi' (eq. 26)"),
     TIME = Variable::time(),
     STUCK_T = Variable::boolean("stuck_T", false, "Lock-in-place of the thrust (scenario actuator_faults.T.stuck_at; not in the paper): from stuck_T_at on, the delivered thrust stays at the command held then"),
     STUCK_N = Variable::boolean("stuck_n", false, "Lock-in-place of the load factor (actuator_faults.n.stuck_at): from stuck_n_at on, the delivered n stays at the command held then"),
@@ -91,9 +91,9 @@ crate::variable_table! { VARIABLES;
     BIAS_V = Variable::input("bias_V", 0.0, Some(Unit::MetrePerSecond), "Airspeed sensor bias (sensor_faults.V.bias): V_meas = V + bias_V"),
     BIAS_GAMMA = Variable::input("bias_gamma", 0.0, Some(Unit::Radian), "Flight-path angle sensor bias (sensor_faults.gamma.bias): gamma_meas = gamma + bias_gamma"),
     BIAS_CHI = Variable::input("bias_chi", 0.0, Some(Unit::Radian), "Heading sensor bias (sensor_faults.chi.bias): chi_meas = chi + bias_chi"),
-    V_MEAS = Variable::output("V_meas", Some(Unit::MetrePerSecond), &["V", "bias_V"], "Measured airspeed V + bias_V: what a controller under a sensor fault receives as V"),
-    GAMMA_MEAS = Variable::output("gamma_meas", Some(Unit::Radian), &["gamma", "bias_gamma"], "Measured flight-path angle gamma + bias_gamma"),
-    CHI_MEAS = Variable::output("chi_meas", Some(Unit::Radian), &["chi", "bias_chi"], "Measured heading chi + bias_chi"),
+    V_MEAS = Variable::output("V_meas", Some(Unit::MetrePerSecond), &[V, BIAS_V], "Measured airspeed V + bias_V: what a controller under a sensor fault receives as V"),
+    GAMMA_MEAS = Variable::output("gamma_meas", Some(Unit::Radian), &[GAMMA, BIAS_GAMMA], "Measured flight-path angle gamma + bias_gamma"),
+    CHI_MEAS = Variable::output("chi_meas", Some(Unit::Radian), &[CHI, BIAS_CHI], "Measured heading chi + bias_chi"),
 }
 
 /// The `UavPlant` FMU: inputs `u`, `sigma`, `w`, the actuator bias `b` and the sensor

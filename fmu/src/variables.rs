@@ -68,11 +68,11 @@ pub struct Variable {
     pub max: Option<f64>,
     pub unit: Option<Unit>,
     pub description: &'static str,
-    /// For outputs and state derivatives: the inputs and continuous states (by name)
-    /// the value depends on directly.
-    pub depends_on: &'static [&'static str],
-    /// For a state derivative: the name of the state it is the derivative of.
-    pub derivative_of: Option<&'static str>,
+    /// For outputs and state derivatives: the inputs and continuous states (by value
+    /// reference, in the table of the same model) the value depends on directly.
+    pub depends_on: &'static [usize],
+    /// For a state derivative: the value reference of the state it is the derivative of.
+    pub derivative_of: Option<usize>,
 }
 
 /// The units the models use, with their SI base-unit exponents.
@@ -193,11 +193,11 @@ impl Variable {
         Variable { causality: Causality::Input, ..Self::parameter(name, start, unit, description) }
     }
 
-    /// A continuous Real output depending directly on the inputs named in `depends_on`.
+    /// A continuous Real output depending directly on the inputs in `depends_on`.
     pub const fn output(
         name: &'static str,
         unit: Option<Unit>,
-        depends_on: &'static [&'static str],
+        depends_on: &'static [usize],
         description: &'static str,
     ) -> Self {
         Variable { causality: Causality::Output, depends_on, ..Self::parameter(name, 0.0, unit, description) }
@@ -214,12 +214,12 @@ impl Variable {
         Variable { causality: Causality::Local, ..Self::parameter(name, 0.0, unit, description) }
     }
 
-    /// The derivative `name` of the state `of`, depending on the states and inputs named in `depends_on`.
+    /// The derivative `name` of the state `of`, depending on the states and inputs in `depends_on`.
     pub const fn derivative(
         name: &'static str,
-        of: &'static str,
+        of: usize,
         unit: Option<Unit>,
-        depends_on: &'static [&'static str],
+        depends_on: &'static [usize],
         description: &'static str,
     ) -> Self {
         Variable {
@@ -289,11 +289,6 @@ pub fn value_reference(table: &[Variable], name: &str) -> Option<u32> {
     table.iter().position(|v| v.name == name).map(|i| i as u32)
 }
 
-/// The value references of the variables named in `names`.
-pub fn value_references(table: &[Variable], names: &[&str]) -> Vec<usize> {
-    names.iter().map(|n| value_reference(table, n).unwrap_or_else(|| panic!("no variable {n}")) as usize).collect()
-}
-
 /// The value references of the state derivatives, in the table's order: the order
 /// of the continuous-state vector of Model Exchange.
 pub fn derivatives(table: &[Variable]) -> impl Iterator<Item = usize> + '_ {
@@ -302,6 +297,5 @@ pub fn derivatives(table: &[Variable]) -> impl Iterator<Item = usize> + '_ {
 
 /// The value references of the continuous states, in the order of their derivatives.
 pub fn states(table: &[Variable]) -> Vec<usize> {
-    let names: Vec<&str> = derivatives(table).filter_map(|vr| table[vr].derivative_of).collect();
-    value_references(table, &names)
+    derivatives(table).filter_map(|vr| table[vr].derivative_of).collect()
 }

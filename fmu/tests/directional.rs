@@ -69,7 +69,7 @@ fn check_unit<A: MeApi, M: Model>(unit: &mut A, r: &Roles, what: &str) {
     for (i, &u) in r.unknowns.iter().enumerate() {
         for (j, &k) in r.knowns.iter().enumerate() {
             // An output that is a state is the identity of itself, which the ModelStructure leaves implicit.
-            let declared = table[u as usize].depends_on.contains(&table[k as usize].name) || u == k;
+            let declared = table[u as usize].depends_on.contains(&(k as usize)) || u == k;
             assert!(
                 declared || exact[(i, j)] == 0.0,
                 "{what}: d {} / d {} = {} is a structural zero of the ModelStructure",

@@ -45,9 +45,7 @@ fn units_of(table: &[Variable]) -> Vec<Unit> {
 
 /// The FMI 2.0 element `<Real .../>`, `<Integer .../>` or `<Boolean .../>` of a variable.
 fn type_element(table: &[Variable], var: &Variable) -> String {
-    let derivative = var
-        .derivative_of
-        .map_or(String::new(), |of| format!(" derivative=\"{}\"", index2(table, references(table, &[of])[0])));
+    let derivative = var.derivative_of.map_or(String::new(), |of| format!(" derivative=\"{}\"", index2(table, of)));
     format!("<{:?}{}{derivative}/>", var.ty, value_attributes(var))
 }
 
@@ -61,15 +59,10 @@ pub(crate) fn causality(var: &Variable) -> &'static str {
     }
 }
 
-/// The value references of the variables named in `names`.
-fn references(table: &[Variable], names: &[&str]) -> Vec<usize> {
-    names.iter().map(|name| table.iter().position(|v| v.name == *name).expect("dependencies name variables")).collect()
-}
-
 /// The list of `dependencies="..."`, each variable named by `number` (FMI 2.0: its
 /// index, FMI 3.0: its value reference).
-fn dependencies(table: &[Variable], var: &Variable, number: impl Fn(usize) -> usize) -> String {
-    references(table, var.depends_on).iter().map(|&vr| number(vr).to_string()).collect::<Vec<_>>().join(" ")
+fn dependencies(var: &Variable, number: impl Fn(usize) -> usize) -> String {
+    var.depends_on.iter().map(|&vr| number(vr).to_string()).collect::<Vec<_>>().join(" ")
 }
 
 /// The FMI 2.0 index of a variable: its 1-based position among the `<ScalarVariable>`
@@ -192,7 +185,7 @@ pub fn model_description_fmi2<M: Model>() -> String {
         for &vr in unknowns {
             // Initial unknowns depend on parameters and inputs: no `dependencies` means all of them.
             let deps = if with_dependencies {
-                format!(" dependencies=\"{}\"", dependencies(table, &table[vr], |vr| index2(table, vr)))
+                format!(" dependencies=\"{}\"", dependencies(&table[vr], |vr| index2(table, vr)))
             } else {
                 String::new()
             };
@@ -247,8 +240,7 @@ pub fn model_description_fmi3<M: Model>() -> String {
     writeln!(xml, "  <ModelVariables>").unwrap();
     for (vr, var) in table.iter().enumerate() {
         let initial = var.initial().map_or(String::new(), |i| format!(" initial=\"{i}\""));
-        let derivative =
-            var.derivative_of.map_or(String::new(), |of| format!(" derivative=\"{}\"", references(table, &[of])[0]));
+        let derivative = var.derivative_of.map_or(String::new(), |of| format!(" derivative=\"{of}\""));
         writeln!(
             xml,
             "    <{ty} name=\"{}\" valueReference=\"{vr}\" description=\"{}\" causality=\"{}\" variability=\"{}\"{initial}{}{derivative}/>",
@@ -265,18 +257,14 @@ pub fn model_description_fmi3<M: Model>() -> String {
     let structure = structure(table);
     writeln!(xml, "  <ModelStructure>").unwrap();
     for &vr in &structure.outputs {
-        writeln!(
-            xml,
-            "    <Output valueReference=\"{vr}\" dependencies=\"{}\"/>",
-            dependencies(table, &table[vr], |vr| vr)
-        )
-        .unwrap();
+        writeln!(xml, "    <Output valueReference=\"{vr}\" dependencies=\"{}\"/>", dependencies(&table[vr], |vr| vr))
+            .unwrap();
     }
     for &vr in &structure.derivatives {
         writeln!(
             xml,
             "    <ContinuousStateDerivative valueReference=\"{vr}\" dependencies=\"{}\"/>",
-            dependencies(table, &table[vr], |vr| vr)
+            dependencies(&table[vr], |vr| vr)
         )
         .unwrap();
     }

@@ -35,7 +35,8 @@ pub struct Access {
 }
 
 impl Access {
-    fn of(table: &[Variable], var: &Variable) -> Self {
+    fn of(table: &[Variable], vr: usize) -> Self {
+        let var = &table[vr];
         let reads = match var.causality {
             Causality::Independent => INDEPENDENT,
             _ if var.derivative_of.is_some() => DERIVATIVE,
@@ -48,7 +49,7 @@ impl Access {
             _ => 0,
         };
         let feeds_outputs = var.causality == Causality::Parameter
-            || table.iter().any(|v| v.is_calculated() && v.derivative_of.is_none() && v.depends_on.contains(&var.name));
+            || table.iter().any(|v| v.is_calculated() && v.derivative_of.is_none() && v.depends_on.contains(&vr));
         Access {
             ty: var.ty,
             reads,
@@ -94,7 +95,7 @@ impl Tables {
             }
         }
         Tables {
-            access: variables.iter().map(|var| Access::of(variables, var)).collect(),
+            access: (0..variables.len()).map(|vr| Access::of(variables, vr)).collect(),
             derivative_vrs: derivatives(variables).collect(),
             outputs,
         }
