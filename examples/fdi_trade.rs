@@ -3,7 +3,9 @@
 //! and of linear drifts, in the `robust` preset.
 //!
 //! `cargo run --release --example fdi_trade [-- --seeds 100 --cases 300]` prints a
-//! Markdown table. The flags do not act on the loop, so each run is flown once and the
+//! Markdown table; `-- --analyse` instead lists, for the default rule on the T1 cases,
+//! every flag raised on a healthy actuator and every detection slower than 2 s, with the
+//! true sigma and sigma^ of the three actuators when it happened. The flags do not act on the loop, so each run is flown once and the
 //! rules are replayed on its sigma^ trajectory (recorded at every 1 ms step, where the
 //! engine updates the flags).
 
@@ -45,11 +47,98 @@ fn fly(mut s: Scenario) -> Estimates {
 /// The score of `rule` on one run.
 fn score(rule: FdiRule, e: &Estimates) -> Fdi {
     let mut detector = FaultDetector::new(rule);
-    let mut acc = MetricsAccumulator::new(rule.threshold);
+    score_with(rule.threshold, e, |t, hat| detector.update(t, hat))
+}
+
+/// The score of any detector `flags(t, sigma^)` on one run, a true loss of at least
+/// `faulty` counting as a fault.
+fn score_with(faulty: f64, e: &Estimates, mut flags: impl FnMut(f64, &[f64; 3]) -> [bool; 3]) -> Fdi {
+    let mut acc = MetricsAccumulator::new(faulty);
     for (t, sigma, hat) in &e.0 {
-        acc.push_flags(*t, sigma, detector.update(*t, hat));
+        acc.push_flags(*t, sigma, flags(*t, hat));
     }
     acc.finish().fdi
+}
+
+/// A trial rule (not the crate's): a one-sided CUSUM of the estimated loss over an
+/// allowance `k`, `g' = max(0, g + (1 - sigma^ - k) dt)`, the flag up while `g >= h`
+/// (loss-seconds) and down once `g` is back at 0.
+struct Cusum {
+    k: f64,
+    h: f64,
+    g: [f64; 3],
+    up: [bool; 3],
+    last: Option<f64>,
+}
+
+impl Cusum {
+    fn new(k: f64, h: f64) -> Self {
+        Self { k, h, g: [0.0; 3], up: [false; 3], last: None }
+    }
+
+    fn update(&mut self, t: f64, hat: &[f64; 3]) -> [bool; 3] {
+        let dt = t - self.last.unwrap_or(t);
+        self.last = Some(t);
+        for i in 0..3 {
+            self.g[i] = (self.g[i] + (1.0 - hat[i] - self.k) * dt).max(0.0);
+            self.up[i] = if self.up[i] { self.g[i] > 0.0 } else { self.g[i] >= self.h };
+        }
+        self.up
+    }
+}
+
+/// The CUSUM trial's table: faults are true losses >= 0.1 (the steps to sigma <= 0.9).
+fn cusum_table(noisy: &[Estimates], abrupt: &[Estimates], drifts: &[Estimates]) {
+    println!("\nCUSUM trial (a fault is a true loss >= 0.1):\n");
+    println!("| allowance k | h (loss s) | noise runs with a false alarm | false alarms | T1 onsets to sigma <= 0.9 | detected | isolated | median / worst detection (s) | T1 false alarms | drifts: worst detection (s) |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    // Each (k, h) alone, then (`or`) together with the default threshold rule: either raises.
+    let grid = [0.06, 0.08, 0.1, 0.12].into_iter().flat_map(|k| [0.02, 0.05, 0.1, 0.2].map(|h| (k, h, false)));
+    for (k, h, or) in grid.chain([(0.08, 0.2, true), (0.1, 0.2, true)]) {
+        {
+            let fdi = |e: &Estimates| {
+                let mut c = Cusum::new(k, h);
+                let mut d = FaultDetector::new(FdiRule::default());
+                score_with(0.1, e, |t, hat| {
+                    let (a, b) = (c.update(t, hat), d.update(t, hat));
+                    std::array::from_fn(|i| a[i] || (or && b[i]))
+                })
+            };
+            let noise: Vec<Fdi> = noisy.iter().map(fdi).collect();
+            let alarmed = noise.iter().filter(|f| f.false_alarms.count > 0).count();
+            let alarms: u32 = noise.iter().map(|f| f.false_alarms.count).sum();
+            let (mut onsets, mut detected, mut isolated, mut times, mut t1_alarms) = (0, 0, 0, vec![], 0);
+            for e in abrupt {
+                let f = fdi(e);
+                t1_alarms += f.false_alarms.count;
+                for (i, t, _) in steps(e).into_iter().filter(|s| s.2 <= 0.9) {
+                    onsets += 1;
+                    let d = f
+                        .detections
+                        .iter()
+                        .find(|d| d.actuator == Actuator::ALL[i].name() && (d.fault_at - t).abs() < 0.01);
+                    if let Some(dt) = d.and_then(|d| d.detection_time) {
+                        detected += 1;
+                        times.push(dt);
+                    }
+                    isolated += usize::from(d.is_some_and(|d| d.isolated));
+                }
+            }
+            times.sort_by(f64::total_cmp);
+            let median = times.get(times.len() / 2).copied().unwrap_or(f64::NAN);
+            let worst = times.last().copied().unwrap_or(f64::NAN);
+            let drift_worst = drifts
+                .iter()
+                .flat_map(|e| fdi(e).detections)
+                .map(|d| d.detection_time.unwrap_or(f64::INFINITY))
+                .fold(0.0, f64::max);
+            println!(
+                "| {k}{} | {h} | {alarmed} / {} | {alarms} | {onsets} | {detected} | {isolated} | {median:.3} / {worst:.3} | {t1_alarms} | {drift_worst:.3} |",
+                if or { " or the default rule" } else { "" },
+                noisy.len()
+            );
+        }
+    }
 }
 
 fn arg(name: &str, default: usize) -> usize {
@@ -70,6 +159,7 @@ fn main() {
         ..robust.clone()
     };
     eprintln!("{seeds} noise seeds, {cases} T1 cases, 6 drifts");
+    let seeds = if std::env::args().any(|a| a == "--analyse") { 0 } else { seeds };
     let noisy: Vec<Estimates> = (1..=seeds as u64)
         .map(|seed| {
             let mut s = healthy.clone();
@@ -87,6 +177,10 @@ fn main() {
     let abrupt: Vec<Estimates> =
         (0..cases.min(plan.len())).map(|i| fly(plan.case(i).scenario.expect("a valid case"))).collect();
     // Linear drifts from 1 at 10 s to 0.4 and 0.7 at 40 s, one actuator at a time.
+    if std::env::args().any(|a| a == "--analyse") {
+        analyse(FdiRule::default(), &abrupt);
+        return;
+    }
     let drifts: Vec<Estimates> = [(0, 0.4), (1, 0.4), (2, 0.4), (0, 0.7), (1, 0.7), (2, 0.7)]
         .into_iter()
         .map(|(i, end)| {
@@ -101,6 +195,10 @@ fn main() {
         })
         .collect();
 
+    if std::env::args().any(|a| a == "--cusum") {
+        cusum_table(&noisy, &abrupt, &drifts);
+        return;
+    }
     println!(
         "| threshold | persistence (s) | hysteresis | noise runs with a false alarm | false alarms (time, s) \
          | T1 onsets to sigma <= 0.9 | detected | isolated | median / worst detection (s) | onsets to <= 0.8 detected within 2 s \
@@ -170,4 +268,76 @@ fn steps(e: &Estimates) -> Vec<(usize, f64, f64)> {
         }
     }
     out
+}
+
+/// The flags `rule` raises on a healthy actuator (true loss below its threshold) and its
+/// detections slower than 2 s, case by case, with the three true sigma and sigma^ then.
+fn analyse(rule: FdiRule, runs: &[Estimates]) {
+    let names = Actuator::ALL.map(|a| a.name());
+    let at =
+        |e: &Estimates, t: f64| e.0.iter().find(|s| s.0 >= t - 1e-9).map_or(e.0[e.0.len() - 1].clone(), |s| s.clone());
+    let show = |v: &[f64]| v.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>().join(" ");
+    println!("| case | kind | actuator | at (s) | until (s) | true sigma T n mu | sigma^ T n mu | onsets before (actuator at s to sigma) |");
+    println!("|---|---|---|---|---|---|---|---|");
+    for (case, e) in runs.iter().enumerate() {
+        let onsets = steps(e);
+        let before = |t: f64| {
+            let list: Vec<String> =
+                onsets.iter().filter(|o| o.1 <= t).map(|(i, t0, v)| format!("{} {t0:.2} {v:.2}", names[*i])).collect();
+            list.join(", ")
+        };
+        let mut detector = FaultDetector::new(rule);
+        let mut raised: [Option<f64>; 3] = [None; 3];
+        for (t, sigma, hat) in &e.0 {
+            let flags = detector.update(*t, hat);
+            for i in 0..3 {
+                let healthy = 1.0 - sigma[i] < rule.threshold - 1e-12;
+                match (raised[i], flags[i]) {
+                    (None, true) if healthy => raised[i] = Some(*t),
+                    (Some(from), false) => {
+                        let (_, s, h) = at(e, from);
+                        println!(
+                            "| {case} | healthy flagged | {} | {from:.3} | {t:.3} | {} | {} | {} |",
+                            names[i],
+                            show(s.as_slice()),
+                            show(&h),
+                            before(from)
+                        );
+                        raised[i] = None;
+                    }
+                    _ => {}
+                }
+            }
+        }
+        for i in 0..3 {
+            if let Some(from) = raised[i] {
+                let (_, s, h) = at(e, from);
+                println!(
+                    "| {case} | healthy flagged | {} | {from:.3} | end | {} | {} | {} |",
+                    names[i],
+                    show(s.as_slice()),
+                    show(&h),
+                    before(from)
+                );
+            }
+        }
+        for d in score(rule, e).detections {
+            if d.detection_time.is_none_or(|dt| dt > 2.0) {
+                let t = d.detected_at.unwrap_or(d.fault_at + 2.0);
+                let (_, s, h) = at(e, t);
+                let kind = match d.detection_time {
+                    Some(dt) => format!("slow detection {dt:.2} s"),
+                    None => "not detected".into(),
+                };
+                println!(
+                    "| {case} | {kind} | {} | {:.3} | {t:.3} | {} | {} | {} |",
+                    d.actuator,
+                    d.fault_at,
+                    show(s.as_slice()),
+                    show(&h),
+                    before(t)
+                );
+            }
+        }
+    }
 }
