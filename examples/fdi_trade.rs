@@ -107,35 +107,17 @@ fn cusum_table(noisy: &[Estimates], abrupt: &[Estimates], drifts: &[Estimates]) 
             let noise: Vec<Fdi> = noisy.iter().map(fdi).collect();
             let alarmed = noise.iter().filter(|f| f.false_alarms.count > 0).count();
             let alarms: u32 = noise.iter().map(|f| f.false_alarms.count).sum();
-            let (mut onsets, mut detected, mut isolated, mut times, mut t1_alarms) = (0, 0, 0, vec![], 0);
-            for e in abrupt {
-                let f = fdi(e);
-                t1_alarms += f.false_alarms.count;
-                for (i, t, _) in steps(e).into_iter().filter(|s| s.2 <= 0.9) {
-                    onsets += 1;
-                    let d = f
-                        .detections
-                        .iter()
-                        .find(|d| d.actuator == Actuator::ALL[i].name() && (d.fault_at - t).abs() < 0.01);
-                    if let Some(dt) = d.and_then(|d| d.detection_time) {
-                        detected += 1;
-                        times.push(dt);
-                    }
-                    isolated += usize::from(d.is_some_and(|d| d.isolated));
-                }
-            }
-            times.sort_by(f64::total_cmp);
-            let median = times.get(times.len() / 2).copied().unwrap_or(f64::NAN);
-            let worst = times.last().copied().unwrap_or(f64::NAN);
-            let drift_worst = drifts
-                .iter()
-                .flat_map(|e| fdi(e).detections)
-                .map(|d| d.detection_time.unwrap_or(f64::INFINITY))
-                .fold(0.0, f64::max);
+            let t1 = T1Score::of(abrupt, fdi);
+            let (median, worst) = t1.median_worst();
             println!(
-                "| {k}{} | {h} | {alarmed} / {} | {alarms} | {onsets} | {detected} | {isolated} | {median:.3} / {worst:.3} | {t1_alarms} | {drift_worst:.3} |",
+                "| {k}{} | {h} | {alarmed} / {} | {alarms} | {} | {} | {} | {median:.3} / {worst:.3} | {} | {:.3} |",
                 if or { " or the default rule" } else { "" },
-                noisy.len()
+                noisy.len(),
+                t1.onsets,
+                t1.times.len(),
+                t1.isolated,
+                t1.alarms,
+                drift_worst(drifts, fdi),
             );
         }
     }
@@ -158,8 +140,8 @@ fn main() {
         },
         ..robust.clone()
     };
-    eprintln!("{seeds} noise seeds, {cases} T1 cases, 6 drifts");
     let seeds = if std::env::args().any(|a| a == "--analyse") { 0 } else { seeds };
+    eprintln!("{seeds} noise seeds, {cases} T1 cases, 6 drifts");
     let noisy: Vec<Estimates> = (1..=seeds as u64)
         .map(|seed| {
             let mut s = healthy.clone();
@@ -215,46 +197,72 @@ fn main() {
                 alarms += f.false_alarms.count;
                 alarm_time += f.false_alarms.time;
             }
-            let (mut onsets, mut detected, mut isolated, mut times, mut t1_alarms) = (0, 0, 0, vec![], 0);
-            let (mut deep, mut deep_detected) = (0, 0);
-            for e in &abrupt {
-                let f = score(rule, e);
-                t1_alarms += f.false_alarms.count;
-                // T1's onsets that the issue's targets name: steps to sigma <= 0.9.
-                for (i, t, depth) in steps(e).into_iter().filter(|s| s.2 <= 0.9) {
-                    onsets += 1;
-                    let d = f
-                        .detections
-                        .iter()
-                        .find(|d| d.actuator == Actuator::ALL[i].name() && (d.fault_at - t).abs() < 0.01);
-                    let time = d.and_then(|d| d.detection_time);
-                    if let Some(dt) = time {
-                        detected += 1;
-                        times.push(dt);
-                    }
-                    isolated += usize::from(d.is_some_and(|d| d.isolated));
-                    if depth <= 0.8 {
-                        deep += 1;
-                        deep_detected += usize::from(time.is_some_and(|t| t <= 2.0));
-                    }
-                }
-            }
-            times.sort_by(f64::total_cmp);
-            let median = times.get(times.len() / 2).copied().unwrap_or(f64::NAN);
-            let worst = times.last().copied().unwrap_or(f64::NAN);
-            let drift_worst = drifts
-                .iter()
-                .flat_map(|e| score(rule, e).detections)
-                .map(|d| d.detection_time.unwrap_or(f64::INFINITY))
-                .fold(0.0, f64::max);
+            let t1 = T1Score::of(&abrupt, |e| score(rule, e));
+            let (median, worst) = t1.median_worst();
+            let drift_worst = drift_worst(&drifts, |e| score(rule, e));
             println!(
-                "| {threshold} | {persistence} | {:.3} | {alarmed} / {} | {alarms} ({alarm_time:.2}) | {onsets} | {detected} \
-                 | {isolated} | {median:.3} / {worst:.3} | {deep_detected} / {deep} | {t1_alarms} | {drift_worst:.3} |",
+                "| {threshold} | {persistence} | {:.3} | {alarmed} / {} | {alarms} ({alarm_time:.2}) | {} | {} \
+                 | {} | {median:.3} / {worst:.3} | {} / {} | {} | {drift_worst:.3} |",
                 rule.hysteresis,
-                noisy.len()
+                noisy.len(),
+                t1.onsets,
+                t1.times.len(),
+                t1.isolated,
+                t1.deep_within_2s,
+                t1.deep,
+                t1.alarms,
             );
         }
     }
+}
+
+/// A rule's score on T1's onsets that the issue's targets name: steps to sigma <= 0.9.
+struct T1Score {
+    onsets: usize,
+    /// Detection times of the onsets detected, sorted.
+    times: Vec<f64>,
+    isolated: usize,
+    /// Steps to sigma <= 0.8, and those of them detected within 2 s.
+    deep: usize,
+    deep_within_2s: usize,
+    /// Flags raised on an actuator scored healthy.
+    alarms: u32,
+}
+
+impl T1Score {
+    fn of(runs: &[Estimates], fdi: impl Fn(&Estimates) -> Fdi) -> Self {
+        let mut s = T1Score { onsets: 0, times: vec![], isolated: 0, deep: 0, deep_within_2s: 0, alarms: 0 };
+        for e in runs {
+            let f = fdi(e);
+            s.alarms += f.false_alarms.count;
+            for (i, t, depth) in steps(e).into_iter().filter(|s| s.2 <= 0.9) {
+                s.onsets += 1;
+                let d = f
+                    .detections
+                    .iter()
+                    .find(|d| d.actuator == Actuator::ALL[i].name() && (d.fault_at - t).abs() < 0.01);
+                let time = d.and_then(|d| d.detection_time);
+                s.times.extend(time);
+                s.isolated += usize::from(d.is_some_and(|d| d.isolated));
+                if depth <= 0.8 {
+                    s.deep += 1;
+                    s.deep_within_2s += usize::from(time.is_some_and(|t| t <= 2.0));
+                }
+            }
+        }
+        s.times.sort_by(f64::total_cmp);
+        s
+    }
+
+    fn median_worst(&self) -> (f64, f64) {
+        let median = self.times.get(self.times.len() / 2).copied().unwrap_or(f64::NAN);
+        (median, self.times.last().copied().unwrap_or(f64::NAN))
+    }
+}
+
+/// The slowest detection of the drifts (infinite for one never flagged).
+fn drift_worst(drifts: &[Estimates], fdi: impl Fn(&Estimates) -> Fdi) -> f64 {
+    drifts.iter().flat_map(|e| fdi(e).detections).map(|d| d.detection_time.unwrap_or(f64::INFINITY)).fold(0.0, f64::max)
 }
 
 /// The steps of the true sigma in a run: actuator, last time at the old value, new value.

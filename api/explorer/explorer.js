@@ -310,7 +310,7 @@ async function currentScenario() {
 }
 
 /** Sections that merge key by key over the preset, as the service merges them. */
-const SECTIONS = ["plant", "initial", "gains", "reference", "faults", "disturbance"];
+const SECTIONS = ["plant", "initial", "gains", "reference", "faults", "disturbance", "noise", "actuator_faults", "sensor_faults"];
 
 /** The document merged over its preset, so that the form shows every field (the service checks the rest). */
 async function completeScenario(document) {
