@@ -2954,6 +2954,7 @@ components:
       - dop853
       - ros4
       - rodas3
+      - hochost4
     SolverStats:
       type: object
       description: Step statistics of a run (`solver_stats` in the result).

@@ -20,9 +20,10 @@
 //! - [`cosim`]: the plant and the controller as co-simulation units;
 //! - [`engine`]: the closed loop in continuous and sampled semantics;
 //! - [`math`]: the transcendental functions the model calls, the same bits on every target;
-//! - [`rk4`], [`dopri5`], [`dop853`], [`rosenbrock`]: its integrators (fixed step;
-//!   error-controlled with dense output, of order 5 and 8; linearly implicit for the stiff
-//!   loop), [`adaptive`]: the error-controlled driver of the last three;
+//! - [`rk4`], [`dopri5`], [`dop853`], [`rosenbrock`], [`exponential`]: its integrators (fixed
+//!   step; error-controlled with dense output, of order 5 and 8; linearly implicit for the
+//!   stiff loop; exponential, the stiff linear modes exactly), [`adaptive`]: the
+//!   error-controlled driver of the last four;
 //! - [`campaign`]: seeded fault campaigns over many variations of a scenario;
 //! - [`benchmark`]: the benchmark suite, its scorecard and reports;
 //! - [`noise`]: seeded measurement noise and bias;
@@ -47,7 +48,7 @@ pub mod simulation;
 // layers, the paths stay those other crates use.
 pub use documents::{document, error, faults, noise, preset, scenario, signal};
 pub use model::{channels, controller, design, fdi, gains, governor, math, observer, plant, reference, uav};
-pub use simulation::{adaptive, cosim, dop853, dopri5, engine, metrics, mission, result, rk4, rosenbrock};
+pub use simulation::{adaptive, cosim, dop853, dopri5, engine, exponential, metrics, mission, result, rk4, rosenbrock};
 
 pub use controller::ControllerKind;
 pub use design::Design;

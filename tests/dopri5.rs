@@ -109,23 +109,42 @@ fn dop853_paper_baseline_and_abrupt_faults_agree_with_rk4() {
 }
 
 #[test]
+fn hochost4_paper_baseline_and_abrupt_faults_agree_with_rk4() {
+    // The input filter and the sliding term's relaxation exactly: longer steps than
+    // dopri5's (whose largest sits at about 3.3 / 70 s), held instead near the explicit
+    // limit of the observer's lightly damped adaptation modes (30-66 rad/s).
+    let r = solver_agrees_with_rk4("hochost4", "");
+    let s = r.solver_stats;
+    assert!(s.max_step > 0.09 && s.accepted < 2_500, "{s:?}");
+    assert_eq!((s.jacobian_evaluations, s.factorizations), (0, 0));
+    assert_eq!(r.metrics.sigma_convergence.n[0].fault_at, 20.0);
+    // Without the auxiliary system the loop's remaining modes are slow: steps of a quarter second.
+    let r = solver_agrees_with_rk4("hochost4", r#""controller": "baseline""#);
+    assert!(r.solver_stats.max_step > 0.25 && r.solver_stats.accepted < 1_100, "{:?}", r.solver_stats);
+    solver_agrees_with_rk4("hochost4", ABRUPT);
+}
+
+#[test]
 fn rodas3_paper_agrees_with_rk4() {
     rosenbrock_agrees_with_rk4("rodas3", "");
 }
 
 #[test]
-fn ros4_steps_are_not_capped_by_the_input_filter() {
+fn stiff_steps_are_not_capped_by_the_input_filter() {
     // zeta = 1000: dopri5's steps are held near its stability limit (3.3 / zeta on the real
-    // axis; the controller hovers about it, largest 4.0 ms); ros4's are not, and it takes a
-    // third of the steps at the same accuracy.
+    // axis; the controller hovers about it, largest 4.0 ms); ros4's and hochost4's are not,
+    // and they take a third of the steps at the same accuracy.
     let doc = |solver: &str| format!(r#"{{"gains": {{"zeta": 1000}}, "solver": "{solver}", "output_interval": 0.01}}"#);
-    let (dopri5, ros4) = (run(&doc("dopri5")), run(&doc("ros4")));
+    let (dopri5, ros4, exponential) = (run(&doc("dopri5")), run(&doc("ros4")), run(&doc("hochost4")));
     assert!(dopri5.solver_stats.max_step < 4.5 / 1000.0, "{:?}", dopri5.solver_stats);
-    assert!(ros4.solver_stats.max_step > 0.02, "{:?}", ros4.solver_stats);
-    assert!(3 * ros4.solver_stats.accepted < dopri5.solver_stats.accepted, "{:?}", ros4.solver_stats);
-    let (a, b) = (&ros4.metrics.rms_error, &dopri5.metrics.rms_error);
-    for (x, y) in [(a.v, b.v), (a.gamma, b.gamma), (a.chi, b.chi)] {
-        assert!((x / y - 1.0).abs() < 0.01, "RMS {x} vs dopri5 {y}");
+    // hochost4 takes the filter exactly, so its steps are not capped either.
+    for stiff in [&ros4, &exponential] {
+        assert!(stiff.solver_stats.max_step > 0.02, "{:?}", stiff.solver_stats);
+        assert!(3 * stiff.solver_stats.accepted < dopri5.solver_stats.accepted, "{:?}", stiff.solver_stats);
+        let (a, b) = (&stiff.metrics.rms_error, &dopri5.metrics.rms_error);
+        for (x, y) in [(a.v, b.v), (a.gamma, b.gamma), (a.chi, b.chi)] {
+            assert!((x / y - 1.0).abs() < 0.01, "RMS {x} vs dopri5 {y}");
+        }
     }
 }
 

@@ -22,6 +22,7 @@ enum SolverArg {
     Dop853,
     Ros4,
     Rodas3,
+    Hochost4,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -52,10 +53,10 @@ pub struct ScenarioArgs {
     /// RK4 step (s); in sampled mode the largest internal sub-step.
     #[arg(long)]
     step: Option<f64>,
-    /// Integrator of the continuous mode: fixed-step RK4, or error-controlled: Dormand-Prince 5(4), DOP853, Rosenbrock ROS4 / RODAS3.
+    /// Integrator of the continuous mode: fixed-step RK4, or error-controlled: Dormand-Prince 5(4), DOP853, Rosenbrock ROS4 / RODAS3, exponential HochOst4.
     #[arg(long, value_enum)]
     solver: Option<SolverArg>,
-    /// Relative error tolerance of the adaptive solvers (dopri5, dop853, ros4, rodas3).
+    /// Relative error tolerance of the adaptive solvers (dopri5, dop853, ros4, rodas3, hochost4).
     #[arg(long)]
     rtol: Option<f64>,
     /// Absolute error tolerance of the adaptive solvers.
@@ -119,6 +120,7 @@ impl ScenarioArgs {
                     SolverArg::Dop853 => "dop853",
                     SolverArg::Ros4 => "ros4",
                     SolverArg::Rodas3 => "rodas3",
+                    SolverArg::Hochost4 => "hochost4",
                 }
                 .into(),
             );

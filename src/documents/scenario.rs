@@ -51,6 +51,10 @@ pub enum Solver {
     Ros4,
     /// RODAS3, a stiffly accurate Rosenbrock method of order 3(2); otherwise as ros4.
     Rodas3,
+    /// Hochbruck & Ostermann's exponential Runge-Kutta method of stiff order 4: the input
+    /// filter and the sliding term's linear parts exactly, the rest explicitly, without a
+    /// Jacobian; otherwise as dopri5.
+    Hochost4,
 }
 
 impl Solver {

@@ -309,6 +309,22 @@ impl<P: NonAffinePlant + Deliverable> Controller<P> {
         }
     }
 
+    /// The loop's stiff linear part at measured state `x` and state `s`, for the exponential
+    /// integrator ([`crate::exponential::LinearPart`]), as rates of `x - x^` (in place of
+    /// `x`) and of the controller's state: the law (eq. 21) makes `x^'` follow
+    /// `x_m' - K e^`, so `x - x^ = -x~` relaxes at the auxiliary system's rates
+    /// ([`AuxiliarySystem::relaxation`], FTC only), and the input filter at `-zeta`
+    /// (eq. 19); the other components have none.
+    pub fn linear_part(&self, x: &Vector3<f64>, s: &ControllerState) -> (Vector3<f64>, ControllerState) {
+        let x_rates = match self.kind {
+            ControllerKind::Ftc => self.observer.relaxation(&(s.x_hat - x), s.m),
+            ControllerKind::Baseline => Vector3::zeros(),
+        };
+        let zero = Vector3::zeros();
+        let u_n = Vector3::repeat(-self.zeta);
+        (x_rates, ControllerState { x_hat: zero, sigma_hat: zero, m: 0.0, u_n, reference: ReferenceState::zeros() })
+    }
+
     /// Applies the projection of eq. (9) (and the optional bound on m) after a step.
     pub fn project(&self, s: &mut ControllerState) {
         self.observer.project(&mut s.sigma_hat, &mut s.m);

@@ -4,7 +4,7 @@
 //! libm), whose last bits differ; the pure-Rust `libm` crate computes the same bits on
 //! every target, so a closed loop flown by the Windows or macOS FMUs equals the Linux one
 //! bit for bit. The plant (eq. 26), the trim (SPEC section 4), the reference governor, the sine signals and the
-//! step-size control of the error-controlled and the stiff integrators call these; `sqrt` and the
+//! step-size control of the error-controlled and the stiff integrators and the exponential integrator's `phi` functions call these; `sqrt` and the
 //! arithmetic are correctly rounded by IEEE 754 everywhere and need no wrapper.
 
 /// The implementation: `libm`, or with the feature `platform-math` the platform's C library
@@ -31,6 +31,9 @@ mod platform {
     }
     pub fn pow(x: f64, y: f64) -> f64 {
         x.powf(y)
+    }
+    pub fn exp(x: f64) -> f64 {
+        x.exp()
     }
 }
 
@@ -62,6 +65,12 @@ pub fn asin(x: f64) -> f64 {
 #[inline]
 pub fn powf(x: f64, y: f64) -> f64 {
     imp::pow(x, y)
+}
+
+/// `e^x`.
+#[inline]
+pub fn exp(x: f64) -> f64 {
+    imp::exp(x)
 }
 
 #[cfg(test)]

@@ -84,9 +84,23 @@ impl AuxiliarySystem {
     /// Its derivative at `x~ = 0` (where the norms have none) is `-P m / delta0`: both norms
     /// are multiplied by `P x~ = 0` there, so [`norm`] gives them none.
     pub fn sliding_term<D: LoopScalar>(&self, x_tilde: &Vector3<D>, m: D) -> Vector3<D> {
+        let (px, gain) = self.sliding_gain(x_tilde, m);
+        -px * gain
+    }
+
+    /// `P x~` and the gain `m / (||P x~|| + delta)` of the sliding term.
+    fn sliding_gain<D: LoopScalar>(&self, x_tilde: &Vector3<D>, m: D) -> (Vector3<D>, D) {
         let px = x_tilde.zip_map(&self.p, |x, p| x * p);
         let delta = norm(x_tilde) * self.delta1 + self.delta0;
-        -px * (m / (norm(&px) + delta))
+        let gain = m / (norm(&px) + delta);
+        (px, gain)
+    }
+
+    /// The rates at which the components of `x~` relax under `A x~ + nu` (eq. 8, 10):
+    /// `A - P m / (||P x~|| + delta)`, the diagonal of the linear part near `x~ = 0` (where
+    /// `nu = -P m x~ / delta0`), and the stiff modes of the closed loop for the paper's `P`.
+    pub fn relaxation(&self, x_tilde: &Vector3<f64>, m: f64) -> Vector3<f64> {
+        self.a - self.p * self.sliding_gain(x_tilde, m).1
     }
 
     /// Eq. (8), (9) and (11) at measured state `x`, applied input `u` and estimates, with

@@ -2,7 +2,8 @@
 //!
 //! - **continuous**: plant and controller as one ODE (17 states), the control law
 //!   evaluated at every stage; classic RK4 with a fixed `step`, or dopri5
-//!   ([`crate::dopri5`]) or a Rosenbrock method ([`crate::rosenbrock`]) under the error
+//!   ([`crate::dopri5`]), a Rosenbrock method ([`crate::rosenbrock`]) or the exponential
+//!   method of [`crate::exponential`] under the error
 //!   control of [`crate::adaptive`], stopping at the signals' breakpoints;
 //! - **sampled**: the two units of [`crate::cosim`] under a Gauss-Seidel master with
 //!   communication step `comm_step`, exactly as an FMI master runs the two FMUs.
@@ -19,6 +20,7 @@ use crate::cosim::{ControllerUnit, PlantProfiles, PlantUnit, SignalSet};
 use crate::dop853::Dop853;
 use crate::dopri5::Dopri5;
 use crate::error::Divergence;
+use crate::exponential::{HochOst4, LinearPart, ModalState};
 use crate::faults::{Actuators, SensorBias};
 use crate::fdi::FaultDetector;
 use crate::metrics::MetricsAccumulator;
@@ -51,6 +53,7 @@ pub fn run(scenario: &Scenario, sink: &mut dyn SampleSink) -> Result<RunSummary,
         (Mode::Continuous, Solver::Rodas3) => {
             continuous_adaptive(scenario, &mut run, Rosenbrock::new(rosenbrock::RODAS3))
         }
+        (Mode::Continuous, Solver::Hochost4) => continuous_adaptive(scenario, &mut run, HochOst4::default()),
         (Mode::Sampled, _) => sampled(scenario, &mut run),
     };
     run.finish(outcome)
@@ -384,7 +387,30 @@ impl Jacobian<ClosedLoop, CLOSED_LOOP_STATES> for Continuous {
     }
 }
 
-/// Continuous mode with an adaptive solver (dopri5, dop853, ros4, rodas3): error-controlled steps
+/// The modal coordinates of the exponential method: the plant's state relative to the
+/// auxiliary system's, `x - x^ = -x~`, in place of `x` (the law makes `x^` slow and `x~`
+/// relax fast, [`Controller::linear_part`]).
+impl ModalState<CLOSED_LOOP_STATES> for ClosedLoop {
+    #[inline]
+    fn to_modal(&self) -> SVector<f64, CLOSED_LOOP_STATES> {
+        Self { x: self.x - self.c.x_hat, c: self.c }.to_vector()
+    }
+    #[inline]
+    fn from_modal(z: &SVector<f64, CLOSED_LOOP_STATES>) -> Self {
+        let y = Self::from_vector(z);
+        Self { x: y.x + y.c.x_hat, c: y.c }
+    }
+}
+
+impl LinearPart<ClosedLoop, CLOSED_LOOP_STATES> for Continuous {
+    /// [`Controller::linear_part`] at the measured state, in the modal coordinates.
+    fn linear_part(&self, t: f64, y: &ClosedLoop) -> SVector<f64, CLOSED_LOOP_STATES> {
+        let (x, c) = self.controller.linear_part(&self.measured(t, &y.x), &y.c);
+        ClosedLoop { x, c }.to_vector()
+    }
+}
+
+/// Continuous mode with an adaptive solver (dopri5, dop853, ros4, rodas3, hochost4): error-controlled steps
 /// that end exactly at every breakpoint of the signals, output samples from the dense
 /// output, metrics at every step end and every sample.
 fn continuous_adaptive<M: Method<ClosedLoop, Continuous>>(

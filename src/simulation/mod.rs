@@ -7,6 +7,7 @@ pub mod cosim;
 pub mod dop853;
 pub mod dopri5;
 pub mod engine;
+pub mod exponential;
 pub mod metrics;
 pub mod mission;
 pub mod result;
