@@ -120,8 +120,7 @@ fn references_enter_only_without_built_in_ones() {
     assert_eq!(jac[(3 + 13, CONTROLLER_STATES + 5)], 1.0);
 }
 
-/// The closed loop's Jacobian (the units' partials chained through the coupling, the
-/// Rosenbrock solvers' `J`) along the paper's trajectory (RK4 at 1 ms), every 2 s. Relative
+/// The closed loop's Jacobian (the units' partials chained through the coupling) along the paper's trajectory (RK4 at 1 ms), every 2 s. Relative
 /// 1e-4: along the continuous loop `x~` is of the order of 1e-6, and the sliding term's
 /// `||P x~||` (eq. 10) bends on that scale, so that the central differences themselves
 /// pick a value 6e-5 off there (by hand at t = 32 s, d x^_V'/d gamma: 8.4900e-2,

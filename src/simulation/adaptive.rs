@@ -52,8 +52,8 @@ pub struct SolverStats {
     pub rejected: u64,
     /// Most rejections in a row before a step was accepted.
     pub max_consecutive_rejections: u64,
-    /// Evaluations of the closed-loop right-hand side, the Rosenbrock methods' difference
-    /// in time `df/dt` included (sampled mode: RK4 stages of the plant unit's own
+    /// Evaluations of the closed-loop right-hand side, the Rosenbrock methods' differences
+    /// for `df/dy` and `df/dt` included (sampled mode: RK4 stages of the plant unit's own
     /// right-hand side, four per sub-step of at most `step`, sub-steps ending on the
     /// breakpoints of its profiles).
     pub rhs_evaluations: u64,
@@ -61,7 +61,8 @@ pub struct SolverStats {
     pub min_step: f64,
     /// Largest accepted step (s).
     pub max_step: f64,
-    /// Exact Jacobians `df/dy` evaluated (Rosenbrock methods: one per accepted step).
+    /// Jacobians `df/dy` evaluated (Rosenbrock methods: by forward differences, one per
+    /// accepted step; the others take none).
     #[serde(default)]
     pub jacobian_evaluations: u64,
     /// LU factorizations of the iteration matrix (Rosenbrock methods: one per step tried).

@@ -30,7 +30,7 @@ use crate::plant::{lift, LoopScalar, NonAffinePlant};
 use crate::reference::ReferenceModel;
 use crate::result::{Cancelled, Recording, RunSummary, Sample, SampleSink, SimResult, Status};
 use crate::rk4;
-use crate::rosenbrock::{self, Jacobian, Rosenbrock, StateVector};
+use crate::rosenbrock::{self, Rosenbrock, StateVector};
 use crate::scenario::{Mode, Scenario, Solver, MAX_STEPS};
 use crate::uav::Uav;
 
@@ -374,16 +374,6 @@ impl Rhs<ClosedLoop> for Continuous {
     #[inline]
     fn rates(&self, t: f64, y: &ClosedLoop) -> Result<ClosedLoop, &'static str> {
         self.rhs(t, y)
-    }
-}
-
-impl Jacobian<ClosedLoop, CLOSED_LOOP_STATES> for Continuous {
-    fn jacobian(
-        &self,
-        t: f64,
-        y: &ClosedLoop,
-    ) -> Result<SMatrix<f64, CLOSED_LOOP_STATES, CLOSED_LOOP_STATES>, &'static str> {
-        Continuous::jacobian(self, t, y)
     }
 }
 

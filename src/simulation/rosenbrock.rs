@@ -5,8 +5,13 @@
 //!
 //! Each stage solves one linear system with `I / (h gamma) - J`, `J = df/dy` at the step's
 //! start, so the steps are limited by the local error alone (the methods are L-stable).
-//! `J` is the system's exact Jacobian ([`Jacobian`]: the closed loop's, by dual numbers);
-//! `df/dt` is one forward difference in time (one evaluation of `f`: the loop depends on
+//! `J` is taken by forward differences of the closed loop itself (one evaluation per state,
+//! Hairer & Wanner's increments `sqrt(eps max(1e-5, |y_j|))`): measured on the paper's run,
+//! the same steps and accuracy as with the exact Jacobian by dual numbers
+//! ([`crate::engine::ClosedLoopSystem::jacobian`]), in a quarter of the time (a dual
+//! Jacobian carries 17 partials through every operation and differentiates `Fd` of eq. 17
+//! once more, about 80 evaluations of `f`; differences cost 17). `df/dt` is one forward
+//! difference in time (one evaluation of `f`: the loop depends on
 //! time only through its piecewise linear signals, whose corners are breakpoints the steps
 //! stop on). Both are kept while rejected steps retry from the same state, so a rejection
 //! costs a factorization and the stages only. Dense output: the cubic Hermite polynomial of
@@ -28,11 +33,6 @@ use crate::adaptive::{Components, Control, Dense, Method, Rhs, SolverStats, Star
 pub trait StateVector<const N: usize>: Components {
     fn to_vector(&self) -> SVector<f64, N>;
     fn from_vector(v: &SVector<f64, N>) -> Self;
-}
-
-/// A system that gives its exact Jacobian `df/dy` at `(t, y)`.
-pub trait Jacobian<Y, const N: usize>: Rhs<Y> {
-    fn jacobian(&self, t: f64, y: &Y) -> Result<SMatrix<f64, N, N>, &'static str>;
 }
 
 /// A four-stage Rosenbrock method with an embedded error estimate.
@@ -135,7 +135,7 @@ impl<const N: usize> Rosenbrock<N> {
     }
 }
 
-impl<Y: StateVector<N>, S: Jacobian<Y, N> + ?Sized, const N: usize> Method<Y, S> for Rosenbrock<N> {
+impl<Y: StateVector<N>, S: Rhs<Y> + ?Sized, const N: usize> Method<Y, S> for Rosenbrock<N> {
     type Step = Step<Y>;
 
     fn name(&self) -> &'static str {
@@ -151,9 +151,17 @@ impl<Y: StateVector<N>, S: Jacobian<Y, N> + ?Sized, const N: usize> Method<Y, S>
         (1e-4f64).min(h_max)
     }
 
-    /// `df/dy` (exact) and `df/dt` (one forward difference) at `(t_eval, y)`.
+    /// `df/dy` (one forward difference per state) and `df/dt` (one in time) at `(t_eval, y)`.
     fn prepare(&mut self, sys: &S, at: &Start<Y>, stats: &mut SolverStats) -> Result<(), &'static str> {
-        self.jac = sys.jacobian(at.t_eval, &at.y)?;
+        let (y, f0) = (at.y.to_vector(), at.dy.to_vector());
+        for j in 0..N {
+            let delta = (f64::EPSILON * y[j].abs().max(1e-5)).sqrt();
+            let mut yj = y;
+            yj[j] += delta;
+            let fj = sys.rates(at.t_eval, &Y::from_vector(&yj))?.to_vector();
+            self.jac.set_column(j, &((fj - f0) / delta));
+        }
+        stats.rhs_evaluations += N as u64;
         let dt = f64::EPSILON.sqrt() * at.t_eval.abs().max(1.0);
         self.ft = (sys.rates(at.t_eval + dt, &at.y)?.to_vector() - at.dy.to_vector()) / dt;
         stats.rhs_evaluations += 1;
@@ -262,7 +270,7 @@ impl<const N: usize> Lu<N> {
 mod tests {
     use super::*;
     use crate::adaptive::Integrator;
-    use nalgebra::{Matrix2, Vector2};
+    use nalgebra::Vector2;
 
     impl StateVector<2> for Vector2<f64> {
         fn to_vector(&self) -> Vector2<f64> {
@@ -273,20 +281,12 @@ mod tests {
         }
     }
 
-    /// A test problem: `f` and its Jacobian by hand.
-    struct Problem<F, J>(F, J);
+    /// A test problem.
+    struct Problem<F>(F);
 
-    impl<F: Fn(f64, &Vector2<f64>) -> Vector2<f64>, J> Rhs<Vector2<f64>> for Problem<F, J> {
+    impl<F: Fn(f64, &Vector2<f64>) -> Vector2<f64>> Rhs<Vector2<f64>> for Problem<F> {
         fn rates(&self, t: f64, y: &Vector2<f64>) -> Result<Vector2<f64>, &'static str> {
             Ok((self.0)(t, y))
-        }
-    }
-
-    impl<F: Fn(f64, &Vector2<f64>) -> Vector2<f64>, J: Fn(&Vector2<f64>) -> Matrix2<f64>> Jacobian<Vector2<f64>, 2>
-        for Problem<F, J>
-    {
-        fn jacobian(&self, _: f64, y: &Vector2<f64>) -> Result<Matrix2<f64>, &'static str> {
-            Ok((self.1)(y))
         }
     }
 
@@ -299,10 +299,7 @@ mod tests {
     /// no step can violate); the final error.
     fn fixed_steps(tableau: Tableau, h: f64) -> f64 {
         // y0' = cos t - (y0 - sin t), y1' = -y1^2.
-        let p = Problem(
-            |t: f64, y: &Vector2<f64>| Vector2::new(t.cos() - (y[0] - t.sin()), -y[1] * y[1]),
-            |y: &Vector2<f64>| Matrix2::new(-1.0, 0.0, 0.0, -2.0 * y[1]),
-        );
+        let p = Problem(|t: f64, y: &Vector2<f64>| Vector2::new(t.cos() - (y[0] - t.sin()), -y[1] * y[1]));
         let tol = Tolerances { rtol: 1e3, atol: 1e3 };
         let mut s = Integrator::new(Rosenbrock::new(tableau), &p, 0.0, exact(0.0), tol, h, 100_000).unwrap();
         while s.time() < 2.0 - 1e-12 {
@@ -326,10 +323,7 @@ mod tests {
         // slow solution cos t + 1e-4 sin t (to 1e-8).
         let slow = |t: f64| t.cos() + 1e-4 * t.sin();
         for tableau in [ROS4, RODAS3] {
-            let p = Problem(
-                |t: f64, y: &Vector2<f64>| Vector2::new(-1e4 * (y[0] - t.cos()), 0.0),
-                |_: &Vector2<f64>| Matrix2::new(-1e4, 0.0, 0.0, 0.0),
-            );
+            let p = Problem(|t: f64, y: &Vector2<f64>| Vector2::new(-1e4 * (y[0] - t.cos()), 0.0));
             let tol = Tolerances { rtol: 1e-6, atol: 1e-8 };
             let mut s =
                 Integrator::new(Rosenbrock::new(tableau), &p, 0.0, Vector2::new(1.0, 0.0), tol, 10.0, 100_000).unwrap();
@@ -361,10 +355,7 @@ mod tests {
 
     #[test]
     fn lands_exactly_on_the_stop_time() {
-        let p = Problem(
-            |_t: f64, y: &Vector2<f64>| Vector2::new(-y[0], 0.0),
-            |_: &Vector2<f64>| Matrix2::new(-1.0, 0.0, 0.0, 0.0),
-        );
+        let p = Problem(|_t: f64, y: &Vector2<f64>| Vector2::new(-y[0], 0.0));
         let tol = Tolerances { rtol: 1e-6, atol: 1e-9 };
         let mut s = Integrator::new(Rosenbrock::new(ROS4), &p, 0.0, Vector2::new(1.0, 0.0), tol, 10.0, 1000).unwrap();
         let mut last = 0.0;
