@@ -110,18 +110,26 @@ fn dop853_paper_baseline_and_abrupt_faults_agree_with_rk4() {
 
 #[test]
 fn hochost4_paper_baseline_and_abrupt_faults_agree_with_rk4() {
-    // The input filter and the sliding term's relaxation exactly: longer steps than
-    // dopri5's (whose largest sits at about 3.3 / 70 s), held instead near the explicit
-    // limit of the observer's lightly damped adaptation modes (30-66 rad/s).
+    // The input filter, the sliding term's relaxation and the thrust's adaptation mode
+    // exactly: longer steps than dopri5's (whose largest sits at about 3.3 / 70 s).
     let r = solver_agrees_with_rk4("hochost4", "");
     let s = r.solver_stats;
-    assert!(s.max_step > 0.09 && s.accepted < 2_500, "{s:?}");
+    assert!(s.max_step > 0.1 && s.accepted < 2_000, "{s:?}");
     assert_eq!((s.jacobian_evaluations, s.factorizations), (0, 0));
     assert_eq!(r.metrics.sigma_convergence.n[0].fault_at, 20.0);
-    // Without the auxiliary system the loop's remaining modes are slow: steps of a quarter second.
-    let r = solver_agrees_with_rk4("hochost4", r#""controller": "baseline""#);
-    assert!(r.solver_stats.max_step > 0.25 && r.solver_stats.accepted < 1_100, "{:?}", r.solver_stats);
+    solver_agrees_with_rk4("hochost4", r#""controller": "baseline""#);
     solver_agrees_with_rk4("hochost4", ABRUPT);
+}
+
+#[test]
+fn hochost4_at_rtol_1e_5_agrees_with_rk4_in_steps_limited_by_accuracy() {
+    // The tolerance the benchmarks run it at: a tenth of the default's, steps twice as long.
+    let r = solver_agrees_with_rk4("hochost4", r#""rtol": 1e-5"#);
+    assert!(r.solver_stats.max_step > 0.2 && r.solver_stats.accepted < 1_300, "{:?}", r.solver_stats);
+    let r = solver_agrees_with_rk4("hochost4", r#""rtol": 1e-5, "controller": "baseline""#);
+    assert!(r.solver_stats.max_step > 0.4 && r.solver_stats.accepted < 700, "{:?}", r.solver_stats);
+    let r = solver_agrees_with_rk4("hochost4", &format!(r#""rtol": 1e-5, {ABRUPT}"#));
+    assert!(r.solver_stats.accepted < 1_200, "{:?}", r.solver_stats);
 }
 
 #[test]

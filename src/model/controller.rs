@@ -12,7 +12,7 @@
 
 use std::ops::{Add, Mul};
 
-use nalgebra::{Matrix3, SVector, Vector3};
+use nalgebra::{Matrix2, Matrix3, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::gains::Gains;
@@ -314,15 +314,24 @@ impl<P: NonAffinePlant + Deliverable> Controller<P> {
     /// `x`) and of the controller's state: the law (eq. 21) makes `x^'` follow
     /// `x_m' - K e^`, so `x - x^ = -x~` relaxes at the auxiliary system's rates
     /// ([`AuxiliarySystem::relaxation`], FTC only), and the input filter at `-zeta`
-    /// (eq. 19); the other components have none.
-    pub fn linear_part(&self, x: &Vector3<f64>, s: &ControllerState) -> (Vector3<f64>, ControllerState) {
-        let x_rates = match self.kind {
-            ControllerKind::Ftc => self.observer.relaxation(&(s.x_hat - x), s.m),
-            ControllerKind::Baseline => Vector3::zeros(),
-        };
+    /// (eq. 19); the other components have none but for the pair `((x - x^)_V, sigma^_T)`
+    /// of [`AuxiliarySystem::thrust_adaptation`] (FTC only; `g1` at `u_n`).
+    pub fn linear_part(
+        &self,
+        x: &Vector3<f64>,
+        s: &ControllerState,
+    ) -> (Vector3<f64>, ControllerState, Option<Matrix2<f64>>) {
         let zero = Vector3::zeros();
         let u_n = Vector3::repeat(-self.zeta);
-        (x_rates, ControllerState { x_hat: zero, sigma_hat: zero, m: 0.0, u_n, reference: ReferenceState::zeros() })
+        let c = ControllerState { x_hat: zero, sigma_hat: zero, m: 0.0, u_n, reference: ReferenceState::zeros() };
+        match self.kind {
+            ControllerKind::Ftc => {
+                let relaxation = self.observer.relaxation(&(s.x_hat - x), s.m);
+                let (_, g1) = f64::f_and_jacobian_sigma(&self.plant, x, &s.u_n, &s.sigma_hat);
+                (relaxation, c, self.observer.thrust_adaptation(relaxation[0], g1[(0, 0)], s.sigma_hat[0]))
+            }
+            ControllerKind::Baseline => (zero, c, None),
+        }
     }
 
     /// Applies the projection of eq. (9) (and the optional bound on m) after a step.

@@ -14,7 +14,7 @@
 //! `x~` and the gradient of eq. (9) drifts sigma^ even at the true sigma; `u_n` lags the
 //! noise by the filter and the drift (measured: 0.05 -> 0.01 on sigma_n) mostly goes.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix2, Vector3};
 
 use crate::gains::Gains;
 use crate::plant::{LoopScalar, NonAffinePlant};
@@ -101,6 +101,17 @@ impl AuxiliarySystem {
     /// `nu = -P m x~ / delta0`), and the stiff modes of the closed loop for the paper's `P`.
     pub fn relaxation(&self, x_tilde: &Vector3<f64>, m: f64) -> Vector3<f64> {
         self.a - self.p * self.sliding_gain(x_tilde, m).1
+    }
+
+    /// The linear part on `(x - x^)_V, sigma^_T` of the thrust's adaptation (eq. 8, 9), with
+    /// `x - x^` relaxing at `relaxation_v` and `g = g1_VT`, the regressor's sensitivity of
+    /// `V'` to `sigma_T`: under the law (eq. 21) `V'` changes by `-g` per unit of
+    /// `sigma^_T`, and `sigma^_T' = -2 gamma1 g P_V x~_V`. A lightly damped mode at
+    /// `sqrt(2 gamma1 P_V) g` rad/s (30-80 on the paper's run, where `g = c14 T`). None
+    /// where `sigma^_T` sits on a bound of its projection (eq. 9), which holds it there.
+    pub fn thrust_adaptation(&self, relaxation_v: f64, g: f64, sigma_hat_t: f64) -> Option<Matrix2<f64>> {
+        let free = sigma_hat_t > self.sigma_min[0] && sigma_hat_t < self.sigma_max[0];
+        free.then(|| Matrix2::new(relaxation_v, -g, 2.0 * self.gamma1 * self.p[0] * g, 0.0))
     }
 
     /// Eq. (8), (9) and (11) at measured state `x`, applied input `u` and estimates, with

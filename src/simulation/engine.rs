@@ -20,7 +20,7 @@ use crate::cosim::{ControllerUnit, PlantProfiles, PlantUnit, SignalSet};
 use crate::dop853::Dop853;
 use crate::dopri5::Dopri5;
 use crate::error::Divergence;
-use crate::exponential::{HochOst4, LinearPart, ModalState};
+use crate::exponential::{HochOst4, Linear, LinearPart, ModalState};
 use crate::faults::{Actuators, SensorBias};
 use crate::fdi::FaultDetector;
 use crate::metrics::MetricsAccumulator;
@@ -394,9 +394,10 @@ impl ModalState<CLOSED_LOOP_STATES> for ClosedLoop {
 
 impl LinearPart<ClosedLoop, CLOSED_LOOP_STATES> for Continuous {
     /// [`Controller::linear_part`] at the measured state, in the modal coordinates.
-    fn linear_part(&self, t: f64, y: &ClosedLoop) -> SVector<f64, CLOSED_LOOP_STATES> {
-        let (x, c) = self.controller.linear_part(&self.measured(t, &y.x), &y.c);
-        ClosedLoop { x, c }.to_vector()
+    fn linear_part(&self, t: f64, y: &ClosedLoop) -> Linear<CLOSED_LOOP_STATES> {
+        let (x, c, thrust) = self.controller.linear_part(&self.measured(t, &y.x), &y.c);
+        // (x - x^)_V is component 0, sigma^_T component 6 (after x and x^).
+        Linear { diag: ClosedLoop { x, c }.to_vector(), block: thrust.map(|m| (0, 6, m)) }
     }
 }
 
