@@ -3,7 +3,8 @@
 //! `library/*` runs [`ftc::simulate`] (`robust_*`: the robust design), recording all 25 output signals at every step
 //! unless the name says otherwise (`output_10ms`: every 10th step, metrics still every step);
 //! `dopri5/*` runs the error-controlled integrator at its default tolerance, `dop853/*` the
-//! eighth-order pair and `ros4/*` the Rosenbrock method (`src/simulation/rosenbrock.rs`) likewise;
+//! eighth-order pair and `ros4/*` the Rosenbrock method (`src/simulation/rosenbrock.rs`) likewise,
+//! `hochost4/*` the exponential method (`src/simulation/exponential.rs`) at rtol 1e-5;
 //! `hand_written/*` is the yardstick of the core issue: a plain RK4 loop over the
 //! same closed loop with hand-derived Jacobians, fixed-size arrays, no recording.
 
@@ -189,7 +190,20 @@ fn paper(c: &mut Criterion) {
             "dop853/abrupt_metrics_only",
             r#"{"solver": "dop853", "output_interval": 60, "gains": {"m_max": 0.3}, "faults": {"T": {"points": [[0, 1], [10, 1], [10, 0.5]]}}}"#,
         ),
-        // ros4 (Rosenbrock, the loop's exact Jacobian) at the default tolerance, as dopri5 above.
+        // hochost4 (exponential: the stiff linear modes exactly) at rtol 1e-5, where it meets the
+        // accuracy of dopri5 at the default (tests/dopri5.rs), and at the default tolerance.
+        ("hochost4/output_10ms", r#"{"solver": "hochost4", "rtol": 1e-5, "output_interval": 0.01}"#),
+        ("hochost4/metrics_only", r#"{"solver": "hochost4", "rtol": 1e-5, "output_interval": 60}"#),
+        (
+            "hochost4/baseline_metrics_only",
+            r#"{"solver": "hochost4", "rtol": 1e-5, "controller": "baseline", "output_interval": 60}"#,
+        ),
+        (
+            "hochost4/abrupt_metrics_only",
+            r#"{"solver": "hochost4", "rtol": 1e-5, "output_interval": 60, "gains": {"m_max": 0.3}, "faults": {"T": {"points": [[0, 1], [10, 1], [10, 0.5]]}}}"#,
+        ),
+        ("hochost4/rtol_1e-6_metrics_only", r#"{"solver": "hochost4", "output_interval": 60}"#),
+        // ros4 (Rosenbrock, J by differences) at the default tolerance, as dopri5 above.
         ("ros4/output_10ms", r#"{"solver": "ros4", "output_interval": 0.01}"#),
         ("ros4/metrics_only", r#"{"solver": "ros4", "output_interval": 60}"#),
         ("ros4/baseline_output_10ms", r#"{"solver": "ros4", "controller": "baseline", "output_interval": 0.01}"#),

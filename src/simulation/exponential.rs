@@ -152,7 +152,9 @@ fn phi_matrix(m: &Matrix2<f64>) -> [Matrix2<f64>; 4] {
     } else {
         Complex::new(0.0, (-disc).sqrt().max(floor))
     };
-    let (plus, minus) = (phi_complex(s + c), phi_complex(-s + c));
+    let plus = phi_complex(s + c);
+    // Complex eigenvalues are conjugate, and so are their functions.
+    let minus = if disc >= 0.0 { phi_complex(-s + c) } else { plus.map(|p| p.conj()) };
     let shifted = m - Matrix2::identity() * c;
     std::array::from_fn(|k| {
         let alpha = ((plus[k] + minus[k]) * 0.5).re;
