@@ -175,10 +175,9 @@ struct Phis<const N: usize> {
 impl<const N: usize> Phis<N> {
     fn new(linear: &Linear<N>, tau: f64) -> Self {
         let mut d = [SVector::<f64, N>::zeros(); 4];
-        for i in 0..N {
-            let p = phi(linear.diag[i] * tau);
-            for k in 0..4 {
-                d[k][i] = p[k];
+        for (i, lambda) in linear.diag.iter().enumerate() {
+            for (dk, pk) in d.iter_mut().zip(phi(lambda * tau)) {
+                dk[i] = pk;
             }
         }
         let blocks = linear.block.map(|(i, j, m)| (i, j, phi_matrix(&(m * tau))));
