@@ -236,6 +236,20 @@ def test_dopri5_gives_the_paper_figures_and_its_tolerance_errors_beside_the_fiel
     screenshot(page, "10-dopri5-rtol")
 
 
+def test_the_solver_menu_lists_every_solver_of_the_schema_and_hochost4_flies_the_paper(page, server_url):
+    with urllib.request.urlopen(server_url + "/openapi.json") as response:
+        schema = json.load(response)
+    solvers = schema["components"]["schemas"]["Solver"]["enum"]
+    menu = [o.get_attribute("value") for o in Select(by_id(page, "solver")).options]
+    assert menu == solvers
+    Select(by_id(page, "solver")).select_by_value("hochost4")
+    scenario = json.loads(by_id(page, "scenario-json").get_attribute("value"))
+    assert scenario["solver"] == "hochost4"
+    run_and_wait_for_figures(page)
+    rms_chi = metric(page, "tracking-metrics", "rms_error.chi")
+    assert 0.003 < rms_chi < 0.004, f"RMS e_chi {rms_chi} deg"
+
+
 def type_json(driver, document):
     driver.execute_script(
         "const text = document.getElementById('scenario-json'); text.value = arguments[0]; text.dispatchEvent(new Event('input'))",
