@@ -111,14 +111,17 @@ def test_every_archive_holds_the_same_library_for_every_platform(fmu_dir, binari
         assert held == {entry(version, p, name) for p in PLATFORMS}, "nothing else under binaries/"
 
 
-#: The Windows DLL is 1.69 MB (README, platform table): the target is kept, its miss shown.
-WINDOWS_OVER_ONE_MEGABYTE = pytest.mark.xfail(strict=True, reason="the mingw/GNU ld DLL is 1.69 MB (README: platforms)")
-
-
-@pytest.mark.parametrize("platform", [pytest.param(p, marks=WINDOWS_OVER_ONE_MEGABYTE) if p.endswith("windows") else p for p in PLATFORMS])
-def test_at_most_one_megabyte(binaries, platform):
-    path = binary(binaries, platform)
-    assert path.stat().st_size <= 1_000_000, f"{path.stat().st_size} bytes"
+@pytest.mark.parametrize("version", [2, 3])
+@pytest.mark.parametrize("name", FMUS)
+def test_every_binary_at_most_one_megabyte(fmu_dir, binaries, version, name):
+    """Every binary of every archive, FMI 2.0's universal darwin64 file (both macOS builds
+    in one) included; fmu/build-platforms links them with fat LTO (README: platforms)."""
+    for platform in PLATFORMS:
+        binary(binaries, platform)
+    with zipfile.ZipFile(archive_path(fmu_dir, version, name)) as z:
+        sizes = {i.filename: i.file_size for i in z.infolist() if i.filename.startswith("binaries/")}
+    assert len(sizes) == (3 if version == 2 else 4), sizes
+    assert all(size <= 1_000_000 for size in sizes.values()), sizes
 
 
 @pytest.mark.parametrize("platform", PLATFORMS)
