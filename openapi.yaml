@@ -2986,8 +2986,8 @@ components:
           type: integer
           format: int64
           description: |-
-            Evaluations of the closed-loop right-hand side, the Rosenbrock methods' difference
-            in time `df/dt` included (sampled mode: RK4 stages of the plant unit's own
+            Evaluations of the closed-loop right-hand side, the Rosenbrock methods' differences
+            for `df/dy` and `df/dt` included (sampled mode: RK4 stages of the plant unit's own
             right-hand side, four per sub-step of at most `step`, sub-steps ending on the
             breakpoints of its profiles).
           minimum: 0
@@ -3002,7 +3002,9 @@ components:
         jacobian_evaluations:
           type: integer
           format: int64
-          description: 'Exact Jacobians `df/dy` evaluated (Rosenbrock methods: one per accepted step).'
+          description: |-
+            Jacobians `df/dy` evaluated (Rosenbrock methods: by forward differences, one per
+            accepted step; the others take none).
           minimum: 0
         factorizations:
           type: integer

@@ -293,6 +293,17 @@ fn analyse(rule: FdiRule, runs: &[Estimates]) {
                 onsets.iter().filter(|o| o.1 <= t).map(|(i, t0, v)| format!("{} {t0:.2} {v:.2}", names[*i])).collect();
             list.join(", ")
         };
+        // A flag raised on an actuator scored healthy, from `from` until `until`.
+        let flagged = |i: usize, from: f64, until: String| {
+            let (_, s, h) = at(e, from);
+            println!(
+                "| {case} | healthy flagged | {} | {from:.3} | {until} | {} | {} | {} |",
+                names[i],
+                show(s.as_slice()),
+                show(&h),
+                before(from)
+            );
+        };
         let mut detector = FaultDetector::new(rule);
         let mut raised: [Option<f64>; 3] = [None; 3];
         for (t, sigma, hat) in &e.0 {
@@ -302,14 +313,7 @@ fn analyse(rule: FdiRule, runs: &[Estimates]) {
                 match (raised[i], flags[i]) {
                     (None, true) if healthy => raised[i] = Some(*t),
                     (Some(from), false) => {
-                        let (_, s, h) = at(e, from);
-                        println!(
-                            "| {case} | healthy flagged | {} | {from:.3} | {t:.3} | {} | {} | {} |",
-                            names[i],
-                            show(s.as_slice()),
-                            show(&h),
-                            before(from)
-                        );
+                        flagged(i, from, format!("{t:.3}"));
                         raised[i] = None;
                     }
                     _ => {}
@@ -318,14 +322,7 @@ fn analyse(rule: FdiRule, runs: &[Estimates]) {
         }
         for i in 0..3 {
             if let Some(from) = raised[i] {
-                let (_, s, h) = at(e, from);
-                println!(
-                    "| {case} | healthy flagged | {} | {from:.3} | end | {} | {} | {} |",
-                    names[i],
-                    show(s.as_slice()),
-                    show(&h),
-                    before(from)
-                );
+                flagged(i, from, "end".into());
             }
         }
         for d in score(rule, e).detections {
