@@ -320,8 +320,8 @@ fn analyse(rule: FdiRule, runs: &[Estimates]) {
                 }
             }
         }
-        for i in 0..3 {
-            if let Some(from) = raised[i] {
+        for (i, from) in raised.iter().enumerate() {
+            if let Some(from) = *from {
                 flagged(i, from, "end".into());
             }
         }
