@@ -1,5 +1,7 @@
 //! Time signals for references, LOE faults (eq. 2) and disturbances.
 
+use std::cell::Cell;
+
 use serde::{Deserialize, Serialize};
 
 use crate::error::ValidationError;
@@ -43,7 +45,7 @@ impl Signal {
         match self {
             Signal::Constant(v) => *v,
             Signal::Points(points) => piecewise_linear(points, t),
-            Signal::Sine(s) => s.offset + s.amplitude * crate::math::sin(s.omega * t + s.phase),
+            Signal::Sine(s) => s.at(t),
             Signal::Sum(parts) => parts.iter().map(|p| p.at(t)).sum(),
         }
     }
@@ -102,6 +104,53 @@ impl Signal {
     }
 }
 
+/// A signal evaluated at times that mostly move forward (a run's stages): the same values
+/// as [`Signal::at`], bit for bit, with a piecewise-linear signal's segment remembered
+/// from the last call, so that a look-up is two comparisons instead of a scan.
+#[derive(Debug, Clone)]
+pub struct Cursor {
+    signal: Signal,
+    /// For [`Signal::Points`]: [`first_at_or_after`] of the last time asked for.
+    segment: Cell<usize>,
+}
+
+impl Cursor {
+    pub fn new(signal: Signal) -> Self {
+        Self { signal, segment: Cell::new(0) }
+    }
+
+    pub fn signal(&self) -> &Signal {
+        &self.signal
+    }
+
+    /// [`Signal::at`].
+    #[inline(always)]
+    pub fn at(&self, t: f64) -> f64 {
+        match &self.signal {
+            Signal::Constant(v) => *v,
+            Signal::Points(points) => {
+                let i = self.segment.get();
+                // Still the first point at or after t: the one before it is earlier than t
+                // (the points are in time order, validated) and it is not.
+                let holds = (i == 0 || points[i - 1][0] < t) && (i == points.len() || points[i][0] >= t);
+                let i = if holds { i } else { first_at_or_after(points, t) };
+                self.segment.set(i);
+                interpolate(points, i, t)
+            }
+            Signal::Sine(s) => s.at(t),
+            Signal::Sum(_) => self.signal.at(t),
+        }
+    }
+}
+
+impl Sine {
+    /// `offset + amplitude * sin(omega * t + phase)`.
+    #[inline]
+    pub fn at(&self, t: f64) -> f64 {
+        self.offset + self.amplitude * crate::math::sin(self.omega * t + self.phase)
+    }
+}
+
 fn finite(field: &str, v: f64) -> Result<(), ValidationError> {
     if v.is_finite() {
         Ok(())
@@ -112,13 +161,23 @@ fn finite(field: &str, v: f64) -> Result<(), ValidationError> {
 
 #[inline]
 fn piecewise_linear(points: &[[f64; 2]], t: f64) -> f64 {
-    // Index of the first point with time >= t: at a repeated time the first one holds.
+    interpolate(points, first_at_or_after(points, t), t)
+}
+
+/// Index of the first point with time >= t: at a repeated time the first one holds.
+#[inline]
+fn first_at_or_after(points: &[[f64; 2]], t: f64) -> usize {
     // Signals have few points, where a forward scan beats bisection.
-    let i = if points.len() <= 16 {
+    if points.len() <= 16 {
         points.iter().position(|p| p[0] >= t).unwrap_or(points.len())
     } else {
         points.partition_point(|p| p[0] < t)
-    };
+    }
+}
+
+/// The piecewise-linear value at `t` between points `i - 1` and `i`, `i` from [`first_at_or_after`].
+#[inline]
+fn interpolate(points: &[[f64; 2]], i: usize, t: f64) -> f64 {
     if i == 0 {
         return points[0][1];
     }

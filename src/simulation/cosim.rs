@@ -15,7 +15,7 @@ use crate::fdi::FaultDetector;
 use crate::gains::Gains;
 use crate::plant::{lift, NonAffinePlant};
 use crate::rk4;
-use crate::signal::Signal;
+use crate::signal::{Cursor, Signal};
 use crate::uav::{Uav, UavParams};
 
 /// Three signals, one per channel.
@@ -26,13 +26,13 @@ pub type Signals3 = [Signal; 3];
 /// and the first of the next), so this halves the work on exogenous signals.
 #[derive(Debug, Clone)]
 pub struct SignalSet {
-    signals: Signals3,
+    signals: [Cursor; 3],
     last: Cell<(f64, Vector3<f64>)>,
 }
 
 impl SignalSet {
     pub fn new(signals: Signals3) -> Self {
-        Self { signals, last: Cell::new((f64::NAN, Vector3::zeros())) }
+        Self { signals: signals.map(Cursor::new), last: Cell::new((f64::NAN, Vector3::zeros())) }
     }
 
     /// The three values at time `t`.
@@ -50,7 +50,7 @@ impl SignalSet {
     /// The first breakpoint of any of the three signals strictly after `t`
     /// ([`crate::signal::Signal::next_breakpoint`]).
     pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
-        self.signals.iter().filter_map(|s| s.next_breakpoint(t)).reduce(f64::min)
+        self.signals.iter().filter_map(|s| s.signal().next_breakpoint(t)).reduce(f64::min)
     }
 }
 

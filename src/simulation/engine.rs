@@ -248,7 +248,7 @@ impl Continuous {
     }
 
     /// One stage: the state derivative, the control and the reference at `(t, y)`.
-    #[inline]
+    #[inline(always)]
     fn stage(&self, t: f64, y: &ClosedLoop) -> Result<(ClosedLoop, Vector3<f64>, Vector3<f64>), &'static str> {
         let (x, c, u, r) = self.stage_over(t, &y.x, &y.c)?;
         Ok((ClosedLoop { x, c }, u, r))
