@@ -86,15 +86,28 @@ impl SensorFaults {
 
 /// Optional signals per channel, evaluated together (absent ones are 0).
 #[derive(Debug, Clone)]
-struct Biases([Option<Signal>; 3]);
+struct Biases {
+    signals: [Option<Signal>; 3],
+    /// Whether any channel has one (checked once: the closed loop asks at every stage).
+    any: bool,
+}
 
 impl Biases {
+    fn new(signals: [Option<Signal>; 3]) -> Self {
+        let any = signals.iter().any(Option::is_some);
+        Self { signals, any }
+    }
+
+    #[inline]
     fn at(&self, t: f64) -> Vector3<f64> {
-        Vector3::from_fn(|i, _| self.0[i].as_ref().map_or(0.0, |s| s.at(t)))
+        if !self.any {
+            return Vector3::zeros();
+        }
+        Vector3::from_fn(|i, _| self.signals[i].as_ref().map_or(0.0, |s| s.at(t)))
     }
 
     fn next_breakpoint(&self, t: f64) -> Option<f64> {
-        self.0.iter().flatten().filter_map(|s| s.next_breakpoint(t)).reduce(f64::min)
+        self.signals.iter().flatten().filter_map(|s| s.next_breakpoint(t)).reduce(f64::min)
     }
 }
 
@@ -106,27 +119,42 @@ impl Biases {
 pub struct Stuck {
     at: [Option<f64>; 3],
     frozen: Cell<[Option<f64>; 3]>,
+    /// Whether any channel is frozen (checked at every stage of the closed loop).
+    any_frozen: Cell<bool>,
 }
 
 impl Stuck {
     pub fn new(at: [Option<f64>; 3]) -> Self {
-        Self { at, frozen: Cell::new([None; 3]) }
+        Self { at, ..Self::default() }
+    }
+
+    fn set_frozen(&self, frozen: [Option<f64>; 3]) {
+        self.frozen.set(frozen);
+        self.any_frozen.set(frozen.iter().any(Option::is_some));
     }
 
     /// The command `u` issued at time `t` (in time order): freezes the channels whose
     /// stuck time has come at `u`.
+    #[inline]
     pub fn observe(&self, t: f64, u: &Vector3<f64>) {
+        if self.at == [None; 3] {
+            return;
+        }
         let mut frozen = self.frozen.get();
         for i in 0..3 {
             if frozen[i].is_none() && self.at[i].is_some_and(|ts| t >= ts) {
                 frozen[i] = Some(u[i]);
             }
         }
-        self.frozen.set(frozen);
+        self.set_frozen(frozen);
     }
 
     /// The command the actuators hold for `u` (over dual numbers, a frozen channel is a constant).
+    #[inline]
     pub fn apply<D: LoopScalar>(&self, u: &Vector3<D>) -> Vector3<D> {
+        if !self.any_frozen.get() {
+            return *u;
+        }
         let frozen = self.frozen.get();
         Vector3::from_fn(|i, _| frozen[i].map_or(u[i], D::from))
     }
@@ -146,7 +174,7 @@ impl Stuck {
 
     /// Restores what [`Stuck::to_array`] returned.
     pub fn restore(&self, a: &[f64]) {
-        self.frozen.set(std::array::from_fn(|i| (a[2 * i] == 1.0).then_some(a[2 * i + 1])));
+        self.set_frozen(std::array::from_fn(|i| (a[2 * i] == 1.0).then_some(a[2 * i + 1])));
     }
 }
 
@@ -160,7 +188,7 @@ pub struct Actuators {
 impl Actuators {
     pub fn new(faults: &ActuatorFaults) -> Self {
         let e = faults.as_ref().into_array();
-        Self { stuck: Stuck::new(e.map(|f| f.stuck_at)), bias: Biases(e.map(|f| f.bias.clone())) }
+        Self { stuck: Stuck::new(e.map(|f| f.stuck_at)), bias: Biases::new(e.map(|f| f.bias.clone())) }
     }
 
     /// The lock-in-place part alone (the sampled loop's plant unit holds it).
@@ -181,6 +209,7 @@ impl Actuators {
 
     /// What the actuators deliver at time `t` for the command `u` (over dual numbers, a
     /// stuck channel is a constant).
+    #[inline]
     pub fn deliver<D: LoopScalar>(&self, t: f64, u: &Vector3<D>) -> Vector3<D> {
         self.stuck.apply(u) + lift(&self.bias.at(t))
     }
@@ -197,10 +226,11 @@ pub struct SensorBias(Biases);
 
 impl SensorBias {
     pub fn new(faults: &SensorFaults) -> Self {
-        Self(Biases(faults.as_ref().into_array().map(|f| f.bias.clone())))
+        Self(Biases::new(faults.as_ref().into_array().map(|f| f.bias.clone())))
     }
 
     /// The bias added to the measurement at time `t`.
+    #[inline]
     pub fn at(&self, t: f64) -> Vector3<f64> {
         self.0.at(t)
     }
