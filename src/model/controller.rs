@@ -83,7 +83,12 @@ impl Mul<f64> for ControllerState {
 impl ControllerState {
     /// Whether every state is a finite number.
     pub fn is_finite(&self) -> bool {
-        self.to_vector().iter().all(|v| v.is_finite())
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        finite(self.x_hat.as_slice())
+            && finite(self.sigma_hat.as_slice())
+            && self.m.is_finite()
+            && finite(self.u_n.as_slice())
+            && finite(self.reference.as_slice())
     }
 
     /// The states in the order x_hat, sigma_hat, m, u_n, reference (for FMU state serialization).

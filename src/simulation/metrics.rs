@@ -191,7 +191,8 @@ struct FdiTracker {
 
 impl FdiTracker {
     fn push(&mut self, t: f64, sigma: &Vector3<f64>, flags: [bool; 3]) {
-        let faulty: [bool; 3] = std::array::from_fn(|i| 1.0 - sigma[i] >= self.threshold);
+        let th = self.threshold;
+        let faulty = [1.0 - sigma[0] >= th, 1.0 - sigma[1] >= th, 1.0 - sigma[2] >= th];
         let (last_t, was_faulty, was_raised) = self.last.unwrap_or((t, [false; 3], [false; 3]));
         for i in 0..3 {
             if self.alarm[i] {
@@ -221,13 +222,12 @@ impl FdiTracker {
                 }
             }
         }
-        let isolated = (0..3).all(|j| faulty[j] || !flags[j]);
         for (i, &flag) in flags.iter().enumerate() {
             if let Some(d) = self.open[i].map(|k| &mut self.fdi.detections[k]) {
                 if flag && d.detected_at.is_none() {
                     d.detected_at = Some(t);
                     d.detection_time = Some(t - d.fault_at);
-                    d.isolated = isolated;
+                    d.isolated = (0..3).all(|j| faulty[j] || !flags[j]);
                 }
             }
         }
