@@ -143,8 +143,8 @@ pub fn run_with_metrics(h: f64) -> ([f64; 17], TrackingMetrics) {
     let (mut ise, mut last) = ([0.0; 3], None::<(f64, V3)>);
     let mut push = |t: f64, y: &[f64; 17]| {
         let abs = [(y[0] - y[13]).abs(), (y[1] - y[14]).abs(), (y[2] - y[16]).abs()];
-        for i in 0..3 {
-            m.max_abs[i] = m.max_abs[i].max(abs[i]);
+        for (max, a) in m.max_abs.iter_mut().zip(abs) {
+            *max = max.max(a);
         }
         if let Some((last_t, last_abs)) = last {
             let half_dt = 0.5 * (t - last_t);

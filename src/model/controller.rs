@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::gains::Gains;
 use crate::governor::{self, Deliverable, GovernorGains};
-use crate::observer::{norm_squared, AuxiliarySystem};
+use crate::observer::{norm_squared, AuxiliarySystem, AuxiliaryTerms};
 use crate::plant::{limit, re, LoopScalar, NonAffinePlant};
 use crate::reference::{ReferenceModel, ReferenceState};
 
@@ -159,6 +159,14 @@ fn inverse_solve<D: LoopScalar>(fd: &Matrix3<D>, rhs: &Vector3<D>) -> Result<Vec
     Ok(Vector3::new(rows[0].dot(rhs), rows[1].dot(rhs), rows[2].dot(rhs)) / det)
 }
 
+/// What the law (eq. 21) and the controller's rates share at one `(x, s, r)`.
+struct Shared<D> {
+    /// The reference models' rates for the governed reference.
+    reference_rates: ReferenceState<D>,
+    /// FTC: the auxiliary system's terms at `x~ = x^ - x` (none for the baseline).
+    auxiliary: Option<AuxiliaryTerms<D>>,
+}
+
 /// Auxiliary system, reconfigurable (or baseline) law, input filter and reference models,
 /// built on a model `P` of the plant.
 #[derive(Debug, Clone)]
@@ -243,22 +251,56 @@ impl<P: NonAffinePlant + Deliverable> Controller<P> {
         if let Some(reason) = self.plant.singular_state(&re(x)) {
             return Err(reason);
         }
-        let r = &self.governed_over(x, s, r);
+        self.control_given(x, s, &self.shared(x, s, r))
+    }
+
+    /// [`Self::control`] and [`Self::rates`] with the command `u` it returns, at one
+    /// `(x, s, r)`: what the two share (the governed reference and the reference models'
+    /// rates, the auxiliary system's `A x~` and `nu`) computed once, the same bits.
+    #[inline(always)]
+    pub fn control_and_rates<D: LoopScalar>(
+        &self,
+        x: &Vector3<D>,
+        s: &ControllerState<D>,
+        r: &Vector3<D>,
+    ) -> Result<(Vector3<D>, ControllerState<D>), &'static str> {
+        if let Some(reason) = self.plant.singular_state(&re(x)) {
+            return Err(reason);
+        }
+        let shared = self.shared(x, s, r);
+        let u = self.control_given(x, s, &shared)?;
+        Ok((u, self.rates_given(x, &u, s, &shared)))
+    }
+
+    /// The terms of [`Self::control`] and [`Self::rates`] at `(x, s, r)` that depend on neither `u`.
+    #[inline(always)]
+    fn shared<D: LoopScalar>(&self, x: &Vector3<D>, s: &ControllerState<D>, r: &Vector3<D>) -> Shared<D> {
+        let r = self.governed_over(x, s, r);
+        let reference_rates = self.reference.rates(&s.reference, &r);
+        let auxiliary = match self.kind {
+            ControllerKind::Ftc => Some(self.observer.shared(&(s.x_hat - x), s.m)),
+            ControllerKind::Baseline => None,
+        };
+        Shared { reference_rates, auxiliary }
+    }
+
+    #[inline(always)]
+    fn control_given<D: LoopScalar>(
+        &self,
+        x: &Vector3<D>,
+        s: &ControllerState<D>,
+        shared: &Shared<D>,
+    ) -> Result<Vector3<D>, &'static str> {
         let (f_n, fd) = D::f_and_jacobian_u(&self.plant, x, &s.u_n, &s.sigma_hat);
         let fn_term = f_n - fd * s.u_n;
         let x_m = ReferenceModel::output(&s.reference);
-        let x_m_rate = ReferenceModel::output_rate(&self.reference.rates(&s.reference, r));
-        let bracket = match self.kind {
-            ControllerKind::Ftc => {
-                let x_tilde = s.x_hat - x;
+        let x_m_rate = ReferenceModel::output_rate(&shared.reference_rates);
+        let bracket = match &shared.auxiliary {
+            Some(aux) => {
                 let e_hat = s.x_hat - x_m;
-                self.observer.a_times(&x_tilde)
-                    + fn_term
-                    + self.observer.sliding_term(&x_tilde, s.m)
-                    + e_hat.zip_map(&self.k, |e, k| e * k)
-                    - x_m_rate
+                aux.a_x_tilde + fn_term + aux.nu + e_hat.zip_map(&self.k, |e, k| e * k) - x_m_rate
             }
-            ControllerKind::Baseline => fn_term + (x - x_m).zip_map(&self.k, |e, k| e * k) - x_m_rate,
+            None => fn_term + (x - x_m).zip_map(&self.k, |e, k| e * k) - x_m_rate,
         };
         let u = -inverse_solve(&fd, &bracket)?;
         Ok(if self.command_limits { limit(&self.plant, &u) } else { u })
@@ -274,7 +316,17 @@ impl<P: NonAffinePlant + Deliverable> Controller<P> {
         s: &ControllerState<D>,
         r: &Vector3<D>,
     ) -> ControllerState<D> {
-        let r = &self.governed_over(x, s, r);
+        self.rates_given(x, u, s, &self.shared(x, s, r))
+    }
+
+    #[inline(always)]
+    fn rates_given<D: LoopScalar>(
+        &self,
+        x: &Vector3<D>,
+        u: &Vector3<D>,
+        s: &ControllerState<D>,
+        shared: &Shared<D>,
+    ) -> ControllerState<D> {
         let delivered;
         let u = if self.command_limits {
             delivered = limit(&self.plant, u);
@@ -282,13 +334,13 @@ impl<P: NonAffinePlant + Deliverable> Controller<P> {
         } else {
             u
         };
-        let (x_hat, sigma_hat, m) = match self.kind {
-            ControllerKind::Ftc => {
+        let (x_hat, sigma_hat, m) = match &shared.auxiliary {
+            Some(aux) => {
                 let u_g1 = if self.filtered_regressor { &s.u_n } else { u };
-                let o = self.observer.rates(&self.plant, x, u, u_g1, &s.x_hat, &s.sigma_hat, s.m);
+                let o = self.observer.rates_given(&self.plant, x, u, u_g1, &s.x_hat, &s.sigma_hat, s.m, aux);
                 (o.x_hat, o.sigma_hat, o.m)
             }
-            ControllerKind::Baseline => {
+            None => {
                 let zero = D::from(0.0);
                 (Vector3::from_element(zero), Vector3::from_element(zero), zero)
             }
@@ -298,7 +350,7 @@ impl<P: NonAffinePlant + Deliverable> Controller<P> {
             sigma_hat,
             m,
             u_n: (u - s.u_n) * D::from(self.zeta),
-            reference: self.reference.rates(&s.reference, r),
+            reference: shared.reference_rates,
         }
     }
 

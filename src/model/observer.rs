@@ -27,6 +27,14 @@ pub struct ObserverRates<D = f64> {
     pub m: D,
 }
 
+/// `A x~` and the sliding term `nu` (eq. 8, 10) at one `x~` and `m`: the law (eq. 21) and
+/// the auxiliary system's rates both add them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AuxiliaryTerms<D = f64> {
+    pub a_x_tilde: Vector3<D>,
+    pub nu: Vector3<D>,
+}
+
 /// `||v||^2`, summed as nalgebra's `norm_squared` sums it (the same bits on `f64`).
 #[inline]
 pub fn norm_squared<D: LoopScalar>(v: &Vector3<D>) -> D {
@@ -130,6 +138,30 @@ impl AuxiliarySystem {
         sigma_hat: &Vector3<D>,
         m: D,
     ) -> ObserverRates<D> {
+        let terms = self.shared(&(x_hat - x), m);
+        self.rates_given(plant, x, u, u_g1, x_hat, sigma_hat, m, &terms)
+    }
+
+    /// The terms of eq. (8) the law (eq. 21) shares at `x~` and `m`: `A x~` and `nu`.
+    #[inline(always)]
+    pub fn shared<D: LoopScalar>(&self, x_tilde: &Vector3<D>, m: D) -> AuxiliaryTerms<D> {
+        AuxiliaryTerms { a_x_tilde: self.a_times(x_tilde), nu: self.sliding_term(x_tilde, m) }
+    }
+
+    /// [`Self::rates`] with the [`Self::shared`] terms at `x~ = x_hat - x` and `m` given.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub fn rates_given<D: LoopScalar, P: NonAffinePlant>(
+        &self,
+        plant: &P,
+        x: &Vector3<D>,
+        u: &Vector3<D>,
+        u_g1: &Vector3<D>,
+        x_hat: &Vector3<D>,
+        sigma_hat: &Vector3<D>,
+        m: D,
+        terms: &AuxiliaryTerms<D>,
+    ) -> ObserverRates<D> {
         let x_tilde = x_hat - x;
         let (f, g1) = if u_g1 == u {
             D::f_and_jacobian_sigma(plant, x, u, sigma_hat)
@@ -144,7 +176,7 @@ impl AuxiliarySystem {
             m_rate = D::from(0.0);
         }
         ObserverRates {
-            x_hat: self.a_times(&x_tilde) + f + self.sliding_term(&x_tilde, m),
+            x_hat: terms.a_x_tilde + f + terms.nu,
             sigma_hat: Vector3::from_fn(|i, _| {
                 let (rate, s) = (sigma_rate[i], sigma_hat[i].re());
                 let at_lower = s <= self.sigma_min[i] && rate.re() < 0.0;

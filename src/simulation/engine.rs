@@ -240,11 +240,11 @@ impl Continuous {
     ) -> Result<(Vector3<D>, ControllerState<D>, Vector3<D>, Vector3<f64>), &'static str> {
         let r = self.references.at(t);
         let x_meas = self.measured(t, x);
-        let u = self.controller.control(&x_meas, c, &lift(&r))?;
+        let (u, dc) = self.controller.control_and_rates(&x_meas, c, &lift(&r))?;
         let delivered = self.actuators.deliver(t, &u);
         let sigma = lift(&self.faults.at(t));
         let dx = self.controller.plant().rates(x, &delivered, &sigma, &lift(&self.disturbance.at(t)))?;
-        Ok((dx, self.controller.rates(&x_meas, &u, c, &lift(&r)), u, r))
+        Ok((dx, dc, u, r))
     }
 
     /// One stage: the state derivative, the control and the reference at `(t, y)`.
