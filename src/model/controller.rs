@@ -144,6 +144,7 @@ impl<D: LoopScalar> ControllerState<D> {
 
 /// `Fd^+ rhs`: with as many inputs as states the generalized inverse of Remark 4 is
 /// the inverse, which must exist; a numerically singular `Fd` is reported.
+#[inline(always)]
 fn inverse_solve<D: LoopScalar>(fd: &Matrix3<D>, rhs: &Vector3<D>) -> Result<Vector3<D>, &'static str> {
     // The rows of the inverse of [c0 c1 c2] are (c1 x c2, c2 x c0, c0 x c1) / det.
     let (c0, c1, c2) = (fd.column(0), fd.column(1), fd.column(2));

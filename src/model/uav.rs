@@ -217,6 +217,7 @@ impl Uav {
 
     /// Eq. (26) with the disturbance: `x' = f(x, sigma sat(u)) + w`, or why `x` is singular;
     /// over `f64` or dual numbers (a saturated channel: [`crate::plant::limit`]).
+    #[inline(always)]
     pub fn rates<D: LoopScalar>(
         &self,
         x: &Vector3<D>,
