@@ -79,9 +79,9 @@ impl Cusum {
     fn update(&mut self, t: f64, hat: &[f64; 3]) -> [bool; 3] {
         let dt = t - self.last.unwrap_or(t);
         self.last = Some(t);
-        for i in 0..3 {
-            self.g[i] = (self.g[i] + (1.0 - hat[i] - self.k) * dt).max(0.0);
-            self.up[i] = if self.up[i] { self.g[i] > 0.0 } else { self.g[i] >= self.h };
+        for ((g, up), hat) in self.g.iter_mut().zip(&mut self.up).zip(hat) {
+            *g = (*g + (1.0 - hat - self.k) * dt).max(0.0);
+            *up = if *up { *g > 0.0 } else { *g >= self.h };
         }
         self.up
     }
@@ -282,8 +282,7 @@ fn steps(e: &Estimates) -> Vec<(usize, f64, f64)> {
 /// detections slower than 2 s, case by case, with the three true sigma and sigma^ then.
 fn analyse(rule: FdiRule, runs: &[Estimates]) {
     let names = Actuator::ALL.map(|a| a.name());
-    let at =
-        |e: &Estimates, t: f64| e.0.iter().find(|s| s.0 >= t - 1e-9).map_or(e.0[e.0.len() - 1].clone(), |s| s.clone());
+    let at = |e: &Estimates, t: f64| e.0.iter().find(|s| s.0 >= t - 1e-9).map_or(e.0[e.0.len() - 1], |s| *s);
     let show = |v: &[f64]| v.iter().map(|x| format!("{x:.3}")).collect::<Vec<_>>().join(" ");
     println!("| case | kind | actuator | at (s) | until (s) | true sigma T n mu | sigma^ T n mu | onsets before (actuator at s to sigma) |");
     println!("|---|---|---|---|---|---|---|---|");
