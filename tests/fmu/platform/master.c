@@ -1,7 +1,8 @@
-/* A minimal FMI master in C, built by tests/fmu/test_platforms.py twice: with gcc for
- * Linux (dlopen) and with mingw for Windows (LoadLibrary, run under wine), so that the
- * same master flies the Linux and the Windows binary of the FMUs and the two recordings
- * can be compared byte for byte.
+/* A minimal FMI master in C, built by tests/fmu/test_platforms.py with gcc for Linux
+ * (dlopen), with mingw for Windows (LoadLibrary, run under wine) and with zig for x86_64 and
+ * aarch64 Linux at the FMUs' glibc floor (run under an older glibc and under qemu), so that
+ * the same master flies every binary of the FMUs that runs here and the recordings can be
+ * compared byte for byte.
  *
  *   master MODE LIBRARY PLANT_TOKEN CONTROLLER_TOKEN VR... OUT
  *
@@ -26,10 +27,12 @@
 #include <windows.h>
 #define OPEN(path) ((void *)LoadLibraryA(path))
 #define SYMBOL(lib, name) ((void *)GetProcAddress((HMODULE)(lib), name))
+#define OPEN_ERROR() "LoadLibrary failed"
 #else
 #include <dlfcn.h>
 #define OPEN(path) dlopen(path, RTLD_NOW | RTLD_LOCAL)
 #define SYMBOL(lib, name) dlsym(lib, name)
+#define OPEN_ERROR() dlerror()
 #endif
 
 #define DURATION 60.0
@@ -415,7 +418,7 @@ int main(int argc, char **argv) {
   const char *mode = argv[1];
   library = OPEN(argv[2]);
   if (!library) {
-    fprintf(stderr, "master: cannot load %s\n", argv[2]);
+    fprintf(stderr, "master: cannot load %s: %s\n", argv[2], OPEN_ERROR());
     return 1;
   }
   Loop lp = {.version = mode[strlen(mode) - 1] - '0'};
