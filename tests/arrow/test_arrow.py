@@ -3,6 +3,7 @@ every column equals the JSON result bit for bit; the schema carries the units, t
 batch the status, metrics and solver statistics."""
 
 import json
+import os
 import struct
 import subprocess
 import time
@@ -84,8 +85,10 @@ def test_http_stream_equals_the_json_result(server_url):
 
 
 def test_cli_file_equals_the_json_result(tmp_path):
-    # The workspace build (as `cargo test --workspace` makes it): no rebuild with other features.
-    subprocess.run(["cargo", "build", "--release", "--workspace", "--bins"], cwd=ROOT, check=True)
+    # tests/run-all's `cargo test --release --workspace` built it (FTC_PREBUILT); a build of
+    # the bins alone would resolve other features and compile part of the tree again.
+    if not os.environ.get("FTC_PREBUILT"):
+        subprocess.run(["cargo", "build", "--release", "--workspace", "--bins"], cwd=ROOT, check=True)
     ftc = ROOT / "target" / "release" / "ftc"
     arrows = tmp_path / "paper.arrows"
     args = ["simulate", "--solver", "dopri5", "--duration", "30", "--output-interval", "0.001"]
