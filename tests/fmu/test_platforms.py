@@ -9,8 +9,8 @@ every page matches. The macOS binaries cannot run here: those checks are what is
 of them. The others run through one C master (tests/fmu/platform/master.c) that flies the
 paper's closed loop (Co-Simulation and Model Exchange, FMI 2.0 and 3.0, 60 s at 1 ms) and a
 misuse sequence: the Windows binary under wine, the x86_64 Linux binary under Debian 11's
-glibc 2.31, the aarch64 Linux binary under qemu-user, each recording equal byte for byte to
-the x86_64 Linux binary's on the build machine.
+glibc 2.31, the aarch64 Linux binary under qemu-user (with Debian 12's and with Debian 11's
+glibc), each recording equal byte for byte to the x86_64 Linux binary's on the build machine.
 
 These are checks of the release archives that fmu/build-platforms writes: the module is
 skipped when the archives hold no Windows binary (written by the everyday `cargo run
@@ -60,7 +60,7 @@ GLIBC_LIBRARIES = {"libc.so.6", "libm.so.6", "libdl.so.2", "libpthread.so.0", "l
 #: The ziglang wheel fmu/build-platforms installs (fmu/cross-requirements.txt): zig cc builds
 #: the masters that run under an older glibc and under qemu, for the same glibc floor.
 ZIG_PYTHON = ROOT / "target" / "cross" / "tools" / "bin" / "python"
-#: Debian 11's C library, unpacked by platform/debian11-libc6 (glibc 2.31).
+#: Debian 11's C library per Debian architecture, unpacked by platform/debian11-libc6 (glibc 2.31).
 DEBIAN11 = ROOT / "target" / "debian11-libc6"
 #: Debian's aarch64 C library (libc6-arm64-cross), which qemu-aarch64 takes as the sysroot.
 ARM64_SYSROOT = pathlib.Path("/usr/aarch64-linux-gnu")
@@ -450,13 +450,19 @@ def floor_masters(tmp_path_factory):
     return {arch: out / arch for arch in ("x86_64", "aarch64")}
 
 
+def debian11(arch):
+    """Debian 11's libc6 for the Debian architecture `arch`, unpacked (fetched once)."""
+    root = DEBIAN11 / arch
+    if not (root / "lib").is_dir():
+        subprocess.run([str(SOURCES / "debian11-libc6"), str(root), arch], check=True, timeout=600)
+    return root
+
+
 @pytest.fixture(scope="session")
 def debian11_loader(masters):
     """Debian 11's ld.so with its own libraries first: a command prefix that runs a program
     under glibc 2.31, older than the build machine's (platform/debian11-libc6 fetches it)."""
-    lib = DEBIAN11 / "lib" / "x86_64-linux-gnu"
-    if not (lib / "libc.so.6").is_file():
-        subprocess.run([str(SOURCES / "debian11-libc6"), str(DEBIAN11)], check=True, timeout=600)
+    lib = debian11("amd64") / "lib" / "x86_64-linux-gnu"
     (loader,) = lib.glob("ld-2.*.so")
     command = [str(loader), "--library-path", str(lib)]
     version = subprocess.run([*command, str(lib / "libc.so.6")], capture_output=True, text=True).stdout
@@ -480,17 +486,25 @@ def test_linux_binary_under_debian11_glibc_equals_the_build_machine(fmu_dir, bin
     check_against_linux(mode, here, old)
 
 
-@pytest.fixture(scope="session")
-def qemu():
+@pytest.fixture(scope="session", params=["bookworm", "bullseye"])
+def qemu(request):
+    """qemu-aarch64 with an aarch64 sysroot: Debian 12's glibc 2.36 (libc6-arm64-cross) or
+    Debian 11's 2.31 (its libc.so.6, run, names its release)."""
     if shutil.which("qemu-aarch64") is None or not (ARM64_SYSROOT / "lib" / "ld-linux-aarch64.so.1").exists():
         pytest.fail("qemu-aarch64 or the aarch64 C library is missing (tests/run-all installs qemu-user and libc6-arm64-cross)")
-    return ["qemu-aarch64", "-L", str(ARM64_SYSROOT)]
+    if request.param == "bookworm":
+        return ["qemu-aarch64", "-L", str(ARM64_SYSROOT)]
+    command = ["qemu-aarch64", "-L", str(debian11("arm64"))]
+    version = subprocess.run([*command, str(debian11("arm64") / "lib" / "aarch64-linux-gnu" / "libc.so.6")], capture_output=True, text=True).stdout
+    assert "release version 2.31" in version, version
+    return command
 
 
 @pytest.mark.parametrize("mode", MODES)
 def test_aarch64_linux_equals_x86_64_bit_for_bit(fmu_dir, binaries, masters, floor_masters, qemu, tmp_path, mode):
-    """The aarch64 binary under qemu-user (Debian's aarch64 glibc), through the same master
-    built for aarch64: the closed loops and the misuse statuses equal the x86_64 binary's."""
+    """The aarch64 binary under qemu-user (Debian 12's and Debian 11's aarch64 glibc), through
+    the same master built for aarch64: the closed loops and the misuse statuses equal the
+    x86_64 binary's."""
     x86_64 = fly([str(masters[0])], binary(binaries, "x86_64-linux"), mode, fmu_dir, tmp_path / "x86_64.bin")
     aarch64 = fly([*qemu, str(floor_masters["aarch64"])], binary(binaries, "aarch64-linux"), mode, fmu_dir, tmp_path / "aarch64.bin")
     check_against_linux(mode, x86_64, aarch64)
