@@ -1780,7 +1780,7 @@ components:
           description: '`x_m - x` at the end of the run: the final deficit (heading deficit in `chi`).'
     Mode:
       type: string
-      description: The closed-loop semantics (SPEC section 7).
+      description: The closed-loop semantics (`docs/model.md` section 7).
       enum:
       - continuous
       - sampled
@@ -2948,7 +2948,7 @@ components:
       additionalProperties: false
     Solver:
       type: string
-      description: The integrator of the continuous mode (SPEC section 9).
+      description: The integrator of the continuous mode (`docs/reference.md`).
       enum:
       - rk4
       - dopri5
@@ -3299,7 +3299,7 @@ components:
         **Units of `W`.** Table 1 calls `W` a weight but gives kilograms; the default
         substitutes `W = 14515` into the constants exactly as printed, which is the
         reading under which the paper's gains work. With `W` as a force
-        (`14515 * 9.81` N) the FTC loop reaches a singular `dF/du` (see README).
+        (`14515 * 9.81` N) the FTC loop reaches a singular `dF/du` (`docs/model.md` section 1).
       properties:
         rho:
           type: number

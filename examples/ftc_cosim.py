@@ -8,7 +8,7 @@
 At every communication point t_k the master reads the plant's outputs x_k, sets them
 into the controller, reads the control u_k (direct feedthrough), sets it into the
 plant, then steps both FMUs over h with their inputs held: exactly what
-`ftc simulate --mode sampled` computes in process (SPEC section 7). The module is
+`ftc simulate --mode sampled` computes in process (`docs/model.md` section 7). The module is
 also the master the pytest harness in tests/fmu uses.
 """
 

@@ -44,7 +44,7 @@ fn the_robust_design_recovers_and_estimates_where_the_baseline_does_not() {
         );
     }
     assert_eq!((fdi.isolated, fdi.wrong_actuator, fdi.false_alarms, fdi.false_alarm_time), (3, 0, 0, 0.0));
-    // Without FTC the paper's faults cost 12.9 m/s RMS in V (SPEC section 6: 12.89 in continuous mode).
+    // Without FTC the paper's faults cost 12.9 m/s RMS in V (`docs/model.md` section 6: 12.89 in continuous mode).
     let without = case(&baseline, "paper");
     assert_eq!(without.success_rate, 0.0);
     let v = without.rms_error.unwrap().v;

@@ -71,7 +71,7 @@ fn paper_ftc_agrees_with_rk4() {
 #[test]
 fn baseline_agrees_with_rk4() {
     let r = agrees_with_rk4(r#""controller": "baseline""#);
-    assert!((r.metrics.rms_error.v - 12.89).abs() < 0.05, "SPEC section 6");
+    assert!((r.metrics.rms_error.v - 12.89).abs() < 0.05, "`docs/model.md` section 6");
 }
 
 #[test]
@@ -182,7 +182,7 @@ fn samples_land_on_breakpoints() {
     let r = run(r#"{"solver": "dopri5", "output_interval": 10}"#);
     assert_eq!(r.time, vec![0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0]);
     let reference = run(r#"{"step": 0.0001, "output_interval": 10}"#);
-    // At a jump the value before it holds (SPEC: the first point of a repeated time).
+    // At a jump the value before it holds (`docs/model.md` section 2: the first point of a repeated time).
     assert_eq!(r.signals.get("sigma_n").unwrap()[2], 1.0);
     assert_eq!(r.signals.get("sigma_n").unwrap()[3], 0.6);
     assert!(max_diff(&r, &reference, "V") < 1e-4 && max_diff(&r, &reference, "sigma_hat_n") < 1e-4);
@@ -239,7 +239,7 @@ fn sampled_statistics_count_the_sub_steps_of_each_communication_step() {
 
 #[test]
 fn a_diverging_run_stops_cleanly_under_dopri5() {
-    // SPEC section 1: W as a force breaks the paper's gains; whatever happens, no NaN.
+    // `docs/model.md` section 1: W as a force breaks the paper's gains; whatever happens, no NaN.
     let r = run(r#"{"solver": "dopri5", "controller": "ftc", "plant": {"W": 142392.15}, "output_interval": 0.01}"#);
     for (name, ..) in ftc::result::SIGNALS {
         assert!(r.signals.get(name).unwrap().iter().all(|v| v.is_finite()), "{name}");

@@ -1,6 +1,6 @@
 //! Fault detection and isolation (`gains.fdi`, metrics `fdi`, signals `fault_*`):
-//! reduced versions of the targets of README "Fault detection and isolation" (the full
-//! figures come from `cargo run --release --example fdi_trade`).
+//! reduced versions of the targets of `docs/designs.md`, "Fault detection and isolation" (the full
+//! figures come from `cargo run --release -p ftc --example fdi_trade`, `studies/fdi_trade.rs`).
 
 use ftc::campaign::{CampaignPlan, CampaignSpec};
 use ftc::metrics::Detection;
@@ -63,7 +63,7 @@ fn t1_steps_are_detected_fast_and_isolated() {
         let r = fly(&s);
         let fdi = &r.metrics.fdi;
         assert_eq!(fdi.false_alarms.count, 0, "case {i}: {fdi:?}");
-        // The default rule flags a loss of 0.2 (steps to sigma <= 0.8): README's trade table.
+        // The default rule flags a loss of 0.2 (steps to sigma <= 0.8): the trade table of `docs/designs.md`.
         for d in fdi.detections.iter().filter(|d| depth(&s, d) <= 0.8) {
             let dt = d.detection_time.unwrap_or_else(|| panic!("case {i}: undetected {d:?}"));
             assert!(dt <= 6.0, "case {i}: {d:?}");

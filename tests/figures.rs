@@ -271,7 +271,10 @@ fn controls_show_commands_in_kn_and_deg_with_limits() {
     let commands = svg.series_of(&style::COMMAND);
     let thrust: Vec<f64> = y_values(commands[0], &axes[0].1).collect();
     let (lo, hi) = thrust.iter().fold((f64::MAX, f64::MIN), |(lo, hi), v| (lo.min(*v), hi.max(*v)));
-    assert!((lo - 40.4).abs() < 1.0 && (hi - 106.4).abs() < 1.0, "T within {lo}..{hi} kN (SPEC: 40.4-106.4)");
+    assert!(
+        (lo - 40.4).abs() < 1.0 && (hi - 106.4).abs() < 1.0,
+        "T within {lo}..{hi} kN (docs/model.md section 6: 40.4-106.4)"
+    );
     let mu = y_values(commands[2], &axes[2].1).fold(0.0, |m: f64, v| m.max(v.abs()));
     assert!((mu - 94.0).abs() < 3.0, "|mu| up to {mu} deg");
 
@@ -373,6 +376,8 @@ fn cli_writes_the_figure() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// The committed figures (README, docs/figures) are what `ftc plot` draws now, byte for byte;
+/// `FTC_BLESS=1` (docs/figures/regenerate) writes them.
 #[test]
 fn committed_figures_are_the_paper_preset() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/figures");
@@ -383,8 +388,13 @@ fn committed_figures_are_the_paper_preset() {
         (Figure::Comparison, "Tracking: FTC vs baseline, preset paper"),
     ] {
         let path = dir.join(format!("{figure}.svg"));
+        let drawn = figure.render(&paper().0).unwrap();
+        if std::env::var_os("FTC_BLESS").is_some() {
+            std::fs::write(&path, &drawn).unwrap();
+        }
         let text = std::fs::read_to_string(&path)
             .unwrap_or_else(|e| panic!("{}: {e}; run docs/figures/regenerate", path.display()));
+        assert!(text == drawn, "{} is not what `ftc plot` draws now; run docs/figures/regenerate", path.display());
         let svg = Svg::parse(&text);
         assert_eq!(svg.title(), title, "{}", path.display());
         assert_eq!(svg.axes().len(), 3);

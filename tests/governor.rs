@@ -1,6 +1,6 @@
 //! The reference governor (`gains.governor`, signals `r_gov_*`, metrics `mission_error`):
-//! reduced versions of the targets of README "Graceful degradation" (the full figures come
-//! from `cargo run --release --example governor_t2`).
+//! reduced versions of the targets of `docs/designs.md`, "The reference governor" (the full figures come
+//! from `cargo run --release -p ftc --example governor_t2`, `studies/governor_t2.rs`).
 
 use ftc::campaign::{CampaignPlan, CampaignSpec};
 use ftc::{simulate, Mode, Scenario, SimResult, Status};

@@ -1,4 +1,4 @@
-//! The paper's Section 4 scenario through the public API: SPEC section 6 figures.
+//! The paper's Section 4 scenario through the public API: `docs/model.md` section 6 figures.
 
 use ftc::{simulate, Scenario, SimResult, Status};
 
@@ -40,7 +40,7 @@ fn ftc_reproduces_section_4_at_1ms() {
     assert_clean(&r);
     assert_eq!(r.time.len(), 60_001);
     assert_eq!(*r.time.last().unwrap(), 60.0);
-    // SPEC section 6: thrust 40.4-106.4 kN, n 1.0-5.2, |mu| up to about 94 deg.
+    // `docs/model.md` section 6: thrust 40.4-106.4 kN, n 1.0-5.2, |mu| up to about 94 deg.
     let thrust = r.signals.get("T").unwrap();
     let (t_min, t_max) = thrust.iter().fold((f64::MAX, f64::MIN), |(lo, hi), &v| (lo.min(v), hi.max(v)));
     assert!(
@@ -75,7 +75,10 @@ fn baseline_without_ftc_loses_tracking() {
     let rms = &r.metrics.rms_error;
     assert!(rms.v > 10.0, "RMS e_V {}", rms.v);
     assert!(deg(rms.chi) > 2.0, "RMS e_chi {} deg", deg(rms.chi));
-    assert!((rms.v - 12.89).abs() < 0.05 && (deg(rms.gamma) - 0.704).abs() < 0.005, "SPEC: 12.89 m/s, 0.704 deg");
+    assert!(
+        (rms.v - 12.89).abs() < 0.05 && (deg(rms.gamma) - 0.704).abs() < 0.005,
+        "docs/model.md section 6: 12.89 m/s, 0.704 deg"
+    );
     let s = &r.metrics.sigma_hat_final;
     assert_eq!((s.t, s.n, s.mu), (1.0, 1.0, 1.0));
     // Without an auxiliary system the estimate columns carry the measurement.
@@ -96,7 +99,7 @@ fn sampled_1ms_is_stable() {
     assert_clean(&r);
     let chi = deg(r.metrics.rms_error.chi);
     assert!(chi < 0.3, "RMS e_chi {chi} deg");
-    assert!((chi - 0.13).abs() < 0.01, "SPEC section 6 measured 0.13 deg, got {chi}");
+    assert!((chi - 0.13).abs() < 0.01, "`docs/model.md` section 6 measured 0.13 deg, got {chi}");
     let s = &r.metrics.sigma_hat_final;
     assert!((s.n - 0.6).abs() < 0.03 && (s.mu - 0.8).abs() < 0.03 && (s.t - 1.0).abs() < 0.03);
 }
@@ -146,7 +149,7 @@ fn bounded_sliding_gain_flies_sampled_2ms_and_10ms() {
 
 #[test]
 fn weight_as_a_force_is_reported_cleanly() {
-    // SPEC section 1: W = 14515 * 9.81 N breaks the paper's gains; whatever the outcome, no NaN.
+    // `docs/model.md` section 1: W = 14515 * 9.81 N breaks the paper's gains; whatever the outcome, no NaN.
     for controller in ["ftc", "baseline"] {
         let r =
             run(&format!(r#"{{"controller": "{controller}", "plant": {{"W": 142392.15}}, "output_interval": 0.01}}"#));

@@ -1,7 +1,6 @@
 //! The robust design against the targets of its issue, on reduced-size versions of the
-//! campaign documents in `examples/campaigns/` (the full ones: see README, "Where the
-//! paper's design breaks and where the robust design holds"), and the paper's design
-//! breaking where the README says it does.
+//! campaign documents in `examples/campaigns/` (the full ones: `docs/designs.md`, "The robust
+//! design"), and the paper's design breaking where the manual says it does.
 
 use std::sync::atomic::AtomicBool;
 

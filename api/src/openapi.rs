@@ -83,7 +83,7 @@ impl PartialSchema for ArrowStream {
 impl ToSchema for ArrowStream {}
 
 /// A scenario document as sent by a client: every field optional, missing fields
-/// from the preset, sections merged key by key, signals replaced whole (SPEC section 8).
+/// from the preset, sections merged key by key, signals replaced whole (`docs/reference.md`).
 pub struct ScenarioDocument;
 
 /// A function giving the schema of a type ([`PartialSchema::schema`]).

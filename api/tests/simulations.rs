@@ -95,7 +95,7 @@ async fn comparisons_show_the_ftc_far_better_than_the_baseline() {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_diverged_run_is_a_result_without_nan() {
     let server = Server::default().await;
-    // W read as a force (SPEC section 1): the paper's gains drive dF/du singular.
+    // W read as a force (`docs/model.md` section 1): the paper's gains drive dF/du singular.
     let result = simulate(&server, r#"{"plant": {"W": 142392.15}, "output_interval": 0.1}"#).await;
     assert_eq!(result.status, Status::Diverged);
     let at = result.diverged_at.expect("diverged_at");

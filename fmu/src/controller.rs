@@ -161,7 +161,7 @@ fn diagonal(values: &[f64], vr: usize) -> [f64; 3] {
     vector3(values, vr).into()
 }
 
-/// The gains of SPEC section 8 from their parameters; the detection rule's and the
+/// The gains (the scenario's `gains`, `docs/reference.md`) from their parameters; the detection rule's and the
 /// governor's apply to either design.
 fn gains(v: &[f64]) -> Gains {
     let gains = match Design::from_index(v[DESIGN] as i64) {
@@ -175,7 +175,7 @@ fn gains(v: &[f64]) -> Gains {
     }
 }
 
-/// The gains of SPEC section 8 from their parameters.
+/// The gains (the scenario's `gains`, `docs/reference.md`) from their parameters.
 fn paper_gains(v: &[f64]) -> Gains {
     Gains {
         gamma1: v[GAMMA1],

@@ -97,7 +97,7 @@ fn fnv1a(text: &str, seed: u64) -> u64 {
     text.bytes().fold(seed, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3))
 }
 
-/// `scenario` = 1: the paper's Section 4 profiles are built in (SPEC section 8).
+/// `scenario` = 1: the paper's Section 4 profiles are built in (`docs/reference.md`).
 pub fn paper_scenario(values: &[f64], vr: usize) -> bool {
     values[vr] == 1.0
 }

@@ -1,4 +1,4 @@
-//! One benchmark case flown as an FMI master flies the two units (SPEC section 7,
+//! One benchmark case flown as an FMI master flies the two units (`docs/model.md` section 7,
 //! Gauss-Seidel): at each communication point t_k the plant's inputs `sigma_k`, `w_k`
 //! and the actuator biases, and the controller's `r_k`, are set from the case's signals
 //! and held over the step, the controller reads `x_k` plus the sensor biases plus the

@@ -1,6 +1,6 @@
 //! The scorecard: the metrics of one flight, and of a case over its flights.
 //!
-//! A flight is scored against the benchmark's reference models (eq. 5, SPEC section 5,
+//! A flight is scored against the benchmark's reference models (eq. 5, `docs/model.md` section 5,
 //! `a_V` = 1) driven by the mission's reference sampled at the communication points and
 //! held, integrated with RK4 sub-steps of the case's `step`, as the controller FMU's
 //! own reference models are; so every controller, ours or not, is scored against the

@@ -2,34 +2,12 @@
 
 use std::path::PathBuf;
 
-use clap::ValueEnum;
 use serde_json::{Map, Value};
 
-use ftc::Scenario;
+use ftc::scenario::Solver;
+use ftc::{ControllerKind, Mode, Scenario};
 
 use super::input::read_object;
-
-#[derive(Clone, Copy, ValueEnum)]
-enum ControllerArg {
-    Ftc,
-    Baseline,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum SolverArg {
-    Rk4,
-    Dopri5,
-    Dop853,
-    Ros4,
-    Rodas3,
-    Hochost4,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-enum ModeArg {
-    Continuous,
-    Sampled,
-}
 
 /// A scenario on the command line: the preset, overlaid by the scenario file,
 /// overlaid by the options.
@@ -38,15 +16,15 @@ pub struct ScenarioArgs {
     /// Preset the scenario starts from (see `ftc presets`).
     #[arg(long)]
     preset: Option<String>,
-    /// Scenario document (JSON, SPEC section 8); `-` reads standard input.
+    /// Scenario document (JSON, `docs/reference.md`); `-` reads standard input.
     #[arg(long, value_name = "FILE|-")]
     scenario: Option<PathBuf>,
     /// Control law: the FTC design or the baseline without fault information.
     #[arg(long, value_enum)]
-    controller: Option<ControllerArg>,
+    controller: Option<ControllerKind>,
     /// Closed-loop semantics: one ODE (continuous) or a Gauss-Seidel co-simulation (sampled).
     #[arg(long, value_enum)]
-    mode: Option<ModeArg>,
+    mode: Option<Mode>,
     /// Simulated time (s).
     #[arg(long)]
     duration: Option<f64>,
@@ -55,7 +33,7 @@ pub struct ScenarioArgs {
     step: Option<f64>,
     /// Integrator of the continuous mode: fixed-step RK4, or error-controlled: Dormand-Prince 5(4), DOP853, Rosenbrock ROS4 / RODAS3, exponential HochOst4.
     #[arg(long, value_enum)]
-    solver: Option<SolverArg>,
+    solver: Option<Solver>,
     /// Relative error tolerance of the adaptive solvers (dopri5, dop853, ros4, rodas3, hochost4).
     #[arg(long)]
     rtol: Option<f64>,
@@ -92,38 +70,13 @@ impl ScenarioArgs {
             set("preset", p.as_str().into());
         }
         if let Some(c) = self.controller {
-            set(
-                "controller",
-                match c {
-                    ControllerArg::Ftc => "ftc",
-                    ControllerArg::Baseline => "baseline",
-                }
-                .into(),
-            );
+            set("controller", named(c));
         }
         if let Some(m) = self.mode {
-            set(
-                "mode",
-                match m {
-                    ModeArg::Continuous => "continuous",
-                    ModeArg::Sampled => "sampled",
-                }
-                .into(),
-            );
+            set("mode", named(m));
         }
-        if let Some(solver) = self.solver {
-            set(
-                "solver",
-                match solver {
-                    SolverArg::Rk4 => "rk4",
-                    SolverArg::Dopri5 => "dopri5",
-                    SolverArg::Dop853 => "dop853",
-                    SolverArg::Ros4 => "ros4",
-                    SolverArg::Rodas3 => "rodas3",
-                    SolverArg::Hochost4 => "hochost4",
-                }
-                .into(),
-            );
+        if let Some(s) = self.solver {
+            set("solver", named(s));
         }
         let numbers = [
             ("duration", self.duration),
@@ -149,4 +102,10 @@ impl ScenarioArgs {
         }
         Ok(Value::Object(doc))
     }
+}
+
+/// A value of one of the core's enums as the scenario document spells it (its serde name,
+/// which is also the name clap parses).
+fn named(value: impl serde::Serialize) -> Value {
+    serde_json::to_value(value).expect("an enum of unit variants serializes")
 }

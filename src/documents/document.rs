@@ -1,4 +1,4 @@
-//! The document layer of a scenario: a scenario document (SPEC section 8) is a
+//! The document layer of a scenario: a scenario document (`docs/reference.md`) is a
 //! preset ([`crate::preset`]) with the document merged over it (sections `plant`,
 //! `initial`, `gains`, `reference`, `faults`, `disturbance`, `noise` key by key, signals
 //! whole),

@@ -1,4 +1,4 @@
-//! Named scenarios. `paper` is Section 4 of the paper as fixed in SPEC section 5.
+//! Named scenarios. `paper` is Section 4 of the paper as fixed in `docs/model.md` section 5.
 
 use std::f64::consts::{FRAC_PI_2, PI};
 

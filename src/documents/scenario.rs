@@ -1,4 +1,4 @@
-//! Scenarios: the types of the JSON shape of SPEC section 8 and their validation.
+//! Scenarios: the types of the JSON shape of `docs/reference.md` and their validation.
 //!
 //! Every field of a scenario document is optional; missing fields come from the
 //! preset it names (default `"paper"`): that document layer (presets, merging, JSON
@@ -20,9 +20,10 @@ pub const MAX_STEPS: u64 = 2_000_000;
 /// Most output samples one result may hold (`duration / output_interval`).
 pub const MAX_SAMPLES: u64 = 200_001;
 
-/// The closed-loop semantics (SPEC section 7).
+/// The closed-loop semantics (`docs/model.md` section 7).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum Mode {
     /// One ODE of plant and controller, RK4 with the law at every stage (the paper's setting).
@@ -32,9 +33,10 @@ pub enum Mode {
     Sampled,
 }
 
-/// The integrator of the continuous mode (SPEC section 9).
+/// The integrator of the continuous mode (`docs/reference.md`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum Solver {
     /// Classic RK4 with the fixed `step` (the paper's setting).

@@ -1,6 +1,6 @@
 //! The plant's channels, named once: the three states `x = (V, gamma, chi)` of eq. (25)
 //! and the three actuators `u = (T, n, mu)` of eq. (26), with their names on the wire
-//! (SPEC section 8: JSON fields, CSV and Arrow columns, FMU variables) and their SI units.
+//! (`docs/reference.md`: JSON fields, CSV and Arrow columns, FMU variables) and their SI units.
 //!
 //! [`PerState`] and [`PerActuator`] hold one value per channel; they serialize as
 //! `{"V": .., "gamma": .., "chi": ..}` and `{"T": .., "n": .., "mu": ..}` and are indexed
@@ -43,7 +43,7 @@ macro_rules! channels {
             /// Every channel, in the order of the paper's vectors.
             pub const ALL: [Self; 3] = [$(Self::$variant),*];
 
-            /// The channel's name on the wire (SPEC section 8).
+            /// The channel's name on the wire (`docs/reference.md`).
             pub const fn name(self) -> &'static str {
                 match self { $(Self::$variant => $name,)* }
             }

@@ -24,6 +24,7 @@ use crate::reference::{ReferenceModel, ReferenceState};
 /// Which control law closes the loop.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum ControllerKind {
     /// Auxiliary system plus reconfigurable controller (eq. 8-21).

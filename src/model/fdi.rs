@@ -27,8 +27,8 @@ pub struct FdiRule {
 }
 
 impl Default for FdiRule {
-    /// Chosen against the T5 noise model by the trade table of `examples/fdi_trade.rs`
-    /// (README, "Fault detection and isolation").
+    /// Chosen against the T5 noise model by the trade table of `studies/fdi_trade.rs`
+    /// (`docs/designs.md`, "Fault detection and isolation").
     fn default() -> Self {
         Self { threshold: 0.2, persistence: 0.25, hysteresis: 0.08 }
     }

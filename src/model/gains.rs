@@ -73,7 +73,7 @@ pub struct Gains {
 }
 
 impl Default for Gains {
-    /// Section 4 of the paper; the open bounds as fixed in SPEC section 3.
+    /// Section 4 of the paper; the open bounds as fixed in `docs/model.md` section 3.
     fn default() -> Self {
         Self {
             gamma1: 2.0,

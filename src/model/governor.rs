@@ -3,7 +3,7 @@
 //! estimated effectiveness sigma^ (eq. 9) and the command limits.
 //!
 //! The mission's commands `r = [r_V, r_gamma, r_chi]` become the governed commands
-//! `r_gov` that the reference models follow (SPEC section 10). At the reference state
+//! `r_gov` that the reference models follow (`docs/reference.md`). At the reference state
 //! `(V_m, gamma_m, chi_m)` the plant reports its [`Envelope`]; then, in this order:
 //!
 //! - airspeed: `r_V` is capped at the fastest level flight the thrust margin holds and

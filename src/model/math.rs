@@ -3,39 +3,13 @@
 //! `f64::sin` and friends call the platform's C library (glibc, the Windows CRT, Apple's
 //! libm), whose last bits differ; the pure-Rust `libm` crate computes the same bits on
 //! every target, so a closed loop flown by the Windows or macOS FMUs equals the Linux one
-//! bit for bit. The plant (eq. 26), the trim (SPEC section 4), the reference governor, the sine signals and the
+//! bit for bit. The plant (eq. 26), the trim (`docs/model.md` section 4), the reference governor, the sine signals and the
 //! step-size control of the error-controlled and the stiff integrators and the exponential integrator's `phi` functions call these; `sqrt` and the
 //! arithmetic are correctly rounded by IEEE 754 everywhere and need no wrapper.
 
-/// The implementation: `libm`, or with the feature `platform-math` the platform's C library
-/// (to measure what the same bits everywhere cost; the FMUs and the published figures use `libm`).
-#[cfg(not(feature = "platform-math"))]
+/// The implementation: `libm` (what the same bits everywhere cost against the platform's
+/// library was measured: `docs/performance.md`, "`libm` against the platform's maths").
 use libm as imp;
-#[cfg(feature = "platform-math")]
-use platform as imp;
-
-/// The platform's C library under `libm`'s names.
-#[cfg(feature = "platform-math")]
-mod platform {
-    pub fn sin(x: f64) -> f64 {
-        x.sin()
-    }
-    pub fn cos(x: f64) -> f64 {
-        x.cos()
-    }
-    pub fn sincos(x: f64) -> (f64, f64) {
-        x.sin_cos()
-    }
-    pub fn asin(x: f64) -> f64 {
-        x.asin()
-    }
-    pub fn pow(x: f64, y: f64) -> f64 {
-        x.powf(y)
-    }
-    pub fn exp(x: f64) -> f64 {
-        x.exp()
-    }
-}
 
 /// `sin(x)`.
 #[inline]

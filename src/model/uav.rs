@@ -23,7 +23,7 @@ pub const MU_MAX: f64 = 160.0 * std::f64::consts::PI / 180.0;
 /// **Units of `W`.** Table 1 calls `W` a weight but gives kilograms; the default
 /// substitutes `W = 14515` into the constants exactly as printed, which is the
 /// reading under which the paper's gains work. With `W` as a force
-/// (`14515 * 9.81` N) the FTC loop reaches a singular `dF/du` (see README).
+/// (`14515 * 9.81` N) the FTC loop reaches a singular `dF/du` (`docs/model.md` section 1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields, default)]
@@ -110,7 +110,7 @@ impl Uav {
     }
 
     /// The input trimmed for level, unaccelerated flight at `x` with `sigma = 1`
-    /// (SPEC section 4): `n = cos(gamma)`, `mu = 0`, `T` from `V' = 0`.
+    /// (`docs/model.md` section 4): `n = cos(gamma)`, `mu = 0`, `T` from `V' = 0`.
     pub fn trim(&self, x: &Vector3<f64>) -> Vector3<f64> {
         let (v, gamma) = (x[0], x[1]);
         let n = math::cos(gamma);

@@ -1,4 +1,4 @@
-//! The two co-simulation units of the sampled semantics (SPEC section 7) with an
+//! The two co-simulation units of the sampled semantics (`docs/model.md` section 7) with an
 //! FMI-like life cycle (set inputs, read outputs, `do_step` over a communication
 //! interval with the inputs held). `ftc-fmu` wraps exactly these; [`crate::engine`]
 //! connects them with a Gauss-Seidel master.

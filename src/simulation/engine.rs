@@ -1,4 +1,4 @@
-//! The closed-loop engine: both semantics of SPEC section 7.
+//! The closed-loop engine: both semantics of `docs/model.md` section 7.
 //!
 //! - **continuous**: plant and controller as one ODE (17 states), the control law
 //!   evaluated at every stage; classic RK4 with a fixed `step`, or dopri5
@@ -188,7 +188,7 @@ impl StateVector<CLOSED_LOOP_STATES> for ClosedLoop {
     }
 }
 
-/// The paper's setting (SPEC section 7): plant, controller and the exogenous signals
+/// The paper's setting (`docs/model.md` section 7): plant, controller and the exogenous signals
 /// as one ODE, the control law evaluated at every stage on the measured state (the
 /// true state plus the scenario's held noise samples).
 struct Continuous {

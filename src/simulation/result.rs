@@ -1,4 +1,4 @@
-//! The result of a run (SPEC section 8): status, columnar trajectories, units, metrics.
+//! The result of a run (`docs/reference.md`): status, columnar trajectories, units, metrics.
 
 use std::io::{self, Write};
 

@@ -64,7 +64,7 @@ def test_our_controller_fmu_scores_as_the_core(fmu_dir, ftc_cli, tmp_path, desig
     cases = by_core["designs"][design]["cases"]
     if design == "paper":
         assert cases["paper"]["success_rate"] == 1.0
-        assert cases["sampled-10ms"]["completed"] == 0, "the paper's design diverges at 10 ms (SPEC section 6)"
+        assert cases["sampled-10ms"]["completed"] == 0, "the paper's design diverges at 10 ms (`docs/model.md` section 6)"
     if design == "robust":
         assert all(c["success_rate"] == 1.0 for c in cases.values()), cases
         assert cases["paper"]["loe_convergence"]["n"]["settled"] == 1
@@ -78,7 +78,7 @@ def test_our_controller_fmu_scores_as_the_core(fmu_dir, ftc_cli, tmp_path, desig
 
 #: The reduced flights of suite version 2's fault kinds beyond the loss of effectiveness.
 V2_CASES = ["stuck-T", "stuck-n", "stuck-mu", "actuator-bias", "sensor-bias"]
-#: What the plant FMU needs to fly them (issue 18's names, SPEC section 10).
+#: What the plant FMU needs to fly them (issue 18's names, `docs/reference.md`).
 V2_PLANT = {"stuck_T", "stuck_n", "stuck_mu", "stuck_T_at", "stuck_n_at", "stuck_mu_at", "bias_T", "bias_n", "bias_mu",
             "bias_V", "bias_gamma", "bias_chi", "V_meas", "gamma_meas", "chi_meas"}
 

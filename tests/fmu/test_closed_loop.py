@@ -38,7 +38,7 @@ def assert_same_trajectories(rec, result, every):
 def test_ftc_tracks_the_papers_references(ftc_run):
     assert ftc_run.diverged_at is None and ftc_run.samples == 60001
     e = tracking_errors(ftc_run)
-    # As the core's sampled test (tests/paper.rs): RMS e_chi 0.13 deg (SPEC section 6) within 0.01 deg.
+    # As the core's sampled test (tests/paper.rs): RMS e_chi 0.13 deg (`docs/model.md` section 6) within 0.01 deg.
     assert e["chi"] < 0.3 * DEG and abs(e["chi"] / DEG - 0.13) < 0.01
     assert e["V"] < 0.01 and e["gamma"] < 0.02 * DEG  # measured 0.0012 m/s, 0.0089 deg
     final = [ftc_run[f"sigma_hat_{c}"][-1] for c in ("T", "n", "mu")]
@@ -49,7 +49,7 @@ def test_ftc_tracks_the_papers_references(ftc_run):
 def test_baseline_errors_are_large(baseline_run, ftc_run):
     assert baseline_run.diverged_at is None
     e, e_ftc = tracking_errors(baseline_run), tracking_errors(ftc_run)
-    # SPEC section 6: the baseline loses 12.9 m/s RMS in V and 2.3 deg in chi.
+    # `docs/model.md` section 6: the baseline loses 12.9 m/s RMS in V and 2.3 deg in chi.
     assert e["V"] > 5.0 and e["chi"] > 1.0 * DEG
     assert e["V"] > 1000 * e_ftc["V"] and e["chi"] > 5 * e_ftc["chi"]
     assert np.all(baseline_run["sigma_hat_n"] == 1.0), "the baseline has no LOE estimate"

@@ -1,4 +1,4 @@
-"""The compatibility artifacts of target/fmu/compat (fmu/src/compat.rs), laid out as the
+"""The compatibility artifacts of target/fmu/compat (fmu/packager/src/cross_check.rs), laid out as the
 FMI cross-check repository wants them (<fmi version>/<type>/<platform>/<tool>/<version>/<Model>/):
 fmpy's own cross-check validator accepts each folder, and fmpy's `simulate_fmu` with
 `<Model>_in.csv` and `<Model>_ref.opt` reproduces `<Model>_ref.csv` within RelTol."""

@@ -1,4 +1,4 @@
-"""The controller FMU's fault flags (Boolean outputs fault_T fault_n fault_mu, README "Fault
+"""The controller FMU's fault flags (Boolean outputs fault_T fault_n fault_mu, docs/designs.md, "Fault
 detection and isolation"): under Co-Simulation they rise at the communication point the
 core's sampled engine raises them for the paper's abrupt faults; under Model Exchange they
 change at the step events fmi2CompletedIntegratorStep asks for, within a step of the core's."""

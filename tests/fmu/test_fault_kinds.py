@@ -1,4 +1,4 @@
-"""The plant FMU's faults beyond the loss of effectiveness (README "More kinds of fault"):
+"""The plant FMU's faults beyond the loss of effectiveness (docs/designs.md, "Faults beyond the loss of effectiveness"):
 an actuator locked in place (parameters stuck_T/n/mu and stuck_*_at), an actuator bias
 (inputs bias_T/n/mu) and a sensor bias (inputs bias_V/gamma/chi, outputs V_meas gamma_meas
 chi_meas). fmpy flies a case of each campaign document of examples/campaigns/ with the two

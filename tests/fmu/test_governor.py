@@ -1,5 +1,5 @@
 """The controller FMU's reference governor (Boolean parameter `governor`, outputs r_gov_V
-r_gov_gamma r_gov_chi; README "Graceful degradation"): fmpy flies the T2 document's severe
+r_gov_gamma r_gov_chi; docs/designs.md, "The reference governor"): fmpy flies the T2 document's severe
 combined case (examples/campaigns/t2-severe-combined.json: thrust, load factor and bank each
 down to 0.5, at 10, 20 and 30 s) with the governor on through the two FMUs (FMI 2.0 and 3.0
 Co-Simulation) and equals `ftc simulate --mode sampled` of the same scenario to 1e-9, the

@@ -1,6 +1,6 @@
 """valgrind memcheck over the C API of all four archives: 60 s of closed loop as
 Co-Simulation and as Model Exchange, then the misuse sequences, for FMI 2.0 and
-FMI 3.0 (fmu/examples/memcheck.rs opens each archive's binary with dlopen). No
+FMI 3.0 (fmu/tests/drivers/memcheck.rs opens each archive's binary with dlopen). No
 suppression file: the release build of the driver and the library runs clean."""
 
 import pathlib

@@ -1,4 +1,4 @@
-"""The binaries of every platform in the archives (fmu/build-platforms, SPEC section 10).
+"""The binaries of every platform in the archives (fmu/build-platforms, `docs/reference.md`).
 
 For every binary of every archive: the folder and file name of its platform, at most
 1 MB, no debug information, exactly the FMI functions exported, no path of the build
@@ -115,7 +115,7 @@ def test_every_archive_holds_the_same_library_for_every_platform(fmu_dir, binari
 @pytest.mark.parametrize("name", FMUS)
 def test_every_binary_at_most_one_megabyte(fmu_dir, binaries, version, name):
     """Every binary of every archive, FMI 2.0's universal darwin64 file (both macOS builds
-    in one) included; fmu/build-platforms links them with fat LTO (README: platforms)."""
+    in one) included; fmu/build-platforms links them with fat LTO (docs/fmus.md, "Platforms")."""
     for platform in PLATFORMS:
         binary(binaries, platform)
     with zipfile.ZipFile(archive_path(fmu_dir, version, name)) as z:

@@ -149,7 +149,7 @@ def test_the_ssp_flies_the_papers_design_as_the_core(ssp, cli_sampled):
     rec = fly_ssp(ssp, h=0.001)
     result = cli_sampled[0.001]
     assert rec.diverged_at is None and rec.samples == 60001
-    assert abs(tracking_errors(rec)["chi"] / DEG - 0.130) < 0.005  # SPEC section 6
+    assert abs(tracking_errors(rec)["chi"] / DEG - 0.130) < 0.005  # `docs/model.md` section 6
     assert math.isclose(tracking_errors(rec)["chi"], result["metrics"]["rms_error"]["chi"], rel_tol=1e-9)
     for name in ("chi", "T", "sigma_hat_n", "m"):
         expected = np.array(result["signals"][name])
@@ -171,7 +171,7 @@ def test_the_robust_set_flies_at_20ms(ssp):
     """The robust parameter set (design = 1) at the coarsest step of issue 9's T3."""
     rec = fly_ssp(ssp, "robust", h=0.02)
     assert rec.diverged_at is None
-    assert tracking_errors(rec)["chi"] < 0.2 * DEG  # README: 0.012 deg in the core
+    assert tracking_errors(rec)["chi"] < 0.2 * DEG  # docs/designs.md: 0.012 deg in the core
     for axis, truth in (("T", 1.0), ("n", 0.6), ("mu", 0.8)):
         assert abs(rec[f"sigma_hat_{axis}"][-1] - truth) <= 0.03, axis
 

@@ -1,5 +1,5 @@
 """The FMUs load without a warning: fmpy's validation, fmutool's checks, the archive
-layout and the modelDescription facts other programs rely on (SPEC section 8)."""
+layout and the modelDescription facts other programs rely on (`docs/reference.md`)."""
 
 import math
 import pathlib
@@ -106,10 +106,10 @@ def test_controller_interface(controller_fmu):
         "T", "n", "mu", "sigma_hat_T", "sigma_hat_n", "sigma_hat_mu", "V_hat", "gamma_hat", "chi_hat", "m", "V_m", "gamma_m", "chi_m",
         "fault_T", "fault_n", "fault_mu", "r_gov_V", "r_gov_gamma", "r_gov_chi",
     ]
-    # The reference governor (SPEC section 10): off by default, as in both designs.
+    # The reference governor (`docs/reference.md`): off by default, as in both designs.
     assert (v["governor"].type, v["governor"].start, v["governor"].causality) == ("Boolean", "false", "parameter")
     assert (v["r_gov_V"].unit, v["r_gov_chi"].unit, v["r_gov_chi"].displayUnit) == ("m/s", "rad", "deg")
-    # The fault flags (SPEC section 10): discrete Boolean outputs.
+    # The fault flags (`docs/reference.md`): discrete Boolean outputs.
     for a in ("T", "n", "mu"):
         assert (v[f"fault_{a}"].type, v[f"fault_{a}"].variability) == ("Boolean", "discrete"), a
     gains = ["gamma1", "G", "delta0", "delta1", "zeta", "a_V", "m0", "m_max"]

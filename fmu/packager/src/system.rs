@@ -10,7 +10,7 @@ use ftc_fmu::{FtcController, Plant};
 
 /// The system's name (`ClosedLoop.ssp`, the SSD's system).
 pub const NAME: &str = "ClosedLoop";
-/// Start, stop and communication step of the paper's run (SPEC section 5; 1 ms is
+/// Start, stop and communication step of the paper's run (`docs/model.md` section 5; 1 ms is
 /// the step at which the paper's design flies under either master, docs/fmus.md).
 pub const START_TIME: f64 = 0.0;
 pub const STOP_TIME: f64 = 60.0;
@@ -91,7 +91,7 @@ pub struct Design {
 /// the SSD and written as the OSP initial values ([`Design::parameters`] refuses a
 /// setting that names no parameter).
 pub const DESIGNS: [Design; 3] = [
-    Design { name: "paper", description: "The paper's design (Section 4): the gains of SPEC section 5, unbounded sliding gain m", settings: &[] },
+    Design { name: "paper", description: "The paper's design (Section 4): its gains, unbounded sliding gain m", settings: &[] },
     Design {
         name: "sampled-bounded",
         description: "The paper's gains with the sliding gain bounded, m_max = 0.3 (not in the paper): flies Gauss-Seidel up to 10 ms, Jacobi up to 20 ms",

@@ -2,7 +2,7 @@
 //! against false alarms under the T5 noise and detection times of T1's abrupt faults
 //! and of linear drifts, in the `robust` preset.
 //!
-//! `cargo run --release --example fdi_trade [-- --seeds 100 --cases 300]` prints a
+//! `cargo run --release -p ftc --example fdi_trade [-- --seeds 100 --cases 300]` prints a
 //! Markdown table; `-- --analyse` instead lists, for the default rule on the T1 cases,
 //! every flag raised on a healthy actuator and every detection slower than 2 s, with the
 //! true sigma and sigma^ of the three actuators when it happened. The flags do not act on the loop, so each run is flown once and the

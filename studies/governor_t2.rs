@@ -1,7 +1,7 @@
 //! The reference governor ([`ftc::governor`]) on T2's severe combined faults: every case of
 //! `examples/campaigns/t2-severe-combined.json` flown without and with `gains.governor`.
 //!
-//! `cargo run --release --example governor_t2 [-- --cases 200 --spec FILE --verbose]` prints a
+//! `cargo run --release -p ftc --example governor_t2 [-- --cases 200 --spec FILE --verbose]` prints a
 //! Markdown table of the targets: completed runs, RMS error to the (governed)
 //! reference, the fraction of the run a command sat at a limit, the lowest airspeed over
 //! the trim airspeed, and what the governed reference cost against the mission's.

@@ -1,7 +1,7 @@
 //! Which communication steps the sampled (co-simulation) loop flies at, with the
-//! paper's unbounded sliding gain and with `m_max = 0.3` (SPEC sections 3 and 6).
+//! paper's unbounded sliding gain and with `m_max = 0.3` (`docs/model.md` sections 3 and 6).
 //!
-//! `cargo run --release --example comm_step_sweep` prints a Markdown table.
+//! `cargo run --release -p ftc --example comm_step_sweep` prints a Markdown table.
 
 use ftc::{simulate, Scenario, Status};
 
