@@ -153,8 +153,8 @@ fn main() {
             fly(s)
         })
         .collect();
-    let spec: CampaignSpec =
-        serde_json::from_str(include_str!("campaigns/t1-abrupt-combined.json")).expect("a campaign document");
+    let spec: CampaignSpec = serde_json::from_str(include_str!("../examples/campaigns/t1-abrupt-combined.json"))
+        .expect("a campaign document");
     let plan = CampaignPlan::new(&spec).expect("a valid campaign");
     let abrupt: Vec<Estimates> =
         (0..cases.min(plan.len())).map(|i| fly(plan.case(i).scenario.expect("a valid case"))).collect();

@@ -49,7 +49,7 @@ fn quantiles(mut v: Vec<f64>) -> String {
 fn main() {
     let text = match arg("--spec") {
         Some(path) => std::fs::read_to_string(path).expect("a readable campaign document"),
-        None => include_str!("campaigns/t2-severe-combined.json").to_owned(),
+        None => include_str!("../examples/campaigns/t2-severe-combined.json").to_owned(),
     };
     let spec: CampaignSpec = serde_json::from_str(&text).expect("a campaign document");
     let plan = CampaignPlan::new(&spec).expect("a valid campaign");

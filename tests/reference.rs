@@ -255,7 +255,7 @@ fn cli_section(out: &mut String) {
     writeln!(out, "## The `ftc` command\n").unwrap();
     writeln!(out, "`cargo run --release --bin ftc -- COMMAND`, or `target/release/ftc COMMAND`. Exit status 0 when the command did its work (a diverged run is a result, `\"status\": \"diverged\"`), 2 on bad input or a failed write (the message names the field or the file).\n").unwrap();
     let top = ftc(&["--help"]);
-    writeln!(out, "```text\n{}```\n", top).unwrap();
+    writeln!(out, "```text\n{top}```\n").unwrap();
     let commands: Vec<String> = top
         .lines()
         .skip_while(|l| !l.starts_with("Commands:"))
