@@ -13,7 +13,7 @@
 //! - [`observer`]: the adaptive sliding-mode auxiliary system (eq. 8-11, Remark 1);
 //! - [`controller`]: the reconfigurable controller (eq. 17-21) and the baseline;
 //! - [`design`]: the paper's design and the robust one beside it (gains, limits);
-//! - [`reference`]: the reference models (eq. 5, Section 4); [`governor`]: the reference governor
+//! - [`reference`](mod@reference): the reference models (eq. 5, Section 4); [`governor`]: the reference governor
 //!   that bounds their commands to what the damaged aircraft delivers;
 //! - [`signal`], [`scenario`]: scenario types and their validation; [`preset`], [`document`]:
 //!   named scenarios and the document layer (a document merged over its preset);

@@ -145,7 +145,7 @@ pub const AIRFRAME: [Variable; AIRFRAME_LEN] = {
     ]
 };
 
-/// The airframe constants stored from value reference `vr` on (see [`airframe`]).
+/// The airframe constants stored from value reference `vr` on (see [`AIRFRAME`]).
 pub fn airframe_params(values: &[f64], vr: usize) -> UavParams {
     UavParams {
         rho: values[vr],

@@ -1,5 +1,5 @@
 //! The variable table of a model: one entry per FMI variable. The instance code
-//! (get/set, checks), the value-reference constants ([`variable_table!`]) and both
+//! (get/set, checks), the value-reference constants ([`variable_table!`](crate::variable_table)) and both
 //! `modelDescription.xml` files are generated from it.
 //!
 //! The value reference of a variable is its index in the table, for every type,

@@ -1,6 +1,6 @@
 //! What the core and an FMU harness (`examples/score.py`) exchange, as Arrow IPC
 //! streams (`.arrows`, one record batch): the inputs of a flight ([`CaseInputs`], columns
-//! [`INPUT_COLUMNS`]) and the flight the harness recorded (`time`, the states, commands
+//! [`INPUT_COLUMNS`](crate::benchmark::flight::INPUT_COLUMNS)) and the flight the harness recorded (`time`, the states, commands
 //! and LOE factors named as a result's columns `V gamma chi T n mu sigma_*`, the optional
 //! `sigma_hat_*` and `fault_*` (0 or 1), and `diverged_at` in the schema's metadata when a
 //! step failed).

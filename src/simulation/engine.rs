@@ -483,7 +483,7 @@ impl ClosedLoopSystem {
         self.0.rhs(t, &ClosedLoop::from_vector(y)).map(|dy| dy.to_vector())
     }
 
-    /// `df/dy` at `(t, y)`, exact ([`Continuous::jacobian`]).
+    /// `df/dy` at `(t, y)`, exact (`Continuous::jacobian`).
     pub fn jacobian(
         &self,
         t: f64,

@@ -234,7 +234,7 @@ impl Trajectories {
         SIGNALS.iter().position(|(n, ..)| *n == name).map(|i| self.columns[i].as_slice())
     }
 
-    /// The samples of the signal at `index` in [`SIGNALS`] (see [`column`]).
+    /// The samples of the signal at `index` in [`SIGNALS`] (see [`column`](mod@column)).
     pub fn column(&self, index: usize) -> &[f64] {
         &self.columns[index]
     }

@@ -1,9 +1,9 @@
 //! The model- and version-independent part of an FMU instance, one file per job:
-//! [`state_machine`] (statuses, modes, failures, the life cycle), [`values`] (the
-//! value store and the checks of every get and set), [`co_simulation`] (steps),
-//! [`model_exchange`] (states, derivatives, time and step events),
-//! [`directional`] (directional derivatives from the model's exact partials) and
-//! [`snapshot`] (FMU state snapshots and their serialization).
+//! `state_machine` (statuses, modes, failures, the life cycle), `values` (the
+//! value store and the checks of every get and set), `co_simulation` (steps),
+//! `model_exchange` (states, derivatives, time and step events),
+//! `directional` (directional derivatives from the model's exact partials) and
+//! `snapshot` (FMU state snapshots and their serialization).
 //!
 //! The export layers ([`crate::fmi2::export`], [`crate::fmi3::export`]) own which
 //! call is legal in which [`State`] and the C types; they call [`Fmu`], which
