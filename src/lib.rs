@@ -10,6 +10,7 @@
 //! - [`channels`]: the plant's channels named once (states V, gamma, chi; actuators T, n, mu);
 //! - [`plant`]: the non-affine plant class (eq. 1-4) with Jacobians by automatic differentiation;
 //! - [`uav`]: the 3-DOF point-mass aircraft of Section 4 (eq. 25-26);
+//! - [`equations`], [`plant_document`]: a plant of the class written as equations, and its document;
 //! - [`observer`]: the adaptive sliding-mode auxiliary system (eq. 8-11, Remark 1);
 //! - [`controller`]: the reconfigurable controller (eq. 17-21) and the baseline;
 //! - [`design`]: the paper's design and the robust one beside it (gains, limits);
@@ -46,8 +47,8 @@ pub mod simulation;
 
 // Each module by its short path too (`ftc::plant`, `ftc::scenario`): the folders show the
 // layers, the paths stay those other crates use.
-pub use documents::{document, error, faults, noise, preset, scenario, signal};
-pub use model::{channels, controller, design, fdi, gains, governor, math, observer, plant, reference, uav};
+pub use documents::{document, error, faults, noise, plant_document, preset, scenario, signal};
+pub use model::{channels, controller, design, equations, fdi, gains, governor, math, observer, plant, reference, uav};
 pub use simulation::{adaptive, cosim, dop853, dopri5, engine, exponential, metrics, mission, result, rk4, rosenbrock};
 
 pub use controller::ControllerKind;

@@ -35,6 +35,18 @@ mod platform {
     pub fn exp(x: f64) -> f64 {
         x.exp()
     }
+    pub fn tan(x: f64) -> f64 {
+        x.tan()
+    }
+    pub fn log(x: f64) -> f64 {
+        x.ln()
+    }
+    pub fn tanh(x: f64) -> f64 {
+        x.tanh()
+    }
+    pub fn atan2(y: f64, x: f64) -> f64 {
+        y.atan2(x)
+    }
 }
 
 /// `sin(x)`.
@@ -71,6 +83,30 @@ pub fn powf(x: f64, y: f64) -> f64 {
 #[inline]
 pub fn exp(x: f64) -> f64 {
     imp::exp(x)
+}
+
+/// `tan(x)` (plants from equations, [`crate::equations`]).
+#[inline]
+pub fn tan(x: f64) -> f64 {
+    imp::tan(x)
+}
+
+/// The natural logarithm `ln(x)` (plants from equations).
+#[inline]
+pub fn ln(x: f64) -> f64 {
+    imp::log(x)
+}
+
+/// `tanh(x)` (plants from equations).
+#[inline]
+pub fn tanh(x: f64) -> f64 {
+    imp::tanh(x)
+}
+
+/// `atan2(y, x)`, the angle of the point `(x, y)` (plants from equations).
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    imp::atan2(y, x)
 }
 
 #[cfg(test)]

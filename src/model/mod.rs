@@ -5,6 +5,7 @@
 pub mod channels;
 pub mod controller;
 pub mod design;
+pub mod equations;
 pub mod fdi;
 pub mod gains;
 pub mod governor;

@@ -1,0 +1,400 @@
+//! A plant from equations (`docs/plants.md`, "A plant from equations"): the UAV written as
+//! equations (`plants/uav.json`) against the native plant (`f`, `df/du`, `df/dsigma` at many
+//! points and along the paper's run, and the paper's closed loop flown with each), and the
+//! rejection of bad documents with the JSON Pointer of the offending field.
+
+use std::ops::{Add, Mul};
+
+use ftc::controller::{Controller, ControllerState};
+use ftc::equations::EquationPlant;
+use ftc::governor::{Deliverable, Envelope};
+use ftc::plant::NonAffinePlant;
+use ftc::plant_document::PlantDocument;
+use ftc::uav::{Uav, UavParams};
+use ftc::{rk4, simulate, Scenario};
+use nalgebra::{Matrix3, Vector3};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde_json::{json, Value};
+
+const UAV: &str = include_str!("../plants/uav.json");
+
+fn uav_value() -> Value {
+    serde_json::from_str(UAV).unwrap()
+}
+
+fn compile(value: Value) -> Result<EquationPlant<3>, ftc::ValidationError> {
+    let document = PlantDocument::from_value(value, "/plant")?;
+    Ok(EquationPlant::new(document.compile("/plant")?).expect("three states"))
+}
+
+fn uav_equations() -> EquationPlant<3> {
+    compile(uav_value()).unwrap()
+}
+
+/// The size of the terms each rate of eq. (26) sums (what its rounding is relative to).
+fn term_scale(x: &Vector3<f64>, u: &Vector3<f64>, s: &Vector3<f64>) -> Vector3<f64> {
+    let p = UavParams::default();
+    let (g, w) = (p.g, p.w);
+    let c11 = -0.5 * p.rho * g * p.s * p.cd0 / w;
+    let c12 = -2.0 * p.k * g * w / (p.rho * p.s);
+    let (v, gamma) = (x[0], x[1]);
+    let (t, n, mu) = (s[0] * u[0], s[1] * u[1], s[2] * u[2]);
+    Vector3::new(
+        (c11 * v * v).abs() + (c12 * n * n / (v * v)).abs() + (g * gamma.sin()).abs() + (g / w * t).abs(),
+        ((g * gamma.cos()).abs() + (g * n * mu.cos()).abs()) / v,
+        (g * n * mu.sin() / (v * gamma.cos())).abs(),
+    )
+}
+
+/// The largest relative difference of `f` (to its terms) and of both Jacobians (entrywise).
+fn worst_difference(eq: &EquationPlant<3>, native: &Uav, x: &Vector3<f64>, u: &Vector3<f64>, s: &Vector3<f64>) -> f64 {
+    let scale = term_scale(x, u, s);
+    let mut worst: f64 = 0.0;
+    let (f_eq, fd_eq) = eq.f_and_jacobian_u(x, u, s);
+    let (f_nat, fd_nat) = native.f_and_jacobian_u(x, u, s);
+    let (_, g1_eq) = eq.f_and_jacobian_sigma(x, u, s);
+    let (_, g1_nat) = native.f_and_jacobian_sigma(x, u, s);
+    assert_eq!(eq.f(x, u, s), f_eq, "f and the f beside the Jacobian are one evaluation");
+    for k in 0..3 {
+        worst = worst.max((f_eq[k] - f_nat[k]).abs() / scale[k].max(f64::MIN_POSITIVE));
+    }
+    let entrywise = |a: &Matrix3<f64>, b: &Matrix3<f64>| {
+        a.iter()
+            .zip(b.iter())
+            .map(|(p, q)| if p == q { 0.0 } else { (p - q).abs() / q.abs().max(p.abs()) })
+            .fold(0.0, f64::max)
+    };
+    worst.max(entrywise(&fd_eq, &fd_nat)).max(entrywise(&g1_eq, &g1_nat))
+}
+
+#[test]
+fn uav_as_equations_matches_the_native_plant_at_random_points() {
+    let eq = uav_equations();
+    let native = Uav::new(UavParams::default());
+    let mut rng = ChaCha8Rng::seed_from_u64(28);
+    let mut worst: f64 = 0.0;
+    for _ in 0..20_000 {
+        let x = Vector3::new(rng.random_range(150.0..400.0), rng.random_range(-1.2..1.2), rng.random_range(-4.0..4.0));
+        let u =
+            Vector3::new(rng.random_range(0.0..113_868.0), rng.random_range(-7.0..7.0), rng.random_range(-2.8..2.8));
+        let s = Vector3::new(rng.random_range(0.2..1.2), rng.random_range(0.2..1.2), rng.random_range(0.2..1.2));
+        worst = worst.max(worst_difference(&eq, &native, &x, &u, &s));
+        // The generic evaluation (what the core differentiates the loop with) agrees too.
+        let generic: Vector3<f64> = eq.rhs(&x, &u, &s);
+        let scale = term_scale(&x, &u, &s);
+        for k in 0..3 {
+            assert!((generic[k] - native.f(&x, &u, &s)[k]).abs() <= 1e-12 * scale[k]);
+        }
+    }
+    assert!(worst <= 1e-12, "largest relative difference {worst:e}");
+    println!("largest relative difference at 20,000 random points: {worst:e}");
+}
+
+#[test]
+fn uav_as_equations_matches_along_the_paper_run() {
+    let eq = uav_equations();
+    let native = Uav::new(UavParams::default());
+    let run = simulate(&Scenario::from_json_str(r#"{"output_interval": 0.01}"#).unwrap());
+    let col = |name: &str| run.signals.get(name).unwrap();
+    let mut worst: f64 = 0.0;
+    for i in 0..run.time.len() {
+        let x = Vector3::new(col("V")[i], col("gamma")[i], col("chi")[i]);
+        let u = Vector3::new(col("T")[i], col("n")[i], col("mu")[i]);
+        let sigma = Vector3::new(col("sigma_T")[i], col("sigma_n")[i], col("sigma_mu")[i]);
+        let sigma_hat = Vector3::new(col("sigma_hat_T")[i], col("sigma_hat_n")[i], col("sigma_hat_mu")[i]);
+        for s in [sigma, sigma_hat] {
+            worst = worst.max(worst_difference(&eq, &native, &x, &u, &s));
+        }
+    }
+    assert!(worst <= 1e-12, "largest relative difference {worst:e}");
+}
+
+#[test]
+fn initial_point_limits_and_domain_are_the_native_ones() {
+    let eq = uav_equations();
+    let native = Uav::new(UavParams::default());
+    let x0 = Vector3::new(300.0, 0.0, 0.0);
+    assert_eq!(eq.initial(), x0);
+    assert_eq!(eq.trim(), native.trim(&x0), "the trim expression is the native trim, bit for bit");
+    let wild = Vector3::new(2e5, -9.0, 4.0);
+    assert_eq!(eq.limit(&wild), native.limit(&wild));
+    for x in [
+        Vector3::new(0.0, 0.1, 0.0),
+        Vector3::new(300.0, std::f64::consts::FRAC_PI_2 - 1e-10, 0.0),
+        Vector3::new(300.0, -std::f64::consts::FRAC_PI_2, 0.0),
+        Vector3::new(f64::NAN, 0.0, 0.0),
+        Vector3::new(300.0, 1.5, 1e9),
+    ] {
+        assert_eq!(eq.singular_state(&x).is_some(), native.singular_state(&x).is_some(), "at {x}");
+    }
+}
+
+/// The equations plant for the reconfigurable controller (the governor is off: a plant
+/// from equations says nothing of what it can deliver).
+#[derive(Clone)]
+struct Flown(EquationPlant<3>);
+
+impl NonAffinePlant for Flown {
+    fn rhs<D: num_dual::DualNum<Primitive = f64> + Copy>(
+        &self,
+        x: &Vector3<D>,
+        u: &Vector3<D>,
+        s: &Vector3<D>,
+    ) -> Vector3<D> {
+        self.0.rhs(x, u, s)
+    }
+    fn singular_state(&self, x: &Vector3<f64>) -> Option<&'static str> {
+        self.0.singular_state(x)
+    }
+    fn limit(&self, u: &Vector3<f64>) -> Vector3<f64> {
+        self.0.limit(u)
+    }
+    fn f(&self, x: &Vector3<f64>, u: &Vector3<f64>, s: &Vector3<f64>) -> Vector3<f64> {
+        self.0.f(x, u, s)
+    }
+    fn f_and_jacobian_u(&self, x: &Vector3<f64>, u: &Vector3<f64>, s: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+        self.0.f_and_jacobian_u(x, u, s)
+    }
+    fn f_and_jacobian_sigma(
+        &self,
+        x: &Vector3<f64>,
+        u: &Vector3<f64>,
+        s: &Vector3<f64>,
+    ) -> (Vector3<f64>, Matrix3<f64>) {
+        self.0.f_and_jacobian_sigma(x, u, s)
+    }
+    fn f_and_applied_jacobian_times(
+        &self,
+        x: &Vector3<f64>,
+        u: &Vector3<f64>,
+        s: &Vector3<f64>,
+        w: &Vector3<f64>,
+    ) -> (Vector3<f64>, Matrix3<f64>) {
+        self.0.f_and_applied_jacobian_times(x, u, s, w)
+    }
+}
+
+impl Deliverable for Flown {
+    fn envelope(&self, _: &Vector3<f64>, _: &Vector3<f64>) -> Envelope {
+        unreachable!("the governor is off")
+    }
+    fn gamma_dot(&self, _: &Vector3<f64>, _: &Vector3<f64>, _: f64) -> [f64; 2] {
+        unreachable!("the governor is off")
+    }
+    fn gamma_sustained(&self, _: f64, _: &Vector3<f64>) -> f64 {
+        unreachable!("the governor is off")
+    }
+}
+
+/// Plant and controller states of the continuous loop.
+#[derive(Clone, Copy)]
+struct Loop {
+    x: Vector3<f64>,
+    c: ControllerState,
+}
+
+impl Add for Loop {
+    type Output = Self;
+    fn add(self, o: Self) -> Self {
+        Self { x: self.x + o.x, c: self.c + o.c }
+    }
+}
+
+impl Mul<f64> for Loop {
+    type Output = Self;
+    fn mul(self, k: f64) -> Self {
+        Self { x: self.x * k, c: self.c * k }
+    }
+}
+
+/// The paper's closed loop (continuous semantics, RK4 at the scenario's step, the law at
+/// every stage) with the plant `plant` for both the controller's model and the plant:
+/// the states at every step.
+fn fly<P: NonAffinePlant + Deliverable>(plant: P, trim: Vector3<f64>, s: &Scenario) -> Vec<Loop> {
+    let ctrl = Controller::new(plant, s.controller, &s.gains);
+    let x0 = Vector3::from(s.initial);
+    let mut y = Loop { x: x0, c: ctrl.initial_state(&x0, &trim, &s.gains) };
+    let at =
+        |signals: [&ftc::signal::Signal; 3], t: f64| Vector3::new(signals[0].at(t), signals[1].at(t), signals[2].at(t));
+    let [rv, rg, rc] = s.reference.to_array();
+    let [ft, fn_, fm] = s.faults.to_array();
+    let [dv, dg, dc] = s.disturbance.to_array();
+    let rhs = |t: f64, y: &Loop| -> Result<Loop, &'static str> {
+        let (u, c) = ctrl.control_and_rates(&y.x, &y.c, &at([&rv, &rg, &rc], t))?;
+        let x = ctrl.plant().f(&y.x, &u, &at([&ft, &fn_, &fm], t)) + at([&dv, &dg, &dc], t);
+        Ok(Loop { x, c })
+    };
+    let (steps, _) = s.grid();
+    let mut out = vec![y];
+    for k in 0..steps {
+        let t = k as f64 * s.step;
+        let mut next = rk4::step(rhs, t, &y, s.step).unwrap();
+        ctrl.project(&mut next.c);
+        y = next;
+        out.push(y);
+    }
+    out
+}
+
+#[test]
+fn the_paper_closed_loop_with_the_uav_as_equations_is_the_native_one() {
+    let s = Scenario::preset("paper").unwrap();
+    let native = Uav::new(s.plant);
+    let trim = native.trim(&Vector3::from(s.initial));
+    let native_run = fly(native, trim, &s);
+    let eq = uav_equations();
+    let eq_trim = eq.trim();
+    let eq_run = fly(Flown(eq), eq_trim, &s);
+    // The test's loop is the engine's paper run.
+    let engine = simulate(&s);
+    let v = engine.signals.get("V").unwrap();
+    assert_eq!(v.len(), native_run.len());
+    for (i, y) in native_run.iter().enumerate().step_by(997) {
+        assert!((y.x[0] - v[i]).abs() <= 1e-12 * v[i], "the test loop is the engine's at step {i}");
+    }
+    // Relative to each state's size over the run (chi and gamma pass through zero).
+    let flat = |y: &Loop| -> Vec<f64> { y.x.iter().chain(y.c.to_vector().iter()).copied().collect() };
+    let mut size = vec![0.0_f64; 17];
+    for y in &native_run {
+        for (s, v) in size.iter_mut().zip(flat(y)) {
+            *s = s.max(v.abs());
+        }
+    }
+    // The largest relative difference of the plant's state and of the whole loop's.
+    let difference = |run: &[Loop]| {
+        let (mut plant, mut all) = (0.0_f64, 0.0_f64);
+        for (a, b) in run.iter().zip(&native_run) {
+            for (k, ((p, q), s)) in flat(a).iter().zip(flat(b)).zip(&size).enumerate() {
+                let d = (p - q).abs() / s.max(f64::MIN_POSITIVE);
+                all = all.max(d);
+                if k < 3 {
+                    plant = plant.max(d);
+                }
+            }
+        }
+        (plant, all)
+    };
+    let (plant, all) = difference(&eq_run);
+    // The yardstick: the native loop from V(0) one ulp away. The sliding gain m and
+    // sigma^_T integrate x~ = x^ - x, a small difference of large states, so the loop's
+    // own rounding moves them by more than 1e-12.
+    let mut nudged = s.clone();
+    nudged.initial.v = f64::from_bits(s.initial.v.to_bits() + 1);
+    let (ulp_plant, ulp_all) = difference(&fly(Uav::new(s.plant), trim, &nudged));
+    println!("closed loop over 60 s, largest relative difference: plant {plant:e}, loop {all:e}");
+    println!("the native loop from V(0) one ulp away: plant {ulp_plant:e}, loop {ulp_all:e}");
+    assert!(plant <= 1e-13, "plant state: {plant:e}");
+    assert!(all <= 1e-11, "closed-loop state: {all:e}");
+    assert!(ulp_all > 1e-12, "one ulp moves the loop by {ulp_all:e}");
+}
+
+fn rejected(edit: impl FnOnce(&mut Value)) -> ftc::ValidationError {
+    let mut v = uav_value();
+    edit(&mut v);
+    match compile(v) {
+        Ok(_) => panic!("accepted"),
+        Err(e) => e,
+    }
+}
+
+#[test]
+fn bad_documents_are_rejected_with_the_field_and_the_reason() {
+    let cases: Vec<(Box<dyn FnOnce(&mut Value)>, &str, &str)> = vec![
+        (
+            Box::new(|v| v["f"]["V"] = json!("c11*V^2 + c12*n^2/V^2 + c13*sin(gama) + c14*T")),
+            "/plant/f/V",
+            "unknown name `gama`; did you mean `gamma`?",
+        ),
+        (
+            Box::new(|v| v["f"]["gamma"] = json!("(c21*cos(gamma) + c22*n*cos(mu)))/V")),
+            "/plant/f/gamma",
+            "syntax error at column 33",
+        ),
+        (
+            Box::new(|v| v["f"]["chi"] = json!("c31*n*sin(mu)/(V*cos(gamma)) +")),
+            "/plant/f/chi",
+            "syntax error at column 31",
+        ),
+        (Box::new(|v| v["f"]["chi"] = json!("c31*V")), "/plant/f/chi", "uses no actuator"),
+        (
+            Box::new(|v| {
+                v["f"]["gamma"] = json!("(c21*cos(gamma) + c22*n)/V");
+                v["f"]["chi"] = json!("c31*n*sin(T)/V");
+            }),
+            "/plant/actuators/2",
+            "no rate in `f` uses the actuator `mu`",
+        ),
+        (
+            Box::new(|v| v["f"]["gamma"] = json!("c22*n*cos(mu)*sin(chi)")),
+            "/plant/f/gamma",
+            "depends on no actuator there",
+        ),
+        (
+            Box::new(|v| v["f"]["chi"] = json!("c31*n*cos(mu)/V")),
+            "/plant/actuators/2",
+            "no rate depends on the actuator `mu` there",
+        ),
+        (
+            Box::new(|v| {
+                v["f"]["gamma"] = json!("(c21*cos(gamma) + c22*n*cos(mu))/V + 0.001*mu");
+                v["f"]["chi"] = json!("2*((c21*cos(gamma) + c22*n*cos(mu))/V + 0.001*mu)");
+            }),
+            "/plant/f",
+            "condition number",
+        ),
+        (
+            Box::new(|v| {
+                v["f"].as_object_mut().unwrap().remove("chi");
+            }),
+            "/plant/f",
+            "no rate for the state `chi`",
+        ),
+        (Box::new(|v| v["f"]["beta"] = json!("n")), "/plant/f/beta", "there is no state `beta`"),
+        (
+            Box::new(|v| {
+                v["actuators"].as_array_mut().unwrap().pop();
+            }),
+            "/plant/actuators",
+            "3 states but 2 actuators",
+        ),
+        (Box::new(|v| v["states"][2]["name"] = json!("gamma")), "/plant/states/2/name", "given twice"),
+        (Box::new(|v| v["actuators"][0]["name"] = json!("g")), "/plant/parameters/g", "given twice"),
+        (Box::new(|v| v["actuators"][0]["name"] = json!("sin")), "/plant/actuators/0/name", "reserved"),
+        (Box::new(|v| v["states"][0]["name"] = json!("2V")), "/plant/states/0/name", "not a name"),
+        (Box::new(|v| v["parameters"]["W"] = json!("1/0")), "/plant/parameters/W", "not a finite number"),
+        (Box::new(|v| v["parameters"]["W"] = json!("c14*2")), "/plant/parameters/W", "in terms of themselves"),
+        (Box::new(|v| v["parameters"]["W"] = json!(true)), "/plant/parameters/W", "a number or an expression"),
+        (Box::new(|v| v["parameters"]["W"] = json!("V*2")), "/plant/parameters/W", "unknown name `V`"),
+        (Box::new(|v| v["states"][0]["initial"] = json!(0)), "/plant/states/0/initial", "outside the state's domain"),
+        (Box::new(|v| v["actuators"][0]["trim"] = json!(-5)), "/plant/actuators/0/trim", "outside the limits"),
+        (Box::new(|v| v["actuators"][1]["max"] = json!("-n_max")), "/plant/actuators/1/max", "not above the lower"),
+        (Box::new(|v| v["actuators"][0]["trim"] = json!("T_mx")), "/plant/actuators/0/trim", "did you mean `T_max`?"),
+        (
+            Box::new(|v| v["states"][0]["initial"] = json!("300 +")),
+            "/plant/states/0/initial",
+            "syntax error at column 6",
+        ),
+        (Box::new(|v| v["states"][1]["colour"] = json!("red")), "/plant/states/1/colour", "unknown field"),
+        (Box::new(|v| v["states"] = json!([])), "/plant/states", "1 to 16 states"),
+        (
+            Box::new(|v| v["f"]["V"] = json!(format!("{}V{}", "(".repeat(100_000), ")".repeat(100_000)))),
+            "/plant/f/V",
+            "characters long",
+        ),
+        (
+            Box::new(|v| v["f"]["V"] = json!(format!("{}T{}", "(".repeat(200), ")".repeat(200)))),
+            "/plant/f/V",
+            "nested more than 64 levels",
+        ),
+        (Box::new(|v| v["f"]["V"] = json!("log(-V) + T")), "/plant/f/V", "the rate of `V` is NaN"),
+    ];
+    let mut wrong = Vec::new();
+    for (edit, field, words) in cases {
+        let e = rejected(edit);
+        if e.field != field || !e.message.contains(words) {
+            wrong.push(format!("expected {field} saying `{words}`, got {e}"));
+        }
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
