@@ -3,21 +3,19 @@
 //! points and along the paper's run, and the paper's closed loop flown with each), and the
 //! rejection of bad documents with the JSON Pointer of the offending field.
 
-use std::ops::{Add, Mul};
-
-use ftc::controller::{Controller, ControllerState};
 use ftc::equations::EquationPlant;
-use ftc::governor::{Deliverable, Envelope};
 use ftc::plant::NonAffinePlant;
 use ftc::plant_document::PlantDocument;
 use ftc::uav::{Uav, UavParams};
-use ftc::{rk4, simulate, Scenario};
+use ftc::{simulate, Scenario};
 use nalgebra::{Matrix3, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::{json, Value};
 
-const UAV: &str = include_str!("../plants/uav.json");
+#[path = "support/equations_loop.rs"]
+mod equations_loop;
+use equations_loop::{fly, uav_equations, Flown, Loop, UAV};
 
 fn uav_value() -> Value {
     serde_json::from_str(UAV).unwrap()
@@ -26,10 +24,6 @@ fn uav_value() -> Value {
 fn compile(value: Value) -> Result<EquationPlant<3>, ftc::ValidationError> {
     let document = PlantDocument::from_value(value, "/plant")?;
     Ok(EquationPlant::new(document.compile("/plant")?).expect("three states"))
-}
-
-fn uav_equations() -> EquationPlant<3> {
-    compile(uav_value()).unwrap()
 }
 
 /// The size of the terms each rate of eq. (26) sums (what its rounding is relative to).
@@ -128,113 +122,6 @@ fn initial_point_limits_and_domain_are_the_native_ones() {
     ] {
         assert_eq!(eq.singular_state(&x).is_some(), native.singular_state(&x).is_some(), "at {x}");
     }
-}
-
-/// The equations plant for the reconfigurable controller (the governor is off: a plant
-/// from equations says nothing of what it can deliver).
-#[derive(Clone)]
-struct Flown(EquationPlant<3>);
-
-impl NonAffinePlant for Flown {
-    fn rhs<D: num_dual::DualNum<Primitive = f64> + Copy>(
-        &self,
-        x: &Vector3<D>,
-        u: &Vector3<D>,
-        s: &Vector3<D>,
-    ) -> Vector3<D> {
-        self.0.rhs(x, u, s)
-    }
-    fn singular_state(&self, x: &Vector3<f64>) -> Option<&'static str> {
-        self.0.singular_state(x)
-    }
-    fn limit(&self, u: &Vector3<f64>) -> Vector3<f64> {
-        self.0.limit(u)
-    }
-    fn f(&self, x: &Vector3<f64>, u: &Vector3<f64>, s: &Vector3<f64>) -> Vector3<f64> {
-        self.0.f(x, u, s)
-    }
-    fn f_and_jacobian_u(&self, x: &Vector3<f64>, u: &Vector3<f64>, s: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
-        self.0.f_and_jacobian_u(x, u, s)
-    }
-    fn f_and_jacobian_sigma(
-        &self,
-        x: &Vector3<f64>,
-        u: &Vector3<f64>,
-        s: &Vector3<f64>,
-    ) -> (Vector3<f64>, Matrix3<f64>) {
-        self.0.f_and_jacobian_sigma(x, u, s)
-    }
-    fn f_and_applied_jacobian_times(
-        &self,
-        x: &Vector3<f64>,
-        u: &Vector3<f64>,
-        s: &Vector3<f64>,
-        w: &Vector3<f64>,
-    ) -> (Vector3<f64>, Matrix3<f64>) {
-        self.0.f_and_applied_jacobian_times(x, u, s, w)
-    }
-}
-
-impl Deliverable for Flown {
-    fn envelope(&self, _: &Vector3<f64>, _: &Vector3<f64>) -> Envelope {
-        unreachable!("the governor is off")
-    }
-    fn gamma_dot(&self, _: &Vector3<f64>, _: &Vector3<f64>, _: f64) -> [f64; 2] {
-        unreachable!("the governor is off")
-    }
-    fn gamma_sustained(&self, _: f64, _: &Vector3<f64>) -> f64 {
-        unreachable!("the governor is off")
-    }
-}
-
-/// Plant and controller states of the continuous loop.
-#[derive(Clone, Copy)]
-struct Loop {
-    x: Vector3<f64>,
-    c: ControllerState,
-}
-
-impl Add for Loop {
-    type Output = Self;
-    fn add(self, o: Self) -> Self {
-        Self { x: self.x + o.x, c: self.c + o.c }
-    }
-}
-
-impl Mul<f64> for Loop {
-    type Output = Self;
-    fn mul(self, k: f64) -> Self {
-        Self { x: self.x * k, c: self.c * k }
-    }
-}
-
-/// The paper's closed loop (continuous semantics, RK4 at the scenario's step, the law at
-/// every stage) with the plant `plant` for both the controller's model and the plant:
-/// the states at every step.
-fn fly<P: NonAffinePlant + Deliverable>(plant: P, trim: Vector3<f64>, s: &Scenario) -> Vec<Loop> {
-    let ctrl = Controller::new(plant, s.controller, &s.gains);
-    let x0 = Vector3::from(s.initial);
-    let mut y = Loop { x: x0, c: ctrl.initial_state(&x0, &trim, &s.gains) };
-    let at =
-        |signals: [&ftc::signal::Signal; 3], t: f64| Vector3::new(signals[0].at(t), signals[1].at(t), signals[2].at(t));
-    let [rv, rg, rc] = s.reference.to_array();
-    let [ft, fn_, fm] = s.faults.to_array();
-    let [dv, dg, dc] = s.disturbance.to_array();
-    let rhs = |t: f64, y: &Loop| -> Result<Loop, &'static str> {
-        let (u, c) = ctrl.control_and_rates(&y.x, &y.c, &at([&rv, &rg, &rc], t))?;
-        let x = ctrl.plant().f(&y.x, &u, &at([&ft, &fn_, &fm], t)) + at([&dv, &dg, &dc], t);
-        Ok(Loop { x, c })
-    };
-    let (steps, _) = s.grid();
-    let mut out = vec![y];
-    for k in 0..steps {
-        let t = k as f64 * s.step;
-        let mut next = rk4::step(rhs, t, &y, s.step).unwrap();
-        ctrl.project(&mut next.c);
-        y = next;
-        out.push(y);
-    }
-    out
 }
 
 #[test]
@@ -365,7 +252,17 @@ fn bad_documents_are_rejected_with_the_field_and_the_reason() {
         (Box::new(|v| v["parameters"]["W"] = json!("1/0")), "/plant/parameters/W", "not a finite number"),
         (Box::new(|v| v["parameters"]["W"] = json!("c14*2")), "/plant/parameters/W", "in terms of themselves"),
         (Box::new(|v| v["parameters"]["W"] = json!(true)), "/plant/parameters/W", "a number or an expression"),
-        (Box::new(|v| v["parameters"]["W"] = json!("V*2")), "/plant/parameters/W", "unknown name `V`"),
+        (Box::new(|v| v["parameters"]["W"] = json!("V*2")), "/plant/parameters/W", "`V` is not a constant"),
+        (
+            Box::new(|v| v["actuators"][0]["trim"] = json!("n*2")),
+            "/plant/actuators/0/trim",
+            "`n` is not a constant; this value may use only numbers, parameters, `pi` and the states",
+        ),
+        (
+            Box::new(|v| v["parameters"]["c14"] = json!("g/Wx")),
+            "/plant/parameters/c14",
+            "unknown name `Wx`; did you mean `W`?",
+        ),
         (Box::new(|v| v["states"][0]["initial"] = json!(0)), "/plant/states/0/initial", "outside the state's domain"),
         (Box::new(|v| v["actuators"][0]["trim"] = json!(-5)), "/plant/actuators/0/trim", "outside the limits"),
         (Box::new(|v| v["actuators"][1]["max"] = json!("-n_max")), "/plant/actuators/1/max", "not above the lower"),

@@ -150,8 +150,10 @@ impl PlantDocument {
             return Err(err("/parameters", format!("more than {MAX_PARAMETERS} parameters")));
         }
         self.check_names(&err)?;
+        let channels = self.channel_names();
         let parameters = self.parameters(&err)?;
-        let constant = |field: &str, q: &Quantity| evaluate(q, &parameters, &[], &[]).map_err(|m| err(field, m));
+        let constant =
+            |field: &str, q: &Quantity| evaluate(q, &parameters, &[], &[], &channels).map_err(|m| err(field, m));
 
         let mut states = Vec::with_capacity(n);
         for (i, s) in self.states.iter().enumerate() {
@@ -188,7 +190,7 @@ impl PlantDocument {
                     format!("the upper limit {} is not above the lower {}", limits[1], limits[0]),
                 ));
             }
-            let trim = evaluate(&a.trim, &parameters, &state_names, &initial)
+            let trim = evaluate(&a.trim, &parameters, &state_names, &initial, &channels)
                 .map_err(|m| err(&format!("/actuators/{i}/trim"), m))?;
             if !(limits[0] <= trim && trim <= limits[1]) {
                 return Err(err(
@@ -216,6 +218,11 @@ impl PlantDocument {
         let equations = Equations::new(self.name.clone(), self.description.clone(), states, actuators, tape);
         check_jacobian(&equations, &err)?;
         Ok(Arc::new(equations))
+    }
+
+    /// The names of the states and the actuators.
+    fn channel_names(&self) -> Vec<&str> {
+        self.states.iter().map(|s| s.name.as_str()).chain(self.actuators.iter().map(|a| a.name.as_str())).collect()
     }
 
     /// Names: identifiers, none reserved, none twice.
@@ -250,6 +257,7 @@ impl PlantDocument {
         err: &impl Fn(&str, String) -> ValidationError,
     ) -> Result<BTreeMap<String, f64>, ValidationError> {
         let field = |name: &str| format!("/parameters/{}", escape(name));
+        let channels = self.channel_names();
         let syntax = |name: &str, e: crate::equations::parse::ParseError| err(&field(name), e.to_string());
         let mut exprs: BTreeMap<&str, Expr> = BTreeMap::new();
         let mut values: BTreeMap<String, f64> = BTreeMap::new();
@@ -287,8 +295,8 @@ impl PlantDocument {
                     .collect();
                 match pending.first() {
                     None => {
-                        let value =
-                            evaluate_parsed(&exprs[name], &values, &[], &[]).map_err(|m| err(&field(name), m))?;
+                        let value = evaluate_parsed(&exprs[name], &values, &[], &[], &channels)
+                            .map_err(|m| err(&field(name), m))?;
                         values.insert(name.to_owned(), value);
                         done.insert(name);
                         path.pop();
@@ -453,12 +461,19 @@ fn escape(key: &str) -> String {
     key.replace('~', "~0").replace('/', "~1")
 }
 
-/// The value of a quantity in the parameters and the named states' values.
-fn evaluate(q: &Quantity, parameters: &BTreeMap<String, f64>, states: &[&str], values: &[f64]) -> Result<f64, String> {
+/// The value of a quantity in the parameters and the named states' values (`channels`: the
+/// names of every state and actuator, which a constant may not use).
+fn evaluate(
+    q: &Quantity,
+    parameters: &BTreeMap<String, f64>,
+    states: &[&str],
+    values: &[f64],
+    channels: &[&str],
+) -> Result<f64, String> {
     match q {
         Quantity::Number(v) => Ok(*v),
         Quantity::Expression(text) => {
-            evaluate_parsed(&parse(text).map_err(|e| e.to_string())?, parameters, states, values)
+            evaluate_parsed(&parse(text).map_err(|e| e.to_string())?, parameters, states, values, channels)
         }
     }
 }
@@ -469,7 +484,20 @@ fn evaluate_parsed(
     parameters: &BTreeMap<String, f64>,
     states: &[&str],
     values: &[f64],
+    channels: &[&str],
 ) -> Result<f64, String> {
+    for (node, column) in expr.nodes() {
+        if let Node::Name(name) = node {
+            if channels.contains(&name.as_str()) && !states.contains(&name.as_str()) {
+                let may = if states.is_empty() {
+                    "numbers, parameters and `pi`"
+                } else {
+                    "numbers, parameters, `pi` and the states"
+                };
+                return Err(format!("at column {column}: `{name}` is not a constant; this value may use only {may}"));
+            }
+        }
+    }
     let resolve = |name: &str| match states.iter().position(|s| *s == name) {
         Some(i) => Some(Symbol::Constant(values[i])),
         None => parameters.get(name).map(|&v| Symbol::Constant(v)),
