@@ -176,6 +176,9 @@ fn the_paper_closed_loop_with_the_uav_as_equations_is_the_native_one() {
     assert!(ulp_all > 1e-12, "one ulp moves the loop by {ulp_all:e}");
 }
 
+/// A change to the UAV's document.
+type Edit = Box<dyn FnOnce(&mut Value)>;
+
 fn rejected(edit: impl FnOnce(&mut Value)) -> ftc::ValidationError {
     let mut v = uav_value();
     edit(&mut v);
@@ -187,7 +190,7 @@ fn rejected(edit: impl FnOnce(&mut Value)) -> ftc::ValidationError {
 
 #[test]
 fn bad_documents_are_rejected_with_the_field_and_the_reason() {
-    let cases: Vec<(Box<dyn FnOnce(&mut Value)>, &str, &str)> = vec![
+    let cases: Vec<(Edit, &str, &str)> = vec![
         (
             Box::new(|v| v["f"]["V"] = json!("c11*V^2 + c12*n^2/V^2 + c13*sin(gama) + c14*T")),
             "/plant/f/V",

@@ -435,7 +435,8 @@ fn check_jacobian(
     let scaled = DMatrix::from_fn(n, n, |k, j| scaled[(k, j)] / col_max[j]);
     let sv = scaled.singular_values();
     let condition = sv.max() / sv.min();
-    if !(condition < 1e12) {
+    // A NaN condition (a non-finite entry) is singular too.
+    if condition.is_nan() || condition >= 1e12 {
         return Err(err(
             "/f",
             format!("df/du is singular {at}: its condition number is {condition:.3e} once rows and columns are scaled"),

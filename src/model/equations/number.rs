@@ -259,6 +259,8 @@ impl<const N: usize> Sub for Tangent<N> {
 
 impl<const N: usize> Mul for Tangent<N> {
     type Output = Self;
+    /// The product rule.
+    #[allow(clippy::suspicious_arithmetic_impl)]
     #[inline]
     fn mul(self, o: Self) -> Self {
         Self { v: self.v * o.v, d: std::array::from_fn(|k| self.d[k] * o.v + self.v * o.d[k]) }
@@ -267,6 +269,8 @@ impl<const N: usize> Mul for Tangent<N> {
 
 impl<const N: usize> Div for Tangent<N> {
     type Output = Self;
+    /// The quotient rule.
+    #[allow(clippy::suspicious_arithmetic_impl)]
     #[inline]
     fn div(self, o: Self) -> Self {
         let inv = 1.0 / o.v;
