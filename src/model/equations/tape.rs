@@ -160,29 +160,30 @@ fn read<T: Number>(s: u32, offset: usize, lower: &[f64], own: &[T]) -> T {
     }
 }
 
-/// The value of a non-load instruction from its operands' values.
+/// The value of a non-load instruction, its operands read by `r` (one dispatch per
+/// instruction: the evaluation's inner loop).
 #[inline(always)]
-fn apply<T: Number>(instr: &Instr, a: T, b: T) -> T {
+fn apply<T: Number>(instr: &Instr, r: impl Fn(u32) -> T) -> T {
     use Instr::*;
     match *instr {
-        Neg(_) => -a,
-        Add(..) => a + b,
-        Sub(..) => a - b,
-        Mul(..) => a * b,
-        Div(..) => a / b,
-        Powi(_, n) => a.powi(n),
-        Powf(_, p) => a.powf(p),
-        Pow(..) => a.powd(b),
-        SinCos(_) => a.sin_cos().0,
-        Tan(_) => a.tan(),
-        Exp(_) => a.exp(),
-        Ln(_) => a.ln(),
-        Sqrt(_) => a.sqrt(),
-        Abs(_) => a.abs(),
-        Tanh(_) => a.tanh(),
-        Atan2(..) => a.atan2(b),
-        Min(..) => a.min(b),
-        Max(..) => a.max(b),
+        Neg(a) => -r(a),
+        Add(a, b) => r(a) + r(b),
+        Sub(a, b) => r(a) - r(b),
+        Mul(a, b) => r(a) * r(b),
+        Div(a, b) => r(a) / r(b),
+        Powi(a, n) => r(a).powi(n),
+        Powf(a, p) => r(a).powf(p),
+        Pow(a, b) => r(a).powd(r(b)),
+        SinCos(a) => r(a).sin_cos().0,
+        Tan(a) => r(a).tan(),
+        Exp(a) => r(a).exp(),
+        Ln(a) => r(a).ln(),
+        Sqrt(a) => r(a).sqrt(),
+        Abs(a) => r(a).abs(),
+        Tanh(a) => r(a).tanh(),
+        Atan2(a, b) => r(a).atan2(r(b)),
+        Min(a, b) => r(a).min(r(b)),
+        Max(a, b) => r(a).max(r(b)),
         Const(_) | State(_) | Input(_) | Cos => unreachable!("loads have no operands"),
     }
 }
@@ -323,10 +324,8 @@ impl Tape {
                 }
                 Instr::Cos => unreachable!("a cosine is written by its SinCos"),
                 _ => {
-                    let ([p, q], n) = instr.operands();
-                    let a = read(p, offset, lower, own);
-                    let b = if n == 2 { read(q, offset, lower, own) } else { a };
-                    apply(instr, a, b)
+                    let own = &*own;
+                    apply(instr, |s| read(s, offset, lower, own))
                 }
             };
             own[i - offset] = value;
@@ -405,7 +404,7 @@ impl Builder {
     fn unary(&mut self, instr: Instr) -> u32 {
         let ([a, _], _) = instr.operands();
         match self.constant(a) {
-            Some(v) => self.emit(Instr::Const(apply(&instr, v, v))),
+            Some(v) => self.emit(Instr::Const(apply(&instr, |_| v))),
             None => self.emit(instr),
         }
     }
@@ -414,7 +413,7 @@ impl Builder {
     fn binary(&mut self, instr: Instr) -> u32 {
         let ([a, b], _) = instr.operands();
         match (self.constant(a), self.constant(b)) {
-            (Some(x), Some(y)) => self.emit(Instr::Const(apply(&instr, x, y))),
+            (Some(x), Some(y)) => self.emit(Instr::Const(apply(&instr, |s| if s == a { x } else { y }))),
             _ => self.emit(instr),
         }
     }
