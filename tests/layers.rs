@@ -261,6 +261,7 @@ fn no_two_files_import_each_other_in_any_crate() {
         ("api/src", BTreeMap::new()),
         ("fmu/src", BTreeMap::new()),
         ("fmu/packager/src", BTreeMap::new()),
+        ("python/src", BTreeMap::new()),
     ] {
         let graph = imports(&root().join(dir), &aliases);
         assert!(graph.len() > 5, "{dir}: {} modules found", graph.len());

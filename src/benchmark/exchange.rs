@@ -1,4 +1,4 @@
-//! What the core and an FMU harness (`examples/score.py`) exchange, as Arrow IPC
+//! What the core and an FMU harness (`ftc-score` of the Python package) exchange, as Arrow IPC
 //! streams (`.arrows`, one record batch): the inputs of a flight ([`CaseInputs`], columns
 //! [`INPUT_COLUMNS`]) and the flight the harness recorded (`time`, the states, commands
 //! and LOE factors named as a result's columns `V gamma chi T n mu sigma_*`, the optional

@@ -8,14 +8,16 @@
 //!   estimation eq. 8-11, fault detection and isolation, recovery, saturation, smallest
 //!   effectiveness flown);
 //! - [`exchange`]: flight inputs and recorded flights as Arrow IPC streams, for FMU harnesses;
+//!   [`harness`]: the files a harness and the core exchange in a directory, and the report's;
 //! - [`report`]: the scorecard of each design per case (`report.json`); [`page`]: the same
 //!   as `report.md` and a self-contained `report.html`.
 //!
-//! The core's flights and an FMU harness's flights (`examples/score.py`) go through the
+//! The core's flights and an FMU harness's flights (`ftc-score` of the Python package) go through the
 //! same [`scorecard`], so the two reports of one controller agree to rounding.
 
 pub mod exchange;
 pub mod flight;
+pub mod harness;
 pub mod page;
 pub mod report;
 pub mod scorecard;

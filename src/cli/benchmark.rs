@@ -1,15 +1,13 @@
 //! `ftc benchmark`: fly the benchmark suite with our designs, or hand its inputs to an
 //! FMU harness and score what it flew; writes `report.json`, `report.md`, `report.html`.
 
-use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::ValueEnum;
 use indicatif::{ProgressBar, ProgressStyle};
-use serde_json::json;
 
-use ftc::benchmark::{self, exchange, BenchDesign, CaseInputs, Report, Suite};
+use ftc::benchmark::{self, harness, BenchDesign, Report, Suite};
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum Designs {
@@ -54,14 +52,6 @@ pub struct BenchmarkArgs {
     quiet: bool,
 }
 
-fn write(path: &Path, contents: impl AsRef<[u8]>) -> Result<(), String> {
-    std::fs::write(path, contents).map_err(|e| format!("writing {}: {e}", path.display()))
-}
-
-fn flight_file(case: &str, index: usize) -> String {
-    format!("{case}-{index}.arrows")
-}
-
 pub fn run(args: &BenchmarkArgs) -> Result<ExitCode, String> {
     let suite = match &args.suite {
         None => Suite::published(),
@@ -73,19 +63,14 @@ pub fn run(args: &BenchmarkArgs) -> Result<ExitCode, String> {
     let cases = suite.select(&args.cases)?;
     std::fs::create_dir_all(&args.output).map_err(|e| format!("creating {}: {e}", args.output.display()))?;
     if args.inputs {
-        return write_inputs(&suite, &cases, args);
+        let manifest = harness::write_inputs(&suite, &cases, args.reduced, &args.output)?;
+        let flights = manifest["flights"].as_array().map_or(0, Vec::len);
+        eprintln!("wrote the inputs of {flights} flights to {}", args.output.join("inputs").display());
+        return Ok(ExitCode::SUCCESS);
     }
     let started = std::time::Instant::now();
     let report = match &args.flights {
-        Some(dir) => {
-            let read = |case: &str, index: usize| {
-                let path = dir.join(flight_file(case, index));
-                let file = std::fs::File::open(&path).map_err(|e| format!("reading {}: {e}", path.display()))?;
-                exchange::read_flight(std::io::BufReader::new(file)).map_err(|e| format!("{}: {e}", path.display()))
-            };
-            let scored = benchmark::score_design(&suite, &cases, args.reduced, read)?;
-            Report::of(&suite, &cases, args.reduced, BTreeMap::from([(args.name.clone(), scored)]))
-        }
+        Some(dir) => harness::score_flights(&suite, &cases, args.reduced, dir, &args.name)?,
         None => {
             let chosen: Vec<BenchDesign> = match args.design {
                 Designs::All => BenchDesign::ALL.to_vec(),
@@ -107,10 +92,7 @@ pub fn run(args: &BenchmarkArgs) -> Result<ExitCode, String> {
             report
         }
     };
-    let json = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
-    write(&args.output.join("report.json"), json + "\n")?;
-    write(&args.output.join("report.md"), report.markdown())?;
-    write(&args.output.join("report.html"), report.html(&suite).map_err(|e| e.to_string())?)?;
+    report.write_files(&suite, &args.output)?;
     for (name, design) in &report.designs {
         eprintln!(
             "{name}: {:.1} % of {} flights successful, {} of {} cases passed",
@@ -121,32 +103,5 @@ pub fn run(args: &BenchmarkArgs) -> Result<ExitCode, String> {
         );
     }
     eprintln!("wrote {}/report.{{json,md,html}} in {:.1} s", args.output.display(), started.elapsed().as_secs_f64());
-    Ok(ExitCode::SUCCESS)
-}
-
-/// Writes `flights.json` (what to fly: case, index, file, timing, plant settings, the
-/// actuators' stuck times) and the inputs of every flight.
-fn write_inputs(suite: &Suite, cases: &[&benchmark::SuiteCase], args: &BenchmarkArgs) -> Result<ExitCode, String> {
-    let dir = args.output.join("inputs");
-    std::fs::create_dir_all(&dir).map_err(|e| format!("creating {}: {e}", dir.display()))?;
-    let flights = benchmark::flights_of(suite, cases, BenchDesign::Paper, args.reduced)
-        .map_err(|e| format!("invalid suite: {e}"))?;
-    let mut manifest = Vec::with_capacity(flights.len());
-    for (case, index, scenario) in &flights {
-        let file = flight_file(case, *index);
-        let path = dir.join(&file);
-        let out = std::fs::File::create(&path).map_err(|e| format!("creating {}: {e}", path.display()))?;
-        exchange::write_inputs(&CaseInputs::of(scenario), std::io::BufWriter::new(out))?;
-        let faults = &scenario.actuator_faults;
-        manifest.push(json!({
-            "case": case, "index": index, "inputs": format!("inputs/{file}"), "flight": file,
-            "duration": scenario.duration, "comm_step": scenario.comm_step, "step": scenario.step,
-            "initial": scenario.initial, "saturate": scenario.plant.saturate,
-            "stuck_at": {"T": faults.t.stuck_at, "n": faults.n.stuck_at, "mu": faults.mu.stuck_at},
-        }));
-    }
-    let doc = json!({"suite": suite.suite, "reduced": args.reduced, "flights": manifest});
-    write(&args.output.join("flights.json"), serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())? + "\n")?;
-    eprintln!("wrote the inputs of {} flights to {}", flights.len(), dir.display());
     Ok(ExitCode::SUCCESS)
 }

@@ -38,7 +38,7 @@ enum Command {
     /// DIR/report.json, DIR/report.md and DIR/report.html.
     ///
     /// With --inputs, write what an FMU harness needs to fly the suite instead; with
-    /// --flights, score what it flew (examples/score.py does both).
+    /// --flights, score what it flew (`ftc-score` of the Python package does both).
     Benchmark(benchmark::BenchmarkArgs),
     /// Run a scenario and draw one figure of it as SVG.
     ///

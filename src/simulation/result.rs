@@ -238,6 +238,12 @@ impl Trajectories {
     pub fn column(&self, index: usize) -> &[f64] {
         &self.columns[index]
     }
+
+    /// The columns by value, in [`SIGNALS`] order: what a caller hands on without a copy
+    /// (the Python package gives them to numpy).
+    pub fn into_columns(self) -> Vec<Vec<f64>> {
+        self.columns
+    }
 }
 
 impl Serialize for Trajectories {

@@ -1,4 +1,4 @@
-"""The benchmark suite through the FMI interface (examples/score.py): our FtcController
+"""The benchmark suite through the FMI interface (`ftc-score` of the Python package): our FtcController
 scores as the core's `ftc benchmark` does, and a controller FMU that is not ours (a
 fixed-gain PI controller built here from tests/fmu/pi_controller/pi_controller.c with gcc
 against fmpy's FMI 2.0 headers) gets a complete, sensible report."""
@@ -8,7 +8,6 @@ import math
 import os
 import pathlib
 import subprocess
-import sys
 import zipfile
 
 import fmpy
@@ -16,7 +15,9 @@ from fmpy.validation import validate_fmu
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-SCORE = ROOT / "examples" / "score.py"
+#: The package's console command: $FTC_SCORE (tests/run-all sets it), else that of the venv
+#: python/install-wheel makes (built here when missing).
+SCORE = pathlib.Path(os.environ.get("FTC_SCORE", ROOT / "target" / "python-venv" / "bin" / "ftc-score"))
 PI_SOURCE = pathlib.Path(__file__).resolve().parent / "pi_controller" / "pi_controller.c"
 
 #: The reduced flights of three cases: the paper's scenario (faults on every actuator and a
@@ -24,9 +25,16 @@ PI_SOURCE = pathlib.Path(__file__).resolve().parent / "pi_controller" / "pi_cont
 CASES = ["--reduced", "--case", "paper", "--case", "noise", "--case", "sampled-10ms"]
 
 
-def score(ftc_cli, fmu, out, *args):
-    env = {**os.environ, "FTC_BIN": str(ftc_cli)}
-    subprocess.run([sys.executable, str(SCORE), str(fmu), *args, "-o", str(out)], check=True, env=env)
+@pytest.fixture(scope="session")
+def ftc_score():
+    if not SCORE.is_file():
+        subprocess.run([str(ROOT / "python" / "install-wheel")], cwd=ROOT, check=True)
+    return SCORE
+
+
+def score(ftc_score, fmu, plant, out, *args):
+    """The report of `ftc-score FMU --plant PLANT ARGS -o OUT`."""
+    subprocess.run([str(ftc_score), str(fmu), "--plant", str(plant), "--quiet", *args, "-o", str(out)], check=True)
     return json.loads((out / "report.json").read_text())
 
 
@@ -53,10 +61,10 @@ def assert_close(a, b, where=""):
     [("paper", ["design=0"], False), ("robust", ["design=1"], False), ("baseline", ["ftc=false"], False), ("robust", ["design=1"], True)],
     ids=["paper", "robust", "baseline", "robust-fmi3"],
 )
-def test_our_controller_fmu_scores_as_the_core(fmu_dir, ftc_cli, tmp_path, design, parameters, fmi3):
+def test_our_controller_fmu_scores_as_the_core(fmu_dir, ftc_cli, ftc_score, tmp_path, design, parameters, fmi3):
     fmu = fmu_dir / ("fmi3" if fmi3 else "") / "FtcController.fmu"
     args = [a for p in parameters for a in ("--parameter", p)]
-    by_fmu = score(ftc_cli, fmu, tmp_path / "fmu", *args, "--name", design, *CASES)
+    by_fmu = score(ftc_score, fmu, fmu.parent / "UavPlant.fmu", tmp_path / "fmu", *args, "--name", design, *CASES)
     by_core = core(ftc_cli, design, tmp_path / "core", *CASES)
     assert by_fmu["suite"] == by_core["suite"] == "ftc-benchmark/2"
     assert by_fmu["reduced"] and by_fmu["case_names"] == ["paper", "noise", "sampled-10ms"]
@@ -84,14 +92,14 @@ V2_PLANT = {"stuck_T", "stuck_n", "stuck_mu", "stuck_T_at", "stuck_n_at", "stuck
 
 
 @pytest.mark.parametrize("design, parameters", [("paper", ["design=0"]), ("robust", ["design=1"]), ("baseline", ["ftc=false"])])
-def test_suite_v2_cases_score_as_the_core(fmu_dir, ftc_cli, tmp_path, design, parameters):
+def test_suite_v2_cases_score_as_the_core(fmu_dir, ftc_cli, ftc_score, tmp_path, design, parameters):
     """The plant FMU flies the fault kinds (issue 18's names), and our controller scores on
     them as the core does."""
     plant = fmu_dir / "UavPlant.fmu"
     names = {v.name for v in fmpy.read_model_description(str(plant)).modelVariables}
     assert V2_PLANT <= names, V2_PLANT - names
     args = [a for p in parameters for a in ("--parameter", p)] + ["--reduced"] + [a for c in V2_CASES for a in ("--case", c)]
-    by_fmu = score(ftc_cli, fmu_dir / "FtcController.fmu", tmp_path / "fmu", *args, "--name", design)
+    by_fmu = score(ftc_score, fmu_dir / "FtcController.fmu", plant, tmp_path / "fmu", *args, "--name", design)
     by_core = core(ftc_cli, design, tmp_path / "core", "--reduced", *[a for c in V2_CASES for a in ("--case", c)])
     assert by_fmu["case_names"] == V2_CASES
     assert_close(by_fmu["designs"], by_core["designs"])
@@ -134,9 +142,10 @@ def pi_controller_fmu(tmp_path_factory):
     return fmu
 
 
-def test_a_controller_fmu_that_is_not_ours_gets_a_complete_report(ftc_cli, pi_controller_fmu, tmp_path):
+def test_a_controller_fmu_that_is_not_ours_gets_a_complete_report(fmu_dir, ftc_score, pi_controller_fmu, tmp_path):
     cases = ["nominal", "paper", "abrupt-combined", "severe", "sampled-20ms"]
-    report = score(ftc_cli, pi_controller_fmu, tmp_path, "--reduced", *[a for c in cases for a in ("--case", c)])
+    report = score(ftc_score, pi_controller_fmu, fmu_dir / "UavPlant.fmu", tmp_path, "--reduced",
+                   *[a for c in cases for a in ("--case", c)])
     assert list(report["designs"]) == ["PiController"]
     assert report["case_names"] == cases and report["cores"] >= 1 and report["commit"]
     design = report["designs"]["PiController"]
@@ -169,9 +178,8 @@ def test_a_controller_fmu_that_is_not_ours_gets_a_complete_report(ftc_cli, pi_co
     assert "<svg" in html and "http://" not in html.replace('xmlns="http://www.w3.org/2000/svg"', "")
 
 
-def test_score_rejects_an_unknown_parameter(ftc_cli, fmu_dir, tmp_path):
-    env = {**os.environ, "FTC_BIN": str(ftc_cli)}
-    out = subprocess.run([sys.executable, str(SCORE), str(fmu_dir / "FtcController.fmu"), "--parameter", "nope=1",
-                          "--reduced", "-o", str(tmp_path)], env=env, capture_output=True, text=True)
+def test_score_rejects_an_unknown_parameter(ftc_score, fmu_dir, tmp_path):
+    out = subprocess.run([str(ftc_score), str(fmu_dir / "FtcController.fmu"), "--parameter", "nope=1",
+                          "--reduced", "-o", str(tmp_path)], capture_output=True, text=True)
     assert out.returncode != 0 and "no variable `nope`" in out.stderr
     assert not (tmp_path / "report.json").exists()
