@@ -2,6 +2,8 @@
 the benchmark with, and the master of the repository's FMU tests (`examples/ftc_cosim.py`)
 too. This module imports nothing of the package, so that the master loads it by path."""
 
+import pathlib
+
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave, fmi2LastSuccessfulTime
 from fmpy.fmi3 import FMU3Slave

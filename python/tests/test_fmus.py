@@ -32,7 +32,7 @@ def test_fmpy_simulates_the_packaged_controller_and_plant(fmi):
                                    output=["T", "n", "mu", "sigma_hat_T"])
     assert len(controller) == 101 and controller["T"][-1] > 0
     plant = fmpy.simulate_fmu(str(ftc.fmu("UavPlant", fmi)), stop_time=1.0, output_interval=0.01, output=["V", "gamma", "chi"])
-    assert len(plant) == 101 and 150 < plant["V"][-1] < 300
+    assert len(plant) == 101 and abs(plant["V"][-1] - 300) < 50, "from V0 = 300 m/s, one second without thrust"
 
 
 def test_the_packaged_fmus_score_as_the_core_on_the_paper():
