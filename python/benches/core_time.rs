@@ -1,5 +1,5 @@
 //! The core's in-process time of one run, the yardstick of `ftc.simulate`
-//! (python/benches/numbers.py): reads one scenario document per line on standard input
+//! (python/benches/measure.py): reads one scenario document per line on standard input
 //! and answers each with the wall time (s) of `ftc::simulate` of it, the run the package
 //! makes (parsed and validated first, outside the time), with the build profile of the wheel.
 //!

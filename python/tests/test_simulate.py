@@ -123,6 +123,17 @@ def test_to_pandas():
     assert frame.attrs["units"]["V"] == "m/s" and frame.attrs["metrics"] == result.metrics
 
 
+def test_the_interpreter_runs_while_a_simulation_does():
+    """The run releases the GIL: the main thread keeps running Python meanwhile (with the
+    GIL held it would not run a single bytecode until the run ended)."""
+    worker = threading.Thread(target=ftc.simulate, args=({"duration": 300, "output_interval": 1},))
+    iterations = 0
+    worker.start()
+    while worker.is_alive():
+        iterations += 1
+    assert iterations > 10_000, iterations
+
+
 def test_two_threads_simulate_at_once_and_agree():
     results = [None, None]
 

@@ -2,7 +2,7 @@
 """The package's numbers (a benchmark, not a test): run with the installed wheel's Python.
 
     cargo build --release -p ftc-python --example core_time
-    target/python-venv/bin/python python/benches/numbers.py [RUNS]
+    target/python-venv/bin/python python/benches/measure.py [RUNS]
 
 1. `ftc.simulate` of the paper (60 s, 1 ms RK4, 60,001 samples of 31 signals) against
    the core's in-process `ftc::simulate` of the same document (`core_time`, the wheel's
@@ -94,7 +94,10 @@ def wheel_size():
 
 def main():
     runs = int(sys.argv[1]) if len(sys.argv) > 1 else 7
-    simulate_ratio(runs)
+    if CORE_TIME.is_file():
+        simulate_ratio(runs)
+    else:
+        print(f"1. skipped: no {CORE_TIME} (cargo build --release -p ftc-python --example core_time)")
     conversions(runs)
     two_threads(runs)
     import_time(runs)
