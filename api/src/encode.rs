@@ -1,7 +1,7 @@
 //! Response bodies streamed as they are encoded: straight from the result into the chunks
 //! sent, so the transport of the first bytes overlaps the encoding of the rest.
 //!
-//! Backpressure: at most [`CHANNEL`] chunks wait between the encoder and the socket. When
+//! Backpressure: at most `CHANNEL` chunks wait between the encoder and the socket. When
 //! the client does not read, the encoder (and the run feeding it) waits for it with its
 //! worker given back ([`Slot::pause`]); the connection's write timeout
 //! ([`crate::connection`]) then closes the connection, which ends the run. Each response
@@ -55,7 +55,7 @@ pub fn memory(scenario: &Scenario, format: ResultFormat) -> usize {
 
 type Chunk = Result<Bytes, ApiError>;
 
-/// An [`io::Write`] that hands what is written to the response body in chunks of [`CHUNK`] bytes.
+/// An [`io::Write`] that hands what is written to the response body in chunks of `CHUNK` bytes.
 pub struct ChunkWriter<'a> {
     buffer: Vec<u8>,
     chunks: Sender<Chunk>,

@@ -1,7 +1,7 @@
 //! `ftc-api`: the HTTP service of the project. It runs the closed-loop scenarios of the
 //! core library ([`ftc`]) over REST and documents itself with OpenAPI 3.1.
 //!
-//! - [`app`]: the router with every route and middleware, and its OpenAPI document;
+//! - [`app`](mod@app): the router with every route and middleware, and its OpenAPI document;
 //! - [`routes`]: the `/v1` handlers;
 //! - [`extract`], [`encode`]: typed request extractors and response bodies;
 //! - [`error`]: the one error type, rendered as `application/problem+json`;
@@ -13,7 +13,7 @@
 //! - [`explorer`]: the scenario explorer page at `/`, embedded in the binary;
 //! - [`params`]: query parameters;
 //! - [`cbor`], [`sync`]: the one CBOR codec (store blobs, fleet messages) and the one lock helper;
-//! - [`config`], [`state`], [`openapi`], [`telemetry`].
+//! - [`config`], [`state`], [`openapi`](mod@openapi), [`telemetry`].
 
 pub mod app;
 pub mod auth;

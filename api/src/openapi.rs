@@ -19,7 +19,7 @@ use ftc::Scenario;
 
 use crate::error::{Problem, PROBLEM_JSON};
 
-/// Metadata of the document; the paths come from the router (see [`crate::app`]).
+/// Metadata of the document; the paths come from the router (see [`crate::app()`]).
 #[derive(OpenApi)]
 #[openapi(
     info(

@@ -1,5 +1,5 @@
 //! The executor interface: what runs the cases of a campaign.
-//! [`super::local_executor::LocalExecutor`] runs them on the service's own rayon pool;
+//! `LocalExecutor` (`local_executor.rs`) runs them on the service's own rayon pool;
 //! [`super::fleet::FleetExecutor`] hands them to a worker fleet over NATS JetStream. Either
 //! one records each finished case through [`Registry::record_cases`] and ends the campaign
 //! with [`Registry::end`].
