@@ -71,7 +71,7 @@ paths:
           content:
             application/json:
               schema:
-                $ref: '#/components/schemas/CampaignSummary'
+                $ref: '#/components/schemas/BenchmarkSummary'
         '400':
           description: The body is not JSON; `field` is where the parser stopped
           content:
@@ -155,7 +155,7 @@ paths:
           content:
             application/json:
               schema:
-                $ref: '#/components/schemas/CampaignSummary'
+                $ref: '#/components/schemas/BenchmarkSummary'
         '204':
           description: The stopped run and its report are removed
         '401':
@@ -194,7 +194,7 @@ paths:
           type: string
       responses:
         '200':
-          description: '`event: progress` / `event: end` with a CampaignSummary as `data`'
+          description: '`event: progress` / `event: end` with a BenchmarkSummary as `data`'
           content:
             text/event-stream:
               schema:
@@ -925,7 +925,7 @@ components:
       - baseline
     BenchmarkDetail:
       allOf:
-      - $ref: '#/components/schemas/CampaignSummary'
+      - $ref: '#/components/schemas/BenchmarkSummary'
       - type: object
         required:
         - request
@@ -961,7 +961,7 @@ components:
         benchmarks:
           type: array
           items:
-            $ref: '#/components/schemas/CampaignSummary'
+            $ref: '#/components/schemas/BenchmarkSummary'
     BenchmarkRequest:
       type: object
       description: |-
@@ -986,6 +986,26 @@ components:
             type: string
           description: The suite's cases to fly, by name (default every case, in suite order).
       additionalProperties: false
+    BenchmarkSummary:
+      type: object
+      description: 'A benchmark run without its report: what `POST`, the list and the events answer (`progress` counts its flights).'
+      required:
+      - id
+      - status
+      - progress
+      properties:
+        id:
+          type: string
+          example: 6f1c2b0e4d0a4b7e9b1f3a2c5d6e7f80
+        status:
+          $ref: '#/components/schemas/CampaignStatus'
+        progress:
+          $ref: '#/components/schemas/Progress'
+        message:
+          type:
+          - string
+          - 'null'
+          description: Why the job failed, where it did.
     CampaignDetail:
       allOf:
       - $ref: '#/components/schemas/CampaignSummary'
@@ -1069,7 +1089,7 @@ components:
       additionalProperties: false
     CampaignStatus:
       type: string
-      description: Where a campaign is in its life.
+      description: Where a job is in its life.
       enum:
       - queued
       - running
@@ -1079,9 +1099,7 @@ components:
       - interrupted
     CampaignSummary:
       type: object
-      description: |-
-        A campaign without its cases, or a benchmark run without its report: what `POST`, the
-        lists and the events answer (`progress` counts a campaign's cases, a run's flights).
+      description: 'A campaign without its cases: what `POST`, the list and the events answer (`progress` counts its cases).'
       required:
       - id
       - status
@@ -1098,7 +1116,7 @@ components:
           type:
           - string
           - 'null'
-          description: Why the campaign failed, where it did.
+          description: Why the job failed, where it did.
     CaseOutcome:
       type: object
       description: 'The result of one case: metrics, no trajectories.'
@@ -2593,7 +2611,7 @@ components:
           - end
         data:
           type: string
-          description: The job's summary (`CampaignSummary`) as JSON
+          description: The job's summary (`CampaignSummary`, `BenchmarkSummary`) as JSON
     Ratios:
       type: object
       description: Baseline error divided by FTC error, per metric.

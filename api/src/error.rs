@@ -95,24 +95,12 @@ pub enum ApiError {
     /// A plain HTTP error raised by the framework or a middleware (405, 408, ...).
     #[error("{0}")]
     Http(StatusCode),
-    /// A stored campaign cannot be read back (the store's file was damaged).
+    /// A stored job cannot be read back (the store's file was damaged).
     #[error("{0}")]
     Damaged(String),
     /// A bug: a worker panicked or an encoder failed.
     #[error("internal error: {0}")]
     Internal(String),
-}
-
-impl From<crate::campaigns::store::StoreError> for ApiError {
-    fn from(e: crate::campaigns::store::StoreError) -> Self {
-        use crate::campaigns::store::StoreError;
-        match e {
-            StoreError::NotFound(_) => Self::NotFound(e.to_string()),
-            StoreError::Full { max } => Self::Limit { field: None, detail: e.to_string(), limit: max as u64 },
-            StoreError::Damaged { .. } => Self::Damaged(e.to_string()),
-            StoreError::Backend(_) => Self::Internal(e.to_string()),
-        }
-    }
 }
 
 impl ApiError {

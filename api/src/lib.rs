@@ -8,6 +8,7 @@
 //! - [`budget`], [`pool`]: the compute budget and the worker pool behind the concurrency limit;
 //! - [`campaigns`]: fault campaigns as durable jobs (store, local or NATS fleet executor, progress);
 //! - [`benchmarks`]: runs of the benchmark suite as durable jobs (store, worker, progress);
+//! - [`jobs`]: what both kinds of durable job share (status, summary, live registry, store error and helpers);
 //! - [`auth`]: the optional API token of the mutating campaign requests (and of the computations);
 //! - [`clients`], [`connection`]: the per-client limit, the write timeout of the connections;
 //! - [`explorer`]: the scenario explorer page at `/`, embedded in the binary;
@@ -28,6 +29,7 @@ pub mod encode;
 pub mod error;
 pub mod explorer;
 pub mod extract;
+pub mod jobs;
 pub mod openapi;
 pub mod params;
 pub mod pool;

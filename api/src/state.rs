@@ -2,8 +2,10 @@
 
 use std::sync::Arc;
 
+use crate::benchmarks::sqlite::SqliteBenchmarks;
 use crate::benchmarks::Benchmarks;
 use crate::campaigns::fleet::Fleet;
+use crate::campaigns::sqlite::SqliteStore;
 use crate::campaigns::Campaigns;
 use crate::clients::Clients;
 use crate::config::Config;
@@ -21,12 +23,13 @@ pub struct AppState {
 }
 
 impl AppState {
-    /// The state of a service with `config`; opens the campaign store and starts its
-    /// executor (the worker fleet behind `fleet` when given).
+    /// The state of a service with `config`; opens the job stores (SQLite files in
+    /// `config.data_dir`), starts the campaigns' executor (the worker fleet behind `fleet`
+    /// when given) and the benchmark worker.
     pub fn new(config: Config, fleet: Option<Fleet>) -> std::io::Result<Self> {
         let pool = Pool::new(config.workers, config.queue, config.timeout(), config.response_memory);
-        let campaigns = Campaigns::open(&config, fleet)?;
-        let benchmarks = Benchmarks::open(&config)?;
+        let campaigns = Campaigns::open(&config, Arc::new(SqliteStore::open(&config.data_dir)?), fleet)?;
+        let benchmarks = Benchmarks::open(&config, Arc::new(SqliteBenchmarks::open(&config.data_dir)?))?;
         Ok(Self { config: Arc::new(config), pool, campaigns, benchmarks, clients: Clients::default() })
     }
 }

@@ -6,7 +6,6 @@ use utoipa::ToSchema;
 use ftc::benchmark::{BenchDesign, Report, Suite, SuiteCase};
 use ftc::ValidationError;
 
-use crate::campaigns::model::CampaignSummary;
 use crate::error::ApiError;
 
 /// A run of the benchmark suite (`benchmarks/suite-v2.json`): what `ftc benchmark
@@ -52,11 +51,17 @@ impl BenchmarkRequest {
     }
 }
 
+crate::jobs::model::named_summary!(
+    /// A benchmark run without its report: what `POST`, the list and the events answer.
+    BenchmarkSummary,
+    "A benchmark run without its report: what `POST`, the list and the events answer (`progress` counts its flights)."
+);
+
 /// A run with its request and, once completed, its report.
 #[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 pub struct BenchmarkDetail {
     #[serde(flatten)]
-    pub summary: CampaignSummary,
+    pub summary: BenchmarkSummary,
     pub request: BenchmarkRequest,
     /// The report `ftc benchmark` writes as `report.json` (null until the run completed).
     #[schema(required = true)]
@@ -70,5 +75,5 @@ pub struct BenchmarkList {
     pub total: usize,
     pub offset: usize,
     pub limit: usize,
-    pub benchmarks: Vec<CampaignSummary>,
+    pub benchmarks: Vec<BenchmarkSummary>,
 }

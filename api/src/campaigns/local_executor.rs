@@ -10,9 +10,9 @@ use std::thread::JoinHandle;
 use ftc::campaign;
 
 use super::executor::{Executor, ExecutorHealth, Job};
-use super::model::CampaignStatus;
 use super::registry::{LiveCampaign, Registry};
 use super::store::Record;
+use crate::jobs::model::{Status, Summary};
 use crate::sync::lock;
 
 /// What the runner thread is asked to do.
@@ -70,7 +70,11 @@ impl Executor for LocalExecutor {
     /// Nothing survives the process: what was queued or running is interrupted.
     fn adopt(&self, records: Vec<Record>) {
         for record in records {
-            if let Err(e) = self.registry.store.set_status(&record.summary.id, CampaignStatus::Interrupted, None) {
+            if let Err(e) = self.registry.store.set_status(&Summary {
+                status: Status::Interrupted,
+                message: None,
+                ..record.summary.clone()
+            }) {
                 tracing::error!(campaign = record.summary.id, error = %e, "marking the campaign interrupted");
             }
         }
@@ -112,12 +116,12 @@ impl Runner {
             return; // cancelled while queued
         }
         if self.stopping.load(Ordering::SeqCst) {
-            return registry.end(id, live, CampaignStatus::Interrupted, None);
+            return registry.end(id, live, Status::Interrupted, None);
         }
-        match registry.mark_running(id, live) {
+        match registry.mark_running(live) {
             Ok(true) => {}
             Ok(false) => return,
-            Err(e) => return registry.end(id, live, CampaignStatus::Failed, Some(e.to_string())),
+            Err(e) => return registry.end(id, live, Status::Failed, Some(e.to_string())),
         }
         let failure: Mutex<Option<String>> = Mutex::new(None);
         let run = catch_unwind(AssertUnwindSafe(|| {
@@ -134,10 +138,10 @@ impl Runner {
         };
         let progress = live.progress.borrow().progress;
         let status = match failure {
-            Some(_) => CampaignStatus::Failed,
-            None if progress.done == progress.total => CampaignStatus::Completed,
-            None if self.stopping.load(Ordering::SeqCst) => CampaignStatus::Interrupted,
-            None => CampaignStatus::Cancelled,
+            Some(_) => Status::Failed,
+            None if progress.done == progress.total => Status::Completed,
+            None if self.stopping.load(Ordering::SeqCst) => Status::Interrupted,
+            None => Status::Cancelled,
         };
         registry.end(id, live, status, failure);
     }

@@ -25,8 +25,9 @@ use ftc::campaign::{CampaignPlan, CampaignSpec, CaseOutcome, PlanLimits};
 use crate::budget;
 use crate::config::Config;
 use crate::error::ApiError;
+use crate::jobs::model::{Status, Summary};
 use executor::{Executor, ExecutorHealth, Job};
-use model::{CampaignDetail, CampaignList, CampaignStatus, CampaignSummary, Progress};
+use model::{CampaignDetail, CampaignList, CampaignSummary};
 use registry::{LiveCampaign, Registry};
 use store::Record;
 
@@ -57,11 +58,14 @@ pub struct Campaigns {
 }
 
 impl Campaigns {
-    /// Opens the store in `config.data_dir` and starts the executor: the fleet behind
-    /// `fleet` when given, else the service's own `config.workers` threads per campaign.
-    /// Takes over the campaigns the store holds as queued or running.
-    pub fn open(config: &Config, fleet: Option<fleet::Fleet>) -> std::io::Result<Self> {
-        let store = Arc::new(sqlite::SqliteStore::open(&config.data_dir)?);
+    /// Starts the executor on `store`: the fleet behind `fleet` when given, else the
+    /// service's own `config.workers` threads per campaign. Takes over the campaigns the
+    /// store holds as queued or running.
+    pub fn open(
+        config: &Config,
+        store: Arc<dyn store::CampaignStore>,
+        fleet: Option<fleet::Fleet>,
+    ) -> std::io::Result<Self> {
         let registry = Arc::new(Registry::new(store.clone()));
         let (executor, default_cases): (Arc<dyn Executor>, usize) = match fleet {
             Some(fleet) => (
@@ -79,7 +83,7 @@ impl Campaigns {
             total_steps: cases.max(default_cases) as f64 * STEPS_PER_CASE,
         };
         let limits = Limits { cases, campaigns: config.max_campaigns, work: config.max_work, plan };
-        let active = store::CampaignStore::active(store.as_ref()).map_err(std::io::Error::other)?;
+        let active = store.active().map_err(std::io::Error::other)?;
         executor.adopt(active);
         Ok(Self { registry, executor, limits })
     }
@@ -128,23 +132,18 @@ impl Campaigns {
     }
 
     /// Validates `spec` (the core's `CampaignPlan`), checks the limits, stores the campaign and queues it.
-    pub fn create(&self, spec: CampaignSpec) -> Result<CampaignSummary, ApiError> {
+    pub fn create(&self, spec: CampaignSpec) -> Result<Summary, ApiError> {
         let plan = self.plan(&spec)?;
         self.check(&spec, &plan)?;
         let id = uuid::Uuid::new_v4().simple().to_string();
         self.registry.store.insert(&id, &spec, plan.len(), self.limits.campaigns)?;
-        let summary = CampaignSummary {
-            id,
-            status: CampaignStatus::Queued,
-            progress: Progress { done: 0, total: plan.len() },
-            message: None,
-        };
+        let summary = Summary::queued(id, plan.len());
         let indices = (0..plan.len()).collect();
         self.enqueue(plan, indices, summary)
     }
 
     /// Queues a stopped campaign again to run its missing cases.
-    pub fn resume(&self, id: &str) -> Result<CampaignSummary, ApiError> {
+    pub fn resume(&self, id: &str) -> Result<Summary, ApiError> {
         let Record { spec, summary, .. } = self.registry.store.get(id)?;
         if !summary.status.is_final() || self.registry.running(id).is_some() {
             return Err(ApiError::Conflict(format!(
@@ -160,17 +159,13 @@ impl Campaigns {
         let plan = self.plan(&spec)?;
         let finished = self.registry.store.finished(id)?;
         let missing = (0..plan.len()).filter(|i| !finished.contains(i)).collect();
-        self.registry.store.set_status(id, CampaignStatus::Queued, None)?;
-        self.enqueue(plan, missing, CampaignSummary { status: CampaignStatus::Queued, message: None, ..summary })
+        let summary = Summary { status: Status::Queued, message: None, ..summary };
+        self.registry.store.set_status(&summary)?;
+        self.enqueue(plan, missing, summary)
     }
 
     /// Publishes the campaign of `summary` as live and hands its `indices` to the executor.
-    fn enqueue(
-        &self,
-        plan: CampaignPlan,
-        indices: Vec<usize>,
-        summary: CampaignSummary,
-    ) -> Result<CampaignSummary, ApiError> {
+    fn enqueue(&self, plan: CampaignPlan, indices: Vec<usize>, summary: Summary) -> Result<Summary, ApiError> {
         let id = summary.id.clone();
         let live = Arc::new(LiveCampaign::new(Arc::new(plan), summary.clone()));
         {
@@ -182,7 +177,7 @@ impl Campaigns {
         }
         if let Err(job) = self.executor.submit(Job { id: id.clone(), indices, live }) {
             job.live.claim();
-            self.registry.end(&id, &job.live, CampaignStatus::Interrupted, None);
+            self.registry.end(&id, &job.live, Status::Interrupted, None);
             return Ok(job.live.progress.borrow().clone());
         }
         Ok(summary)
@@ -193,7 +188,7 @@ impl Campaigns {
         let Record { spec, summary, .. } = self.registry.store.get(id)?;
         let aggregates = self.registry.store.aggregates(id)?;
         let cases = self.registry.store.cases(id, offset, limit)?;
-        Ok(CampaignDetail { summary, spec, aggregates, offset, limit, cases })
+        Ok(CampaignDetail { summary: CampaignSummary(summary), spec, aggregates, offset, limit, cases })
     }
 
     /// The campaign `id` and every finished case of it, by index (`progress.done` counts them).
@@ -206,11 +201,12 @@ impl Campaigns {
     /// The stored campaigns `offset..offset + limit`, oldest first.
     pub fn list(&self, offset: usize, limit: usize) -> Result<CampaignList, ApiError> {
         let (campaigns, total) = self.registry.store.list(offset, limit)?;
+        let campaigns = campaigns.into_iter().map(CampaignSummary).collect();
         Ok(CampaignList { total, offset, limit, campaigns })
     }
 
     /// The summary of campaign `id` as it changes; its last value has a final status.
-    pub fn watch(&self, id: &str) -> Result<watch::Receiver<CampaignSummary>, ApiError> {
+    pub fn watch(&self, id: &str) -> Result<watch::Receiver<Summary>, ApiError> {
         if let Some(live) = self.registry.running(id) {
             return Ok(live.progress.subscribe());
         }
@@ -219,14 +215,14 @@ impl Campaigns {
 
     /// Cancels campaign `id` when it is queued or running (`Some`: its summary; the cases
     /// running finish, no new one starts), or removes a stopped one with its cases (`None`).
-    pub fn cancel(&self, id: &str) -> Result<Option<CampaignSummary>, ApiError> {
+    pub fn cancel(&self, id: &str) -> Result<Option<Summary>, ApiError> {
         let Some(live) = self.registry.running(id) else {
             self.registry.store.delete(id)?;
             return Ok(None);
         };
         live.cancel.store(true, Ordering::SeqCst);
         if live.claim() {
-            self.registry.end(id, &live, CampaignStatus::Cancelled, None);
+            self.registry.end(id, &live, Status::Cancelled, None);
         } else {
             self.executor.cancel(id, live.clone());
         }

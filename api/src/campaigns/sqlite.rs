@@ -27,8 +27,10 @@ use ftc::campaign::{
     CHANNELS, WORST_CASES,
 };
 
-use super::model::{CampaignStatus, CampaignSummary, Progress};
-use super::store::{CampaignStore, Record, StoreError};
+use super::store::{CampaignStore, Record};
+use crate::jobs::model::{Progress, Status, Summary};
+use crate::jobs::sqlite::{count, decode, decode_optional, encode, is_damage};
+use crate::jobs::store::{int, JobStore, Kind, StoreError};
 
 /// Name of the database file in the data directory.
 pub const FILE: &str = "campaigns.sqlite";
@@ -97,44 +99,9 @@ pub struct SqliteStore {
     damaged: Mutex<BTreeSet<String>>,
 }
 
-fn backend(e: impl std::fmt::Display) -> StoreError {
-    StoreError::Backend(e.to_string())
-}
-
-impl From<rusqlite::Error> for StoreError {
-    fn from(e: rusqlite::Error) -> Self {
-        backend(e)
-    }
-}
-
-/// SQLite integers are `i64`; counts and indices are `usize`.
-pub(crate) fn int(n: usize) -> i64 {
-    i64::try_from(n).unwrap_or(i64::MAX)
-}
-
-/// The count in `column` of `row` (a stored count is never negative).
-pub(crate) fn count(row: &rusqlite::Row<'_>, column: usize) -> rusqlite::Result<usize> {
-    Ok(usize::try_from(row.get::<_, i64>(column)?).unwrap_or(0))
-}
-
-/// `value` as CBOR.
-fn encode(value: &impl serde::Serialize) -> rusqlite::Result<Vec<u8>> {
-    crate::cbor::encode(value).map_err(|e| rusqlite::Error::ToSqlConversionFailure(Box::new(e)))
-}
-
-/// The value of the CBOR in `column`.
-fn decode<T: serde::de::DeserializeOwned>(row: &rusqlite::Row<'_>, column: usize) -> rusqlite::Result<T> {
-    let bytes: Vec<u8> = row.get(column)?;
-    crate::cbor::decode(&bytes)
-        .map_err(|e| rusqlite::Error::FromSqlConversionFailure(column, rusqlite::types::Type::Blob, Box::new(e)))
-}
-
 /// The tally in `column` (none before the first case).
 fn tally(row: &rusqlite::Row<'_>, column: usize) -> rusqlite::Result<Tally> {
-    match row.get_ref(column)? {
-        rusqlite::types::ValueRef::Null => Ok(Tally::default()),
-        _ => decode(row, column),
-    }
+    Ok(decode_optional(row, column)?.unwrap_or_default())
 }
 
 /// Stores `case` of campaign `id` with its aggregate columns unless its index is stored; true when it was new.
@@ -176,11 +143,7 @@ impl SqliteStore {
                 file.display()
             ))
         };
-        let db = Connection::open(&file).and_then(|mut db| {
-            db.busy_timeout(std::time::Duration::from_secs(5))?;
-            db.pragma_update(None, "journal_mode", "WAL")?;
-            db.pragma_update(None, "synchronous", "NORMAL")?;
-            db.pragma_update(None, "foreign_keys", "ON")?;
+        let db = crate::jobs::sqlite::open(&file, |db| {
             let check: Vec<String> =
                 db.prepare("PRAGMA quick_check")?.query_map([], |row| row.get(0))?.collect::<Result<_, _>>()?;
             if check != ["ok"] {
@@ -202,7 +165,7 @@ impl SqliteStore {
                 tx.pragma_update(None, "user_version", VERSION)?;
                 tx.commit()?;
             }
-            Ok(db)
+            Ok(())
         });
         let db = db.map_err(|e| match e.sqlite_error_code() {
             Some(rusqlite::ErrorCode::DatabaseCorrupt | rusqlite::ErrorCode::NotADatabase) => damaged(e.to_string()),
@@ -240,26 +203,24 @@ impl SqliteStore {
 
     /// `e`, or that campaign `id` is damaged when what failed is decoding its stored values.
     fn reading(&self, id: &str, e: rusqlite::Error) -> StoreError {
-        match e {
-            rusqlite::Error::FromSqlConversionFailure(_, _, reason) => {
-                self.damaged_ids().insert(id.to_owned());
-                StoreError::Damaged { id: id.to_owned(), reason: reason.to_string() }
-            }
-            rusqlite::Error::InvalidColumnType(..) => {
-                self.damaged_ids().insert(id.to_owned());
-                StoreError::Damaged { id: id.to_owned(), reason: e.to_string() }
-            }
-            e => e.into(),
+        if !is_damage(&e) {
+            return e.into();
         }
+        self.damaged_ids().insert(id.to_owned());
+        let reason = match e {
+            rusqlite::Error::FromSqlConversionFailure(_, _, reason) => reason.to_string(),
+            e => e.to_string(),
+        };
+        StoreError::Damaged { kind: Kind::Campaign, id: id.to_owned(), reason }
     }
 
     const RECORD: &str = "SELECT id, spec, total, status, message, tally, dispatched FROM campaigns";
 
     fn record(row: &rusqlite::Row<'_>) -> rusqlite::Result<Record> {
         let status: String = row.get(3)?;
-        let summary = CampaignSummary {
+        let summary = Summary {
             id: row.get(0)?,
-            status: CampaignStatus::from_name(&status).unwrap_or(CampaignStatus::Failed),
+            status: Status::from_name(&status).unwrap_or(Status::Failed),
             progress: Progress { done: tally(row, 5)?.finished, total: count(row, 2)? },
             message: row.get(4)?,
         };
@@ -269,9 +230,21 @@ impl SqliteStore {
     /// Runs the update `sql` of campaign `id` (`?1`), or answers that there is none.
     fn update(&self, id: &str, sql: &str, values: impl rusqlite::Params) -> Result<(), StoreError> {
         match self.db().execute(sql, values)? {
-            0 => Err(StoreError::NotFound(id.to_owned())),
+            0 => Err(StoreError::not_found(Kind::Campaign, id)),
             _ => Ok(()),
         }
+    }
+}
+
+impl JobStore for SqliteStore {
+    /// The progress is the count of the stored cases.
+    fn set_status(&self, summary: &Summary) -> Result<(), StoreError> {
+        let Summary { id, status, message, .. } = summary;
+        self.update(
+            id,
+            "UPDATE campaigns SET status = ?2, message = ?3 WHERE id = ?1",
+            params![id, status.name(), message],
+        )
     }
 }
 
@@ -282,7 +255,7 @@ impl CampaignStore for SqliteStore {
         let tx = db.transaction()?;
         let stored = tx.query_row("SELECT COUNT(*) FROM campaigns", [], |row| count(row, 0))?;
         if stored >= max {
-            return Err(StoreError::Full { max });
+            return Err(StoreError::Full { kind: Kind::Campaign, max });
         }
         tx.execute(
             "INSERT INTO campaigns (id, spec, total, status) VALUES (?1, ?2, ?3, 'queued')",
@@ -290,14 +263,6 @@ impl CampaignStore for SqliteStore {
         )?;
         tx.commit()?;
         Ok(())
-    }
-
-    fn set_status(&self, id: &str, status: CampaignStatus, message: Option<&str>) -> Result<(), StoreError> {
-        self.update(
-            id,
-            "UPDATE campaigns SET status = ?2, message = ?3 WHERE id = ?1",
-            params![id, status.name(), message],
-        )
     }
 
     fn set_dispatched(&self, id: &str, dispatched: bool) -> Result<(), StoreError> {
@@ -310,7 +275,7 @@ impl CampaignStore for SqliteStore {
         let mut tally = tx
             .query_row("SELECT tally FROM campaigns WHERE id = ?1", [id], |row| tally(row, 0))
             .optional()?
-            .ok_or_else(|| StoreError::NotFound(id.to_owned()))?;
+            .ok_or_else(|| StoreError::not_found(Kind::Campaign, id))?;
         let mut added = 0;
         for case in cases {
             if insert_case(&tx, id, case)? {
@@ -327,10 +292,10 @@ impl CampaignStore for SqliteStore {
 
     fn get(&self, id: &str) -> Result<Record, StoreError> {
         let record = self.db().query_row(&format!("{} WHERE id = ?1", Self::RECORD), [id], Self::record).optional();
-        record.map_err(|e| self.reading(id, e))?.ok_or_else(|| StoreError::NotFound(id.to_owned()))
+        record.map_err(|e| self.reading(id, e))?.ok_or_else(|| StoreError::not_found(Kind::Campaign, id))
     }
 
-    fn list(&self, offset: usize, limit: usize) -> Result<(Vec<CampaignSummary>, usize), StoreError> {
+    fn list(&self, offset: usize, limit: usize) -> Result<(Vec<Summary>, usize), StoreError> {
         let db = self.db();
         let total = db.query_row("SELECT COUNT(*) FROM campaigns", [], |row| count(row, 0))?;
         let mut query =
@@ -340,9 +305,9 @@ impl CampaignStore for SqliteStore {
             let status: String = row.get(2)?;
             // A tally that does not decode leaves the campaign listed, as failed with no progress.
             let (done, readable) = tally(row, 4).map_or((0, false), |t| (t.finished, true));
-            let status = CampaignStatus::from_name(&status).filter(|_| readable).unwrap_or(CampaignStatus::Failed);
+            let status = Status::from_name(&status).filter(|_| readable).unwrap_or(Status::Failed);
             let message = if readable { row.get(3)? } else { Some("damaged in the store; delete it".to_owned()) };
-            Ok(CampaignSummary { id, status, progress: Progress { done, total: count(row, 1)? }, message })
+            Ok(Summary { id, status, progress: Progress { done, total: count(row, 1)? }, message })
         })?;
         Ok((rows.collect::<Result<_, _>>()?, total))
     }
@@ -368,7 +333,7 @@ impl CampaignStore for SqliteStore {
             .query_row("SELECT tally FROM campaigns WHERE id = ?1", [id], |row| tally(row, 0))
             .optional()
             .map_err(|e| self.reading(id, e))?
-            .ok_or_else(|| StoreError::NotFound(id.to_owned()))?;
+            .ok_or_else(|| StoreError::not_found(Kind::Campaign, id))?;
         let mut worst = db
             .prepare_cached("SELECT idx FROM cases WHERE campaign = ?1 ORDER BY success, badness DESC, idx LIMIT ?2")?;
         let worst_cases =
@@ -406,7 +371,7 @@ impl CampaignStore for SqliteStore {
 
     fn delete(&self, id: &str) -> Result<(), StoreError> {
         if self.db().execute("DELETE FROM campaigns WHERE id = ?1", [id])? == 0 {
-            return Err(StoreError::NotFound(id.to_owned()));
+            return Err(StoreError::not_found(Kind::Campaign, id));
         }
         self.damaged_ids().remove(id);
         Ok(())
@@ -420,6 +385,10 @@ impl CampaignStore for SqliteStore {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn set(store: &SqliteStore, id: &str, status: Status) -> Result<(), StoreError> {
+        store.set_status(&Summary { status, ..Summary::queued(id.to_owned(), 4) })
+    }
 
     fn spec() -> CampaignSpec {
         serde_json::from_str(
@@ -438,18 +407,16 @@ mod tests {
             let store = SqliteStore::open(dir.path()).unwrap();
             store.insert("a", &spec, 4, 2).unwrap();
             store.insert("b", &spec, 4, 2).unwrap();
-            assert!(matches!(store.insert("c", &spec, 4, 2), Err(StoreError::Full { max: 2 })));
-            store.set_status("a", CampaignStatus::Running, None).unwrap();
-            store.set_status("b", CampaignStatus::Completed, None).unwrap();
+            assert!(matches!(store.insert("c", &spec, 4, 2), Err(StoreError::Full { max: 2, .. })));
+            set(&store, "a", Status::Running).unwrap();
+            set(&store, "b", Status::Completed).unwrap();
             store.set_dispatched("a", true).unwrap();
             assert_eq!(store.add_cases("a", std::slice::from_ref(&case)).unwrap(), 1);
-            assert!(
-                matches!(store.set_status("z", CampaignStatus::Running, None), Err(StoreError::NotFound(id)) if id == "z")
-            );
+            assert!(matches!(set(&store, "z", Status::Running), Err(StoreError::NotFound { id, .. }) if id == "z"));
         }
         let store = SqliteStore::open(dir.path()).unwrap();
         let a = store.get("a").unwrap();
-        assert_eq!((a.summary.status, a.dispatched), (CampaignStatus::Running, true));
+        assert_eq!((a.summary.status, a.dispatched), (Status::Running, true));
         assert_eq!(a.summary.progress, Progress { done: 1, total: 4 });
         assert_eq!(a.spec, spec);
         assert_eq!(store.cases("a", 0, 10).unwrap(), [case], "bit for bit");
@@ -458,7 +425,7 @@ mod tests {
         let (page, total) = store.list(1, 10).unwrap();
         assert_eq!((page.len(), page[0].id.as_str(), total), (1, "b", 2));
         store.delete("a").unwrap();
-        assert!(matches!(store.get("a"), Err(StoreError::NotFound(_))));
+        assert!(matches!(store.get("a"), Err(StoreError::NotFound { .. })));
         assert!(store.cases("a", 0, 10).unwrap().is_empty(), "the cases go with their campaign");
     }
 
@@ -477,7 +444,7 @@ mod tests {
         assert_eq!(store.get("a").unwrap().summary.progress.done, 4);
         assert_eq!(store.cases("a", 1, 2).unwrap(), &cases[1..3]);
         assert_eq!(store.aggregates("a").unwrap(), Aggregates::of(&cases), "bit for bit");
-        assert!(matches!(store.add_cases("z", &cases), Err(StoreError::NotFound(_))));
+        assert!(matches!(store.add_cases("z", &cases), Err(StoreError::NotFound { .. })));
     }
 
     #[test]

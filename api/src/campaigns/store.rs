@@ -1,6 +1,6 @@
 //! The campaign store interface: campaigns, their finished cases by index and their
 //! aggregates, kept up to date as cases land. [`super::sqlite::SqliteStore`] is the
-//! embedded default; the errors are the store's own, the HTTP layer maps them.
+//! embedded default; the errors are the job stores' ([`StoreError`]), the HTTP layer maps them.
 //!
 //! Every method blocks (file or network I/O): async code calls them through `spawn_blocking`.
 
@@ -8,45 +8,24 @@ use std::collections::HashSet;
 
 use ftc::campaign::{Aggregates, CampaignSpec, CaseOutcome};
 
-use super::model::{CampaignStatus, CampaignSummary};
+use crate::jobs::model::Summary;
+use crate::jobs::store::{JobStore, StoreError};
 
 /// A stored campaign.
 #[derive(Debug, Clone)]
 pub struct Record {
     pub spec: CampaignSpec,
     /// Its status and progress (`done`: the finished cases stored).
-    pub summary: CampaignSummary,
+    pub summary: Summary,
     /// Whether every missing case was handed to the executor (a fleet's work queue holds
     /// them); a service that restarts re-sends the cases of a campaign that was not.
     pub dispatched: bool,
 }
 
-/// What a store operation can fail with.
-#[derive(Debug, thiserror::Error)]
-pub enum StoreError {
-    /// No campaign has this id.
-    #[error("no campaign `{0}`")]
-    NotFound(String),
-    /// The store holds `max` campaigns already.
-    #[error(
-        "the service stores at most {max} campaigns; delete finished ones (DELETE /v1/campaigns/{{id}}) to make room"
-    )]
-    Full { max: usize },
-    /// The document or a case of campaign `id` cannot be read back; the campaign can still be deleted.
-    #[error("campaign `{id}` is damaged in the store ({reason}); DELETE /v1/campaigns/{id} removes it")]
-    Damaged { id: String, reason: String },
-    /// The storage itself failed (disk, corrupt file, ...).
-    #[error("campaign store: {0}")]
-    Backend(String),
-}
-
 /// Campaigns and their cases.
-pub trait CampaignStore: Send + Sync + std::fmt::Debug {
+pub trait CampaignStore: JobStore {
     /// Stores a new queued campaign of `total` cases, unless `max` campaigns are stored already.
     fn insert(&self, id: &str, spec: &CampaignSpec, total: usize, max: usize) -> Result<(), StoreError>;
-
-    /// Sets the status (and the message, cleared when `None`) of campaign `id`.
-    fn set_status(&self, id: &str, status: CampaignStatus, message: Option<&str>) -> Result<(), StoreError>;
 
     /// Records whether the missing cases of campaign `id` are all handed to the executor.
     fn set_dispatched(&self, id: &str, dispatched: bool) -> Result<(), StoreError>;
@@ -61,7 +40,7 @@ pub trait CampaignStore: Send + Sync + std::fmt::Debug {
 
     /// The summaries of up to `limit` campaigns from position `offset`, oldest first, and how
     /// many are stored (a damaged campaign is listed too).
-    fn list(&self, offset: usize, limit: usize) -> Result<(Vec<CampaignSummary>, usize), StoreError>;
+    fn list(&self, offset: usize, limit: usize) -> Result<(Vec<Summary>, usize), StoreError>;
 
     /// The campaigns that are queued or running.
     fn active(&self) -> Result<Vec<Record>, StoreError>;

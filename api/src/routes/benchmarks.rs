@@ -13,8 +13,7 @@ use futures_util::stream::Stream;
 use ftc::ValidationError;
 
 use super::jobs::{self, ProgressEvent};
-use crate::benchmarks::model::{BenchmarkDetail, BenchmarkList, BenchmarkRequest};
-use crate::campaigns::model::CampaignSummary;
+use crate::benchmarks::model::{BenchmarkDetail, BenchmarkList, BenchmarkRequest, BenchmarkSummary};
 use crate::error::{ApiError, Problem};
 use crate::extract;
 use crate::openapi::{BodyProblems, NotFoundProblem, PagingProblem, UnauthorizedProblem};
@@ -53,7 +52,7 @@ impl FromRequest<AppState> for BenchmarkJson {
     tag = "benchmarks",
     request_body(content = BenchmarkRequest, content_type = "application/json"),
     responses(
-        (status = 202, description = "Stored and queued", body = CampaignSummary,
+        (status = 202, description = "Stored and queued", body = BenchmarkSummary,
             headers(("Location" = String, description = "The run: `/v1/benchmarks/{id}`"))),
         BodyProblems,
         (status = 422, description = "The request is invalid (`invalid-benchmark`, `field` names it) or the store is full (`limit`)", body = Problem, content_type = "application/problem+json"),
@@ -113,7 +112,7 @@ pub async fn list(
     tag = "benchmarks",
     params(("id" = String, Path, description = "Benchmark run id")),
     responses(
-        (status = 200, description = "`event: progress` / `event: end` with a CampaignSummary as `data`", content_type = "text/event-stream", body = ProgressEvent),
+        (status = 200, description = "`event: progress` / `event: end` with a BenchmarkSummary as `data`", content_type = "text/event-stream", body = ProgressEvent),
         NotFoundProblem,
     )
 )]
@@ -136,7 +135,7 @@ pub async fn events(
     tag = "benchmarks",
     params(("id" = String, Path, description = "Benchmark run id")),
     responses(
-        (status = 202, description = "Cancelling; the summary at the time of the request", body = CampaignSummary),
+        (status = 202, description = "Cancelling; the summary at the time of the request", body = BenchmarkSummary),
         (status = 204, description = "The stopped run and its report are removed"),
         NotFoundProblem,
         UnauthorizedProblem,

@@ -21,9 +21,10 @@ use super::{
     Failure, Fleet, UNLIMITED,
 };
 use crate::campaigns::executor::{Executor, ExecutorHealth, Job};
-use crate::campaigns::model::CampaignStatus;
 use crate::campaigns::registry::{LiveCampaign, Registry};
-use crate::campaigns::store::{Record, StoreError};
+use crate::campaigns::store::Record;
+use crate::jobs::model::{Status, Summary};
+use crate::jobs::store::StoreError;
 use crate::sync::lock;
 
 /// Pause between two tries of an operation on the server while it is unreachable.
@@ -85,7 +86,7 @@ impl Executor for FleetExecutor {
     /// Ends the campaign at once (results still arriving are dropped), then tells the
     /// workers, purges its pending batches and removes its document.
     fn cancel(&self, id: &str, live: Arc<LiveCampaign>) {
-        self.inner.registry.end(id, &live, CampaignStatus::Cancelled, None);
+        self.inner.registry.end(id, &live, Status::Cancelled, None);
         self.spawn(self.inner.clone().withdraw(id.to_owned()));
     }
 
@@ -98,7 +99,8 @@ impl Executor for FleetExecutor {
             let plan = match CampaignPlan::within(&spec, UNLIMITED) {
                 Ok(plan) => Arc::new(plan),
                 Err(e) => {
-                    let _ = self.inner.registry.store.set_status(&id, CampaignStatus::Failed, Some(&e.to_string()));
+                    let failed = Summary { status: Status::Failed, message: Some(e.to_string()), ..summary };
+                    let _ = self.inner.registry.store.set_status(&failed);
                     continue;
                 }
             };
@@ -207,7 +209,7 @@ impl Coordinator {
         let started = {
             let (id, live) = (id.clone(), live.clone());
             self.blocking(move |registry| {
-                if !registry.mark_running(&id, &live)? {
+                if !registry.mark_running(&live)? {
                     return Ok(None);
                 }
                 registry.store.set_dispatched(&id, false)?;
@@ -221,7 +223,7 @@ impl Coordinator {
             Err(e) => {
                 let message = Some(e.to_string());
                 let ended = self.blocking(move |registry| {
-                    registry.end(&id, &live, CampaignStatus::Failed, message);
+                    registry.end(&id, &live, Status::Failed, message);
                     Ok(())
                 });
                 return ended.await.unwrap_or_default();
@@ -282,7 +284,7 @@ impl Coordinator {
     /// Ends campaign `id`, whose every case is stored, and removes its document. Writes the
     /// store: call it off the runtime.
     fn complete(self: &Arc<Self>, id: &str, live: &Arc<LiveCampaign>) {
-        self.registry.end(id, live, CampaignStatus::Completed, None);
+        self.registry.end(id, live, Status::Completed, None);
         let documents = self.fleet.documents.clone();
         let id = id.to_owned();
         self.runtime.spawn(async move {

@@ -1,0 +1,13 @@
+//! Durable jobs: what campaigns ([`crate::campaigns`]) and benchmark runs
+//! ([`crate::benchmarks`]) share. A job is stored when it is posted, queued, run, followed
+//! through its published [`model::Summary`] and ended once with a final [`model::Status`].
+//!
+//! - [`model`]: statuses, progress and summaries (and the contract's names for them);
+//! - [`store`]: the one store error and the interface both stores share;
+//! - [`sqlite`]: what the embedded stores share (opening a file, CBOR columns, counts);
+//! - [`registry`]: the live jobs (queued or running) and how they end.
+
+pub mod model;
+pub mod registry;
+pub mod sqlite;
+pub mod store;
