@@ -44,9 +44,13 @@ pub struct Config {
     /// Folder with the packaged FMUs (`cargo run --release -p ftc-fmu` writes them to target/fmu).
     #[arg(long, env = "FTC_FMU_DIR", default_value = "target/fmu")]
     pub fmu_dir: PathBuf,
-    /// Folder of the campaign store (`campaigns.sqlite`), created when missing.
+    /// Folder of the job stores (`campaigns.sqlite`, `benchmarks.sqlite`), created when missing.
     #[arg(long, env = "FTC_DATA_DIR", default_value = "ftc-data")]
     pub data_dir: PathBuf,
+    /// Keep the durable jobs in this PostgreSQL database (`postgres://user:password@host:port/database`)
+    /// instead of the SQLite files of `--data-dir`. Prefer the variable to the option.
+    #[arg(long, env = "FTC_STORE", hide_env_values = true)]
+    pub store: Option<Secret>,
     /// Most cases one campaign may have (more: 422 `limit`); default 10,000, with `--nats` 1,000,000.
     #[arg(long, env = "FTC_MAX_CAMPAIGN_CASES")]
     pub max_campaign_cases: Option<usize>,

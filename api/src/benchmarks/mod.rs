@@ -10,6 +10,7 @@
 //! reruns repeat bit for bit, so its report is the one the first run would have written.
 
 pub mod model;
+pub mod postgres;
 pub mod sqlite;
 pub mod store;
 

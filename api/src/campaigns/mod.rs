@@ -11,6 +11,7 @@ pub mod executor;
 pub mod fleet;
 mod local_executor;
 pub mod model;
+pub mod postgres;
 pub mod registry;
 pub mod sqlite;
 pub mod store;

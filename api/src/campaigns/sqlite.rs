@@ -382,69 +382,16 @@ impl CampaignStore for SqliteStore {
     }
 }
 
+/// The SQLite store's own upgrades; what both stores do is `api/tests/job_stores.rs`.
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn set(store: &SqliteStore, id: &str, status: Status) -> Result<(), StoreError> {
-        store.set_status(&Summary { status, ..Summary::queued(id.to_owned(), 4) })
-    }
 
     fn spec() -> CampaignSpec {
         serde_json::from_str(
             r#"{"scenario": {"duration": 1}, "variations": [{"path": "/gains/zeta", "values": [50, -1, 40, 60]}]}"#,
         )
         .unwrap()
-    }
-
-    #[test]
-    fn a_reopened_store_keeps_campaigns_and_cases() {
-        let dir = tempfile::tempdir().unwrap();
-        let spec = spec();
-        let plan = ftc::campaign::CampaignPlan::new(&spec).unwrap();
-        let case = ftc::campaign::run_case(&plan, 1);
-        {
-            let store = SqliteStore::open(dir.path()).unwrap();
-            store.insert("a", &spec, 4, 2).unwrap();
-            store.insert("b", &spec, 4, 2).unwrap();
-            assert!(matches!(store.insert("c", &spec, 4, 2), Err(StoreError::Full { max: 2, .. })));
-            set(&store, "a", Status::Running).unwrap();
-            set(&store, "b", Status::Completed).unwrap();
-            store.set_dispatched("a", true).unwrap();
-            assert_eq!(store.add_cases("a", std::slice::from_ref(&case)).unwrap(), 1);
-            assert!(matches!(set(&store, "z", Status::Running), Err(StoreError::NotFound { id, .. }) if id == "z"));
-        }
-        let store = SqliteStore::open(dir.path()).unwrap();
-        let a = store.get("a").unwrap();
-        assert_eq!((a.summary.status, a.dispatched), (Status::Running, true));
-        assert_eq!(a.summary.progress, Progress { done: 1, total: 4 });
-        assert_eq!(a.spec, spec);
-        assert_eq!(store.cases("a", 0, 10).unwrap(), [case], "bit for bit");
-        assert_eq!(store.finished("a").unwrap(), HashSet::from([1]));
-        assert_eq!(store.active().unwrap().iter().map(|r| r.summary.id.as_str()).collect::<Vec<_>>(), ["a"]);
-        let (page, total) = store.list(1, 10).unwrap();
-        assert_eq!((page.len(), page[0].id.as_str(), total), (1, "b", 2));
-        store.delete("a").unwrap();
-        assert!(matches!(store.get("a"), Err(StoreError::NotFound { .. })));
-        assert!(store.cases("a", 0, 10).unwrap().is_empty(), "the cases go with their campaign");
-    }
-
-    #[test]
-    fn ingest_is_idempotent_and_the_aggregates_match_the_core() {
-        let dir = tempfile::tempdir().unwrap();
-        let store = SqliteStore::open(dir.path()).unwrap();
-        let spec = spec();
-        let plan = ftc::campaign::CampaignPlan::new(&spec).unwrap();
-        let cases = ftc::campaign::run(&plan, &[0, 1, 2, 3], Some(1), &Default::default(), |_| {});
-        store.insert("a", &spec, 4, 9).unwrap();
-        assert_eq!(store.aggregates("a").unwrap(), Aggregates::of(&[]));
-        assert_eq!(store.add_cases("a", &[cases[3].clone(), cases[1].clone()]).unwrap(), 2);
-        assert_eq!(store.add_cases("a", &cases).unwrap(), 2, "cases 1 and 3 arrive twice, are stored once");
-        assert_eq!(store.add_cases("a", &cases).unwrap(), 0);
-        assert_eq!(store.get("a").unwrap().summary.progress.done, 4);
-        assert_eq!(store.cases("a", 1, 2).unwrap(), &cases[1..3]);
-        assert_eq!(store.aggregates("a").unwrap(), Aggregates::of(&cases), "bit for bit");
-        assert!(matches!(store.add_cases("z", &cases), Err(StoreError::NotFound { .. })));
     }
 
     #[test]

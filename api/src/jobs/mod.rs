@@ -5,9 +5,11 @@
 //! - [`model`]: statuses, progress and summaries (and the contract's names for them);
 //! - [`store`]: the one store error and the interface both stores share;
 //! - [`sqlite`]: what the embedded stores share (opening a file, CBOR columns, counts);
+//! - [`postgres`]: what the PostgreSQL stores share (the pool, the versioned schema);
 //! - [`registry`]: the live jobs (queued or running) and how they end.
 
 pub mod model;
+pub mod postgres;
 pub mod registry;
 pub mod sqlite;
 pub mod store;

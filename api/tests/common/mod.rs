@@ -4,6 +4,7 @@
 
 pub mod fleet;
 pub mod hostile;
+pub mod postgres;
 
 use std::time::{Duration, Instant};
 
