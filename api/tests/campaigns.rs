@@ -6,7 +6,10 @@ mod common;
 use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
-use common::{campaign, create, events, kind, problem, progress_done, status_is, svg_texts, wait_for, Config, Server};
+use common::{
+    campaign, campaign_csv, create, events, kind, problem, progress_done, status_is, svg_texts, wait_for, Config,
+    Server,
+};
 use reqwest::StatusCode;
 use serde_json::Value;
 
@@ -90,13 +93,7 @@ async fn a_campaign_completes_with_the_cases_and_aggregates_of_the_core() {
     }
 
     // CSV: a header and one row per case, as the core writes them.
-    let response = server
-        .client
-        .get(server.url(&format!("/v1/campaigns/{id}")))
-        .header("accept", "text/csv")
-        .send()
-        .await
-        .unwrap();
+    let response = campaign_csv(&server, &id).await;
     assert_eq!(response.headers()["content-type"], "text/csv; charset=utf-8");
     let csv = response.text().await.unwrap();
     let mut core_csv = Vec::new();

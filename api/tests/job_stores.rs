@@ -94,7 +94,7 @@ fn a_reopened_store_keeps_campaigns_and_cases() {
         assert_eq!((a.summary.status, a.dispatched), (Status::Running, true), "{name}");
         assert_eq!(a.summary.progress, Progress { done: 1, total: 4 }, "{name}");
         assert_eq!(a.spec, spec, "{name}");
-        assert_eq!(store.cases("a", 0, 10).unwrap(), [case.clone()], "{name}: bit for bit");
+        assert_eq!(store.cases("a", 0, 10).unwrap(), std::slice::from_ref(&case), "{name}: bit for bit");
         assert_eq!(store.finished("a").unwrap(), HashSet::from([1]), "{name}");
         assert_eq!(store.active().unwrap().iter().map(|r| r.summary.id.as_str()).collect::<Vec<_>>(), ["a"], "{name}");
         let (page, total) = store.list(1, 10).unwrap();

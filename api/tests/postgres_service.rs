@@ -8,7 +8,7 @@ use reqwest::StatusCode;
 use serde_json::Value;
 
 use common::postgres::Cluster;
-use common::{campaign, create, status_is, wait_for, Config, Server};
+use common::{campaign, campaign_csv, create, status_is, wait_for, Config, Server};
 use ftc_api::config::Secret;
 
 /// 12 quick cases: a drawn fault onset, two controllers, a gain that makes some invalid.
@@ -23,13 +23,7 @@ async fn run(server: &Server) -> (String, Value, String) {
     let id = create(server, SMALL).await;
     let mut detail = wait_for(server, &id, status_is("completed")).await;
     detail.as_object_mut().unwrap().remove("id");
-    let response = server
-        .client
-        .get(server.url(&format!("/v1/campaigns/{id}")))
-        .header("accept", "text/csv")
-        .send()
-        .await
-        .unwrap();
+    let response = campaign_csv(server, &id).await;
     assert_eq!(response.status(), StatusCode::OK);
     (id, detail, response.text().await.unwrap())
 }

@@ -136,7 +136,7 @@ impl CampaignStore for PgCampaigns {
             let mut tally = self.tally(id, tally.ok_or_else(|| StoreError::not_found(Kind::Campaign, id))?)?;
             let mut added = 0;
             for case in cases {
-                if insert_case(&mut *tx, &sql, id, case).await? {
+                if insert_case(&mut tx, &sql, id, case).await? {
                     tally.add(case);
                     added += 1;
                 }

@@ -192,6 +192,11 @@ pub async fn create(server: &Server, spec: &str) -> String {
     id
 }
 
+/// `GET /v1/campaigns/{id}` as CSV.
+pub async fn campaign_csv(server: &Server, id: &str) -> Response {
+    server.client.get(server.url(&format!("/v1/campaigns/{id}"))).header("accept", "text/csv").send().await.unwrap()
+}
+
 pub async fn campaign(server: &Server, id: &str) -> Value {
     let response = server.get(&format!("/v1/campaigns/{id}?limit=1000")).await;
     assert_eq!(response.status(), StatusCode::OK);
