@@ -4,6 +4,7 @@
 
 pub mod fleet;
 pub mod hostile;
+pub mod postgres;
 
 use std::time::{Duration, Instant};
 
@@ -189,6 +190,11 @@ pub async fn create(server: &Server, spec: &str) -> String {
     assert_eq!(body["status"], "queued");
     assert_eq!(body["progress"]["done"], 0);
     id
+}
+
+/// `GET /v1/campaigns/{id}` as CSV.
+pub async fn campaign_csv(server: &Server, id: &str) -> Response {
+    server.client.get(server.url(&format!("/v1/campaigns/{id}"))).header("accept", "text/csv").send().await.unwrap()
 }
 
 pub async fn campaign(server: &Server, id: &str) -> Value {
