@@ -20,7 +20,8 @@ use arrow_ipc::writer::{
 };
 use arrow_schema::{ArrowError, DataType, Field, Schema, SchemaRef};
 
-use crate::result::{Cancelled, RunSummary, SampleSink, SimResult, Units, SIGNALS};
+use crate::channels::{in_force, with_channels, UAV};
+use crate::result::{signal_table, Cancelled, RunSummary, SampleSink, SimResult, Units, SIGNALS};
 
 /// Media type of an Arrow IPC stream.
 pub const MEDIA_TYPE: &str = "application/vnd.apache.arrow.stream";
@@ -31,7 +32,8 @@ pub const BATCH_ROWS: usize = 8192;
 /// Number of columns: `time` and the signals.
 const COLUMNS: usize = SIGNALS.len() + 1;
 
-/// The schema of a result stream.
+/// The schema of a result stream, its signals named after the plant's channels in force
+/// ([`crate::channels::with_channels`]).
 pub fn schema() -> Schema {
     let field = |name: &str, unit: &str, description: &str| {
         Field::new(name, DataType::Float64, false).with_metadata(HashMap::from([
@@ -40,10 +42,14 @@ pub fn schema() -> Schema {
         ]))
     };
     let fields: Vec<Field> = std::iter::once(field("time", "s", "sample time"))
-        .chain(SIGNALS.iter().map(|(n, u, d)| field(n, u, d)))
+        .chain(signal_table(in_force()).iter().map(|s| field(&s.name, s.unit, &s.description)))
         .collect();
     let units = serde_json::to_string(&Units).expect("units serialize");
-    Schema::new(fields).with_metadata(HashMap::from([("units".to_owned(), units)]))
+    let mut metadata = HashMap::from([("units".to_owned(), units)]);
+    if in_force() != &UAV {
+        metadata.insert("plant".to_owned(), in_force().plant.to_owned());
+    }
+    Schema::new(fields).with_metadata(metadata)
 }
 
 /// The custom metadata of the last batch: the run's summary.
@@ -136,17 +142,19 @@ impl<W: Write> SampleSink for ArrowSink<W> {
 /// Writes a whole result as an Arrow IPC stream (the same bytes as a run streamed
 /// through [`ArrowSink`]).
 pub fn write_result<W: Write>(result: &SimResult, out: W) -> Result<W, ArrowError> {
-    let mut sink = ArrowSink::new(out)?;
-    for (i, t) in result.time.iter().enumerate() {
-        let mut values = [0.0; SIGNALS.len()];
-        for (v, (name, ..)) in values.iter_mut().zip(SIGNALS) {
-            *v = result.signals.get(name).expect("every signal is recorded")[i];
+    with_channels(result.plant, || {
+        let mut sink = ArrowSink::new(out)?;
+        for (i, t) in result.time.iter().enumerate() {
+            let mut values = [0.0; SIGNALS.len()];
+            for (j, v) in values.iter_mut().enumerate() {
+                *v = result.signals.column(j)[i];
+            }
+            if sink.sample(*t, &values).is_err() {
+                return Err(sink.error.take().expect("a sink refuses a sample only after a write error"));
+            }
         }
-        if sink.sample(*t, &values).is_err() {
-            return Err(sink.error.take().expect("a sink refuses a sample only after a write error"));
-        }
-    }
-    sink.finish(&result.summary())
+        sink.finish(&result.summary())
+    })
 }
 
 /// Writes `batch` as a record batch message whose custom metadata is `metadata`

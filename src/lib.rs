@@ -46,8 +46,8 @@ pub mod simulation;
 
 // Each module by its short path too (`ftc::plant`, `ftc::scenario`): the folders show the
 // layers, the paths stay those other crates use.
-pub use documents::{document, error, faults, noise, preset, scenario, signal};
-pub use model::{channels, controller, design, fdi, gains, governor, math, observer, plant, reference, uav};
+pub use documents::{document, error, faults, noise, plants, preset, scenario, signal};
+pub use model::{channels, controller, design, fdi, gains, governor, math, observer, plant, quadrotor, reference, uav};
 pub use simulation::{adaptive, cosim, dop853, dopri5, engine, exponential, metrics, mission, result, rk4, rosenbrock};
 
 pub use controller::ControllerKind;

@@ -284,7 +284,7 @@ fn controls_show_commands_in_kn_and_deg_with_limits() {
     ys.dedup();
     assert_eq!(ys.len(), 3, "{ys:?}");
     let limits = [axes[0].1.at(ys[0]), axes[1].1.at(ys[1]), axes[1].1.at(ys[2])];
-    let (t_max, n_max) = (scenario.plant.t_max * 1e-3, scenario.plant.n_max);
+    let (t_max, n_max) = (scenario.plant.uav().unwrap().t_max * 1e-3, scenario.plant.uav().unwrap().n_max);
     for (drawn, expected) in limits.into_iter().zip([t_max, n_max, -n_max]) {
         assert!((drawn - expected).abs() < 0.05 * n_max, "limit drawn at {drawn}, expected {expected}");
     }

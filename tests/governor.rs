@@ -82,7 +82,7 @@ fn t2_severe_faults_flown_within_the_targets_at_a_price() {
 fn the_robust_governed_preset_flies_its_severe_faults_at_a_price_and_flags_them() {
     // Preset `robust-governed`: sigma_T, sigma_n, sigma_mu each to 0.4 at 10, 20 and 30 s.
     let s = Scenario { output_interval: 0.01, ..Scenario::preset("robust-governed").unwrap() };
-    assert!(s.gains.governor && s.plant.saturate);
+    assert!(s.gains.governor && s.plant.saturates());
     let r = simulate(&s);
     assert_eq!(r.status, Status::Completed);
     let (m, e) = (&r.metrics, &r.metrics.rms_error);

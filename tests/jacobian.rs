@@ -6,6 +6,7 @@ use ftc::controller::{ControllerState, CONTROLLER_STATES};
 use ftc::cosim::{ControllerUnit, PlantUnit, CONTROLLER_KNOWNS, CONTROLLER_UNKNOWNS, PLANT_KNOWNS};
 use ftc::engine::{units, ClosedLoopSystem, CLOSED_LOOP_DIM};
 use ftc::rk4;
+use ftc::uav::Uav;
 use ftc::Scenario;
 use nalgebra::{DMatrix, DVector, SVector, Vector3};
 
@@ -53,7 +54,7 @@ fn check_along(scenario: &str, every: f64) -> usize {
 /// [`check_along`] with the plant's actuator bias input held at `bias`.
 fn check_biased(scenario: &str, every: f64, bias: Vector3<f64>) -> usize {
     let s = Scenario::from_json_str(scenario).unwrap();
-    let (mut plant, mut ctrl) = units(&s);
+    let (mut plant, mut ctrl) = units(uav(&s), &s);
     let h = 1e-3;
     let (mut checked, steps) = (0, (s.duration / h).round() as usize);
     let every = (every / h).round() as usize;
@@ -95,7 +96,8 @@ fn plant_jacobian_with_an_actuator_stuck_and_a_bias() {
     let s = r#"{"preset": "robust", "duration": 12, "actuator_faults": {"n": {"stuck_at": 4.5}}}"#;
     let bias = Vector3::new(2000.0, 0.0, 0.01);
     assert!(check_biased(s, 1.5, bias) >= 7);
-    let (mut plant, _) = units(&Scenario::from_json_str(s).unwrap());
+    let s = Scenario::from_json_str(s).unwrap();
+    let (mut plant, _) = units(uav(&s), &s);
     plant.bias = bias;
     for _ in 0..5000 {
         plant.do_step(1e-3).unwrap();
@@ -110,11 +112,12 @@ fn plant_jacobian_with_an_actuator_stuck_and_a_bias() {
 #[test]
 fn references_enter_only_without_built_in_ones() {
     let s = Scenario::from_json_str("{}").unwrap();
-    let (_, ctrl) = units(&s);
+    let (_, ctrl) = units(uav(&s), &s);
     let jac = ctrl.jacobian().unwrap();
     // The unit from the scenario has built-in references: its r inputs are ignored.
     assert!(jac.columns(CONTROLLER_STATES + 3, 3).iter().all(|&v| v == 0.0));
-    let held = ControllerUnit::new(s.plant, s.controller, &s.gains, Vector3::new(300.0, 0.0, 0.0), 1e-3, None);
+    let held =
+        ControllerUnit::new(*s.plant.uav().unwrap(), s.controller, &s.gains, Vector3::new(300.0, 0.0, 0.0), 1e-3, None);
     let jac = held.jacobian().unwrap();
     // r_chi drives chi_m' = -chi_m + r_chi (row 3 + 13) with slope 1.
     assert_eq!(jac[(3 + 13, CONTROLLER_STATES + 5)], 1.0);
@@ -127,7 +130,7 @@ fn references_enter_only_without_built_in_ones() {
 /// 8.5833e-2, 8.5842e-2, 8.58373e-2, 8.58371e-2 for h = 1e-4 .. 1e-8; exact 8.58372e-2).
 fn check_closed_loop(scenario: &str) -> usize {
     let s = Scenario::from_json_str(scenario).unwrap();
-    let (lp, mut y) = ClosedLoopSystem::new(&s);
+    let (lp, mut y) = ClosedLoopSystem::new(uav(&s), &s);
     let h = 1e-3;
     let mut checked = 0;
     for k in 0..(s.duration / h).round() as usize {
@@ -157,4 +160,9 @@ fn check_closed_loop(scenario: &str) -> usize {
 fn closed_loop_jacobian_matches_central_differences() {
     assert_eq!(check_closed_loop("{}"), 29);
     assert_eq!(check_closed_loop(r#"{"preset": "robust", "duration": 30}"#), 14);
+}
+
+/// The scenario's UAV.
+fn uav(s: &Scenario) -> Uav {
+    Uav::new(*s.plant.uav().expect("a UAV scenario"))
 }

@@ -176,10 +176,11 @@ fn the_robust_command_stays_within_the_limits() {
     let r = simulate(&s);
     assert_eq!(r.status, Status::Completed);
     let column = |name| r.signals.get(name).unwrap();
-    assert!(column("T").iter().all(|t| (0.0..=s.plant.t_max).contains(t)));
-    assert!(column("n").iter().all(|n| n.abs() <= s.plant.n_max));
-    assert!(column("mu").iter().all(|mu| mu.abs() <= s.plant.mu_max));
-    assert!(column("T").contains(&s.plant.t_max) && column("mu").iter().any(|mu| mu.abs() == s.plant.mu_max));
+    let uav = s.plant.uav().unwrap();
+    assert!(column("T").iter().all(|t| (0.0..=uav.t_max).contains(t)));
+    assert!(column("n").iter().all(|n| n.abs() <= uav.n_max));
+    assert!(column("mu").iter().all(|mu| mu.abs() <= uav.mu_max));
+    assert!(column("T").contains(&uav.t_max) && column("mu").iter().any(|mu| mu.abs() == uav.mu_max));
     assert!(r.metrics.saturation.t > 0.5 && r.metrics.saturation.mu > 0.1, "{:?}", r.metrics.saturation);
     // The estimates learn from the delivered command: unbiased while saturated.
     assert!(

@@ -15,6 +15,8 @@ use crate::cosim::{ControllerUnit, PlantUnit};
 use crate::engine::grid_time;
 use crate::faults::{Actuators, SensorBias};
 use crate::noise::MeasurementNoise;
+use crate::plant::Plant;
+use crate::plants;
 use crate::scenario::Scenario;
 
 /// The exogenous inputs of a case on its communication grid.
@@ -117,10 +119,24 @@ pub struct Flight {
 /// Flies scenario `s` (its controller and gains, sampled at its `comm_step`; its
 /// actuators' stuck times) on `inputs`.
 pub fn fly(s: &Scenario, inputs: &CaseInputs) -> Flight {
+    s.plant.fly(FlyCase(s, inputs))
+}
+
+/// [`fly`] with the scenario's plant.
+struct FlyCase<'a>(&'a Scenario, &'a CaseInputs);
+
+impl plants::Flight for FlyCase<'_> {
+    type Output = Flight;
+    fn fly<P: Plant>(self, model: P) -> Flight {
+        fly_plant(model, self.0, self.1)
+    }
+}
+
+fn fly_plant<P: Plant>(model: P, s: &Scenario, inputs: &CaseInputs) -> Flight {
     let x0 = Vector3::from(s.initial);
     let stuck = Actuators::new(&s.actuator_faults).stuck().clone();
-    let mut plant = PlantUnit::new(s.plant, x0, s.step, None).with_stuck(stuck);
-    let mut ctrl = ControllerUnit::new(s.plant, s.controller, &s.gains, x0, s.step, None);
+    let mut ctrl = ControllerUnit::of(model.clone(), s.controller, &s.gains, x0, s.step, None);
+    let mut plant = PlantUnit::of(model, x0, s.step, None).with_stuck(stuck);
     let n = inputs.time.len();
     let mut flight =
         Flight { sigma_hat: Some(Vec::with_capacity(n)), flags: Some(Vec::with_capacity(n)), ..Flight::default() };

@@ -21,10 +21,11 @@ use crate::campaign::Success;
 use crate::channels::Actuator;
 use crate::gains::Gains;
 use crate::metrics::{Detection, Metrics, MetricsAccumulator, PerActuator, PerState};
+use crate::plant::Plant;
+use crate::plants;
 use crate::reference::ReferenceModel;
 use crate::rk4;
 use crate::scenario::Scenario;
-use crate::uav::Uav;
 
 /// The true loss of effectiveness `1 - sigma` at or above which (to 1e-12) the benchmark
 /// counts an actuator as faulty when it scores fault flags: the default rule's threshold
@@ -48,13 +49,23 @@ pub struct FlightScore {
     pub flags: bool,
 }
 
+/// Per command of a flight, which channels sit at a limit of the scenario's plant.
+struct AtLimit<'a>(&'a [Vector3<f64>]);
+
+impl plants::Flight for AtLimit<'_> {
+    type Output = Vec<[bool; 3]>;
+    fn fly<P: Plant>(self, plant: P) -> Self::Output {
+        self.0.iter().map(|u| plant.at_limit(u)).collect()
+    }
+}
+
 /// Scores `flight` of the case scenario `s` (its reference, initial state, command
 /// limits and `step`) against the case's `success` criterion.
 pub fn score_flight(s: &Scenario, flight: &Flight, success: &Success) -> FlightScore {
     let model = ReferenceModel::new(Gains::default().a_v);
     let x0 = Vector3::from(s.initial);
     let mut reference = ReferenceModel::initial(&x0);
-    let uav = Uav::new(s.plant);
+    let at_limit = s.plant.fly(AtLimit(&flight.u));
     // To rounding, so that the paper's sigma_mu = 0.8 is the loss of 0.2 it is meant to be
     // (1 - 0.8 is 0.19999999999999996, which `ftc simulate`'s metrics count as healthy).
     let mut acc = MetricsAccumulator::new(FAULT_THRESHOLD - 1e-12);
@@ -65,7 +76,7 @@ pub fn score_flight(s: &Scenario, flight: &Flight, success: &Success) -> FlightS
         let t = flight.time[k];
         let sigma_hat = flight.sigma_hat.as_ref().map_or(ones, |s| s[k]);
         acc.push(t, &(flight.x[k] - ReferenceModel::output(&reference)), &flight.sigma[k], &sigma_hat);
-        acc.push_limits(t, uav.at_limit(&flight.u[k]));
+        acc.push_limits(t, at_limit[k]);
         if let Some(flags) = &flight.flags {
             acc.push_flags(t, &flight.sigma[k], flags[k]);
         }

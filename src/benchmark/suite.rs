@@ -198,7 +198,7 @@ mod tests {
         assert_eq!(plan.len(), 10);
         assert_eq!(severe.indices(&plan, true), 0..1);
         let s = plan.case(3).scenario.unwrap();
-        assert!(s.plant.saturate && s.gains.m_max == Some(0.3));
+        assert!(s.plant.saturates() && s.gains.m_max == Some(0.3));
         let level = s.faults.n.at(59.0);
         assert!((0.2..0.5).contains(&level), "{level}");
         // Version 2 keeps version 1's cases as they were, and adds the other fault kinds.

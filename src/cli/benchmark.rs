@@ -141,7 +141,7 @@ fn write_inputs(suite: &Suite, cases: &[&benchmark::SuiteCase], args: &Benchmark
         manifest.push(json!({
             "case": case, "index": index, "inputs": format!("inputs/{file}"), "flight": file,
             "duration": scenario.duration, "comm_step": scenario.comm_step, "step": scenario.step,
-            "initial": scenario.initial, "saturate": scenario.plant.saturate,
+            "initial": scenario.initial, "saturate": scenario.plant.saturates(),
             "stuck_at": {"T": faults.t.stuck_at, "n": faults.n.stuck_at, "mu": faults.mu.stuck_at},
         }));
     }

@@ -3,6 +3,7 @@
 mod benchmark;
 mod campaign;
 mod input;
+mod plants;
 mod plot;
 mod presets;
 mod scenario_args;
@@ -52,6 +53,12 @@ enum Command {
         /// Print this preset as a complete scenario document.
         name: Option<String>,
     },
+    /// List the built-in plants, or print one as a document: its states and actuators
+    /// (names, units) and its parameters with their defaults.
+    Plants {
+        /// Print this plant.
+        name: Option<String>,
+    },
 }
 
 impl Cli {
@@ -60,6 +67,7 @@ impl Cli {
         let outcome = match &self.command {
             Command::Simulate(args) => simulate::run(args),
             Command::Presets { name } => presets::run(name.as_deref()),
+            Command::Plants { name } => plants::run(name.as_deref()),
             Command::Campaign(args) => campaign::run(args),
             Command::Plot(args) => plot::run(args),
             Command::Benchmark(args) => benchmark::run(args),

@@ -38,6 +38,10 @@ pub struct ScenarioArgs {
     /// Preset the scenario starts from (see `ftc presets`).
     #[arg(long)]
     preset: Option<String>,
+    /// The built-in plant to fly (see `ftc plants`) with its default parameters; without
+    /// --preset the preset of the plant's name (`quadrotor`), if there is one.
+    #[arg(long)]
+    plant: Option<String>,
     /// Scenario document (JSON, SPEC section 8); `-` reads standard input.
     #[arg(long, value_name = "FILE|-")]
     scenario: Option<PathBuf>,
@@ -85,6 +89,14 @@ impl ScenarioArgs {
             None => Map::new(),
             Some(path) => read_object(path, "a scenario")?,
         };
+        if let Some(plant) = &self.plant {
+            let has_preset = self.preset.is_some() || doc.contains_key("preset");
+            if !has_preset && ftc::preset::names().contains(&plant.as_str()) {
+                doc.insert("preset".into(), plant.as_str().into());
+            } else {
+                doc.insert("plant".into(), serde_json::json!({ "name": plant }));
+            }
+        }
         let mut set = |key: &str, value: Value| {
             doc.insert(key.to_owned(), value);
         };

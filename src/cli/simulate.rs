@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 use clap::ValueEnum;
 
+use ftc::channels::with_channels;
 use ftc::result::RunSummary;
 use ftc::Status;
 
@@ -40,12 +41,12 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, String> {
     };
     let mut out = io::BufWriter::new(out);
     let summary = match args.format {
-        Format::Arrow => {
+        Format::Arrow => with_channels(scenario.plant.channels(), || {
             let mut sink = ftc::arrow::ArrowSink::new(&mut out).map_err(|e| e.to_string())?;
             let summary = ftc::engine::run(&scenario, &mut sink).map_err(|e| e.to_string())?;
             sink.finish(&summary).map_err(|e| e.to_string())?;
-            summary
-        }
+            Ok::<_, String>(summary)
+        })?,
         Format::Json | Format::Csv => {
             let result = ftc::simulate(&scenario);
             if matches!(args.format, Format::Csv) {
@@ -57,20 +58,25 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, String> {
         }
     };
     out.flush().map_err(|e| e.to_string())?;
-    report(&summary);
+    with_channels(scenario.plant.channels(), || report(&summary));
     Ok(ExitCode::SUCCESS)
 }
 
-/// One line on standard error: the metrics of a completed run, or where it diverged.
+/// One line on standard error: the metrics of a completed run (in the display units of the
+/// plant's channels in force), or where it diverged.
 fn report(result: &RunSummary) {
     let rms = &result.metrics.rms_error;
     match result.status {
-        Status::Completed => eprintln!(
-            "completed: RMS e_V {:.3e} m/s, e_gamma {:.3e} deg, e_chi {:.3e} deg",
-            rms.v,
-            rms.gamma.to_degrees(),
-            rms.chi.to_degrees()
-        ),
+        Status::Completed => {
+            let errors: Vec<String> = rms
+                .iter()
+                .map(|(state, e)| {
+                    let (unit, scale) = state.info().display();
+                    format!("e_{} {:.3e} {unit}", state.name(), e * scale)
+                })
+                .collect();
+            eprintln!("completed: RMS {}", errors.join(", "))
+        }
         Status::Diverged => eprintln!(
             "diverged at t = {} s: {}",
             result.diverged_at.unwrap_or_default(),

@@ -7,7 +7,9 @@
 
 use serde_json::{Map, Value};
 
+use crate::channels::with_channels;
 use crate::error::ValidationError;
+use crate::plants::BuiltIn;
 use crate::preset;
 use crate::scenario::Scenario;
 
@@ -55,10 +57,14 @@ impl Scenario {
     }
 
     /// Type-checks and validates a complete document (see [`Scenario::complete`]).
+    /// The plant is read first: its channels name the other sections.
     pub fn from_complete(document: Map<String, Value>) -> Result<Self, ValidationError> {
-        let scenario: Scenario = serde_path_to_error::deserialize(Value::Object(document)).map_err(|e| {
-            let field = pointer(e.path());
-            ValidationError::new(&field, e.into_inner().to_string())
+        let plant = BuiltIn::from_value(document.get("plant").cloned().unwrap_or(Value::Object(Map::new())))?;
+        let scenario: Scenario = with_channels(plant.channels(), || {
+            serde_path_to_error::deserialize(Value::Object(document)).map_err(|e| {
+                let field = pointer(e.path());
+                ValidationError::new(&field, e.into_inner().to_string())
+            })
         })?;
         scenario.validate()?;
         Ok(scenario)
@@ -71,6 +77,10 @@ fn merge(base: &mut Map<String, Value>, doc: Map<String, Value>) -> Result<(), V
         let Some(slot) = base.get_mut(&key) else {
             return Err(unknown_field(&format!("/{key}"), base));
         };
+        if key == "plant" && names_another_plant(slot, &value) {
+            *slot = value;
+            continue;
+        }
         match (SECTIONS.contains(&key.as_str()), slot, value) {
             (true, Value::Object(section), Value::Object(entries)) => {
                 for (k, v) in entries {
@@ -84,6 +94,13 @@ fn merge(base: &mut Map<String, Value>, doc: Map<String, Value>) -> Result<(), V
         }
     }
     Ok(())
+}
+
+/// Whether the `plant` section `doc` names another plant than `base` (no name: the UAV):
+/// then it stands whole, its missing parameters the plant's defaults.
+fn names_another_plant(base: &Value, doc: &Value) -> bool {
+    let name = |v: &Value| v.get("name").cloned().unwrap_or_else(|| "uav".into());
+    doc.get("name").is_some() && name(base) != name(doc)
 }
 
 fn unknown_field(field: &str, known: &Map<String, Value>) -> ValidationError {
@@ -125,8 +142,8 @@ mod tests {
     fn sections_merge_key_by_key() {
         let s = Scenario::from_json_str(r#"{"controller": "baseline", "plant": {"W": 142392.15}, "gains": {"m_max": 0.3}, "faults": {"n": {"constant": 0.5}}}"#).unwrap();
         assert_eq!(s.controller, ControllerKind::Baseline);
-        assert_eq!(s.plant.w, 142392.15);
-        assert_eq!(s.plant.rho, 1.2251, "other plant fields come from the preset");
+        assert_eq!(s.plant.uav().unwrap().w, 142392.15);
+        assert_eq!(s.plant.uav().unwrap().rho, 1.2251, "other plant fields come from the preset");
         assert_eq!(s.gains.m_max, Some(0.3));
         assert_eq!(s.faults.n, Signal::Constant(0.5));
         assert_eq!(s.faults.t, Scenario::preset("paper").unwrap().faults.t);

@@ -7,6 +7,7 @@ pub mod document;
 pub mod error;
 pub mod faults;
 pub mod noise;
+pub mod plants;
 pub mod preset;
 pub mod scenario;
 pub mod signal;

@@ -12,7 +12,11 @@ use nalgebra::Vector3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution as _, StandardNormal};
-use serde::{Deserialize, Serialize};
+use std::fmt;
+
+use serde::de::{self, MapAccess, Visitor};
+use serde::ser::SerializeMap;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::channels::State;
 use crate::error::ValidationError;
@@ -29,18 +33,23 @@ pub struct ChannelNoise {
     pub bias: f64,
 }
 
-/// The scenario's `noise` section: per measured state, the seed and the draw rate.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// The scenario's `noise` section: per measured state (named as the plant's states in
+/// force, [`crate::channels::with_channels`]; the UAV's `V`, `gamma`, `chi`), the seed and
+/// the draw rate; every entry optional.
+#[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-#[serde(deny_unknown_fields, default)]
 pub struct Noise {
-    #[serde(rename = "V")]
+    #[cfg_attr(feature = "openapi", schema(rename = "V", required = false))]
     pub v: ChannelNoise,
+    #[cfg_attr(feature = "openapi", schema(required = false))]
     pub gamma: ChannelNoise,
+    #[cfg_attr(feature = "openapi", schema(required = false))]
     pub chi: ChannelNoise,
     /// Seed of the ChaCha8 draws.
+    #[cfg_attr(feature = "openapi", schema(required = false))]
     pub seed: u64,
     /// Draws per second (Hz); each is held until the next.
+    #[cfg_attr(feature = "openapi", schema(required = false))]
     pub rate: f64,
 }
 
@@ -57,7 +66,59 @@ impl Default for Noise {
     }
 }
 
+impl Serialize for Noise {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(5))?;
+        for (state, channel) in State::ALL.iter().zip(self.channels()) {
+            map.serialize_entry(state.name(), &channel)?;
+        }
+        map.serialize_entry("seed", &self.seed)?;
+        map.serialize_entry("rate", &self.rate)?;
+        map.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for Noise {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct NoiseVisitor;
+        impl<'de> Visitor<'de> for NoiseVisitor {
+            type Value = Noise;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("the noise per measured state, `seed` and `rate`")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Noise, A::Error> {
+                let mut noise = Noise::default();
+                while let Some(key) = map.next_key::<std::borrow::Cow<'de, str>>()? {
+                    match (key.as_ref(), State::named(&key)) {
+                        (_, Some(state)) => *noise.channels_mut()[state.index()] = map.next_value()?,
+                        ("seed", None) => noise.seed = map.next_value()?,
+                        ("rate", None) => noise.rate = map.next_value()?,
+                        _ => {
+                            let known: Vec<String> = State::ALL
+                                .iter()
+                                .map(|s| s.name())
+                                .chain(["seed", "rate"])
+                                .map(|n| format!("`{n}`"))
+                                .collect();
+                            return Err(de::Error::custom(format!(
+                                "unknown field `{key}`, expected one of {}",
+                                known.join(", ")
+                            )));
+                        }
+                    }
+                }
+                Ok(noise)
+            }
+        }
+        deserializer.deserialize_map(NoiseVisitor)
+    }
+}
+
 impl Noise {
+    fn channels_mut(&mut self) -> [&mut ChannelNoise; 3] {
+        [&mut self.v, &mut self.gamma, &mut self.chi]
+    }
+
     fn channels(&self) -> [ChannelNoise; 3] {
         [self.v, self.gamma, self.chi]
     }

@@ -8,6 +8,8 @@ use crate::design::Design;
 use crate::faults::{ActuatorFaults, SensorFaults};
 use crate::gains::Gains;
 use crate::noise::Noise;
+use crate::plants::BuiltIn;
+use crate::quadrotor::QuadrotorParams;
 use crate::scenario::{Mode, Scenario, Solver, DEFAULT_ATOL, DEFAULT_RTOL};
 use crate::signal::{Signal, Sine};
 use crate::uav::UavParams;
@@ -16,13 +18,15 @@ use crate::uav::UavParams;
 pub const DEFAULT: &str = "paper";
 
 /// Every preset with a one-line description.
-pub const PRESETS: [(&str, &str); 6] = [
+pub const PRESETS: [(&str, &str); 8] = [
     ("paper", "Section 4 of the paper: faults on all three actuators, continuous mode, RK4 at 1 ms"),
     ("paper-sampled", "the paper's scenario as a Gauss-Seidel co-simulation of the two units at 1 ms"),
     ("paper-sampled-bounded", "co-simulation at 10 ms with the sliding gain bounded (m_max = 0.3)"),
     ("nominal", "the paper's references without faults or disturbance"),
     ("robust", "the paper's scenario flown by the robust design (bounded m, command limits with anti-windup, actuator saturation on)"),
     ("robust-governed", "past the aircraft's limits: severe faults of T2's range (σT, σn, σμ each to 0.4 at 10, 20 and 30 s) flown by the robust design with the reference governor on; the figures show the fault flags and the governed reference"),
+    ("quadrotor", "the Crazyflie 2.0 quadrotor flies a survey pattern with climbs (velocity references) through a damaged propeller (σT to 0.75 at 10 s) and degraded roll and pitch (σφ 0.6 at 20 s, σθ 0.8 at 30 s)"),
+    ("quadrotor-robust", "the quadrotor preset flown by the robust design (bounded m, command limits with anti-windup, actuator saturation on)"),
 ];
 
 pub fn names() -> Vec<&'static str> {
@@ -80,7 +84,7 @@ fn paper() -> Scenario {
         atol: DEFAULT_ATOL,
         comm_step: 0.001,
         output_interval: 0.001,
-        plant: UavParams::default(),
+        plant: BuiltIn::Uav(UavParams::default()),
         initial: PerState { v: 300.0, gamma: 0.0, chi: 0.0 },
         reference: paper_reference(),
         faults: paper_faults(),
@@ -94,7 +98,108 @@ fn paper() -> Scenario {
 
 /// `base` flown by the robust design with the actuators saturating.
 fn robust(base: Scenario) -> Scenario {
-    Scenario { plant: UavParams { saturate: true, ..base.plant }, gains: Design::Robust.gains(), ..base }
+    Scenario {
+        plant: BuiltIn::Uav(UavParams { saturate: true, ..UavParams::default() }),
+        gains: Design::Robust.gains(),
+        ..base
+    }
+}
+
+/// The quadrotor's survey (`docs/plants.md`): legs along x at 2 m/s, out and back, a
+/// side-step of 1 m along y between legs, a climb of 3 m before the first leg, one of 1.5 m
+/// before the second and a descent of 3 m after the last (velocity references, m/s).
+pub fn survey_reference() -> PerState<Signal> {
+    let points = |p: &[[f64; 2]]| Signal::Points(p.to_vec());
+    PerState {
+        v: points(&[
+            [0.0, 0.0],
+            [3.0, 0.0],
+            [5.0, 2.0],
+            [15.0, 2.0],
+            [17.0, 0.0],
+            [19.0, 0.0],
+            [21.0, -2.0],
+            [31.0, -2.0],
+            [33.0, 0.0],
+            [35.0, 0.0],
+            [37.0, 2.0],
+            [47.0, 2.0],
+            [49.0, 0.0],
+        ]),
+        gamma: points(&[
+            [0.0, 0.0],
+            [16.0, 0.0],
+            [17.0, 0.5],
+            [18.0, 0.5],
+            [19.0, 0.0],
+            [32.0, 0.0],
+            [33.0, 0.5],
+            [34.0, 0.5],
+            [35.0, 0.0],
+        ]),
+        chi: points(&[
+            [0.0, 0.0],
+            [0.5, 0.0],
+            [1.5, 1.0],
+            [3.0, 1.0],
+            [4.0, 0.0],
+            [18.0, 0.0],
+            [19.0, 0.5],
+            [21.0, 0.5],
+            [22.0, 0.0],
+            [50.0, 0.0],
+            [51.0, -1.0],
+            [53.0, -1.0],
+            [54.0, 0.0],
+        ]),
+    }
+}
+
+/// The quadrotor's LOE factors: a damaged propeller (`sigma_T` 0.75 from 10 s), a degraded
+/// roll loop (`sigma_phi` 0.6 from 20 s) and pitch loop (`sigma_theta` 0.8 from 30 s).
+pub fn quadrotor_faults() -> PerActuator<Signal> {
+    let step = |at: f64, to: f64| Signal::Points(vec![[0.0, 1.0], [at, 1.0], [at, to]]);
+    PerActuator { t: step(10.0, 0.75), n: step(20.0, 0.6), mu: step(30.0, 0.8) }
+}
+
+/// The quadrotor's gains (`docs/plants.md`): the paper's structure on velocity errors of
+/// centimetres per second.
+pub fn quadrotor_gains() -> Gains {
+    Gains { p: [20.0, 20.0, 20.0], delta0: 0.5, a_v: 2.0, ..Gains::default() }
+}
+
+fn quadrotor() -> Scenario {
+    Scenario {
+        plant: BuiltIn::Quadrotor(QuadrotorParams::default()),
+        initial: PerState { v: 0.0, gamma: 0.0, chi: 0.0 },
+        reference: survey_reference(),
+        faults: quadrotor_faults(),
+        disturbance: PerState {
+            v: sine(0.05, 0.5, FRAC_PI_2),
+            gamma: sine(0.05, 0.7, 0.0),
+            chi: sine(0.02, 1.0, FRAC_PI_2),
+        },
+        gains: quadrotor_gains(),
+        ..paper()
+    }
+}
+
+/// The quadrotor preset flown by the robust design.
+fn quadrotor_robust() -> Scenario {
+    let base = quadrotor();
+    let robust = Design::Robust.gains();
+    let gains = Gains {
+        m_max: robust.m_max,
+        command_limits: true,
+        predict_measurement: true,
+        filtered_regressor: true,
+        ..base.gains
+    };
+    Scenario {
+        plant: BuiltIn::Quadrotor(QuadrotorParams { saturate: true, ..QuadrotorParams::default() }),
+        gains,
+        ..base
+    }
 }
 
 /// The preset called `name`, if there is one.
@@ -120,6 +225,8 @@ pub fn build(name: &str) -> Option<Scenario> {
             ..base
         },
         "robust" => robust(base),
+        "quadrotor" => quadrotor(),
+        "quadrotor-robust" => quadrotor_robust(),
         "robust-governed" => {
             let robust = robust(base);
             Scenario { faults: severe_faults(), gains: Gains { governor: true, ..robust.gains }, ..robust }

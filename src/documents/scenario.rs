@@ -6,14 +6,15 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::channels::{PerActuator, PerState};
+use crate::channels::{with_channels, PerActuator, PerState, State};
 use crate::controller::ControllerKind;
 use crate::error::ValidationError;
 use crate::faults::{ActuatorFaults, SensorFaults};
 use crate::gains::Gains;
 use crate::noise::Noise;
+use crate::plant::Plant;
+use crate::plants::{BuiltIn, Flight};
 use crate::signal::Signal;
-use crate::uav::UavParams;
 
 /// Most integration steps one run may take (`duration / step`).
 pub const MAX_STEPS: u64 = 2_000_000;
@@ -72,7 +73,7 @@ pub const DEFAULT_ATOL: f64 = 1e-8;
 /// A complete, validated closed-loop scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, remote = "Self")]
 pub struct Scenario {
     /// The preset the missing fields came from.
     pub preset: String,
@@ -92,7 +93,9 @@ pub struct Scenario {
     pub comm_step: f64,
     /// Spacing of the output samples (s); metrics always use every step (time-weighted).
     pub output_interval: f64,
-    pub plant: UavParams,
+    /// The plant ([`crate::plants`]): the UAV's parameters, or a built-in plant by name.
+    #[cfg_attr(feature = "openapi", schema(value_type = crate::uav::UavParams))]
+    pub plant: BuiltIn,
     /// Initial plant state x(0) (m/s, rad).
     pub initial: PerState<f64>,
     /// The commands `r` the reference models follow (Section 4: m/s and rad).
@@ -111,6 +114,21 @@ pub struct Scenario {
     /// Biases on what the controller measures ([`crate::faults`]; none by default).
     #[serde(default)]
     pub sensor_faults: SensorFaults,
+}
+
+/// Its sections named after its plant's channels ([`with_channels`]).
+impl Serialize for Scenario {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        with_channels(self.plant.channels(), || Scenario::serialize(self, serializer))
+    }
+}
+
+/// Its sections read with the channel names in force: [`Scenario::from_complete`] puts
+/// the document's plant's in force first.
+impl<'de> Deserialize<'de> for Scenario {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        Scenario::deserialize(deserializer)
+    }
 }
 
 impl Scenario {
@@ -146,8 +164,13 @@ impl Scenario {
         }
     }
 
-    /// Checks ranges and consistency; the error names the offending field.
+    /// Checks ranges and consistency; the error names the offending field (with the
+    /// plant's channel names).
     pub fn validate(&self) -> Result<(), ValidationError> {
+        with_channels(self.plant.channels(), || self.checks())
+    }
+
+    fn checks(&self) -> Result<(), ValidationError> {
         let positive = |field: &str, v: f64| check(field, v, v > 0.0, "must be a finite number > 0");
         let non_negative = |field: &str, v: f64| check(field, v, v >= 0.0, "must be a finite number >= 0");
 
@@ -203,21 +226,17 @@ impl Scenario {
             ));
         }
 
-        let p = &self.plant;
-        for (name, v) in [("rho", p.rho), ("W", p.w), ("S", p.s), ("g", p.g), ("T_max", p.t_max), ("n_max", p.n_max)] {
-            positive(&format!("/plant/{name}"), v)?;
+        self.plant.fly(CheckParams)?;
+        if self.gains.governor && !self.plant.fly(HasGovernor) {
+            return Err(ValidationError::new(
+                "/gains/governor",
+                format!("the plant `{}` has no reference governor", self.plant.channels().plant),
+            ));
         }
-        non_negative("/plant/CD0", p.cd0)?;
-        non_negative("/plant/k", p.k)?;
 
-        positive("/initial/V", self.initial.v)?;
-        check(
-            "/initial/gamma",
-            self.initial.gamma,
-            self.initial.gamma.abs() < std::f64::consts::FRAC_PI_2,
-            "must lie strictly between -pi/2 and pi/2 rad",
-        )?;
-        check("/initial/chi", self.initial.chi, true, "")?;
+        if let Some((state, message)) = self.plant.fly(CheckInitial(self.initial.into())) {
+            return Err(ValidationError::new(&format!("/initial/{}", state.name()), message));
+        }
 
         for (section, signals) in [("reference", &self.reference), ("disturbance", &self.disturbance)] {
             for (state, s) in signals.iter() {
@@ -228,7 +247,6 @@ impl Scenario {
             s.validate(&format!("/faults/{}", actuator.name()))?;
         }
 
-        check("/plant/mu_max", p.mu_max, p.mu_max > 0.0, "must be a finite number > 0 (rad)")?;
         self.noise.validate()?;
         self.actuator_faults.validate()?;
         self.sensor_faults.validate()?;
@@ -273,5 +291,38 @@ fn check(field: &str, v: f64, ok: bool, message: &str) -> Result<(), ValidationE
         Err(ValidationError::new(field, format!("{message}; got {v}")))
     } else {
         Ok(())
+    }
+}
+
+/// The first parameter of a plant out of range.
+struct CheckParams;
+
+impl Flight for CheckParams {
+    type Output = Result<(), ValidationError>;
+    fn fly<P: Plant>(self, plant: P) -> Self::Output {
+        match P::invalid(plant.params()) {
+            Some((field, message)) => Err(ValidationError::new(&format!("/plant/{field}"), message)),
+            None => Ok(()),
+        }
+    }
+}
+
+/// Whether a plant has a reference governor.
+struct HasGovernor;
+
+impl Flight for HasGovernor {
+    type Output = bool;
+    fn fly<P: Plant>(self, _: P) -> bool {
+        P::GOVERNOR
+    }
+}
+
+/// The first component of an initial state out of the plant's domain, and why.
+struct CheckInitial(nalgebra::Vector3<f64>);
+
+impl Flight for CheckInitial {
+    type Output = Option<(State, String)>;
+    fn fly<P: Plant>(self, _: P) -> Self::Output {
+        P::invalid_initial(&self.0).map(|(i, message)| (State::ALL[i], message))
     }
 }

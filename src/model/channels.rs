@@ -1,15 +1,110 @@
-//! The plant's channels, named once: the three states `x = (V, gamma, chi)` of eq. (25)
-//! and the three actuators `u = (T, n, mu)` of eq. (26), with their names on the wire
-//! (SPEC section 8: JSON fields, CSV and Arrow columns, FMU variables) and their SI units.
+//! The plant's channels, named once: per plant its states and actuators with their names on
+//! the wire (`docs/reference.md`: JSON fields, CSV and Arrow columns, FMU variables), SI
+//! units, symbols and descriptions ([`PlantChannels`]); the UAV's are the three states
+//! `x = (V, gamma, chi)` of eq. (25) and the three actuators `u = (T, n, mu)` of eq. (26).
 //!
-//! [`PerState`] and [`PerActuator`] hold one value per channel; they serialize as
-//! `{"V": .., "gamma": .., "chi": ..}` and `{"T": .., "n": .., "mu": ..}` and are indexed
-//! by [`State`] and [`Actuator`], so no caller spells a name or counts a position.
+//! [`State`] and [`Actuator`] are positions in the paper's vectors (0, 1, 2); what they are
+//! called is the plant's. The names in force are those of the plant a document is read or
+//! written for ([`with_channels`]; the UAV's unless a plant says otherwise), so that
+//! [`PerState`] and [`PerActuator`], which hold one value per channel, serialize as
+//! `{"V": .., "gamma": .., "chi": ..}` for the UAV and `{"v_x": .., "v_y": .., "v_z": ..}`
+//! for the quadrotor, and no caller spells a name or counts a position.
 
+use std::cell::Cell;
+use std::fmt;
+use std::marker::PhantomData;
 use std::ops::{Index, IndexMut};
 
 use nalgebra::Vector3;
-use serde::{Deserialize, Serialize};
+use serde::de::{self, MapAccess, Visitor};
+use serde::ser::SerializeMap;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+/// One channel of a plant: its name on the wire, SI unit (`1` when dimensionless), the
+/// symbol a figure labels it with, and what it is in words.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ChannelInfo {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub symbol: &'static str,
+    pub description: &'static str,
+}
+
+impl ChannelInfo {
+    pub const fn new(name: &'static str, unit: &'static str, symbol: &'static str, description: &'static str) -> Self {
+        Self { name, unit, symbol, description }
+    }
+
+    /// The unit a figure shows the channel in and the factor from SI to it: angles in degrees.
+    pub fn display(&self) -> (&'static str, f64) {
+        if self.unit == "rad" {
+            ("deg", 180.0 / std::f64::consts::PI)
+        } else {
+            (self.unit, 1.0)
+        }
+    }
+}
+
+/// The channels of one plant: its states (tracked and measured) and its actuators, each
+/// with its loss-of-effectiveness factor (eq. 2), in the order of the paper's vectors.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PlantChannels {
+    /// The plant's name (`uav`, `quadrotor`, ...).
+    pub plant: &'static str,
+    pub states: [ChannelInfo; 3],
+    pub actuators: [ChannelInfo; 3],
+    state_names: [&'static str; 3],
+    actuator_names: [&'static str; 3],
+}
+
+impl PlantChannels {
+    pub const fn new(plant: &'static str, states: [ChannelInfo; 3], actuators: [ChannelInfo; 3]) -> Self {
+        Self {
+            plant,
+            state_names: [states[0].name, states[1].name, states[2].name],
+            actuator_names: [actuators[0].name, actuators[1].name, actuators[2].name],
+            states,
+            actuators,
+        }
+    }
+}
+
+/// The UAV of Section 4 (eq. 25-26): the names every document meant before there were other plants.
+pub const UAV: PlantChannels = PlantChannels::new(
+    "uav",
+    [
+        ChannelInfo::new("V", "m/s", "V", "Airspeed"),
+        ChannelInfo::new("gamma", "rad", "γ", "Flight-path angle"),
+        ChannelInfo::new("chi", "rad", "χ", "Heading"),
+    ],
+    [
+        ChannelInfo::new("T", "N", "T", "Thrust"),
+        ChannelInfo::new("n", "1", "n", "Load factor"),
+        ChannelInfo::new("mu", "rad", "μ", "Bank angle"),
+    ],
+);
+
+thread_local! {
+    static IN_FORCE: Cell<&'static PlantChannels> = const { Cell::new(&UAV) };
+}
+
+/// The channels whose names are in force on this thread: the UAV's, or those of the plant
+/// a [`with_channels`] around the caller reads or writes for.
+pub fn in_force() -> &'static PlantChannels {
+    IN_FORCE.with(Cell::get)
+}
+
+/// `f` with the names of `channels` in force (restored afterwards, also on a panic).
+pub fn with_channels<R>(channels: &'static PlantChannels, f: impl FnOnce() -> R) -> R {
+    struct Restore(&'static PlantChannels);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            IN_FORCE.with(|c| c.set(self.0));
+        }
+    }
+    let _restore = Restore(IN_FORCE.with(|c| c.replace(channels)));
+    f()
+}
 
 /// What the two kinds of channel ([`State`], [`Actuator`]) both say of themselves.
 pub trait Channel: Copy + 'static {
@@ -25,13 +120,14 @@ pub trait Channel: Copy + 'static {
     fn description(self) -> &'static str;
 }
 
-/// Defines a channel enum and its per-channel container: names, units, serde form,
-/// `map`, `zip`, `iter`, indexing and the conversions to and from `Vector3`.
+/// Defines a channel enum and its per-channel container: names (those in force), serde
+/// form, `map`, `zip`, `iter`, indexing and the conversions to and from `Vector3`.
 macro_rules! channels {
     (
         $(#[$enum_doc:meta])* enum $channel:ident;
         $(#[$per_doc:meta])* struct $per:ident;
-        $( $(#[$variant_doc:meta])* $variant:ident => $field:ident, $name:tt, $unit:tt, $symbol:tt, $description:tt; )*
+        group $group:ident, $names:ident, $expecting:literal;
+        $( $(#[$variant_doc:meta])* $variant:ident => $field:ident, $schema_name:tt; )*
     ) => {
         $(#[$enum_doc])*
         #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -43,24 +139,29 @@ macro_rules! channels {
             /// Every channel, in the order of the paper's vectors.
             pub const ALL: [Self; 3] = [$(Self::$variant),*];
 
-            /// The channel's name on the wire (SPEC section 8).
-            pub const fn name(self) -> &'static str {
-                match self { $(Self::$variant => $name,)* }
+            /// What the plant in force says of the channel.
+            pub fn info(self) -> &'static ChannelInfo {
+                &in_force().$group[self.index()]
+            }
+
+            /// The channel's name on the wire (`docs/reference.md`).
+            pub fn name(self) -> &'static str {
+                self.info().name
             }
 
             /// The channel's SI unit (`1` when dimensionless).
-            pub const fn unit(self) -> &'static str {
-                match self { $(Self::$variant => $unit,)* }
+            pub fn unit(self) -> &'static str {
+                self.info().unit
             }
 
             /// The paper's symbol of the channel (Greek letters as such).
-            pub const fn symbol(self) -> &'static str {
-                match self { $(Self::$variant => $symbol,)* }
+            pub fn symbol(self) -> &'static str {
+                self.info().symbol
             }
 
             /// What the channel is, in words.
-            pub const fn description(self) -> &'static str {
-                match self { $(Self::$variant => $description,)* }
+            pub fn description(self) -> &'static str {
+                self.info().description
             }
 
             /// The channel's position in the paper's vector (0, 1 or 2).
@@ -91,11 +192,55 @@ macro_rules! channels {
         }
 
         $(#[$per_doc])*
-        #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
         #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-        #[serde(deny_unknown_fields)]
         pub struct $per<T> {
-            $( #[serde(rename = $name)] pub $field: T, )*
+            $( #[cfg_attr(feature = "openapi", schema(rename = $schema_name))] pub $field: T, )*
+        }
+
+        /// A map from the names in force to the values, in channel order.
+        impl<T: Serialize> Serialize for $per<T> {
+            fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+                let names = &in_force().$names;
+                let mut map = serializer.serialize_map(Some(3))?;
+                for (name, value) in names.iter().zip(self.as_ref().into_array()) {
+                    map.serialize_entry(name, value)?;
+                }
+                map.end()
+            }
+        }
+
+        /// Every name in force once, no other.
+        impl<'de, T: Deserialize<'de>> Deserialize<'de> for $per<T> {
+            fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+                struct PerVisitor<T>(PhantomData<T>);
+                impl<'de, T: Deserialize<'de>> Visitor<'de> for PerVisitor<T> {
+                    type Value = $per<T>;
+                    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                        f.write_str($expecting)
+                    }
+                    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+                        let names: &'static [&'static str; 3] = &in_force().$names;
+                        let mut values: [Option<T>; 3] = [None, None, None];
+                        while let Some(key) = map.next_key::<std::borrow::Cow<'de, str>>()? {
+                            let Some(i) = names.iter().position(|n| *n == key) else {
+                                return Err(de::Error::unknown_field(&key, names));
+                            };
+                            if values[i].is_some() {
+                                return Err(de::Error::duplicate_field(names[i]));
+                            }
+                            values[i] = Some(map.next_value()?);
+                        }
+                        let [$($field),*] = values;
+                        let mut missing = names.iter();
+                        Ok($per { $($field: {
+                            let name = missing.next().expect("three names");
+                            $field.ok_or_else(|| de::Error::missing_field(name))?
+                        },)* })
+                    }
+                }
+                deserializer.deserialize_map(PerVisitor(PhantomData))
+            }
         }
 
         impl<T> $per<T> {
@@ -178,29 +323,33 @@ macro_rules! channels {
 }
 
 channels! {
-    /// A state of the plant (eq. 25), also a tracked and measured channel.
+    /// A state of the plant (for the UAV eq. 25), also a tracked and measured channel; the
+    /// variants are the UAV's names of the three positions.
     enum State;
     /// One value per state channel (SI units, rad for angles).
     struct PerState;
-    /// Airspeed V (m/s), state x1.
-    V => v, "V", "m/s", "V", "Airspeed";
-    /// Flight-path angle gamma (rad), state x2.
-    Gamma => gamma, "gamma", "rad", "γ", "Flight-path angle";
-    /// Heading angle chi (rad), state x3.
-    Chi => chi, "chi", "rad", "χ", "Heading";
+    group states, state_names, "one value per state of the plant";
+    /// State x1 (the UAV's airspeed V).
+    V => v, "V";
+    /// State x2 (the UAV's flight-path angle gamma).
+    Gamma => gamma, "gamma";
+    /// State x3 (the UAV's heading chi).
+    Chi => chi, "chi";
 }
 
 channels! {
-    /// An actuator of the plant (eq. 26), each with its loss-of-effectiveness factor (eq. 2).
+    /// An actuator of the plant (for the UAV eq. 26), each with its loss-of-effectiveness
+    /// factor (eq. 2); the variants are the UAV's names of the three positions.
     enum Actuator;
     /// One value per actuator.
     struct PerActuator;
-    /// Thrust T (N), input u1.
-    T => t, "T", "N", "T", "Thrust";
-    /// Load factor n (dimensionless), input u2.
-    N => n, "n", "1", "n", "Load factor";
-    /// Bank angle mu (rad), input u3.
-    Mu => mu, "mu", "rad", "μ", "Bank angle";
+    group actuators, actuator_names, "one value per actuator of the plant";
+    /// Input u1 (the UAV's thrust T).
+    T => t, "T";
+    /// Input u2 (the UAV's load factor n).
+    N => n, "n";
+    /// Input u3 (the UAV's bank angle mu).
+    Mu => mu, "mu";
 }
 
 #[cfg(test)]

@@ -16,9 +16,9 @@ use nalgebra::{Matrix2, Matrix3, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::gains::Gains;
-use crate::governor::{self, Deliverable, GovernorGains};
+use crate::governor::GovernorGains;
 use crate::observer::{norm_squared, AuxiliarySystem, AuxiliaryTerms};
-use crate::plant::{limit, re, LoopScalar, NonAffinePlant};
+use crate::plant::{limit, re, LoopScalar, Plant};
 use crate::reference::{ReferenceModel, ReferenceState};
 
 /// Which control law closes the loop.
@@ -185,7 +185,7 @@ pub struct Controller<P> {
     governor: Option<GovernorGains>,
 }
 
-impl<P: NonAffinePlant + Deliverable> Controller<P> {
+impl<P: Plant> Controller<P> {
     pub fn new(plant: P, kind: ControllerKind, gains: &Gains) -> Self {
         Self {
             plant,
@@ -222,7 +222,10 @@ impl<P: NonAffinePlant + Deliverable> Controller<P> {
     /// mission's `r`: `r` itself, or the governed `r_gov` with `gains.governor` ([`crate::governor`]).
     pub fn governed(&self, x: &Vector3<f64>, s: &ControllerState, r: &Vector3<f64>) -> Vector3<f64> {
         match &self.governor {
-            Some(g) => governor::govern(&self.plant, g, &s.reference, &self.estimate(x, s), &s.sigma_hat, r),
+            Some(g) => {
+                let governed = self.plant.govern(&g.k, g.a_v, &s.reference, &self.estimate(x, s), &s.sigma_hat, r);
+                governed.unwrap_or(*r)
+            }
             None => *r,
         }
     }

@@ -11,5 +11,6 @@ pub mod governor;
 pub mod math;
 pub mod observer;
 pub mod plant;
+pub mod quadrotor;
 pub mod reference;
 pub mod uav;

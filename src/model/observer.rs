@@ -203,6 +203,7 @@ impl AuxiliarySystem {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::plant::Plant;
     use crate::uav::{Uav, UavParams};
 
     #[test]

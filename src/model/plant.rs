@@ -7,8 +7,10 @@
 //! the class by forward-mode automatic differentiation (`num-dual`): a plant only
 //! writes its right-hand side once, generically over the number type.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector3, Vector4};
 use num_dual::{DualNum, DualSVec64};
+
+use crate::channels::PlantChannels;
 
 /// The number type the closed loop is written over: `f64` for the runs (the plant's own,
 /// possibly hand-derived `f` and Jacobians, so the runs keep their bits), forward-mode dual
@@ -192,6 +194,84 @@ pub trait NonAffinePlant {
         let scale = w.component_div(sigma);
         (f, Matrix3::from_columns(&[fd.column(0) * scale[0], fd.column(1) * scale[1], fd.column(2) * scale[2]]))
     }
+}
+
+/// A plant the engine flies: one of the class (eq. 1-4) with its channels, parameters,
+/// trim, command limits and saturation. A native plant is one file implementing this (and
+/// [`NonAffinePlant`]) plus its line in [`crate::plants`]; `ARCHITECTURE.md` says how.
+pub trait Plant: NonAffinePlant + Clone + std::fmt::Debug {
+    /// The constants of a scenario's `plant` section (with their defaults).
+    type Params: Clone + Copy + std::fmt::Debug + PartialEq + Default + serde::Serialize + serde::de::DeserializeOwned;
+    /// Its states and actuators as the wire and the figures name them.
+    const CHANNELS: &'static PlantChannels;
+
+    /// The plant for these constants.
+    fn new(params: Self::Params) -> Self;
+
+    fn params(&self) -> &Self::Params;
+
+    /// The input that holds `x` steady with `sigma = 1`: the controller's `u_n(0)` (eq. 19).
+    fn trim(&self, x: &Vector3<f64>) -> Vector3<f64>;
+
+    /// Whether the actuators clamp the command to [`NonAffinePlant::limit`].
+    fn saturates(&self) -> bool;
+
+    /// Per channel, whether `u` sits at (or beyond) a command limit.
+    fn at_limit(&self, u: &Vector3<f64>) -> [bool; 3];
+
+    /// The commanded input as the actuators deliver it (before LOE), saturated when configured.
+    fn actuate(&self, u: &Vector3<f64>) -> Vector3<f64> {
+        if self.saturates() {
+            self.limit(u)
+        } else {
+            *u
+        }
+    }
+
+    /// `x' = f(x, sigma sat(u)) + w` (eq. 1), or why `x` is singular; over `f64` or dual
+    /// numbers (a saturated channel: [`limit`]).
+    #[inline(always)]
+    fn rates<D: LoopScalar>(
+        &self,
+        x: &Vector3<D>,
+        u: &Vector3<D>,
+        sigma: &Vector3<D>,
+        w: &Vector3<D>,
+    ) -> Result<Vector3<D>, &'static str> {
+        if let Some(reason) = self.singular_state(&re(x)) {
+            return Err(reason);
+        }
+        let applied = if self.saturates() { limit(self, u) } else { *u };
+        Ok(D::f(self, x, &applied, sigma) + w)
+    }
+
+    /// With `gains.governor` ([`crate::governor`]): the commands the reference models follow
+    /// for the mission's `r`, or `None` where the plant has no governor.
+    /// `k` the tracking gain (eq. 21), `a_v` the first reference model's bandwidth, `s` the
+    /// reference models' state (eq. 5).
+    fn govern(
+        &self,
+        _k: &Vector3<f64>,
+        _a_v: f64,
+        _s: &Vector4<f64>,
+        _x_hat: &Vector3<f64>,
+        _sigma_hat: &Vector3<f64>,
+        _r: &Vector3<f64>,
+    ) -> Option<Vector3<f64>> {
+        None
+    }
+
+    /// Whether [`Self::govern`] bounds anything (a scenario asks for the governor only then).
+    const GOVERNOR: bool = false;
+
+    /// The first component of an initial state `x(0)` outside the plant's domain, as its
+    /// position and why.
+    fn invalid_initial(x: &Vector3<f64>) -> Option<(usize, String)> {
+        x.iter().position(|v| !v.is_finite()).map(|i| (i, "must be a finite number".to_owned()))
+    }
+
+    /// The first of the parameters out of range, as its field (under `/plant`) and why.
+    fn invalid(params: &Self::Params) -> Option<(&'static str, String)>;
 }
 
 /// The Jacobians of any [`NonAffinePlant`] by forward-mode automatic differentiation.

@@ -2,13 +2,14 @@
 
 use std::cell::Cell;
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector3, Vector4};
 use num_dual::DualNum;
 use serde::{Deserialize, Serialize};
 
-use crate::governor::{Deliverable, Envelope, MARGIN};
+use crate::channels::{PlantChannels, UAV};
+use crate::governor::{self, Deliverable, Envelope, GovernorGains, MARGIN};
 use crate::math;
-use crate::plant::{limit, re, LoopScalar, NonAffinePlant};
+use crate::plant::{NonAffinePlant, Plant};
 
 /// Default bank-angle command limit (rad): 160 deg. Table 1 gives none. The LOE model
 /// scales the commanded angle (the aircraft banks sigma_mu mu): the paper's own run
@@ -108,29 +109,6 @@ impl Uav {
     pub fn params(&self) -> &UavParams {
         &self.params
     }
-
-    /// The input trimmed for level, unaccelerated flight at `x` with `sigma = 1`
-    /// (SPEC section 4): `n = cos(gamma)`, `mu = 0`, `T` from `V' = 0`.
-    pub fn trim(&self, x: &Vector3<f64>) -> Vector3<f64> {
-        let (v, gamma) = (x[0], x[1]);
-        let n = math::cos(gamma);
-        let thrust = -(self.c11 * v * v + self.c12 * n * n / (v * v) + self.c13 * math::sin(gamma)) / self.c14;
-        Vector3::new(thrust, n, 0.0)
-    }
-
-    /// The commanded input as the actuators deliver it (before LOE), saturated when configured.
-    pub fn actuate(&self, u: &Vector3<f64>) -> Vector3<f64> {
-        if !self.params.saturate {
-            return *u;
-        }
-        self.limit(u)
-    }
-
-    /// Per channel, whether `u` sits at (or beyond) a command limit.
-    pub fn at_limit(&self, u: &Vector3<f64>) -> [bool; 3] {
-        let UavParams { t_max, n_max, mu_max, .. } = self.params;
-        [u[0] <= 0.0 || u[0] >= t_max, u[1].abs() >= n_max, u[2].abs() >= mu_max]
-    }
 }
 
 /// `m diag(d)`: column `j` of `m` times `d[j]`.
@@ -214,23 +192,6 @@ impl Uav {
         );
         (p.f, h)
     }
-
-    /// Eq. (26) with the disturbance: `x' = f(x, sigma sat(u)) + w`, or why `x` is singular;
-    /// over `f64` or dual numbers (a saturated channel: [`crate::plant::limit`]).
-    #[inline(always)]
-    pub fn rates<D: LoopScalar>(
-        &self,
-        x: &Vector3<D>,
-        u: &Vector3<D>,
-        sigma: &Vector3<D>,
-        w: &Vector3<D>,
-    ) -> Result<Vector3<D>, &'static str> {
-        if let Some(reason) = self.singular_state(&re(x)) {
-            return Err(reason);
-        }
-        let applied = if self.params.saturate { limit(self, u) } else { *u };
-        Ok(D::f(self, x, &applied, sigma) + w)
-    }
 }
 
 impl NonAffinePlant for Uav {
@@ -310,6 +271,95 @@ impl NonAffinePlant for Uav {
         } else {
             None
         }
+    }
+}
+
+impl Plant for Uav {
+    type Params = UavParams;
+    const CHANNELS: &'static PlantChannels = &UAV;
+    const GOVERNOR: bool = true;
+
+    fn new(params: UavParams) -> Self {
+        Uav::new(params)
+    }
+
+    fn params(&self) -> &UavParams {
+        Uav::params(self)
+    }
+
+    /// The input trimmed for level, unaccelerated flight at `x` with `sigma = 1`
+    /// (`docs/model.md` section 4): `n = cos(gamma)`, `mu = 0`, `T` from `V' = 0`.
+    fn trim(&self, x: &Vector3<f64>) -> Vector3<f64> {
+        let (v, gamma) = (x[0], x[1]);
+        let n = math::cos(gamma);
+        let thrust = -(self.c11 * v * v + self.c12 * n * n / (v * v) + self.c13 * math::sin(gamma)) / self.c14;
+        Vector3::new(thrust, n, 0.0)
+    }
+
+    fn saturates(&self) -> bool {
+        self.params.saturate
+    }
+
+    fn at_limit(&self, u: &Vector3<f64>) -> [bool; 3] {
+        let UavParams { t_max, n_max, mu_max, .. } = self.params;
+        [u[0] <= 0.0 || u[0] >= t_max, u[1].abs() >= n_max, u[2].abs() >= mu_max]
+    }
+
+    /// [`crate::governor::govern`] with the envelope of eq. (26).
+    fn govern(
+        &self,
+        k: &Vector3<f64>,
+        a_v: f64,
+        s: &Vector4<f64>,
+        x_hat: &Vector3<f64>,
+        sigma_hat: &Vector3<f64>,
+        r: &Vector3<f64>,
+    ) -> Option<Vector3<f64>> {
+        Some(governor::govern(self, &GovernorGains { k: *k, a_v }, s, x_hat, sigma_hat, r))
+    }
+
+    /// `V > 0`, `|gamma| < pi/2`.
+    fn invalid_initial(x: &Vector3<f64>) -> Option<(usize, String)> {
+        let finite = |i: usize, v: f64, ok: bool, message: &str| match (v.is_finite(), ok) {
+            (false, _) => Some((i, "must be a finite number".to_owned())),
+            (true, false) => Some((i, format!("{message}; got {v}"))),
+            (true, true) => None,
+        };
+        finite(0, x[0], x[0] > 0.0, "must be a finite number > 0")
+            .or_else(|| {
+                finite(
+                    1,
+                    x[1],
+                    x[1].abs() < std::f64::consts::FRAC_PI_2,
+                    "must lie strictly between -pi/2 and pi/2 rad",
+                )
+            })
+            .or_else(|| finite(2, x[2], true, ""))
+    }
+
+    fn invalid(p: &UavParams) -> Option<(&'static str, String)> {
+        let positive = [("rho", p.rho), ("W", p.w), ("S", p.s), ("g", p.g), ("T_max", p.t_max), ("n_max", p.n_max)];
+        let non_negative = [("CD0", p.cd0), ("k", p.k)];
+        positive
+            .into_iter()
+            .find(|(_, v)| !(v.is_finite() && *v > 0.0))
+            .map(|(f, v)| (f, v, "must be a finite number > 0"))
+            .or_else(|| {
+                non_negative
+                    .into_iter()
+                    .find(|(_, v)| !(v.is_finite() && *v >= 0.0))
+                    .map(|(f, v)| (f, v, "must be a finite number >= 0"))
+            })
+            .or_else(|| {
+                (!(p.mu_max.is_finite() && p.mu_max > 0.0)).then_some((
+                    "mu_max",
+                    p.mu_max,
+                    "must be a finite number > 0 (rad)",
+                ))
+            })
+            .map(|(field, v, message)| {
+                (field, if v.is_finite() { format!("{message}; got {v}") } else { "must be a finite number".into() })
+            })
     }
 }
 

@@ -13,7 +13,7 @@ use crate::error::Divergence;
 use crate::faults::Stuck;
 use crate::fdi::FaultDetector;
 use crate::gains::Gains;
-use crate::plant::{lift, NonAffinePlant};
+use crate::plant::{lift, Plant};
 use crate::rk4;
 use crate::signal::{Cursor, Signal};
 use crate::uav::{Uav, UavParams};
@@ -62,21 +62,21 @@ pub struct PlantProfiles {
     pub disturbance: Signals3,
 }
 
-/// The 3-DOF UAV (eq. 26) as a unit: inputs `u`, `sigma`, `w` and the actuator bias `b`,
+/// A plant (the 3-DOF UAV of eq. 26 by default) as a unit: inputs `u`, `sigma`, `w` and the actuator bias `b`,
 /// output `x`. The actuators deliver `stuck(u) + b` (a channel locked in place keeps the
 /// command it had at the first communication point at or after its stuck time,
 /// [`crate::faults`]), and the plant applies `sigma` to what is delivered (eq. 2).
 #[derive(Debug, Clone)]
-pub struct PlantUnit {
-    uav: Uav,
+pub struct PlantUnit<P = Uav> {
+    plant: P,
     /// Built-in `(faults, disturbance)` profiles.
     profiles: Option<(SignalSet, SignalSet)>,
     step: f64,
     /// Time of the last communication point.
     pub time: f64,
-    /// Plant state `[V, gamma, chi]`.
+    /// Plant state (the UAV's `[V, gamma, chi]`).
     pub x: Vector3<f64>,
-    /// Commanded input `[T, n, mu]`.
+    /// Commanded input (the UAV's `[T, n, mu]`).
     pub u: Vector3<f64>,
     /// LOE factor inputs (multiplied by the built-in fault profile, if any).
     pub sigma: Vector3<f64>,
@@ -89,12 +89,19 @@ pub struct PlantUnit {
 }
 
 impl PlantUnit {
+    /// The UAV of `params` as a unit.
     pub fn new(params: UavParams, x0: Vector3<f64>, step: f64, profiles: Option<PlantProfiles>) -> Self {
-        let uav = Uav::new(params);
+        Self::of(Uav::new(params), x0, step, profiles)
+    }
+}
+
+impl<P: Plant> PlantUnit<P> {
+    /// `plant` as a unit, starting at `x0` with the command trimmed there.
+    pub fn of(plant: P, x0: Vector3<f64>, step: f64, profiles: Option<PlantProfiles>) -> Self {
         let profiles = profiles.map(|p| (SignalSet::new(p.faults), SignalSet::new(p.disturbance)));
         Self {
-            u: uav.trim(&x0),
-            uav,
+            u: plant.trim(&x0),
+            plant,
             profiles,
             step,
             time: 0.0,
@@ -116,8 +123,8 @@ impl PlantUnit {
         self.stuck.apply(&self.u) + self.bias
     }
 
-    pub fn uav(&self) -> &Uav {
-        &self.uav
+    pub fn plant(&self) -> &P {
+        &self.plant
     }
 
     /// The LOE factors acting at time `t`: inputs times the built-in profile.
@@ -146,12 +153,12 @@ impl PlantUnit {
     /// `x' = f(x, sigma(t) sat(u_d)) + w(t)` with the input `u` held, `u_d` what the
     /// actuators deliver for it ([`Self::delivered`]).
     pub fn rates(&self, t: f64, x: &Vector3<f64>) -> Result<Vector3<f64>, &'static str> {
-        self.uav.rates(x, &self.delivered(), &self.true_sigma(t), &self.disturbance(t))
+        self.plant.rates(x, &self.delivered(), &self.true_sigma(t), &self.disturbance(t))
     }
 
     /// The exact Jacobian of the unit's derivatives `x' = f(x, sigma(t) sat(u_d)) + w(t)` at
     /// `t` and its current inputs, with respect to `[x, u, sigma, w, b]` (columns in this
-    /// order; its output is its state `x`): forward-mode dual numbers over [`Uav::rates`], the
+    /// order; its output is its state `x`): forward-mode dual numbers over [`Plant::rates`], the
     /// code the unit integrates. A saturated command (with `saturate`) has the one-sided
     /// derivative of the branch taken ([`crate::plant::limit`]): zero; so has a command
     /// locked in place.
@@ -167,7 +174,7 @@ impl PlantUnit {
             let part = |i: usize| -> Vector3<_> { v.fixed_rows::<3>(i).into() };
             let sigma = part(6).component_mul(&lift(&faults));
             let delivered = self.stuck.apply(&part(3)) + part(12);
-            self.uav.rates(&part(0), &delivered, &sigma, &(part(9) + lift(&disturbance)))
+            self.plant.rates(&part(0), &delivered, &sigma, &(part(9) + lift(&disturbance)))
         };
         num_dual::jacobian(rates, &knowns).map(|(_, jac)| jac)
     }
@@ -186,7 +193,7 @@ impl PlantUnit {
             let k1 = unit.rates(t_first, &unit.x).map_err(|r| Divergence::new(t, r))?;
             let next =
                 rk4::step_from(|t, x| unit.rates(t, x), t, &unit.x, &k1, hs).map_err(|r| Divergence::new(t, r))?;
-            if let Some(reason) = unit.uav.singular_state(&next) {
+            if let Some(reason) = unit.plant.singular_state(&next) {
                 return Err(Divergence::new(t_end, reason));
             }
             unit.x = next;
@@ -219,17 +226,17 @@ pub const CONTROLLER_UNKNOWNS: usize = 3 + CONTROLLER_STATES + 3;
 /// The FTC unit: auxiliary system, reconfigurable (or baseline) controller, input
 /// filter and reference models. Inputs `x`, `r`; output `u` (direct feedthrough).
 #[derive(Debug, Clone)]
-pub struct ControllerUnit {
-    controller: Controller<Uav>,
+pub struct ControllerUnit<P = Uav> {
+    controller: Controller<P>,
     references: Option<SignalSet>,
     step: f64,
     /// Time of the last communication point.
     pub time: f64,
     /// Integrated controller state.
     pub state: ControllerState,
-    /// Measured plant state `[V, gamma, chi]`.
+    /// Measured plant state (the UAV's `[V, gamma, chi]`).
     pub x: Vector3<f64>,
-    /// Reference inputs `[r_V, r_gamma, r_chi]` (ignored when built-in references are set).
+    /// Reference inputs (the UAV's `[r_V, r_gamma, r_chi]`; ignored when built-in references are set).
     pub r: Vector3<f64>,
     /// With measurement prediction: the measurement the last step held and where the
     /// model extrapolated it to by the step's end. A master that reads the output before it
@@ -240,7 +247,7 @@ pub struct ControllerUnit {
 }
 
 impl ControllerUnit {
-    /// `model` holds the plant constants the controller inverts; `references` are
+    /// The controller of the UAV of `model` (the constants it inverts); `references` are
     /// built-in reference signals evaluated at every stage (else `r` is held).
     pub fn new(
         model: UavParams,
@@ -250,7 +257,21 @@ impl ControllerUnit {
         step: f64,
         references: Option<Signals3>,
     ) -> Self {
-        let controller = Controller::new(Uav::new(model), kind, gains);
+        Self::of(Uav::new(model), kind, gains, x0, step, references)
+    }
+}
+
+impl<P: Plant> ControllerUnit<P> {
+    /// The controller of `model` (the plant it inverts), see [`ControllerUnit::new`].
+    pub fn of(
+        model: P,
+        kind: ControllerKind,
+        gains: &Gains,
+        x0: Vector3<f64>,
+        step: f64,
+        references: Option<Signals3>,
+    ) -> Self {
+        let controller = Controller::new(model, kind, gains);
         let state = controller.initial_state(&x0, &controller.plant().trim(&x0), gains);
         let references = references.map(SignalSet::new);
         let r = references.as_ref().map_or(Vector3::new(x0[0], 0.0, 0.0), |s| s.at(0.0));
@@ -258,7 +279,7 @@ impl ControllerUnit {
         Self { controller, references, step, time: 0.0, state, x: x0, r, extrapolated: None, detector }
     }
 
-    pub fn controller(&self) -> &Controller<Uav> {
+    pub fn controller(&self) -> &Controller<P> {
         &self.controller
     }
 

@@ -26,7 +26,8 @@ use crate::fdi::FaultDetector;
 use crate::metrics::MetricsAccumulator;
 use crate::mission::MissionReference;
 use crate::noise::MeasurementNoise;
-use crate::plant::{lift, LoopScalar, NonAffinePlant};
+use crate::plant::{lift, LoopScalar, Plant};
+use crate::plants::Flight;
 use crate::reference::ReferenceModel;
 use crate::result::{Cancelled, Recording, RunSummary, Sample, SampleSink, SimResult, Status};
 use crate::rk4;
@@ -36,25 +37,58 @@ use crate::uav::Uav;
 
 /// Runs a validated scenario to its end or to divergence, keeping every sample.
 pub fn simulate(scenario: &Scenario) -> SimResult {
+    scenario.plant.fly(Simulate(scenario))
+}
+
+/// [`simulate`] with `plant` in place of the scenario's (any plant of the class: the
+/// scenario's sections name its channels by position).
+pub fn simulate_plant<P: Plant>(plant: P, scenario: &Scenario) -> SimResult {
     let mut recording = Recording::with_capacity(scenario.sample_capacity());
-    let summary = run(scenario, &mut recording).expect("a recording takes every sample");
-    summary.with_samples(recording)
+    let summary = run_plant(plant, scenario, &mut recording).expect("a recording takes every sample");
+    summary.with_samples(recording).of_plant(P::CHANNELS)
 }
 
 /// Runs a validated scenario, handing each output sample to `sink` as it is computed;
 /// stops early with [`Cancelled`] when the sink refuses one.
 pub fn run(scenario: &Scenario, sink: &mut dyn SampleSink) -> Result<RunSummary, Cancelled> {
+    scenario.plant.fly(Run(scenario, sink))
+}
+
+/// [`simulate`] with the scenario's plant.
+struct Simulate<'a>(&'a Scenario);
+
+impl Flight for Simulate<'_> {
+    type Output = SimResult;
+    fn fly<P: Plant>(self, plant: P) -> SimResult {
+        simulate_plant(plant, self.0)
+    }
+}
+
+/// [`run`] with the scenario's plant.
+struct Run<'a, 'b>(&'a Scenario, &'b mut dyn SampleSink);
+
+impl Flight for Run<'_, '_> {
+    type Output = Result<RunSummary, Cancelled>;
+    fn fly<P: Plant>(self, plant: P) -> Self::Output {
+        run_plant(plant, self.0, self.1)
+    }
+}
+
+/// [`run`] with `plant` in place of the scenario's (see [`simulate_plant`]).
+pub fn run_plant<P: Plant>(plant: P, scenario: &Scenario, sink: &mut dyn SampleSink) -> Result<RunSummary, Cancelled> {
     let mut run = Recorder::new(sink, scenario);
     let outcome = match (scenario.mode, scenario.solver) {
-        (Mode::Continuous, Solver::Rk4) => continuous_rk4(scenario, &mut run),
-        (Mode::Continuous, Solver::Dopri5) => continuous_adaptive(scenario, &mut run, Dopri5),
-        (Mode::Continuous, Solver::Dop853) => continuous_adaptive(scenario, &mut run, Dop853),
-        (Mode::Continuous, Solver::Ros4) => continuous_adaptive(scenario, &mut run, Rosenbrock::new(rosenbrock::ROS4)),
-        (Mode::Continuous, Solver::Rodas3) => {
-            continuous_adaptive(scenario, &mut run, Rosenbrock::new(rosenbrock::RODAS3))
+        (Mode::Continuous, Solver::Rk4) => continuous_rk4(plant, scenario, &mut run),
+        (Mode::Continuous, Solver::Dopri5) => continuous_adaptive(plant, scenario, &mut run, Dopri5),
+        (Mode::Continuous, Solver::Dop853) => continuous_adaptive(plant, scenario, &mut run, Dop853),
+        (Mode::Continuous, Solver::Ros4) => {
+            continuous_adaptive(plant, scenario, &mut run, Rosenbrock::new(rosenbrock::ROS4))
         }
-        (Mode::Continuous, Solver::Hochost4) => continuous_adaptive(scenario, &mut run, HochOst4::default()),
-        (Mode::Sampled, _) => sampled(scenario, &mut run),
+        (Mode::Continuous, Solver::Rodas3) => {
+            continuous_adaptive(plant, scenario, &mut run, Rosenbrock::new(rosenbrock::RODAS3))
+        }
+        (Mode::Continuous, Solver::Hochost4) => continuous_adaptive(plant, scenario, &mut run, HochOst4::default()),
+        (Mode::Sampled, _) => sampled(plant, scenario, &mut run),
     };
     run.finish(outcome)
 }
@@ -191,8 +225,8 @@ impl StateVector<CLOSED_LOOP_STATES> for ClosedLoop {
 /// The paper's setting (SPEC section 7): plant, controller and the exogenous signals
 /// as one ODE, the control law evaluated at every stage on the measured state (the
 /// true state plus the scenario's held noise samples).
-struct Continuous {
-    controller: Controller<Uav>,
+struct Continuous<P> {
+    controller: Controller<P>,
     references: SignalSet,
     faults: SignalSet,
     disturbance: SignalSet,
@@ -203,12 +237,12 @@ struct Continuous {
     detector: Cell<FaultDetector>,
 }
 
-impl Continuous {
-    /// The loop of `s` and its initial state (`u_n(0)` at trim).
-    fn new(s: &Scenario) -> (Self, ClosedLoop) {
-        // The controller's model and the plant share the scenario's constants (and one
-        // cache of the state terms of eq. 26).
-        let controller = Controller::new(Uav::new(s.plant), s.controller, &s.gains);
+impl<P: Plant> Continuous<P> {
+    /// The loop of `s` with `plant` and its initial state (`u_n(0)` at trim).
+    fn new(plant: P, s: &Scenario) -> (Self, ClosedLoop) {
+        // The controller's model and the plant share the scenario's constants (and, for the
+        // UAV, one cache of the state terms of eq. 26).
+        let controller = Controller::new(plant, s.controller, &s.gains);
         let x0 = Vector3::from(s.initial);
         let c0 = controller.initial_state(&x0, &controller.plant().trim(&x0), &s.gains);
         let references = SignalSet::new(s.reference.to_array());
@@ -345,8 +379,8 @@ impl Continuous {
 }
 
 /// Continuous mode with RK4 at the fixed `step`.
-fn continuous_rk4(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
-    let (lp, mut y) = Continuous::new(s);
+fn continuous_rk4<P: Plant>(plant: P, s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
+    let (lp, mut y) = Continuous::new(plant, s);
     let (steps, every) = s.grid();
     let rhs = |t: f64, y: &ClosedLoop| lp.rhs(t, y);
     for k in 0..=steps {
@@ -370,7 +404,7 @@ fn continuous_rk4(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
     Ok(())
 }
 
-impl Rhs<ClosedLoop> for Continuous {
+impl<P: Plant> Rhs<ClosedLoop> for Continuous<P> {
     #[inline]
     fn rates(&self, t: f64, y: &ClosedLoop) -> Result<ClosedLoop, &'static str> {
         self.rhs(t, y)
@@ -392,7 +426,7 @@ impl ModalState<CLOSED_LOOP_STATES> for ClosedLoop {
     }
 }
 
-impl LinearPart<ClosedLoop, CLOSED_LOOP_STATES> for Continuous {
+impl<P: Plant> LinearPart<ClosedLoop, CLOSED_LOOP_STATES> for Continuous<P> {
     /// [`Controller::linear_part`] at the measured state, in the modal coordinates.
     fn linear_part(&self, t: f64, y: &ClosedLoop) -> Linear<CLOSED_LOOP_STATES> {
         let (x, c, thrust) = self.controller.linear_part(&self.measured(t, &y.x), &y.c);
@@ -404,12 +438,13 @@ impl LinearPart<ClosedLoop, CLOSED_LOOP_STATES> for Continuous {
 /// Continuous mode with an adaptive solver (dopri5, dop853, ros4, rodas3, hochost4): error-controlled steps
 /// that end exactly at every breakpoint of the signals, output samples from the dense
 /// output, metrics at every step end and every sample.
-fn continuous_adaptive<M: Method<ClosedLoop, Continuous>>(
+fn continuous_adaptive<P: Plant, M: Method<ClosedLoop, Continuous<P>>>(
+    plant: P,
     s: &Scenario,
     run: &mut Recorder,
     method: M,
 ) -> Result<(), Stop> {
-    let (lp, y0) = Continuous::new(s);
+    let (lp, y0) = Continuous::new(plant, s);
     let tol = Tolerances { rtol: s.rtol, atol: s.atol };
     let mut solver = Integrator::new(method, &lp, 0.0, y0, tol, s.duration, MAX_STEPS)?;
     let outputs = ((s.duration / s.output_interval) - 1e-9).ceil().max(1.0) as usize;
@@ -460,17 +495,18 @@ fn continuous_adaptive<M: Method<ClosedLoop, Continuous>>(
     outcome
 }
 
-/// The continuous closed loop of `s` (17 states: the plant's `[V, gamma, chi]`, then the
+/// The continuous closed loop of `s` (17 states: the plant's, then the
 /// controller's in the order of [`ControllerState::to_vector`]), as the adaptive solvers see
 /// it: its initial state, and at `(t, y)` its right-hand side and exact Jacobian `df/dy`.
-pub struct ClosedLoopSystem(Continuous);
+pub struct ClosedLoopSystem<P = Uav>(Continuous<P>);
 
 /// The continuous loop's number of states.
 pub const CLOSED_LOOP_DIM: usize = CLOSED_LOOP_STATES;
 
-impl ClosedLoopSystem {
-    pub fn new(s: &Scenario) -> (Self, SVector<f64, CLOSED_LOOP_STATES>) {
-        let (lp, y0) = Continuous::new(s);
+impl<P: Plant> ClosedLoopSystem<P> {
+    /// The loop of `s` flown with `plant`.
+    pub fn new(plant: P, s: &Scenario) -> (Self, SVector<f64, CLOSED_LOOP_STATES>) {
+        let (lp, y0) = Continuous::new(plant, s);
         (Self(lp), y0.to_vector())
     }
 
@@ -496,20 +532,21 @@ impl ClosedLoopSystem {
 /// The two units of [`crate::cosim`] for a scenario, as the sampled mode wires them:
 /// the scenario's faults and disturbance are the plant's built-in profiles and its
 /// actuators' stuck times the plant's lock-in-place, its references the controller's.
-pub fn units(s: &Scenario) -> (PlantUnit, ControllerUnit) {
+pub fn units<P: Plant>(plant: P, s: &Scenario) -> (PlantUnit<P>, ControllerUnit<P>) {
     let x0 = Vector3::from(s.initial);
     let profiles = PlantProfiles { faults: s.faults.to_array(), disturbance: s.disturbance.to_array() };
     let stuck = Actuators::new(&s.actuator_faults).stuck().clone();
-    let plant = PlantUnit::new(s.plant, x0, s.step, Some(profiles)).with_stuck(stuck);
-    let controller = ControllerUnit::new(s.plant, s.controller, &s.gains, x0, s.step, Some(s.reference.to_array()));
+    let references = Some(s.reference.to_array());
+    let controller = ControllerUnit::of(plant.clone(), s.controller, &s.gains, x0, s.step, references);
+    let plant = PlantUnit::of(plant, x0, s.step, Some(profiles)).with_stuck(stuck);
     (plant, controller)
 }
 
 /// Gauss-Seidel co-simulation: at each communication point the controller reads the
 /// plant output (plus noise and sensor bias), the plant reads the control and the
 /// actuator bias, then both step with inputs held.
-fn sampled(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
-    let (mut plant, mut ctrl) = units(s);
+fn sampled<P: Plant>(plant: P, s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
+    let (mut plant, mut ctrl) = units(plant, s);
     let noise = MeasurementNoise::new(s.noise);
     let sensor_bias = SensorBias::new(&s.sensor_faults);
     let actuators = Actuators::new(&s.actuator_faults);
@@ -522,7 +559,7 @@ fn sampled(s: &Scenario, run: &mut Recorder) -> Result<(), Stop> {
         let sigma = plant.true_sigma(t);
         let x_m = ReferenceModel::output(&ctrl.state.reference);
         let fault = ctrl.detector.flags();
-        run.metrics(t, &plant.x, &x_m, &sigma, &ctrl.state.sigma_hat, plant.uav().at_limit(&u), fault);
+        run.metrics(t, &plant.x, &x_m, &sigma, &ctrl.state.sigma_hat, plant.plant().at_limit(&u), fault);
         if k % every == 0 || k == steps {
             let cs = &ctrl.state;
             run.output(&Sample {

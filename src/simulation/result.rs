@@ -7,8 +7,12 @@ use serde::de::Error as _;
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
+use std::borrow::Cow;
+
 use crate::adaptive::SolverStats;
+use crate::channels::{in_force, with_channels, PlantChannels, UAV};
 use crate::metrics::Metrics;
+use crate::plants::BuiltIn;
 
 /// Every output signal: name, unit, description. The order is the column order.
 pub const SIGNALS: [(&str, &str, &str); 31] = [
@@ -44,6 +48,55 @@ pub const SIGNALS: [(&str, &str, &str); 31] = [
     ("r_gov_gamma", "rad", "governed flight-path angle command (r_gamma without gains.governor)"),
     ("r_gov_chi", "rad", "governed heading command (r_chi without gains.governor)"),
 ];
+
+/// One output signal of a plant: name, unit, description.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SignalInfo {
+    pub name: Cow<'static, str>,
+    pub unit: &'static str,
+    pub description: Cow<'static, str>,
+}
+
+/// The output signals of the plant of `channels`, in [`SIGNALS`] order: the UAV's are
+/// [`SIGNALS`]; any other plant's are named after its channels the same way (`<state>`,
+/// `<state>_m`, `r_<state>`, `<actuator>`, `sigma_<actuator>`, ..., `r_gov_<state>`).
+pub fn signal_table(channels: &PlantChannels) -> Vec<SignalInfo> {
+    if channels == &UAV {
+        return SIGNALS
+            .iter()
+            .map(|&(name, unit, description)| SignalInfo { name: name.into(), unit, description: description.into() })
+            .collect();
+    }
+    let states = |name: fn(&str) -> String, description: fn(&str) -> String| {
+        channels.states.iter().map(move |c| SignalInfo {
+            name: name(c.name).into(),
+            unit: c.unit,
+            description: description(&c.description.to_lowercase()).into(),
+        })
+    };
+    let actuators = |name: fn(&str) -> String, unit: Option<&'static str>, description: fn(&str) -> String| {
+        channels.actuators.iter().map(move |c| SignalInfo {
+            name: name(c.name).into(),
+            unit: unit.unwrap_or(c.unit),
+            description: description(&c.description.to_lowercase()).into(),
+        })
+    };
+    let sliding = SignalInfo { name: "m".into(), unit: "1", description: "adaptive sliding gain".into() };
+    let table: Vec<SignalInfo> = states(|s| s.to_owned(), |d| d.to_owned())
+        .chain(states(|s| format!("{s}_m"), |d| format!("{d} reference model output")))
+        .chain(states(|s| format!("r_{s}"), |d| format!("{d} reference input")))
+        .chain(actuators(|a| a.to_owned(), None, |d| format!("commanded {d}")))
+        .chain(actuators(|a| format!("sigma_{a}"), Some("1"), |d| format!("true LOE factor of the {d}")))
+        .chain(actuators(|a| format!("sigma_hat_{a}"), Some("1"), |d| format!("estimated LOE factor of the {d}")))
+        .chain(states(|s| format!("{s}_hat"), |d| format!("auxiliary system {d}")))
+        .chain(std::iter::once(sliding))
+        .chain(states(|s| format!("{s}_meas"), |d| format!("{d} as the controller measures it")))
+        .chain(actuators(|a| format!("fault_{a}"), Some("1"), |d| format!("fault flag of the {d} (1 = detected)")))
+        .chain(states(|s| format!("r_gov_{s}"), |d| format!("governed {d} command")))
+        .collect();
+    debug_assert_eq!(table.len(), SIGNALS.len());
+    table
+}
 
 /// The position of the signal `name` in [`SIGNALS`] (a compile-time error in a constant
 /// when there is none).
@@ -191,6 +244,7 @@ impl RunSummary {
     pub fn with_samples(self, recording: Recording) -> SimResult {
         let Self { status, diverged_at, message, metrics, solver_stats } = self;
         SimResult {
+            plant: &UAV,
             status,
             diverged_at,
             message,
@@ -240,11 +294,12 @@ impl Trajectories {
     }
 }
 
+/// Named after the channels in force ([`crate::channels::with_channels`]).
 impl Serialize for Trajectories {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         let mut map = serializer.serialize_map(Some(SIGNALS.len()))?;
-        for ((name, ..), column) in SIGNALS.iter().zip(&self.columns) {
-            map.serialize_entry(name, column)?;
+        for (signal, column) in signal_table(in_force()).iter().zip(&self.columns) {
+            map.serialize_entry(&signal.name, column)?;
         }
         map.end()
     }
@@ -269,8 +324,8 @@ impl Serialize for Units {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         let mut map = serializer.serialize_map(Some(SIGNALS.len() + 1))?;
         map.serialize_entry("time", "s")?;
-        for (name, unit, _) in SIGNALS {
-            map.serialize_entry(name, unit)?;
+        for signal in signal_table(in_force()) {
+            map.serialize_entry(&signal.name, signal.unit)?;
         }
         map.end()
     }
@@ -284,9 +339,14 @@ impl<'de> Deserialize<'de> for Units {
 }
 
 /// The outcome of one closed-loop run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct SimResult {
+    /// The plant flown (only in a result of another plant than the UAV: the UAV's results
+    /// are what they always were); its channels name the signals and the metrics.
+    #[serde(default = "uav", deserialize_with = "plant_named")]
+    #[cfg_attr(feature = "openapi", schema(value_type = Option<String>, required = false))]
+    pub plant: &'static PlantChannels,
     pub status: Status,
     /// Time at which the run stopped, when it diverged (s).
     #[cfg_attr(feature = "openapi", schema(required = true))]
@@ -301,6 +361,40 @@ pub struct SimResult {
     pub metrics: Metrics,
     /// Steps of the integration (sampled mode: the communication steps).
     pub solver_stats: SolverStats,
+}
+
+fn uav() -> &'static PlantChannels {
+    &UAV
+}
+
+fn plant_named<'de, D: Deserializer<'de>>(deserializer: D) -> Result<&'static PlantChannels, D::Error> {
+    let name = String::deserialize(deserializer)?;
+    BuiltIn::ALL
+        .into_iter()
+        .find(|c| c.plant == name)
+        .ok_or_else(|| D::Error::custom(format!("unknown plant `{name}`")))
+}
+
+/// The fields in order, named after the result's plant ([`crate::channels::with_channels`]);
+/// `plant` first where it is not the UAV.
+impl Serialize for SimResult {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        with_channels(self.plant, || {
+            let mut map = serializer.serialize_map(None)?;
+            if self.plant != &UAV {
+                map.serialize_entry("plant", self.plant.plant)?;
+            }
+            map.serialize_entry("status", &self.status)?;
+            map.serialize_entry("diverged_at", &self.diverged_at)?;
+            map.serialize_entry("message", &self.message)?;
+            map.serialize_entry("time", &self.time)?;
+            map.serialize_entry("signals", &self.signals)?;
+            map.serialize_entry("units", &self.units)?;
+            map.serialize_entry("metrics", &self.metrics)?;
+            map.serialize_entry("solver_stats", &self.solver_stats)?;
+            map.end()
+        })
+    }
 }
 
 /// OpenAPI schemas of the hand-serialized maps: one required property per signal.
@@ -373,12 +467,17 @@ impl SimResult {
         }
     }
 
-    /// CSV: one header line `"time","V",...`, then one row per sample.
+    /// The result of the plant of `channels` (see [`crate::engine::simulate_plant`]).
+    pub fn of_plant(self, channels: &'static PlantChannels) -> Self {
+        Self { plant: channels, ..self }
+    }
+
+    /// CSV: one header line `"time","V",...` (the plant's signals), then one row per sample.
     pub fn write_csv(&self, mut out: impl Write) -> io::Result<()> {
         let mut line = String::from("\"time\"");
-        for (name, ..) in SIGNALS {
+        for signal in signal_table(self.plant) {
             line.push_str(",\"");
-            line.push_str(name);
+            line.push_str(&signal.name);
             line.push('"');
         }
         line.push('\n');

@@ -1,0 +1,185 @@
+//! The built-in plants, registered once: a scenario's `plant` names one with its parameters
+//! (`{"name": "quadrotor", "mass": 0.03}`), or is the UAV's parameters as they always were
+//! (`{"rho": .., "W": ..}`: no name, the UAV), so that every UAV document keeps its meaning
+//! and its bits. The engine matches the plant once ([`BuiltIn::fly`]) and runs code
+//! monomorphized for it: no dispatch per step.
+//!
+//! A new native plant: its file beside `src/model/uav.rs` implementing
+//! [`crate::plant::Plant`], and one line in the [`built_in!`] list below.
+
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use serde_json::{Map, Value};
+
+use crate::channels::PlantChannels;
+use crate::error::ValidationError;
+use crate::plant::Plant;
+use crate::quadrotor::Quadrotor;
+use crate::uav::{Uav, UavParams};
+
+/// What runs with a plant of any type: [`BuiltIn::fly`] calls it with the scenario's.
+pub trait Flight {
+    type Output;
+    fn fly<P: Plant>(self, plant: P) -> Self::Output;
+}
+
+macro_rules! built_in {
+    ($( $(#[$doc:meta])* $variant:ident => $plant:ty, $description:literal; )*) => {
+        /// A built-in plant with its parameters.
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub enum BuiltIn {
+            $( $(#[$doc])* $variant(<$plant as Plant>::Params), )*
+        }
+
+        impl BuiltIn {
+            /// Every built-in plant's channels (its name first), in the order of the list.
+            pub const ALL: [&'static PlantChannels; [$(stringify!($variant)),*].len()] = [$(<$plant as Plant>::CHANNELS),*];
+
+            /// Every built-in plant: its name and what it is, in words.
+            pub const DESCRIPTIONS: [(&'static str, &'static str); [$(stringify!($variant)),*].len()] =
+                [$((<$plant as Plant>::CHANNELS.plant, $description)),*];
+
+            /// The plant named `name` with its default parameters.
+            pub fn named(name: &str) -> Option<Self> {
+                $( if name == <$plant as Plant>::CHANNELS.plant {
+                    return Some(Self::$variant(Default::default()));
+                } )*
+                None
+            }
+
+            /// The plant's channels.
+            pub fn channels(&self) -> &'static PlantChannels {
+                match self { $( Self::$variant(_) => <$plant as Plant>::CHANNELS, )* }
+            }
+
+            /// `flight` with the plant built from its parameters.
+            pub fn fly<F: Flight>(&self, flight: F) -> F::Output {
+                match self { $( Self::$variant(p) => flight.fly(<$plant as Plant>::new(*p)), )* }
+            }
+
+            /// The parameters as a JSON object (without the name).
+            fn params_value(&self) -> Value {
+                match self { $( Self::$variant(p) => serde_json::to_value(p), )* }.expect("parameters serialize")
+            }
+
+            /// The plant of `name` with the parameters `params`; the error's pointer is under `/plant`.
+            fn with_params(name: &str, params: Map<String, Value>) -> Result<Self, ValidationError> {
+                $( if name == <$plant as Plant>::CHANNELS.plant {
+                    return parse(Value::Object(params)).map(Self::$variant);
+                } )*
+                let known: Vec<&str> = Self::ALL.iter().map(|c| c.plant).collect();
+                Err(ValidationError::new("/plant/name", format!("unknown plant `{name}`; built in: {}", known.join(", "))))
+            }
+        }
+    };
+}
+
+built_in! {
+    /// The 3-DOF point-mass UAV of Section 4 (eq. 25-26), Table 1's constants.
+    Uav => Uav, "the paper's 3-DOF point-mass UAV (eq. 25-26), Table 1's constants: airspeed, flight-path angle, heading by thrust, load factor, bank angle";
+    /// A quadrotor's translational dynamics (`src/model/quadrotor.rs`).
+    Quadrotor => Quadrotor, "a quadrotor's translational dynamics (the Crazyflie 2.0): velocity v_x, v_y, v_z by collective thrust, roll and pitch, yaw held, linear drag";
+}
+
+/// Parameters from a JSON object, the error naming the field under `/plant`.
+fn parse<T: serde::de::DeserializeOwned>(value: Value) -> Result<T, ValidationError> {
+    serde_path_to_error::deserialize(value).map_err(|e| {
+        let path = e.path().to_string();
+        let field = if path == "." { "/plant".to_owned() } else { format!("/plant/{}", path.replace('.', "/")) };
+        ValidationError::new(&field, e.inner().to_string())
+    })
+}
+
+/// A built-in plant as a document: its name, what it is, its states and actuators (name,
+/// unit, symbol, description) and its parameters with their defaults, so that a user
+/// starts their own scenario (or plant) from it.
+pub fn describe(name: &str) -> Option<Value> {
+    let plant = BuiltIn::named(name)?;
+    let channels = plant.channels();
+    let (_, description) = BuiltIn::DESCRIPTIONS.into_iter().find(|(n, _)| *n == name)?;
+    let list = |infos: &[crate::channels::ChannelInfo]| -> Value {
+        infos
+            .iter()
+            .map(|c| serde_json::json!({"name": c.name, "unit": c.unit, "symbol": c.symbol, "description": c.description}))
+            .collect()
+    };
+    Some(serde_json::json!({
+        "name": channels.plant,
+        "description": description,
+        "states": list(&channels.states),
+        "actuators": list(&channels.actuators),
+        "parameters": plant.params_value(),
+    }))
+}
+
+impl Default for BuiltIn {
+    fn default() -> Self {
+        Self::Uav(Default::default())
+    }
+}
+
+/// Whether a plant's actuators saturate.
+struct Saturates;
+
+impl Flight for Saturates {
+    type Output = bool;
+    fn fly<P: Plant>(self, plant: P) -> bool {
+        plant.saturates()
+    }
+}
+
+impl BuiltIn {
+    /// The UAV's parameters, if the plant is the UAV.
+    pub fn uav(&self) -> Option<&UavParams> {
+        match self {
+            Self::Uav(p) => Some(p),
+            _ => None,
+        }
+    }
+
+    /// Whether the actuators clamp the command to their limits.
+    pub fn saturates(&self) -> bool {
+        self.fly(Saturates)
+    }
+
+    /// A scenario's `plant` section: an object with `name` (a built-in plant and its
+    /// parameters), or the UAV's parameters; the error's pointer is under `/plant`.
+    pub fn from_value(value: Value) -> Result<Self, ValidationError> {
+        let Value::Object(mut object) = value else {
+            return Err(ValidationError::new("/plant", "must be an object"));
+        };
+        if object.contains_key("states") {
+            return Err(ValidationError::new(
+                "/plant/states",
+                "a plant given by its equations is not supported by this build; name a built-in plant (`ftc plants`)",
+            ));
+        }
+        match object.remove("name") {
+            None => parse(Value::Object(object)).map(Self::Uav),
+            Some(Value::String(name)) => Self::with_params(&name, object),
+            Some(_) => Err(ValidationError::new("/plant/name", "must be a string")),
+        }
+    }
+}
+
+/// The UAV as its parameters alone (its documents as they always were), any other plant
+/// as `{"name": .., parameters}`.
+impl Serialize for BuiltIn {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        match (self, self.params_value()) {
+            (Self::Uav(p), _) => p.serialize(serializer),
+            (_, Value::Object(params)) => {
+                let mut named = Map::new();
+                named.insert("name".into(), self.channels().plant.into());
+                named.extend(params);
+                named.serialize(serializer)
+            }
+            (_, other) => other.serialize(serializer),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for BuiltIn {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        Self::from_value(Value::deserialize(deserializer)?).map_err(serde::de::Error::custom)
+    }
+}
