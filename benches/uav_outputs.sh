@@ -5,7 +5,8 @@
 # report.json; and the callgrind instruction count of the paper's run.
 #
 #   benches/uav_outputs.sh DIR [FTC]        (FTC: the binary, default target/release/ftc)
-#   diff -r BEFORE AFTER                    (everything but DIR/callgrind.txt must agree)
+#   diff -r BEFORE AFTER                    (everything but DIR/callgrind.txt must agree; the
+#                                            presets of other plants are new files)
 #
 # CALLGRIND=0 skips the instruction count (valgrind is slow: a minute or two).
 set -euo pipefail
@@ -55,6 +56,8 @@ EOF
 "$ftc" campaign --spec "$out/campaign.spec.json" --threads 1 --quiet --format csv -o "$out/campaign.csv"
 "$ftc" benchmark --reduced --threads 1 --quiet -o "$out/benchmark" >/dev/null
 rm -f "$out/benchmark/report.html" "$out/benchmark/report.md"
+# The report names the commit it was built from: not part of the comparison.
+python3 -c 'import json, sys; r = json.load(open(sys.argv[1])); r.pop("commit", None); json.dump(r, open(sys.argv[1], "w"), sort_keys=True)' "$out/benchmark/report.json"
 
 if [[ ${CALLGRIND:-1} != 0 ]]; then
     valgrind --tool=callgrind --callgrind-out-file=/dev/null "$ftc" simulate --preset paper --output-interval 1 \

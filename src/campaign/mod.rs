@@ -25,7 +25,7 @@ pub use csv::write_csv;
 pub use plan::{CampaignPlan, Case, PlanLimits};
 pub use run::{run, run_case, CaseOutcome, CaseStatus};
 pub use shard::Shard;
-pub use spec::{CampaignSpec, Distribution, Normal, Paths, StateBounds, Success, Variation};
+pub use spec::{plant_of, CampaignSpec, Distribution, Normal, Paths, StateBounds, Success, Variation};
 pub use table::{case_table, Column};
 
 /// Most cases one campaign may have on one machine ([`PlanLimits::default`]).

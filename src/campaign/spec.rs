@@ -3,9 +3,11 @@
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use crate::channels::PerState;
+use crate::channels::{PerState, PlantChannels, State, UAV};
 use crate::error::ValidationError;
 use crate::metrics::Metrics;
+use crate::plants::BuiltIn;
+use crate::scenario::Scenario;
 
 /// A campaign as posted or read from a file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -27,6 +29,14 @@ pub struct CampaignSpec {
     /// When a case counts as a success.
     #[serde(default)]
     pub success: Success,
+}
+
+/// The plant a campaign's base `scenario` document flies (the UAV when the document names
+/// none, or is not one: its errors are reported where the scenario is checked), whose
+/// channels name the spec's `success` bounds and the campaign's results.
+pub fn plant_of(scenario: &Value) -> &'static PlantChannels {
+    let plant = Scenario::complete(scenario.clone()).ok().and_then(|mut doc| doc.remove("plant"));
+    plant.and_then(|p| BuiltIn::from_value(p).ok()).map_or(&UAV, |p| p.channels())
 }
 
 fn empty_object() -> Value {
@@ -126,16 +136,45 @@ impl Variation {
 }
 
 /// Optional bounds per state channel (SI units, rad for angles).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+/// Keyed by the names of the plant's states in force ([`crate::channels::with_channels`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
-#[serde(deny_unknown_fields)]
 pub struct StateBounds {
-    #[serde(rename = "V", default, skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(feature = "openapi", schema(rename = "V", required = false))]
     pub v: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(feature = "openapi", schema(required = false))]
     pub gamma: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(feature = "openapi", schema(required = false))]
     pub chi: Option<f64>,
+}
+
+/// The bounds given, each under its state's name.
+impl Serialize for StateBounds {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let given: Vec<(State, f64)> = self.per_state().iter().filter_map(|(s, b)| b.map(|b| (s, b))).collect();
+        let mut map = serializer.serialize_map(Some(given.len()))?;
+        for (state, bound) in given {
+            map.serialize_entry(state.name(), &bound)?;
+        }
+        map.end()
+    }
+}
+
+/// Any of the states' names, each at most once; no other key.
+impl<'de> Deserialize<'de> for StateBounds {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let given = std::collections::BTreeMap::<String, Option<f64>>::deserialize(deserializer)?;
+        let mut bounds = PerState::<Option<f64>>::default();
+        for (name, bound) in given {
+            let state = State::named(&name).ok_or_else(|| {
+                let names: Vec<String> = State::ALL.iter().map(|s| format!("`{}`", s.name())).collect();
+                serde::de::Error::custom(format!("unknown field `{name}`, expected one of {}", names.join(", ")))
+            })?;
+            bounds[state] = bound;
+        }
+        Ok(Self { v: bounds.v, gamma: bounds.gamma, chi: bounds.chi })
+    }
 }
 
 impl StateBounds {

@@ -9,6 +9,8 @@ use clap::ValueEnum;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::{json, Value};
 
+use ftc::channels::with_channels;
+
 use ftc::campaign::{self, Aggregates, CampaignPlan, CampaignSpec, Shard};
 use ftc::figures::{self, CaseMetric};
 
@@ -53,8 +55,16 @@ pub struct CampaignArgs {
 }
 
 /// Runs every case of the campaign and writes the cases and their aggregates.
+/// The spec's `success` and the results are named after the channels of the plant the
+/// spec's scenario flies.
 pub fn run(args: &CampaignArgs) -> Result<ExitCode, String> {
-    let spec: CampaignSpec = serde_path_to_error::deserialize(Value::Object(read_object(&args.spec, "a campaign")?))
+    let document = read_object(&args.spec, "a campaign")?;
+    let plant = campaign::plant_of(document.get("scenario").unwrap_or(&Value::Null));
+    with_channels(plant, || run_spec(args, document))
+}
+
+fn run_spec(args: &CampaignArgs, document: serde_json::Map<String, Value>) -> Result<ExitCode, String> {
+    let spec: CampaignSpec = serde_path_to_error::deserialize(Value::Object(document))
         .map_err(|e| format!("invalid campaign: {}: {}", e.path(), e.inner()))?;
     let plan = CampaignPlan::new(&spec).map_err(|e| format!("invalid campaign: {e}"))?;
     let shard = args.shard.unwrap_or(Shard::ALL);

@@ -7,7 +7,7 @@
 
 use serde_json::{Map, Value};
 
-use crate::channels::with_channels;
+use crate::channels::{with_channels, UAV};
 use crate::error::ValidationError;
 use crate::plants::BuiltIn;
 use crate::preset;
@@ -77,6 +77,7 @@ fn merge(base: &mut Map<String, Value>, doc: Map<String, Value>) -> Result<(), V
         let Some(slot) = base.get_mut(&key) else {
             return Err(unknown_field(&format!("/{key}"), base));
         };
+        let value = if key == "plant" { named_plant(slot, value) } else { value };
         if key == "plant" && names_another_plant(slot, &value) {
             *slot = value;
             continue;
@@ -96,10 +97,19 @@ fn merge(base: &mut Map<String, Value>, doc: Map<String, Value>) -> Result<(), V
     Ok(())
 }
 
+/// The `plant` section `doc` without a `name` that repeats the UAV's of a `base` without
+/// one (the UAV), so that it merges key by key.
+fn named_plant(base: &Value, mut doc: Value) -> Value {
+    if base.get("name").is_none() && doc.get("name").and_then(Value::as_str) == Some(UAV.plant) {
+        doc.as_object_mut().map(|d| d.remove("name"));
+    }
+    doc
+}
+
 /// Whether the `plant` section `doc` names another plant than `base` (no name: the UAV):
 /// then it stands whole, its missing parameters the plant's defaults.
 fn names_another_plant(base: &Value, doc: &Value) -> bool {
-    let name = |v: &Value| v.get("name").cloned().unwrap_or_else(|| "uav".into());
+    let name = |v: &Value| v.get("name").cloned().unwrap_or_else(|| UAV.plant.into());
     doc.get("name").is_some() && name(base) != name(doc)
 }
 

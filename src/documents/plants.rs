@@ -46,6 +46,11 @@ macro_rules! built_in {
                 None
             }
 
+            /// What the plant is, in words.
+            pub fn description(&self) -> &'static str {
+                match self { $( Self::$variant(_) => $description, )* }
+            }
+
             /// The plant's channels.
             pub fn channels(&self) -> &'static PlantChannels {
                 match self { $( Self::$variant(_) => <$plant as Plant>::CHANNELS, )* }
@@ -57,7 +62,7 @@ macro_rules! built_in {
             }
 
             /// The parameters as a JSON object (without the name).
-            fn params_value(&self) -> Value {
+            pub fn parameters(&self) -> Value {
                 match self { $( Self::$variant(p) => serde_json::to_value(p), )* }.expect("parameters serialize")
             }
 
@@ -95,7 +100,6 @@ fn parse<T: serde::de::DeserializeOwned>(value: Value) -> Result<T, ValidationEr
 pub fn describe(name: &str) -> Option<Value> {
     let plant = BuiltIn::named(name)?;
     let channels = plant.channels();
-    let (_, description) = BuiltIn::DESCRIPTIONS.into_iter().find(|(n, _)| *n == name)?;
     let list = |infos: &[crate::channels::ChannelInfo]| -> Value {
         infos
             .iter()
@@ -104,10 +108,10 @@ pub fn describe(name: &str) -> Option<Value> {
     };
     Some(serde_json::json!({
         "name": channels.plant,
-        "description": description,
+        "description": plant.description(),
         "states": list(&channels.states),
         "actuators": list(&channels.actuators),
-        "parameters": plant.params_value(),
+        "parameters": plant.parameters(),
     }))
 }
 
@@ -165,7 +169,7 @@ impl BuiltIn {
 /// as `{"name": .., parameters}`.
 impl Serialize for BuiltIn {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        match (self, self.params_value()) {
+        match (self, self.parameters()) {
             (Self::Uav(p), _) => p.serialize(serializer),
             (_, Value::Object(params)) => {
                 let mut named = Map::new();

@@ -107,7 +107,8 @@ fn robust(base: Scenario) -> Scenario {
 
 /// The quadrotor's survey (`docs/plants.md`): legs along x at 2 m/s, out and back, a
 /// side-step of 1 m along y between legs, a climb of 3 m before the first leg, one of 1.5 m
-/// before the second and a descent of 3 m after the last (velocity references, m/s).
+/// before the second and a descent of 4.5 m after the last, back at the start height
+/// (velocity references, m/s).
 pub fn survey_reference() -> PerState<Signal> {
     let points = |p: &[[f64; 2]]| Signal::Points(p.to_vec());
     PerState {
@@ -141,16 +142,16 @@ pub fn survey_reference() -> PerState<Signal> {
             [0.0, 0.0],
             [0.5, 0.0],
             [1.5, 1.0],
-            [3.0, 1.0],
-            [4.0, 0.0],
+            [3.5, 1.0],
+            [4.5, 0.0],
             [18.0, 0.0],
             [19.0, 0.5],
             [21.0, 0.5],
             [22.0, 0.0],
             [50.0, 0.0],
             [51.0, -1.0],
-            [53.0, -1.0],
-            [54.0, 0.0],
+            [54.5, -1.0],
+            [55.5, 0.0],
         ]),
     }
 }
@@ -188,7 +189,12 @@ fn quadrotor() -> Scenario {
 fn quadrotor_robust() -> Scenario {
     let base = quadrotor();
     let robust = Design::Robust.gains();
+    // The thrust's adaptation mode (`docs/model.md` section 4) at `sqrt(2 gamma1 P_z) g`:
+    // 89 rad/s with the preset's P_z = 20, 14 with 0.5, damped by A = -10, so that a
+    // communication step of 20 ms holds it (`docs/plants.md`).
     let gains = Gains {
+        a: [-10.0; 3],
+        p: [5.0, 5.0, 0.5],
         m_max: robust.m_max,
         command_limits: true,
         predict_measurement: true,

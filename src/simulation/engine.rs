@@ -15,6 +15,7 @@ use nalgebra::{SMatrix, SVector, Vector3};
 use num_dual::DualSVec64;
 
 use crate::adaptive::{Components, Dense, Integrator, Method, Rhs, SolverStats, Tolerances};
+use crate::channels::with_channels;
 use crate::controller::{Controller, ControllerState, CONTROLLER_STATES};
 use crate::cosim::{ControllerUnit, PlantProfiles, PlantUnit, SignalSet};
 use crate::dop853::Dop853;
@@ -74,8 +75,13 @@ impl Flight for Run<'_, '_> {
     }
 }
 
-/// [`run`] with `plant` in place of the scenario's (see [`simulate_plant`]).
+/// [`run`] with `plant` in place of the scenario's (see [`simulate_plant`]), its channels'
+/// names in force ([`crate::channels::with_channels`]: the metrics name the actuators).
 pub fn run_plant<P: Plant>(plant: P, scenario: &Scenario, sink: &mut dyn SampleSink) -> Result<RunSummary, Cancelled> {
+    with_channels(P::CHANNELS, || fly(plant, scenario, sink))
+}
+
+fn fly<P: Plant>(plant: P, scenario: &Scenario, sink: &mut dyn SampleSink) -> Result<RunSummary, Cancelled> {
     let mut run = Recorder::new(sink, scenario);
     let outcome = match (scenario.mode, scenario.solver) {
         (Mode::Continuous, Solver::Rk4) => continuous_rk4(plant, scenario, &mut run),

@@ -467,6 +467,12 @@ impl SimResult {
         }
     }
 
+    /// The samples of the signal called `name` among the plant's signals ([`signal_table`]).
+    pub fn signal(&self, name: &str) -> Option<&[f64]> {
+        let index = signal_table(self.plant).iter().position(|s| s.name == name)?;
+        Some(self.signals.column(index))
+    }
+
     /// The result of the plant of `channels` (see [`crate::engine::simulate_plant`]).
     pub fn of_plant(self, channels: &'static PlantChannels) -> Self {
         Self { plant: channels, ..self }

@@ -12,6 +12,7 @@ mod comparisons;
 mod fmus;
 mod health;
 mod jobs;
+mod plants;
 mod plots;
 mod presets;
 mod simulations;
@@ -23,6 +24,8 @@ pub fn router() -> OpenApiRouter<AppState> {
         .routes(routes!(presets::list))
         .routes(routes!(presets::get))
         .routes(routes!(channels::list))
+        .routes(routes!(plants::list))
+        .routes(routes!(plants::get))
         .routes(routes!(simulations::simulate))
         .routes(routes!(comparisons::compare))
         .merge(fmus::router())
