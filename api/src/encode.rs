@@ -146,7 +146,7 @@ pub fn simulate(scenario: &Scenario, format: ResultFormat, out: &mut ChunkWriter
             let mut recording = Recording::with_capacity(scenario.sample_capacity());
             let summary = ftc::engine::run(scenario, &mut UntilGone { sink: &mut recording, client: &client })
                 .map_err(client_gone)?;
-            write_result(&summary.with_samples(recording), format, out)
+            write_result(&summary.with_samples(recording, scenario.plant.channels()), format, out)
         }
     }
 }

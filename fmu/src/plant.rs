@@ -286,7 +286,7 @@ mod tests {
         let values = start_values(Plant::VARIABLES);
         let d = UavParams::default();
         assert_eq!(UavParams { t_max: values[T_MAX], n_max: values[N_MAX], ..airframe_params(&values, RHO) }, d);
-        let trim = ftc::uav::Uav::new(d).trim(&Vector3::new(300.0, 0.0, 0.0));
+        let trim = ftc::plant::Plant::trim(&ftc::uav::Uav::new(d), &Vector3::new(300.0, 0.0, 0.0));
         assert!((values[T] - trim[0]).abs() < 0.5, "T start {} vs trim {}", values[T], trim[0]);
     }
 

@@ -46,7 +46,7 @@ pub fn simulate(scenario: &Scenario) -> SimResult {
 pub fn simulate_plant<P: Plant>(plant: P, scenario: &Scenario) -> SimResult {
     let mut recording = Recording::with_capacity(scenario.sample_capacity());
     let summary = run_plant(plant, scenario, &mut recording).expect("a recording takes every sample");
-    summary.with_samples(recording).of_plant(P::CHANNELS)
+    summary.with_samples(recording, P::CHANNELS)
 }
 
 /// Runs a validated scenario, handing each output sample to `sink` as it is computed;

@@ -240,11 +240,11 @@ pub struct RunSummary {
 }
 
 impl RunSummary {
-    /// The result of a run whose samples are in `recording`.
-    pub fn with_samples(self, recording: Recording) -> SimResult {
+    /// The result of a run of the plant of `plant` whose samples are in `recording`.
+    pub fn with_samples(self, recording: Recording, plant: &'static PlantChannels) -> SimResult {
         let Self { status, diverged_at, message, metrics, solver_stats } = self;
         SimResult {
-            plant: &UAV,
+            plant,
             status,
             diverged_at,
             message,
@@ -471,11 +471,6 @@ impl SimResult {
     pub fn signal(&self, name: &str) -> Option<&[f64]> {
         let index = signal_table(self.plant).iter().position(|s| s.name == name)?;
         Some(self.signals.column(index))
-    }
-
-    /// The result of the plant of `channels` (see [`crate::engine::simulate_plant`]).
-    pub fn of_plant(self, channels: &'static PlantChannels) -> Self {
-        Self { plant: channels, ..self }
     }
 
     /// CSV: one header line `"time","V",...` (the plant's signals), then one row per sample.

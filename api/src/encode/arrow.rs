@@ -12,17 +12,21 @@ use serde_json::Value;
 
 use ftc::arrow::ArrowSink;
 use ftc::campaign::{case_table, CaseOutcome, Column};
+use ftc::channels::with_channels;
 use ftc::Scenario;
 
 use super::{client_gone, ChunkWriter, Client, UntilGone};
 
 /// Runs `scenario` into an Arrow stream on `out`: the schema leaves at once, each batch
 /// as soon as it is full, the summary with the last one. Stops when the client goes.
+/// Its signals are named after the scenario's plant.
 pub fn stream_run(scenario: &Scenario, client: &Client, out: &mut ChunkWriter) -> io::Result<()> {
-    let mut sink = ArrowSink::new(out).map_err(into_io)?;
-    let summary = ftc::engine::run(scenario, &mut UntilGone { sink: &mut sink, client }).map_err(client_gone)?;
-    sink.finish(&summary).map_err(into_io)?;
-    Ok(())
+    with_channels(scenario.plant.channels(), || {
+        let mut sink = ArrowSink::new(out).map_err(into_io)?;
+        let summary = ftc::engine::run(scenario, &mut UntilGone { sink: &mut sink, client }).map_err(client_gone)?;
+        sink.finish(&summary).map_err(into_io)?;
+        Ok(())
+    })
 }
 
 fn into_io(e: ArrowError) -> io::Error {
