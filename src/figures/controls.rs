@@ -31,7 +31,7 @@ pub fn controls(result: &SimResult, scenario: &Scenario) -> Result<String, Figur
             .enumerate()
             .map(|(i, c)| {
                 let (unit, scale) = c.display();
-                Panel::new(&format!("{} ({unit})", c.symbol), 1.0).with(COMMAND, signal(result, column::U + i, scale))
+                Panel::new(format!("{} ({unit})", c.symbol), 1.0).with(COMMAND, signal(result, column::U + i, scale))
             })
             .collect(),
     };
