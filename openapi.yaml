@@ -659,6 +659,48 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Health'
+  /v1/plants:
+    get:
+      tags:
+      - presets
+      summary: The plants a scenario can fly.
+      operationId: listPlants
+      responses:
+        '200':
+          description: Every built-in plant
+          content:
+            application/json:
+              schema:
+                type: array
+                items:
+                  $ref: '#/components/schemas/PlantInfo'
+  /v1/plants/{name}:
+    get:
+      tags:
+      - presets
+      summary: 'One built-in plant: its channels and its parameters, to start a scenario from.'
+      operationId: getPlant
+      parameters:
+      - name: name
+        in: path
+        description: Plant name
+        required: true
+        schema:
+          type: string
+        example: quadrotor
+      responses:
+        '200':
+          description: The plant as a document
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/PlantDocument'
+        '404':
+          description: No such thing; `detail` says what exists or how to build it
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
   /v1/plots:
     post:
       tags:
@@ -2512,6 +2554,48 @@ components:
         chi:
           $ref: '#/components/schemas/f64'
       additionalProperties: false
+    PlantDocument:
+      type: object
+      description: 'A built-in plant as a document: its channels and its parameters with their defaults.'
+      required:
+      - name
+      - description
+      - states
+      - actuators
+      - parameters
+      properties:
+        name:
+          type: string
+          example: quadrotor
+        description:
+          type: string
+        states:
+          type: array
+          items:
+            $ref: '#/components/schemas/ChannelInfo'
+          description: 'Its states (tracked and measured), in order: the keys of `initial`, `reference`, `noise`, ...'
+        actuators:
+          type: array
+          items:
+            $ref: '#/components/schemas/ChannelInfo'
+          description: 'Its actuators, in order: the keys of `faults` and `actuator_faults`.'
+        parameters:
+          type: object
+          description: 'Its parameters with their defaults: the rest of a scenario''s `plant`.'
+    PlantInfo:
+      type: object
+      description: A built-in plant.
+      required:
+      - name
+      - description
+      properties:
+        name:
+          type: string
+          description: Its name, as `plant.name` in a scenario document.
+          example: quadrotor
+        description:
+          type: string
+          description: What it is.
     PresetInfo:
       type: object
       description: A named scenario.
@@ -2724,6 +2808,7 @@ components:
           description: Spacing of the output samples (s); metrics always use every step (time-weighted).
         plant:
           $ref: '#/components/schemas/UavParams'
+          description: 'The plant ([`crate::plants`]): the UAV''s parameters, or a built-in plant by name.'
         initial:
           $ref: '#/components/schemas/PerState_f64'
           description: Initial plant state x(0) (m/s, rad).
@@ -2763,6 +2848,8 @@ components:
           - nominal
           - robust
           - robust-governed
+          - quadrotor
+          - quadrotor-robust
         controller:
           $ref: '#/components/schemas/ControllerKind'
         mode:
@@ -2796,6 +2883,7 @@ components:
           description: Spacing of the output samples (s); metrics always use every step (time-weighted).
         plant:
           $ref: '#/components/schemas/UavParams'
+          description: 'The plant ([`crate::plants`]): the UAV''s parameters, or a built-in plant by name.'
         initial:
           $ref: '#/components/schemas/PerState_f64Document'
         reference:
@@ -2897,6 +2985,13 @@ components:
       - metrics
       - solver_stats
       properties:
+        plant:
+          type:
+          - string
+          - 'null'
+          description: |-
+            The plant flown (only in a result of another plant than the UAV: the UAV's results
+            are what they always were); its channels name the signals and the metrics.
         status:
           $ref: '#/components/schemas/Status'
         diverged_at:

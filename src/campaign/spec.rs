@@ -136,9 +136,10 @@ impl Variation {
 }
 
 /// Optional bounds per state channel (SI units, rad for angles).
-/// Keyed by the names of the plant's states in force ([`crate::channels::with_channels`]).
+// Keyed by the names of the plant's states in force (`crate::channels::with_channels`).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[cfg_attr(feature = "openapi", serde(deny_unknown_fields))]
 pub struct StateBounds {
     #[cfg_attr(feature = "openapi", schema(rename = "V", required = false))]
     pub v: Option<f64>,

@@ -33,23 +33,20 @@ pub struct ChannelNoise {
     pub bias: f64,
 }
 
-/// The scenario's `noise` section: per measured state (named as the plant's states in
-/// force, [`crate::channels::with_channels`]; the UAV's `V`, `gamma`, `chi`), the seed and
-/// the draw rate; every entry optional.
+/// The scenario's `noise` section: per measured state, the seed and the draw rate.
+// The states are named as the plant's in force (`crate::channels::with_channels`; the UAV's
+// `V`, `gamma`, `chi`); every entry is optional.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[cfg_attr(feature = "openapi", serde(deny_unknown_fields, default))]
 pub struct Noise {
-    #[cfg_attr(feature = "openapi", schema(rename = "V", required = false))]
+    #[cfg_attr(feature = "openapi", schema(rename = "V"))]
     pub v: ChannelNoise,
-    #[cfg_attr(feature = "openapi", schema(required = false))]
     pub gamma: ChannelNoise,
-    #[cfg_attr(feature = "openapi", schema(required = false))]
     pub chi: ChannelNoise,
     /// Seed of the ChaCha8 draws.
-    #[cfg_attr(feature = "openapi", schema(required = false))]
     pub seed: u64,
     /// Draws per second (Hz); each is held until the next.
-    #[cfg_attr(feature = "openapi", schema(required = false))]
     pub rate: f64,
 }
 

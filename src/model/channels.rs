@@ -194,6 +194,7 @@ macro_rules! channels {
         $(#[$per_doc])*
         #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
         #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+        #[cfg_attr(feature = "openapi", serde(deny_unknown_fields))]
         pub struct $per<T> {
             $( #[cfg_attr(feature = "openapi", schema(rename = $schema_name))] pub $field: T, )*
         }

@@ -274,6 +274,22 @@ pub trait Plant: NonAffinePlant + Clone + std::fmt::Debug {
     fn invalid(params: &Self::Params) -> Option<(&'static str, String)>;
 }
 
+/// For [`Plant::invalid`]: the first of `positive` that is not a finite number > 0, else the
+/// first of `non_negative` not a finite number >= 0, as its field and why.
+pub fn first_out_of_range(
+    positive: &[(&'static str, f64)],
+    non_negative: &[(&'static str, f64)],
+) -> Option<(&'static str, String)> {
+    let bad = |list: &[(&'static str, f64)], ok: fn(f64) -> bool, message: &'static str| {
+        list.iter().find(|(_, v)| !(v.is_finite() && ok(*v))).map(|&(field, v)| (field, v, message))
+    };
+    bad(positive, |v| v > 0.0, "must be a finite number > 0")
+        .or_else(|| bad(non_negative, |v| v >= 0.0, "must be a finite number >= 0"))
+        .map(|(field, v, message)| {
+            (field, if v.is_finite() { format!("{message}; got {v}") } else { "must be a finite number".into() })
+        })
+}
+
 /// The Jacobians of any [`NonAffinePlant`] by forward-mode automatic differentiation.
 pub mod ad {
     use super::*;

@@ -16,7 +16,7 @@ use num_dual::DualNum;
 use serde::{Deserialize, Serialize};
 
 use crate::channels::{ChannelInfo, PlantChannels};
-use crate::plant::{NonAffinePlant, Plant};
+use crate::plant::{first_out_of_range, NonAffinePlant, Plant};
 
 /// The vehicle's constants and limits (SI units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -144,21 +144,8 @@ impl Plant for Quadrotor {
     fn invalid(p: &QuadrotorParams) -> Option<(&'static str, String)> {
         let positive = [("mass", p.mass), ("g", p.g), ("T_max", p.t_max), ("tilt_max", p.tilt_max)];
         let non_negative = [("k_xy", p.k_xy), ("k_z", p.k_z)];
-        let bad = positive
-            .into_iter()
-            .find(|(_, v)| !(v.is_finite() && *v > 0.0))
-            .map(|(f, v)| (f, v, "must be a finite number > 0"))
-            .or_else(|| {
-                non_negative
-                    .into_iter()
-                    .find(|(_, v)| !(v.is_finite() && *v >= 0.0))
-                    .map(|(f, v)| (f, v, "must be a finite number >= 0"))
-            });
-        if let Some((field, v, message)) = bad {
-            return Some((
-                field,
-                if v.is_finite() { format!("{message}; got {v}") } else { "must be a finite number".into() },
-            ));
+        if let Some(bad) = first_out_of_range(&positive, &non_negative) {
+            return Some(bad);
         }
         if p.tilt_max >= std::f64::consts::FRAC_PI_2 {
             return Some((

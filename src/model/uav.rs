@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::channels::{PlantChannels, UAV};
 use crate::governor::{self, Deliverable, Envelope, GovernorGains, MARGIN};
 use crate::math;
-use crate::plant::{NonAffinePlant, Plant};
+use crate::plant::{first_out_of_range, NonAffinePlant, Plant};
 
 /// Default bank-angle command limit (rad): 160 deg. Table 1 gives none. The LOE model
 /// scales the commanded angle (the aircraft banks sigma_mu mu): the paper's own run
@@ -339,27 +339,15 @@ impl Plant for Uav {
 
     fn invalid(p: &UavParams) -> Option<(&'static str, String)> {
         let positive = [("rho", p.rho), ("W", p.w), ("S", p.s), ("g", p.g), ("T_max", p.t_max), ("n_max", p.n_max)];
-        let non_negative = [("CD0", p.cd0), ("k", p.k)];
-        positive
-            .into_iter()
-            .find(|(_, v)| !(v.is_finite() && *v > 0.0))
-            .map(|(f, v)| (f, v, "must be a finite number > 0"))
-            .or_else(|| {
-                non_negative
-                    .into_iter()
-                    .find(|(_, v)| !(v.is_finite() && *v >= 0.0))
-                    .map(|(f, v)| (f, v, "must be a finite number >= 0"))
-            })
-            .or_else(|| {
-                (!(p.mu_max.is_finite() && p.mu_max > 0.0)).then_some((
-                    "mu_max",
-                    p.mu_max,
-                    "must be a finite number > 0 (rad)",
-                ))
-            })
-            .map(|(field, v, message)| {
-                (field, if v.is_finite() { format!("{message}; got {v}") } else { "must be a finite number".into() })
-            })
+        first_out_of_range(&positive, &[("CD0", p.cd0), ("k", p.k)]).or_else(|| {
+            let v = p.mu_max;
+            let message = if v.is_finite() {
+                format!("must be a finite number > 0 (rad); got {v}")
+            } else {
+                "must be a finite number".into()
+            };
+            (!(v.is_finite() && v > 0.0)).then_some(("mu_max", message))
+        })
     }
 }
 
