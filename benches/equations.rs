@@ -7,7 +7,7 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use ftc::plant::NonAffinePlant;
+use ftc::plant::{NonAffinePlant, Plant};
 use ftc::uav::{Uav, UavParams};
 use ftc::Scenario;
 use nalgebra::Vector3;
@@ -65,10 +65,12 @@ fn bench(c: &mut Criterion) {
     per_point(c, "native", &Uav::new(UavParams::default()));
     per_point(c, "equations", &uav_equations());
     let s = Scenario::preset("paper").unwrap();
-    let trim = Uav::new(s.plant).trim(&Vector3::from(s.initial));
+    let trim = Uav::new(*s.plant.uav().expect("the paper preset flies the UAV")).trim(&Vector3::from(s.initial));
     let mut g = c.benchmark_group("paper_60s_1ms");
     g.sample_size(10);
-    g.bench_function("native", |b| b.iter(|| fly(Uav::new(s.plant), trim, black_box(&s)).len()));
+    g.bench_function("native", |b| {
+        b.iter(|| fly(Uav::new(*s.plant.uav().expect("the paper preset flies the UAV")), trim, black_box(&s)).len())
+    });
     g.bench_function("equations", |b| {
         let eq = uav_equations();
         b.iter(|| fly(Flown(eq.clone()), trim, black_box(&s)).len())

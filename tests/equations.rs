@@ -4,7 +4,7 @@
 //! rejection of bad documents with the JSON Pointer of the offending field.
 
 use ftc::equations::EquationPlant;
-use ftc::plant::NonAffinePlant;
+use ftc::plant::{NonAffinePlant, Plant};
 use ftc::plant_document::PlantDocument;
 use ftc::uav::{Uav, UavParams};
 use ftc::{simulate, Scenario};
@@ -127,7 +127,7 @@ fn initial_point_limits_and_domain_are_the_native_ones() {
 #[test]
 fn the_paper_closed_loop_with_the_uav_as_equations_is_the_native_one() {
     let s = Scenario::preset("paper").unwrap();
-    let native = Uav::new(s.plant);
+    let native = Uav::new(*s.plant.uav().expect("the paper preset flies the UAV"));
     let trim = native.trim(&Vector3::from(s.initial));
     let native_run = fly(native, trim, &s);
     let eq = uav_equations();
@@ -168,7 +168,8 @@ fn the_paper_closed_loop_with_the_uav_as_equations_is_the_native_one() {
     // own rounding moves them by more than 1e-12.
     let mut nudged = s.clone();
     nudged.initial.v = f64::from_bits(s.initial.v.to_bits() + 1);
-    let (ulp_plant, ulp_all) = difference(&fly(Uav::new(s.plant), trim, &nudged));
+    let (ulp_plant, ulp_all) =
+        difference(&fly(Uav::new(*s.plant.uav().expect("the paper preset flies the UAV")), trim, &nudged));
     println!("closed loop over 60 s, largest relative difference: plant {plant:e}, loop {all:e}");
     println!("the native loop from V(0) one ulp away: plant {ulp_plant:e}, loop {ulp_all:e}");
     assert!(plant <= 1e-13, "plant state: {plant:e}");

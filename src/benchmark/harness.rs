@@ -43,7 +43,7 @@ pub fn write_inputs(suite: &Suite, cases: &[&SuiteCase], reduced: bool, dir: &Pa
         manifest.push(json!({
             "case": case, "index": index, "inputs": format!("inputs/{file}"), "flight": file,
             "duration": scenario.duration, "comm_step": scenario.comm_step, "step": scenario.step,
-            "initial": scenario.initial, "saturate": scenario.plant.saturate,
+            "initial": scenario.initial, "saturate": scenario.plant.saturates(),
             "stuck_at": {"T": faults.t.stuck_at, "n": faults.n.stuck_at, "mu": faults.mu.stuck_at},
         }));
     }

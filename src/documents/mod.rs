@@ -8,6 +8,7 @@ pub mod error;
 pub mod faults;
 pub mod noise;
 pub mod plant_document;
+pub mod plants;
 pub mod preset;
 pub mod scenario;
 pub mod signal;

@@ -16,7 +16,7 @@ use nalgebra::{Matrix2, Matrix3, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::gains::Gains;
-use crate::governor::{self, Deliverable, GovernorGains};
+use crate::governor::GovernorGains;
 use crate::observer::{norm_squared, AuxiliarySystem, AuxiliaryTerms};
 use crate::plant::{limit, re, LoopScalar, NonAffinePlant};
 use crate::reference::{ReferenceModel, ReferenceState};
@@ -186,7 +186,7 @@ pub struct Controller<P> {
     governor: Option<GovernorGains>,
 }
 
-impl<P: NonAffinePlant + Deliverable> Controller<P> {
+impl<P: NonAffinePlant> Controller<P> {
     pub fn new(plant: P, kind: ControllerKind, gains: &Gains) -> Self {
         Self {
             plant,
@@ -223,7 +223,10 @@ impl<P: NonAffinePlant + Deliverable> Controller<P> {
     /// mission's `r`: `r` itself, or the governed `r_gov` with `gains.governor` ([`crate::governor`]).
     pub fn governed(&self, x: &Vector3<f64>, s: &ControllerState, r: &Vector3<f64>) -> Vector3<f64> {
         match &self.governor {
-            Some(g) => governor::govern(&self.plant, g, &s.reference, &self.estimate(x, s), &s.sigma_hat, r),
+            Some(g) => {
+                let governed = self.plant.govern(&g.k, g.a_v, &s.reference, &self.estimate(x, s), &s.sigma_hat, r);
+                governed.unwrap_or(*r)
+            }
             None => *r,
         }
     }
@@ -411,6 +414,7 @@ impl<P: NonAffinePlant + Deliverable> Controller<P> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::plant::Plant;
     use crate::uav::{Uav, UavParams};
 
     #[test]
