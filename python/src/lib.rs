@@ -21,20 +21,17 @@ use ftc::{preset, Scenario};
 
 use errors::{document, scenario_error, ScenarioError};
 
-/// The plants a scenario can fly: name and description (the core's one plant class today,
-/// the aircraft of `src/model/uav.rs`).
-const PLANTS: [(&str, &str); 1] = [("uav", "3-DOF point-mass aircraft of the paper's Section 4 (eq. 25-26)")];
-
 /// The named scenarios: `(name, description)` pairs.
 #[pyfunction]
 fn presets() -> Vec<(&'static str, &'static str)> {
     preset::PRESETS.to_vec()
 }
 
-/// The plants: `(name, description)` pairs.
+/// The built-in plants a scenario can fly: `(name, description)` pairs (the core's list,
+/// `ftc::plants::BuiltIn`).
 #[pyfunction]
 fn plants() -> Vec<(&'static str, &'static str)> {
-    PLANTS.to_vec()
+    ftc::plants::BuiltIn::DESCRIPTIONS.to_vec()
 }
 
 /// The complete scenario document (JSON text) that a scenario document stands for: its

@@ -64,7 +64,9 @@ def test_presets_and_plants(ftc_cli):
     presets = ftc.presets()
     assert [line.split()[0] for line in listed.splitlines()] == list(presets)
     assert "paper" in presets and all(presets.values())
-    assert list(ftc.plants()) == ["uav"]
+    plants = subprocess.run([str(ftc_cli), "plants"], check=True, capture_output=True, text=True).stdout
+    assert [line.split()[0] for line in plants.splitlines()] == list(ftc.plants())
+    assert {"uav", "quadrotor"} <= set(ftc.plants()) and all(ftc.plants().values())
     for name in presets:
         full = json.loads(subprocess.run([str(ftc_cli), "presets", name], check=True, capture_output=True, text=True).stdout)
         assert ftc.scenario(name) == full, name
