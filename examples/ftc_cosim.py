@@ -13,6 +13,7 @@ also the master the pytest harness in tests/fmu uses.
 """
 
 import argparse
+import contextlib
 import importlib.util
 import math
 import pathlib
@@ -242,11 +243,14 @@ def main(argv=None):
     parser.add_argument("--plot", metavar="PNG", help="plot V, gamma, chi against the reference models (needs matplotlib)")
     args = parser.parse_args(argv)
     master = jacobi if args.jacobi else gauss_seidel
-    if args.ssp:
-        rec = fly_ssp(args.ssp, args.parameter_set, h=args.step, duration=args.duration, master=master)
-    else:
-        fmu_dir = FMU_DIR / "fmi3" if args.fmi3 else FMU_DIR
-        rec = fly(h=args.step, duration=args.duration, ftc=not args.baseline, m_max=args.m_max, fmu_dir=fmu_dir, master=master, design=int(args.robust))
+    # The FMUs' log messages (fmpy prints them) are diagnostics: standard error, so that
+    # standard output carries the run's summary alone.
+    with contextlib.redirect_stdout(sys.stderr):
+        if args.ssp:
+            rec = fly_ssp(args.ssp, args.parameter_set, h=args.step, duration=args.duration, master=master)
+        else:
+            fmu_dir = FMU_DIR / "fmi3" if args.fmi3 else FMU_DIR
+            rec = fly(h=args.step, duration=args.duration, ftc=not args.baseline, m_max=args.m_max, fmu_dir=fmu_dir, master=master, design=int(args.robust))
     errors = tracking_errors(rec)
     status = "completed" if rec.diverged_at is None else f"diverged at t = {rec.diverged_at:.3f} s"
     print(
