@@ -4,7 +4,7 @@
 //! Documents cross the boundary as JSON text (Python's `json` writes floats as their
 //! shortest round-trip form, so no bit is lost either way); a run's columns cross as
 //! numpy arrays that own the core's vectors (no copy), and on to Arrow through the C
-//! Stream interface (no copy either). Core errors are [`errors::ScenarioError`]; a
+//! Stream interface (no copy either). Core errors are `errors::ScenarioError`; a
 //! panic would surface as PyO3's `PanicException`, never unwind into the interpreter.
 
 mod benchmark;

@@ -5,7 +5,7 @@
 //! monomorphized for it: no dispatch per step.
 //!
 //! A new native plant: its file beside `src/model/uav.rs` implementing
-//! [`crate::plant::Plant`], and one line in the [`built_in!`] list below.
+//! [`crate::plant::Plant`], and one line in the `built_in!` list below.
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use serde_json::{Map, Value};
