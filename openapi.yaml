@@ -897,6 +897,24 @@ paths:
                 $ref: '#/components/schemas/Problem'
 components:
   schemas:
+    ActuatorFault:
+      type: object
+      description: One actuator's fault besides its LOE factor.
+      properties:
+        stuck_at:
+          type:
+          - number
+          - 'null'
+          format: double
+          description: 'From this time (s) on, the delivered command stays at its value then (null: never).'
+          default: null
+        bias:
+          oneOf:
+          - $ref: '#/components/schemas/Signal'
+            description: 'Added to the delivered command, in the actuator''s unit (N, 1, rad) (null: none).'
+          - type: 'null'
+          default: null
+      additionalProperties: false
     Aggregates:
       type: object
       description: The campaign's aggregates over its finished cases.
@@ -1813,31 +1831,56 @@ components:
               are against the governed reference).
           - type: 'null'
     MissionError:
-      type: object
+      anyOf:
+      - type: object
+        title: uav
+        required:
+        - V
+        - gamma
+        - chi
+        - final
+        properties:
+          V:
+            type: number
+            format: double
+            description: RMS of `V - V_m` (m/s).
+          gamma:
+            type: number
+            format: double
+            description: RMS of `gamma - gamma_m` (rad).
+          chi:
+            type: number
+            format: double
+            description: RMS of `chi - chi_m` (rad).
+          final:
+            $ref: '#/components/schemas/PerState_f64'
+            description: '`x_m - x` at the end of the run: the final deficit (heading deficit in `chi`).'
+      - type: object
+        title: quadrotor
+        required:
+        - v_x
+        - v_y
+        - v_z
+        - final
+        properties:
+          v_x:
+            type: number
+            format: double
+            description: Velocity along x
+          v_y:
+            type: number
+            format: double
+            description: Velocity along y
+          v_z:
+            type: number
+            format: double
+            description: Climb rate
+          final:
+            $ref: '#/components/schemas/PerState_f64'
+            description: '`x_m - x` at the end of the run: the final deficit (heading deficit in `chi`).'
       description: |-
         The price of the governed reference: RMS over the run of `x - x_m` with `x_m` the
         reference models' response to the mission's commands, and what is still missing at the end.
-      required:
-      - V
-      - gamma
-      - chi
-      - final
-      properties:
-        V:
-          type: number
-          format: double
-          description: RMS of `V - V_m` (m/s).
-        gamma:
-          type: number
-          format: double
-          description: RMS of `gamma - gamma_m` (rad).
-        chi:
-          type: number
-          format: double
-          description: RMS of `chi - chi_m` (rad).
-        final:
-          $ref: '#/components/schemas/PerState_f64'
-          description: '`x_m - x` at the end of the run: the final deficit (heading deficit in `chi`).'
     Mode:
       type: string
       description: The closed-loop semantics (`docs/model.md` section 7).
@@ -1845,36 +1888,74 @@ components:
       - continuous
       - sampled
     Noise:
-      type: object
+      anyOf:
+      - type: object
+        title: uav
+        properties:
+          V:
+            $ref: '#/components/schemas/ChannelNoise'
+            description: Airspeed
+            default:
+              bias: 0.0
+              sd: 0.0
+          gamma:
+            $ref: '#/components/schemas/ChannelNoise'
+            description: Flight-path angle
+            default:
+              bias: 0.0
+              sd: 0.0
+          chi:
+            $ref: '#/components/schemas/ChannelNoise'
+            description: Heading
+            default:
+              bias: 0.0
+              sd: 0.0
+          seed:
+            type: integer
+            format: int64
+            description: Seed of the ChaCha8 draws.
+            default: 0
+            minimum: 0
+          rate:
+            type: number
+            format: double
+            description: Draws per second (Hz); each is held until the next.
+            default: 100.0
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        properties:
+          v_x:
+            $ref: '#/components/schemas/ChannelNoise'
+            description: Velocity along x
+            default:
+              bias: 0.0
+              sd: 0.0
+          v_y:
+            $ref: '#/components/schemas/ChannelNoise'
+            description: Velocity along y
+            default:
+              bias: 0.0
+              sd: 0.0
+          v_z:
+            $ref: '#/components/schemas/ChannelNoise'
+            description: Climb rate
+            default:
+              bias: 0.0
+              sd: 0.0
+          seed:
+            type: integer
+            format: int64
+            description: Seed of the ChaCha8 draws.
+            default: 0
+            minimum: 0
+          rate:
+            type: number
+            format: double
+            description: Draws per second (Hz); each is held until the next.
+            default: 100.0
+        additionalProperties: false
       description: 'The scenario''s `noise` section: per measured state, the seed and the draw rate.'
-      properties:
-        V:
-          $ref: '#/components/schemas/ChannelNoise'
-          default:
-            bias: 0.0
-            sd: 0.0
-        gamma:
-          $ref: '#/components/schemas/ChannelNoise'
-          default:
-            bias: 0.0
-            sd: 0.0
-        chi:
-          $ref: '#/components/schemas/ChannelNoise'
-          default:
-            bias: 0.0
-            sd: 0.0
-        seed:
-          type: integer
-          format: int64
-          description: Seed of the ChaCha8 draws.
-          default: 0
-          minimum: 0
-        rate:
-          type: number
-          format: double
-          description: Draws per second (Hz); each is held until the next.
-          default: 100.0
-      additionalProperties: false
     Normal:
       type: object
       description: A normal distribution.
@@ -1896,682 +1977,885 @@ components:
         items:
           type: string
       description: One JSON Pointer, or several that take the same value.
-    PerActuator:
-      type: object
+    PerActuator_ActuatorFault:
+      anyOf:
+      - type: object
+        title: uav
+        required:
+        - T
+        - n
+        - mu
+        properties:
+          T:
+            $ref: '#/components/schemas/ActuatorFault'
+            description: Thrust
+          n:
+            $ref: '#/components/schemas/ActuatorFault'
+            description: Load factor
+          mu:
+            $ref: '#/components/schemas/ActuatorFault'
+            description: Bank angle
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        required:
+        - T
+        - phi
+        - theta
+        properties:
+          T:
+            $ref: '#/components/schemas/ActuatorFault'
+            description: Collective thrust
+          phi:
+            $ref: '#/components/schemas/ActuatorFault'
+            description: Roll command
+          theta:
+            $ref: '#/components/schemas/ActuatorFault'
+            description: Pitch command
+        additionalProperties: false
       description: One value per actuator.
-      required:
-      - T
-      - n
-      - mu
-      properties:
-        T:
-          $ref: '#/components/schemas/ActuatorFault'
-        n:
-          $ref: '#/components/schemas/ActuatorFault'
-        mu:
-          $ref: '#/components/schemas/ActuatorFault'
-      additionalProperties: false
     PerActuator_ActuatorFaultDocument:
-      type: object
+      anyOf:
+      - type: object
+        title: uav
+        properties:
+          T:
+            $ref: '#/components/schemas/ActuatorFault'
+            description: Thrust
+          n:
+            $ref: '#/components/schemas/ActuatorFault'
+            description: Load factor
+          mu:
+            $ref: '#/components/schemas/ActuatorFault'
+            description: Bank angle
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        properties:
+          T:
+            $ref: '#/components/schemas/ActuatorFault'
+            description: Collective thrust
+          phi:
+            $ref: '#/components/schemas/ActuatorFault'
+            description: Roll command
+          theta:
+            $ref: '#/components/schemas/ActuatorFault'
+            description: Pitch command
+        additionalProperties: false
       description: One value per actuator.
-      properties:
-        T:
-          $ref: '#/components/schemas/ActuatorFault'
-        n:
-          $ref: '#/components/schemas/ActuatorFault'
-        mu:
-          $ref: '#/components/schemas/ActuatorFault'
-      additionalProperties: false
     PerActuator_EventTimes:
-      type: object
+      anyOf:
+      - type: object
+        title: uav
+        required:
+        - T
+        - n
+        - mu
+        properties:
+          T:
+            $ref: '#/components/schemas/EventTimes'
+            description: Thrust
+          n:
+            $ref: '#/components/schemas/EventTimes'
+            description: Load factor
+          mu:
+            $ref: '#/components/schemas/EventTimes'
+            description: Bank angle
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        required:
+        - T
+        - phi
+        - theta
+        properties:
+          T:
+            $ref: '#/components/schemas/EventTimes'
+            description: Collective thrust
+          phi:
+            $ref: '#/components/schemas/EventTimes'
+            description: Roll command
+          theta:
+            $ref: '#/components/schemas/EventTimes'
+            description: Pitch command
+        additionalProperties: false
       description: One value per actuator.
-      required:
-      - T
-      - n
-      - mu
-      properties:
-        T:
-          type: object
-          description: |-
-            How a kind of event (a fault onset) settled over a case's completed flights: how
-            many there were, how many settled, and the mean and largest time they took.
-          required:
-          - events
-          - settled
-          properties:
-            events:
-              type: integer
-              minimum: 0
-            settled:
-              type: integer
-              minimum: 0
-            mean:
-              type:
-              - number
-              - 'null'
-              format: double
-              description: Mean time to settle over the events that settled (s); null when none did.
-            worst:
-              type:
-              - number
-              - 'null'
-              format: double
-              description: Largest time to settle over the events that settled (s); null when none did.
-        n:
-          type: object
-          description: |-
-            How a kind of event (a fault onset) settled over a case's completed flights: how
-            many there were, how many settled, and the mean and largest time they took.
-          required:
-          - events
-          - settled
-          properties:
-            events:
-              type: integer
-              minimum: 0
-            settled:
-              type: integer
-              minimum: 0
-            mean:
-              type:
-              - number
-              - 'null'
-              format: double
-              description: Mean time to settle over the events that settled (s); null when none did.
-            worst:
-              type:
-              - number
-              - 'null'
-              format: double
-              description: Largest time to settle over the events that settled (s); null when none did.
-        mu:
-          type: object
-          description: |-
-            How a kind of event (a fault onset) settled over a case's completed flights: how
-            many there were, how many settled, and the mean and largest time they took.
-          required:
-          - events
-          - settled
-          properties:
-            events:
-              type: integer
-              minimum: 0
-            settled:
-              type: integer
-              minimum: 0
-            mean:
-              type:
-              - number
-              - 'null'
-              format: double
-              description: Mean time to settle over the events that settled (s); null when none did.
-            worst:
-              type:
-              - number
-              - 'null'
-              format: double
-              description: Largest time to settle over the events that settled (s); null when none did.
-      additionalProperties: false
     PerActuator_Signal:
-      type: object
+      anyOf:
+      - type: object
+        title: uav
+        required:
+        - T
+        - n
+        - mu
+        properties:
+          T:
+            $ref: '#/components/schemas/Signal'
+            description: Thrust
+          n:
+            $ref: '#/components/schemas/Signal'
+            description: Load factor
+          mu:
+            $ref: '#/components/schemas/Signal'
+            description: Bank angle
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        required:
+        - T
+        - phi
+        - theta
+        properties:
+          T:
+            $ref: '#/components/schemas/Signal'
+            description: Collective thrust
+          phi:
+            $ref: '#/components/schemas/Signal'
+            description: Roll command
+          theta:
+            $ref: '#/components/schemas/Signal'
+            description: Pitch command
+        additionalProperties: false
       description: One value per actuator.
-      required:
-      - T
-      - n
-      - mu
-      properties:
-        T:
-          oneOf:
-          - type: object
-            description: The same value at every time.
-            required:
-            - constant
-            properties:
-              constant:
-                type: number
-                format: double
-                description: The same value at every time.
-          - type: object
-            description: |-
-              Piecewise linear through `[t, value]` points, held flat outside them.
-              A repeated `t` is a jump: exactly at `t` the first of its points holds.
-            required:
-            - points
-            properties:
-              points:
-                type: array
-                items:
-                  type: array
-                  items:
-                    type: number
-                    format: double
-                description: |-
-                  Piecewise linear through `[t, value]` points, held flat outside them.
-                  A repeated `t` is a jump: exactly at `t` the first of its points holds.
-          - type: object
-            description: '`offset + amplitude * sin(omega * t + phase)`.'
-            required:
-            - sine
-            properties:
-              sine:
-                $ref: '#/components/schemas/Sine'
-                description: '`offset + amplitude * sin(omega * t + phase)`.'
-          - type: object
-            description: The sum of the listed signals.
-            required:
-            - sum
-            properties:
-              sum:
-                type: array
-                items:
-                  $ref: '#/components/schemas/Signal'
-                description: The sum of the listed signals.
-          description: A scalar function of time, as it appears in scenario JSON.
-        n:
-          oneOf:
-          - type: object
-            description: The same value at every time.
-            required:
-            - constant
-            properties:
-              constant:
-                type: number
-                format: double
-                description: The same value at every time.
-          - type: object
-            description: |-
-              Piecewise linear through `[t, value]` points, held flat outside them.
-              A repeated `t` is a jump: exactly at `t` the first of its points holds.
-            required:
-            - points
-            properties:
-              points:
-                type: array
-                items:
-                  type: array
-                  items:
-                    type: number
-                    format: double
-                description: |-
-                  Piecewise linear through `[t, value]` points, held flat outside them.
-                  A repeated `t` is a jump: exactly at `t` the first of its points holds.
-          - type: object
-            description: '`offset + amplitude * sin(omega * t + phase)`.'
-            required:
-            - sine
-            properties:
-              sine:
-                $ref: '#/components/schemas/Sine'
-                description: '`offset + amplitude * sin(omega * t + phase)`.'
-          - type: object
-            description: The sum of the listed signals.
-            required:
-            - sum
-            properties:
-              sum:
-                type: array
-                items:
-                  $ref: '#/components/schemas/Signal'
-                description: The sum of the listed signals.
-          description: A scalar function of time, as it appears in scenario JSON.
-        mu:
-          oneOf:
-          - type: object
-            description: The same value at every time.
-            required:
-            - constant
-            properties:
-              constant:
-                type: number
-                format: double
-                description: The same value at every time.
-          - type: object
-            description: |-
-              Piecewise linear through `[t, value]` points, held flat outside them.
-              A repeated `t` is a jump: exactly at `t` the first of its points holds.
-            required:
-            - points
-            properties:
-              points:
-                type: array
-                items:
-                  type: array
-                  items:
-                    type: number
-                    format: double
-                description: |-
-                  Piecewise linear through `[t, value]` points, held flat outside them.
-                  A repeated `t` is a jump: exactly at `t` the first of its points holds.
-          - type: object
-            description: '`offset + amplitude * sin(omega * t + phase)`.'
-            required:
-            - sine
-            properties:
-              sine:
-                $ref: '#/components/schemas/Sine'
-                description: '`offset + amplitude * sin(omega * t + phase)`.'
-          - type: object
-            description: The sum of the listed signals.
-            required:
-            - sum
-            properties:
-              sum:
-                type: array
-                items:
-                  $ref: '#/components/schemas/Signal'
-                description: The sum of the listed signals.
-          description: A scalar function of time, as it appears in scenario JSON.
-      additionalProperties: false
     PerActuator_SignalDocument:
-      type: object
+      anyOf:
+      - type: object
+        title: uav
+        properties:
+          T:
+            $ref: '#/components/schemas/Signal'
+            description: Thrust
+          n:
+            $ref: '#/components/schemas/Signal'
+            description: Load factor
+          mu:
+            $ref: '#/components/schemas/Signal'
+            description: Bank angle
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        properties:
+          T:
+            $ref: '#/components/schemas/Signal'
+            description: Collective thrust
+          phi:
+            $ref: '#/components/schemas/Signal'
+            description: Roll command
+          theta:
+            $ref: '#/components/schemas/Signal'
+            description: Pitch command
+        additionalProperties: false
       description: One value per actuator.
-      properties:
-        T:
-          $ref: '#/components/schemas/Signal'
-        n:
-          $ref: '#/components/schemas/Signal'
-        mu:
-          $ref: '#/components/schemas/Signal'
-      additionalProperties: false
     PerActuator_Vec_Convergence:
-      type: object
+      anyOf:
+      - type: object
+        title: uav
+        required:
+        - T
+        - n
+        - mu
+        properties:
+          T:
+            type: array
+            items:
+              type: object
+              description: How long sigma^ took to settle after a change of the true sigma.
+              required:
+              - fault_at
+              properties:
+                fault_at:
+                  type: number
+                  format: double
+                  description: Last time the true LOE factor held its old value (s).
+                converged_at:
+                  type:
+                  - number
+                  - 'null'
+                  format: double
+                  description: First time after which |sigma^ - sigma| stayed below the tolerance until the next change (s); null if never.
+                time_to_converge:
+                  type:
+                  - number
+                  - 'null'
+                  format: double
+                  description: '`converged_at - fault_at` (s).'
+            description: Thrust
+          n:
+            type: array
+            items:
+              type: object
+              description: How long sigma^ took to settle after a change of the true sigma.
+              required:
+              - fault_at
+              properties:
+                fault_at:
+                  type: number
+                  format: double
+                  description: Last time the true LOE factor held its old value (s).
+                converged_at:
+                  type:
+                  - number
+                  - 'null'
+                  format: double
+                  description: First time after which |sigma^ - sigma| stayed below the tolerance until the next change (s); null if never.
+                time_to_converge:
+                  type:
+                  - number
+                  - 'null'
+                  format: double
+                  description: '`converged_at - fault_at` (s).'
+            description: Load factor
+          mu:
+            type: array
+            items:
+              type: object
+              description: How long sigma^ took to settle after a change of the true sigma.
+              required:
+              - fault_at
+              properties:
+                fault_at:
+                  type: number
+                  format: double
+                  description: Last time the true LOE factor held its old value (s).
+                converged_at:
+                  type:
+                  - number
+                  - 'null'
+                  format: double
+                  description: First time after which |sigma^ - sigma| stayed below the tolerance until the next change (s); null if never.
+                time_to_converge:
+                  type:
+                  - number
+                  - 'null'
+                  format: double
+                  description: '`converged_at - fault_at` (s).'
+            description: Bank angle
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        required:
+        - T
+        - phi
+        - theta
+        properties:
+          T:
+            type: array
+            items:
+              type: object
+              description: How long sigma^ took to settle after a change of the true sigma.
+              required:
+              - fault_at
+              properties:
+                fault_at:
+                  type: number
+                  format: double
+                  description: Last time the true LOE factor held its old value (s).
+                converged_at:
+                  type:
+                  - number
+                  - 'null'
+                  format: double
+                  description: First time after which |sigma^ - sigma| stayed below the tolerance until the next change (s); null if never.
+                time_to_converge:
+                  type:
+                  - number
+                  - 'null'
+                  format: double
+                  description: '`converged_at - fault_at` (s).'
+            description: Collective thrust
+          phi:
+            type: array
+            items:
+              type: object
+              description: How long sigma^ took to settle after a change of the true sigma.
+              required:
+              - fault_at
+              properties:
+                fault_at:
+                  type: number
+                  format: double
+                  description: Last time the true LOE factor held its old value (s).
+                converged_at:
+                  type:
+                  - number
+                  - 'null'
+                  format: double
+                  description: First time after which |sigma^ - sigma| stayed below the tolerance until the next change (s); null if never.
+                time_to_converge:
+                  type:
+                  - number
+                  - 'null'
+                  format: double
+                  description: '`converged_at - fault_at` (s).'
+            description: Roll command
+          theta:
+            type: array
+            items:
+              type: object
+              description: How long sigma^ took to settle after a change of the true sigma.
+              required:
+              - fault_at
+              properties:
+                fault_at:
+                  type: number
+                  format: double
+                  description: Last time the true LOE factor held its old value (s).
+                converged_at:
+                  type:
+                  - number
+                  - 'null'
+                  format: double
+                  description: First time after which |sigma^ - sigma| stayed below the tolerance until the next change (s); null if never.
+                time_to_converge:
+                  type:
+                  - number
+                  - 'null'
+                  format: double
+                  description: '`converged_at - fault_at` (s).'
+            description: Pitch command
+        additionalProperties: false
       description: One value per actuator.
-      required:
-      - T
-      - n
-      - mu
-      properties:
-        T:
-          type: array
-          items:
-            type: object
-            description: How long sigma^ took to settle after a change of the true sigma.
-            required:
-            - fault_at
-            properties:
-              fault_at:
-                type: number
-                format: double
-                description: Last time the true LOE factor held its old value (s).
-              converged_at:
-                type:
-                - number
-                - 'null'
-                format: double
-                description: First time after which |sigma^ - sigma| stayed below the tolerance until the next change (s); null if never.
-              time_to_converge:
-                type:
-                - number
-                - 'null'
-                format: double
-                description: '`converged_at - fault_at` (s).'
-        n:
-          type: array
-          items:
-            type: object
-            description: How long sigma^ took to settle after a change of the true sigma.
-            required:
-            - fault_at
-            properties:
-              fault_at:
-                type: number
-                format: double
-                description: Last time the true LOE factor held its old value (s).
-              converged_at:
-                type:
-                - number
-                - 'null'
-                format: double
-                description: First time after which |sigma^ - sigma| stayed below the tolerance until the next change (s); null if never.
-              time_to_converge:
-                type:
-                - number
-                - 'null'
-                format: double
-                description: '`converged_at - fault_at` (s).'
-        mu:
-          type: array
-          items:
-            type: object
-            description: How long sigma^ took to settle after a change of the true sigma.
-            required:
-            - fault_at
-            properties:
-              fault_at:
-                type: number
-                format: double
-                description: Last time the true LOE factor held its old value (s).
-              converged_at:
-                type:
-                - number
-                - 'null'
-                format: double
-                description: First time after which |sigma^ - sigma| stayed below the tolerance until the next change (s); null if never.
-              time_to_converge:
-                type:
-                - number
-                - 'null'
-                format: double
-                description: '`converged_at - fault_at` (s).'
-      additionalProperties: false
     PerActuator_f64:
-      type: object
+      anyOf:
+      - type: object
+        title: uav
+        required:
+        - T
+        - n
+        - mu
+        properties:
+          T:
+            type: number
+            format: double
+            description: Thrust
+          n:
+            type: number
+            format: double
+            description: Load factor
+          mu:
+            type: number
+            format: double
+            description: Bank angle
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        required:
+        - T
+        - phi
+        - theta
+        properties:
+          T:
+            type: number
+            format: double
+            description: Collective thrust
+          phi:
+            type: number
+            format: double
+            description: Roll command
+          theta:
+            type: number
+            format: double
+            description: Pitch command
+        additionalProperties: false
       description: One value per actuator.
-      required:
-      - T
-      - n
-      - mu
-      properties:
-        T:
-          type: number
-          format: double
-        n:
-          type: number
-          format: double
-        mu:
-          type: number
-          format: double
-      additionalProperties: false
-    PerState:
-      type: object
-      description: One value per state channel (SI units, rad for angles).
-      required:
-      - V
-      - gamma
-      - chi
-      properties:
-        V:
-          $ref: '#/components/schemas/SensorFault'
-        gamma:
-          $ref: '#/components/schemas/SensorFault'
-        chi:
-          $ref: '#/components/schemas/SensorFault'
-      additionalProperties: false
     PerState_Option_f64:
-      type: object
+      anyOf:
+      - type: object
+        title: uav
+        required:
+        - V
+        - gamma
+        - chi
+        properties:
+          V:
+            oneOf:
+            - type: 'null'
+            - type: number
+              format: double
+            description: Airspeed
+          gamma:
+            oneOf:
+            - type: 'null'
+            - type: number
+              format: double
+            description: Flight-path angle
+          chi:
+            oneOf:
+            - type: 'null'
+            - type: number
+              format: double
+            description: Heading
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        required:
+        - v_x
+        - v_y
+        - v_z
+        properties:
+          v_x:
+            oneOf:
+            - type: 'null'
+            - type: number
+              format: double
+            description: Velocity along x
+          v_y:
+            oneOf:
+            - type: 'null'
+            - type: number
+              format: double
+            description: Velocity along y
+          v_z:
+            oneOf:
+            - type: 'null'
+            - type: number
+              format: double
+            description: Climb rate
+        additionalProperties: false
       description: One value per state channel (SI units, rad for angles).
-      required:
-      - V
-      - gamma
-      - chi
-      properties:
-        V:
-          oneOf:
-          - type: 'null'
-          - type: number
-            format: double
-        gamma:
-          oneOf:
-          - type: 'null'
-          - type: number
-            format: double
-        chi:
-          oneOf:
-          - type: 'null'
-          - type: number
-            format: double
-      additionalProperties: false
+    PerState_SensorFault:
+      anyOf:
+      - type: object
+        title: uav
+        required:
+        - V
+        - gamma
+        - chi
+        properties:
+          V:
+            $ref: '#/components/schemas/SensorFault'
+            description: Airspeed
+          gamma:
+            $ref: '#/components/schemas/SensorFault'
+            description: Flight-path angle
+          chi:
+            $ref: '#/components/schemas/SensorFault'
+            description: Heading
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        required:
+        - v_x
+        - v_y
+        - v_z
+        properties:
+          v_x:
+            $ref: '#/components/schemas/SensorFault'
+            description: Velocity along x
+          v_y:
+            $ref: '#/components/schemas/SensorFault'
+            description: Velocity along y
+          v_z:
+            $ref: '#/components/schemas/SensorFault'
+            description: Climb rate
+        additionalProperties: false
+      description: One value per state channel (SI units, rad for angles).
     PerState_SensorFaultDocument:
-      type: object
+      anyOf:
+      - type: object
+        title: uav
+        properties:
+          V:
+            $ref: '#/components/schemas/SensorFault'
+            description: Airspeed
+          gamma:
+            $ref: '#/components/schemas/SensorFault'
+            description: Flight-path angle
+          chi:
+            $ref: '#/components/schemas/SensorFault'
+            description: Heading
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        properties:
+          v_x:
+            $ref: '#/components/schemas/SensorFault'
+            description: Velocity along x
+          v_y:
+            $ref: '#/components/schemas/SensorFault'
+            description: Velocity along y
+          v_z:
+            $ref: '#/components/schemas/SensorFault'
+            description: Climb rate
+        additionalProperties: false
       description: One value per state channel (SI units, rad for angles).
-      properties:
-        V:
-          $ref: '#/components/schemas/SensorFault'
-        gamma:
-          $ref: '#/components/schemas/SensorFault'
-        chi:
-          $ref: '#/components/schemas/SensorFault'
-      additionalProperties: false
     PerState_Signal:
-      type: object
+      anyOf:
+      - type: object
+        title: uav
+        required:
+        - V
+        - gamma
+        - chi
+        properties:
+          V:
+            $ref: '#/components/schemas/Signal'
+            description: Airspeed
+          gamma:
+            $ref: '#/components/schemas/Signal'
+            description: Flight-path angle
+          chi:
+            $ref: '#/components/schemas/Signal'
+            description: Heading
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        required:
+        - v_x
+        - v_y
+        - v_z
+        properties:
+          v_x:
+            $ref: '#/components/schemas/Signal'
+            description: Velocity along x
+          v_y:
+            $ref: '#/components/schemas/Signal'
+            description: Velocity along y
+          v_z:
+            $ref: '#/components/schemas/Signal'
+            description: Climb rate
+        additionalProperties: false
       description: One value per state channel (SI units, rad for angles).
-      required:
-      - V
-      - gamma
-      - chi
-      properties:
-        V:
-          oneOf:
-          - type: object
-            description: The same value at every time.
-            required:
-            - constant
-            properties:
-              constant:
-                type: number
-                format: double
-                description: The same value at every time.
-          - type: object
-            description: |-
-              Piecewise linear through `[t, value]` points, held flat outside them.
-              A repeated `t` is a jump: exactly at `t` the first of its points holds.
-            required:
-            - points
-            properties:
-              points:
-                type: array
-                items:
-                  type: array
-                  items:
-                    type: number
-                    format: double
-                description: |-
-                  Piecewise linear through `[t, value]` points, held flat outside them.
-                  A repeated `t` is a jump: exactly at `t` the first of its points holds.
-          - type: object
-            description: '`offset + amplitude * sin(omega * t + phase)`.'
-            required:
-            - sine
-            properties:
-              sine:
-                $ref: '#/components/schemas/Sine'
-                description: '`offset + amplitude * sin(omega * t + phase)`.'
-          - type: object
-            description: The sum of the listed signals.
-            required:
-            - sum
-            properties:
-              sum:
-                type: array
-                items:
-                  $ref: '#/components/schemas/Signal'
-                description: The sum of the listed signals.
-          description: A scalar function of time, as it appears in scenario JSON.
-        gamma:
-          oneOf:
-          - type: object
-            description: The same value at every time.
-            required:
-            - constant
-            properties:
-              constant:
-                type: number
-                format: double
-                description: The same value at every time.
-          - type: object
-            description: |-
-              Piecewise linear through `[t, value]` points, held flat outside them.
-              A repeated `t` is a jump: exactly at `t` the first of its points holds.
-            required:
-            - points
-            properties:
-              points:
-                type: array
-                items:
-                  type: array
-                  items:
-                    type: number
-                    format: double
-                description: |-
-                  Piecewise linear through `[t, value]` points, held flat outside them.
-                  A repeated `t` is a jump: exactly at `t` the first of its points holds.
-          - type: object
-            description: '`offset + amplitude * sin(omega * t + phase)`.'
-            required:
-            - sine
-            properties:
-              sine:
-                $ref: '#/components/schemas/Sine'
-                description: '`offset + amplitude * sin(omega * t + phase)`.'
-          - type: object
-            description: The sum of the listed signals.
-            required:
-            - sum
-            properties:
-              sum:
-                type: array
-                items:
-                  $ref: '#/components/schemas/Signal'
-                description: The sum of the listed signals.
-          description: A scalar function of time, as it appears in scenario JSON.
-        chi:
-          oneOf:
-          - type: object
-            description: The same value at every time.
-            required:
-            - constant
-            properties:
-              constant:
-                type: number
-                format: double
-                description: The same value at every time.
-          - type: object
-            description: |-
-              Piecewise linear through `[t, value]` points, held flat outside them.
-              A repeated `t` is a jump: exactly at `t` the first of its points holds.
-            required:
-            - points
-            properties:
-              points:
-                type: array
-                items:
-                  type: array
-                  items:
-                    type: number
-                    format: double
-                description: |-
-                  Piecewise linear through `[t, value]` points, held flat outside them.
-                  A repeated `t` is a jump: exactly at `t` the first of its points holds.
-          - type: object
-            description: '`offset + amplitude * sin(omega * t + phase)`.'
-            required:
-            - sine
-            properties:
-              sine:
-                $ref: '#/components/schemas/Sine'
-                description: '`offset + amplitude * sin(omega * t + phase)`.'
-          - type: object
-            description: The sum of the listed signals.
-            required:
-            - sum
-            properties:
-              sum:
-                type: array
-                items:
-                  $ref: '#/components/schemas/Signal'
-                description: The sum of the listed signals.
-          description: A scalar function of time, as it appears in scenario JSON.
-      additionalProperties: false
     PerState_SignalDocument:
-      type: object
+      anyOf:
+      - type: object
+        title: uav
+        properties:
+          V:
+            $ref: '#/components/schemas/Signal'
+            description: Airspeed
+          gamma:
+            $ref: '#/components/schemas/Signal'
+            description: Flight-path angle
+          chi:
+            $ref: '#/components/schemas/Signal'
+            description: Heading
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        properties:
+          v_x:
+            $ref: '#/components/schemas/Signal'
+            description: Velocity along x
+          v_y:
+            $ref: '#/components/schemas/Signal'
+            description: Velocity along y
+          v_z:
+            $ref: '#/components/schemas/Signal'
+            description: Climb rate
+        additionalProperties: false
       description: One value per state channel (SI units, rad for angles).
-      properties:
-        V:
-          $ref: '#/components/schemas/Signal'
-        gamma:
-          $ref: '#/components/schemas/Signal'
-        chi:
-          $ref: '#/components/schemas/Signal'
-      additionalProperties: false
     PerState_Statistic:
-      type: object
+      anyOf:
+      - type: object
+        title: uav
+        required:
+        - V
+        - gamma
+        - chi
+        properties:
+          V:
+            type: object
+            description: Mean, 95th percentile and worst (largest) value of a metric over completed cases.
+            required:
+            - mean
+            - p95
+            - worst
+            properties:
+              mean:
+                type: number
+                format: double
+              p95:
+                type: number
+                format: double
+              worst:
+                type: number
+                format: double
+          gamma:
+            type: object
+            description: Mean, 95th percentile and worst (largest) value of a metric over completed cases.
+            required:
+            - mean
+            - p95
+            - worst
+            properties:
+              mean:
+                type: number
+                format: double
+              p95:
+                type: number
+                format: double
+              worst:
+                type: number
+                format: double
+          chi:
+            type: object
+            description: Mean, 95th percentile and worst (largest) value of a metric over completed cases.
+            required:
+            - mean
+            - p95
+            - worst
+            properties:
+              mean:
+                type: number
+                format: double
+              p95:
+                type: number
+                format: double
+              worst:
+                type: number
+                format: double
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        required:
+        - v_x
+        - v_y
+        - v_z
+        properties:
+          v_x:
+            type: object
+            description: Velocity along x
+            required:
+            - mean
+            - p95
+            - worst
+            properties:
+              mean:
+                type: number
+                format: double
+              p95:
+                type: number
+                format: double
+              worst:
+                type: number
+                format: double
+          v_y:
+            type: object
+            description: Velocity along y
+            required:
+            - mean
+            - p95
+            - worst
+            properties:
+              mean:
+                type: number
+                format: double
+              p95:
+                type: number
+                format: double
+              worst:
+                type: number
+                format: double
+          v_z:
+            type: object
+            description: Climb rate
+            required:
+            - mean
+            - p95
+            - worst
+            properties:
+              mean:
+                type: number
+                format: double
+              p95:
+                type: number
+                format: double
+              worst:
+                type: number
+                format: double
+        additionalProperties: false
       description: One value per state channel (SI units, rad for angles).
-      required:
-      - V
-      - gamma
-      - chi
-      properties:
-        V:
-          type: object
-          description: Mean, 95th percentile and worst (largest) value of a metric over completed cases.
-          required:
-          - mean
-          - p95
-          - worst
-          properties:
-            mean:
-              type: number
-              format: double
-            p95:
-              type: number
-              format: double
-            worst:
-              type: number
-              format: double
-        gamma:
-          type: object
-          description: Mean, 95th percentile and worst (largest) value of a metric over completed cases.
-          required:
-          - mean
-          - p95
-          - worst
-          properties:
-            mean:
-              type: number
-              format: double
-            p95:
-              type: number
-              format: double
-            worst:
-              type: number
-              format: double
-        chi:
-          type: object
-          description: Mean, 95th percentile and worst (largest) value of a metric over completed cases.
-          required:
-          - mean
-          - p95
-          - worst
-          properties:
-            mean:
-              type: number
-              format: double
-            p95:
-              type: number
-              format: double
-            worst:
-              type: number
-              format: double
-      additionalProperties: false
     PerState_f64:
-      type: object
+      anyOf:
+      - type: object
+        title: uav
+        required:
+        - V
+        - gamma
+        - chi
+        properties:
+          V:
+            type: number
+            format: double
+            description: Airspeed
+          gamma:
+            type: number
+            format: double
+            description: Flight-path angle
+          chi:
+            type: number
+            format: double
+            description: Heading
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        required:
+        - v_x
+        - v_y
+        - v_z
+        properties:
+          v_x:
+            type: number
+            format: double
+            description: Velocity along x
+          v_y:
+            type: number
+            format: double
+            description: Velocity along y
+          v_z:
+            type: number
+            format: double
+            description: Climb rate
+        additionalProperties: false
       description: One value per state channel (SI units, rad for angles).
-      required:
-      - V
-      - gamma
-      - chi
-      properties:
-        V:
-          type: number
-          format: double
-        gamma:
-          type: number
-          format: double
-        chi:
-          type: number
-          format: double
-      additionalProperties: false
     PerState_f64Document:
-      type: object
+      anyOf:
+      - type: object
+        title: uav
+        properties:
+          V:
+            type: number
+            format: double
+            description: Airspeed
+          gamma:
+            type: number
+            format: double
+            description: Flight-path angle
+          chi:
+            type: number
+            format: double
+            description: Heading
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        properties:
+          v_x:
+            type: number
+            format: double
+            description: Velocity along x
+          v_y:
+            type: number
+            format: double
+            description: Velocity along y
+          v_z:
+            type: number
+            format: double
+            description: Climb rate
+        additionalProperties: false
       description: One value per state channel (SI units, rad for angles).
-      properties:
-        V:
-          $ref: '#/components/schemas/f64'
-        gamma:
-          $ref: '#/components/schemas/f64'
-        chi:
-          $ref: '#/components/schemas/f64'
-      additionalProperties: false
+    Plant:
+      anyOf:
+      - type: object
+        title: uav
+        description: 'the paper''s 3-DOF point-mass UAV (eq. 25-26), Table 1''s constants: airspeed, flight-path angle, heading by thrust, load factor, bank angle'
+        properties:
+          rho:
+            type: number
+            format: double
+            description: Air density rho (kg/m^3).
+            default: 1.2251
+          W:
+            type: number
+            format: double
+            description: '"Weight" W as printed in Table 1 (see the note on its units).'
+            default: 14515.0
+          S:
+            type: number
+            format: double
+            description: Reference area S (m^2).
+            default: 37.16
+          CD0:
+            type: number
+            format: double
+            description: Parasite drag coefficient CD0.
+            default: 0.02
+          k:
+            type: number
+            format: double
+            description: Induced drag coefficient k.
+            default: 0.1
+          g:
+            type: number
+            format: double
+            description: Gravity g (m/s^2).
+            default: 9.81
+          T_max:
+            type: number
+            format: double
+            description: Maximum thrust T_max (N).
+            default: 113868.0
+          n_max:
+            type: number
+            format: double
+            description: Maximum load factor n_max.
+            default: 7.0
+          mu_max:
+            type: number
+            format: double
+            description: Largest commanded bank angle mu_max (rad); not in Table 1, see [`MU_MAX`].
+            default: 2.792526803190927
+          saturate:
+            type: boolean
+            description: |-
+              Clamp commanded thrust to [0, T_max], load factor to [-n_max, n_max] and bank angle
+              to [-mu_max, mu_max] at the actuator.
+            default: false
+          name:
+            type: string
+            description: The built-in plant (`GET /v1/plants`)
+            enum:
+            - uav
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        description: 'a quadrotor''s translational dynamics (the Crazyflie 2.0): velocity v_x, v_y, v_z by collective thrust, roll and pitch, yaw held, linear drag'
+        required:
+        - name
+        properties:
+          mass:
+            type: number
+            format: double
+            description: Mass m (kg).
+            default: 0.027
+          g:
+            type: number
+            format: double
+            description: Gravity g (m/s^2).
+            default: 9.81
+          k_xy:
+            type: number
+            format: double
+            description: 'Linear drag coefficient in x and y (kg/s): drag force `-k_xy v`.'
+            default: 0.0055658424
+          k_z:
+            type: number
+            format: double
+            description: Linear drag coefficient in z (kg/s).
+            default: 0.0062525904
+          T_max:
+            type: number
+            format: double
+            description: Largest collective thrust T_max (N).
+            default: 0.5959575
+          tilt_max:
+            type: number
+            format: double
+            description: Largest roll and pitch command (rad).
+            default: 0.5235987755982988
+          saturate:
+            type: boolean
+            description: |-
+              Clamp the commanded thrust to [0, T_max] and the tilt commands to [-tilt_max,
+              tilt_max] at the actuator.
+            default: false
+          name:
+            type: string
+            description: The built-in plant (`GET /v1/plants`)
+            enum:
+            - quadrotor
+        additionalProperties: false
+      description: 'The plant: a built-in plant''s parameters with its `name`, or the UAV''s parameters alone (no `name`: the UAV).'
     PlantDocument:
       type: object
       description: 'A built-in plant as a document: its channels and its parameters with their defaults.'
@@ -2825,7 +3109,7 @@ components:
           format: double
           description: Spacing of the output samples (s); metrics always use every step (time-weighted).
         plant:
-          $ref: '#/components/schemas/UavParams'
+          $ref: '#/components/schemas/Plant'
           description: 'The plant ([`crate::plants`]): the UAV''s parameters, or a built-in plant by name.'
         initial:
           $ref: '#/components/schemas/PerState_f64'
@@ -2845,10 +3129,10 @@ components:
           $ref: '#/components/schemas/Noise'
           description: Noise and bias on the measured state (none by default).
         actuator_faults:
-          $ref: '#/components/schemas/PerActuator'
+          $ref: '#/components/schemas/PerActuator_ActuatorFault'
           description: Stuck actuators and actuator biases ([`crate::faults`]; none by default).
         sensor_faults:
-          $ref: '#/components/schemas/PerState'
+          $ref: '#/components/schemas/PerState_SensorFault'
           description: Biases on what the controller measures ([`crate::faults`]; none by default).
       additionalProperties: false
     ScenarioDocument:
@@ -2900,7 +3184,7 @@ components:
           format: double
           description: Spacing of the output samples (s); metrics always use every step (time-weighted).
         plant:
-          $ref: '#/components/schemas/UavParams'
+          $ref: '#/components/schemas/Plant'
           description: 'The plant ([`crate::plants`]): the UAV''s parameters, or a built-in plant by name.'
         initial:
           $ref: '#/components/schemas/PerState_f64Document'
@@ -2916,11 +3200,9 @@ components:
           $ref: '#/components/schemas/Noise'
           description: Noise and bias on the measured state (none by default).
         actuator_faults:
-          $ref: '#/components/schemas/PerActuator'
-          description: Stuck actuators and actuator biases ([`crate::faults`]; none by default).
+          $ref: '#/components/schemas/PerActuator_ActuatorFaultDocument'
         sensor_faults:
-          $ref: '#/components/schemas/PerState'
-          description: Biases on what the controller measures ([`crate::faults`]; none by default).
+          $ref: '#/components/schemas/PerState_SensorFaultDocument'
       additionalProperties: false
       examples:
       - {}
@@ -2943,6 +3225,19 @@ components:
         gains:
           m_max: 0.3
         output_interval: 0.1
+    SensorFault:
+      type: object
+      description: One measured channel's fault besides its noise.
+      properties:
+        bias:
+          oneOf:
+          - $ref: '#/components/schemas/Signal'
+            description: |-
+              Added to what the controller measures, in the state's unit (m/s, rad); a
+              `points` signal gives a drift (null: none).
+          - type: 'null'
+          default: null
+      additionalProperties: false
     Signal:
       oneOf:
       - type: object
@@ -3125,25 +3420,52 @@ components:
           description: 'LU factorizations of the iteration matrix (Rosenbrock methods: one per step tried).'
           minimum: 0
     StateBounds:
-      type: object
+      anyOf:
+      - type: object
+        title: uav
+        properties:
+          V:
+            type:
+            - number
+            - 'null'
+            format: double
+            description: Airspeed
+          gamma:
+            type:
+            - number
+            - 'null'
+            format: double
+            description: Flight-path angle
+          chi:
+            type:
+            - number
+            - 'null'
+            format: double
+            description: Heading
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        properties:
+          v_x:
+            type:
+            - number
+            - 'null'
+            format: double
+            description: Velocity along x
+          v_y:
+            type:
+            - number
+            - 'null'
+            format: double
+            description: Velocity along y
+          v_z:
+            type:
+            - number
+            - 'null'
+            format: double
+            description: Climb rate
+        additionalProperties: false
       description: Optional bounds per state channel (SI units, rad for angles).
-      properties:
-        V:
-          type:
-          - number
-          - 'null'
-          format: double
-        gamma:
-          type:
-          - number
-          - 'null'
-          format: double
-        chi:
-          type:
-          - number
-          - 'null'
-          format: double
-      additionalProperties: false
     Status:
       type: string
       description: Whether the run reached its end.
@@ -3182,456 +3504,785 @@ components:
           description: Bound on |sigma^ - sigma| at the end of the run, every actuator.
       additionalProperties: false
     Trajectories:
-      type: object
-      description: 'Columnar trajectories: one array per signal, one value per sample (aligned with `time`).'
-      required:
-      - V
-      - gamma
-      - chi
-      - V_m
-      - gamma_m
-      - chi_m
-      - r_V
-      - r_gamma
-      - r_chi
-      - T
-      - n
-      - mu
-      - sigma_T
-      - sigma_n
-      - sigma_mu
-      - sigma_hat_T
-      - sigma_hat_n
-      - sigma_hat_mu
-      - V_hat
-      - gamma_hat
-      - chi_hat
-      - m
-      - V_meas
-      - gamma_meas
-      - chi_meas
-      - fault_T
-      - fault_n
-      - fault_mu
-      - r_gov_V
-      - r_gov_gamma
-      - r_gov_chi
-      properties:
-        V:
-          type: array
-          items:
-            type: number
-            format: double
-          description: airspeed V (m/s)
-        gamma:
-          type: array
-          items:
-            type: number
-            format: double
-          description: flight-path angle gamma (rad)
-        chi:
-          type: array
-          items:
-            type: number
-            format: double
-          description: heading angle chi (rad)
-        V_m:
-          type: array
-          items:
-            type: number
-            format: double
-          description: airspeed reference model output (m/s)
-        gamma_m:
-          type: array
-          items:
-            type: number
-            format: double
-          description: flight-path angle reference model output (rad)
-        chi_m:
-          type: array
-          items:
-            type: number
-            format: double
-          description: heading reference model output (rad)
-        r_V:
-          type: array
-          items:
-            type: number
-            format: double
-          description: airspeed reference input (m/s)
-        r_gamma:
-          type: array
-          items:
-            type: number
-            format: double
-          description: flight-path angle reference input (rad)
-        r_chi:
-          type: array
-          items:
-            type: number
-            format: double
-          description: heading reference input (rad)
-        T:
-          type: array
-          items:
-            type: number
-            format: double
-          description: commanded thrust (N)
-        n:
-          type: array
-          items:
-            type: number
-            format: double
-          description: commanded load factor (1)
-        mu:
-          type: array
-          items:
-            type: number
-            format: double
-          description: commanded bank angle (rad)
-        sigma_T:
-          type: array
-          items:
-            type: number
-            format: double
-          description: true LOE factor of the thrust (1)
-        sigma_n:
-          type: array
-          items:
-            type: number
-            format: double
-          description: true LOE factor of the load factor (1)
-        sigma_mu:
-          type: array
-          items:
-            type: number
-            format: double
-          description: true LOE factor of the bank angle (1)
-        sigma_hat_T:
-          type: array
-          items:
-            type: number
-            format: double
-          description: estimated LOE factor of the thrust (1)
-        sigma_hat_n:
-          type: array
-          items:
-            type: number
-            format: double
-          description: estimated LOE factor of the load factor (1)
-        sigma_hat_mu:
-          type: array
-          items:
-            type: number
-            format: double
-          description: estimated LOE factor of the bank angle (1)
-        V_hat:
-          type: array
-          items:
-            type: number
-            format: double
-          description: auxiliary system airspeed (m/s)
-        gamma_hat:
-          type: array
-          items:
-            type: number
-            format: double
-          description: auxiliary system flight-path angle (rad)
-        chi_hat:
-          type: array
-          items:
-            type: number
-            format: double
-          description: auxiliary system heading (rad)
-        m:
-          type: array
-          items:
-            type: number
-            format: double
-          description: adaptive sliding gain (1)
-        V_meas:
-          type: array
-          items:
-            type: number
-            format: double
-          description: airspeed as the controller measures it (with noise and bias) (m/s)
-        gamma_meas:
-          type: array
-          items:
-            type: number
-            format: double
-          description: flight-path angle as the controller measures it (rad)
-        chi_meas:
-          type: array
-          items:
-            type: number
-            format: double
-          description: heading as the controller measures it (rad)
-        fault_T:
-          type: array
-          items:
-            type: number
-            format: double
-          description: fault flag of the thrust (1 = detected, see gains.fdi) (1)
-        fault_n:
-          type: array
-          items:
-            type: number
-            format: double
-          description: fault flag of the load factor (1 = detected) (1)
-        fault_mu:
-          type: array
-          items:
-            type: number
-            format: double
-          description: fault flag of the bank angle (1 = detected) (1)
-        r_gov_V:
-          type: array
-          items:
-            type: number
-            format: double
-          description: governed airspeed command the reference model follows (r_V without gains.governor) (m/s)
-        r_gov_gamma:
-          type: array
-          items:
-            type: number
-            format: double
-          description: governed flight-path angle command (r_gamma without gains.governor) (rad)
-        r_gov_chi:
-          type: array
-          items:
-            type: number
-            format: double
-          description: governed heading command (r_chi without gains.governor) (rad)
-      additionalProperties: false
-    UavParams:
-      type: object
-      description: |-
-        Table 1 of the paper plus gravity and actuator saturation.
-
-        **Units of `W`.** Table 1 calls `W` a weight but gives kilograms; the default
-        substitutes `W = 14515` into the constants exactly as printed, which is the
-        reading under which the paper's gains work. With `W` as a force
-        (`14515 * 9.81` N) the FTC loop reaches a singular `dF/du` (`docs/model.md` section 1).
-      properties:
-        rho:
-          type: number
-          format: double
-          description: Air density rho (kg/m^3).
-          default: 1.2251
-        W:
-          type: number
-          format: double
-          description: '"Weight" W as printed in Table 1 (see the note on its units).'
-          default: 14515.0
-        S:
-          type: number
-          format: double
-          description: Reference area S (m^2).
-          default: 37.16
-        CD0:
-          type: number
-          format: double
-          description: Parasite drag coefficient CD0.
-          default: 0.02
-        k:
-          type: number
-          format: double
-          description: Induced drag coefficient k.
-          default: 0.1
-        g:
-          type: number
-          format: double
-          description: Gravity g (m/s^2).
-          default: 9.81
-        T_max:
-          type: number
-          format: double
-          description: Maximum thrust T_max (N).
-          default: 113868.0
-        n_max:
-          type: number
-          format: double
-          description: Maximum load factor n_max.
-          default: 7.0
-        mu_max:
-          type: number
-          format: double
-          description: Largest commanded bank angle mu_max (rad); not in Table 1, see [`MU_MAX`].
-          default: 2.792526803190927
-        saturate:
-          type: boolean
-          description: |-
-            Clamp commanded thrust to [0, T_max], load factor to [-n_max, n_max] and bank angle
-            to [-mu_max, mu_max] at the actuator.
-          default: false
-      additionalProperties: false
+      anyOf:
+      - type: object
+        title: uav
+        required:
+        - V
+        - gamma
+        - chi
+        - V_m
+        - gamma_m
+        - chi_m
+        - r_V
+        - r_gamma
+        - r_chi
+        - T
+        - n
+        - mu
+        - sigma_T
+        - sigma_n
+        - sigma_mu
+        - sigma_hat_T
+        - sigma_hat_n
+        - sigma_hat_mu
+        - V_hat
+        - gamma_hat
+        - chi_hat
+        - m
+        - V_meas
+        - gamma_meas
+        - chi_meas
+        - fault_T
+        - fault_n
+        - fault_mu
+        - r_gov_V
+        - r_gov_gamma
+        - r_gov_chi
+        properties:
+          V:
+            type: array
+            items:
+              type: number
+              format: double
+            description: airspeed V (m/s)
+          gamma:
+            type: array
+            items:
+              type: number
+              format: double
+            description: flight-path angle gamma (rad)
+          chi:
+            type: array
+            items:
+              type: number
+              format: double
+            description: heading angle chi (rad)
+          V_m:
+            type: array
+            items:
+              type: number
+              format: double
+            description: airspeed reference model output (m/s)
+          gamma_m:
+            type: array
+            items:
+              type: number
+              format: double
+            description: flight-path angle reference model output (rad)
+          chi_m:
+            type: array
+            items:
+              type: number
+              format: double
+            description: heading reference model output (rad)
+          r_V:
+            type: array
+            items:
+              type: number
+              format: double
+            description: airspeed reference input (m/s)
+          r_gamma:
+            type: array
+            items:
+              type: number
+              format: double
+            description: flight-path angle reference input (rad)
+          r_chi:
+            type: array
+            items:
+              type: number
+              format: double
+            description: heading reference input (rad)
+          T:
+            type: array
+            items:
+              type: number
+              format: double
+            description: commanded thrust (N)
+          n:
+            type: array
+            items:
+              type: number
+              format: double
+            description: commanded load factor (1)
+          mu:
+            type: array
+            items:
+              type: number
+              format: double
+            description: commanded bank angle (rad)
+          sigma_T:
+            type: array
+            items:
+              type: number
+              format: double
+            description: true LOE factor of the thrust (1)
+          sigma_n:
+            type: array
+            items:
+              type: number
+              format: double
+            description: true LOE factor of the load factor (1)
+          sigma_mu:
+            type: array
+            items:
+              type: number
+              format: double
+            description: true LOE factor of the bank angle (1)
+          sigma_hat_T:
+            type: array
+            items:
+              type: number
+              format: double
+            description: estimated LOE factor of the thrust (1)
+          sigma_hat_n:
+            type: array
+            items:
+              type: number
+              format: double
+            description: estimated LOE factor of the load factor (1)
+          sigma_hat_mu:
+            type: array
+            items:
+              type: number
+              format: double
+            description: estimated LOE factor of the bank angle (1)
+          V_hat:
+            type: array
+            items:
+              type: number
+              format: double
+            description: auxiliary system airspeed (m/s)
+          gamma_hat:
+            type: array
+            items:
+              type: number
+              format: double
+            description: auxiliary system flight-path angle (rad)
+          chi_hat:
+            type: array
+            items:
+              type: number
+              format: double
+            description: auxiliary system heading (rad)
+          m:
+            type: array
+            items:
+              type: number
+              format: double
+            description: adaptive sliding gain (1)
+          V_meas:
+            type: array
+            items:
+              type: number
+              format: double
+            description: airspeed as the controller measures it (with noise and bias) (m/s)
+          gamma_meas:
+            type: array
+            items:
+              type: number
+              format: double
+            description: flight-path angle as the controller measures it (rad)
+          chi_meas:
+            type: array
+            items:
+              type: number
+              format: double
+            description: heading as the controller measures it (rad)
+          fault_T:
+            type: array
+            items:
+              type: number
+              format: double
+            description: fault flag of the thrust (1 = detected, see gains.fdi) (1)
+          fault_n:
+            type: array
+            items:
+              type: number
+              format: double
+            description: fault flag of the load factor (1 = detected) (1)
+          fault_mu:
+            type: array
+            items:
+              type: number
+              format: double
+            description: fault flag of the bank angle (1 = detected) (1)
+          r_gov_V:
+            type: array
+            items:
+              type: number
+              format: double
+            description: governed airspeed command the reference model follows (r_V without gains.governor) (m/s)
+          r_gov_gamma:
+            type: array
+            items:
+              type: number
+              format: double
+            description: governed flight-path angle command (r_gamma without gains.governor) (rad)
+          r_gov_chi:
+            type: array
+            items:
+              type: number
+              format: double
+            description: governed heading command (r_chi without gains.governor) (rad)
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        required:
+        - v_x
+        - v_y
+        - v_z
+        - v_x_m
+        - v_y_m
+        - v_z_m
+        - r_v_x
+        - r_v_y
+        - r_v_z
+        - T
+        - phi
+        - theta
+        - sigma_T
+        - sigma_phi
+        - sigma_theta
+        - sigma_hat_T
+        - sigma_hat_phi
+        - sigma_hat_theta
+        - v_x_hat
+        - v_y_hat
+        - v_z_hat
+        - m
+        - v_x_meas
+        - v_y_meas
+        - v_z_meas
+        - fault_T
+        - fault_phi
+        - fault_theta
+        - r_gov_v_x
+        - r_gov_v_y
+        - r_gov_v_z
+        properties:
+          v_x:
+            type: array
+            items:
+              type: number
+              format: double
+            description: velocity along x (m/s)
+          v_y:
+            type: array
+            items:
+              type: number
+              format: double
+            description: velocity along y (m/s)
+          v_z:
+            type: array
+            items:
+              type: number
+              format: double
+            description: climb rate (m/s)
+          v_x_m:
+            type: array
+            items:
+              type: number
+              format: double
+            description: velocity along x reference model output (m/s)
+          v_y_m:
+            type: array
+            items:
+              type: number
+              format: double
+            description: velocity along y reference model output (m/s)
+          v_z_m:
+            type: array
+            items:
+              type: number
+              format: double
+            description: climb rate reference model output (m/s)
+          r_v_x:
+            type: array
+            items:
+              type: number
+              format: double
+            description: velocity along x reference input (m/s)
+          r_v_y:
+            type: array
+            items:
+              type: number
+              format: double
+            description: velocity along y reference input (m/s)
+          r_v_z:
+            type: array
+            items:
+              type: number
+              format: double
+            description: climb rate reference input (m/s)
+          T:
+            type: array
+            items:
+              type: number
+              format: double
+            description: commanded collective thrust (N)
+          phi:
+            type: array
+            items:
+              type: number
+              format: double
+            description: commanded roll command (rad)
+          theta:
+            type: array
+            items:
+              type: number
+              format: double
+            description: commanded pitch command (rad)
+          sigma_T:
+            type: array
+            items:
+              type: number
+              format: double
+            description: true LOE factor of the collective thrust (1)
+          sigma_phi:
+            type: array
+            items:
+              type: number
+              format: double
+            description: true LOE factor of the roll command (1)
+          sigma_theta:
+            type: array
+            items:
+              type: number
+              format: double
+            description: true LOE factor of the pitch command (1)
+          sigma_hat_T:
+            type: array
+            items:
+              type: number
+              format: double
+            description: estimated LOE factor of the collective thrust (1)
+          sigma_hat_phi:
+            type: array
+            items:
+              type: number
+              format: double
+            description: estimated LOE factor of the roll command (1)
+          sigma_hat_theta:
+            type: array
+            items:
+              type: number
+              format: double
+            description: estimated LOE factor of the pitch command (1)
+          v_x_hat:
+            type: array
+            items:
+              type: number
+              format: double
+            description: auxiliary system velocity along x (m/s)
+          v_y_hat:
+            type: array
+            items:
+              type: number
+              format: double
+            description: auxiliary system velocity along y (m/s)
+          v_z_hat:
+            type: array
+            items:
+              type: number
+              format: double
+            description: auxiliary system climb rate (m/s)
+          m:
+            type: array
+            items:
+              type: number
+              format: double
+            description: adaptive sliding gain (1)
+          v_x_meas:
+            type: array
+            items:
+              type: number
+              format: double
+            description: velocity along x as the controller measures it (m/s)
+          v_y_meas:
+            type: array
+            items:
+              type: number
+              format: double
+            description: velocity along y as the controller measures it (m/s)
+          v_z_meas:
+            type: array
+            items:
+              type: number
+              format: double
+            description: climb rate as the controller measures it (m/s)
+          fault_T:
+            type: array
+            items:
+              type: number
+              format: double
+            description: fault flag of the collective thrust (1 = detected) (1)
+          fault_phi:
+            type: array
+            items:
+              type: number
+              format: double
+            description: fault flag of the roll command (1 = detected) (1)
+          fault_theta:
+            type: array
+            items:
+              type: number
+              format: double
+            description: fault flag of the pitch command (1 = detected) (1)
+          r_gov_v_x:
+            type: array
+            items:
+              type: number
+              format: double
+            description: governed velocity along x command (m/s)
+          r_gov_v_y:
+            type: array
+            items:
+              type: number
+              format: double
+            description: governed velocity along y command (m/s)
+          r_gov_v_z:
+            type: array
+            items:
+              type: number
+              format: double
+            description: governed climb rate command (m/s)
+        additionalProperties: false
+      description: 'Columnar trajectories: one array per signal of the run''s plant, one value per sample (aligned with `time`).'
     Units:
-      type: object
-      description: The unit of `time` and of every signal.
-      required:
-      - time
-      - V
-      - gamma
-      - chi
-      - V_m
-      - gamma_m
-      - chi_m
-      - r_V
-      - r_gamma
-      - r_chi
-      - T
-      - n
-      - mu
-      - sigma_T
-      - sigma_n
-      - sigma_mu
-      - sigma_hat_T
-      - sigma_hat_n
-      - sigma_hat_mu
-      - V_hat
-      - gamma_hat
-      - chi_hat
-      - m
-      - V_meas
-      - gamma_meas
-      - chi_meas
-      - fault_T
-      - fault_n
-      - fault_mu
-      - r_gov_V
-      - r_gov_gamma
-      - r_gov_chi
-      properties:
-        time:
-          type: string
-          enum:
-          - s
-        V:
-          type: string
-          enum:
-          - m/s
-        gamma:
-          type: string
-          enum:
-          - rad
-        chi:
-          type: string
-          enum:
-          - rad
-        V_m:
-          type: string
-          enum:
-          - m/s
-        gamma_m:
-          type: string
-          enum:
-          - rad
-        chi_m:
-          type: string
-          enum:
-          - rad
-        r_V:
-          type: string
-          enum:
-          - m/s
-        r_gamma:
-          type: string
-          enum:
-          - rad
-        r_chi:
-          type: string
-          enum:
-          - rad
-        T:
-          type: string
-          enum:
-          - N
-        n:
-          type: string
-          enum:
-          - '1'
-        mu:
-          type: string
-          enum:
-          - rad
-        sigma_T:
-          type: string
-          enum:
-          - '1'
-        sigma_n:
-          type: string
-          enum:
-          - '1'
-        sigma_mu:
-          type: string
-          enum:
-          - '1'
-        sigma_hat_T:
-          type: string
-          enum:
-          - '1'
-        sigma_hat_n:
-          type: string
-          enum:
-          - '1'
-        sigma_hat_mu:
-          type: string
-          enum:
-          - '1'
-        V_hat:
-          type: string
-          enum:
-          - m/s
-        gamma_hat:
-          type: string
-          enum:
-          - rad
-        chi_hat:
-          type: string
-          enum:
-          - rad
-        m:
-          type: string
-          enum:
-          - '1'
-        V_meas:
-          type: string
-          enum:
-          - m/s
-        gamma_meas:
-          type: string
-          enum:
-          - rad
-        chi_meas:
-          type: string
-          enum:
-          - rad
-        fault_T:
-          type: string
-          enum:
-          - '1'
-        fault_n:
-          type: string
-          enum:
-          - '1'
-        fault_mu:
-          type: string
-          enum:
-          - '1'
-        r_gov_V:
-          type: string
-          enum:
-          - m/s
-        r_gov_gamma:
-          type: string
-          enum:
-          - rad
-        r_gov_chi:
-          type: string
-          enum:
-          - rad
-      additionalProperties: false
+      anyOf:
+      - type: object
+        title: uav
+        required:
+        - time
+        - V
+        - gamma
+        - chi
+        - V_m
+        - gamma_m
+        - chi_m
+        - r_V
+        - r_gamma
+        - r_chi
+        - T
+        - n
+        - mu
+        - sigma_T
+        - sigma_n
+        - sigma_mu
+        - sigma_hat_T
+        - sigma_hat_n
+        - sigma_hat_mu
+        - V_hat
+        - gamma_hat
+        - chi_hat
+        - m
+        - V_meas
+        - gamma_meas
+        - chi_meas
+        - fault_T
+        - fault_n
+        - fault_mu
+        - r_gov_V
+        - r_gov_gamma
+        - r_gov_chi
+        properties:
+          time:
+            type: string
+            enum:
+            - s
+          V:
+            type: string
+            enum:
+            - m/s
+          gamma:
+            type: string
+            enum:
+            - rad
+          chi:
+            type: string
+            enum:
+            - rad
+          V_m:
+            type: string
+            enum:
+            - m/s
+          gamma_m:
+            type: string
+            enum:
+            - rad
+          chi_m:
+            type: string
+            enum:
+            - rad
+          r_V:
+            type: string
+            enum:
+            - m/s
+          r_gamma:
+            type: string
+            enum:
+            - rad
+          r_chi:
+            type: string
+            enum:
+            - rad
+          T:
+            type: string
+            enum:
+            - N
+          n:
+            type: string
+            enum:
+            - '1'
+          mu:
+            type: string
+            enum:
+            - rad
+          sigma_T:
+            type: string
+            enum:
+            - '1'
+          sigma_n:
+            type: string
+            enum:
+            - '1'
+          sigma_mu:
+            type: string
+            enum:
+            - '1'
+          sigma_hat_T:
+            type: string
+            enum:
+            - '1'
+          sigma_hat_n:
+            type: string
+            enum:
+            - '1'
+          sigma_hat_mu:
+            type: string
+            enum:
+            - '1'
+          V_hat:
+            type: string
+            enum:
+            - m/s
+          gamma_hat:
+            type: string
+            enum:
+            - rad
+          chi_hat:
+            type: string
+            enum:
+            - rad
+          m:
+            type: string
+            enum:
+            - '1'
+          V_meas:
+            type: string
+            enum:
+            - m/s
+          gamma_meas:
+            type: string
+            enum:
+            - rad
+          chi_meas:
+            type: string
+            enum:
+            - rad
+          fault_T:
+            type: string
+            enum:
+            - '1'
+          fault_n:
+            type: string
+            enum:
+            - '1'
+          fault_mu:
+            type: string
+            enum:
+            - '1'
+          r_gov_V:
+            type: string
+            enum:
+            - m/s
+          r_gov_gamma:
+            type: string
+            enum:
+            - rad
+          r_gov_chi:
+            type: string
+            enum:
+            - rad
+        additionalProperties: false
+      - type: object
+        title: quadrotor
+        required:
+        - time
+        - v_x
+        - v_y
+        - v_z
+        - v_x_m
+        - v_y_m
+        - v_z_m
+        - r_v_x
+        - r_v_y
+        - r_v_z
+        - T
+        - phi
+        - theta
+        - sigma_T
+        - sigma_phi
+        - sigma_theta
+        - sigma_hat_T
+        - sigma_hat_phi
+        - sigma_hat_theta
+        - v_x_hat
+        - v_y_hat
+        - v_z_hat
+        - m
+        - v_x_meas
+        - v_y_meas
+        - v_z_meas
+        - fault_T
+        - fault_phi
+        - fault_theta
+        - r_gov_v_x
+        - r_gov_v_y
+        - r_gov_v_z
+        properties:
+          time:
+            type: string
+            enum:
+            - s
+          v_x:
+            type: string
+            enum:
+            - m/s
+          v_y:
+            type: string
+            enum:
+            - m/s
+          v_z:
+            type: string
+            enum:
+            - m/s
+          v_x_m:
+            type: string
+            enum:
+            - m/s
+          v_y_m:
+            type: string
+            enum:
+            - m/s
+          v_z_m:
+            type: string
+            enum:
+            - m/s
+          r_v_x:
+            type: string
+            enum:
+            - m/s
+          r_v_y:
+            type: string
+            enum:
+            - m/s
+          r_v_z:
+            type: string
+            enum:
+            - m/s
+          T:
+            type: string
+            enum:
+            - N
+          phi:
+            type: string
+            enum:
+            - rad
+          theta:
+            type: string
+            enum:
+            - rad
+          sigma_T:
+            type: string
+            enum:
+            - '1'
+          sigma_phi:
+            type: string
+            enum:
+            - '1'
+          sigma_theta:
+            type: string
+            enum:
+            - '1'
+          sigma_hat_T:
+            type: string
+            enum:
+            - '1'
+          sigma_hat_phi:
+            type: string
+            enum:
+            - '1'
+          sigma_hat_theta:
+            type: string
+            enum:
+            - '1'
+          v_x_hat:
+            type: string
+            enum:
+            - m/s
+          v_y_hat:
+            type: string
+            enum:
+            - m/s
+          v_z_hat:
+            type: string
+            enum:
+            - m/s
+          m:
+            type: string
+            enum:
+            - '1'
+          v_x_meas:
+            type: string
+            enum:
+            - m/s
+          v_y_meas:
+            type: string
+            enum:
+            - m/s
+          v_z_meas:
+            type: string
+            enum:
+            - m/s
+          fault_T:
+            type: string
+            enum:
+            - '1'
+          fault_phi:
+            type: string
+            enum:
+            - '1'
+          fault_theta:
+            type: string
+            enum:
+            - '1'
+          r_gov_v_x:
+            type: string
+            enum:
+            - m/s
+          r_gov_v_y:
+            type: string
+            enum:
+            - m/s
+          r_gov_v_z:
+            type: string
+            enum:
+            - m/s
+        additionalProperties: false
+      description: The unit of `time` and of every signal of the run's plant.
     Variation:
       type: object
       description: |-

@@ -74,6 +74,10 @@ impl OpenApi {
             let values: Vec<_> = values.iter().filter_map(Value::as_str).map(|v| format!("`{v}`")).collect();
             return values.join(", ");
         }
+        if get(resolved, "anyOf").is_some() {
+            // One object per plant (`plant_fields`).
+            return "object".into();
+        }
         if let Some(name) = name {
             if name == "f64" {
                 return "number".into();
@@ -102,6 +106,9 @@ impl OpenApi {
     /// a signal or an enumeration is a leaf.
     fn fields(&self, schema: &Value, pointer: &str, rows: &mut Vec<[String; 4]>) {
         let (resolved, _) = self.resolve(schema);
+        if let Some(variants) = get(resolved, "anyOf").and_then(Value::as_sequence) {
+            return self.plant_fields(variants, pointer, rows);
+        }
         let Some(properties) = get(resolved, "properties").and_then(Value::as_mapping) else { return };
         for (name, property) in properties {
             let name = name.as_str().unwrap();
@@ -125,6 +132,33 @@ impl OpenApi {
             let nullable = get(property, "oneOf").and_then(Value::as_sequence).and_then(|v| v.first());
             if target_name != Some("Signal") {
                 self.fields(nullable.unwrap_or(property), &path, rows);
+            }
+        }
+    }
+}
+
+impl OpenApi {
+    /// The rows of an `anyOf` one object per plant (titled by its name): a row every plant
+    /// shares once, any other with its plant's name before its meaning.
+    fn plant_fields(&self, variants: &[Value], pointer: &str, rows: &mut Vec<[String; 4]>) {
+        let plants: Vec<(&str, Vec<[String; 4]>)> = variants
+            .iter()
+            .filter(|variant| !text(variant, "title").is_empty())
+            .map(|variant| {
+                let mut fields = Vec::new();
+                self.fields(variant, pointer, &mut fields);
+                (text(variant, "title"), fields)
+            })
+            .collect();
+        for (plant, fields) in &plants {
+            for row in fields {
+                let mut row = row.clone();
+                if !plants.iter().all(|(_, other)| other.contains(&row)) {
+                    row[3] = cell(&format!("{plant}: {}", row[3]));
+                }
+                if !rows.contains(&row) {
+                    rows.push(row);
+                }
             }
         }
     }

@@ -35,7 +35,8 @@ pub const REQUEST_ID: HeaderName = HeaderName::from_static("x-request-id");
 const IO_GRACE: Duration = Duration::from_secs(5);
 
 fn split() -> (Router<AppState>, utoipa::openapi::OpenApi) {
-    OpenApiRouter::with_openapi(ApiDoc::openapi()).nest("/v1", routes::router()).split_for_parts()
+    let (router, api) = OpenApiRouter::with_openapi(ApiDoc::openapi()).nest("/v1", routes::router()).split_for_parts();
+    (router, crate::openapi::plants::for_every_plant(api))
 }
 
 /// The OpenAPI document of the service (what `/openapi.json` serves and `openapi.yaml` holds).

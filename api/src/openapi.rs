@@ -19,6 +19,8 @@ use ftc::Scenario;
 
 use crate::error::{Problem, PROBLEM_JSON};
 
+pub mod plants;
+
 /// Metadata of the document; the paths come from the router (see [`crate::app()`]).
 #[derive(OpenApi)]
 #[openapi(
@@ -36,7 +38,7 @@ use crate::error::{Problem, PROBLEM_JSON};
         (name = "benchmarks", description = "The benchmark suite's scorecard of our designs, run as durable jobs"),
         (name = "figures", description = "SVG figures in the paper's layout"),
     ),
-    components(schemas(Problem)),
+    components(schemas(Problem, ActuatorFault, SensorFault)),
     modifiers(&BearerAuth)
 )]
 pub struct ApiDoc;
@@ -86,20 +88,16 @@ impl ToSchema for ArrowStream {}
 /// from the preset, sections merged key by key, signals replaced whole (`docs/reference.md`).
 pub struct ScenarioDocument;
 
-/// A function giving the schema of a type ([`PartialSchema::schema`]).
-type SchemaOf = fn() -> RefOr<Schema>;
-
-/// A section's component name and the schema of its complete form: a channel container
-/// `P` of `T`, which utoipa names `P_T` where a field uses it.
-fn section<P: ToSchema, T: ToSchema>() -> (String, SchemaOf) {
-    (format!("{}_{}", P::name(), T::name()), P::schema)
+/// The component name utoipa gives a channel container `P` of `T` where a field uses it: `P_T`.
+fn section<P: ToSchema, T: ToSchema>() -> String {
+    format!("{}_{}", P::name(), T::name())
 }
 
 /// The sections of a scenario that merge key by key and require every key in their
 /// complete form (`initial`, `reference` and `disturbance`, `faults`, `actuator_faults`,
 /// `sensor_faults`): a document needs their partial forms. `gains`, `plant` and `noise`
 /// default every field already.
-fn partial_sections() -> impl Iterator<Item = (String, Object)> {
+fn partial_sections() -> [String; 5] {
     [
         section::<PerState<f64>, f64>(),
         section::<PerState<Signal>, Signal>(),
@@ -107,11 +105,6 @@ fn partial_sections() -> impl Iterator<Item = (String, Object)> {
         section::<PerActuator<ActuatorFault>, ActuatorFault>(),
         section::<PerState<SensorFault>, SensorFault>(),
     ]
-    .into_iter()
-    .filter_map(|(name, schema)| match schema() {
-        RefOr::T(Schema::Object(object)) => Some((name, object)),
-        _ => None,
-    })
 }
 
 /// Name of the partial schema of the component `name`.
@@ -121,7 +114,7 @@ fn partial_name(name: &str) -> String {
 
 /// `object` with no required property, and references to sections pointing at their partial forms.
 fn partial(mut object: Object) -> Object {
-    let partial: Vec<String> = partial_sections().map(|(name, _)| name).collect();
+    let partial = partial_sections();
     object.required.clear();
     for property in object.properties.values_mut() {
         if let RefOr::Ref(reference) = property {
@@ -158,11 +151,18 @@ impl PartialSchema for ScenarioDocument {
 }
 
 impl ToSchema for ScenarioDocument {
+    /// The scenario's components, and beside each section's complete form (the component
+    /// utoipa generated for the field, its values inline) the partial form.
     fn schemas(schemas: &mut Vec<(String, RefOr<Schema>)>) {
         schemas.push((Scenario::name().into_owned(), Scenario::schema()));
         Scenario::schemas(schemas);
-        for (name, object) in partial_sections() {
-            schemas.push((partial_name(&name), partial(object).into()));
+        for name in partial_sections() {
+            let complete = schemas.iter().find_map(|(component, schema)| match schema {
+                RefOr::T(Schema::Object(object)) if *component == name => Some(object.clone()),
+                _ => None,
+            });
+            let complete = complete.unwrap_or_else(|| panic!("the scenario has a section {name}"));
+            schemas.push((partial_name(&name), partial(complete).into()));
         }
     }
 }

@@ -38,3 +38,42 @@ async fn swagger_ui_is_served_from_the_binary() {
     let initializer = server.get("/docs/swagger-initializer.js").await.text().await.unwrap();
     assert!(initializer.contains("/openapi.json"), "the UI loads the service's document: {initializer}");
 }
+
+/// Every `$ref` string in `value`, depth first.
+fn references<'a>(value: &'a Value, found: &mut Vec<&'a str>) {
+    match value {
+        Value::Object(map) => {
+            for (key, value) in map {
+                match (key.as_str(), value) {
+                    ("$ref", Value::String(target)) => found.push(target),
+                    _ => references(value, found),
+                }
+            }
+        }
+        Value::Array(items) => items.iter().for_each(|item| references(item, found)),
+        _ => {}
+    }
+}
+
+#[test]
+fn every_reference_of_the_document_resolves() {
+    let document = serde_json::to_value(ftc_api::openapi()).unwrap();
+    let mut found = Vec::new();
+    references(&document, &mut found);
+    assert!(found.len() > 100, "the document refers to its components: {}", found.len());
+    let components = document["components"]["schemas"].as_object().expect("components");
+    let dangling: Vec<&str> = found
+        .iter()
+        .filter(|target| {
+            let name = target.strip_prefix("#/components/schemas/").unwrap_or_else(|| panic!("{target}"));
+            !components.contains_key(name)
+        })
+        .copied()
+        .collect();
+    assert!(dangling.is_empty(), "references to no component: {dangling:?}");
+    // A channel container is named after what it holds (`PerState_f64`); a bare `PerState`
+    // would be one of several containers under one name.
+    for bare in ["PerState", "PerActuator"] {
+        assert!(!components.contains_key(bare), "a component {bare} without its value type");
+    }
+}

@@ -66,6 +66,16 @@ macro_rules! built_in {
                 match self { $( Self::$variant(p) => serde_json::to_value(p), )* }.expect("parameters serialize")
             }
 
+            /// Every built-in plant's parameters as the schema of a scenario's `plant`.
+            #[cfg(feature = "openapi")]
+            fn schemas_of_parameters() -> Vec<utoipa::openapi::RefOr<utoipa::openapi::schema::Schema>> {
+                vec![$(openapi::named(
+                    <$plant as Plant>::CHANNELS.plant,
+                    $description,
+                    <<$plant as Plant>::Params as utoipa::PartialSchema>::schema(),
+                )),*]
+            }
+
             /// The plant of `name` with the parameters `params`; the error's pointer is under `/plant`.
             fn with_params(name: &str, params: Map<String, Value>) -> Result<Self, ValidationError> {
                 $( if name == <$plant as Plant>::CHANNELS.plant {
@@ -83,6 +93,50 @@ built_in! {
     Uav => Uav, "the paper's 3-DOF point-mass UAV (eq. 25-26), Table 1's constants: airspeed, flight-path angle, heading by thrust, load factor, bank angle";
     /// A quadrotor's translational dynamics (`src/model/quadrotor.rs`).
     Quadrotor => Quadrotor, "a quadrotor's translational dynamics (the Crazyflie 2.0): velocity v_x, v_y, v_z by collective thrust, roll and pitch, yaw held, linear drag";
+}
+
+/// The schema of a scenario's `plant` (`Plant` in the OpenAPI document): `anyOf` each
+/// built-in plant's parameters with its `name`; the UAV's need none.
+#[cfg(feature = "openapi")]
+mod openapi {
+    use utoipa::openapi::schema::{AnyOfBuilder, ObjectBuilder, Schema, Type};
+    use utoipa::openapi::RefOr;
+    use utoipa::{PartialSchema, ToSchema};
+
+    use super::BuiltIn;
+
+    /// The parameters of the plant `name` with the property `name`, required but for the
+    /// default plant's.
+    pub(super) fn named(name: &'static str, description: &str, parameters: RefOr<Schema>) -> RefOr<Schema> {
+        let RefOr::T(Schema::Object(mut object)) = parameters else {
+            unreachable!("a plant's parameters are an object")
+        };
+        let property = ObjectBuilder::new()
+            .schema_type(Type::String)
+            .enum_values(Some([name]))
+            .description(Some("The built-in plant (`GET /v1/plants`)"));
+        object.properties.insert("name".to_owned(), property.build().into());
+        if BuiltIn::default().channels().plant != name {
+            object.required.insert(0, "name".to_owned());
+        }
+        object.title = Some(name.to_owned());
+        object.description = Some(description.to_owned());
+        Schema::Object(object).into()
+    }
+
+    impl PartialSchema for BuiltIn {
+        fn schema() -> RefOr<Schema> {
+            let plants = BuiltIn::schemas_of_parameters().into_iter().fold(AnyOfBuilder::new(), AnyOfBuilder::item);
+            let description = "The plant: a built-in plant's parameters with its `name`, or the UAV's parameters alone (no `name`: the UAV).";
+            Schema::from(plants.description(Some(description)).build()).into()
+        }
+    }
+
+    impl ToSchema for BuiltIn {
+        fn name() -> std::borrow::Cow<'static, str> {
+            "Plant".into()
+        }
+    }
 }
 
 /// Parameters from a JSON object, the error naming the field under `/plant`.

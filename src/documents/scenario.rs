@@ -96,7 +96,6 @@ pub struct Scenario {
     /// Spacing of the output samples (s); metrics always use every step (time-weighted).
     pub output_interval: f64,
     /// The plant ([`crate::plants`]): the UAV's parameters, or a built-in plant by name.
-    #[cfg_attr(feature = "openapi", schema(value_type = crate::uav::UavParams))]
     pub plant: BuiltIn,
     /// Initial plant state x(0) (m/s, rad).
     pub initial: PerState<f64>,
@@ -112,9 +111,11 @@ pub struct Scenario {
     pub noise: Noise,
     /// Stuck actuators and actuator biases ([`crate::faults`]; none by default).
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(value_type = PerActuator<crate::faults::ActuatorFault>))]
     pub actuator_faults: ActuatorFaults,
     /// Biases on what the controller measures ([`crate::faults`]; none by default).
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(value_type = PerState<crate::faults::SensorFault>))]
     pub sensor_faults: SensorFaults,
 }
 

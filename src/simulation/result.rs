@@ -403,57 +403,68 @@ impl Serialize for SimResult {
     }
 }
 
-/// OpenAPI schemas of the hand-serialized maps: one required property per signal.
+/// OpenAPI schemas of the hand-serialized maps: one required property per signal of the
+/// run's plant, `anyOf` one object per built-in plant ([`signal_table`]).
 #[cfg(feature = "openapi")]
 mod schema {
     use utoipa::openapi::schema::{
-        AdditionalProperties, ArrayBuilder, KnownFormat, ObjectBuilder, Schema, SchemaFormat, Type,
+        AdditionalProperties, AnyOfBuilder, ArrayBuilder, KnownFormat, ObjectBuilder, Schema, SchemaFormat, Type,
     };
     use utoipa::openapi::RefOr;
     use utoipa::{PartialSchema, ToSchema};
 
-    use super::{Trajectories, Units, SIGNALS};
+    use super::{signal_table, SignalInfo, Trajectories, Units};
+    use crate::plants::BuiltIn;
 
-    /// An object with exactly the properties `(name, schema)`, all required.
-    fn closed_object(description: &str, properties: impl IntoIterator<Item = (String, Schema)>) -> RefOr<Schema> {
-        let mut object = ObjectBuilder::new()
-            .description(Some(description))
-            .additional_properties(Some(AdditionalProperties::FreeForm(false)));
-        for (name, schema) in properties {
-            object = object.property(name.clone(), schema).required(name);
-        }
-        object.build().into()
+    /// For every built-in plant an object with exactly the properties `property` gives its
+    /// signals, all required, and the properties `first` before them.
+    fn per_plant(
+        description: &str,
+        first: impl Fn() -> Vec<(String, Schema)>,
+        property: impl Fn(&SignalInfo) -> Schema,
+    ) -> RefOr<Schema> {
+        let objects = BuiltIn::ALL.iter().map(|channels| {
+            let signals = signal_table(channels);
+            let properties = first().into_iter().chain(signals.iter().map(|s| (s.name.to_string(), property(s))));
+            let object = ObjectBuilder::new()
+                .title(Some(channels.plant))
+                .additional_properties(Some(AdditionalProperties::FreeForm(false)));
+            let object =
+                properties.fold(object, |object, (name, schema)| object.property(name.clone(), schema).required(name));
+            Schema::Object(object.build())
+        });
+        let any_of = objects.fold(AnyOfBuilder::new(), AnyOfBuilder::item).description(Some(description));
+        Schema::from(any_of.build()).into()
     }
 
     impl PartialSchema for Trajectories {
         fn schema() -> RefOr<Schema> {
-            closed_object(
-                "Columnar trajectories: one array per signal, one value per sample (aligned with `time`).",
-                SIGNALS.iter().map(|(name, unit, description)| {
-                    let column = ArrayBuilder::new()
-                        .items(
-                            ObjectBuilder::new()
-                                .schema_type(Type::Number)
-                                .format(Some(SchemaFormat::KnownFormat(KnownFormat::Double))),
-                        )
-                        .description(Some(format!("{description} ({unit})")));
-                    (name.to_string(), column.build().into())
-                }),
+            per_plant(
+                "Columnar trajectories: one array per signal of the run's plant, one value per sample (aligned with `time`).",
+                Vec::new,
+                |signal| {
+                    let number =
+                        ObjectBuilder::new().schema_type(Type::Number).format(Some(SchemaFormat::KnownFormat(KnownFormat::Double)));
+                    let column = ArrayBuilder::new().items(number).description(Some(format!("{} ({})", signal.description, signal.unit)));
+                    column.build().into()
+                },
             )
         }
     }
 
     impl ToSchema for Trajectories {}
 
+    /// A string property with the one value `unit`.
+    fn unit(unit: &str) -> Schema {
+        ObjectBuilder::new().schema_type(Type::String).enum_values(Some([unit])).build().into()
+    }
+
     impl PartialSchema for Units {
         fn schema() -> RefOr<Schema> {
-            let unit = |name: &str, unit: &str| {
-                let schema = ObjectBuilder::new().schema_type(Type::String).enum_values(Some([unit])).build();
-                (name.to_owned(), schema.into())
-            };
-            closed_object(
-                "The unit of `time` and of every signal.",
-                std::iter::once(unit("time", "s")).chain(SIGNALS.iter().map(|(name, u, _)| unit(name, u))),
+            per_plant(
+                "The unit of `time` and of every signal of the run's plant.",
+                || vec![("time".to_owned(), unit("s"))],
+                |signal| unit(signal.unit),
             )
         }
     }
