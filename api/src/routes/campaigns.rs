@@ -12,7 +12,8 @@ use futures_util::stream::Stream;
 use serde::Deserialize;
 use utoipa::IntoParams;
 
-use ftc::campaign::{self, CampaignSpec};
+use ftc::campaign::{self, plant_of, CampaignSpec};
+use ftc::channels::with_channels;
 use ftc::figures::{self, CaseMetric};
 use ftc::ValidationError;
 
@@ -34,7 +35,9 @@ impl FromRequest<AppState> for CampaignJson {
 
     async fn from_request(req: Request, state: &AppState) -> Result<Self, Self::Rejection> {
         let value = extract::json_body(req, state).await?;
-        serde_path_to_error::deserialize(value).map(Self).map_err(|e| {
+        // The channels of the plant the scenario flies name the `success` bounds.
+        let plant = plant_of(value.get("scenario").unwrap_or(&serde_json::Value::Null));
+        with_channels(plant, || serde_path_to_error::deserialize(value)).map(Self).map_err(|e| {
             ApiError::InvalidCampaign(ValidationError::new(
                 &ftc::document::pointer(e.path()),
                 e.into_inner().to_string(),
@@ -116,14 +119,21 @@ pub async fn get(
     let (offset, limit) = paging.resolve()?;
     match format {
         ResultFormat::Json => {
-            state.campaigns.call(move |c| c.detail(&id, offset, limit)).await.map(|detail| Json(detail).into_response())
+            state
+                .campaigns
+                .call(move |c| {
+                    let detail = c.detail(&id, offset, limit)?;
+                    Ok(with_channels(plant_of(&detail.spec.scenario), || Json(detail).into_response()))
+                })
+                .await
         }
         ResultFormat::Csv => {
             let csv = state
                 .campaigns
                 .call(move |c| {
+                    let (record, cases) = c.cases(&id)?;
                     let mut out = Vec::new();
-                    campaign::write_csv(&c.cases(&id)?.1, &mut out)
+                    with_channels(plant_of(&record.spec.scenario), || campaign::write_csv(&cases, &mut out))
                         .map_err(|e| ApiError::Internal(format!("writing CSV: {e}")))?;
                     Ok(out)
                 })
@@ -134,7 +144,8 @@ pub async fn get(
             let body = state
                 .campaigns
                 .call(move |c| {
-                    encode::arrow::cases(&c.cases(&id)?.1)
+                    let (record, cases) = c.cases(&id)?;
+                    with_channels(plant_of(&record.spec.scenario), || encode::arrow::cases(&cases))
                         .map_err(|e| ApiError::Internal(format!("writing Arrow: {e}")))
                 })
                 .await?;
@@ -237,21 +248,27 @@ pub async fn plot(
     Path(id): Path<String>,
     Params(params): Params<CampaignPlotParams>,
 ) -> Result<Response, ApiError> {
-    let metric =
-        params.metric.as_deref().map_or(Ok(CaseMetric::default()), str::parse).map_err(ApiError::InvalidParameter)?;
     let document = state
         .campaigns
         .call(move |c| {
             let (record, cases) = c.cases(&id)?;
-            let parameter = params
-                .parameter
-                .or_else(|| record.spec.variations.first().map(|v| v.path.name().to_owned()))
-                .ok_or_else(|| {
-                    ApiError::InvalidParameter(
-                        "the campaign varies nothing; there is no parameter to plot against".to_owned(),
-                    )
-                })?;
-            figures::campaign(&cases, &parameter, metric).map_err(|e| ApiError::Figure(e.to_string()))
+            // The metric and the figure's labels are named after the campaign's plant.
+            with_channels(plant_of(&record.spec.scenario), || {
+                let metric = params
+                    .metric
+                    .as_deref()
+                    .map_or(Ok(CaseMetric::default()), str::parse)
+                    .map_err(ApiError::InvalidParameter)?;
+                let parameter = params
+                    .parameter
+                    .or_else(|| record.spec.variations.first().map(|v| v.path.name().to_owned()))
+                    .ok_or_else(|| {
+                        ApiError::InvalidParameter(
+                            "the campaign varies nothing; there is no parameter to plot against".to_owned(),
+                        )
+                    })?;
+                figures::campaign(&cases, &parameter, metric).map_err(|e| ApiError::Figure(e.to_string()))
+            })
         })
         .await?;
     Ok(encode::svg(document))
