@@ -121,6 +121,8 @@ impl Benchmarks {
         let mut detail = self.registry().store.get(id)?;
         if let Some(live) = self.registry().running(id) {
             detail.summary = BenchmarkSummary(live.summary());
+            // The report is stored just before the run ends: it shows with `completed`.
+            detail.report = None;
         }
         Ok(detail)
     }
