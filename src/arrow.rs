@@ -84,6 +84,7 @@ pub struct ArrowSink<W: Write> {
 }
 
 impl<W: Write> ArrowSink<W> {
+    /// A sink that has written the schema to `out`; fails when `out` refuses it.
     pub fn new(out: W) -> Result<Self, ArrowError> {
         let schema = Arc::new(schema());
         let mut writer = StreamWriter::try_new(out, &schema)?;

@@ -33,6 +33,8 @@
 //! - [`metrics`], [`result`]: what a run returns ([`mission`]: the mission's reference response); [`arrow`]: results as Arrow IPC streams.
 //! - [`figures`]: SVG figures of results (tracking, estimates, controls, comparison).
 
+#![warn(missing_docs)]
+
 #[cfg(feature = "arrow")]
 pub mod arrow;
 #[cfg(feature = "figures")]

@@ -22,6 +22,7 @@ use crate::scenario::Scenario;
 /// The exogenous inputs of a case on its communication grid.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CaseInputs {
+    /// The communication points (s).
     pub time: Vec<f64>,
     /// True LOE factors `[sigma_T, sigma_n, sigma_mu]` (eq. 2), the plant's `sigma_*` inputs.
     pub sigma: Vec<Vector3<f64>>,
@@ -101,6 +102,7 @@ impl CaseInputs {
 /// What a master records of a flight at every communication point it reached.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Flight {
+    /// The communication points reached (s).
     pub time: Vec<f64>,
     /// Plant outputs `[V, gamma, chi]`.
     pub x: Vec<Vector3<f64>>,

@@ -37,10 +37,13 @@ pub struct Report {
 pub struct DesignReport {
     /// Successful flights over all flights of the suite.
     pub success_rate: f64,
+    /// Flights over all cases.
     pub flights: usize,
+    /// Successful flights over all cases.
     pub successes: usize,
     /// Cases with every flight successful.
     pub cases_passed: usize,
+    /// The score of each case, by name.
     pub cases: BTreeMap<String, CaseScore>,
 }
 

@@ -114,7 +114,9 @@ pub fn score_flight(s: &Scenario, flight: &Flight, success: &Success) -> FlightS
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct EventTimes {
+    /// Events over the completed flights.
     pub events: usize,
+    /// Of `events`, those that settled.
     pub settled: usize,
     /// Mean time to settle over the events that settled (s); null when none did.
     pub mean: Option<f64>,
@@ -143,8 +145,11 @@ impl EventTimes {
 pub struct CaseScore {
     /// Flights that completed within the case's criterion, over all flights.
     pub success_rate: f64,
+    /// Flights of the case.
     pub flights: usize,
+    /// Flights that completed within the case's criterion.
     pub successes: usize,
+    /// Flights that reached the end without diverging.
     pub completed: usize,
     /// Mean over the completed flights of the RMS of `e = x - x_m` (SI, rad).
     pub rms_error: Option<PerState<f64>>,

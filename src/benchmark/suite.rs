@@ -29,7 +29,9 @@ pub const SUITE: &str = include_str!("../../benchmarks/suite-v2.json");
 pub struct Suite {
     /// The version every report names, e.g. `ftc-benchmark/2`.
     pub suite: String,
+    /// What the suite measures, in words.
     pub description: String,
+    /// The cases, in the order of the reports.
     pub cases: Vec<SuiteCase>,
 }
 
@@ -37,10 +39,13 @@ pub struct Suite {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SuiteCase {
+    /// The case's name, as the reports key it.
     pub name: String,
+    /// What the case flies, in words.
     pub description: String,
     /// How many of the campaign's cases (the first) the reduced suite flies.
     pub reduced: usize,
+    /// The campaign the case flies.
     pub campaign: CampaignSpec,
 }
 
@@ -61,6 +66,7 @@ impl BenchDesign {
     /// Every design, in the order of the reports.
     pub const ALL: [BenchDesign; 3] = [BenchDesign::Baseline, BenchDesign::Paper, BenchDesign::Robust];
 
+    /// The design's name in the reports (`paper`, `robust`, `baseline`).
     pub fn name(self) -> &'static str {
         match self {
             BenchDesign::Paper => "paper",

@@ -16,8 +16,11 @@ use crate::metrics::{Metrics, TrackingMetric};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct Statistic {
+    /// The mean.
     pub mean: f64,
+    /// The 95th percentile (nearest rank, [`p95_rank`]).
     pub p95: f64,
+    /// The largest value.
     pub worst: f64,
 }
 
@@ -66,12 +69,14 @@ pub struct CompensatedSum {
 }
 
 impl CompensatedSum {
+    /// Adds `x`.
     pub fn add(&mut self, x: f64) {
         let t = self.sum + x;
         self.compensation += if self.sum.abs() >= x.abs() { (self.sum - t) + x } else { (x - t) + self.sum };
         self.sum = t;
     }
 
+    /// The sum so far.
     pub fn value(&self) -> f64 {
         self.sum + self.compensation
     }
@@ -80,12 +85,19 @@ impl CompensatedSum {
 /// The aggregates that fold case by case: counts and the metric sums of completed cases.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Tally {
+    /// Cases finished, whatever their status.
     pub finished: usize,
+    /// Cases that reached their end.
     pub completed: usize,
+    /// Cases that diverged.
     pub diverged: usize,
+    /// Cases whose variation made the scenario invalid.
     pub invalid: usize,
+    /// Cases that could not be run.
     pub failed: usize,
+    /// Cases completed within the success criterion.
     pub successes: usize,
+    /// The sum of each metric channel over the completed cases, in [`metric_channels`] order.
     pub sums: [CompensatedSum; CHANNELS],
 }
 
@@ -145,18 +157,25 @@ impl Tally {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct Aggregates {
+    /// Cases finished, whatever their status.
     pub finished: usize,
+    /// Cases that reached their end.
     pub completed: usize,
+    /// Cases that diverged.
     pub diverged: usize,
+    /// Cases whose variation made the scenario invalid; `message` says why.
     pub invalid: usize,
     /// Cases that could not be run (a fleet gave up on their batch); `message` says why.
     pub failed: usize,
+    /// Cases completed within the campaign's success criterion.
     pub successes: usize,
     /// `successes / finished` (0 when nothing finished).
     pub success_rate: f64,
     /// Over completed cases; null until one completes.
     pub rms_error: Option<PerState<Statistic>>,
+    /// `max |e|`, over completed cases; null until one completes.
     pub max_abs_error: Option<PerState<Statistic>>,
+    /// The integral of `|e|`, over completed cases; null until one completes.
     pub iae: Option<PerState<Statistic>>,
     /// Up to ten case indices, worst first: failures (invalid, diverged, failed, missed
     /// criterion), then by RMS heading error.
@@ -167,6 +186,7 @@ pub struct Aggregates {
 pub const WORST_CASES: usize = 10;
 
 impl Aggregates {
+    /// The aggregates of `cases` (in any order).
     pub fn of(cases: &[CaseOutcome]) -> Self {
         let mut tally = Tally::default();
         cases.iter().for_each(|c| tally.add(c));

@@ -18,6 +18,7 @@ pub struct CampaignPlan {
     samples: usize,
     seed: u64,
     grid: usize,
+    /// The criterion a completed case must meet to count as a success.
     pub success: Success,
     /// The base scenario, checked (what case `i` varies).
     scenario: Scenario,
@@ -29,15 +30,20 @@ pub struct CampaignPlan {
 /// first path), and its scenario (or why the variation made the scenario invalid).
 #[derive(Debug, Clone)]
 pub struct Case {
+    /// The case's position in the campaign (from 0).
     pub index: usize,
+    /// The value of each varied parameter, named by its first path.
     pub parameters: Vec<(String, Value)>,
+    /// The case's scenario, or why the variation made it invalid.
     pub scenario: Result<Scenario, ValidationError>,
 }
 
 /// How large a campaign may be: cases, and integration steps summed over the cases.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlanLimits {
+    /// Most cases.
     pub cases: usize,
+    /// Most integration steps, summed over the cases.
     pub total_steps: f64,
 }
 
@@ -132,6 +138,7 @@ impl CampaignPlan {
         self.grid * self.samples
     }
 
+    /// Whether the campaign has no case.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }

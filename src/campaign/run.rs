@@ -18,7 +18,9 @@ use crate::result::{column, Status};
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(rename_all = "lowercase")]
 pub enum CaseStatus {
+    /// The run reached its end.
     Completed,
+    /// The run diverged; `diverged_at` and `message` say when and why.
     Diverged,
     /// The variation made the scenario invalid; `message` says why.
     Invalid,
@@ -30,15 +32,20 @@ pub enum CaseStatus {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct CaseOutcome {
+    /// The case's position in the campaign (from 0).
     pub index: usize,
+    /// How it ended.
     pub status: CaseStatus,
     /// Completed and within the campaign's success criterion.
     pub success: bool,
     /// The value each varied path took, by path.
     #[cfg_attr(feature = "openapi", schema(value_type = Object))]
     pub parameters: BTreeMap<String, Value>,
+    /// The run's metrics (none when it did not run).
     pub metrics: Option<Metrics>,
+    /// Time at which the run stopped, when it diverged (s).
     pub diverged_at: Option<f64>,
+    /// Why it diverged, or why it did not run.
     pub message: Option<String>,
 }
 

@@ -7,7 +7,9 @@ use std::str::FromStr;
 /// (`index` from 0). Every case is in exactly one shard of a given `count`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shard {
+    /// This shard's position, from 0, below `count`.
     pub index: usize,
+    /// How many shards the campaign is cut into.
     pub count: usize,
 }
 

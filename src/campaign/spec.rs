@@ -52,11 +52,14 @@ fn empty_object() -> Value {
 pub struct Variation {
     /// RFC 6901 pointer(s), e.g. `/gains/zeta` or `["/faults/n/points/1/0", "/faults/n/points/2/0"]`.
     pub path: Paths,
+    /// A grid: every case takes each of these values in turn.
     #[serde(skip_serializing_if = "Option::is_none")]
     #[cfg_attr(feature = "openapi", schema(value_type = Option<Vec<Value>>))]
     pub values: Option<Vec<Value>>,
+    /// A seeded uniform draw in `[lo, hi]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub uniform: Option<[f64; 2]>,
+    /// A seeded normal draw.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub normal: Option<Normal>,
 }
@@ -66,11 +69,14 @@ pub struct Variation {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(untagged)]
 pub enum Paths {
+    /// One pointer.
     One(String),
+    /// Several pointers that take the same value.
     Many(Vec<String>),
 }
 
 impl Paths {
+    /// The pointers, one or several.
     pub fn as_slice(&self) -> &[String] {
         match self {
             Paths::One(p) => std::slice::from_ref(p),
@@ -89,15 +95,20 @@ impl Paths {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Normal {
+    /// The mean, in the varied parameter's unit.
     pub mean: f64,
+    /// The standard deviation, in the same unit (at least 0).
     pub sd: f64,
 }
 
 /// How a variation draws its values.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Distribution {
+    /// Each value in turn (`values`).
     Grid(Vec<Value>),
+    /// Uniform in `[lo, hi]` (`uniform`).
     Uniform(f64, f64),
+    /// Normal (`normal`).
     Normal(Normal),
 }
 
@@ -141,10 +152,13 @@ impl Variation {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[cfg_attr(feature = "openapi", serde(deny_unknown_fields))]
 pub struct StateBounds {
+    /// The bound on the airspeed, or the plant's first state (m/s for the UAV).
     #[cfg_attr(feature = "openapi", schema(rename = "V", required = false))]
     pub v: Option<f64>,
+    /// The bound on the flight-path angle, or the plant's second state (rad for the UAV).
     #[cfg_attr(feature = "openapi", schema(required = false))]
     pub gamma: Option<f64>,
+    /// The bound on the heading, or the plant's third state (rad for the UAV).
     #[cfg_attr(feature = "openapi", schema(required = false))]
     pub chi: Option<f64>,
 }
@@ -203,8 +217,10 @@ impl StateBounds {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Success {
+    /// Bounds on the RMS of `e = x - x_m` over the run, per state.
     #[serde(default)]
     pub max_rms_error: StateBounds,
+    /// Bounds on `max |e|` over the run, per state.
     #[serde(default)]
     pub max_abs_error: StateBounds,
     /// Bound on |sigma^ - sigma| at the end of the run, every actuator.
@@ -220,6 +236,7 @@ impl Success {
             && self.max_sigma_error.is_none_or(|b| final_sigma_error <= b)
     }
 
+    /// Checks that every bound given is a finite number at least 0.
     pub fn validate(&self) -> Result<(), ValidationError> {
         self.max_rms_error.validate("/success/max_rms_error")?;
         self.max_abs_error.validate("/success/max_abs_error")?;

@@ -10,8 +10,11 @@ use crate::channels::Actuator;
 /// One column of the case table, one entry per case.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Column<'a> {
+    /// An index per case (the case's index).
     Index(Vec<u64>),
+    /// A fixed name per case (its status).
     Text(Vec<&'static str>),
+    /// A yes or no per case (its success).
     Flag(Vec<bool>),
     /// A number per case; `None` where the case has none (an invalid case's metrics).
     Number(Vec<Option<f64>>),

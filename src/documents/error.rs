@@ -6,11 +6,14 @@ use serde::Serialize;
 #[derive(Debug, Clone, PartialEq, Serialize, thiserror::Error)]
 #[error("{field}: {message}")]
 pub struct ValidationError {
+    /// Where: the path of the field rejected.
     pub field: String,
+    /// Why, in words.
     pub message: String,
 }
 
 impl ValidationError {
+    /// The field at `field` is rejected for `message`.
     pub fn new(field: &str, message: impl Into<String>) -> Self {
         Self { field: field.to_owned(), message: message.into() }
     }
@@ -20,11 +23,14 @@ impl ValidationError {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("diverged at t = {time} s: {reason}")]
 pub struct Divergence {
+    /// When the run stopped (s).
     pub time: f64,
+    /// Why: the state or the law that could not be evaluated.
     pub reason: String,
 }
 
 impl Divergence {
+    /// The run stopped at `time` (s) for `reason`.
     pub fn new(time: f64, reason: impl Into<String>) -> Self {
         Self { time, reason: reason.into() }
     }

@@ -124,6 +124,7 @@ pub struct Stuck {
 }
 
 impl Stuck {
+    /// Per actuator, the time from which it is stuck (none: never), nothing frozen yet.
     pub fn new(at: [Option<f64>; 3]) -> Self {
         Self { at, ..Self::default() }
     }
@@ -186,6 +187,7 @@ pub struct Actuators {
 }
 
 impl Actuators {
+    /// The actuators of the scenario's `actuator_faults`.
     pub fn new(faults: &ActuatorFaults) -> Self {
         let e = faults.as_ref().into_array();
         Self { stuck: Stuck::new(e.map(|f| f.stuck_at)), bias: Biases::new(e.map(|f| f.bias.clone())) }
@@ -225,6 +227,7 @@ impl Actuators {
 pub struct SensorBias(Biases);
 
 impl SensorBias {
+    /// The sensors of the scenario's `sensor_faults`.
     pub fn new(faults: &SensorFaults) -> Self {
         Self(Biases::new(faults.as_ref().into_array().map(|f| f.bias.clone())))
     }
@@ -235,6 +238,7 @@ impl SensorBias {
         self.0.at(t)
     }
 
+    /// The first bias breakpoint strictly after `t`.
     pub fn next_breakpoint(&self, t: f64) -> Option<f64> {
         self.0.next_breakpoint(t)
     }

@@ -40,9 +40,12 @@ pub struct ChannelNoise {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[cfg_attr(feature = "openapi", serde(deny_unknown_fields, default))]
 pub struct Noise {
+    /// Noise on the measured airspeed, or the plant's first state (m/s for the UAV).
     #[cfg_attr(feature = "openapi", schema(rename = "V"))]
     pub v: ChannelNoise,
+    /// Noise on the measured flight-path angle, or the plant's second state (rad for the UAV).
     pub gamma: ChannelNoise,
+    /// Noise on the measured heading, or the plant's third state (rad for the UAV).
     pub chi: ChannelNoise,
     /// Seed of the ChaCha8 draws.
     pub seed: u64,
@@ -159,6 +162,7 @@ pub struct MeasurementNoise {
 }
 
 impl MeasurementNoise {
+    /// The stream of the scenario's `noise` section, its first draw taken.
     pub fn new(noise: Noise) -> Self {
         let this = Self { noise, active: noise.is_active(), last: Cell::new((0, Vector3::zeros())) };
         this.last.set((0, this.draw(0)));

@@ -33,7 +33,9 @@ pub fn reserved() -> impl Iterator<Item = &'static str> {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(untagged, try_from = "Value")]
 pub enum Quantity {
+    /// A number, in the quantity's unit.
     Number(f64),
+    /// An expression in the parameters (`"0.5 * rho * S"`).
     Expression(String),
 }
 
@@ -66,6 +68,7 @@ pub struct StateDocument {
     /// The state must stay below this (none by default).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max: Option<Quantity>,
+    /// What the state is, in words.
     #[serde(default)]
     pub description: String,
 }
@@ -77,6 +80,7 @@ pub struct StateDocument {
 pub struct ActuatorDocument {
     /// The name in the equations: there it stands for the delivered value `sigma_i u_i`.
     pub name: String,
+    /// Its unit (`1` when dimensionless).
     #[serde(default = "dimensionless")]
     pub unit: String,
     /// Lower command limit (none by default).
@@ -88,6 +92,7 @@ pub struct ActuatorDocument {
     /// The command at the initial state (the input filter's `u_n(0)`, eq. 19); it may use
     /// the states, at their initial values.
     pub trim: Quantity,
+    /// What the actuator is, in words.
     #[serde(default)]
     pub description: String,
 }
@@ -101,9 +106,12 @@ fn dimensionless() -> String {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct PlantDocument {
+    /// The plant's name (the scenario's `plant.name`, the results' `plant`).
     pub name: String,
+    /// What the plant is, in words.
     #[serde(default)]
     pub description: String,
+    /// The states `x`, in order.
     pub states: Vec<StateDocument>,
     /// As many as the states (`r = m`).
     pub actuators: Vec<ActuatorDocument>,

@@ -18,7 +18,9 @@ use crate::uav::{Uav, UavParams};
 
 /// What runs with a plant of any type: [`BuiltIn::fly`] calls it with the scenario's.
 pub trait Flight {
+    /// What the flight returns.
     type Output;
+    /// Runs with `plant`.
     fn fly<P: Plant>(self, plant: P) -> Self::Output;
 }
 

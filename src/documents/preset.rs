@@ -29,6 +29,7 @@ pub const PRESETS: [(&str, &str); 8] = [
     ("quadrotor-robust", "the quadrotor preset flown by the robust design (bounded m, command limits with anti-windup, actuator saturation on)"),
 ];
 
+/// The presets' names, in the order of the list.
 pub fn names() -> Vec<&'static str> {
     PRESETS.iter().map(|(n, _)| *n).collect()
 }

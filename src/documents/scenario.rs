@@ -79,7 +79,9 @@ pub const DEFAULT_ATOL: f64 = 1e-8;
 pub struct Scenario {
     /// The preset the missing fields came from.
     pub preset: String,
+    /// The reconfigurable controller (eq. 21) or the baseline without FTC (Section 4.1).
     pub controller: ControllerKind,
+    /// The closed loop's semantics: continuous or sampled (`docs/model.md` section 7).
     pub mode: Mode,
     /// Simulated time (s).
     pub duration: f64,
@@ -105,6 +107,7 @@ pub struct Scenario {
     pub faults: PerActuator<Signal>,
     /// The additive disturbance `w` of eq. (1), per state (state units per s).
     pub disturbance: PerState<Signal>,
+    /// The design's gains and limits (`docs/model.md` sections 3-5).
     pub gains: Gains,
     /// Noise and bias on the measured state (none by default).
     #[serde(default)]

@@ -29,11 +29,14 @@ pub enum Signal {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Sine {
+    /// Amplitude, in the signal's unit.
     pub amplitude: f64,
     /// Angular frequency (rad/s).
     pub omega: f64,
+    /// Phase (rad; 0 by default).
     #[serde(default)]
     pub phase: f64,
+    /// Offset, in the signal's unit (0 by default).
     #[serde(default)]
     pub offset: f64,
 }
@@ -115,10 +118,12 @@ pub struct Cursor {
 }
 
 impl Cursor {
+    /// A cursor at the start of `signal`.
     pub fn new(signal: Signal) -> Self {
         Self { signal, segment: Cell::new(0) }
     }
 
+    /// The signal it reads.
     pub fn signal(&self) -> &Signal {
         &self.signal
     }

@@ -42,22 +42,29 @@ pub enum Stroke {
 pub struct Style {
     /// Legend text; series of equal labels share one entry.
     pub label: &'static str,
+    /// Line, marker or fill colour.
     pub color: RGBColor,
+    /// How it is drawn.
     pub stroke: Stroke,
 }
 
 /// Points in data coordinates, drawn in one style.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
+    /// The points `(x, y)`, in the order they are joined.
     pub points: Vec<(f64, f64)>,
+    /// How they are drawn.
     pub style: Style,
 }
 
 /// A vertical line across a panel at `x`, with a short note at its top.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Marker {
+    /// Where, on the x axis.
     pub x: f64,
+    /// The note at its top.
     pub note: String,
+    /// How the line is drawn.
     pub style: Style,
 }
 
@@ -65,8 +72,11 @@ pub struct Marker {
 /// condition held), drawn under the series.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Band {
+    /// Its start, on the x axis.
     pub from: f64,
+    /// Its end, on the x axis.
     pub to: f64,
+    /// How the strip is drawn.
     pub style: Style,
 }
 
@@ -77,18 +87,24 @@ pub struct Panel {
     pub y_label: String,
     /// Smallest span of the y axis, so that a nearly flat signal is not blown up into noise.
     pub min_span: f64,
+    /// The series, drawn in order.
     pub series: Vec<Series>,
+    /// The strips, drawn under the series.
     pub bands: Vec<Band>,
+    /// The vertical lines.
     pub markers: Vec<Marker>,
 }
 
 /// A figure: title, legend, panels stacked over a shared x axis.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Page {
+    /// The title over the first panel.
     pub title: String,
     /// Description of the x axis with its unit, written under the last panel.
     pub x_label: String,
+    /// The shared x axis's range.
     pub x_range: Range<f64>,
+    /// The panels, top to bottom.
     pub panels: Vec<Panel>,
 }
 

@@ -41,6 +41,7 @@ use crate::{ControllerKind, Scenario};
 pub struct FigureError(String);
 
 impl FigureError {
+    /// A figure that could not be drawn, for `message`.
     pub fn new(message: impl Into<String>) -> Self {
         Self(message.into())
     }

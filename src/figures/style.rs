@@ -50,6 +50,7 @@ pub const TIME_LABEL: &str = "time t (s)";
 
 /// One tracked state and how it is displayed.
 pub struct Channel {
+    /// The state.
     pub state: State,
     /// Axis description with the display unit.
     pub axis: &'static str,

@@ -24,13 +24,18 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 /// symbol a figure labels it with, and what it is in words.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ChannelInfo {
+    /// The name on the wire (`V`, `T`, ...).
     pub name: &'static str,
+    /// The SI unit (`1` when dimensionless).
     pub unit: &'static str,
+    /// The paper's symbol (Greek letters as such).
     pub symbol: &'static str,
+    /// What it is, in words.
     pub description: &'static str,
 }
 
 impl ChannelInfo {
+    /// The channel `name` in `unit`, labelled `symbol`, described by `description`.
     pub const fn new(name: &'static str, unit: &'static str, symbol: &'static str, description: &'static str) -> Self {
         Self { name, unit, symbol, description }
     }
@@ -51,13 +56,16 @@ impl ChannelInfo {
 pub struct PlantChannels {
     /// The plant's name (`uav`, `quadrotor`, ...).
     pub plant: &'static str,
+    /// The states `x`, in the order of the paper's vector.
     pub states: [ChannelInfo; 3],
+    /// The actuators `u`, in the order of the paper's vector.
     pub actuators: [ChannelInfo; 3],
     state_names: [&'static str; 3],
     actuator_names: [&'static str; 3],
 }
 
 impl PlantChannels {
+    /// The channels of the plant `plant`.
     pub const fn new(plant: &'static str, states: [ChannelInfo; 3], actuators: [ChannelInfo; 3]) -> Self {
         Self {
             plant,
@@ -196,7 +204,7 @@ macro_rules! channels {
         #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
         #[cfg_attr(feature = "openapi", serde(deny_unknown_fields))]
         pub struct $per<T> {
-            $( #[cfg_attr(feature = "openapi", schema(rename = $schema_name))] pub $field: T, )*
+            $( $(#[$variant_doc])* #[cfg_attr(feature = "openapi", schema(rename = $schema_name))] pub $field: T, )*
         }
 
         /// A map from the names in force to the values, in channel order.

@@ -103,6 +103,7 @@ impl ControllerState {
         v
     }
 
+    /// The states of a vector in the order of [`ControllerState::to_vector`].
     pub fn from_vector(v: &SVector<f64, CONTROLLER_STATES>) -> Self {
         ControllerState::from_vector_over(v)
     }
@@ -187,6 +188,7 @@ pub struct Controller<P> {
 }
 
 impl<P: NonAffinePlant> Controller<P> {
+    /// The controller of kind `kind` for `plant`, with the design's `gains`.
     pub fn new(plant: P, kind: ControllerKind, gains: &Gains) -> Self {
         Self {
             plant,
@@ -202,10 +204,12 @@ impl<P: NonAffinePlant> Controller<P> {
         }
     }
 
+    /// The reconfigurable controller (eq. 21) or the baseline.
     pub fn kind(&self) -> ControllerKind {
         self.kind
     }
 
+    /// The plant model the law inverts (eq. 17).
     pub fn plant(&self) -> &P {
         &self.plant
     }

@@ -50,6 +50,7 @@ pub struct FaultDetector {
 }
 
 impl FaultDetector {
+    /// A detector of the rule `rule`, every flag down.
     pub fn new(rule: FdiRule) -> Self {
         Self { rule, channels: [Channel::default(); 3] }
     }

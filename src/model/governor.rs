@@ -111,7 +111,9 @@ pub fn rate_bounds([lo, hi]: [f64; 2], feedback: f64) -> [f64; 2] {
 /// airspeed model's bandwidth `a_V`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GovernorGains {
+    /// The diagonal of `K` (eq. 21).
     pub k: Vector3<f64>,
+    /// The airspeed reference model's bandwidth `a_V` (1/s).
     pub a_v: f64,
 }
 

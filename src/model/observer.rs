@@ -22,8 +22,11 @@ use crate::plant::{LoopScalar, NonAffinePlant};
 /// Time derivatives of the auxiliary system's states.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ObserverRates<D = f64> {
+    /// `x^'` (eq. 8).
     pub x_hat: Vector3<D>,
+    /// `sigma^'` (eq. 9).
     pub sigma_hat: Vector3<D>,
+    /// `m'` (eq. 11).
     pub m: D,
 }
 
@@ -31,7 +34,9 @@ pub struct ObserverRates<D = f64> {
 /// the auxiliary system's rates both add them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AuxiliaryTerms<D = f64> {
+    /// `A x~` (eq. 8).
     pub a_x_tilde: Vector3<D>,
+    /// The sliding term `nu` (eq. 10, Remark 1).
     pub nu: Vector3<D>,
 }
 
@@ -68,6 +73,8 @@ pub struct AuxiliarySystem {
 }
 
 impl AuxiliarySystem {
+    /// The auxiliary system of the design's `gains` (`A`, `P`, `gamma1`, `G`, `delta0`,
+    /// `delta1`, the projection's bounds, `m_max`).
     pub fn new(gains: &Gains) -> Self {
         Self {
             a: gains.a.into(),

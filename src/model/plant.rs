@@ -224,6 +224,7 @@ pub trait Plant: NonAffinePlant + Clone + std::fmt::Debug {
     /// The plant for these constants.
     fn new(params: Self::Params) -> Self;
 
+    /// Its constants.
     fn params(&self) -> &Self::Params;
 
     /// The input that holds `x` steady with `sigma = 1`: the controller's `u_n(0)` (eq. 19).

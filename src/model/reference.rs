@@ -12,12 +12,14 @@ use crate::plant::LoopScalar;
 /// dual numbers for the Jacobians).
 pub type ReferenceState<D = f64> = Vector4<D>;
 
+/// The three reference models (eq. 5), with the airspeed model's bandwidth `a_V`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReferenceModel {
     a_v: f64,
 }
 
 impl ReferenceModel {
+    /// The models with the airspeed bandwidth `a_v` (1/s; `gains.a_V`).
     pub fn new(a_v: f64) -> Self {
         Self { a_v }
     }

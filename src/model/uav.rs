@@ -106,6 +106,7 @@ impl Uav {
         }
     }
 
+    /// Its constants (Table 1).
     pub fn params(&self) -> &UavParams {
         &self.params
     }

@@ -17,7 +17,9 @@ use crate::rk4::OdeState;
 
 /// A state whose components the error norm can weigh one by one.
 pub trait Components: OdeState {
+    /// The components as a slice-like array.
     type Array: AsRef<[f64]>;
+    /// The state's components, in a fixed order.
     fn components(&self) -> Self::Array;
 }
 
@@ -25,7 +27,9 @@ pub trait Components: OdeState {
 /// `err_i / (atol + rtol * max(|y0_i|, |y1_i|))` is at most 1.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tolerances {
+    /// Relative tolerance (the scenario's `rtol`).
     pub rtol: f64,
+    /// Absolute tolerance, in each component's own unit (the scenario's `atol`).
     pub atol: f64,
 }
 
@@ -86,6 +90,7 @@ impl SolverStats {
 /// The right-hand side `f(t, y)` of an ODE; `Err` where it cannot be evaluated (a singular
 /// control law), which the driver answers with a smaller step.
 pub trait Rhs<Y> {
+    /// `f(t, y)`, or why it cannot be evaluated there.
     fn rates(&self, t: f64, y: &Y) -> Result<Y, &'static str>;
 }
 
@@ -99,9 +104,13 @@ impl<Y, F: Fn(f64, &Y) -> Result<Y, &'static str>> Rhs<Y> for F {
 /// limit `t.next_up()` just after a breakpoint, else `t`).
 #[derive(Debug, Clone, Copy)]
 pub struct Start<Y> {
+    /// The step's start time (s).
     pub t: f64,
+    /// The time at which `dy` was evaluated (s): `t`, or just after it past a breakpoint.
     pub t_eval: f64,
+    /// The state at `t`.
     pub y: Y,
+    /// `f(t_eval, y)`.
     pub dy: Y,
 }
 
@@ -120,11 +129,25 @@ pub enum Control {
     /// `err^exponent / err_prev^beta / 0.9` in `[1 / max_growth, max_shrink]`; a rejection
     /// divides by `err^exponent / 0.9` (at most `max_shrink`), a second in a row by
     /// `max_shrink`, or with `observed_order` as [`Control::Elementary`] does.
-    Pi { exponent: f64, beta: f64, max_growth: f64, max_shrink: f64, observed_order: bool },
+    Pi {
+        /// The exponent of the current error (DOPRI5 `0.2 - 0.75 beta`, DOP853 `1/8`).
+        exponent: f64,
+        /// The exponent of the previous accepted step's error (DOPRI5 0.04, DOP853 0).
+        beta: f64,
+        /// The largest factor a step may grow by.
+        max_growth: f64,
+        /// The largest factor a step may shrink by.
+        max_shrink: f64,
+        /// Whether a second rejection in a row shrinks by the order the errors show.
+        observed_order: bool,
+    },
     /// The elementary controller of Sandu et al.'s Rosenbrock codes: the step is multiplied
     /// by `0.9 err^(-1/order)` in `[1/5, 6]`; a second rejection in a row by
     /// `(0.9 / err)^(1/q)` with the order `q` the two trials' errors show (else a tenth).
-    Elementary { order: f64 },
+    Elementary {
+        /// The order of the embedded error estimate.
+        order: f64,
+    },
 }
 
 const SAFETY: f64 = 0.9;
@@ -219,6 +242,7 @@ pub trait Method<Y, S: ?Sized> {
     type Step: Dense<Y>;
     /// The method's name, as the scenario's `"solver"` spells it.
     fn name(&self) -> &'static str;
+    /// The method's step-size controller.
     fn control(&self) -> Control;
     /// The first step from `at`, at most `h_max` (may evaluate `f`, counted in `stats`).
     fn initial_step(&self, sys: &S, at: &Start<Y>, tol: &Tolerances, h_max: f64, stats: &mut SolverStats) -> f64;
@@ -259,6 +283,7 @@ pub struct Integrator<Y, M> {
     consecutive_rejections: u64,
     /// The step and error of the last rejected trial.
     last_rejection: Option<(f64, f64)>,
+    /// The steps taken so far (`solver_stats` of the result).
     pub stats: SolverStats,
 }
 
@@ -296,6 +321,7 @@ impl<Y: Copy, M> Integrator<Y, M> {
         })
     }
 
+    /// The current time (s).
     pub fn time(&self) -> f64 {
         self.at.t
     }

@@ -31,6 +31,7 @@ pub struct SignalSet {
 }
 
 impl SignalSet {
+    /// The three signals, none evaluated yet.
     pub fn new(signals: Signals3) -> Self {
         Self { signals: signals.map(Cursor::new), last: Cell::new((f64::NAN, Vector3::zeros())) }
     }
@@ -58,7 +59,9 @@ impl SignalSet {
 /// `sigma` inputs (eq. 2), the disturbance adds to the `w` inputs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlantProfiles {
+    /// The true LOE factors `sigma(t)` per actuator (eq. 2).
     pub faults: Signals3,
+    /// The disturbance `d(t)` per state (eq. 1, eq. 26's `w`).
     pub disturbance: Signals3,
 }
 
@@ -123,6 +126,7 @@ impl<P: Plant> PlantUnit<P> {
         self.stuck.apply(&self.u) + self.bias
     }
 
+    /// The plant the unit integrates.
     pub fn plant(&self) -> &P {
         &self.plant
     }
@@ -279,6 +283,7 @@ impl<P: Plant> ControllerUnit<P> {
         Self { controller, references, step, time: 0.0, state, x: x0, r, extrapolated: None, detector }
     }
 
+    /// The reconfigurable controller (or the baseline) the unit runs.
     pub fn controller(&self) -> &Controller<P> {
         &self.controller
     }

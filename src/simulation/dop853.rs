@@ -42,8 +42,11 @@ fn combine<Y: OdeState>(y: &Y, h: f64, k: &[Y], coef: impl Fn(usize) -> f64) -> 
 /// output's coefficients once [`Dop853::complete`] has computed them.
 #[derive(Debug, Clone, Copy)]
 pub struct Step<Y> {
+    /// The step's start (s).
     pub t0: f64,
+    /// The step's end (s).
     pub t1: f64,
+    /// The state at `t1`.
     pub y1: Y,
     h: f64,
     y0: Y,

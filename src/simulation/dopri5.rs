@@ -62,8 +62,11 @@ const CONTROL: Control =
 /// One accepted step `[t0, t0 + h]` with its continuous extension.
 #[derive(Debug, Clone, Copy)]
 pub struct Step<Y> {
+    /// The step's start (s).
     pub t0: f64,
+    /// The step's end (s).
     pub t1: f64,
+    /// The state at `t1`.
     pub y1: Y,
     h: f64,
     /// Coefficients of the dense output polynomial.

@@ -33,13 +33,16 @@ use crate::math::{exp, sin_cos};
 /// A state with the fixed linear coordinates `z = T y` in which its system's stiff linear
 /// part is (nearly) diagonal (the identity where it is in `y` already).
 pub trait ModalState<const N: usize>: Components + Sized {
+    /// `z = T y`.
     fn to_modal(&self) -> SVector<f64, N>;
+    /// `y = T^-1 z`.
     fn from_modal(z: &SVector<f64, N>) -> Self;
 }
 
 /// A system that names its stiff linear part at `(t, y)`: `L` of `z' = L z + N(t, z)` in
 /// the state's modal coordinates ([`ModalState`]).
 pub trait LinearPart<Y: ModalState<N>, const N: usize>: Rhs<Y> {
+    /// `L` at `(t, y)`, in the modal coordinates.
     fn linear_part(&self, t: f64, y: &Y) -> Linear<N>;
 }
 
@@ -47,6 +50,7 @@ pub trait LinearPart<Y: ModalState<N>, const N: usize>: Rhs<Y> {
 /// coupled pair of components, an oscillatory mode that a diagonal cannot hold.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Linear<const N: usize> {
+    /// The diagonal of `L`.
     pub diag: SVector<f64, N>,
     /// The 2x2 part of `L` on the components `(i, j)` (their `diag` entries are not used).
     pub block: Option<(usize, usize, Matrix2<f64>)>,
@@ -189,8 +193,11 @@ impl<const N: usize> Phis<N> {
 /// One accepted step `[t0, t0 + h]`: the end and what the continuous extension needs.
 #[derive(Debug, Clone, Copy)]
 pub struct Step<Y, const N: usize> {
+    /// The step's start (s).
     pub t0: f64,
+    /// The step's end (s).
     pub t1: f64,
+    /// The state at `t1`.
     pub y1: Y,
     h: f64,
     y0: SVector<f64, N>,

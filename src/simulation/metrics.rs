@@ -30,9 +30,11 @@ pub struct Convergence {
 pub struct Metrics {
     /// `sqrt(int e^2 dt / T)` over the run (trapezoidal).
     pub rms_error: PerState<f64>,
+    /// `max |e|` over the run.
     pub max_abs_error: PerState<f64>,
     /// Integral of |e| over time (trapezoidal).
     pub iae: PerState<f64>,
+    /// The estimate `sigma^` at the end of the run (eq. 9).
     pub sigma_hat_final: PerActuator<f64>,
     /// Convergence of sigma^ after each change of the true sigma (tolerance 0.02).
     #[cfg_attr(feature = "openapi", schema(value_type = PerActuator<Vec<Convergence>>))]
@@ -116,6 +118,7 @@ pub struct RmsAccumulator {
 }
 
 impl RmsAccumulator {
+    /// The error at time `t` (s), in time order.
     pub fn push(&mut self, t: f64, error: &Vector3<f64>) {
         self.start.get_or_insert(t);
         if let Some((last_t, last)) = self.last {
@@ -149,6 +152,7 @@ pub struct Fdi {
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct FalseAlarms {
+    /// Flags raised.
     pub count: u32,
     /// Total time (s).
     pub time: f64,
@@ -397,6 +401,8 @@ impl MetricsAccumulator {
         Self { fdi: FdiTracker { threshold: fdi_threshold, ..FdiTracker::default() }, ..Self::default() }
     }
 
+    /// The tracking error `e = x - x_m`, the true LOE factors and their estimates at time
+    /// `t` (s), in time order.
     pub fn push(&mut self, t: f64, error: &Vector3<f64>, sigma: &Vector3<f64>, sigma_hat: &Vector3<f64>) {
         let abs = error.abs();
         self.max_abs = self.max_abs.sup(&abs);
@@ -429,6 +435,7 @@ impl MetricsAccumulator {
         self.mission.get_or_insert_with(RmsAccumulator::default).push(t, error);
     }
 
+    /// The metrics of everything pushed.
     pub fn finish(self) -> Metrics {
         let span = match (self.start, self.last) {
             (Some(start), Some((end, _))) => end - start,

@@ -52,8 +52,11 @@ pub const SIGNALS: [(&str, &str, &str); 31] = [
 /// One output signal of a plant: name, unit, description.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct SignalInfo {
+    /// The column's name (`V`, `sigma_hat_T`, ...).
     pub name: Cow<'static, str>,
+    /// Its SI unit (`m/s`, `rad`, `N`; `1` when dimensionless).
     pub unit: &'static str,
+    /// What it is, in words.
     pub description: Cow<'static, str>,
 }
 
@@ -122,15 +125,25 @@ pub const fn signal_index(name: &str) -> usize {
 /// [`Sample`], in [`crate::channels::State`] or [`crate::channels::Actuator`] order.
 pub mod column {
     use super::signal_index;
+    /// The plant's state `x` (eq. 1).
     pub const X: usize = signal_index("V");
+    /// The reference models' output `x_m` (eq. 5).
     pub const X_M: usize = signal_index("V_m");
+    /// The commands `r` the reference models follow (eq. 5).
     pub const R: usize = signal_index("r_V");
+    /// The controller's command `u` (eq. 21).
     pub const U: usize = signal_index("T");
+    /// The true LOE factors `sigma` (eq. 2).
     pub const SIGMA: usize = signal_index("sigma_T");
+    /// The auxiliary system's estimates `sigma^` (eq. 9).
     pub const SIGMA_HAT: usize = signal_index("sigma_hat_T");
+    /// The auxiliary system's state `x^` (eq. 8).
     pub const X_HAT: usize = signal_index("V_hat");
+    /// The state as the controller measures it (noise and bias).
     pub const X_MEAS: usize = signal_index("V_meas");
+    /// The fault flags (1 = detected, [`crate::fdi`]).
     pub const FAULT: usize = signal_index("fault_T");
+    /// The governed commands ([`crate::governor`]).
     pub const R_GOV: usize = signal_index("r_gov_V");
     /// The adaptive sliding gain (one column).
     pub const M: usize = signal_index("m");
@@ -145,14 +158,23 @@ pub mod column {
 /// One sample of the closed loop.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
+    /// Time (s).
     pub t: f64,
+    /// The plant's state `x` (eq. 1).
     pub x: Vector3<f64>,
+    /// The reference models' output `x_m` (eq. 5).
     pub x_m: Vector3<f64>,
+    /// The commands `r` the reference models follow.
     pub r: Vector3<f64>,
+    /// The controller's command `u` (eq. 21).
     pub u: Vector3<f64>,
+    /// The true LOE factors `sigma` (eq. 2).
     pub sigma: Vector3<f64>,
+    /// The estimated LOE factors `sigma^` (eq. 9).
     pub sigma_hat: Vector3<f64>,
+    /// The auxiliary system's state `x^` (eq. 8).
     pub x_hat: Vector3<f64>,
+    /// The adaptive sliding gain `m` (eq. 11).
     pub m: f64,
     /// The state the controller measured.
     pub x_meas: Vector3<f64>,
@@ -211,11 +233,14 @@ pub struct Cancelled;
 /// The samples of a run kept in memory: what [`SimResult`] holds.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Recording {
+    /// Sample times (s).
     pub time: Vec<f64>,
+    /// The samples, one column per signal.
     pub signals: Trajectories,
 }
 
 impl Recording {
+    /// An empty recording with room for `samples` samples.
     pub fn with_capacity(samples: usize) -> Self {
         Self { time: Vec::with_capacity(samples), signals: Trajectories::with_capacity(samples) }
     }
@@ -232,10 +257,15 @@ impl SampleSink for Recording {
 /// Everything a run returns besides its samples.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunSummary {
+    /// Whether the run reached its end.
     pub status: Status,
+    /// Time at which the run stopped, when it diverged (s).
     pub diverged_at: Option<f64>,
+    /// Why it diverged.
     pub message: Option<String>,
+    /// The tracking and estimation metrics.
     pub metrics: Metrics,
+    /// Steps of the integration (sampled mode: the communication steps).
     pub solver_stats: SolverStats,
 }
 
@@ -262,7 +292,9 @@ impl RunSummary {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(rename_all = "lowercase")]
 pub enum Status {
+    /// The run reached its end time.
     Completed,
+    /// The run stopped at a non-finite or singular state (`docs/model.md` section 1).
     Diverged,
 }
 
@@ -273,10 +305,12 @@ pub struct Trajectories {
 }
 
 impl Trajectories {
+    /// Empty columns with room for `samples` samples each.
     pub fn with_capacity(samples: usize) -> Self {
         Self { columns: SIGNALS.iter().map(|_| Vec::with_capacity(samples)).collect() }
     }
 
+    /// Appends one sample, its values in [`SIGNALS`] order.
     pub fn push(&mut self, values: &[f64; SIGNALS.len()]) {
         for (column, v) in self.columns.iter_mut().zip(values) {
             column.push(*v);
@@ -353,6 +387,7 @@ pub struct SimResult {
     #[serde(default = "uav", deserialize_with = "plant_named")]
     #[cfg_attr(feature = "openapi", schema(value_type = Option<String>, required = false))]
     pub plant: &'static PlantChannels,
+    /// Whether the run reached its end.
     pub status: Status,
     /// Time at which the run stopped, when it diverged (s).
     #[cfg_attr(feature = "openapi", schema(required = true))]
@@ -362,8 +397,11 @@ pub struct SimResult {
     pub message: Option<String>,
     /// Sample times (s).
     pub time: Vec<f64>,
+    /// The samples of every signal, one column each (`docs/reference.md`).
     pub signals: Trajectories,
+    /// The unit of every signal.
     pub units: Units,
+    /// The tracking and estimation metrics.
     pub metrics: Metrics,
     /// Steps of the integration (sampled mode: the communication steps).
     pub solver_stats: SolverStats,

@@ -31,7 +31,9 @@ use crate::adaptive::{Components, Control, Dense, Method, Rhs, SolverStats, Star
 
 /// A state of `N` components that converts to and from a fixed-size vector.
 pub trait StateVector<const N: usize>: Components {
+    /// The components as a vector.
     fn to_vector(&self) -> SVector<f64, N>;
+    /// The state of the components `v`.
     fn from_vector(v: &SVector<f64, N>) -> Self;
 }
 
@@ -95,8 +97,11 @@ pub const ROS4: Tableau = Tableau {
 /// One accepted step `[t0, t1]` with its cubic Hermite continuous extension.
 #[derive(Debug, Clone, Copy)]
 pub struct Step<Y> {
+    /// The step's start (s).
     pub t0: f64,
+    /// The step's end (s).
     pub t1: f64,
+    /// The state at `t1`.
     pub y1: Y,
     y0: Y,
     hf0: Y,
@@ -130,6 +135,7 @@ pub struct Rosenbrock<const N: usize> {
 }
 
 impl<const N: usize> Rosenbrock<N> {
+    /// A stepper of the method `tableau` (its Jacobian is evaluated before the first step).
     pub fn new(tableau: Tableau) -> Self {
         Self { tableau, jac: SMatrix::zeros(), ft: SVector::zeros() }
     }

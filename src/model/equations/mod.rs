@@ -43,6 +43,7 @@ pub struct Channel {
 /// A state of a plant from equations.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StateChannel {
+    /// Its name, unit and description.
     pub channel: Channel,
     /// Its initial value.
     pub initial: f64,
@@ -54,6 +55,7 @@ pub struct StateChannel {
 /// An actuator of a plant from equations.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ActuatorChannel {
+    /// Its name, unit and description.
     pub channel: Channel,
     /// Command limits (`-inf, inf` when the document gives none).
     pub limits: [f64; 2],
@@ -64,9 +66,13 @@ pub struct ActuatorChannel {
 /// A compiled plant from equations, of any dimension.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Equations {
+    /// The plant's name.
     pub name: String,
+    /// What the plant is, in words.
     pub description: String,
+    /// The states `x`, in order.
     pub states: Vec<StateChannel>,
+    /// The actuators `u`, in order (as many as the states).
     pub actuators: Vec<ActuatorChannel>,
     /// `f` in state order, over the states and the delivered actuator values.
     tape: Tape,
@@ -128,6 +134,7 @@ impl<const N: usize> EquationPlant<N> {
         Some(Self { equations, cache: RefCell::new(cache) })
     }
 
+    /// The compiled plant it evaluates.
     pub fn equations(&self) -> &Equations {
         &self.equations
     }

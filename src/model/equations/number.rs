@@ -19,12 +19,19 @@ pub trait Number:
     fn constant(v: f64) -> Self;
     /// The real part.
     fn re(&self) -> f64;
+    /// `1 / self`.
     fn recip(self) -> Self;
+    /// `(sin self, cos self)`, self in rad.
     fn sin_cos(self) -> (Self, Self);
+    /// `tan self`, self in rad.
     fn tan(self) -> Self;
+    /// `e^self`.
     fn exp(self) -> Self;
+    /// The natural logarithm.
     fn ln(self) -> Self;
+    /// The square root.
     fn sqrt(self) -> Self;
+    /// The hyperbolic tangent.
     fn tanh(self) -> Self;
     /// `atan2(self, x)`, the angle of the point `(x, self)`.
     fn atan2(self, x: Self) -> Self;
@@ -221,7 +228,9 @@ impl<D: DualNum<Primitive = f64> + Copy> Number for Ad<D> {
 /// A value and its derivatives along `N` directions, over [`crate::math`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tangent<const N: usize> {
+    /// The value.
     pub v: f64,
+    /// Its derivative along each direction.
     pub d: [f64; N],
 }
 

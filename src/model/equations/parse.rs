@@ -25,16 +25,27 @@ pub const MAX_DEPTH: usize = 64;
 /// A function of the language.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Func {
+    /// `sin(x)`, x in rad.
     Sin,
+    /// `cos(x)`, x in rad.
     Cos,
+    /// `tan(x)`, x in rad.
     Tan,
+    /// `exp(x)`.
     Exp,
+    /// `log(x)`, the natural logarithm.
     Log,
+    /// `sqrt(x)`.
     Sqrt,
+    /// `abs(x)`.
     Abs,
+    /// `tanh(x)`.
     Tanh,
+    /// `atan2(y, x)`, the angle of the point `(x, y)` (rad).
     Atan2,
+    /// `min(a, b)`.
     Min,
+    /// `max(a, b)`.
     Max,
 }
 
@@ -76,20 +87,30 @@ impl Func {
 /// A binary operator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum BinOp {
+    /// `a + b`.
     Add,
+    /// `a - b`.
     Sub,
+    /// `a * b`.
     Mul,
+    /// `a / b`.
     Div,
+    /// `a ^ b`.
     Pow,
 }
 
 /// One node of a parsed expression; operands are indices of earlier nodes.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Node {
+    /// A number literal.
     Number(f64),
+    /// A name: a state, an actuator, a parameter or `pi`.
     Name(String),
+    /// Unary minus of the node at the index.
     Neg(usize),
+    /// An operator on the nodes at the two indices (left, right).
     Binary(BinOp, usize, usize),
+    /// A function applied to the nodes at the indices, in argument order.
     Call(Func, Vec<usize>),
 }
 
@@ -112,6 +133,7 @@ impl Expr {
 pub struct ParseError {
     /// 1-based column, in characters.
     pub column: usize,
+    /// What is wrong there.
     pub message: String,
 }
 

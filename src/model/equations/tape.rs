@@ -20,31 +20,49 @@ pub const MAX_INSTRUCTIONS: usize = 100_000;
 /// One instruction; operands are slots of earlier instructions.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Instr {
+    /// A constant.
     Const(f64),
+    /// The state `x_i`.
     State(u32),
+    /// The delivered actuator value `sigma_i u_i` (eq. 2).
     Input(u32),
+    /// `-a`.
     Neg(u32),
+    /// `a + b`.
     Add(u32, u32),
+    /// `a - b`.
     Sub(u32, u32),
+    /// `a * b`.
     Mul(u32, u32),
+    /// `a / b`.
     Div(u32, u32),
     /// `a^n` for a constant integer `n`.
     Powi(u32, i32),
     /// `a^p` for a constant `p`.
     Powf(u32, f64),
+    /// `a^b` for a variable `b`.
     Pow(u32, u32),
     /// `sin(a)` into this slot and `cos(a)` into the next, which holds [`Instr::Cos`].
     SinCos(u32),
     /// The cosine written by the [`Instr::SinCos`] before it.
     Cos,
+    /// `tan(a)`.
     Tan(u32),
+    /// `exp(a)`.
     Exp(u32),
+    /// The natural logarithm of `a`.
     Ln(u32),
+    /// `sqrt(a)`.
     Sqrt(u32),
+    /// `|a|`.
     Abs(u32),
+    /// `tanh(a)`.
     Tanh(u32),
+    /// `atan2(a, b)`, the angle of the point `(b, a)`.
     Atan2(u32, u32),
+    /// `min(a, b)`.
     Min(u32, u32),
+    /// `max(a, b)`.
     Max(u32, u32),
 }
 
@@ -123,16 +141,22 @@ impl Instr {
 /// What a name stands for in the expressions being compiled.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Symbol {
+    /// The state at this position.
     State(usize),
+    /// The actuator at this position (its delivered value `sigma_i u_i`).
     Actuator(usize),
+    /// A parameter's value, or `pi`.
     Constant(f64),
 }
 
 /// Why an expression does not compile: which one (its index in the list), where, what.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct CompileError {
+    /// The expression's index in the list compiled.
     pub expr: usize,
+    /// 1-based column, in characters, in that expression.
     pub column: usize,
+    /// What is wrong there.
     pub message: String,
 }
 
