@@ -930,15 +930,19 @@ components:
       properties:
         finished:
           type: integer
+          description: Cases finished, whatever their status.
           minimum: 0
         completed:
           type: integer
+          description: Cases that reached their end.
           minimum: 0
         diverged:
           type: integer
+          description: Cases that diverged.
           minimum: 0
         invalid:
           type: integer
+          description: Cases whose variation made the scenario invalid; `message` says why.
           minimum: 0
         failed:
           type: integer
@@ -946,6 +950,7 @@ components:
           minimum: 0
         successes:
           type: integer
+          description: Cases completed within the campaign's success criterion.
           minimum: 0
         success_rate:
           type: number
@@ -959,10 +964,12 @@ components:
         max_abs_error:
           oneOf:
           - $ref: '#/components/schemas/PerState_Statistic'
+            description: '`max |e|`, over completed cases; null until one completes.'
           - type: 'null'
         iae:
           oneOf:
           - $ref: '#/components/schemas/PerState_Statistic'
+            description: The integral of `|e|`, over completed cases; null until one completes.
           - type: 'null'
         worst_cases:
           type: array
@@ -1188,9 +1195,11 @@ components:
       properties:
         index:
           type: integer
+          description: The case's position in the campaign (from 0).
           minimum: 0
         status:
           $ref: '#/components/schemas/CaseStatus'
+          description: How it ended.
         success:
           type: boolean
           description: Completed and within the campaign's success criterion.
@@ -1200,16 +1209,19 @@ components:
         metrics:
           oneOf:
           - $ref: '#/components/schemas/Metrics'
+            description: The run's metrics (none when it did not run).
           - type: 'null'
         diverged_at:
           type:
           - number
           - 'null'
           format: double
+          description: Time at which the run stopped, when it diverged (s).
         message:
           type:
           - string
           - 'null'
+          description: Why it diverged, or why it did not run.
     CaseScore:
       type: object
       description: 'The score of a case: its flights aggregated.'
@@ -1226,12 +1238,15 @@ components:
           description: Flights that completed within the case's criterion, over all flights.
         flights:
           type: integer
+          description: Flights of the case.
           minimum: 0
         successes:
           type: integer
+          description: Flights that completed within the case's criterion.
           minimum: 0
         completed:
           type: integer
+          description: Flights that reached the end without diverging.
           minimum: 0
         rms_error:
           oneOf:
@@ -1381,9 +1396,11 @@ components:
           description: Successful flights over all flights of the suite.
         flights:
           type: integer
+          description: Flights over all cases.
           minimum: 0
         successes:
           type: integer
+          description: Successful flights over all cases.
           minimum: 0
         cases_passed:
           type: integer
@@ -1391,6 +1408,7 @@ components:
           minimum: 0
         cases:
           type: object
+          description: The score of each case, by name.
           additionalProperties:
             $ref: '#/components/schemas/CaseScore'
           propertyNames:
@@ -1438,9 +1456,11 @@ components:
       properties:
         events:
           type: integer
+          description: Events over the completed flights.
           minimum: 0
         settled:
           type: integer
+          description: Of `events`, those that settled.
           minimum: 0
         mean:
           type:
@@ -1480,6 +1500,7 @@ components:
         count:
           type: integer
           format: int32
+          description: Flags raised.
           minimum: 0
         time:
           type: number
@@ -1796,11 +1817,13 @@ components:
           description: '`sqrt(int e^2 dt / T)` over the run (trapezoidal).'
         max_abs_error:
           $ref: '#/components/schemas/PerState_f64'
+          description: '`max |e|` over the run.'
         iae:
           $ref: '#/components/schemas/PerState_f64'
           description: Integral of |e| over time (trapezoidal).
         sigma_hat_final:
           $ref: '#/components/schemas/PerActuator_f64'
+          description: The estimate `sigma^` at the end of the run (eq. 9).
         sigma_convergence:
           $ref: '#/components/schemas/PerActuator_Vec_Convergence'
           description: Convergence of sigma^ after each change of the true sigma (tolerance 0.02).
@@ -1894,19 +1917,19 @@ components:
         properties:
           V:
             $ref: '#/components/schemas/ChannelNoise'
-            description: Airspeed
+            description: Noise on the first state's measurement (the UAV's airspeed V, m/s).
             default:
               bias: 0.0
               sd: 0.0
           gamma:
             $ref: '#/components/schemas/ChannelNoise'
-            description: Flight-path angle
+            description: Noise on the second state's measurement (the UAV's flight-path angle gamma, rad).
             default:
               bias: 0.0
               sd: 0.0
           chi:
             $ref: '#/components/schemas/ChannelNoise'
-            description: Heading
+            description: Noise on the third state's measurement (the UAV's heading chi, rad).
             default:
               bias: 0.0
               sd: 0.0
@@ -1966,16 +1989,20 @@ components:
         mean:
           type: number
           format: double
+          description: The mean, in the varied parameter's unit.
         sd:
           type: number
           format: double
+          description: The standard deviation, in the same unit (at least 0).
       additionalProperties: false
     Paths:
       oneOf:
       - type: string
+        description: One pointer.
       - type: array
         items:
           type: string
+        description: Several pointers that take the same value.
       description: One JSON Pointer, or several that take the same value.
     PerActuator_ActuatorFault:
       anyOf:
@@ -2565,12 +2592,15 @@ components:
               mean:
                 type: number
                 format: double
+                description: The mean.
               p95:
                 type: number
                 format: double
+                description: The 95th percentile (nearest rank).
               worst:
                 type: number
                 format: double
+                description: The largest value.
           gamma:
             type: object
             description: Mean, 95th percentile and worst (largest) value of a metric over completed cases.
@@ -2582,12 +2612,15 @@ components:
               mean:
                 type: number
                 format: double
+                description: The mean.
               p95:
                 type: number
                 format: double
+                description: The 95th percentile (nearest rank).
               worst:
                 type: number
                 format: double
+                description: The largest value.
           chi:
             type: object
             description: Mean, 95th percentile and worst (largest) value of a metric over completed cases.
@@ -2599,12 +2632,15 @@ components:
               mean:
                 type: number
                 format: double
+                description: The mean.
               p95:
                 type: number
                 format: double
+                description: The 95th percentile (nearest rank).
               worst:
                 type: number
                 format: double
+                description: The largest value.
         additionalProperties: false
       - type: object
         title: quadrotor
@@ -2624,12 +2660,15 @@ components:
               mean:
                 type: number
                 format: double
+                description: The mean.
               p95:
                 type: number
                 format: double
+                description: The 95th percentile (nearest rank).
               worst:
                 type: number
                 format: double
+                description: The largest value.
           v_y:
             type: object
             description: Velocity along y
@@ -2641,12 +2680,15 @@ components:
               mean:
                 type: number
                 format: double
+                description: The mean.
               p95:
                 type: number
                 format: double
+                description: The 95th percentile (nearest rank).
               worst:
                 type: number
                 format: double
+                description: The largest value.
           v_z:
             type: object
             description: Climb rate
@@ -2658,12 +2700,15 @@ components:
               mean:
                 type: number
                 format: double
+                description: The mean.
               p95:
                 type: number
                 format: double
+                description: The 95th percentile (nearest rank).
               worst:
                 type: number
                 format: double
+                description: The largest value.
         additionalProperties: false
       description: One value per state channel (SI units, rad for angles).
     PerState_f64:
@@ -3079,8 +3124,10 @@ components:
           description: The preset the missing fields came from.
         controller:
           $ref: '#/components/schemas/ControllerKind'
+          description: The reconfigurable controller (eq. 21) or the baseline without FTC (Section 4.1).
         mode:
           $ref: '#/components/schemas/Mode'
+          description: 'The closed loop''s semantics: continuous or sampled (`docs/model.md` section 7).'
         duration:
           type: number
           format: double
@@ -3125,6 +3172,7 @@ components:
           description: The additive disturbance `w` of eq. (1), per state (state units per s).
         gains:
           $ref: '#/components/schemas/Gains'
+          description: The design's gains and limits (`docs/model.md` sections 3-5).
         noise:
           $ref: '#/components/schemas/Noise'
           description: Noise and bias on the measured state (none by default).
@@ -3154,8 +3202,10 @@ components:
           - quadrotor-robust
         controller:
           $ref: '#/components/schemas/ControllerKind'
+          description: The reconfigurable controller (eq. 21) or the baseline without FTC (Section 4.1).
         mode:
           $ref: '#/components/schemas/Mode'
+          description: 'The closed loop''s semantics: continuous or sampled (`docs/model.md` section 7).'
         duration:
           type: number
           format: double
@@ -3196,6 +3246,7 @@ components:
           $ref: '#/components/schemas/PerState_SignalDocument'
         gains:
           $ref: '#/components/schemas/Gains'
+          description: The design's gains and limits (`docs/model.md` sections 3-5).
         noise:
           $ref: '#/components/schemas/Noise'
           description: Noise and bias on the measured state (none by default).
@@ -3307,6 +3358,7 @@ components:
             are what they always were); its channels name the signals and the metrics.
         status:
           $ref: '#/components/schemas/Status'
+          description: Whether the run reached its end.
         diverged_at:
           type:
           - number
@@ -3326,10 +3378,13 @@ components:
           description: Sample times (s).
         signals:
           $ref: '#/components/schemas/Trajectories'
+          description: The samples of every signal, one column each (`docs/reference.md`).
         units:
           $ref: '#/components/schemas/Units'
+          description: The unit of every signal.
         metrics:
           $ref: '#/components/schemas/Metrics'
+          description: The tracking and estimation metrics.
         solver_stats:
           $ref: '#/components/schemas/SolverStats'
           description: 'Steps of the integration (sampled mode: the communication steps).'
@@ -3343,6 +3398,7 @@ components:
         amplitude:
           type: number
           format: double
+          description: Amplitude, in the signal's unit.
         omega:
           type: number
           format: double
@@ -3350,9 +3406,11 @@ components:
         phase:
           type: number
           format: double
+          description: Phase (rad; 0 by default).
         offset:
           type: number
           format: double
+          description: Offset, in the signal's unit (0 by default).
       additionalProperties: false
     Solver:
       type: string
@@ -3429,19 +3487,19 @@ components:
             - number
             - 'null'
             format: double
-            description: Airspeed
+            description: The bound on the first state (the UAV's airspeed V, m/s).
           gamma:
             type:
             - number
             - 'null'
             format: double
-            description: Flight-path angle
+            description: The bound on the second state (the UAV's flight-path angle gamma, rad).
           chi:
             type:
             - number
             - 'null'
             format: double
-            description: Heading
+            description: The bound on the third state (the UAV's heading chi, rad).
         additionalProperties: false
       - type: object
         title: quadrotor
@@ -3494,8 +3552,10 @@ components:
       properties:
         max_rms_error:
           $ref: '#/components/schemas/StateBounds'
+          description: Bounds on the RMS of `e = x - x_m` over the run, per state.
         max_abs_error:
           $ref: '#/components/schemas/StateBounds'
+          description: Bounds on `max |e|` over the run, per state.
         max_sigma_error:
           type:
           - number
@@ -4300,6 +4360,7 @@ components:
           - array
           - 'null'
           items: {}
+          description: 'A grid: every case takes each of these values in turn.'
         uniform:
           type:
           - array
@@ -4307,9 +4368,11 @@ components:
           items:
             type: number
             format: double
+          description: A seeded uniform draw in `[lo, hi]`.
         normal:
           oneOf:
           - $ref: '#/components/schemas/Normal'
+            description: A seeded normal draw.
           - type: 'null'
       additionalProperties: false
   securitySchemes:

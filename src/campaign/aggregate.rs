@@ -18,7 +18,7 @@ use crate::metrics::{Metrics, TrackingMetric};
 pub struct Statistic {
     /// The mean.
     pub mean: f64,
-    /// The 95th percentile (nearest rank, [`p95_rank`]).
+    /// The 95th percentile (nearest rank).
     pub p95: f64,
     /// The largest value.
     pub worst: f64,
