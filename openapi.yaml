@@ -1817,13 +1817,13 @@ components:
           description: '`sqrt(int e^2 dt / T)` over the run (trapezoidal).'
         max_abs_error:
           $ref: '#/components/schemas/PerState_f64'
-          description: '`max |e|` over the run.'
+          description: '`max |e|` over the run, per state.'
         iae:
           $ref: '#/components/schemas/PerState_f64'
           description: Integral of |e| over time (trapezoidal).
         sigma_hat_final:
           $ref: '#/components/schemas/PerActuator_f64'
-          description: The estimate `sigma^` at the end of the run (eq. 9).
+          description: The estimate `sigma^` at the end of the run (eq. 9), per actuator.
         sigma_convergence:
           $ref: '#/components/schemas/PerActuator_Vec_Convergence'
           description: Convergence of sigma^ after each change of the true sigma (tolerance 0.02).
@@ -1917,19 +1917,19 @@ components:
         properties:
           V:
             $ref: '#/components/schemas/ChannelNoise'
-            description: Noise on the first state's measurement (the UAV's airspeed V, m/s).
+            description: Noise on the measured airspeed V (m/s).
             default:
               bias: 0.0
               sd: 0.0
           gamma:
             $ref: '#/components/schemas/ChannelNoise'
-            description: Noise on the second state's measurement (the UAV's flight-path angle gamma, rad).
+            description: Noise on the measured flight-path angle gamma (rad).
             default:
               bias: 0.0
               sd: 0.0
           chi:
             $ref: '#/components/schemas/ChannelNoise'
-            description: Noise on the third state's measurement (the UAV's heading chi, rad).
+            description: Noise on the measured heading chi (rad).
             default:
               bias: 0.0
               sd: 0.0
@@ -3124,10 +3124,12 @@ components:
           description: The preset the missing fields came from.
         controller:
           $ref: '#/components/schemas/ControllerKind'
-          description: The reconfigurable controller (eq. 21) or the baseline without FTC (Section 4.1).
+          description: |-
+            Which control law closes the loop: the reconfigurable controller (eq. 21) or the
+            baseline without FTC (Section 4.1).
         mode:
           $ref: '#/components/schemas/Mode'
-          description: 'The closed loop''s semantics: continuous or sampled (`docs/model.md` section 7).'
+          description: The closed-loop semantics, continuous or sampled (`docs/model.md` section 7).
         duration:
           type: number
           format: double
@@ -3172,7 +3174,9 @@ components:
           description: The additive disturbance `w` of eq. (1), per state (state units per s).
         gains:
           $ref: '#/components/schemas/Gains'
-          description: The design's gains and limits (`docs/model.md` sections 3-5).
+          description: |-
+            Every gain of eq. (8)-(11), (19)-(21) and Remark 1 (the paper's values by default) and
+            the design's limits (`docs/model.md` sections 3-5); `A`, `K`, `P` by their diagonals.
         noise:
           $ref: '#/components/schemas/Noise'
           description: Noise and bias on the measured state (none by default).
@@ -3202,10 +3206,12 @@ components:
           - quadrotor-robust
         controller:
           $ref: '#/components/schemas/ControllerKind'
-          description: The reconfigurable controller (eq. 21) or the baseline without FTC (Section 4.1).
+          description: |-
+            Which control law closes the loop: the reconfigurable controller (eq. 21) or the
+            baseline without FTC (Section 4.1).
         mode:
           $ref: '#/components/schemas/Mode'
-          description: 'The closed loop''s semantics: continuous or sampled (`docs/model.md` section 7).'
+          description: The closed-loop semantics, continuous or sampled (`docs/model.md` section 7).
         duration:
           type: number
           format: double
@@ -3246,7 +3252,9 @@ components:
           $ref: '#/components/schemas/PerState_SignalDocument'
         gains:
           $ref: '#/components/schemas/Gains'
-          description: The design's gains and limits (`docs/model.md` sections 3-5).
+          description: |-
+            Every gain of eq. (8)-(11), (19)-(21) and Remark 1 (the paper's values by default) and
+            the design's limits (`docs/model.md` sections 3-5); `A`, `K`, `P` by their diagonals.
         noise:
           $ref: '#/components/schemas/Noise'
           description: Noise and bias on the measured state (none by default).
@@ -3378,13 +3386,15 @@ components:
           description: Sample times (s).
         signals:
           $ref: '#/components/schemas/Trajectories'
-          description: The samples of every signal, one column each (`docs/reference.md`).
+          description: |-
+            Columnar trajectories: one array per signal of the run's plant, one value per sample
+            (aligned with `time`).
         units:
           $ref: '#/components/schemas/Units'
-          description: The unit of every signal.
+          description: The unit of `time` and of every signal of the run's plant.
         metrics:
           $ref: '#/components/schemas/Metrics'
-          description: The tracking and estimation metrics.
+          description: The metrics of the run, over `e = x - x_m`.
         solver_stats:
           $ref: '#/components/schemas/SolverStats'
           description: 'Steps of the integration (sampled mode: the communication steps).'
@@ -3487,19 +3497,19 @@ components:
             - number
             - 'null'
             format: double
-            description: The bound on the first state (the UAV's airspeed V, m/s).
+            description: Bound on the airspeed V (m/s).
           gamma:
             type:
             - number
             - 'null'
             format: double
-            description: The bound on the second state (the UAV's flight-path angle gamma, rad).
+            description: Bound on the flight-path angle gamma (rad).
           chi:
             type:
             - number
             - 'null'
             format: double
-            description: The bound on the third state (the UAV's heading chi, rad).
+            description: Bound on the heading chi (rad).
         additionalProperties: false
       - type: object
         title: quadrotor

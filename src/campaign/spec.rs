@@ -152,13 +152,13 @@ impl Variation {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[cfg_attr(feature = "openapi", serde(deny_unknown_fields))]
 pub struct StateBounds {
-    /// The bound on the first state (the UAV's airspeed V, m/s).
+    /// Bound on the airspeed V (m/s).
     #[cfg_attr(feature = "openapi", schema(rename = "V", required = false))]
     pub v: Option<f64>,
-    /// The bound on the second state (the UAV's flight-path angle gamma, rad).
+    /// Bound on the flight-path angle gamma (rad).
     #[cfg_attr(feature = "openapi", schema(required = false))]
     pub gamma: Option<f64>,
-    /// The bound on the third state (the UAV's heading chi, rad).
+    /// Bound on the heading chi (rad).
     #[cfg_attr(feature = "openapi", schema(required = false))]
     pub chi: Option<f64>,
 }

@@ -40,12 +40,12 @@ pub struct ChannelNoise {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[cfg_attr(feature = "openapi", serde(deny_unknown_fields, default))]
 pub struct Noise {
-    /// Noise on the first state's measurement (the UAV's airspeed V, m/s).
+    /// Noise on the measured airspeed V (m/s).
     #[cfg_attr(feature = "openapi", schema(rename = "V"))]
     pub v: ChannelNoise,
-    /// Noise on the second state's measurement (the UAV's flight-path angle gamma, rad).
+    /// Noise on the measured flight-path angle gamma (rad).
     pub gamma: ChannelNoise,
-    /// Noise on the third state's measurement (the UAV's heading chi, rad).
+    /// Noise on the measured heading chi (rad).
     pub chi: ChannelNoise,
     /// Seed of the ChaCha8 draws.
     pub seed: u64,

@@ -79,9 +79,10 @@ pub const DEFAULT_ATOL: f64 = 1e-8;
 pub struct Scenario {
     /// The preset the missing fields came from.
     pub preset: String,
-    /// The reconfigurable controller (eq. 21) or the baseline without FTC (Section 4.1).
+    /// Which control law closes the loop: the reconfigurable controller (eq. 21) or the
+    /// baseline without FTC (Section 4.1).
     pub controller: ControllerKind,
-    /// The closed loop's semantics: continuous or sampled (`docs/model.md` section 7).
+    /// The closed-loop semantics, continuous or sampled (`docs/model.md` section 7).
     pub mode: Mode,
     /// Simulated time (s).
     pub duration: f64,
@@ -107,7 +108,8 @@ pub struct Scenario {
     pub faults: PerActuator<Signal>,
     /// The additive disturbance `w` of eq. (1), per state (state units per s).
     pub disturbance: PerState<Signal>,
-    /// The design's gains and limits (`docs/model.md` sections 3-5).
+    /// Every gain of eq. (8)-(11), (19)-(21) and Remark 1 (the paper's values by default) and
+    /// the design's limits (`docs/model.md` sections 3-5); `A`, `K`, `P` by their diagonals.
     pub gains: Gains,
     /// Noise and bias on the measured state (none by default).
     #[serde(default)]

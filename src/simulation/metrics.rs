@@ -30,11 +30,11 @@ pub struct Convergence {
 pub struct Metrics {
     /// `sqrt(int e^2 dt / T)` over the run (trapezoidal).
     pub rms_error: PerState<f64>,
-    /// `max |e|` over the run.
+    /// `max |e|` over the run, per state.
     pub max_abs_error: PerState<f64>,
     /// Integral of |e| over time (trapezoidal).
     pub iae: PerState<f64>,
-    /// The estimate `sigma^` at the end of the run (eq. 9).
+    /// The estimate `sigma^` at the end of the run (eq. 9), per actuator.
     pub sigma_hat_final: PerActuator<f64>,
     /// Convergence of sigma^ after each change of the true sigma (tolerance 0.02).
     #[cfg_attr(feature = "openapi", schema(value_type = PerActuator<Vec<Convergence>>))]

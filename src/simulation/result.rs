@@ -397,11 +397,12 @@ pub struct SimResult {
     pub message: Option<String>,
     /// Sample times (s).
     pub time: Vec<f64>,
-    /// The samples of every signal, one column each (`docs/reference.md`).
+    /// Columnar trajectories: one array per signal of the run's plant, one value per sample
+    /// (aligned with `time`).
     pub signals: Trajectories,
-    /// The unit of every signal.
+    /// The unit of `time` and of every signal of the run's plant.
     pub units: Units,
-    /// The tracking and estimation metrics.
+    /// The metrics of the run, over `e = x - x_m`.
     pub metrics: Metrics,
     /// Steps of the integration (sampled mode: the communication steps).
     pub solver_stats: SolverStats,
