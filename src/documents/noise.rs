@@ -40,9 +40,12 @@ pub struct ChannelNoise {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[cfg_attr(feature = "openapi", serde(deny_unknown_fields, default))]
 pub struct Noise {
+    /// Noise on the measured airspeed V (m/s).
     #[cfg_attr(feature = "openapi", schema(rename = "V"))]
     pub v: ChannelNoise,
+    /// Noise on the measured flight-path angle gamma (rad).
     pub gamma: ChannelNoise,
+    /// Noise on the measured heading chi (rad).
     pub chi: ChannelNoise,
     /// Seed of the ChaCha8 draws.
     pub seed: u64,
@@ -159,6 +162,7 @@ pub struct MeasurementNoise {
 }
 
 impl MeasurementNoise {
+    /// The stream of the scenario's `noise` section, its first draw taken.
     pub fn new(noise: Noise) -> Self {
         let this = Self { noise, active: noise.is_active(), last: Cell::new((0, Vector3::zeros())) };
         this.last.set((0, this.draw(0)));
