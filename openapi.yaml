@@ -42,6 +42,17 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '503':
+          description: The job store's database does not answer (`store-unavailable`); retry after `Retry-After` seconds, or on another replica
+          headers:
+            Retry-After:
+              schema:
+                type: integer
+              description: Seconds to wait before retrying
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
     post:
       tags:
       - benchmarks
@@ -106,6 +117,17 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '503':
+          description: The job store's database does not answer (`store-unavailable`); retry after `Retry-After` seconds, or on another replica
+          headers:
+            Retry-After:
+              schema:
+                type: integer
+              description: Seconds to wait before retrying
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
       security:
       - bearer: []
   /v1/benchmarks/{id}:
@@ -130,6 +152,17 @@ paths:
                 $ref: '#/components/schemas/BenchmarkDetail'
         '404':
           description: No such thing; `detail` says what exists or how to build it
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '503':
+          description: The job store's database does not answer (`store-unavailable`); retry after `Retry-After` seconds, or on another replica
+          headers:
+            Retry-After:
+              schema:
+                type: integer
+              description: Seconds to wait before retrying
           content:
             application/problem+json:
               schema:
@@ -174,6 +207,17 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '503':
+          description: The job store's database does not answer (`store-unavailable`); retry after `Retry-After` seconds, or on another replica
+          headers:
+            Retry-After:
+              schema:
+                type: integer
+              description: Seconds to wait before retrying
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
       security:
       - bearer: []
   /v1/benchmarks/{id}/events:
@@ -201,6 +245,17 @@ paths:
                 $ref: '#/components/schemas/ProgressEvent'
         '404':
           description: No such thing; `detail` says what exists or how to build it
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '503':
+          description: The job store's database does not answer (`store-unavailable`); retry after `Retry-After` seconds, or on another replica
+          headers:
+            Retry-After:
+              schema:
+                type: integer
+              description: Seconds to wait before retrying
           content:
             application/problem+json:
               schema:
@@ -236,6 +291,17 @@ paths:
                 $ref: '#/components/schemas/CampaignList'
         '422':
           description: '`offset` or `limit` is malformed or out of range'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '503':
+          description: The job store's database does not answer (`store-unavailable`); retry after `Retry-After` seconds, or on another replica
+          headers:
+            Retry-After:
+              schema:
+                type: integer
+              description: Seconds to wait before retrying
           content:
             application/problem+json:
               schema:
@@ -297,6 +363,17 @@ paths:
                 $ref: '#/components/schemas/Problem'
         '422':
           description: The campaign is invalid (`invalid-campaign`, `field` names it) or exceeds a limit of the service (`limit`)
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '503':
+          description: The job store's database does not answer (`store-unavailable`); retry after `Retry-After` seconds, or on another replica
+          headers:
+            Retry-After:
+              schema:
+                type: integer
+              description: Seconds to wait before retrying
           content:
             application/problem+json:
               schema:
@@ -368,6 +445,17 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '503':
+          description: The job store's database does not answer (`store-unavailable`); retry after `Retry-After` seconds, or on another replica
+          headers:
+            Retry-After:
+              schema:
+                type: integer
+              description: Seconds to wait before retrying
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
     delete:
       tags:
       - campaigns
@@ -408,6 +496,17 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '503':
+          description: The job store's database does not answer (`store-unavailable`); retry after `Retry-After` seconds, or on another replica
+          headers:
+            Retry-After:
+              schema:
+                type: integer
+              description: Seconds to wait before retrying
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
       security:
       - bearer: []
   /v1/campaigns/{id}/events:
@@ -435,6 +534,17 @@ paths:
                 $ref: '#/components/schemas/ProgressEvent'
         '404':
           description: No such thing; `detail` says what exists or how to build it
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '503':
+          description: The job store's database does not answer (`store-unavailable`); retry after `Retry-After` seconds, or on another replica
+          headers:
+            Retry-After:
+              schema:
+                type: integer
+              description: Seconds to wait before retrying
           content:
             application/problem+json:
               schema:
@@ -485,6 +595,17 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '503':
+          description: The job store's database does not answer (`store-unavailable`); retry after `Retry-After` seconds, or on another replica
+          headers:
+            Retry-After:
+              schema:
+                type: integer
+              description: Seconds to wait before retrying
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
   /v1/campaigns/{id}/resume:
     post:
       tags:
@@ -530,6 +651,17 @@ paths:
                 $ref: '#/components/schemas/Problem'
         '409':
           description: The campaign is queued or running, or every case has finished
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '503':
+          description: The job store's database does not answer (`store-unavailable`); retry after `Retry-After` seconds, or on another replica
+          headers:
+            Retry-After:
+              schema:
+                type: integer
+              description: Seconds to wait before retrying
           content:
             application/problem+json:
               schema:
@@ -812,6 +944,27 @@ paths:
                 $ref: '#/components/schemas/Scenario'
         '404':
           description: No such thing; `detail` says what exists or how to build it
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+  /v1/ready:
+    get:
+      tags:
+      - service
+      summary: |-
+        Readiness for a load balancer: 200 while the job store answers, 503 (`store-unavailable`)
+        while it does not, so that requests go to the replicas that can take them.
+      operationId: getReadiness
+      responses:
+        '200':
+          description: The service takes work
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Readiness'
+        '503':
+          description: The job store does not answer
           content:
             application/problem+json:
               schema:
@@ -1799,7 +1952,9 @@ components:
           description: What runs the campaigns, and whether it is reachable.
         store:
           $ref: '#/components/schemas/StoreHealth'
-          description: 'The campaign store: checked when the service started (it does not start on a damaged file).'
+          description: |-
+            The job store: checked when the service started (it does not start on a damaged
+            file), and whether its database answers now.
     Metrics:
       type: object
       description: The metrics of a run, over e = x - x_m.
@@ -3038,6 +3193,15 @@ components:
         max_abs_error:
           $ref: '#/components/schemas/PerState_Option_f64'
           description: '`baseline / ftc` per state; null where the FTC error is zero.'
+    Readiness:
+      type: object
+      description: 'The service takes work: its job store answers.'
+      required:
+      - status
+      properties:
+        status:
+          type: string
+          example: ready
     Recovery:
       type: object
       description: How long the tracking took to return to [`RECOVERY_BAND`] after a fault onset.
@@ -3542,15 +3706,23 @@ components:
       - diverged
     StoreHealth:
       type: object
-      description: The state of the campaign store.
+      description: The state of the job store.
       required:
       - status
       - damaged
       properties:
         status:
           type: string
-          description: '`ok`, or `damaged` while some campaigns cannot be read back (delete them).'
+          description: |-
+            `ok`; `unreachable` while its database does not answer (campaigns and benchmark runs
+            are refused with 503 until it is back); `damaged` while some campaigns cannot be read
+            back (delete them).
           example: ok
+        error:
+          type:
+          - string
+          - 'null'
+          description: Why the database does not answer, while it does not.
         damaged:
           type: array
           items:

@@ -27,17 +27,7 @@ use common::{Config, Server};
 /// Posts `spec` and waits until the campaign completes; its id and the wall time.
 async fn run(client: &reqwest::Client, base: &str, spec: &str) -> (String, Duration) {
     let started = Instant::now();
-    let created: Value = client
-        .post(format!("{base}/v1/campaigns"))
-        .header("content-type", "application/json")
-        .body(spec.to_owned())
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
-    let id = created["id"].as_str().expect("created").to_owned();
+    let id = common::post_campaign(client, base, spec).await;
     (id.clone(), completion(client, base, &id, started).await)
 }
 

@@ -1,6 +1,6 @@
 //! The optional API token (`--api-token` / `FTC_API_TOKEN`): the requests that create,
 //! cancel or resume campaigns, or create or cancel benchmark runs, must send `Authorization: Bearer TOKEN`; reads stay open
-//! unless `--api-token-reads` (then every `/v1` request but `GET /v1/health`); the
+//! unless `--api-token-reads` (then every `/v1` request but `GET /v1/health` and `/v1/ready`); the
 //! computations (simulations, comparisons, plots) with `--api-token-compute`.
 //! The scheme is case-insensitive (RFC 9110 section 11.1).
 
@@ -36,7 +36,7 @@ fn needs_token(method: &Method, path: &str, scope: Scope) -> bool {
         return true;
     }
     match path.strip_prefix("/v1/") {
-        Some("health") => false,
+        Some("health" | "ready") => false,
         Some(rest) if matches!(rest.split('/').next(), Some("campaigns" | "benchmarks")) => scope.reads || !read,
         Some(_) => scope.reads,
         None => false,
@@ -105,6 +105,7 @@ mod tests {
         assert!(needs_token(&Method::GET, "/v1/campaigns/abc", reads));
         assert!(needs_token(&Method::POST, "/v1/simulations", reads));
         assert!(!needs_token(&Method::GET, "/v1/health", reads));
+        assert!(!needs_token(&Method::GET, "/v1/ready", reads));
         assert!(!needs_token(&Method::GET, "/docs", reads));
         for route in ["/v1/simulations", "/v1/comparisons", "/v1/plots"] {
             assert!(needs_token(&Method::POST, route, compute), "{route}");

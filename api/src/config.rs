@@ -51,6 +51,11 @@ pub struct Config {
     /// instead of the SQLite files of `--data-dir`. Prefer the variable to the option.
     #[arg(long, env = "FTC_STORE", hide_env_values = true)]
     pub store: Option<Secret>,
+    /// With `--store`: how long a replica's hold on the campaigns and benchmark runs it runs
+    /// lasts unless renewed (s; renewed every quarter of it). A replica that dies leaves them
+    /// to another within about this time (docs/service.md, Replicas).
+    #[arg(long, env = "FTC_LEASE", default_value_t = 10.0, value_parser = positive_seconds)]
+    pub lease: f64,
     /// Most cases one campaign may have (more: 422 `limit`); default 10,000, with `--nats` 1,000,000.
     #[arg(long, env = "FTC_MAX_CAMPAIGN_CASES")]
     pub max_campaign_cases: Option<usize>,
@@ -128,6 +133,11 @@ impl Config {
     /// How long a connection may stay open with nothing moving.
     pub fn idle_timeout(&self) -> Duration {
         Duration::from_secs_f64(self.idle_timeout)
+    }
+
+    /// How long a replica's hold on its jobs lasts.
+    pub fn lease(&self) -> Duration {
+        Duration::from_secs_f64(self.lease)
     }
 
     /// How the fleet redelivers batches.

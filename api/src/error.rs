@@ -35,6 +35,9 @@ pub struct Problem {
     pub limit: Option<u64>,
 }
 
+/// Seconds a client is asked to wait (`Retry-After`) while the job store is unreachable.
+const STORE_RETRY: u64 = 5;
+
 /// Everything a request can fail with.
 #[derive(Debug, thiserror::Error)]
 pub enum ApiError {
@@ -98,6 +101,9 @@ pub enum ApiError {
     /// A stored job cannot be read back (the store's file was damaged).
     #[error("{0}")]
     Damaged(String),
+    /// The job store's database cannot be reached now (the service takes no work until it is back).
+    #[error("{0}")]
+    StoreUnavailable(String),
     /// A bug: a worker panicked or an encoder failed.
     #[error("internal error: {0}")]
     Internal(String),
@@ -121,7 +127,9 @@ impl ApiError {
             Self::UnsupportedMediaType => StatusCode::UNSUPPORTED_MEDIA_TYPE,
             Self::NotAcceptable => StatusCode::NOT_ACCEPTABLE,
             Self::NotFound(_) => StatusCode::NOT_FOUND,
-            Self::Overloaded { .. } | Self::Timeout { .. } => StatusCode::SERVICE_UNAVAILABLE,
+            Self::Overloaded { .. } | Self::Timeout { .. } | Self::StoreUnavailable(_) => {
+                StatusCode::SERVICE_UNAVAILABLE
+            }
             Self::TooManyRequests { .. } => StatusCode::TOO_MANY_REQUESTS,
             Self::Http(status) => *status,
             Self::Internal(_) | Self::Damaged(_) => StatusCode::INTERNAL_SERVER_ERROR,
@@ -202,6 +210,13 @@ impl ApiError {
                 };
             }
             Self::Damaged(detail) => ("damaged-campaign", "Damaged campaign", detail.clone(), None, None),
+            Self::StoreUnavailable(detail) => (
+                "store-unavailable",
+                "Job store unavailable",
+                format!("{detail}; retry in {STORE_RETRY} s"),
+                None,
+                None,
+            ),
             // The text of an internal error stays in the log (with the request id), out of the answer.
             Self::Internal(_) => (
                 "internal",
@@ -227,6 +242,7 @@ impl IntoResponse for ApiError {
         match &self {
             Self::Internal(cause) => tracing::error!(%cause, "internal error"),
             Self::Damaged(cause) => tracing::error!(%cause, "damaged campaign"),
+            Self::StoreUnavailable(cause) => tracing::warn!(%cause, "job store unavailable"),
             _ => {}
         }
         let problem = self.problem();
@@ -236,6 +252,9 @@ impl IntoResponse for ApiError {
         match self {
             Self::Overloaded { retry_after } | Self::TooManyRequests { retry_after, .. } => {
                 response.headers_mut().insert(header::RETRY_AFTER, HeaderValue::from(retry_after));
+            }
+            Self::StoreUnavailable(_) => {
+                response.headers_mut().insert(header::RETRY_AFTER, HeaderValue::from(STORE_RETRY));
             }
             Self::Unauthorized(_) => {
                 response.headers_mut().insert(header::WWW_AUTHENTICATE, HeaderValue::from_static("Bearer"));

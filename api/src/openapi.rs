@@ -176,6 +176,15 @@ fn problem(description: &str) -> Response {
 }
 
 /// The responses as an OpenAPI map, keyed by status code.
+/// The `Retry-After` header of a 503 or 429.
+fn retry_after() -> RefOr<utoipa::openapi::Header> {
+    HeaderBuilder::new()
+        .schema(Some(ObjectBuilder::new().schema_type(Type::Integer).build()))
+        .description(Some("Seconds to wait before retrying"))
+        .build()
+        .into()
+}
+
 fn responses(list: &[(StatusCode, Response)]) -> BTreeMap<String, RefOr<Response>> {
     list.iter().map(|(status, response)| (status.as_u16().to_string(), response.clone().into())).collect()
 }
@@ -215,14 +224,7 @@ impl IntoResponses for ScenarioProblems {
     fn responses() -> BTreeMap<String, RefOr<Response>> {
         let mut overloaded =
             problem("Every worker is busy and the queue is full, or the run did not finish in time; retry later");
-        overloaded.headers.insert(
-            "Retry-After".to_owned(),
-            HeaderBuilder::new()
-                .schema(Some(ObjectBuilder::new().schema_type(Type::Integer).build()))
-                .description(Some("Seconds to wait before retrying"))
-                .build()
-                .into(),
-        );
+        overloaded.headers.insert("Retry-After".to_owned(), retry_after());
         let mut list = body_problems().to_vec();
         list.extend([
             (
@@ -246,6 +248,19 @@ impl IntoResponses for NotFoundProblem {
 
 /// The response of an operation that needs the API token, when one is configured.
 pub struct UnauthorizedProblem;
+
+/// The response of an operation on the job store while its database does not answer.
+pub struct StoreProblem;
+
+impl IntoResponses for StoreProblem {
+    fn responses() -> BTreeMap<String, RefOr<Response>> {
+        let mut unavailable = problem(
+            "The job store's database does not answer (`store-unavailable`); retry after `Retry-After` seconds, or on another replica",
+        );
+        unavailable.headers.insert("Retry-After".to_owned(), retry_after());
+        responses(&[(StatusCode::SERVICE_UNAVAILABLE, unavailable)])
+    }
+}
 
 impl IntoResponses for UnauthorizedProblem {
     fn responses() -> BTreeMap<String, RefOr<Response>> {

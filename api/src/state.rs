@@ -35,7 +35,7 @@ impl AppState {
         let pool = Pool::new(config.workers, config.queue, config.timeout(), config.response_memory);
         let (campaign_store, benchmark_store): (Arc<dyn CampaignStore>, Arc<dyn BenchmarkStore>) = match &config.store {
             Some(url) => {
-                let db = Arc::new(Database::connect(&url.0)?);
+                let db = Arc::new(Database::connect(&url.0)?.with_lease(config.lease()));
                 (Arc::new(PgCampaigns::new(db.clone())), Arc::new(PgBenchmarks::new(db)))
             }
             None => {

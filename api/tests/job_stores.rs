@@ -18,7 +18,8 @@ use ftc_api::campaigns::sqlite::SqliteStore;
 use ftc_api::campaigns::store::CampaignStore;
 use ftc_api::jobs::model::{Progress, Status, Summary};
 use ftc_api::jobs::postgres::{Database, MIGRATIONS};
-use ftc_api::jobs::store::{JobStore, StoreError};
+use ftc_api::jobs::registry::JobStore;
+use ftc_api::jobs::store::StoreError;
 
 use common::postgres::Cluster;
 

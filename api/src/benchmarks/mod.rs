@@ -8,6 +8,9 @@
 //! beside the campaigns'). A finished report is stored whole; a run the service stopped in
 //! (queued or running) is queued again when it starts, and flies from its first flight:
 //! reruns repeat bit for bit, so its report is the one the first run would have written.
+//! On a store that replicas share ([`crate::jobs::replicas`]) a run is held under a lease
+//! by the replica that queued it, and the run of a replica that stops or dies is taken over
+//! (flown again from its first flight) by another.
 
 pub mod model;
 pub mod postgres;
@@ -27,6 +30,7 @@ use crate::config::Config;
 use crate::error::ApiError;
 use crate::jobs::model::{Progress, Status, Summary};
 use crate::jobs::registry::{LiveJob, Registry};
+use crate::jobs::replicas::{self, Held, Keeper, Replicas, Replicated};
 use crate::sync::lock;
 use model::{BenchmarkDetail, BenchmarkList, BenchmarkRequest, BenchmarkSummary};
 use store::BenchmarkStore;
@@ -41,6 +45,8 @@ pub struct Benchmarks {
     shared: Arc<Runs>,
     queue: mpsc::Sender<String>,
     worker: Arc<Mutex<Option<JoinHandle<()>>>>,
+    /// Renews the leases and takes over orphans, on a store that replicas share.
+    keeper: Option<Arc<Keeper>>,
 }
 
 #[derive(Debug)]
@@ -54,9 +60,14 @@ struct Runs {
 }
 
 impl Benchmarks {
-    /// Starts the worker on `store` and queues the runs it holds as queued or running.
+    /// Starts the worker on `store` and queues the runs it holds as queued or running (on a
+    /// store that replicas share: those no live replica holds, as they are found).
     pub fn open(config: &Config, store: Arc<dyn BenchmarkStore>) -> std::io::Result<Self> {
-        let active = store.active().map_err(std::io::Error::other)?;
+        let replicated = store.replicas().is_some();
+        if let Some(replicas) = store.replicas() {
+            replicas.lease_jobs();
+        }
+        let active = if replicated { Vec::new() } else { store.active().map_err(std::io::Error::other)? };
         let shared = Arc::new(Runs {
             registry: Registry::new(store),
             suite: Suite::published(),
@@ -84,7 +95,11 @@ impl Benchmarks {
                 }
             })?
         };
-        Ok(Self { shared, queue, worker: Arc::new(Mutex::new(Some(worker))) })
+        let mut benchmarks = Self { shared, queue, worker: Arc::new(Mutex::new(Some(worker))), keeper: None };
+        if replicated {
+            benchmarks.keeper = Some(Arc::new(replicas::keep(Arc::new(benchmarks.clone()), "benchmarks")?));
+        }
+        Ok(benchmarks)
     }
 
     /// Runs `operation` on a blocking thread, off the async runtime.
@@ -121,7 +136,9 @@ impl Benchmarks {
         let mut detail = self.registry().store.get(id)?;
         if let Some(live) = self.registry().running(id) {
             detail.summary = BenchmarkSummary(live.summary());
-            // The report is stored just before the run ends: it shows with `completed`.
+        }
+        // The report is stored just before the run ends: it shows with `completed`.
+        if !detail.summary.0.status.is_final() {
             detail.report = None;
         }
         Ok(detail)
@@ -139,12 +156,17 @@ impl Benchmarks {
         Ok(BenchmarkList { total, offset, limit, benchmarks })
     }
 
-    /// The summary of run `id` as it changes; its last value has a final status.
+    /// The summary of run `id` as it changes; its last value has a final status (one that
+    /// another replica flies is followed through the store).
     pub fn watch(&self, id: &str) -> Result<watch::Receiver<Summary>, ApiError> {
         if let Some(live) = self.registry().running(id) {
             return Ok(live.progress.subscribe());
         }
-        Ok(watch::channel(self.registry().store.get(id)?.summary.0).1)
+        let summary = self.registry().store.get(id)?.summary.0;
+        Ok(match self.registry().store.replicas() {
+            Some(replicas) if !summary.status.is_final() => replicas.follow(summary),
+            _ => watch::channel(summary).1,
+        })
     }
 
     /// Cancels run `id` when it is queued or running (`Some`: its summary; the flights in
@@ -152,6 +174,11 @@ impl Benchmarks {
     /// stopped one (`None`), as campaigns are cancelled.
     pub fn cancel(&self, id: &str) -> Result<Option<Summary>, ApiError> {
         let Some(run) = self.registry().running(id) else {
+            if let Some(replicas) = self.registry().store.replicas() {
+                if replicas.request_cancel(id)? {
+                    return Ok(Some(self.registry().store.get(id)?.summary.0));
+                }
+            }
             self.registry().store.delete(id)?;
             return Ok(None);
         };
@@ -167,6 +194,9 @@ impl Benchmarks {
     /// Starts the shutdown: the run in flight stops before its next flight and stays
     /// queued for the next start. Does not block.
     pub fn stop(&self) {
+        if let Some(keeper) = &self.keeper {
+            keeper.stop();
+        }
         self.shared.stopping.store(true, Ordering::SeqCst);
         // Wakes the worker when it waits for a run.
         self.queue.send(String::new()).ok();
@@ -177,8 +207,64 @@ impl Benchmarks {
         let Some(worker) = lock(&self.worker).take() else {
             return;
         };
-        if tokio::task::spawn_blocking(move || worker.join()).await.map_or(true, |joined| joined.is_err()) {
+        let keeper = self.keeper.clone();
+        let joined = tokio::task::spawn_blocking(move || {
+            if let Some(keeper) = keeper {
+                keeper.join();
+            }
+            worker.join()
+        });
+        if joined.await.map_or(true, |joined| joined.is_err()) {
             tracing::error!("the benchmark worker panicked");
+        }
+    }
+}
+
+/// The benchmark runs among replicas.
+impl Replicated for Benchmarks {
+    fn replicas(&self) -> &Replicas {
+        self.registry().store.replicas().expect("kept only on a store that replicas share")
+    }
+
+    fn live(&self) -> Vec<String> {
+        self.registry().live().keys().cloned().collect()
+    }
+
+    fn accepting(&self) -> bool {
+        !self.shared.stopping.load(Ordering::SeqCst)
+    }
+
+    fn cancel_here(&self, id: &str) {
+        tracing::info!(benchmark = id, "cancelled through another replica");
+        if let Err(e) = self.cancel(id) {
+            tracing::error!(benchmark = id, error = %e, "cancelling the benchmark run");
+        }
+    }
+
+    fn lost(&self, id: &str) {
+        if let Some(run) = self.registry().running(id) {
+            tracing::warn!(benchmark = id, "another replica holds the benchmark run now: stopping it here");
+            run.cancel.store(true, Ordering::SeqCst);
+            self.registry().hand_over(id, &run);
+        }
+    }
+
+    /// Queues the run again from its first flight (or ends it, cancelled).
+    fn take_over(&self, Held { id, cancel_requested }: Held) {
+        let store = &self.registry().store;
+        let taken =
+            store.get(&id).and_then(|BenchmarkDetail { summary: BenchmarkSummary(summary), request, .. }| {
+                let status = if cancel_requested { Status::Cancelled } else { Status::Queued };
+                let summary = Summary { status, progress: Progress { done: 0, ..summary.progress }, ..summary };
+                store.set_status(&summary)?;
+                if !cancel_requested {
+                    self.shared.publish(request, summary);
+                    self.queue.send(id.clone()).ok();
+                }
+                Ok(())
+            });
+        if let Err(e) = taken {
+            tracing::error!(benchmark = id, error = %e, "taking the benchmark run over");
         }
     }
 }
@@ -200,6 +286,7 @@ impl Runs {
         match registry.mark_running(&run) {
             Ok(true) => {}
             Ok(false) => return,
+            Err(e) if e.is_unavailable() && registry.hand_over(id, &run) => return,
             Err(e) => return registry.end(id, &run, Status::Failed, Some(e.to_string())),
         }
         let request = &run.plan;
@@ -226,11 +313,15 @@ impl Runs {
                     run.progress.send_modify(|s| s.progress.done = s.progress.total);
                     registry.end(id, &run, Status::Completed, None);
                 }
+                Err(e) if e.is_unavailable() && registry.hand_over(id, &run) => {}
                 Err(e) => registry.end(id, &run, Status::Failed, Some(format!("storing the report: {e}"))),
             },
             Ok(None) if run.is_cancelled() => registry.end(id, &run, Status::Cancelled, None),
-            // Stopped: still `running` in the store, queued again at the next start.
-            Ok(None) => {}
+            // Stopped: still `running` in the store, queued again at the next start (or by
+            // another replica).
+            Ok(None) => {
+                registry.hand_over(id, &run);
+            }
             Err(message) => registry.end(id, &run, Status::Failed, Some(message)),
         }
     }

@@ -11,12 +11,16 @@ use super::model::{BenchmarkDetail, BenchmarkRequest, BenchmarkSummary};
 use super::store::BenchmarkStore;
 use crate::jobs::model::{Progress, Status, Summary};
 use crate::jobs::postgres::Database;
-use crate::jobs::store::{count, int, JobStore, Kind, StoreError};
+use crate::jobs::registry::JobStore;
+use crate::jobs::replicas::Replicas;
+use crate::jobs::store::{count, int, Kind, StoreError};
 
 /// The benchmark store on a [`Database`].
 #[derive(Debug)]
 pub struct PgBenchmarks {
     db: Arc<Database>,
+    /// The replicas that share it (the runs' leases and followers).
+    replicas: Arc<Replicas>,
 }
 
 fn damaged(id: &str, reason: impl std::fmt::Display) -> StoreError {
@@ -30,30 +34,38 @@ fn status(id: &str, name: &str) -> Result<Status, StoreError> {
 
 impl PgBenchmarks {
     pub fn new(db: Arc<Database>) -> Self {
-        Self { db }
+        Self { replicas: Replicas::new(db.clone(), Kind::Benchmark), db }
     }
 }
 
 impl JobStore for PgBenchmarks {
     fn set_status(&self, summary: &Summary) -> Result<(), StoreError> {
-        let Summary { id, status, message, progress } = summary;
-        let query = sqlx::query("UPDATE benchmarks SET status = $2, message = $3, done = $4 WHERE id = $1")
-            .bind(id)
-            .bind(status.name())
-            .bind(message)
-            .bind(int(progress.done));
-        self.db.update(Kind::Benchmark, id, query)
+        self.replicas.set_status(summary, true)
+    }
+
+    fn replicas(&self) -> Option<&Arc<Replicas>> {
+        Some(&self.replicas)
+    }
+
+    fn ping(&self) -> Result<(), StoreError> {
+        self.db.ping()
     }
 }
 
 impl BenchmarkStore for PgBenchmarks {
     fn insert(&self, id: &str, request: &BenchmarkRequest, total: usize, max: usize) -> Result<(), StoreError> {
         let request = crate::cbor::encode(request).map_err(StoreError::backend)?;
-        let insert = sqlx::query("INSERT INTO benchmarks (id, request, total, status) VALUES ($1, $2, $3, $4)")
-            .bind(id)
-            .bind(request)
-            .bind(int(total))
-            .bind(Status::Queued.name());
+        // Held by this replica from the start, where it leases its jobs: no other takes it while it is queued here.
+        let insert = sqlx::query(
+            "INSERT INTO benchmarks (id, request, total, status, owner, lease_until) \
+             VALUES ($1, $2, $3, $4, $5, CASE WHEN $5::TEXT IS NULL THEN NULL ELSE now() + make_interval(secs => $6) END)",
+        )
+        .bind(id)
+        .bind(request)
+        .bind(int(total))
+        .bind(Status::Queued.name())
+        .bind(self.replicas.owner())
+        .bind(self.replicas.lease().as_secs_f64());
         self.db.insert(Kind::Benchmark, "benchmarks", max, insert)
     }
 

@@ -6,7 +6,8 @@ use ftc::benchmark::Report;
 
 use super::model::{BenchmarkDetail, BenchmarkRequest};
 use crate::jobs::model::Summary;
-use crate::jobs::store::{JobStore, StoreError};
+use crate::jobs::registry::JobStore;
+use crate::jobs::store::StoreError;
 
 /// Benchmark runs and their reports.
 pub trait BenchmarkStore: JobStore {

@@ -52,4 +52,7 @@ pub trait Executor: Send + Sync + std::fmt::Debug {
     fn join(&self);
 
     fn health(&self) -> ExecutorHealth;
+
+    /// Whether it takes new campaigns (not once it stops).
+    fn accepting(&self) -> bool;
 }

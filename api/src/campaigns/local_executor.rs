@@ -100,6 +100,10 @@ impl Executor for LocalExecutor {
     fn health(&self) -> ExecutorHealth {
         ExecutorHealth { executor: "local", connected: true }
     }
+
+    fn accepting(&self) -> bool {
+        !self.stopping.load(Ordering::SeqCst)
+    }
 }
 
 /// The runner thread's part.
@@ -116,17 +120,21 @@ impl Runner {
             return; // cancelled while queued
         }
         if self.stopping.load(Ordering::SeqCst) {
-            return registry.end(id, live, Status::Interrupted, None);
+            return self.interrupt(id, live);
         }
         match registry.mark_running(live) {
             Ok(true) => {}
             Ok(false) => return,
+            Err(e) if e.is_unavailable() && registry.hand_over(id, live) => return,
             Err(e) => return registry.end(id, live, Status::Failed, Some(e.to_string())),
         }
         let failure: Mutex<Option<String>> = Mutex::new(None);
+        // The database went away (on a store that replicas share): the campaign is handed over.
+        let unreachable = AtomicBool::new(false);
         let run = catch_unwind(AssertUnwindSafe(|| {
             campaign::run(&live.plan, indices, Some(self.threads), &live.cancel, |case| {
                 if let Err(e) = registry.record_cases(id, live, std::slice::from_ref(case)) {
+                    unreachable.fetch_or(e.is_unavailable(), Ordering::SeqCst);
                     lock(&failure).get_or_insert_with(|| format!("storing case {}: {e}", case.index));
                     live.cancel.store(true, Ordering::SeqCst);
                 }
@@ -136,14 +144,25 @@ impl Runner {
             Err(panic) => Some(panic_message(panic.as_ref())),
             Ok(_) => lock(&failure).take(),
         };
+        if unreachable.load(Ordering::SeqCst) && registry.hand_over(id, live) {
+            return;
+        }
         let progress = live.progress.borrow().progress;
         let status = match failure {
             Some(_) => Status::Failed,
             None if progress.done == progress.total => Status::Completed,
-            None if self.stopping.load(Ordering::SeqCst) => Status::Interrupted,
+            None if self.stopping.load(Ordering::SeqCst) => return self.interrupt(id, live),
             None => Status::Cancelled,
         };
         registry.end(id, live, status, failure);
+    }
+
+    /// Ends campaign `id`, stopped by the shutdown: handed over to the other replicas where
+    /// the store has them, else `interrupted`.
+    fn interrupt(&self, id: &str, live: &Arc<LiveCampaign>) {
+        if !self.registry.hand_over(id, live) {
+            self.registry.end(id, live, Status::Interrupted, None);
+        }
     }
 }
 

@@ -5,7 +5,10 @@
 //! Progress and the server-sent events come from the store and from the summary the
 //! executor publishes. A restart loses no finished case: the local executor marks the
 //! campaigns that were queued or running `interrupted` ([`Campaigns::resume`] runs their
-//! missing cases); a fleet carries on with them.
+//! missing cases); a fleet carries on with them. On a store that replicas share
+//! ([`crate::jobs::replicas`]), the local executor's campaigns are held under a lease
+//! instead, and a replica that stops or dies leaves them to the others, which run their
+//! missing cases.
 
 pub mod executor;
 pub mod fleet;
@@ -27,6 +30,7 @@ use crate::budget;
 use crate::config::Config;
 use crate::error::ApiError;
 use crate::jobs::model::{Status, Summary};
+use crate::jobs::replicas::{self, Held, Keeper, Replicas, Replicated};
 use executor::{Executor, ExecutorHealth, Job};
 use model::{CampaignDetail, CampaignList, CampaignSummary};
 use registry::{LiveCampaign, Registry};
@@ -56,6 +60,8 @@ pub struct Campaigns {
     registry: Arc<Registry>,
     executor: Arc<dyn Executor>,
     limits: Limits,
+    /// Renews the leases and takes over orphans, on a store that replicas share (with the local executor).
+    keeper: Option<Arc<Keeper>>,
 }
 
 impl Campaigns {
@@ -68,6 +74,7 @@ impl Campaigns {
         fleet: Option<fleet::Fleet>,
     ) -> std::io::Result<Self> {
         let registry = Arc::new(Registry::new(store.clone()));
+        let local = fleet.is_none();
         let (executor, default_cases): (Arc<dyn Executor>, usize) = match fleet {
             Some(fleet) => (
                 Arc::new(fleet::FleetExecutor::new(registry.clone(), fleet, config.nats_batch as usize)),
@@ -84,9 +91,16 @@ impl Campaigns {
             total_steps: cases.max(default_cases) as f64 * STEPS_PER_CASE,
         };
         let limits = Limits { cases, campaigns: config.max_campaigns, work: config.max_work, plan };
-        let active = store.active().map_err(std::io::Error::other)?;
-        executor.adopt(active);
-        Ok(Self { registry, executor, limits })
+        let mut campaigns = Self { registry, executor, limits, keeper: None };
+        if let Some(replicas) = store.replicas().filter(|_| local) {
+            replicas.lease_jobs();
+            // The keeper takes over what no live replica holds, this one's earlier life's included.
+            campaigns.keeper = Some(Arc::new(replicas::keep(Arc::new(campaigns.clone()), "campaigns")?));
+        } else {
+            let active = store.active().map_err(std::io::Error::other)?;
+            campaigns.executor.adopt(active);
+        }
+        Ok(campaigns)
     }
 
     /// Runs `operation` on a blocking thread, off the async runtime.
@@ -157,8 +171,18 @@ impl Campaigns {
                 "every case of campaign `{id}` has finished; there is nothing to resume"
             )));
         }
-        let plan = self.plan(&spec)?;
-        let finished = self.registry.store.finished(id)?;
+        if let Some(replicas) = self.registry.store.replicas() {
+            if !replicas.hold(id)? {
+                return Err(ApiError::Conflict(format!("campaign `{id}` is being resumed by another replica")));
+            }
+        }
+        self.requeue(&spec, summary)
+    }
+
+    /// Queues the stopped or orphaned campaign of `spec` and `summary` to run its missing cases.
+    fn requeue(&self, spec: &CampaignSpec, summary: Summary) -> Result<Summary, ApiError> {
+        let plan = self.plan(spec)?;
+        let finished = self.registry.store.finished(&summary.id)?;
         let missing = (0..plan.len()).filter(|i| !finished.contains(i)).collect();
         let summary = Summary { status: Status::Queued, message: None, ..summary };
         self.registry.store.set_status(&summary)?;
@@ -178,7 +202,9 @@ impl Campaigns {
         }
         if let Err(job) = self.executor.submit(Job { id: id.clone(), indices, live }) {
             job.live.claim();
-            self.registry.end(&id, &job.live, Status::Interrupted, None);
+            if !self.registry.hand_over(&id, &job.live) {
+                self.registry.end(&id, &job.live, Status::Interrupted, None);
+            }
             return Ok(job.live.progress.borrow().clone());
         }
         Ok(summary)
@@ -206,18 +232,29 @@ impl Campaigns {
         Ok(CampaignList { total, offset, limit, campaigns })
     }
 
-    /// The summary of campaign `id` as it changes; its last value has a final status.
+    /// The summary of campaign `id` as it changes; its last value has a final status
+    /// (one that another replica runs is followed through the store).
     pub fn watch(&self, id: &str) -> Result<watch::Receiver<Summary>, ApiError> {
         if let Some(live) = self.registry.running(id) {
             return Ok(live.progress.subscribe());
         }
-        Ok(watch::channel(self.registry.store.get(id)?.summary).1)
+        let summary = self.registry.store.get(id)?.summary;
+        Ok(match self.registry.store.replicas() {
+            Some(replicas) if !summary.status.is_final() => replicas.follow(summary),
+            _ => watch::channel(summary).1,
+        })
     }
 
     /// Cancels campaign `id` when it is queued or running (`Some`: its summary; the cases
-    /// running finish, no new one starts), or removes a stopped one with its cases (`None`).
+    /// running finish, no new one starts; one that another replica runs is cancelled by it
+    /// within a quarter lease), or removes a stopped one with its cases (`None`).
     pub fn cancel(&self, id: &str) -> Result<Option<Summary>, ApiError> {
         let Some(live) = self.registry.running(id) else {
+            if let Some(replicas) = self.registry.store.replicas() {
+                if replicas.request_cancel(id)? {
+                    return Ok(Some(self.registry.store.get(id)?.summary));
+                }
+            }
             self.registry.store.delete(id)?;
             return Ok(None);
         };
@@ -236,6 +273,11 @@ impl Campaigns {
         self.executor.health()
     }
 
+    /// Whether the store answers now (the benchmark runs' store is on the same database or disk).
+    pub fn ping(&self) -> Result<(), crate::jobs::store::StoreError> {
+        self.registry.store.ping()
+    }
+
     /// The campaigns found damaged in the store.
     pub fn damaged(&self) -> Vec<String> {
         self.registry.store.damaged()
@@ -243,14 +285,76 @@ impl Campaigns {
 
     /// Starts the shutdown (see the executor's `stop`). Does not block.
     pub fn stop(&self) {
+        if let Some(keeper) = &self.keeper {
+            keeper.stop();
+        }
         self.executor.stop();
     }
 
     /// Waits until the executor has stopped (after [`Self::stop`]) and every status is stored.
     pub async fn join(&self) {
-        let executor = self.executor.clone();
-        if tokio::task::spawn_blocking(move || executor.join()).await.is_err() {
+        let (executor, keeper) = (self.executor.clone(), self.keeper.clone());
+        let joined = tokio::task::spawn_blocking(move || {
+            executor.join();
+            if let Some(keeper) = keeper {
+                keeper.join();
+            }
+        });
+        if joined.await.is_err() {
             tracing::error!("the campaign executor panicked");
+        }
+    }
+}
+
+/// The local executor's campaigns among replicas.
+impl Replicated for Campaigns {
+    fn replicas(&self) -> &Replicas {
+        self.registry.store.replicas().expect("kept only on a store that replicas share")
+    }
+
+    fn live(&self) -> Vec<String> {
+        self.registry.live().keys().cloned().collect()
+    }
+
+    fn accepting(&self) -> bool {
+        self.executor.accepting()
+    }
+
+    fn cancel_here(&self, id: &str) {
+        tracing::info!(campaign = id, "cancelled through another replica");
+        if let Err(e) = self.cancel(id) {
+            tracing::error!(campaign = id, error = %e, "cancelling the campaign");
+        }
+    }
+
+    fn lost(&self, id: &str) {
+        if let Some(live) = self.registry.running(id) {
+            tracing::warn!(campaign = id, "another replica holds the campaign now: stopping it here");
+            live.cancel.store(true, Ordering::SeqCst);
+            self.registry.hand_over(id, &live);
+        }
+    }
+
+    fn take_over(&self, Held { id, cancel_requested }: Held) {
+        let store = &self.registry.store;
+        let taken = store.get(&id).map_err(ApiError::from).and_then(|Record { spec, summary, .. }| {
+            if cancel_requested {
+                let summary = Summary { status: Status::Cancelled, message: None, ..summary };
+                return Ok(store.set_status(&summary)?);
+            }
+            self.requeue(&spec, summary).map(drop)
+        });
+        match taken {
+            Ok(()) => {}
+            // Held still: taken over again when the database is back.
+            Err(ApiError::StoreUnavailable(e)) => tracing::warn!(campaign = id, error = %e, "taking the campaign over"),
+            Err(e) => {
+                tracing::error!(campaign = id, error = %e, "taking the campaign over");
+                if let Ok(Record { summary, .. }) = store.get(&id) {
+                    let failed = Summary { status: Status::Failed, message: Some(e.to_string()), ..summary };
+                    store.set_status(&failed).ok();
+                }
+            }
         }
     }
 }

@@ -17,7 +17,9 @@ use ftc::campaign::{
 use super::store::{CampaignStore, Record};
 use crate::jobs::model::{Progress, Status, Summary};
 use crate::jobs::postgres::Database;
-use crate::jobs::store::{count, int, JobStore, Kind, StoreError};
+use crate::jobs::registry::JobStore;
+use crate::jobs::replicas::Replicas;
+use crate::jobs::store::{count, int, Kind, StoreError};
 
 /// The metric channel columns, quoted (`"rms_error_V"`, ...), in the order of [`channels`].
 fn channel_columns() -> Vec<String> {
@@ -28,6 +30,8 @@ fn channel_columns() -> Vec<String> {
 #[derive(Debug)]
 pub struct PgCampaigns {
     db: Arc<Database>,
+    /// The replicas that share it (the campaigns' leases and followers).
+    replicas: Arc<Replicas>,
     /// The campaigns found damaged by this replica (see [`CampaignStore::damaged`]).
     damaged: Mutex<BTreeSet<String>>,
 }
@@ -39,7 +43,7 @@ fn encode(value: &impl serde::Serialize) -> Result<Vec<u8>, StoreError> {
 
 impl PgCampaigns {
     pub fn new(db: Arc<Database>) -> Self {
-        Self { db, damaged: Mutex::default() }
+        Self { replicas: Replicas::new(db.clone(), Kind::Campaign), db, damaged: Mutex::default() }
     }
 
     fn damaged_ids(&self) -> MutexGuard<'_, BTreeSet<String>> {
@@ -92,21 +96,31 @@ async fn insert_case(tx: &mut sqlx::PgConnection, sql: &str, id: &str, case: &Ca
 impl JobStore for PgCampaigns {
     /// The progress is the count of the stored cases.
     fn set_status(&self, summary: &Summary) -> Result<(), StoreError> {
-        let query = sqlx::query("UPDATE campaigns SET status = $2, message = $3 WHERE id = $1")
-            .bind(&summary.id)
-            .bind(summary.status.name())
-            .bind(&summary.message);
-        self.db.update(Kind::Campaign, &summary.id, query)
+        self.replicas.set_status(summary, false)
+    }
+
+    fn replicas(&self) -> Option<&Arc<Replicas>> {
+        Some(&self.replicas)
+    }
+
+    fn ping(&self) -> Result<(), StoreError> {
+        self.db.ping()
     }
 }
 
 impl CampaignStore for PgCampaigns {
     fn insert(&self, id: &str, spec: &CampaignSpec, total: usize, max: usize) -> Result<(), StoreError> {
         let spec = encode(spec)?;
-        let insert = sqlx::query("INSERT INTO campaigns (id, spec, total, status) VALUES ($1, $2, $3, 'queued')")
-            .bind(id)
-            .bind(spec)
-            .bind(int(total));
+        // Held by this replica from the start, where it leases its jobs: no other takes it while it is queued here.
+        let insert = sqlx::query(
+            "INSERT INTO campaigns (id, spec, total, status, owner, lease_until) \
+             VALUES ($1, $2, $3, 'queued', $4, CASE WHEN $4::TEXT IS NULL THEN NULL ELSE now() + make_interval(secs => $5) END)",
+        )
+        .bind(id)
+        .bind(spec)
+        .bind(int(total))
+        .bind(self.replicas.owner())
+        .bind(self.replicas.lease().as_secs_f64());
         self.db.insert(Kind::Campaign, "campaigns", max, insert)
     }
 
@@ -142,9 +156,10 @@ impl CampaignStore for PgCampaigns {
                 }
             }
             if added > 0 {
-                sqlx::query("UPDATE campaigns SET tally = $2 WHERE id = $1")
+                sqlx::query("UPDATE campaigns SET tally = $2, done = $3 WHERE id = $1")
                     .bind(id)
                     .bind(encode(&tally)?)
+                    .bind(int(tally.finished))
                     .execute(&mut *tx)
                     .await?;
             }

@@ -29,8 +29,9 @@ use ftc::campaign::{
 
 use super::store::{CampaignStore, Record};
 use crate::jobs::model::{Progress, Status, Summary};
+use crate::jobs::registry::JobStore;
 use crate::jobs::sqlite::{count, decode, decode_optional, encode, is_damage};
-use crate::jobs::store::{int, JobStore, Kind, StoreError};
+use crate::jobs::store::{int, Kind, StoreError};
 
 /// Name of the database file in the data directory.
 pub const FILE: &str = "campaigns.sqlite";

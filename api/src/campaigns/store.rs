@@ -9,7 +9,8 @@ use std::collections::HashSet;
 use ftc::campaign::{Aggregates, CampaignSpec, CaseOutcome};
 
 use crate::jobs::model::Summary;
-use crate::jobs::store::{JobStore, StoreError};
+use crate::jobs::registry::JobStore;
+use crate::jobs::store::StoreError;
 
 /// A stored campaign.
 #[derive(Debug, Clone)]

@@ -3,13 +3,16 @@
 //! through its published [`model::Summary`] and ended once with a final [`model::Status`].
 //!
 //! - [`model`]: statuses, progress and summaries (and the contract's names for them);
-//! - [`store`]: the one store error and the interface both stores share;
+//! - [`store`]: the one store error;
 //! - [`sqlite`]: what the embedded stores share (opening a file, CBOR columns, counts);
 //! - [`postgres`]: what the PostgreSQL stores share (the pool, the versioned schema);
-//! - [`registry`]: the live jobs (queued or running) and how they end.
+//! - [`replicas`]: several services on one PostgreSQL database (leases, takeover,
+//!   cancels and followers across replicas);
+//! - [`registry`]: the interface both stores share, the live jobs (queued or running) and how they end.
 
 pub mod model;
 pub mod postgres;
 pub mod registry;
+pub mod replicas;
 pub mod sqlite;
 pub mod store;

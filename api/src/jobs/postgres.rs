@@ -18,9 +18,10 @@ use super::store::{count, Kind, StoreError};
 
 /// The schema's versions, oldest first: (version, what it adds, SQL). Never edit one that
 /// was released; add the next.
-pub const MIGRATIONS: [(i64, &str, &str); 2] = [
+pub const MIGRATIONS: [(i64, &str, &str); 3] = [
     (1, "campaigns and their cases", include_str!("migrations/1_campaigns.sql")),
     (2, "benchmark runs", include_str!("migrations/2_benchmarks.sql")),
+    (3, "replicas: leases, cancel requests, announcements", include_str!("migrations/3_replicas.sql")),
 ];
 
 /// The key of the advisory lock under which the schema is migrated and the job counts are
@@ -30,8 +31,22 @@ pub const LOCK: i64 = 0x6674_635f_6a6f_6273; // "ftc_jobs"
 /// Connections each replica keeps at most.
 const CONNECTIONS: u32 = 8;
 
-/// How long a call waits for a connection (then the store answers a backend error).
+/// How long a call waits for a connection (then the store answers that it is unreachable).
 const ACQUIRE: Duration = Duration::from_secs(5);
+
+/// How long [`Database::ping`] waits for an answer.
+const PING: Duration = Duration::from_secs(2);
+
+/// The lease of a replica on its jobs when none is set ([`Database::with_lease`]).
+pub const LEASE: Duration = Duration::from_secs(10);
+
+/// The table of the jobs of `kind`.
+pub fn table(kind: Kind) -> &'static str {
+    match kind {
+        Kind::Campaign => "campaigns",
+        Kind::Benchmark => "benchmarks",
+    }
+}
 
 /// A query with its arguments bound.
 pub type Query<'q> = sqlx::query::Query<'q, sqlx::Postgres, sqlx::postgres::PgArguments>;
@@ -42,6 +57,10 @@ pub struct Database {
     pool: PgPool,
     /// Where it is, for messages (no password).
     name: String,
+    /// This replica's name in the jobs it holds (`owner`): host, process and a random part.
+    replica: String,
+    /// How long this replica's hold on a job lasts unless renewed.
+    lease: Duration,
     /// Drives the pool; `None` only while dropping.
     runtime: Option<tokio::runtime::Runtime>,
 }
@@ -67,9 +86,31 @@ impl Database {
         let pool = runtime
             .block_on(PgPoolOptions::new().max_connections(CONNECTIONS).acquire_timeout(ACQUIRE).connect_with(options))
             .map_err(|e| std::io::Error::other(format!("connecting to the job store {name}: {e}")))?;
-        let database = Self { pool, name, runtime: Some(runtime) };
+        let replica = format!("{}-{}-{}", host(), std::process::id(), &uuid::Uuid::new_v4().simple().to_string()[..8]);
+        let database = Self { pool, name, replica, lease: LEASE, runtime: Some(runtime) };
         database.migrate().map_err(std::io::Error::other)?;
         Ok(database)
+    }
+
+    /// The same database with leases of `lease` (see [`super::replicas`]).
+    pub fn with_lease(mut self, lease: Duration) -> Self {
+        self.lease = lease;
+        self
+    }
+
+    /// This replica's name in the jobs it holds.
+    pub fn replica(&self) -> &str {
+        &self.replica
+    }
+
+    /// How long this replica's hold on a job lasts unless renewed.
+    pub fn lease(&self) -> Duration {
+        self.lease
+    }
+
+    /// Runs `task` on the store's runtime, in the background.
+    pub fn spawn(&self, task: impl Future<Output = ()> + Send + 'static) {
+        self.runtime.as_ref().expect("the runtime lives as long as the store").spawn(task);
     }
 
     /// The pool, for the queries of [`Self::block_on`].
@@ -133,9 +174,12 @@ impl Database {
         Ok(self.block_on(version(&self.pool))?)
     }
 
-    /// Whether the database answers now.
+    /// Whether the database answers now (within a few seconds).
     pub fn ping(&self) -> Result<(), StoreError> {
-        Ok(self.block_on(sqlx::query("SELECT 1").execute(&self.pool)).map(drop)?)
+        match self.block_on(tokio::time::timeout(PING, sqlx::query("SELECT 1").execute(&self.pool))) {
+            Ok(answer) => Ok(answer.map(drop)?),
+            Err(_) => Err(StoreError::Unavailable(format!("{} did not answer within {PING:?}", self.name))),
+        }
     }
 
     /// Applies the migrations the database lacks, in one transaction, under [`LOCK`].
@@ -180,9 +224,34 @@ async fn version<'c>(db: impl sqlx::PgExecutor<'c>) -> Result<i64, sqlx::Error> 
 }
 
 impl From<sqlx::Error> for StoreError {
+    /// The errors of a connection (refused, lost, none free in time, the server shutting
+    /// down: SQLSTATE classes 08 and 57) are [`StoreError::Unavailable`].
     fn from(e: sqlx::Error) -> Self {
-        Self::backend(e)
+        let unreachable = match &e {
+            sqlx::Error::Io(_)
+            | sqlx::Error::Tls(_)
+            | sqlx::Error::PoolTimedOut
+            | sqlx::Error::PoolClosed
+            | sqlx::Error::WorkerCrashed => true,
+            sqlx::Error::Database(db) => db.code().is_some_and(|code| code.starts_with("08") || code.starts_with("57")),
+            _ => false,
+        };
+        if unreachable {
+            Self::Unavailable(e.to_string())
+        } else {
+            Self::backend(e)
+        }
     }
+}
+
+/// The name of this machine, for the replica's name (`HOSTNAME`, else `/etc/hostname`).
+fn host() -> String {
+    std::env::var("HOSTNAME")
+        .ok()
+        .or_else(|| std::fs::read_to_string("/etc/hostname").ok())
+        .map(|h| h.trim().to_owned())
+        .filter(|h| !h.is_empty())
+        .unwrap_or_else(|| "host".to_owned())
 }
 
 impl Drop for Database {

@@ -1,4 +1,5 @@
-//! The live jobs and their store: what the handlers and the runners share. A job is live
+//! The live jobs and their store ([`JobStore`], what every job store does): what the
+//! handlers and the runners share. A job is live
 //! from its creation (or its adoption when the service starts) until it ends; while live,
 //! its progress is recorded through [`Registry::record`], and it ends once, through
 //! [`Registry::end`].
@@ -10,7 +11,26 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use tokio::sync::watch;
 
 use super::model::{Status, Summary};
-use super::store::{JobStore, StoreError};
+use super::replicas::Replicas;
+use super::store::StoreError;
+
+/// What every job store does: keep the status of a job as it changes.
+pub trait JobStore: Send + Sync + std::fmt::Debug {
+    /// Stores the status and message of job `summary.id` (a store that does not count the
+    /// job's progress from its results stores `summary.progress.done` too).
+    fn set_status(&self, summary: &Summary) -> Result<(), StoreError>;
+
+    /// The replicas that share this store, where several processes can ([`Replicas`], on
+    /// PostgreSQL); `None`: this process alone uses it (SQLite).
+    fn replicas(&self) -> Option<&Arc<Replicas>> {
+        None
+    }
+
+    /// Whether the store answers now.
+    fn ping(&self) -> Result<(), StoreError> {
+        Ok(())
+    }
+}
 
 /// A job that is queued or running: what it runs from (`plan`), its cancel flag and its
 /// published summary.
@@ -116,6 +136,25 @@ impl<S: JobStore + ?Sized, P> Registry<S, P> {
             map.remove(id);
         }
         tracing::info!(job = id, status = status.name(), "job stopped");
+    }
+
+    /// Gives job `id` up here without ending it, where the store has replicas: its hold is
+    /// released (as far as the database answers) and it is forgotten here, so that another
+    /// replica, or this one later, takes it over and runs what is missing. False (nothing
+    /// done) on a store of this process alone.
+    pub fn hand_over(&self, id: &str, live: &Arc<LiveJob<P>>) -> bool {
+        let Some(replicas) = self.store.replicas() else {
+            return false;
+        };
+        if let Err(e) = replicas.release(id) {
+            tracing::warn!(job = id, error = %e, "releasing the job (its lease runs out instead)");
+        }
+        let mut map = self.live();
+        if map.get(id).is_some_and(|l| Arc::ptr_eq(l, live)) {
+            map.remove(id);
+        }
+        tracing::info!(job = id, "job handed over to the replicas");
+        true
     }
 
     /// Marks job `id` running in the store and in its summary; false when it has ended (cancelled) already.

@@ -1,7 +1,6 @@
-//! The one error of the job stores, and what every job store does. The HTTP layer maps
-//! [`StoreError`] to its problems (`routes/jobs.rs`).
-
-use super::model::Summary;
+//! The one error of the job stores and its vocabulary (the kinds of job, the stores'
+//! integers); what every job store does is [`super::registry::JobStore`]. The HTTP layer
+//! maps [`StoreError`] to its problems (`routes/jobs.rs`).
 
 /// The kind of a stored job, as its errors name it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -52,9 +51,13 @@ pub enum StoreError {
     /// The stored document or a result of job `id` cannot be read back; the job can still be deleted.
     #[error("{} `{id}` is damaged in the store ({reason}); DELETE /v1/{}/{id} removes it", kind.noun(), kind.collection())]
     Damaged { kind: Kind, id: String, reason: String },
-    /// The storage itself failed (disk, corrupt file, lost connection, ...).
+    /// The storage itself failed (disk, corrupt file, a refused query, ...).
     #[error("job store: {0}")]
     Backend(String),
+    /// The database cannot be reached (connection refused or lost, no connection free in
+    /// time, the server shutting down): worth retrying once it is back.
+    #[error("the job store is unreachable: {0}")]
+    Unavailable(String),
 }
 
 impl StoreError {
@@ -64,6 +67,11 @@ impl StoreError {
 
     pub fn backend(e: impl std::fmt::Display) -> Self {
         Self::Backend(e.to_string())
+    }
+
+    /// Whether the store could not be reached (rather than refusing the operation).
+    pub fn is_unavailable(&self) -> bool {
+        matches!(self, Self::Unavailable(_))
     }
 }
 
@@ -75,11 +83,4 @@ pub fn int(n: usize) -> i64 {
 /// A stored count or index (never negative) as a `usize`.
 pub fn count(n: i64) -> usize {
     usize::try_from(n).unwrap_or(0)
-}
-
-/// What every job store does: keep the status of a job as it changes.
-pub trait JobStore: Send + Sync + std::fmt::Debug {
-    /// Stores the status and message of job `summary.id` (a store that does not count the
-    /// job's progress from its results stores `summary.progress.done` too).
-    fn set_status(&self, summary: &Summary) -> Result<(), StoreError>;
 }

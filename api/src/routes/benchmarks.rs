@@ -16,7 +16,7 @@ use super::jobs::{self, ProgressEvent};
 use crate::benchmarks::model::{BenchmarkDetail, BenchmarkList, BenchmarkRequest, BenchmarkSummary};
 use crate::error::{ApiError, Problem};
 use crate::extract;
-use crate::openapi::{BodyProblems, NotFoundProblem, PagingProblem, UnauthorizedProblem};
+use crate::openapi::{BodyProblems, NotFoundProblem, PagingProblem, StoreProblem, UnauthorizedProblem};
 use crate::params::{Paging, Params};
 use crate::state::AppState;
 
@@ -52,6 +52,7 @@ impl FromRequest<AppState> for BenchmarkJson {
     tag = "benchmarks",
     request_body(content = BenchmarkRequest, content_type = "application/json"),
     responses(
+        StoreProblem,
         (status = 202, description = "Stored and queued", body = BenchmarkSummary,
             headers(("Location" = String, description = "The run: `/v1/benchmarks/{id}`"))),
         BodyProblems,
@@ -74,6 +75,7 @@ pub async fn create(
     tag = "benchmarks",
     params(("id" = String, Path, description = "Benchmark run id")),
     responses(
+        StoreProblem,
         (status = 200, description = "The run", body = BenchmarkDetail),
         NotFoundProblem,
     )
@@ -90,6 +92,7 @@ pub async fn get(State(state): State<AppState>, Path(id): Path<String>) -> Resul
     tag = "benchmarks",
     params(Paging),
     responses(
+        StoreProblem,
         (status = 200, description = "One page of the stored runs", body = BenchmarkList),
         PagingProblem,
     )
@@ -112,6 +115,7 @@ pub async fn list(
     tag = "benchmarks",
     params(("id" = String, Path, description = "Benchmark run id")),
     responses(
+        StoreProblem,
         (status = 200, description = "`event: progress` / `event: end` with a BenchmarkSummary as `data`", content_type = "text/event-stream", body = ProgressEvent),
         NotFoundProblem,
     )
@@ -135,6 +139,7 @@ pub async fn events(
     tag = "benchmarks",
     params(("id" = String, Path, description = "Benchmark run id")),
     responses(
+        StoreProblem,
         (status = 202, description = "Cancelling; the summary at the time of the request", body = BenchmarkSummary),
         (status = 204, description = "The stopped run and its report are removed"),
         NotFoundProblem,

@@ -22,7 +22,7 @@ use crate::campaigns::model::{CampaignDetail, CampaignList, CampaignSummary};
 use crate::encode;
 use crate::error::{ApiError, Problem};
 use crate::extract::{self, ResultFormat};
-use crate::openapi::{ArrowStream, BodyProblems, NotFoundProblem, PagingProblem, UnauthorizedProblem};
+use crate::openapi::{ArrowStream, BodyProblems, NotFoundProblem, PagingProblem, StoreProblem, UnauthorizedProblem};
 use crate::params::{Paging, Params};
 use crate::state::AppState;
 
@@ -59,6 +59,7 @@ impl FromRequest<AppState> for CampaignJson {
     tag = "campaigns",
     request_body(content = CampaignSpec, content_type = "application/json"),
     responses(
+        StoreProblem,
         (status = 202, description = "Stored and queued", body = CampaignSummary,
             headers(("Location" = String, description = "The campaign: `/v1/campaigns/{id}`"))),
         BodyProblems,
@@ -78,6 +79,7 @@ pub async fn create(State(state): State<AppState>, CampaignJson(spec): CampaignJ
     tag = "campaigns",
     params(Paging),
     responses(
+        StoreProblem,
         (status = 200, description = "One page of the stored campaigns", body = CampaignList),
         PagingProblem,
     )
@@ -100,6 +102,7 @@ pub async fn list(
     tag = "campaigns",
     params(("id" = String, Path, description = "Campaign id"), Paging),
     responses(
+        StoreProblem,
         (status = 200, description = "The campaign", content(
             (CampaignDetail = "application/json"),
             (String = "text/csv", example = "\"index\",\"status\",\"success\",...\n0,completed,true,...\n"),
@@ -164,6 +167,7 @@ pub async fn get(
     tag = "campaigns",
     params(("id" = String, Path, description = "Campaign id")),
     responses(
+        StoreProblem,
         (status = 200, description = "`event: progress` / `event: end` with a CampaignSummary as `data`", content_type = "text/event-stream", body = ProgressEvent),
         NotFoundProblem,
     )
@@ -187,6 +191,7 @@ pub async fn events(
     tag = "campaigns",
     params(("id" = String, Path, description = "Campaign id")),
     responses(
+        StoreProblem,
         (status = 202, description = "Cancelling; the summary at the time of the request", body = CampaignSummary),
         (status = 204, description = "The stopped campaign and its cases are removed"),
         NotFoundProblem,
@@ -207,6 +212,7 @@ pub async fn cancel(State(state): State<AppState>, Path(id): Path<String>) -> Re
     tag = "campaigns",
     params(("id" = String, Path, description = "Campaign id")),
     responses(
+        StoreProblem,
         (status = 202, description = "Queued again", body = CampaignSummary,
             headers(("Location" = String, description = "The campaign: `/v1/campaigns/{id}`"))),
         (status = 409, description = "The campaign is queued or running, or every case has finished", body = Problem, content_type = "application/problem+json"),
@@ -238,6 +244,7 @@ pub struct CampaignPlotParams {
     tag = "figures",
     params(("id" = String, Path, description = "Campaign id"), CampaignPlotParams),
     responses(
+        StoreProblem,
         (status = 200, description = "The figure", content_type = "image/svg+xml", body = String),
         (status = 422, description = "Unknown metric, no parameter to plot against, or no finished case with a numeric value of it", body = Problem, content_type = "application/problem+json"),
         NotFoundProblem,

@@ -26,6 +26,7 @@ impl From<StoreError> for ApiError {
             StoreError::Full { max, .. } => Self::Limit { field: None, detail: e.to_string(), limit: max as u64 },
             StoreError::Damaged { .. } => Self::Damaged(e.to_string()),
             StoreError::Backend(_) => Self::Internal(e.to_string()),
+            StoreError::Unavailable(_) => Self::StoreUnavailable(e.to_string()),
         }
     }
 }

@@ -21,6 +21,7 @@ mod simulations;
 pub fn router() -> OpenApiRouter<AppState> {
     OpenApiRouter::new()
         .routes(routes!(health::health))
+        .routes(routes!(health::ready))
         .routes(routes!(presets::list))
         .routes(routes!(presets::get))
         .routes(routes!(channels::list))

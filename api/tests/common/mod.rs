@@ -192,6 +192,22 @@ pub async fn create(server: &Server, spec: &str) -> String {
     id
 }
 
+/// POSTs campaign `spec` to the service at `base` with `client` and returns its id (for
+/// the benches, which time their own requests).
+pub async fn post_campaign(client: &reqwest::Client, base: &str, spec: &str) -> String {
+    let created: Value = client
+        .post(format!("{base}/v1/campaigns"))
+        .header("content-type", "application/json")
+        .body(spec.to_owned())
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    created["id"].as_str().expect("created").to_owned()
+}
+
 /// `GET /v1/campaigns/{id}` as CSV.
 pub async fn campaign_csv(server: &Server, id: &str) -> Response {
     server.client.get(server.url(&format!("/v1/campaigns/{id}"))).header("accept", "text/csv").send().await.unwrap()

@@ -147,6 +147,10 @@ impl Executor for FleetExecutor {
         });
     }
 
+    fn accepting(&self) -> bool {
+        !*self.inner.stop.borrow()
+    }
+
     fn health(&self) -> ExecutorHealth {
         ExecutorHealth {
             executor: "nats",
