@@ -109,17 +109,7 @@ async fn main() {
     let server = Server::start(fleet_config(&url, dir.path(), 256)).await;
     let base = server.base.clone();
     let spec = campaign(n, 0.001);
-    let created: Value = client
-        .post(format!("{base}/v1/campaigns"))
-        .header("content-type", "application/json")
-        .body(spec.clone())
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
-    let id = created["id"].as_str().unwrap().to_owned();
+    let id = common::post_campaign(&client, &base, &spec).await;
     let plan =
         CampaignPlan::within(&serde_json::from_str(&spec).unwrap(), ftc_api::campaigns::fleet::UNLIMITED).unwrap();
     let rows: Vec<bytes::Bytes> = (0..n).map(|i| ftc_api::campaigns::fleet::to_cbor(&run_case(&plan, i))).collect();
