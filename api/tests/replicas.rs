@@ -4,7 +4,8 @@
 //! campaign to another, which finishes it with every case once (the detail and the CSV
 //! equal a single process's run on SQLite); the database stopped in the middle of a
 //! campaign makes the replica answer 503 until it is back, and the campaign still ends
-//! as it would have.
+//! as it would have; with a worker fleet, every replica ingests and the campaign's cases
+//! are counted once.
 
 mod common;
 
@@ -14,7 +15,7 @@ use std::time::{Duration, Instant};
 use reqwest::StatusCode;
 use serde_json::Value;
 
-use common::fleet::{ftc_api, listening};
+use common::fleet::{ftc_api, listening, Nats, Worker};
 use common::postgres::Cluster;
 use common::{campaign, campaign_csv, create, events, kind, problem, progress_done, wait_for, Server};
 
@@ -35,8 +36,14 @@ struct Replica {
 
 impl Replica {
     fn start(url: &str) -> Self {
+        Self::start_with(url, &[])
+    }
+
+    /// With more options (`--nats ...`).
+    fn start_with(url: &str, options: &[&str]) -> Self {
         let mut child = ftc_api()
             .args(["--addr", "127.0.0.1:0", "--store", url, "--lease", LEASE, "--workers", "1"])
+            .args(options)
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
             .spawn()
@@ -221,4 +228,47 @@ async fn a_benchmark_run_is_followed_and_cancelled_through_another_replica() {
     assert_eq!((&stopped["status"], &stopped["report"]), (&Value::from("cancelled"), &Value::Null), "{stopped}");
     assert!(stopped["progress"]["done"].as_u64().unwrap() < 51, "{stopped}");
     assert_eq!(run(&b.server, &id).await, stopped, "the same run through either replica");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn with_a_fleet_every_replica_ingests_and_a_campaign_is_counted_once() {
+    let Some(cluster) = Cluster::start() else { return };
+    let url = cluster.database("fleet");
+    let expected = alone(LONG).await;
+    let nats = Nats::start();
+    let fleet = ["--nats", &nats.url(), "--nats-ack-wait", "2", "--nats-batch", "8"];
+    let (a, b) = (Replica::start_with(&url, &fleet), Replica::start_with(&url, &fleet));
+    let _workers = [Worker::start(&nats.url(), 1), Worker::start(&nats.url(), 1)];
+
+    // Posted to A, followed through B (which A's campaign reaches only through the store)
+    // and through A; both end with every case.
+    let id = create(&a.server, LONG).await;
+    let followers = [&b, &a].map(|replica| {
+        let (follower, path) = (Server::at(replica.server.base.clone()), format!("/v1/campaigns/{id}/events"));
+        tokio::spawn(async move { events(&follower, &path).await })
+    });
+    until_status(&b.server, &id, "completed").await;
+    for followed in followers {
+        let events = followed.await.unwrap();
+        let (last, summary) = events.last().unwrap();
+        assert_eq!((last.as_str(), &summary["status"]), ("end", &Value::from("completed")), "{events:?}");
+        assert_eq!(summary["progress"]["done"], 300, "{summary}");
+    }
+    assert_eq!(outcome(&b.server, &id).await, expected, "every case once: the detail and CSV of one process");
+    assert_eq!(outcome(&a.server, &id).await, expected);
+
+    // Posted to A, cancelled through B.
+    let id = create(&a.server, LONG).await;
+    wait_for(&a.server, &id, |c| done(c) >= 10).await;
+    let cancelled = b.server.client.delete(b.server.url(&format!("/v1/campaigns/{id}"))).send().await.unwrap();
+    assert_eq!(cancelled.status(), StatusCode::ACCEPTED);
+    let stopped = until_status(&a.server, &id, "cancelled").await;
+    assert!(done(&stopped) < 300, "{}", stopped["progress"]);
+    tokio::time::sleep(Duration::from_secs(3)).await;
+    assert_eq!(
+        campaign(&a.server, &id).await,
+        campaign(&b.server, &id).await,
+        "cancelled on both, nothing stored after"
+    );
+    assert_eq!(campaign(&b.server, &id).await["status"], "cancelled");
 }

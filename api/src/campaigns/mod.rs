@@ -247,16 +247,25 @@ impl Campaigns {
 
     /// Cancels campaign `id` when it is queued or running (`Some`: its summary; the cases
     /// running finish, no new one starts; one that another replica runs is cancelled by it
-    /// within a quarter lease), or removes a stopped one with its cases (`None`).
+    /// within a quarter lease, one that a fleet runs by this replica), or removes a stopped
+    /// one with its cases (`None`).
     pub fn cancel(&self, id: &str) -> Result<Option<Summary>, ApiError> {
-        let Some(live) = self.registry.running(id) else {
-            if let Some(replicas) = self.registry.store.replicas() {
-                if replicas.request_cancel(id)? {
-                    return Ok(Some(self.registry.store.get(id)?.summary));
-                }
+        let store = &self.registry.store;
+        let live = match (self.registry.running(id), store.replicas()) {
+            (Some(live), _) => live,
+            // Held by the replica that runs it, which cancels it at its next renewal.
+            (None, Some(replicas)) if self.keeper.is_some() && replicas.request_cancel(id)? => {
+                return Ok(Some(store.get(id)?.summary));
             }
-            self.registry.store.delete(id)?;
-            return Ok(None);
+            // A fleet runs it: any replica cancels it, through a live copy here.
+            (None, Some(_)) if self.keeper.is_none() && !store.get(id)?.summary.status.is_final() => self
+                .registry
+                .adopt(store.get(id)?, fleet::UNLIMITED)
+                .map_err(|s| ApiError::Internal(format!("{s:?}")))?,
+            (None, _) => {
+                store.delete(id)?;
+                return Ok(None);
+            }
         };
         live.cancel.store(true, Ordering::SeqCst);
         if live.claim() {

@@ -14,7 +14,7 @@ use serde::Deserialize;
 use tokio::sync::watch;
 use tokio::task::JoinHandle;
 
-use ftc::campaign::{CampaignPlan, CaseOutcome, CaseStatus};
+use ftc::campaign::{CaseOutcome, CaseStatus};
 
 use super::{
     campaign_of, cancel_subject, failure_subject, from_cbor, max_deliveries_advisory, to_cbor, work_subject, Batch,
@@ -23,7 +23,7 @@ use super::{
 use crate::campaigns::executor::{Executor, ExecutorHealth, Job};
 use crate::campaigns::registry::{LiveCampaign, Registry};
 use crate::campaigns::store::Record;
-use crate::jobs::model::{Status, Summary};
+use crate::jobs::model::Status;
 use crate::jobs::store::StoreError;
 use crate::sync::lock;
 
@@ -92,22 +92,23 @@ impl Executor for FleetExecutor {
 
     /// The fleet runs on while the service is away: take its campaigns back as live, send
     /// the cases of a campaign whose batches were not all published, then start ingesting
-    /// (only then: the results of a campaign that is not live are dropped).
+    /// (only then: the results of a campaign that is not live are dropped). On a store that
+    /// replicas share, every replica ingests every campaign's results and follows the
+    /// store for what the others store and end ([`Coordinator::follow_the_store`]).
     fn adopt(&self, records: Vec<Record>) {
-        for Record { spec, summary, dispatched } in records {
-            let id = summary.id.clone();
-            let plan = match CampaignPlan::within(&spec, UNLIMITED) {
-                Ok(plan) => Arc::new(plan),
-                Err(e) => {
-                    let failed = Summary { status: Status::Failed, message: Some(e.to_string()), ..summary };
+        for record in records {
+            let (id, dispatched) = (record.summary.id.clone(), record.dispatched);
+            let live = match self.inner.registry.adopt(record, UNLIMITED) {
+                Ok(live) => live,
+                Err(failed) => {
                     let _ = self.inner.registry.store.set_status(&failed);
                     continue;
                 }
             };
-            let (done, total) = (summary.progress.done, summary.progress.total);
-            let live = Arc::new(LiveCampaign::new(plan, summary));
-            live.claim();
-            self.inner.registry.live().insert(id.clone(), live.clone());
+            let (done, total) = {
+                let p = live.progress.borrow().progress;
+                (p.done, p.total)
+            };
             if done == total {
                 self.inner.complete(&id, &live);
             } else if !dispatched {
@@ -116,6 +117,9 @@ impl Executor for FleetExecutor {
                 let indices = (0..total).filter(|i| !finished.contains(i)).collect();
                 self.spawn(self.inner.clone().dispatch(Job { id, indices, live }, true));
             }
+        }
+        if self.inner.registry.store.replicas().is_some() {
+            self.spawn(self.inner.clone().follow_the_store());
         }
         self.spawn(self.inner.clone().ingest());
         self.spawn(self.inner.clone().watch_failures());
@@ -308,7 +312,12 @@ impl Coordinator {
     ) -> Result<(), StoreError> {
         let coordinator = self.clone();
         self.blocking(move |registry| {
-            let done = registry.record_cases(&id, &live, &cases)?;
+            let mut done = registry.record_cases(&id, &live, &cases)?;
+            if registry.store.replicas().is_some() {
+                // The other replicas store cases of it too: the count is the store's.
+                done = done.max(registry.store.get(&id)?.summary.progress.done);
+                live.progress.send_if_modified(|s| std::mem::replace(&mut s.progress.done, done) != done);
+            }
             if done == live.progress.borrow().progress.total
                 && registry.running(&id).is_some_and(|l| Arc::ptr_eq(&l, &live))
             {
@@ -317,6 +326,56 @@ impl Coordinator {
             Ok(())
         })
         .await
+    }
+
+    /// The live campaign `id`, or, on a store that replicas share, the stored one as live
+    /// here when it is queued or running (another replica created or took it).
+    async fn live_or_stored(self: &Arc<Self>, id: &str) -> Option<Arc<LiveCampaign>> {
+        if let Some(live) = self.registry.running(id) {
+            return Some(live);
+        }
+        self.registry.store.replicas()?;
+        let id = id.to_owned();
+        let adopted = self.blocking(move |registry| {
+            let record = registry.store.get(&id)?;
+            if record.summary.status.is_final() {
+                return Ok(None);
+            }
+            tracing::info!(campaign = id, "ingesting the results of a campaign another replica created");
+            Ok(registry.adopt(record, UNLIMITED).ok())
+        });
+        adopted.await.ok().flatten()
+    }
+
+    /// With replicas: every second, the live campaigns here take the progress the others
+    /// stored, and those another replica ended are forgotten here with their final summary.
+    async fn follow_the_store(self: Arc<Self>) {
+        let mut stop = self.stop.subscribe();
+        let mut every = tokio::time::interval(Duration::from_secs(1));
+        loop {
+            tokio::select! {
+                _ = stop.changed() => return,
+                _ = every.tick() => {}
+            }
+            let followed = self.blocking(|registry| {
+                let live: Vec<_> = registry.live().iter().map(|(id, l)| (id.clone(), l.clone())).collect();
+                for (id, live) in live {
+                    let stored = registry.store.get(&id)?.summary;
+                    if stored.status.is_final() {
+                        registry.settle(&live, stored);
+                    } else {
+                        let done = stored.progress.done;
+                        live.progress.send_if_modified(|s| {
+                            done > s.progress.done && std::mem::replace(&mut s.progress.done, done) != done
+                        });
+                    }
+                }
+                Ok(())
+            });
+            if let Err(e) = followed.await {
+                tracing::debug!(error = %e, "following the store");
+            }
+        }
     }
 
     /// Pulls the finished cases, stores those of live campaigns in chunks, then acknowledges
@@ -369,7 +428,7 @@ impl Coordinator {
         }
         for (id, cases) in by_campaign {
             // Results of a campaign that is not live (cancelled, removed) are dropped.
-            let Some(live) = self.registry.running(id) else { continue };
+            let Some(live) = self.live_or_stored(id).await else { continue };
             let total = live.progress.borrow().progress.total;
             let cases: Vec<CaseOutcome> = cases.into_iter().filter(|c| c.index < total).collect();
             if let Err(e) = self.record_cases(id.to_owned(), live, cases).await {
