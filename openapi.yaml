@@ -1893,7 +1893,8 @@ components:
         fdi:
           $ref: '#/components/schemas/FdiRule'
           description: |-
-            The fault detection and isolation rule on sigma^ ([`crate::fdi`]); it only flags,
+            The fault detection and isolation rule on sigma^ (docs/designs.md, Fault detection
+            and isolation); it only flags,
             the loop does not depend on it.
           default:
             hysteresis: 0.08
@@ -1903,8 +1904,8 @@ components:
           type: boolean
           description: |-
             Bound the reference models' commands to what the aircraft delivers with the
-            estimated effectiveness and the command limits ([`crate::governor`]; not in the
-            paper): signals `r_gov_*`, metrics `mission_error`.
+            estimated effectiveness and the command limits (docs/designs.md, The reference
+            governor; not in the paper): signals `r_gov_*`, metrics `mission_error`.
           default: false
       additionalProperties: false
     Health:
@@ -1998,7 +1999,7 @@ components:
         fdi:
           $ref: '#/components/schemas/Fdi'
           description: |-
-            Fault detection and isolation ([`crate::fdi`]): each fault onset, whether and when
+            Fault detection and isolation (the rule of `gains.fdi`): each fault onset, whether and when
             its flag was raised, and the flags raised on healthy actuators.
         mission_error:
           oneOf:
@@ -2993,7 +2994,7 @@ components:
           mu_max:
             type: number
             format: double
-            description: Largest commanded bank angle mu_max (rad); not in Table 1, see [`MU_MAX`].
+            description: Largest commanded bank angle mu_max (rad); not in Table 1 (160 deg by default).
             default: 2.792526803190927
           saturate:
             type: boolean
@@ -3204,7 +3205,9 @@ components:
           example: ready
     Recovery:
       type: object
-      description: How long the tracking took to return to [`RECOVERY_BAND`] after a fault onset.
+      description: |-
+        How long the tracking took to return to the recovery band (|e| within 1 m/s, 0.05 deg
+        and 0.1 deg on the three tracked states: `RECOVERY_BAND`) after a fault onset.
       required:
       - fault_at
       properties:
@@ -3323,7 +3326,7 @@ components:
           description: Spacing of the output samples (s); metrics always use every step (time-weighted).
         plant:
           $ref: '#/components/schemas/Plant'
-          description: 'The plant ([`crate::plants`]): the UAV''s parameters, or a built-in plant by name.'
+          description: 'The plant (docs/plants.md): the UAV''s parameters, or a built-in plant by name.'
         initial:
           $ref: '#/components/schemas/PerState_f64'
           description: Initial plant state x(0) (m/s, rad).
@@ -3346,10 +3349,10 @@ components:
           description: Noise and bias on the measured state (none by default).
         actuator_faults:
           $ref: '#/components/schemas/PerActuator_ActuatorFault'
-          description: Stuck actuators and actuator biases ([`crate::faults`]; none by default).
+          description: Stuck actuators and actuator biases (docs/designs.md; none by default).
         sensor_faults:
           $ref: '#/components/schemas/PerState_SensorFault'
-          description: Biases on what the controller measures ([`crate::faults`]; none by default).
+          description: Biases on what the controller measures (docs/designs.md; none by default).
       additionalProperties: false
     ScenarioDocument:
       type: object
@@ -3405,7 +3408,7 @@ components:
           description: Spacing of the output samples (s); metrics always use every step (time-weighted).
         plant:
           $ref: '#/components/schemas/Plant'
-          description: 'The plant ([`crate::plants`]): the UAV''s parameters, or a built-in plant by name.'
+          description: 'The plant (docs/plants.md): the UAV''s parameters, or a built-in plant by name.'
         initial:
           $ref: '#/components/schemas/PerState_f64Document'
         reference:
@@ -3564,7 +3567,7 @@ components:
           description: 'Steps of the integration (sampled mode: the communication steps).'
     Sine:
       type: object
-      description: Parameters of a [`Signal::Sine`].
+      description: 'Parameters of a sine signal (`{"sine": {...}}`).'
       required:
       - amplitude
       - omega

@@ -77,3 +77,35 @@ fn every_reference_of_the_document_resolves() {
         assert!(!components.contains_key(bare), "a component {bare} without its value type");
     }
 }
+
+/// The descriptions of `value` and everything in it, with their JSON Pointers.
+fn descriptions<'a>(value: &'a Value, at: String, found: &mut Vec<(String, &'a str)>) {
+    match value {
+        Value::Object(map) => {
+            for (key, item) in map {
+                match (key.as_str(), item) {
+                    ("description", Value::String(text)) => found.push((at.clone(), text)),
+                    _ => descriptions(item, format!("{at}/{}", key.replace('~', "~0").replace('/', "~1")), found),
+                }
+            }
+        }
+        Value::Array(items) => {
+            for (i, item) in items.iter().enumerate() {
+                descriptions(item, format!("{at}/{i}"), found);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// The doc comments the contract is made of read as prose there: no Rust intra-doc link
+/// (`[`crate::fdi`]`, `[`MU_MAX`]`), which a reader of the contract cannot follow.
+#[test]
+fn no_description_carries_a_rust_doc_link() {
+    let document = serde_json::to_value(ftc_api::openapi()).unwrap();
+    let mut found = Vec::new();
+    descriptions(&document, String::new(), &mut found);
+    assert!(found.len() > 300, "the document's descriptions: {}", found.len());
+    let links: Vec<_> = found.iter().filter(|(_, text)| text.contains("[`")).collect();
+    assert!(links.is_empty(), "descriptions with a Rust doc link: {links:#?}");
+}

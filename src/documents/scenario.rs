@@ -98,7 +98,7 @@ pub struct Scenario {
     pub comm_step: f64,
     /// Spacing of the output samples (s); metrics always use every step (time-weighted).
     pub output_interval: f64,
-    /// The plant ([`crate::plants`]): the UAV's parameters, or a built-in plant by name.
+    /// The plant (docs/plants.md): the UAV's parameters, or a built-in plant by name.
     pub plant: BuiltIn,
     /// Initial plant state x(0) (m/s, rad).
     pub initial: PerState<f64>,
@@ -114,11 +114,11 @@ pub struct Scenario {
     /// Noise and bias on the measured state (none by default).
     #[serde(default)]
     pub noise: Noise,
-    /// Stuck actuators and actuator biases ([`crate::faults`]; none by default).
+    /// Stuck actuators and actuator biases (docs/designs.md; none by default).
     #[serde(default)]
     #[cfg_attr(feature = "openapi", schema(value_type = PerActuator<crate::faults::ActuatorFault>))]
     pub actuator_faults: ActuatorFaults,
-    /// Biases on what the controller measures ([`crate::faults`]; none by default).
+    /// Biases on what the controller measures (docs/designs.md; none by default).
     #[serde(default)]
     #[cfg_attr(feature = "openapi", schema(value_type = PerState<crate::faults::SensorFault>))]
     pub sensor_faults: SensorFaults,

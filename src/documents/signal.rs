@@ -24,7 +24,7 @@ pub enum Signal {
     Sum(Vec<Signal>),
 }
 
-/// Parameters of a [`Signal::Sine`].
+/// Parameters of a sine signal (`{"sine": {...}}`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]

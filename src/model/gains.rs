@@ -63,12 +63,13 @@ pub struct Gains {
     /// `u_n` (eq. 19) instead of `u`, so that measurement noise, to which `u` reacts at once,
     /// does not bias sigma^ (not in the paper).
     pub filtered_regressor: bool,
-    /// The fault detection and isolation rule on sigma^ ([`crate::fdi`]); it only flags,
+    /// The fault detection and isolation rule on sigma^ (docs/designs.md, Fault detection
+    /// and isolation); it only flags,
     /// the loop does not depend on it.
     pub fdi: FdiRule,
     /// Bound the reference models' commands to what the aircraft delivers with the
-    /// estimated effectiveness and the command limits ([`crate::governor`]; not in the
-    /// paper): signals `r_gov_*`, metrics `mission_error`.
+    /// estimated effectiveness and the command limits (docs/designs.md, The reference
+    /// governor; not in the paper): signals `r_gov_*`, metrics `mission_error`.
     pub governor: bool,
 }
 

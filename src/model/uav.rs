@@ -49,7 +49,7 @@ pub struct UavParams {
     pub t_max: f64,
     /// Maximum load factor n_max.
     pub n_max: f64,
-    /// Largest commanded bank angle mu_max (rad); not in Table 1, see [`MU_MAX`].
+    /// Largest commanded bank angle mu_max (rad); not in Table 1 (160 deg by default).
     pub mu_max: f64,
     /// Clamp commanded thrust to [0, T_max], load factor to [-n_max, n_max] and bank angle
     /// to [-mu_max, mu_max] at the actuator.

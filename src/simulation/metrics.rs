@@ -47,7 +47,7 @@ pub struct Metrics {
     /// when |e| was back within the band (1 m/s in V, 0.05 deg in gamma, 0.1 deg in chi)
     /// on every channel for good.
     pub recovery: Vec<Recovery>,
-    /// Fault detection and isolation ([`crate::fdi`]): each fault onset, whether and when
+    /// Fault detection and isolation (the rule of `gains.fdi`): each fault onset, whether and when
     /// its flag was raised, and the flags raised on healthy actuators.
     #[serde(default)]
     pub fdi: Fdi,
@@ -243,7 +243,8 @@ impl FdiTracker {
 /// 1 m/s in V, 0.05 deg in gamma, 0.1 deg in chi.
 pub const RECOVERY_BAND: [f64; 3] = [1.0, 0.05 * std::f64::consts::PI / 180.0, 0.1 * std::f64::consts::PI / 180.0];
 
-/// How long the tracking took to return to [`RECOVERY_BAND`] after a fault onset.
+/// How long the tracking took to return to the recovery band (|e| within 1 m/s, 0.05 deg
+/// and 0.1 deg on the three tracked states: `RECOVERY_BAND`) after a fault onset.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct Recovery {
