@@ -94,7 +94,7 @@ impl Executor for FleetExecutor {
     /// the cases of a campaign whose batches were not all published, then start ingesting
     /// (only then: the results of a campaign that is not live are dropped). On a store that
     /// replicas share, every replica ingests every campaign's results and follows the
-    /// store for what the others store and end ([`Coordinator::follow_the_store`]).
+    /// store for what the others store and end (`Coordinator::follow_the_store`).
     fn adopt(&self, records: Vec<Record>) {
         for record in records {
             let (id, dispatched) = (record.summary.id.clone(), record.dispatched);
