@@ -68,8 +68,11 @@ def test_progress_line_without_tqdm(capsys, monkeypatch):
 
 
 def test_ctrl_c_stops_the_campaign_and_returns_what_was_flown():
-    # 2000 short cases (a few ms each): seconds of work, interrupted after 0.3 s.
-    spec = {"scenario": {"duration": 2}, "variations": [{"path": "/gains/zeta", "uniform": [40, 60]}], "samples": 2000}
+    # 2000 cases of 10 s of flight (about 10 ms each): more than ten seconds of work on two
+    # threads, so that the interrupt after 0.3 s lands well inside it however loaded the
+    # machine (with 2 s cases, a few ms each, one loaded run flew all 2000 before the
+    # interrupt was answered).
+    spec = {"scenario": {"duration": 10}, "variations": [{"path": "/gains/zeta", "uniform": [40, 60]}], "samples": 2000}
     sent = {}
 
     def interrupt():
