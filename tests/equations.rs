@@ -1,11 +1,14 @@
 //! A plant from equations (`docs/plants.md`, "A plant from equations"): the UAV written as
 //! equations (`plants/uav.json`) against the native plant (`f`, `df/du`, `df/dsigma` at many
-//! points and along the paper's run, and the paper's closed loop flown with each), and the
-//! rejection of bad documents with the JSON Pointer of the offending field.
+//! points and along the paper's run, and the paper's closed loop flown with each), the
+//! quadrotor written as equations (`plants/quadrotor.json`) against the native quadrotor
+//! (at many points and along its preset's run), and the rejection of bad documents with
+//! the JSON Pointer of the offending field.
 
 use ftc::equations::EquationPlant;
 use ftc::plant::{NonAffinePlant, Plant};
 use ftc::plant_document::PlantDocument;
+use ftc::quadrotor::{Quadrotor, QuadrotorParams};
 use ftc::uav::{Uav, UavParams};
 use ftc::{simulate, Scenario};
 use nalgebra::{Matrix3, Vector3};
@@ -175,6 +178,97 @@ fn the_paper_closed_loop_with_the_uav_as_equations_is_the_native_one() {
     assert!(plant <= 1e-13, "plant state: {plant:e}");
     assert!(all <= 1e-11, "closed-loop state: {all:e}");
     assert!(ulp_all > 1e-12, "one ulp moves the loop by {ulp_all:e}");
+}
+
+/// `plants/quadrotor.json`, compiled.
+fn quadrotor_equations() -> EquationPlant<3> {
+    compile(serde_json::from_str(include_str!("../plants/quadrotor.json")).unwrap()).unwrap()
+}
+
+/// The largest difference of the quadrotor as equations from the native one at `(x, u, s)`:
+/// of `f` relative to the size of its terms, of both Jacobians entrywise relative.
+fn quadrotor_difference(
+    eq: &EquationPlant<3>,
+    native: &Quadrotor,
+    x: &Vector3<f64>,
+    u: &Vector3<f64>,
+    s: &Vector3<f64>,
+) -> f64 {
+    let p = QuadrotorParams::default();
+    let thrust = (s[0] * u[0] / p.mass).abs();
+    let scale = Vector3::new(
+        thrust + x[0].abs() * p.k_xy / p.mass,
+        thrust + x[1].abs() * p.k_xy / p.mass,
+        thrust + x[2].abs() * p.k_z / p.mass + p.g,
+    );
+    let (f_eq, fd_eq) = eq.f_and_jacobian_u(x, u, s);
+    let (f_nat, fd_nat) = native.f_and_jacobian_u(x, u, s);
+    let (_, g1_eq) = eq.f_and_jacobian_sigma(x, u, s);
+    let (_, g1_nat) = native.f_and_jacobian_sigma(x, u, s);
+    let mut worst: f64 = (0..3).map(|k| (f_eq[k] - f_nat[k]).abs() / scale[k]).fold(0.0, f64::max);
+    for (a, b) in [(&fd_eq, &fd_nat), (&g1_eq, &g1_nat)] {
+        for (p, q) in a.iter().zip(b.iter()) {
+            if p != q {
+                worst = worst.max((p - q).abs() / q.abs().max(p.abs()));
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn quadrotor_as_equations_matches_the_native_plant_at_random_points_and_along_its_run() {
+    let eq = quadrotor_equations();
+    let native = Quadrotor::new(QuadrotorParams::default());
+    let t_max = QuadrotorParams::default().t_max;
+    let mut rng = ChaCha8Rng::seed_from_u64(28);
+    let mut worst: f64 = 0.0;
+    for _ in 0..20_000 {
+        let x = Vector3::new(rng.random_range(-5.0..5.0), rng.random_range(-5.0..5.0), rng.random_range(-3.0..3.0));
+        let u = Vector3::new(rng.random_range(0.0..t_max), rng.random_range(-0.5..0.5), rng.random_range(-0.5..0.5));
+        let s = Vector3::new(rng.random_range(0.2..1.2), rng.random_range(0.2..1.2), rng.random_range(0.2..1.2));
+        worst = worst.max(quadrotor_difference(&eq, &native, &x, &u, &s));
+    }
+    println!("quadrotor: largest relative difference at 20,000 random points: {worst:e}");
+    assert!(worst <= 1e-12, "largest relative difference at random points {worst:e}");
+
+    // Along the quadrotor preset's run (its faults, commands and estimates).
+    let run = simulate(&Scenario::preset("quadrotor").unwrap());
+    let col = |name: &str| run.signal(name).unwrap();
+    let at = |names: [&str; 3], i: usize| Vector3::new(col(names[0])[i], col(names[1])[i], col(names[2])[i]);
+    let mut along: f64 = 0.0;
+    for i in 0..run.time.len() {
+        let (x, u) = (at(["v_x", "v_y", "v_z"], i), at(["T", "phi", "theta"], i));
+        for s in
+            [at(["sigma_T", "sigma_phi", "sigma_theta"], i), at(["sigma_hat_T", "sigma_hat_phi", "sigma_hat_theta"], i)]
+        {
+            along = along.max(quadrotor_difference(&eq, &native, &x, &u, &s));
+        }
+    }
+    println!("quadrotor: largest relative difference along its preset's run ({} samples): {along:e}", run.time.len());
+    assert!(along <= 1e-12, "largest relative difference along the run {along:e}");
+}
+
+#[test]
+fn quadrotor_as_equations_has_the_native_trim_and_limits() {
+    let eq = quadrotor_equations();
+    let native = Quadrotor::new(QuadrotorParams::default());
+    assert_eq!(eq.initial(), Vector3::zeros());
+    assert_eq!(eq.trim(), native.trim(&Vector3::zeros()), "hover: T = m g, level attitude, bit for bit");
+    for wild in [Vector3::new(9.0, -2.0, 2.0), Vector3::new(-1.0, 0.1, -0.2), Vector3::new(0.3, 0.6, -0.6)] {
+        assert_eq!(eq.limit(&wild), native.limit(&wild), "at {wild}");
+    }
+    // A trimmed drift (the trim expressions at another initial velocity) holds it steady.
+    let mut moving: Value = serde_json::from_str(include_str!("../plants/quadrotor.json")).unwrap();
+    for (k, v) in [2.0, -0.5, 1.0].into_iter().enumerate() {
+        moving["states"][k]["initial"] = json!(v);
+    }
+    let moving = compile(moving).unwrap();
+    let x = Vector3::new(2.0, -0.5, 1.0);
+    let rates = moving.f(&x, &moving.trim(), &Vector3::repeat(1.0));
+    assert!(rates.norm() < 1e-12, "the trim at {x} gives {rates}");
+    let native_trim = native.trim(&x);
+    assert!((moving.trim() - native_trim).norm() <= 1e-15 * native_trim.norm(), "{} vs {native_trim}", moving.trim());
 }
 
 /// A change to the UAV's document.
