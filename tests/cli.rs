@@ -92,6 +92,27 @@ fn invalid_scenario_names_the_field_and_exits_2() {
 }
 
 #[test]
+fn plants_print_a_built_in_plant_as_equations() {
+    let (code, out, err) = ftc(&["plants", "quadrotor", "--equations"], None);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out, include_str!("../plants/quadrotor.json"));
+    let document =
+        ftc::plant_document::PlantDocument::from_value(serde_json::from_str(&out).unwrap(), "/plant").unwrap();
+    assert!(document.compile("/plant").is_ok(), "a document that compiles, to start from");
+    let (code, out, _) = ftc(&["plants", "uav"], None);
+    assert_eq!(code, 0);
+    assert_eq!(
+        serde_json::from_str::<serde_json::Value>(&out).unwrap()["name"],
+        "uav",
+        "without the flag: channels and parameters"
+    );
+    let (code, _, err) = ftc(&["plants", "--equations"], None);
+    assert_eq!((code, err.trim()), (2, "ftc: --equations prints one plant: name it (`ftc plants uav --equations`)"));
+    let (code, _, err) = ftc(&["plants", "moon", "--equations"], None);
+    assert_eq!((code, err.trim()), (2, "ftc: unknown plant `moon`; built in: uav, quadrotor"));
+}
+
+#[test]
 fn presets_list_and_show() {
     let (code, out, _) = ftc(&["presets"], None);
     assert_eq!(code, 0);

@@ -8,6 +8,7 @@
 use ftc::equations::EquationPlant;
 use ftc::plant::{NonAffinePlant, Plant};
 use ftc::plant_document::PlantDocument;
+use ftc::plants::BuiltIn;
 use ftc::quadrotor::{Quadrotor, QuadrotorParams};
 use ftc::uav::{Uav, UavParams};
 use ftc::{simulate, Scenario};
@@ -269,6 +270,21 @@ fn quadrotor_as_equations_has_the_native_trim_and_limits() {
     assert!(rates.norm() < 1e-12, "the trim at {x} gives {rates}");
     let native_trim = native.trim(&x);
     assert!((moving.trim() - native_trim).norm() <= 1e-15 * native_trim.norm(), "{} vs {native_trim}", moving.trim());
+}
+
+#[test]
+fn every_built_in_plant_written_as_equations_compiles_with_its_channels() {
+    assert_eq!(BuiltIn::EQUATIONS.len(), BuiltIn::ALL.len());
+    for ((name, text), channels) in BuiltIn::EQUATIONS.into_iter().zip(BuiltIn::ALL) {
+        assert_eq!(name, channels.plant);
+        let value: Value = serde_json::from_str(text).unwrap();
+        let names = |key: &str| -> Vec<String> {
+            value[key].as_array().unwrap().iter().map(|c| c["name"].as_str().unwrap().to_owned()).collect()
+        };
+        assert_eq!(names("states"), channels.states.map(|c| c.name.to_owned()), "{name}");
+        assert_eq!(names("actuators"), channels.actuators.map(|c| c.name.to_owned()), "{name}");
+        assert!(compile(value).is_ok(), "{name}");
+    }
 }
 
 /// A change to the UAV's document.

@@ -58,6 +58,10 @@ enum Command {
     Plants {
         /// Print this plant.
         name: Option<String>,
+        /// Print the plant written as equations instead: a plant document
+        /// (docs/plants.md, A plant from equations) to start one's own plant from.
+        #[arg(long)]
+        equations: bool,
     },
 }
 
@@ -67,7 +71,7 @@ impl Cli {
         let outcome = match &self.command {
             Command::Simulate(args) => simulate::run(args),
             Command::Presets { name } => presets::run(name.as_deref()),
-            Command::Plants { name } => plants::run(name.as_deref()),
+            Command::Plants { name, equations } => plants::run(name.as_deref(), *equations),
             Command::Campaign(args) => campaign::run(args),
             Command::Plot(args) => plot::run(args),
             Command::Benchmark(args) => benchmark::run(args),

@@ -5,7 +5,8 @@
 //! monomorphized for it: no dispatch per step.
 //!
 //! A new native plant: its file beside `src/model/uav.rs` implementing
-//! [`crate::plant::Plant`], and one line in the `built_in!` list below.
+//! [`crate::plant::Plant`], and one line in the `built_in!` list below (with the plant
+//! written as equations, `plants/NAME.json`).
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use serde_json::{Map, Value};
@@ -25,7 +26,7 @@ pub trait Flight {
 }
 
 macro_rules! built_in {
-    ($( $(#[$doc:meta])* $variant:ident => $plant:ty, $description:literal; )*) => {
+    ($( $(#[$doc:meta])* $variant:ident => $plant:ty, $description:literal, $equations:literal; )*) => {
         /// A built-in plant with its parameters.
         #[derive(Debug, Clone, Copy, PartialEq)]
         pub enum BuiltIn {
@@ -39,6 +40,12 @@ macro_rules! built_in {
             /// Every built-in plant: its name and what it is, in words.
             pub const DESCRIPTIONS: [(&'static str, &'static str); [$(stringify!($variant)),*].len()] =
                 [$((<$plant as Plant>::CHANNELS.plant, $description)),*];
+
+            /// Every built-in plant's name and the plant written as equations: a plant
+            /// document (`docs/plants.md`, A plant from equations) with its default parameters,
+            /// that `tests/equations.rs` checks against the native plant.
+            pub const EQUATIONS: [(&'static str, &'static str); [$(stringify!($variant)),*].len()] =
+                [$((<$plant as Plant>::CHANNELS.plant, include_str!($equations))),*];
 
             /// The plant named `name` with its default parameters.
             pub fn named(name: &str) -> Option<Self> {
@@ -92,9 +99,9 @@ macro_rules! built_in {
 
 built_in! {
     /// The 3-DOF point-mass UAV of Section 4 (eq. 25-26), Table 1's constants.
-    Uav => Uav, "the paper's 3-DOF point-mass UAV (eq. 25-26), Table 1's constants: airspeed, flight-path angle, heading by thrust, load factor, bank angle";
+    Uav => Uav, "the paper's 3-DOF point-mass UAV (eq. 25-26), Table 1's constants: airspeed, flight-path angle, heading by thrust, load factor, bank angle", "../../plants/uav.json";
     /// A quadrotor's translational dynamics (`src/model/quadrotor.rs`).
-    Quadrotor => Quadrotor, "a quadrotor's translational dynamics (the Crazyflie 2.0): velocity v_x, v_y, v_z by collective thrust, roll and pitch, yaw held, linear drag";
+    Quadrotor => Quadrotor, "a quadrotor's translational dynamics (the Crazyflie 2.0): velocity v_x, v_y, v_z by collective thrust, roll and pitch, yaw held, linear drag", "../../plants/quadrotor.json";
 }
 
 /// The schema of a scenario's `plant` (`Plant` in the OpenAPI document): `anyOf` each
