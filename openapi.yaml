@@ -2959,7 +2959,10 @@ components:
           W:
             type: number
             format: double
-            description: '"Weight" W as printed in Table 1 (see the note on its units).'
+            description: |-
+              "Weight" W as printed in Table 1 (14,515, given in kg), substituted in eq. 25 where
+              a force belongs: the reading under which the paper's gains work (docs/model.md,
+              The units of W).
             default: 14515.0
           S:
             type: number

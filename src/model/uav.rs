@@ -31,7 +31,9 @@ pub const MU_MAX: f64 = 160.0 * std::f64::consts::PI / 180.0;
 pub struct UavParams {
     /// Air density rho (kg/m^3).
     pub rho: f64,
-    /// "Weight" W as printed in Table 1 (see the note on its units).
+    /// "Weight" W as printed in Table 1 (14,515, given in kg), substituted in eq. 25 where
+    /// a force belongs: the reading under which the paper's gains work (docs/model.md,
+    /// The units of W).
     #[serde(rename = "W")]
     pub w: f64,
     /// Reference area S (m^2).
