@@ -24,7 +24,7 @@ use ftc_api::jobs::postgres::Database;
 
 #[path = "../tests/common/mod.rs"]
 mod common;
-use common::fleet::{ftc_api, listening};
+use common::fleet::serve;
 use common::postgres::Cluster;
 
 /// Cases stored per second by `store`, `batch` per transaction, for a campaign of `cases`.
@@ -40,15 +40,8 @@ fn ingest(store: &dyn CampaignStore, spec: &CampaignSpec, cases: &[CaseOutcome],
 
 /// `ftc-api --store url` with `extra` options, and its base URL.
 fn replica(url: &str, extra: &[&str]) -> (Child, String) {
-    let mut child = ftc_api()
-        .args(["--addr", "127.0.0.1:0", "--store", url, "--client-limit", "0"])
-        .args(extra)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::inherit())
-        .spawn()
-        .expect("starting ftc-api");
-    let base = listening(&mut child);
-    (child, base)
+    let args = ["--addr", "127.0.0.1:0", "--store", url, "--client-limit", "0"];
+    serve(&[&args[..], extra].concat(), Stdio::inherit())
 }
 
 async fn done(client: &reqwest::Client, base: &str, id: &str) -> (u64, String) {

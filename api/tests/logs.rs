@@ -8,7 +8,7 @@ use std::io::Read;
 use std::process::{Child, Stdio};
 use std::time::Duration;
 
-use common::fleet::{ftc_api, listening, terminate};
+use common::fleet::{serve, terminate};
 use common::{kind, problem, Server};
 use ftc_api::campaigns::sqlite::FILE;
 use reqwest::StatusCode;
@@ -16,14 +16,8 @@ use serde_json::Value;
 
 /// `ftc-api --log-format json` on a store in `dir` with `args`, and a client of it.
 fn start(dir: &std::path::Path, args: &[&str]) -> (Child, Server) {
-    let mut child = ftc_api()
-        .args(["--log-format", "json", "--addr", "127.0.0.1:0", "--data-dir", dir.to_str().unwrap()])
-        .args(args)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("starting ftc-api");
-    let base = listening(&mut child);
+    let fixed = ["--log-format", "json", "--addr", "127.0.0.1:0", "--data-dir", dir.to_str().unwrap()];
+    let (child, base) = serve(&[&fixed[..], args].concat(), Stdio::piped());
     (child, Server::at(base))
 }
 

@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 use reqwest::StatusCode;
 use serde_json::Value;
 
-use common::fleet::{ftc_api, listening, Nats, Worker};
+use common::fleet::{serve, Nats, Worker};
 use common::postgres::Cluster;
 use common::{campaign, campaign_csv, create, events, kind, problem, progress_done, wait_for, Server};
 
@@ -41,14 +41,8 @@ impl Replica {
 
     /// With more options (`--nats ...`).
     fn start_with(url: &str, options: &[&str]) -> Self {
-        let mut child = ftc_api()
-            .args(["--addr", "127.0.0.1:0", "--store", url, "--lease", LEASE, "--workers", "1"])
-            .args(options)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
-            .spawn()
-            .expect("starting ftc-api");
-        let base = listening(&mut child);
+        let args = ["--addr", "127.0.0.1:0", "--store", url, "--lease", LEASE, "--workers", "1"];
+        let (child, base) = serve(&[&args[..], options].concat(), Stdio::inherit());
         Self { server: Server::at(base), child }
     }
 

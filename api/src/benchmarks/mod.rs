@@ -242,11 +242,7 @@ impl Replicated for Benchmarks {
     }
 
     fn lost(&self, id: &str) {
-        if let Some(run) = self.registry().running(id) {
-            tracing::warn!(benchmark = id, "another replica holds the benchmark run now: stopping it here");
-            run.cancel.store(true, Ordering::SeqCst);
-            self.registry().hand_over(id, &run);
-        }
+        self.registry().lose(id);
     }
 
     /// Queues the run again from its first flight (or ends it, cancelled).

@@ -258,10 +258,15 @@ impl Campaigns {
                 return Ok(Some(store.get(id)?.summary));
             }
             // A fleet runs it: any replica cancels it, through a live copy here.
-            (None, Some(_)) if self.keeper.is_none() && !store.get(id)?.summary.status.is_final() => self
-                .registry
-                .adopt(store.get(id)?, fleet::UNLIMITED)
-                .map_err(|s| ApiError::Internal(format!("{s:?}")))?,
+            (None, Some(_)) if self.keeper.is_none() => {
+                let record = store.get(id)?;
+                if record.summary.status.is_final() {
+                    store.delete(id)?;
+                    return Ok(None);
+                }
+                let adopted = self.registry.adopt(record, fleet::UNLIMITED);
+                adopted.map_err(|failed| ApiError::Internal(failed.message.unwrap_or_default()))?
+            }
             (None, _) => {
                 store.delete(id)?;
                 return Ok(None);
@@ -337,11 +342,7 @@ impl Replicated for Campaigns {
     }
 
     fn lost(&self, id: &str) {
-        if let Some(live) = self.registry.running(id) {
-            tracing::warn!(campaign = id, "another replica holds the campaign now: stopping it here");
-            live.cancel.store(true, Ordering::SeqCst);
-            self.registry.hand_over(id, &live);
-        }
+        self.registry.lose(id);
     }
 
     fn take_over(&self, Held { id, cancel_requested }: Held) {

@@ -157,6 +157,17 @@ impl<S: JobStore + ?Sized, P> Registry<S, P> {
         true
     }
 
+    /// Stops the live job `id` here without storing anything more of it, because another
+    /// replica holds it now: its cancel flag is set (its runner stops before the next case
+    /// or flight) and it is forgotten here.
+    pub fn lose(&self, id: &str) {
+        if let Some(live) = self.running(id) {
+            tracing::warn!(job = id, "another replica holds the job now: stopping it here");
+            live.cancel.store(true, Ordering::SeqCst);
+            self.hand_over(id, &live);
+        }
+    }
+
     /// Marks job `id` running in the store and in its summary; false when it has ended (cancelled) already.
     pub fn mark_running(&self, live: &LiveJob<P>) -> Result<bool, StoreError> {
         let _gate = live.gate();

@@ -225,7 +225,8 @@ impl Replicas {
             let mut followers = lock(&self.followers);
             followers.retain(|_, sender| sender.receiver_count() > 0);
             match only {
-                Some(id) => followers.keys().filter(|k| *k == id).cloned().collect(),
+                Some(id) if followers.contains_key(id) => vec![id.to_owned()],
+                Some(_) => Vec::new(),
                 None => followers.keys().cloned().collect(),
             }
         };

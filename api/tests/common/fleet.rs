@@ -131,6 +131,14 @@ pub fn listening(child: &mut Child) -> String {
     }
 }
 
+/// Starts `ftc-api` with `args` (standard error to `stderr`) and waits until it listens:
+/// the process and its base URL.
+pub fn serve(args: &[&str], stderr: Stdio) -> (Child, String) {
+    let mut child = ftc_api().args(args).stdout(Stdio::piped()).stderr(stderr).spawn().expect("starting ftc-api");
+    let base = listening(&mut child);
+    (child, base)
+}
+
 /// A running `ftc-api worker` process.
 pub struct Worker {
     child: Child,
@@ -226,24 +234,10 @@ pub struct Service {
 impl Service {
     /// Starts `ftc-api --nats url` with the store in `dir`, and waits until it listens.
     pub fn start(url: &str, dir: &std::path::Path) -> Self {
-        let mut child = ftc_api()
-            .args([
-                "--addr",
-                "127.0.0.1:0",
-                "--data-dir",
-                dir.to_str().unwrap(),
-                "--nats",
-                url,
-                "--nats-ack-wait",
-                "2",
-                "--nats-batch",
-                "8",
-            ])
-            .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
-            .spawn()
-            .expect("starting ftc-api");
-        let base = listening(&mut child);
+        let dir = dir.to_str().unwrap();
+        let args =
+            ["--addr", "127.0.0.1:0", "--data-dir", dir, "--nats", url, "--nats-ack-wait", "2", "--nats-batch", "8"];
+        let (child, base) = serve(&args, Stdio::inherit());
         Self { server: super::Server::at(base), child }
     }
 
