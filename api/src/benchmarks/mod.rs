@@ -134,9 +134,7 @@ impl Benchmarks {
     /// Run `id`: its request, status, progress and, once completed, its report.
     pub fn detail(&self, id: &str) -> Result<BenchmarkDetail, ApiError> {
         let mut detail = self.registry().store.get(id)?;
-        if let Some(live) = self.registry().running(id) {
-            detail.summary = BenchmarkSummary(live.summary());
-        }
+        detail.summary = BenchmarkSummary(self.registry().current(detail.summary.0));
         // The report is stored just before the run ends: it shows with `completed`.
         if !detail.summary.0.status.is_final() {
             detail.report = None;
@@ -147,12 +145,7 @@ impl Benchmarks {
     /// The stored runs `offset..offset + limit`, oldest first.
     pub fn list(&self, offset: usize, limit: usize) -> Result<BenchmarkList, ApiError> {
         let (stored, total) = self.registry().store.list(offset, limit)?;
-        let benchmarks = stored
-            .into_iter()
-            .map(|summary| {
-                BenchmarkSummary(self.registry().running(&summary.id).map_or(summary, |live| live.summary()))
-            })
-            .collect();
+        let benchmarks = stored.into_iter().map(|summary| BenchmarkSummary(self.registry().current(summary))).collect();
         Ok(BenchmarkList { total, offset, limit, benchmarks })
     }
 

@@ -101,6 +101,16 @@ impl<S: JobStore + ?Sized, P> Registry<S, P> {
         self.live().get(id).cloned()
     }
 
+    /// The summary of job `stored` (as the store holds it) with the progress this replica
+    /// counts while it runs the job. A final stored status wins: the job ends in the store
+    /// a moment before its live summary does, and other replicas read the store.
+    pub fn current(&self, stored: Summary) -> Summary {
+        match self.running(&stored.id) {
+            Some(live) if !stored.status.is_final() => live.summary(),
+            _ => stored,
+        }
+    }
+
     /// Stores what `add` finishes of the live job `live` and adds its count to the published
     /// progress, unless the job has ended (then `add` is not called); returns the finished
     /// results in all.
