@@ -2,19 +2,20 @@
 //! (`cargo bench --bench equations`): `f`, `(f, df/du)` and `(f, df/dsigma)` at points of
 //! the paper's run, each at a new state (the state-only part recomputed) and at the state of
 //! the last call (one closed-loop stage evaluates `f` three times there), and the paper's
-//! closed loop (60 s at 1 ms, RK4, the law at every stage) flown with each plant.
+//! closed loop (60 s at 1 ms, RK4, the law at every stage) flown by the engine with each
+//! plant (the scenario's plant the native UAV, or `plants/uav.json` as its plant document).
 
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use ftc::plant::{NonAffinePlant, Plant};
+use ftc::plant::NonAffinePlant;
 use ftc::uav::{Uav, UavParams};
 use ftc::Scenario;
 use nalgebra::Vector3;
 
-#[path = "../tests/support/equations_loop.rs"]
-mod equations_loop;
-use equations_loop::{fly, uav_equations, Flown};
+#[path = "../tests/support/uav_equations.rs"]
+mod uav_equations;
+use uav_equations::{uav_equations, UAV};
 
 /// Points along the paper's run: states, commands, LOE factors.
 fn points() -> Vec<[Vector3<f64>; 3]> {
@@ -64,17 +65,14 @@ fn per_point<P: NonAffinePlant>(c: &mut Criterion, group: &str, plant: &P) {
 fn bench(c: &mut Criterion) {
     per_point(c, "native", &Uav::new(UavParams::default()));
     per_point(c, "equations", &uav_equations());
-    let s = Scenario::preset("paper").unwrap();
-    let trim = Uav::new(*s.plant.uav().expect("the paper preset flies the UAV")).trim(&Vector3::from(s.initial));
+    let native = Scenario::preset("paper").unwrap();
+    let plant: serde_json::Value = serde_json::from_str(UAV).unwrap();
+    let equations = Scenario::from_value(serde_json::json!({"preset": "paper", "plant": plant})).unwrap();
     let mut g = c.benchmark_group("paper_60s_1ms");
     g.sample_size(10);
-    g.bench_function("native", |b| {
-        b.iter(|| fly(Uav::new(*s.plant.uav().expect("the paper preset flies the UAV")), trim, black_box(&s)).len())
-    });
-    g.bench_function("equations", |b| {
-        let eq = uav_equations();
-        b.iter(|| fly(Flown(eq.clone()), trim, black_box(&s)).len())
-    });
+    for (name, s) in [("native", &native), ("equations", &equations)] {
+        g.bench_function(name, |b| b.iter(|| ftc::simulate(black_box(s)).time.len()));
+    }
     g.finish();
 }
 

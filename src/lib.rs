@@ -49,7 +49,7 @@ pub mod simulation;
 
 // Each module by its short path too (`ftc::plant`, `ftc::scenario`): the folders show the
 // layers, the paths stay those other crates use.
-pub use documents::{document, error, faults, noise, plant_document, plants, preset, scenario, signal};
+pub use documents::{document, error, faults, noise, plant_document, plants, preset, scenario, scenario_plant, signal};
 pub use model::{channels, controller, design, equations, fdi, gains, governor, math, observer};
 pub use model::{plant, quadrotor, reference, uav};
 pub use simulation::{adaptive, cosim, dop853, dopri5, engine, exponential, metrics, mission, result, rk4, rosenbrock};

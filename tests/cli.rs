@@ -113,6 +113,26 @@ fn plants_print_a_built_in_plant_as_equations() {
 }
 
 #[test]
+fn simulate_flies_the_plant_a_user_starts_from_the_printed_equations() {
+    let (_, printed, _) = ftc(&["plants", "quadrotor", "--equations"], None);
+    let mut plant: serde_json::Value = serde_json::from_str(&printed).unwrap();
+    plant["name"] = "my-drone".into();
+    plant["parameters"]["mass"] = 0.035.into();
+    let scenario = serde_json::json!({"preset": "quadrotor", "plant": plant, "duration": 12});
+    let (code, out, err) = ftc(&["simulate", "--scenario", "-"], Some(&scenario.to_string()));
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!((&v["plant"], &v["status"]), (&"my-drone".into(), &"completed".into()));
+    assert!(v["metrics"]["rms_error"]["v_z"].as_f64().unwrap() < 5e-3, "{}", v["metrics"]);
+    assert!(err.contains("e_v_z"), "the summary names the document's channels: {err}");
+    plant["f"]["v_z"] = "T/mass*cos(theta)*cos(phi) - v_z*(k_z/mass) - g +".into();
+    let bad = serde_json::json!({"plant": plant});
+    let (code, _, err) = ftc(&["simulate", "--scenario", "-"], Some(&bad.to_string()));
+    assert_eq!(code, 2);
+    assert!(err.contains("/plant/f/v_z") && err.contains("syntax error at column"), "{err}");
+}
+
+#[test]
 fn presets_list_and_show() {
     let (code, out, _) = ftc(&["presets"], None);
     assert_eq!(code, 0);

@@ -6,20 +6,24 @@
 //! the JSON Pointer of the offending field.
 
 use ftc::equations::EquationPlant;
-use ftc::plant::{NonAffinePlant, Plant};
+use ftc::plant::{BuiltInPlant, NonAffinePlant, Plant};
 use ftc::plant_document::PlantDocument;
 use ftc::plants::BuiltIn;
 use ftc::quadrotor::{Quadrotor, QuadrotorParams};
+use ftc::result::SIGNALS;
 use ftc::uav::{Uav, UavParams};
-use ftc::{simulate, Scenario};
+use ftc::{simulate, Mode, Scenario, SimResult, Status};
 use nalgebra::{Matrix3, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::{json, Value};
 
-#[path = "support/equations_loop.rs"]
-mod equations_loop;
-use equations_loop::{fly, uav_equations, Flown, Loop, UAV};
+#[path = "support/uav_equations.rs"]
+mod uav_equations;
+use uav_equations::{uav_equations, UAV};
+
+/// `plants/quadrotor.json`.
+const QUADROTOR: &str = include_str!("../plants/quadrotor.json");
 
 fn uav_value() -> Value {
     serde_json::from_str(UAV).unwrap()
@@ -128,62 +132,137 @@ fn initial_point_limits_and_domain_are_the_native_ones() {
     }
 }
 
+/// The scenario of `preset` flying the plant document `text` in place of its plant.
+fn flying(preset: &str, text: &str, mode: Mode) -> Scenario {
+    let plant: Value = serde_json::from_str(text).unwrap();
+    Scenario::from_value(json!({"preset": preset, "plant": plant, "mode": mode})).unwrap()
+}
+
+/// The largest difference of run `a` from run `b`, each signal relative to its largest
+/// magnitude over `b` (the states pass through zero): of the plant's states (the first
+/// three signals) and of every signal.
+fn run_difference(a: &SimResult, b: &SimResult) -> (f64, f64) {
+    assert_eq!((a.status, a.time.len()), (b.status, b.time.len()));
+    let (mut plant, mut all) = (0.0_f64, 0.0_f64);
+    for i in 0..SIGNALS.len() {
+        let (p, q) = (a.signals.column(i), b.signals.column(i));
+        let size = q.iter().fold(0.0_f64, |m, v| m.max(v.abs())).max(f64::MIN_POSITIVE);
+        let d = p.iter().zip(q).fold(0.0_f64, |m, (p, q)| m.max((p - q).abs() / size));
+        all = all.max(d);
+        if i < 3 {
+            plant = plant.max(d);
+        }
+    }
+    (plant, all)
+}
+
 #[test]
 fn the_paper_closed_loop_with_the_uav_as_equations_is_the_native_one() {
     let s = Scenario::preset("paper").unwrap();
-    let native = Uav::new(*s.plant.uav().expect("the paper preset flies the UAV"));
-    let trim = native.trim(&Vector3::from(s.initial));
-    let native_run = fly(native, trim, &s);
-    let eq = uav_equations();
-    let eq_trim = eq.trim();
-    let eq_run = fly(Flown(eq), eq_trim, &s);
-    // The test's loop is the engine's paper run.
-    let engine = simulate(&s);
-    let v = engine.signals.get("V").unwrap();
-    assert_eq!(v.len(), native_run.len());
-    for (i, y) in native_run.iter().enumerate().step_by(997) {
-        assert!((y.x[0] - v[i]).abs() <= 1e-12 * v[i], "the test loop is the engine's at step {i}");
-    }
-    // Relative to each state's size over the run (chi and gamma pass through zero).
-    let flat = |y: &Loop| -> Vec<f64> { y.x.iter().chain(y.c.to_vector().iter()).copied().collect() };
-    let mut size = vec![0.0_f64; 17];
-    for y in &native_run {
-        for (s, v) in size.iter_mut().zip(flat(y)) {
-            *s = s.max(v.abs());
-        }
-    }
-    // The largest relative difference of the plant's state and of the whole loop's.
-    let difference = |run: &[Loop]| {
-        let (mut plant, mut all) = (0.0_f64, 0.0_f64);
-        for (a, b) in run.iter().zip(&native_run) {
-            for (k, ((p, q), s)) in flat(a).iter().zip(flat(b)).zip(&size).enumerate() {
-                let d = (p - q).abs() / s.max(f64::MIN_POSITIVE);
-                all = all.max(d);
-                if k < 3 {
-                    plant = plant.max(d);
-                }
-            }
-        }
-        (plant, all)
-    };
-    let (plant, all) = difference(&eq_run);
+    let native = simulate(&s);
+    let eq = flying("paper", UAV, Mode::Continuous);
+    assert!(eq.plant.document().is_some() && eq.plant.uav().is_none(), "the plant document flies");
+    let eq_run = simulate(&eq);
+    assert_eq!(serde_json::to_value(&eq_run).unwrap()["plant"], "uav-equations", "the result names its plant");
+    let (plant, all) = run_difference(&eq_run, &native);
     // The yardstick: the native loop from V(0) one ulp away. The sliding gain m and
     // sigma^_T integrate x~ = x^ - x, a small difference of large states, so the loop's
     // own rounding moves them by more than 1e-12.
     let mut nudged = s.clone();
     nudged.initial.v = f64::from_bits(s.initial.v.to_bits() + 1);
-    let (ulp_plant, ulp_all) =
-        difference(&fly(Uav::new(*s.plant.uav().expect("the paper preset flies the UAV")), trim, &nudged));
-    println!("closed loop over 60 s, largest relative difference: plant {plant:e}, loop {all:e}");
-    println!("the native loop from V(0) one ulp away: plant {ulp_plant:e}, loop {ulp_all:e}");
+    let (ulp_plant, ulp_all) = run_difference(&simulate(&nudged), &native);
+    println!("closed loop over 60 s, largest relative difference: plant {plant:e}, every signal {all:e}");
+    println!("the native loop from V(0) one ulp away: plant {ulp_plant:e}, every signal {ulp_all:e}");
     assert!(plant <= 1e-13, "plant state: {plant:e}");
-    assert!(all <= 1e-11, "closed-loop state: {all:e}");
+    assert!(all <= 1e-11, "every signal: {all:e}");
     assert!(ulp_all > 1e-12, "one ulp moves the loop by {ulp_all:e}");
+}
+
+#[test]
+fn the_quadrotor_as_equations_flies_its_preset_as_the_native_one_in_both_semantics() {
+    for mode in [Mode::Continuous, Mode::Sampled] {
+        let mut native = Scenario::preset("quadrotor").unwrap();
+        native.mode = mode;
+        let eq_run = simulate(&flying("quadrotor", QUADROTOR, mode));
+        assert_eq!(eq_run.status, Status::Completed, "{mode:?}");
+        let (plant, all) = run_difference(&eq_run, &simulate(&native));
+        println!("quadrotor, {mode:?}: largest relative difference: plant {plant:e}, every signal {all:e}");
+        assert!(plant <= 1e-13 && all <= 1e-12, "{mode:?}: plant {plant:e}, every signal {all:e}");
+    }
+}
+
+#[test]
+fn a_plant_document_without_a_preset_of_its_own_starts_trimmed_and_follows_its_references() {
+    // The default preset (the paper's, the UAV's channels) gives the document's plant its
+    // initial state, constant references there, no fault and the document's gains.
+    let plant: Value = serde_json::from_str(QUADROTOR).unwrap();
+    let held = Scenario::from_value(json!({"plant": plant.clone(), "duration": 5})).unwrap();
+    assert_eq!(Vector3::from(held.initial), Vector3::zeros());
+    assert_eq!(held.gains.p, [20.0, 20.0, 20.0], "the document's gains");
+    let run = simulate(&held);
+    assert_eq!(run.status, Status::Completed);
+    assert!(run.metrics.rms_error.v.abs() < 1e-12, "hover holds: {:?}", run.metrics.rms_error);
+    // Then a climb at 1 m/s with thrust lost to 0.7, sections named after its channels.
+    let climb = json!({
+        "plant": plant,
+        "duration": 20,
+        "reference": {"v_z": {"points": [[0, 0], [2, 0], [4, 1]]}},
+        "faults": {"T": {"points": [[0, 1], [8, 1], [8, 0.7]]}},
+    });
+    let s = Scenario::from_value(climb).unwrap();
+    let run = simulate(&s);
+    assert_eq!(run.status, Status::Completed, "{:?}", run.message);
+    let last = |name: &str| *run.signal(name).unwrap().last().unwrap();
+    assert!((last("v_z") - 1.0).abs() < 1e-3, "v_z {}", last("v_z"));
+    assert!((last("sigma_hat_T") - 0.7).abs() < 0.02, "sigma^_T {}", last("sigma_hat_T"));
+    // Written back, the scenario reads as itself.
+    let written = serde_json::to_value(&s).unwrap();
+    assert_eq!(written["plant"]["name"], "quadrotor-equations");
+    assert_eq!(Scenario::from_value(written).unwrap(), s);
+}
+
+/// The scenario's error for the plant section `plant` (over the default preset).
+fn scenario_error(plant: Value) -> ftc::ValidationError {
+    Scenario::from_value(json!({"plant": plant})).expect_err("rejected")
+}
+
+#[test]
+fn a_scenario_refuses_a_plant_document_the_engine_cannot_fly() {
+    let mut one_state = json!({
+        "name": "tank",
+        "states": [{"name": "h", "initial": 1}],
+        "actuators": [{"name": "q", "trim": 0.5}],
+        "f": {"h": "q - 0.5*h"},
+    });
+    let e = scenario_error(one_state.clone());
+    assert_eq!(
+        (e.field.as_str(), e.message.contains("3 states and 3 actuators; this one has 1")),
+        ("/plant/states", true),
+        "{e}"
+    );
+    one_state["name"] = json!("quadrotor");
+    let e = scenario_error(one_state);
+    assert_eq!(e.field, "/plant/name", "{e}");
+    assert!(e.message.contains("built-in plant's name"), "{e}");
+    let mut gains: Value = serde_json::from_str(QUADROTOR).unwrap();
+    gains["gains"]["Q"] = json!(1);
+    let e = scenario_error(gains);
+    assert_eq!(e.field, "/plant/gains/Q", "{e}");
+    // The equations' own errors keep their pointers through the scenario.
+    let mut bad = uav_value();
+    bad["f"]["V"] = json!("c11*V^2 + c12*n^2/V^2 + c13*sin(gama) + c14*T");
+    let e = scenario_error(bad);
+    assert_eq!(e.field, "/plant/f/V", "{e}");
+    assert!(e.message.contains("did you mean `gamma`?"), "{e}");
+    // A section named after the UAV's channels, given to the quadrotor's.
+    let plant: Value = serde_json::from_str(QUADROTOR).unwrap();
+    let e = Scenario::from_value(json!({"plant": plant, "initial": {"V": 1}})).expect_err("rejected");
+    assert_eq!(e.field, "/initial/V", "{e}");
 }
 
 /// `plants/quadrotor.json`, compiled.
 fn quadrotor_equations() -> EquationPlant<3> {
-    compile(serde_json::from_str(include_str!("../plants/quadrotor.json")).unwrap()).unwrap()
+    compile(serde_json::from_str(QUADROTOR).unwrap()).unwrap()
 }
 
 /// The largest difference of the quadrotor as equations from the native one at `(x, u, s)`:
@@ -260,7 +339,7 @@ fn quadrotor_as_equations_has_the_native_trim_and_limits() {
         assert_eq!(eq.limit(&wild), native.limit(&wild), "at {wild}");
     }
     // A trimmed drift (the trim expressions at another initial velocity) holds it steady.
-    let mut moving: Value = serde_json::from_str(include_str!("../plants/quadrotor.json")).unwrap();
+    let mut moving: Value = serde_json::from_str(QUADROTOR).unwrap();
     for (k, v) in [2.0, -0.5, 1.0].into_iter().enumerate() {
         moving["states"][k]["initial"] = json!(v);
     }

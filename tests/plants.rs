@@ -4,7 +4,6 @@
 
 use nalgebra::Vector3;
 use num_dual::DualNum;
-use serde::{Deserialize, Serialize};
 
 use ftc::channels::{ChannelInfo, PerActuator, PerState, PlantChannels};
 use ftc::engine::simulate_plant;
@@ -17,9 +16,6 @@ use ftc::{simulate, Mode, Scenario, Status};
 /// leaking into the next: `h_i' = -a h_i + b tanh(sigma_i u_i) + c (h_{i+1} - h_i)`.
 #[derive(Debug, Clone, PartialEq)]
 struct Tanks;
-
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-struct TankParams {}
 
 const A: f64 = 0.5;
 const B: f64 = 2.0;
@@ -58,15 +54,8 @@ impl NonAffinePlant for Tanks {
 }
 
 impl Plant for Tanks {
-    type Params = TankParams;
-    const CHANNELS: &'static PlantChannels = &TANKS;
-
-    fn new(_: TankParams) -> Self {
-        Tanks
-    }
-
-    fn params(&self) -> &TankParams {
-        &TankParams {}
+    fn channels(&self) -> &'static PlantChannels {
+        &TANKS
     }
 
     fn trim(&self, x: &Vector3<f64>) -> Vector3<f64> {
@@ -80,10 +69,6 @@ impl Plant for Tanks {
 
     fn at_limit(&self, _: &Vector3<f64>) -> [bool; 3] {
         [false; 3]
-    }
-
-    fn invalid(_: &TankParams) -> Option<(&'static str, String)> {
-        None
     }
 }
 

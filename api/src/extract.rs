@@ -55,7 +55,7 @@ fn is_json(headers: &HeaderMap) -> bool {
 fn parse(body: &[u8]) -> Result<Value, ApiError> {
     let mut deserializer = serde_json::Deserializer::from_slice(body);
     let value = serde_path_to_error::deserialize(&mut deserializer).map_err(|e| {
-        let field = ftc::document::pointer(e.path());
+        let field = ftc::error::pointer(e.path());
         json_error(field, e.into_inner())
     })?;
     deserializer.end().map_err(|e| json_error(String::new(), e))?;

@@ -1,6 +1,7 @@
 //! The built-in plants through the service: the quadrotor's presets fly as the core flies
 //! them (JSON bit for bit, CSV with its channels' names, campaigns), its sections are named
-//! after its channels, and a UAV name in a quadrotor document is refused naming the field.
+//! after its channels, and a UAV name in a quadrotor document is refused naming the field;
+//! the quadrotor written as equations flies as a plant document.
 
 mod common;
 
@@ -118,4 +119,65 @@ async fn a_quadrotor_campaigns_success_bounds_are_its_channels() {
         body["detail"].as_str().unwrap().contains("unknown field `V`, expected one of `v_x`, `v_y`, `v_z`"),
         "{body}"
     );
+}
+
+/// `plants/quadrotor.json`: the quadrotor as a plant document.
+fn quadrotor_document() -> Value {
+    serde_json::from_str(include_str!("../../plants/quadrotor.json")).unwrap()
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_plant_document_flies_through_runs_and_campaigns_and_a_bad_one_names_its_field() {
+    let server = Server::default().await;
+    let document = json!({"preset": "quadrotor", "plant": quadrotor_document(), "output_interval": 0.1});
+    let response = server.post("/v1/simulations", &document.to_string()).await;
+    assert_eq!(response.status(), StatusCode::OK);
+    let served: Value = response.json().await.unwrap();
+    let scenario = Scenario::from_value(document).unwrap();
+    let expected = with_channels(scenario.plant.channels(), || serde_json::to_value(ftc::simulate(&scenario)).unwrap());
+    assert_eq!(served, expected, "the core's run bit for bit");
+    assert_eq!((&served["plant"], &served["status"]), (&json!("quadrotor-equations"), &json!("completed")));
+    // As the native quadrotor flies it: the metrics agree to 1e-12 relative.
+    let native: Value = server
+        .post("/v1/simulations", &json!({"preset": "quadrotor", "output_interval": 0.1}).to_string())
+        .await
+        .json()
+        .await
+        .unwrap();
+    for state in ["v_x", "v_y", "v_z"] {
+        let (a, b) = (
+            served["metrics"]["rms_error"][state].as_f64().unwrap(),
+            native["metrics"]["rms_error"][state].as_f64().unwrap(),
+        );
+        assert!((a - b).abs() <= 1e-12 * b, "RMS e_{state}: {a} as equations, {b} native");
+    }
+
+    // A campaign over the document's own parameter.
+    let spec = json!({
+        "scenario": {"preset": "quadrotor", "plant": quadrotor_document(), "duration": 2},
+        "variations": [{"path": "/plant/parameters/mass", "values": [0.027, 0.032]}],
+    });
+    let id = create(&server, &spec.to_string()).await;
+    let body = wait_for(&server, &id, status_is("completed")).await;
+    assert_eq!(body["aggregates"]["completed"], 2, "{body}");
+    let iae = body["aggregates"]["iae"].as_object().unwrap();
+    assert_eq!(iae.keys().collect::<Vec<_>>(), ["v_x", "v_y", "v_z"]);
+
+    // A misspelt name in `f`: 422 with the pointer into the document, nothing run.
+    let mut bad = quadrotor_document();
+    bad["f"]["v_x"] = json!("T/mas*sin(theta)*cos(phi) - v_x*(k_xy/mass)");
+    let response = server.post("/v1/simulations", &json!({"plant": bad}).to_string()).await;
+    let body = problem(response, StatusCode::UNPROCESSABLE_ENTITY, &kind("invalid-scenario")).await;
+    assert_eq!(body["field"], "/plant/f/v_x", "{body}");
+    assert!(body["detail"].as_str().unwrap().contains("did you mean `mass`?"), "{body}");
+    // A plant of one state: the engine flies three.
+    let bad = json!({
+        "name": "tank",
+        "states": [{"name": "h", "initial": 1}],
+        "actuators": [{"name": "q", "trim": 0.5}],
+        "f": {"h": "q - 0.5*h"},
+    });
+    let response = server.post("/v1/campaigns", &json!({"scenario": {"plant": bad}}).to_string()).await;
+    let body = problem(response, StatusCode::UNPROCESSABLE_ENTITY, &kind("invalid-campaign")).await;
+    assert_eq!(body["field"], "/scenario/plant/states", "{body}");
 }

@@ -23,7 +23,7 @@ pub struct CampaignResult {
 /// The validated plan of a campaign document (JSON text); errors name the field.
 fn plan(text: &str) -> PyResult<CampaignPlan> {
     let spec: CampaignSpec = serde_path_to_error::deserialize(document(text)?).map_err(|e| {
-        scenario_error(&ValidationError::new(&ftc::document::pointer(e.path()), e.into_inner().to_string()))
+        scenario_error(&ValidationError::new(&ftc::error::pointer(e.path()), e.into_inner().to_string()))
     })?;
     CampaignPlan::new(&spec).map_err(|e| scenario_error(&e))
 }

@@ -6,8 +6,8 @@ use serde_json::Value;
 use crate::channels::{PerState, PlantChannels, State, UAV};
 use crate::error::ValidationError;
 use crate::metrics::Metrics;
-use crate::plants::BuiltIn;
 use crate::scenario::Scenario;
+use crate::scenario_plant::ScenarioPlant;
 
 /// A campaign as posted or read from a file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -36,7 +36,7 @@ pub struct CampaignSpec {
 /// channels name the spec's `success` bounds and the campaign's results.
 pub fn plant_of(scenario: &Value) -> &'static PlantChannels {
     let plant = Scenario::complete(scenario.clone()).ok().and_then(|mut doc| doc.remove("plant"));
-    plant.and_then(|p| BuiltIn::from_value(p).ok()).map_or(&UAV, |p| p.channels())
+    plant.and_then(|p| ScenarioPlant::from_value(p).ok()).map_or(&UAV, |p| p.channels())
 }
 
 fn empty_object() -> Value {

@@ -7,11 +7,12 @@
 
 use serde_json::{Map, Value};
 
-use crate::channels::{with_channels, UAV};
-use crate::error::ValidationError;
-use crate::plants::BuiltIn;
+use crate::channels::{with_channels, PerActuator, PerState, UAV};
+use crate::error::{pointer, ValidationError};
 use crate::preset;
 use crate::scenario::Scenario;
+use crate::scenario_plant::ScenarioPlant;
+use crate::signal::Signal;
 
 /// Sections of a scenario that merge key by key over the preset.
 const SECTIONS: [&str; 9] =
@@ -48,10 +49,15 @@ impl Scenario {
             Some(Value::String(s)) => s.as_str(),
             Some(_) => return Err(ValidationError::new("/preset", "must be a string")),
         };
-        let base = Self::preset(name)?;
+        let mut base = Self::preset(name)?;
+        let gains = match doc.get("plant").filter(|p| ScenarioPlant::is_document(p)) {
+            Some(plant) => reseat(&mut base, ScenarioPlant::from_value(plant.clone())?),
+            None => Map::new(),
+        };
         let Value::Object(mut merged) = serde_json::to_value(&base).expect("a scenario serializes") else {
             unreachable!("a scenario serializes to an object")
         };
+        merge_gains(&mut merged, gains)?;
         merge(&mut merged, doc)?;
         Ok(merged)
     }
@@ -59,7 +65,7 @@ impl Scenario {
     /// Type-checks and validates a complete document (see [`Scenario::complete`]).
     /// The plant is read first: its channels name the other sections.
     pub fn from_complete(document: Map<String, Value>) -> Result<Self, ValidationError> {
-        let plant = BuiltIn::from_value(document.get("plant").cloned().unwrap_or(Value::Object(Map::new())))?;
+        let plant = ScenarioPlant::from_value(document.get("plant").cloned().unwrap_or(Value::Object(Map::new())))?;
         let scenario: Scenario = with_channels(plant.channels(), || {
             serde_path_to_error::deserialize(Value::Object(document)).map_err(|e| {
                 let field = pointer(e.path());
@@ -78,7 +84,7 @@ fn merge(base: &mut Map<String, Value>, doc: Map<String, Value>) -> Result<(), V
             return Err(unknown_field(&format!("/{key}"), base));
         };
         let value = if key == "plant" { named_plant(slot, value) } else { value };
-        if key == "plant" && names_another_plant(slot, &value) {
+        if key == "plant" && (ScenarioPlant::is_document(&value) || names_another_plant(slot, &value)) {
             *slot = value;
             continue;
         }
@@ -93,6 +99,42 @@ fn merge(base: &mut Map<String, Value>, doc: Map<String, Value>) -> Result<(), V
             }
             (_, slot, value) => *slot = value,
         }
+    }
+    Ok(())
+}
+
+/// The preset `base` flying the plant document `plant` (`docs/plants.md`, A scenario with
+/// a plant document): the preset's sections stay where they name the document's channels
+/// (a preset of the same plant); otherwise the plant starts at its initial state and holds
+/// it (references constant there), with no fault, no disturbance, no noise. Returns the
+/// document's `gains`, which merge over the preset's.
+fn reseat(base: &mut Scenario, plant: ScenarioPlant) -> Map<String, Value> {
+    let names = |c: &crate::channels::PlantChannels| (c.states.map(|s| s.name), c.actuators.map(|a| a.name));
+    let same_channels = names(base.plant.channels()) == names(plant.channels());
+    let document = plant.document().expect("a plant document").clone();
+    if !same_channels {
+        let ScenarioPlant::Document(d) = &plant else { unreachable!("a plant document") };
+        let initial = PerState::from_fn(|s| d.equations.states[s.index()].initial);
+        base.initial = initial;
+        base.reference = initial.map(Signal::Constant);
+        base.faults = PerActuator::from_fn(|_| Signal::Constant(1.0));
+        base.disturbance = PerState::from_fn(|_| Signal::Constant(0.0));
+        base.noise = Default::default();
+        base.actuator_faults = Default::default();
+        base.sensor_faults = Default::default();
+    }
+    base.plant = plant;
+    document.gains
+}
+
+/// Merges a plant document's `gains` over the complete document's, key by key.
+fn merge_gains(merged: &mut Map<String, Value>, gains: Map<String, Value>) -> Result<(), ValidationError> {
+    let Some(Value::Object(section)) = merged.get_mut("gains") else { unreachable!("a scenario serializes its gains") };
+    for (k, v) in gains {
+        let Some(entry) = section.get_mut(&k) else {
+            return Err(unknown_field(&format!("/plant/gains/{}", k.replace('~', "~0").replace('/', "~1")), section));
+        };
+        *entry = v;
     }
     Ok(())
 }
@@ -116,18 +158,6 @@ fn names_another_plant(base: &Value, doc: &Value) -> bool {
 fn unknown_field(field: &str, known: &Map<String, Value>) -> ValidationError {
     let names: Vec<&str> = known.keys().map(String::as_str).collect();
     ValidationError::new(field, format!("unknown field; expected one of {}", names.join(", ")))
-}
-
-/// A serde path as a JSON Pointer (RFC 6901).
-pub fn pointer(path: &serde_path_to_error::Path) -> String {
-    use serde_path_to_error::Segment;
-    path.iter()
-        .filter_map(|seg| match seg {
-            Segment::Seq { index } => Some(index.to_string()),
-            Segment::Map { key } | Segment::Enum { variant: key } => Some(key.replace('~', "~0").replace('/', "~1")),
-            Segment::Unknown => None,
-        })
-        .fold(String::new(), |acc, s| acc + "/" + &s)
 }
 
 #[cfg(test)]

@@ -35,3 +35,15 @@ impl Divergence {
         Self { time, reason: reason.into() }
     }
 }
+
+/// A serde path as a JSON Pointer (RFC 6901).
+pub fn pointer(path: &serde_path_to_error::Path) -> String {
+    use serde_path_to_error::Segment;
+    path.iter()
+        .filter_map(|seg| match seg {
+            Segment::Seq { index } => Some(index.to_string()),
+            Segment::Map { key } | Segment::Enum { variant: key } => Some(key.replace('~', "~0").replace('/', "~1")),
+            Segment::Unknown => None,
+        })
+        .fold(String::new(), |acc, s| acc + "/" + &s)
+}

@@ -11,4 +11,5 @@ pub mod plant_document;
 pub mod plants;
 pub mod preset;
 pub mod scenario;
+pub mod scenario_plant;
 pub mod signal;

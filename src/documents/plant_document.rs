@@ -10,11 +10,10 @@ use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 
-use crate::document::pointer;
 use crate::equations::parse::{parse, Expr, Func, Node};
 use crate::equations::tape::{Symbol, Tape};
 use crate::equations::{ActuatorChannel, Channel, Equations, StateChannel};
-use crate::error::ValidationError;
+use crate::error::{pointer, ValidationError};
 
 /// The most states (and actuators) a plant document may have.
 pub const MAX_STATES: usize = 16;
@@ -120,6 +119,10 @@ pub struct PlantDocument {
     pub parameters: BTreeMap<String, Quantity>,
     /// The rate of each state, by the state's name.
     pub f: BTreeMap<String, String>,
+    /// Whether the actuators clamp the command to their limits (`min`, `max`), as a built-in
+    /// plant's `saturate` (off by default).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub saturate: bool,
     /// Gains for this plant, merged key by key over the defaults as a scenario's `gains`
     /// (the scenario's own `gains` merge over these).
     #[serde(default, skip_serializing_if = "Map::is_empty")]
@@ -223,7 +226,8 @@ impl PlantDocument {
                 ));
             }
         }
-        let equations = Equations::new(self.name.clone(), self.description.clone(), states, actuators, tape);
+        let equations =
+            Equations::new(self.name.clone(), self.description.clone(), states, actuators, self.saturate, tape);
         check_jacobian(&equations, &err)?;
         Ok(Arc::new(equations))
     }

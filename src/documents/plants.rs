@@ -8,12 +8,12 @@
 //! [`crate::plant::Plant`], and one line in the `built_in!` list below (with the plant
 //! written as equations, `plants/NAME.json`).
 
-use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use serde::{Serialize, Serializer};
 use serde_json::{Map, Value};
 
 use crate::channels::PlantChannels;
 use crate::error::ValidationError;
-use crate::plant::Plant;
+use crate::plant::{BuiltInPlant, Plant};
 use crate::quadrotor::Quadrotor;
 use crate::uav::{Uav, UavParams};
 
@@ -30,26 +30,26 @@ macro_rules! built_in {
         /// A built-in plant with its parameters.
         #[derive(Debug, Clone, Copy, PartialEq)]
         pub enum BuiltIn {
-            $( $(#[$doc])* $variant(<$plant as Plant>::Params), )*
+            $( $(#[$doc])* $variant(<$plant as BuiltInPlant>::Params), )*
         }
 
         impl BuiltIn {
             /// Every built-in plant's channels (its name first), in the order of the list.
-            pub const ALL: [&'static PlantChannels; [$(stringify!($variant)),*].len()] = [$(<$plant as Plant>::CHANNELS),*];
+            pub const ALL: [&'static PlantChannels; [$(stringify!($variant)),*].len()] = [$(<$plant as BuiltInPlant>::CHANNELS),*];
 
             /// Every built-in plant: its name and what it is, in words.
             pub const DESCRIPTIONS: [(&'static str, &'static str); [$(stringify!($variant)),*].len()] =
-                [$((<$plant as Plant>::CHANNELS.plant, $description)),*];
+                [$((<$plant as BuiltInPlant>::CHANNELS.plant, $description)),*];
 
             /// Every built-in plant's name and the plant written as equations: a plant
             /// document (`docs/plants.md`, A plant from equations) with its default parameters,
             /// that `tests/equations.rs` checks against the native plant.
             pub const EQUATIONS: [(&'static str, &'static str); [$(stringify!($variant)),*].len()] =
-                [$((<$plant as Plant>::CHANNELS.plant, include_str!($equations))),*];
+                [$((<$plant as BuiltInPlant>::CHANNELS.plant, include_str!($equations))),*];
 
             /// The plant named `name` with its default parameters.
             pub fn named(name: &str) -> Option<Self> {
-                $( if name == <$plant as Plant>::CHANNELS.plant {
+                $( if name == <$plant as BuiltInPlant>::CHANNELS.plant {
                     return Some(Self::$variant(Default::default()));
                 } )*
                 None
@@ -62,12 +62,12 @@ macro_rules! built_in {
 
             /// The plant's channels.
             pub fn channels(&self) -> &'static PlantChannels {
-                match self { $( Self::$variant(_) => <$plant as Plant>::CHANNELS, )* }
+                match self { $( Self::$variant(_) => <$plant as BuiltInPlant>::CHANNELS, )* }
             }
 
             /// `flight` with the plant built from its parameters.
             pub fn fly<F: Flight>(&self, flight: F) -> F::Output {
-                match self { $( Self::$variant(p) => flight.fly(<$plant as Plant>::new(*p)), )* }
+                match self { $( Self::$variant(p) => flight.fly(<$plant as BuiltInPlant>::new(*p)), )* }
             }
 
             /// The parameters as a JSON object (without the name).
@@ -75,19 +75,24 @@ macro_rules! built_in {
                 match self { $( Self::$variant(p) => serde_json::to_value(p), )* }.expect("parameters serialize")
             }
 
-            /// Every built-in plant's parameters as the schema of a scenario's `plant`.
+            /// The first of the parameters out of range, as its field (under `/plant`) and why.
+            pub fn invalid(&self) -> Option<(&'static str, String)> {
+                match self { $( Self::$variant(p) => <$plant as BuiltInPlant>::invalid(p), )* }
+            }
+
+            /// Every built-in plant's parameters as schemas of a scenario's `plant`.
             #[cfg(feature = "openapi")]
-            fn schemas_of_parameters() -> Vec<utoipa::openapi::RefOr<utoipa::openapi::schema::Schema>> {
+            pub(crate) fn schemas_of_parameters() -> Vec<utoipa::openapi::RefOr<utoipa::openapi::schema::Schema>> {
                 vec![$(openapi::named(
-                    <$plant as Plant>::CHANNELS.plant,
+                    <$plant as BuiltInPlant>::CHANNELS.plant,
                     $description,
-                    <<$plant as Plant>::Params as utoipa::PartialSchema>::schema(),
+                    <<$plant as BuiltInPlant>::Params as utoipa::PartialSchema>::schema(),
                 )),*]
             }
 
             /// The plant of `name` with the parameters `params`; the error's pointer is under `/plant`.
             fn with_params(name: &str, params: Map<String, Value>) -> Result<Self, ValidationError> {
-                $( if name == <$plant as Plant>::CHANNELS.plant {
+                $( if name == <$plant as BuiltInPlant>::CHANNELS.plant {
                     return parse(Value::Object(params)).map(Self::$variant);
                 } )*
                 let known: Vec<&str> = Self::ALL.iter().map(|c| c.plant).collect();
@@ -104,13 +109,12 @@ built_in! {
     Quadrotor => Quadrotor, "a quadrotor's translational dynamics (the Crazyflie 2.0): velocity v_x, v_y, v_z by collective thrust, roll and pitch, yaw held, linear drag", "../../plants/quadrotor.json";
 }
 
-/// The schema of a scenario's `plant` (`Plant` in the OpenAPI document): `anyOf` each
-/// built-in plant's parameters with its `name`; the UAV's need none.
+/// The schemas of the built-in plants' parameters in a scenario's `plant`
+/// ([`crate::scenario_plant`] puts them together).
 #[cfg(feature = "openapi")]
 mod openapi {
-    use utoipa::openapi::schema::{AnyOfBuilder, ObjectBuilder, Schema, Type};
+    use utoipa::openapi::schema::{ObjectBuilder, Schema, Type};
     use utoipa::openapi::RefOr;
-    use utoipa::{PartialSchema, ToSchema};
 
     use super::BuiltIn;
 
@@ -131,20 +135,6 @@ mod openapi {
         object.title = Some(name.to_owned());
         object.description = Some(description.to_owned());
         Schema::Object(object).into()
-    }
-
-    impl PartialSchema for BuiltIn {
-        fn schema() -> RefOr<Schema> {
-            let plants = BuiltIn::schemas_of_parameters().into_iter().fold(AnyOfBuilder::new(), AnyOfBuilder::item);
-            let description = "The plant: a built-in plant's parameters with its `name`, or the UAV's parameters alone (no `name`: the UAV).";
-            Schema::from(plants.description(Some(description)).build()).into()
-        }
-    }
-
-    impl ToSchema for BuiltIn {
-        fn name() -> std::borrow::Cow<'static, str> {
-            "Plant".into()
-        }
     }
 }
 
@@ -208,18 +198,12 @@ impl BuiltIn {
         self.fly(Saturates)
     }
 
-    /// A scenario's `plant` section: an object with `name` (a built-in plant and its
+    /// A built-in plant's `plant` section: an object with `name` (a built-in plant and its
     /// parameters), or the UAV's parameters; the error's pointer is under `/plant`.
     pub fn from_value(value: Value) -> Result<Self, ValidationError> {
         let Value::Object(mut object) = value else {
             return Err(ValidationError::new("/plant", "must be an object"));
         };
-        if object.contains_key("states") {
-            return Err(ValidationError::new(
-                "/plant/states",
-                "a plant given by its equations is not supported by this build; name a built-in plant (`ftc plants`)",
-            ));
-        }
         match object.remove("name") {
             None => parse(Value::Object(object)).map(Self::Uav),
             Some(Value::String(name)) => Self::with_params(&name, object),
@@ -242,11 +226,5 @@ impl Serialize for BuiltIn {
             }
             (_, other) => other.serialize(serializer),
         }
-    }
-}
-
-impl<'de> Deserialize<'de> for BuiltIn {
-    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        Self::from_value(Value::deserialize(deserializer)?).map_err(serde::de::Error::custom)
     }
 }

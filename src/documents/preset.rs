@@ -85,7 +85,7 @@ fn paper() -> Scenario {
         atol: DEFAULT_ATOL,
         comm_step: 0.001,
         output_interval: 0.001,
-        plant: BuiltIn::Uav(UavParams::default()),
+        plant: BuiltIn::Uav(UavParams::default()).into(),
         initial: PerState { v: 300.0, gamma: 0.0, chi: 0.0 },
         reference: paper_reference(),
         faults: paper_faults(),
@@ -100,7 +100,7 @@ fn paper() -> Scenario {
 /// `base` flown by the robust design with the actuators saturating.
 fn robust(base: Scenario) -> Scenario {
     Scenario {
-        plant: BuiltIn::Uav(UavParams { saturate: true, ..UavParams::default() }),
+        plant: BuiltIn::Uav(UavParams { saturate: true, ..UavParams::default() }).into(),
         gains: Design::Robust.gains(),
         ..base
     }
@@ -172,7 +172,7 @@ pub fn quadrotor_gains() -> Gains {
 
 fn quadrotor() -> Scenario {
     Scenario {
-        plant: BuiltIn::Quadrotor(QuadrotorParams::default()),
+        plant: BuiltIn::Quadrotor(QuadrotorParams::default()).into(),
         initial: PerState { v: 0.0, gamma: 0.0, chi: 0.0 },
         reference: survey_reference(),
         faults: quadrotor_faults(),
@@ -203,7 +203,7 @@ fn quadrotor_robust() -> Scenario {
         ..base.gains
     };
     Scenario {
-        plant: BuiltIn::Quadrotor(QuadrotorParams { saturate: true, ..QuadrotorParams::default() }),
+        plant: BuiltIn::Quadrotor(QuadrotorParams { saturate: true, ..QuadrotorParams::default() }).into(),
         gains,
         ..base
     }

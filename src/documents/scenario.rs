@@ -13,7 +13,8 @@ use crate::faults::{ActuatorFaults, SensorFaults};
 use crate::gains::Gains;
 use crate::noise::Noise;
 use crate::plant::Plant;
-use crate::plants::{BuiltIn, Flight};
+use crate::plants::Flight;
+use crate::scenario_plant::ScenarioPlant;
 use crate::signal::Signal;
 
 /// Most integration steps one run may take (`duration / step`).
@@ -98,8 +99,9 @@ pub struct Scenario {
     pub comm_step: f64,
     /// Spacing of the output samples (s); metrics always use every step (time-weighted).
     pub output_interval: f64,
-    /// The plant (docs/plants.md): the UAV's parameters, or a built-in plant by name.
-    pub plant: BuiltIn,
+    /// The plant (docs/plants.md): the UAV's parameters, a built-in plant by name, or a
+    /// plant written as equations.
+    pub plant: ScenarioPlant,
     /// Initial plant state x(0) (m/s, rad).
     pub initial: PerState<f64>,
     /// The commands `r` the reference models follow (Section 4: m/s and rad).
@@ -234,7 +236,11 @@ impl Scenario {
             ));
         }
 
-        self.plant.fly(CheckParams)?;
+        if let ScenarioPlant::BuiltIn(plant) = &self.plant {
+            if let Some((field, message)) = plant.invalid() {
+                return Err(ValidationError::new(&format!("/plant/{field}"), message));
+            }
+        }
         if self.gains.governor && !self.plant.fly(HasGovernor) {
             return Err(ValidationError::new(
                 "/gains/governor",
@@ -302,19 +308,6 @@ fn check(field: &str, v: f64, ok: bool, message: &str) -> Result<(), ValidationE
     }
 }
 
-/// The first parameter of a plant out of range.
-struct CheckParams;
-
-impl Flight for CheckParams {
-    type Output = Result<(), ValidationError>;
-    fn fly<P: Plant>(self, plant: P) -> Self::Output {
-        match P::invalid(plant.params()) {
-            Some((field, message)) => Err(ValidationError::new(&format!("/plant/{field}"), message)),
-            None => Ok(()),
-        }
-    }
-}
-
 /// Whether a plant has a reference governor.
 struct HasGovernor;
 
@@ -330,7 +323,7 @@ struct CheckInitial(nalgebra::Vector3<f64>);
 
 impl Flight for CheckInitial {
     type Output = Option<(State, String)>;
-    fn fly<P: Plant>(self, _: P) -> Self::Output {
-        P::invalid_initial(&self.0).map(|(i, message)| (State::ALL[i], message))
+    fn fly<P: Plant>(self, plant: P) -> Self::Output {
+        plant.invalid_initial(&self.0).map(|(i, message)| (State::ALL[i], message))
     }
 }

@@ -4,7 +4,6 @@ use super::chart::Panel;
 use super::style::{run_page, signal, time_range, COMMAND, DEG, LIMIT};
 use super::FigureError;
 use crate::channels::Actuator;
-use crate::plants::BuiltIn;
 use crate::result::column;
 use crate::{Scenario, SimResult};
 
@@ -13,8 +12,8 @@ use crate::{Scenario, SimResult};
 /// Another plant: one panel per actuator in its display unit.
 pub fn controls(result: &SimResult, scenario: &Scenario) -> Result<String, FigureError> {
     let x_range = time_range(scenario);
-    let panels = match &scenario.plant {
-        BuiltIn::Uav(plant) => vec![
+    let panels = match scenario.plant.uav() {
+        Some(plant) => vec![
             Panel::new("T (kN)", 1.0)
                 .with_level(LIMIT, plant.t_max * 1e-3, &x_range)
                 .with(COMMAND, signal(result, column::U + Actuator::T.index(), 1e-3)),
@@ -24,7 +23,8 @@ pub fn controls(result: &SimResult, scenario: &Scenario) -> Result<String, Figur
                 .with(COMMAND, signal(result, column::U + Actuator::N.index(), 1.0)),
             Panel::new("μ (deg)", 1.0).with(COMMAND, signal(result, column::U + Actuator::Mu.index(), DEG)),
         ],
-        other => other
+        None => scenario
+            .plant
             .channels()
             .actuators
             .iter()

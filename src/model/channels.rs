@@ -77,6 +77,50 @@ impl PlantChannels {
     }
 }
 
+/// The most text (bytes of names, units and descriptions) the channels of plant documents
+/// keep in a process ([`PlantChannels::intern`]).
+pub const MAX_INTERNED_BYTES: usize = 16 << 20;
+
+impl PlantChannels {
+    /// The channels of a plant document (its name, states and actuators as `(name, unit,
+    /// description)`, the symbol its name), kept for the life of the process as the built-in
+    /// plants' are: each distinct set once, at most [`MAX_INTERNED_BYTES`] of text in all
+    /// (`None` past that).
+    pub fn intern(
+        plant: &str,
+        states: [(&str, &str, &str); 3],
+        actuators: [(&str, &str, &str); 3],
+    ) -> Option<&'static Self> {
+        use std::collections::HashMap;
+        use std::sync::{Mutex, OnceLock, PoisonError};
+        type Kept = (HashMap<Vec<String>, &'static PlantChannels>, usize);
+        static KEPT: OnceLock<Mutex<Kept>> = OnceLock::new();
+        let mut key = vec![plant.to_owned()];
+        for (name, unit, description) in states.iter().chain(actuators.iter()) {
+            key.extend([name, unit, description].map(|t| (*t).to_owned()));
+        }
+        let mut kept = KEPT.get_or_init(Default::default).lock().unwrap_or_else(PoisonError::into_inner);
+        let (sets, bytes) = &mut *kept;
+        if let Some(channels) = sets.get(&key) {
+            return Some(channels);
+        }
+        let size: usize = key.iter().map(String::len).sum();
+        if *bytes + size > MAX_INTERNED_BYTES {
+            return None;
+        }
+        *bytes += size;
+        let keep = |text: &str| -> &'static str { Box::leak(text.to_owned().into_boxed_str()) };
+        let info = |(name, unit, description): (&str, &str, &str)| {
+            let name = keep(name);
+            ChannelInfo::new(name, keep(unit), name, keep(description))
+        };
+        let channels: &'static Self =
+            Box::leak(Box::new(Self::new(keep(plant), states.map(info), actuators.map(info))));
+        sets.insert(key, channels);
+        Some(channels)
+    }
+}
+
 /// The UAV of Section 4 (eq. 25-26): the names every document meant before there were other plants.
 pub const UAV: PlantChannels = PlantChannels::new(
     "uav",

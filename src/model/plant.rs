@@ -212,20 +212,13 @@ pub trait NonAffinePlant {
     }
 }
 
-/// A plant the engine flies: one of the class (eq. 1-4) with its channels, parameters,
-/// trim, command limits and saturation. A native plant is one file implementing this (and
-/// [`NonAffinePlant`]) plus its line in [`crate::plants`]; `ARCHITECTURE.md` says how.
+/// A plant the engine flies: one of the class (eq. 1-4) with its channels, trim, command
+/// limits and saturation. A native plant is one file implementing this (and
+/// [`NonAffinePlant`], and [`BuiltInPlant`] for its parameters) plus its line in
+/// [`crate::plants`]; `ARCHITECTURE.md` says how.
 pub trait Plant: NonAffinePlant + Clone + std::fmt::Debug {
-    /// The constants of a scenario's `plant` section (with their defaults).
-    type Params: Clone + Copy + std::fmt::Debug + PartialEq + Default + serde::Serialize + serde::de::DeserializeOwned;
     /// Its states and actuators as the wire and the figures name them.
-    const CHANNELS: &'static PlantChannels;
-
-    /// The plant for these constants.
-    fn new(params: Self::Params) -> Self;
-
-    /// Its constants.
-    fn params(&self) -> &Self::Params;
+    fn channels(&self) -> &'static PlantChannels;
 
     /// The input that holds `x` steady with `sigma = 1`: the controller's `u_n(0)` (eq. 19).
     fn trim(&self, x: &Vector3<f64>) -> Vector3<f64>;
@@ -267,15 +260,27 @@ pub trait Plant: NonAffinePlant + Clone + std::fmt::Debug {
 
     /// The first component of an initial state `x(0)` outside the plant's domain, as its
     /// position and why.
-    fn invalid_initial(x: &Vector3<f64>) -> Option<(usize, String)> {
+    fn invalid_initial(&self, x: &Vector3<f64>) -> Option<(usize, String)> {
         x.iter().position(|v| !v.is_finite()).map(|i| (i, "must be a finite number".to_owned()))
     }
+}
+
+/// A built-in plant: a [`Plant`] made from the constants of a scenario's `plant` section,
+/// with channels of its own.
+pub trait BuiltInPlant: Plant {
+    /// The constants of a scenario's `plant` section (with their defaults).
+    type Params: Clone + Copy + std::fmt::Debug + PartialEq + Default + serde::Serialize + serde::de::DeserializeOwned;
+    /// Its states and actuators as the wire and the figures name them.
+    const CHANNELS: &'static PlantChannels;
+
+    /// The plant for these constants.
+    fn new(params: Self::Params) -> Self;
 
     /// The first of the parameters out of range, as its field (under `/plant`) and why.
     fn invalid(params: &Self::Params) -> Option<(&'static str, String)>;
 }
 
-/// For [`Plant::invalid`]: the first of `positive` that is not a finite number > 0, else the
+/// For [`BuiltInPlant::invalid`]: the first of `positive` that is not a finite number > 0, else the
 /// first of `non_negative` not a finite number >= 0, as its field and why.
 pub fn first_out_of_range(
     positive: &[(&'static str, f64)],

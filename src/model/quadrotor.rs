@@ -16,7 +16,7 @@ use num_dual::DualNum;
 use serde::{Deserialize, Serialize};
 
 use crate::channels::{ChannelInfo, PlantChannels};
-use crate::plant::{first_out_of_range, NonAffinePlant, Plant};
+use crate::plant::{first_out_of_range, BuiltInPlant, NonAffinePlant, Plant};
 
 /// The vehicle's constants and limits (SI units).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -111,7 +111,7 @@ impl NonAffinePlant for Quadrotor {
     }
 }
 
-impl Plant for Quadrotor {
+impl BuiltInPlant for Quadrotor {
     type Params = QuadrotorParams;
     const CHANNELS: &'static PlantChannels = &CHANNELS;
 
@@ -119,8 +119,26 @@ impl Plant for Quadrotor {
         Self { params }
     }
 
-    fn params(&self) -> &QuadrotorParams {
-        &self.params
+    fn invalid(p: &QuadrotorParams) -> Option<(&'static str, String)> {
+        let positive = [("mass", p.mass), ("g", p.g), ("T_max", p.t_max), ("tilt_max", p.tilt_max)];
+        let non_negative = [("k_xy", p.k_xy), ("k_z", p.k_z)];
+        if let Some(bad) = first_out_of_range(&positive, &non_negative) {
+            return Some(bad);
+        }
+        if p.tilt_max >= std::f64::consts::FRAC_PI_2 {
+            return Some((
+                "tilt_max",
+                format!("must be below pi/2 rad (the thrust would point sideways); got {}", p.tilt_max),
+            ));
+        }
+        (p.t_max <= p.mass * p.g)
+            .then(|| ("T_max", format!("must exceed the weight m g = {} N to hover; got {}", p.mass * p.g, p.t_max)))
+    }
+}
+
+impl Plant for Quadrotor {
+    fn channels(&self) -> &'static PlantChannels {
+        &CHANNELS
     }
 
     /// The thrust vector that holds the velocity `x` steady against gravity and drag:
@@ -139,22 +157,6 @@ impl Plant for Quadrotor {
     fn at_limit(&self, u: &Vector3<f64>) -> [bool; 3] {
         let QuadrotorParams { t_max, tilt_max, .. } = self.params;
         [u[0] <= 0.0 || u[0] >= t_max, u[1].abs() >= tilt_max, u[2].abs() >= tilt_max]
-    }
-
-    fn invalid(p: &QuadrotorParams) -> Option<(&'static str, String)> {
-        let positive = [("mass", p.mass), ("g", p.g), ("T_max", p.t_max), ("tilt_max", p.tilt_max)];
-        let non_negative = [("k_xy", p.k_xy), ("k_z", p.k_z)];
-        if let Some(bad) = first_out_of_range(&positive, &non_negative) {
-            return Some(bad);
-        }
-        if p.tilt_max >= std::f64::consts::FRAC_PI_2 {
-            return Some((
-                "tilt_max",
-                format!("must be below pi/2 rad (the thrust would point sideways); got {}", p.tilt_max),
-            ));
-        }
-        (p.t_max <= p.mass * p.g)
-            .then(|| ("T_max", format!("must exceed the weight m g = {} N to hover; got {}", p.mass * p.g, p.t_max)))
     }
 }
 

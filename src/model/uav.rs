@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::channels::{PlantChannels, UAV};
 use crate::governor::{self, Deliverable, Envelope, GovernorGains, MARGIN};
 use crate::math;
-use crate::plant::{first_out_of_range, NonAffinePlant, Plant};
+use crate::plant::{first_out_of_range, BuiltInPlant, NonAffinePlant, Plant};
 
 /// Default bank-angle command limit (rad): 160 deg. Table 1 gives none. The LOE model
 /// scales the commanded angle (the aircraft banks sigma_mu mu): the paper's own run
@@ -290,17 +290,33 @@ impl NonAffinePlant for Uav {
     }
 }
 
-impl Plant for Uav {
+impl BuiltInPlant for Uav {
     type Params = UavParams;
     const CHANNELS: &'static PlantChannels = &UAV;
-    const GOVERNOR: bool = true;
 
     fn new(params: UavParams) -> Self {
         Uav::new(params)
     }
 
-    fn params(&self) -> &UavParams {
-        Uav::params(self)
+    fn invalid(p: &UavParams) -> Option<(&'static str, String)> {
+        let positive = [("rho", p.rho), ("W", p.w), ("S", p.s), ("g", p.g), ("T_max", p.t_max), ("n_max", p.n_max)];
+        first_out_of_range(&positive, &[("CD0", p.cd0), ("k", p.k)]).or_else(|| {
+            let v = p.mu_max;
+            let message = if v.is_finite() {
+                format!("must be a finite number > 0 (rad); got {v}")
+            } else {
+                "must be a finite number".into()
+            };
+            (!(v.is_finite() && v > 0.0)).then_some(("mu_max", message))
+        })
+    }
+}
+
+impl Plant for Uav {
+    const GOVERNOR: bool = true;
+
+    fn channels(&self) -> &'static PlantChannels {
+        &UAV
     }
 
     /// The input trimmed for level, unaccelerated flight at `x` with `sigma = 1`
@@ -322,7 +338,7 @@ impl Plant for Uav {
     }
 
     /// `V > 0`, `|gamma| < pi/2`.
-    fn invalid_initial(x: &Vector3<f64>) -> Option<(usize, String)> {
+    fn invalid_initial(&self, x: &Vector3<f64>) -> Option<(usize, String)> {
         let finite = |i: usize, v: f64, ok: bool, message: &str| match (v.is_finite(), ok) {
             (false, _) => Some((i, "must be a finite number".to_owned())),
             (true, false) => Some((i, format!("{message}; got {v}"))),
@@ -338,19 +354,6 @@ impl Plant for Uav {
                 )
             })
             .or_else(|| finite(2, x[2], true, ""))
-    }
-
-    fn invalid(p: &UavParams) -> Option<(&'static str, String)> {
-        let positive = [("rho", p.rho), ("W", p.w), ("S", p.s), ("g", p.g), ("T_max", p.t_max), ("n_max", p.n_max)];
-        first_out_of_range(&positive, &[("CD0", p.cd0), ("k", p.k)]).or_else(|| {
-            let v = p.mu_max;
-            let message = if v.is_finite() {
-                format!("must be a finite number > 0 (rad); got {v}")
-            } else {
-                "must be a finite number".into()
-            };
-            (!(v.is_finite() && v > 0.0)).then_some(("mu_max", message))
-        })
     }
 }
 

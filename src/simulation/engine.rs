@@ -45,8 +45,9 @@ pub fn simulate(scenario: &Scenario) -> SimResult {
 /// scenario's sections name its channels by position).
 pub fn simulate_plant<P: Plant>(plant: P, scenario: &Scenario) -> SimResult {
     let mut recording = Recording::with_capacity(scenario.sample_capacity());
+    let channels = plant.channels();
     let summary = run_plant(plant, scenario, &mut recording).expect("a recording takes every sample");
-    summary.with_samples(recording, P::CHANNELS)
+    summary.with_samples(recording, channels)
 }
 
 /// Runs a validated scenario, handing each output sample to `sink` as it is computed;
@@ -78,7 +79,7 @@ impl Flight for Run<'_, '_> {
 /// [`run`] with `plant` in place of the scenario's (see [`simulate_plant`]), its channels'
 /// names in force ([`crate::channels::with_channels`]: the metrics name the actuators).
 pub fn run_plant<P: Plant>(plant: P, scenario: &Scenario, sink: &mut dyn SampleSink) -> Result<RunSummary, Cancelled> {
-    with_channels(P::CHANNELS, || fly(plant, scenario, sink))
+    with_channels(plant.channels(), || fly(plant, scenario, sink))
 }
 
 fn fly<P: Plant>(plant: P, scenario: &Scenario, sink: &mut dyn SampleSink) -> Result<RunSummary, Cancelled> {

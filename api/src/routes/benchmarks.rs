@@ -29,10 +29,7 @@ impl FromRequest<AppState> for BenchmarkJson {
     async fn from_request(req: Request, state: &AppState) -> Result<Self, Self::Rejection> {
         let value = extract::json_body(req, state).await?;
         serde_path_to_error::deserialize(value).map(Self).map_err(|e| {
-            ApiError::InvalidBenchmark(ValidationError::new(
-                &ftc::document::pointer(e.path()),
-                e.into_inner().to_string(),
-            ))
+            ApiError::InvalidBenchmark(ValidationError::new(&ftc::error::pointer(e.path()), e.into_inner().to_string()))
         })
     }
 }

@@ -38,10 +38,7 @@ impl FromRequest<AppState> for CampaignJson {
         // The channels of the plant the scenario flies name the `success` bounds.
         let plant = plant_of(value.get("scenario").unwrap_or(&serde_json::Value::Null));
         with_channels(plant, || serde_path_to_error::deserialize(value)).map(Self).map_err(|e| {
-            ApiError::InvalidCampaign(ValidationError::new(
-                &ftc::document::pointer(e.path()),
-                e.into_inner().to_string(),
-            ))
+            ApiError::InvalidCampaign(ValidationError::new(&ftc::error::pointer(e.path()), e.into_inner().to_string()))
         })
     }
 }

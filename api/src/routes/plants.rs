@@ -22,9 +22,10 @@ pub struct PlantInfo {
     pub description: &'static str,
 }
 
-/// A built-in plant as a document: its channels and its parameters with their defaults.
+/// A built-in plant described: its channels and its parameters with their defaults (the plant
+/// written as equations is `ftc plants NAME --equations`).
 #[derive(Debug, Serialize, ToSchema)]
-pub struct PlantDocument {
+pub struct PlantDescription {
     #[schema(example = "quadrotor")]
     pub name: &'static str,
     pub description: &'static str,
@@ -50,9 +51,9 @@ pub async fn list() -> Json<Vec<PlantInfo>> {
     operation_id = "getPlant",
     tag = "presets",
     params(("name" = String, Path, description = "Plant name", example = "quadrotor")),
-    responses((status = 200, description = "The plant as a document", body = PlantDocument), NotFoundProblem)
+    responses((status = 200, description = "The plant as a document", body = PlantDescription), NotFoundProblem)
 )]
-pub async fn get(Path(name): Path<String>) -> Result<Json<PlantDocument>, ApiError> {
+pub async fn get(Path(name): Path<String>) -> Result<Json<PlantDescription>, ApiError> {
     let plant = BuiltIn::named(&name).ok_or_else(|| ApiError::NotFound(format!("no plant named `{name}`")))?;
     let channels = plant.channels();
     let infos = |list: &[ftc::channels::ChannelInfo]| -> Vec<ChannelInfo> {
@@ -60,7 +61,7 @@ pub async fn get(Path(name): Path<String>) -> Result<Json<PlantDocument>, ApiErr
             .map(|c| ChannelInfo { name: c.name, unit: c.unit, symbol: c.symbol, description: c.description })
             .collect()
     };
-    Ok(Json(PlantDocument {
+    Ok(Json(PlantDescription {
         name: channels.plant,
         description: plant.description(),
         states: infos(&channels.states),

@@ -20,12 +20,13 @@ pub mod parse;
 pub mod tape;
 
 use std::cell::RefCell;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use num_dual::DualNum;
 
-use crate::plant::NonAffinePlant;
+use crate::channels::PlantChannels;
+use crate::plant::{NonAffinePlant, Plant};
 use number::{Ad, Tangent};
 use tape::Tape;
 
@@ -64,7 +65,7 @@ pub struct ActuatorChannel {
 }
 
 /// A compiled plant from equations, of any dimension.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Equations {
     /// The plant's name.
     pub name: String,
@@ -74,8 +75,21 @@ pub struct Equations {
     pub states: Vec<StateChannel>,
     /// The actuators `u`, in order (as many as the states).
     pub actuators: Vec<ActuatorChannel>,
+    /// Whether the actuators clamp the command to their limits.
+    pub saturate: bool,
     /// `f` in state order, over the states and the delivered actuator values.
     tape: Tape,
+    /// Its channels as the wire names them, once asked for ([`Equations::channels`]).
+    channels: OnceLock<Option<&'static PlantChannels>>,
+}
+
+/// Equal plants: the same channels, limits and rates (whether the channels were asked for
+/// yet does not count).
+impl PartialEq for Equations {
+    fn eq(&self, other: &Self) -> bool {
+        (&self.name, &self.description, &self.states, &self.actuators, self.saturate, &self.tape)
+            == (&other.name, &other.description, &other.states, &other.actuators, other.saturate, &other.tape)
+    }
 }
 
 impl Equations {
@@ -90,11 +104,28 @@ impl Equations {
         description: String,
         states: Vec<StateChannel>,
         actuators: Vec<ActuatorChannel>,
+        saturate: bool,
         tape: Tape,
     ) -> Self {
         assert_eq!(tape.dimensions(), (states.len(), actuators.len()), "tape compiled for other channels");
         assert_eq!(tape.outputs(), states.len(), "one rate per state");
-        Self { name, description, states, actuators, tape }
+        Self { name, description, states, actuators, saturate, tape, channels: OnceLock::new() }
+    }
+
+    /// Its channels as the engine and the wire name them ([`PlantChannels::intern`]): `None`
+    /// unless the plant has the engine's three states, or when the process keeps as many
+    /// plants' channels as it may.
+    pub fn channels(&self) -> Option<&'static PlantChannels> {
+        *self.channels.get_or_init(|| {
+            let [s0, s1, s2] =
+                <&[StateChannel; 3]>::try_from(self.states.as_slice()).ok()?.each_ref().map(|s| &s.channel);
+            let [a0, a1, a2] =
+                <&[ActuatorChannel; 3]>::try_from(self.actuators.as_slice()).ok()?.each_ref().map(|a| &a.channel);
+            fn texts(c: &Channel) -> (&str, &str, &str) {
+                (&c.name, &c.unit, &c.description)
+            }
+            PlantChannels::intern(&self.name, [s0, s1, s2].map(texts), [a0, a1, a2].map(texts))
+        })
     }
 
     /// The compiled rates.
@@ -294,5 +325,62 @@ impl NonAffinePlant for EquationPlant<3> {
     ) -> (Vector3<f64>, Matrix3<f64>) {
         let (f, h) = self.rates_and_jacobian_applied(x, &sigma.component_mul(u));
         (f, scale_columns(h, w))
+    }
+}
+
+/// The engine's plant at three states and three actuators. Its channels must have been
+/// kept ([`Equations::channels`]; a scenario's plant document checks that when it is read).
+impl Plant for EquationPlant<3> {
+    fn channels(&self) -> &'static PlantChannels {
+        self.equations.channels().expect("a flown plant document's channels are kept when it is read")
+    }
+
+    /// The input that holds `x` steady: the document's trim at its initial state, elsewhere
+    /// Newton's iteration on `f(x, u, 1) = 0` from it with the exact `df/du` (the trim
+    /// itself where the iteration does not converge).
+    fn trim(&self, x: &Vector3<f64>) -> Vector3<f64> {
+        let trim = EquationPlant::trim(self);
+        if *x == self.initial() {
+            return trim;
+        }
+        let ones = Vector3::repeat(1.0);
+        let mut u = trim;
+        for _ in 0..50 {
+            let (f, fd) = self.f_and_jacobian_u(x, &u, &ones);
+            let Some(step) = fd.lu().solve(&f) else { break };
+            u -= step;
+            if !u.iter().all(|v| v.is_finite()) {
+                break;
+            }
+            if step.iter().zip(u.iter()).all(|(d, v)| d.abs() <= 1e-12 * v.abs().max(1.0)) {
+                return u;
+            }
+        }
+        trim
+    }
+
+    fn saturates(&self) -> bool {
+        self.equations.saturate
+    }
+
+    fn at_limit(&self, u: &Vector3<f64>) -> [bool; 3] {
+        std::array::from_fn(|i| {
+            let [lo, hi] = self.equations.actuators[i].limits;
+            u[i] <= lo || u[i] >= hi
+        })
+    }
+
+    /// Finite and inside the domain the document gives.
+    fn invalid_initial(&self, x: &Vector3<f64>) -> Option<(usize, String)> {
+        self.equations.states.iter().zip(x.iter()).enumerate().find_map(|(i, (s, &v))| {
+            let [lo, hi] = s.domain;
+            if !v.is_finite() {
+                Some((i, "must be a finite number".to_owned()))
+            } else if !(lo < v && v < hi) {
+                Some((i, format!("must lie inside the domain ({lo}, {hi}) the plant document gives; got {v}")))
+            } else {
+                None
+            }
+        })
     }
 }
