@@ -18,6 +18,8 @@ BAD = [
     ({"preset": "moon"}, "/preset"),
     ({"controller": "pid"}, "/controller"),
     ({"faults": {"T": {"points": [[0, 1], [2, 1], [1, 0]]}}}, "/faults/T/points/2"),
+    # A plant document that no actuator steers.
+    ({"plant": {"name": "tanks", "states": [{"name": "h", "initial": 1}], "actuators": [{"name": "q", "trim": 0}], "f": {"h": "-h"}}}, "/plant/actuators/0"),
 ]
 
 

@@ -2,6 +2,7 @@
 bit, and the signals reach numpy and Arrow without a copy."""
 
 import json
+import pathlib
 import threading
 
 import numpy as np
@@ -10,18 +11,23 @@ import pytest
 
 import ftc
 
-#: The paper's scenario, the baseline, the sampled loop, an adaptive solver, and the
-#: paper's design at a 10 ms communication step, where it diverges.
+#: The quadrotor written as equations (plants/quadrotor.json): a plant document.
+QUADROTOR = json.loads((pathlib.Path(__file__).resolve().parents[2] / "plants" / "quadrotor.json").read_text())
+
+#: The paper's scenario, the baseline, the sampled loop, an adaptive solver, the paper's
+#: design at a 10 ms communication step, where it diverges, and the quadrotor's preset
+#: flown by its plant document.
 DOCUMENTS = [
     {},
     {"controller": "baseline", "duration": 20},
     {"mode": "sampled", "comm_step": 0.002, "duration": 15, "output_interval": 0.01},
     {"solver": "dopri5", "duration": 10},
     {"mode": "sampled", "comm_step": 0.01},
+    {"preset": "quadrotor", "plant": QUADROTOR, "duration": 20},
 ]
 
 
-@pytest.mark.parametrize("document", DOCUMENTS, ids=["paper", "baseline", "sampled", "dopri5", "diverges"])
+@pytest.mark.parametrize("document", DOCUMENTS, ids=["paper", "baseline", "sampled", "dopri5", "diverges", "plant-document"])
 def test_the_result_is_the_cli_result_bit_for_bit(cli_json, document):
     cli = json.loads(cli_json("simulate", "--scenario", document))
     result = ftc.simulate(document)
