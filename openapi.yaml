@@ -1050,38 +1050,6 @@ paths:
                 $ref: '#/components/schemas/Problem'
 components:
   schemas:
-    ActuatorDocument:
-      type: object
-      description: 'An actuator: `u_i`, delivered as `sigma_i u_i` (eq. 2).'
-      required:
-      - name
-      - trim
-      properties:
-        name:
-          type: string
-          description: 'The name in the equations: there it stands for the delivered value `sigma_i u_i`.'
-        unit:
-          type: string
-          description: Its unit (`1` when dimensionless).
-        min:
-          oneOf:
-          - $ref: '#/components/schemas/Quantity'
-            description: Lower command limit (none by default).
-          - type: 'null'
-        max:
-          oneOf:
-          - $ref: '#/components/schemas/Quantity'
-            description: Upper command limit (none by default).
-          - type: 'null'
-        trim:
-          $ref: '#/components/schemas/Quantity'
-          description: |-
-            The command at the initial state (the input filter's `u_n(0)`, eq. 19); it may use
-            the states, at their initial values.
-        description:
-          type: string
-          description: What the actuator is, in words.
-      additionalProperties: false
     ActuatorFault:
       type: object
       description: One actuator's fault besides its LOE factor.
@@ -1630,6 +1598,121 @@ components:
         isolated:
           type: boolean
           description: Detected, with no healthy actuator's flag up at that time.
+    EquationActuator:
+      type: object
+      description: 'An actuator: `u_i`, delivered as `sigma_i u_i` (eq. 2).'
+      required:
+      - name
+      - trim
+      properties:
+        name:
+          type: string
+          description: 'The name in the equations: there it stands for the delivered value `sigma_i u_i`.'
+        unit:
+          type: string
+          description: Its unit (`1` when dimensionless).
+        min:
+          oneOf:
+          - $ref: '#/components/schemas/Quantity'
+            description: Lower command limit (none by default).
+          - type: 'null'
+        max:
+          oneOf:
+          - $ref: '#/components/schemas/Quantity'
+            description: Upper command limit (none by default).
+          - type: 'null'
+        trim:
+          $ref: '#/components/schemas/Quantity'
+          description: |-
+            The command at the initial state (the input filter's `u_n(0)`, eq. 19); it may use
+            the states, at their initial values.
+        description:
+          type: string
+          description: What the actuator is, in words.
+      additionalProperties: false
+    EquationPlant:
+      type: object
+      description: A plant of the paper's class, `x' = f(x, sigma u) + d(t)`, as a document.
+      required:
+      - name
+      - states
+      - actuators
+      - f
+      properties:
+        name:
+          type: string
+          description: The plant's name (the scenario's `plant.name`, the results' `plant`).
+        description:
+          type: string
+          description: What the plant is, in words.
+        states:
+          type: array
+          items:
+            $ref: '#/components/schemas/EquationState'
+          description: The states `x`, in order.
+        actuators:
+          type: array
+          items:
+            $ref: '#/components/schemas/EquationActuator'
+          description: As many as the states (`r = m`).
+        parameters:
+          type: object
+          description: 'Named constants: numbers, or expressions in other parameters.'
+          additionalProperties:
+            $ref: '#/components/schemas/Quantity'
+          propertyNames:
+            type: string
+        f:
+          type: object
+          description: The rate of each state, by the state's name.
+          additionalProperties:
+            type: string
+          propertyNames:
+            type: string
+        saturate:
+          type: boolean
+          description: |-
+            Whether the actuators clamp the command to their limits (`min`, `max`), as a built-in
+            plant's `saturate` (off by default).
+        gains:
+          type: object
+          description: |-
+            Gains for this plant, merged key by key over the defaults as a scenario's `gains`
+            (the scenario's own `gains` merge over these).
+          additionalProperties: {}
+          propertyNames:
+            type: string
+      additionalProperties: false
+    EquationState:
+      type: object
+      description: 'A state: `x_i`.'
+      required:
+      - name
+      - initial
+      properties:
+        name:
+          type: string
+          description: The name in the equations.
+        unit:
+          type: string
+          description: Its unit (`1` when dimensionless).
+        initial:
+          $ref: '#/components/schemas/Quantity'
+          description: Its initial value `x_i(0)`.
+        min:
+          oneOf:
+          - $ref: '#/components/schemas/Quantity'
+            description: The state must stay above this (the domain of `f`; none by default).
+          - type: 'null'
+        max:
+          oneOf:
+          - $ref: '#/components/schemas/Quantity'
+            description: The state must stay below this (none by default).
+          - type: 'null'
+        description:
+          type: string
+          description: What the state is, in words.
+      additionalProperties: false
     EventTimes:
       type: object
       description: |-
@@ -3091,7 +3174,7 @@ components:
             enum:
             - quadrotor
         additionalProperties: false
-      - $ref: '#/components/schemas/PlantDocument'
+      - $ref: '#/components/schemas/EquationPlant'
       description: 'The plant: a built-in plant''s parameters with its `name`, the UAV''s parameters alone (no `name`: the UAV), or a plant of the class written as equations (a plant document: `states`, `actuators`, `f`; the engine flies three states and three actuators).'
     PlantDescription:
       type: object
@@ -3123,59 +3206,6 @@ components:
         parameters:
           type: object
           description: 'Its parameters with their defaults: the rest of a scenario''s `plant`.'
-    PlantDocument:
-      type: object
-      description: A plant of the paper's class, `x' = f(x, sigma u) + d(t)`, as a document.
-      required:
-      - name
-      - states
-      - actuators
-      - f
-      properties:
-        name:
-          type: string
-          description: The plant's name (the scenario's `plant.name`, the results' `plant`).
-        description:
-          type: string
-          description: What the plant is, in words.
-        states:
-          type: array
-          items:
-            $ref: '#/components/schemas/StateDocument'
-          description: The states `x`, in order.
-        actuators:
-          type: array
-          items:
-            $ref: '#/components/schemas/ActuatorDocument'
-          description: As many as the states (`r = m`).
-        parameters:
-          type: object
-          description: 'Named constants: numbers, or expressions in other parameters.'
-          additionalProperties:
-            $ref: '#/components/schemas/Quantity'
-          propertyNames:
-            type: string
-        f:
-          type: object
-          description: The rate of each state, by the state's name.
-          additionalProperties:
-            type: string
-          propertyNames:
-            type: string
-        saturate:
-          type: boolean
-          description: |-
-            Whether the actuators clamp the command to their limits (`min`, `max`), as a built-in
-            plant's `saturate` (off by default).
-        gains:
-          type: object
-          description: |-
-            Gains for this plant, merged key by key over the defaults as a scenario's `gains`
-            (the scenario's own `gains` merge over these).
-          additionalProperties: {}
-          propertyNames:
-            type: string
-      additionalProperties: false
     PlantInfo:
       type: object
       description: A built-in plant.
@@ -3806,36 +3836,6 @@ components:
             description: Climb rate
         additionalProperties: false
       description: Optional bounds per state channel (SI units, rad for angles).
-    StateDocument:
-      type: object
-      description: 'A state: `x_i`.'
-      required:
-      - name
-      - initial
-      properties:
-        name:
-          type: string
-          description: The name in the equations.
-        unit:
-          type: string
-          description: Its unit (`1` when dimensionless).
-        initial:
-          $ref: '#/components/schemas/Quantity'
-          description: Its initial value `x_i(0)`.
-        min:
-          oneOf:
-          - $ref: '#/components/schemas/Quantity'
-            description: The state must stay above this (the domain of `f`; none by default).
-          - type: 'null'
-        max:
-          oneOf:
-          - $ref: '#/components/schemas/Quantity'
-            description: The state must stay below this (none by default).
-          - type: 'null'
-        description:
-          type: string
-          description: What the state is, in words.
-      additionalProperties: false
     Status:
       type: string
       description: Whether the run reached its end.

@@ -52,6 +52,7 @@ impl TryFrom<Value> for Quantity {
 /// A state: `x_i`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[cfg_attr(feature = "openapi", schema(as = EquationState))]
 #[serde(deny_unknown_fields)]
 pub struct StateDocument {
     /// The name in the equations.
@@ -75,6 +76,7 @@ pub struct StateDocument {
 /// An actuator: `u_i`, delivered as `sigma_i u_i` (eq. 2).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[cfg_attr(feature = "openapi", schema(as = EquationActuator))]
 #[serde(deny_unknown_fields)]
 pub struct ActuatorDocument {
     /// The name in the equations: there it stands for the delivered value `sigma_i u_i`.
@@ -103,6 +105,7 @@ fn dimensionless() -> String {
 /// A plant of the paper's class, `x' = f(x, sigma u) + d(t)`, as a document.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[cfg_attr(feature = "openapi", schema(as = EquationPlant))]
 #[serde(deny_unknown_fields)]
 pub struct PlantDocument {
     /// The plant's name (the scenario's `plant.name`, the results' `plant`).
