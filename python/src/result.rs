@@ -14,7 +14,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyCapsule, PyDict};
 
-use ftc::result::{RunSummary, SIGNALS};
+use ftc::channels::{with_channels, PlantChannels};
+use ftc::result::{signal_table, RunSummary, SignalInfo, SIGNALS};
 use ftc::{SimResult, Status};
 
 use crate::json::to_python;
@@ -23,6 +24,8 @@ use crate::json::to_python;
 #[pyclass(module = "ftc", name = "Result", frozen)]
 pub struct SimulationResult {
     summary: RunSummary,
+    /// The channels of the plant flown: they name the signals and the metrics.
+    plant: &'static PlantChannels,
     /// `time`, then the signals in the core's column order; each array owns its column.
     columns: Vec<Py<PyArray1<f64>>>,
     metrics: Py<PyAny>,
@@ -34,22 +37,28 @@ impl SimulationResult {
     /// record is).
     pub fn new(py: Python<'_>, run: SimResult) -> PyResult<Self> {
         let summary = run.summary();
+        let plant = run.plant;
         let mut columns = Vec::with_capacity(SIGNALS.len() + 1);
         for column in std::iter::once(run.time).chain(run.signals.into_columns()) {
             let array = column.into_pyarray(py);
             array.readwrite().make_nonwriteable();
             columns.push(array.unbind());
         }
-        let metrics = to_python(py, &summary.metrics)?;
+        let metrics = with_channels(plant, || to_python(py, &summary.metrics))?;
         let solver_stats = to_python(py, &summary.solver_stats)?;
-        Ok(Self { summary, columns, metrics, solver_stats })
+        Ok(Self { summary, plant, columns, metrics, solver_stats })
+    }
+
+    /// The signals of the plant flown, in the core's column order.
+    fn signal_table(&self) -> Vec<SignalInfo> {
+        signal_table(self.plant)
     }
 
     /// The columns as one Arrow record batch over the numpy arrays' memory: the schema
     /// of the core's Arrow stream (units in the field metadata), the run's summary in the
     /// schema's metadata.
     fn record_batch(&self, py: Python<'_>) -> PyResult<RecordBatch> {
-        let mut schema = ftc::arrow::schema();
+        let mut schema = with_channels(self.plant, ftc::arrow::schema);
         schema.metadata.extend(ftc::arrow::summary_metadata(&self.summary));
         let arrays: Vec<ArrayRef> = self.columns.iter().map(|c| Arc::new(borrowed(py, c)) as ArrayRef).collect();
         RecordBatch::try_new(Arc::new(schema), arrays).map_err(|e| PyValueError::new_err(e.to_string()))
@@ -123,8 +132,8 @@ impl SimulationResult {
     #[getter]
     fn signals<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let signals = PyDict::new(py);
-        for ((name, ..), column) in SIGNALS.iter().zip(&self.columns[1..]) {
-            signals.set_item(name, column.bind(py))?;
+        for (signal, column) in self.signal_table().iter().zip(&self.columns[1..]) {
+            signals.set_item(&*signal.name, column.bind(py))?;
         }
         Ok(signals)
     }
@@ -134,8 +143,8 @@ impl SimulationResult {
     fn units<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let units = PyDict::new(py);
         units.set_item("time", "s")?;
-        for (name, unit, _) in SIGNALS {
-            units.set_item(name, unit)?;
+        for signal in self.signal_table() {
+            units.set_item(&*signal.name, signal.unit)?;
         }
         Ok(units)
     }

@@ -15,19 +15,20 @@ import ftc
 QUADROTOR = json.loads((pathlib.Path(__file__).resolve().parents[2] / "plants" / "quadrotor.json").read_text())
 
 #: The paper's scenario, the baseline, the sampled loop, an adaptive solver, the paper's
-#: design at a 10 ms communication step, where it diverges, and the quadrotor's preset
-#: flown by its plant document.
+#: design at a 10 ms communication step, where it diverges, the quadrotor's preset, and
+#: the same flown by its plant document (the signals and metrics named by its channels).
 DOCUMENTS = [
     {},
     {"controller": "baseline", "duration": 20},
     {"mode": "sampled", "comm_step": 0.002, "duration": 15, "output_interval": 0.01},
     {"solver": "dopri5", "duration": 10},
     {"mode": "sampled", "comm_step": 0.01},
+    {"preset": "quadrotor", "duration": 20},
     {"preset": "quadrotor", "plant": QUADROTOR, "duration": 20},
 ]
 
 
-@pytest.mark.parametrize("document", DOCUMENTS, ids=["paper", "baseline", "sampled", "dopri5", "diverges", "plant-document"])
+@pytest.mark.parametrize("document", DOCUMENTS, ids=["paper", "baseline", "sampled", "dopri5", "diverges", "quadrotor", "plant-document"])
 def test_the_result_is_the_cli_result_bit_for_bit(cli_json, document):
     cli = json.loads(cli_json("simulate", "--scenario", document))
     result = ftc.simulate(document)
@@ -109,14 +110,15 @@ def test_to_arrow_shares_the_arrays_memory():
     assert table.column("chi").to_numpy().tobytes() == expected.tobytes()
 
 
-def test_to_arrow_equals_the_cli_arrow_stream(ftc_cli, tmp_path):
+@pytest.mark.parametrize("preset", ["paper", "quadrotor"])
+def test_to_arrow_equals_the_cli_arrow_stream(ftc_cli, tmp_path, preset):
     import subprocess
 
-    path = tmp_path / "paper.arrows"
-    subprocess.run([str(ftc_cli), "simulate", "--duration", "3", "--format", "arrow", "-o", str(path)], check=True, capture_output=True)
+    path = tmp_path / f"{preset}.arrows"
+    subprocess.run([str(ftc_cli), "simulate", "--preset", preset, "--duration", "3", "--format", "arrow", "-o", str(path)], check=True, capture_output=True)
     with pa.OSFile(str(path), "rb") as f:
         cli = pa.ipc.open_stream(f).read_all()
-    table = ftc.simulate({"duration": 3}).to_arrow()
+    table = ftc.simulate({"preset": preset, "duration": 3}).to_arrow()
     assert table.schema.remove_metadata() == cli.schema.remove_metadata()
     assert [f.metadata for f in table.schema] == [f.metadata for f in cli.schema]
     assert table.equals(cli), "the same columns, bit for bit"
