@@ -5,13 +5,15 @@
 //! then type-checked and validated ([`Scenario::validate`]); errors name the field
 //! as a JSON Pointer.
 
+use std::sync::Arc;
+
 use serde_json::{Map, Value};
 
 use crate::channels::{with_channels, PerActuator, PerState, UAV};
-use crate::error::{pointer, ValidationError};
+use crate::error::{pointer, pointer_segment, ValidationError};
 use crate::preset;
 use crate::scenario::Scenario;
-use crate::scenario_plant::ScenarioPlant;
+use crate::scenario_plant::{DocumentPlant, ScenarioPlant};
 use crate::signal::Signal;
 
 /// Sections of a scenario that merge key by key over the preset.
@@ -51,7 +53,7 @@ impl Scenario {
         };
         let mut base = Self::preset(name)?;
         let gains = match doc.get("plant").filter(|p| ScenarioPlant::is_document(p)) {
-            Some(plant) => reseat(&mut base, ScenarioPlant::from_value(plant.clone())?),
+            Some(plant) => reseat(&mut base, DocumentPlant::from_value(plant.clone())?),
             None => Map::new(),
         };
         let Value::Object(mut merged) = serde_json::to_value(&base).expect("a scenario serializes") else {
@@ -108,13 +110,11 @@ fn merge(base: &mut Map<String, Value>, doc: Map<String, Value>) -> Result<(), V
 /// (a preset of the same plant); otherwise the plant starts at its initial state and holds
 /// it (references constant there), with no fault, no disturbance, no noise. Returns the
 /// document's `gains`, which merge over the preset's.
-fn reseat(base: &mut Scenario, plant: ScenarioPlant) -> Map<String, Value> {
+fn reseat(base: &mut Scenario, plant: DocumentPlant) -> Map<String, Value> {
+    let channels = plant.equations.channels().expect("kept when the document was read");
     let names = |c: &crate::channels::PlantChannels| (c.states.map(|s| s.name), c.actuators.map(|a| a.name));
-    let same_channels = names(base.plant.channels()) == names(plant.channels());
-    let document = plant.document().expect("a plant document").clone();
-    if !same_channels {
-        let ScenarioPlant::Document(d) = &plant else { unreachable!("a plant document") };
-        let initial = PerState::from_fn(|s| d.equations.states[s.index()].initial);
+    if names(base.plant.channels()) != names(channels) {
+        let initial = PerState::from_fn(|s| plant.equations.states[s.index()].initial);
         base.initial = initial;
         base.reference = initial.map(Signal::Constant);
         base.faults = PerActuator::from_fn(|_| Signal::Constant(1.0));
@@ -123,8 +123,9 @@ fn reseat(base: &mut Scenario, plant: ScenarioPlant) -> Map<String, Value> {
         base.actuator_faults = Default::default();
         base.sensor_faults = Default::default();
     }
-    base.plant = plant;
-    document.gains
+    let gains = plant.document.gains.clone();
+    base.plant = ScenarioPlant::Document(Arc::new(plant));
+    gains
 }
 
 /// Merges a plant document's `gains` over the complete document's, key by key.
@@ -132,7 +133,7 @@ fn merge_gains(merged: &mut Map<String, Value>, gains: Map<String, Value>) -> Re
     let Some(Value::Object(section)) = merged.get_mut("gains") else { unreachable!("a scenario serializes its gains") };
     for (k, v) in gains {
         let Some(entry) = section.get_mut(&k) else {
-            return Err(unknown_field(&format!("/plant/gains/{}", k.replace('~', "~0").replace('/', "~1")), section));
+            return Err(unknown_field(&format!("/plant/gains/{}", pointer_segment(&k)), section));
         };
         *entry = v;
     }

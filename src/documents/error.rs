@@ -42,8 +42,13 @@ pub fn pointer(path: &serde_path_to_error::Path) -> String {
     path.iter()
         .filter_map(|seg| match seg {
             Segment::Seq { index } => Some(index.to_string()),
-            Segment::Map { key } | Segment::Enum { variant: key } => Some(key.replace('~', "~0").replace('/', "~1")),
+            Segment::Map { key } | Segment::Enum { variant: key } => Some(pointer_segment(key)),
             Segment::Unknown => None,
         })
         .fold(String::new(), |acc, s| acc + "/" + &s)
+}
+
+/// A key as one JSON Pointer segment (RFC 6901: `~` as `~0`, `/` as `~1`).
+pub fn pointer_segment(key: &str) -> String {
+    key.replace('~', "~0").replace('/', "~1")
 }

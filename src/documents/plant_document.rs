@@ -13,7 +13,7 @@ use serde_json::{Map, Value};
 use crate::equations::parse::{parse, Expr, Func, Node};
 use crate::equations::tape::{Symbol, Tape};
 use crate::equations::{ActuatorChannel, Channel, Equations, StateChannel};
-use crate::error::{pointer, ValidationError};
+use crate::error::{pointer, pointer_segment, ValidationError};
 
 /// The most states (and actuators) a plant document may have.
 pub const MAX_STATES: usize = 16;
@@ -224,7 +224,7 @@ impl PlantDocument {
         for (k, s) in self.states.iter().enumerate() {
             if !tape.output_reads_actuator(k) {
                 return Err(err(
-                    &format!("/f/{}", escape(&s.name)),
+                    &format!("/f/{}", pointer_segment(&s.name)),
                     format!("the rate of `{}` uses no actuator: the state cannot be steered", s.name),
                 ));
             }
@@ -246,7 +246,7 @@ impl PlantDocument {
         let states = self.states.iter().enumerate().map(|(i, s)| (s.name.as_str(), format!("/states/{i}/name")));
         let actuators =
             self.actuators.iter().enumerate().map(|(i, a)| (a.name.as_str(), format!("/actuators/{i}/name")));
-        let parameters = self.parameters.keys().map(|p| (p.as_str(), format!("/parameters/{}", escape(p))));
+        let parameters = self.parameters.keys().map(|p| (p.as_str(), format!("/parameters/{}", pointer_segment(p))));
         for (name, field) in states.chain(actuators).chain(parameters) {
             let identifier = name.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
                 && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
@@ -271,7 +271,7 @@ impl PlantDocument {
         &self,
         err: &impl Fn(&str, String) -> ValidationError,
     ) -> Result<BTreeMap<String, f64>, ValidationError> {
-        let field = |name: &str| format!("/parameters/{}", escape(name));
+        let field = |name: &str| format!("/parameters/{}", pointer_segment(name));
         let channels = self.channel_names();
         let syntax = |name: &str, e: crate::equations::parse::ParseError| err(&field(name), e.to_string());
         let mut exprs: BTreeMap<&str, Expr> = BTreeMap::new();
@@ -348,7 +348,7 @@ impl PlantDocument {
             if !self.states.iter().any(|s| &s.name == key) {
                 let names: Vec<&str> = self.states.iter().map(|s| s.name.as_str()).collect();
                 return Err(err(
-                    &format!("/f/{}", escape(key)),
+                    &format!("/f/{}", pointer_segment(key)),
                     format!("there is no state `{key}`; `f` gives the rate of each of {}", names.join(", ")),
                 ));
             }
@@ -358,7 +358,7 @@ impl PlantDocument {
             let Some(text) = self.f.get(&s.name) else {
                 return Err(err("/f", format!("no rate for the state `{}`", s.name)));
             };
-            exprs.push(parse(text).map_err(|e| err(&format!("/f/{}", escape(&s.name)), e.to_string()))?);
+            exprs.push(parse(text).map_err(|e| err(&format!("/f/{}", pointer_segment(&s.name)), e.to_string()))?);
         }
         let resolve = |name: &str| {
             if let Some(i) = self.states.iter().position(|s| s.name == name) {
@@ -380,7 +380,7 @@ impl PlantDocument {
         let refs: Vec<&Expr> = exprs.iter().collect();
         Tape::compile(&refs, self.states.len(), self.actuators.len(), resolve, &known).map_err(|e| {
             let name = &self.states[e.expr].name;
-            err(&format!("/f/{}", escape(name)), format!("at column {}: {}", e.column, e.message))
+            err(&format!("/f/{}", pointer_segment(name)), format!("at column {}: {}", e.column, e.message))
         })
     }
 }
@@ -419,7 +419,7 @@ fn check_jacobian(
     }
     let at = "at the initial point (the states' initial values, the actuators' trim)";
     for (k, s) in equations.states.iter().enumerate() {
-        let field = format!("/f/{}", escape(&s.channel.name));
+        let field = format!("/f/{}", pointer_segment(&s.channel.name));
         if !f[k].is_finite() {
             return Err(err(&field, format!("the rate of `{}` is {} {at}", s.channel.name, f[k])));
         }
@@ -434,7 +434,7 @@ fn check_jacobian(
     if let Some(k) = row_max.iter().position(|&m| m == 0.0) {
         let name = &equations.states[k].channel.name;
         return Err(err(
-            &format!("/f/{}", escape(name)),
+            &format!("/f/{}", pointer_segment(name)),
             format!("df/du is singular {at}: the rate of `{name}` depends on no actuator there"),
         ));
     }
@@ -470,11 +470,6 @@ fn plural(n: usize) -> &'static str {
     } else {
         "s"
     }
-}
-
-/// A key as one JSON Pointer segment (RFC 6901).
-fn escape(key: &str) -> String {
-    key.replace('~', "~0").replace('/', "~1")
 }
 
 /// The value of a quantity in the parameters and the named states' values (`channels`: the

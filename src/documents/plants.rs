@@ -5,8 +5,8 @@
 //! monomorphized for it: no dispatch per step.
 //!
 //! A new native plant: its file beside `src/model/uav.rs` implementing
-//! [`crate::plant::Plant`], and one line in the `built_in!` list below (with the plant
-//! written as equations, `plants/NAME.json`).
+//! [`crate::plant::Plant`] and [`crate::plant::BuiltInPlant`], and one line in the
+//! `built_in!` list below (with the plant written as equations, `plants/NAME.json`).
 
 use serde::{Serialize, Serializer};
 use serde_json::{Map, Value};

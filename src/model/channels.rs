@@ -64,6 +64,10 @@ pub struct PlantChannels {
     actuator_names: [&'static str; 3],
 }
 
+/// The most text (bytes of names, units and descriptions) the channels of plant documents
+/// keep in a process ([`PlantChannels::intern`]).
+pub const MAX_INTERNED_BYTES: usize = 16 << 20;
+
 impl PlantChannels {
     /// The channels of the plant `plant`.
     pub const fn new(plant: &'static str, states: [ChannelInfo; 3], actuators: [ChannelInfo; 3]) -> Self {
@@ -75,13 +79,7 @@ impl PlantChannels {
             actuators,
         }
     }
-}
 
-/// The most text (bytes of names, units and descriptions) the channels of plant documents
-/// keep in a process ([`PlantChannels::intern`]).
-pub const MAX_INTERNED_BYTES: usize = 16 << 20;
-
-impl PlantChannels {
     /// The channels of a plant document (its name, states and actuators as `(name, unit,
     /// description)`, the symbol its name), kept for the life of the process as the built-in
     /// plants' are: each distinct set once, at most [`MAX_INTERNED_BYTES`] of text in all

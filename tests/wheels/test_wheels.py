@@ -112,25 +112,20 @@ def limited_api_missing(symbols, tmp_path):
     return missing
 
 
-def windows_imports(module):
-    """{DLL (lower case): [symbols]} of a PE file's import table."""
+def windows_tables(module):
+    """({DLL (lower case): [symbols]}, {exported names}) of a PE file: objdump's import and
+    export tables."""
     dump = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", str(module)], capture_output=True, text=True, check=True).stdout
+    import_tables = dump.split("The Import Tables", 1)[-1].split("The Export Tables", 1)[0]
     imports, dll = {}, None
-    for line in dump.splitlines():
+    for line in import_tables.splitlines():
         if m := re.match(r"\s*DLL Name: (\S+)", line):
             dll = m.group(1).lower()
             imports[dll] = []
-        elif dll and (m := re.match(r"\s+[0-9a-f]+\s+(?:[0-9a-f]+\s+)?([A-Za-z_][A-Za-z0-9_]*)$", line)):
+        elif dll and (m := re.match(r"\s+[0-9a-f]+\s+\d+\s+([A-Za-z_][A-Za-z0-9_]*)$", line)):
             imports[dll].append(m.group(1))
-        elif not line.strip():
-            dll = None if dll and imports[dll] else dll
-    return imports
-
-
-def windows_exports(module):
-    dump = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", str(module)], capture_output=True, text=True, check=True).stdout
-    table = dump.split("[Ordinal/Name Pointer] Table", 1)[1] if "[Ordinal/Name Pointer] Table" in dump else ""
-    return set(re.findall(r"\]\s+(\S+)", table))
+    export_names = dump.split("[Ordinal/Name Pointer] Table", 1)[1] if "[Ordinal/Name Pointer] Table" in dump else ""
+    return imports, set(re.findall(r"\]\s+(\S+)", export_names))
 
 
 def test_windows_imports_only_the_system_and_the_stable_abi_and_loads(tmp_path):
@@ -138,12 +133,12 @@ def test_windows_imports_only_the_system_and_the_stable_abi_and_loads(tmp_path):
         if shutil.which(tool) is None:
             pytest.fail(f"{tool} is missing (tests/run-all installs gcc-mingw-w64-x86-64 and wine64)")
     module = extension("win_amd64", wheel_path("win_amd64"), tmp_path)
-    imports = windows_imports(module)
+    imports, exports = windows_tables(module)
     assert set(imports) - {"python3.dll"} <= WINDOWS_SYSTEM_DLLS, sorted(imports)
     python = imports.get("python3.dll", [])
     assert len(python) > 50, f"python3.dll imports: {python}"
     assert limited_api_missing(python, tmp_path) == []
-    assert "PyInit__ftc" in windows_exports(module)
+    assert "PyInit__ftc" in exports
 
     # Windows' loader: a python3.dll of stubs with the imported names, and a program that
     # loads the module and looks its entry point up; beside them the ProcessPrng that wine
